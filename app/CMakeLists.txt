@@ -1,0 +1,14 @@
+# Thin entry points: the command-line tool and the GUI.
+add_executable(posemls-cli
+  cli/main.cpp
+  cli/cli_args.cpp
+  cli/cmd_info.cpp
+  cli/cmd_figure.cpp
+)
+target_include_directories(posemls-cli PRIVATE cli)
+target_link_libraries(posemls-cli PRIVATE posemls::core nlohmann_json::nlohmann_json posemls_warnings posemls_optimise posemls_sanitize)
+
+if(POSEMLS_BUILD_GUI)
+  qt_add_executable(posemls gui/main.cpp)
+  target_link_libraries(posemls PRIVATE posemls::ui posemls_warnings posemls_sanitize)
+endif()

@@ -1,0 +1,2 @@
+#include "commands.h"
+namespace posemls::cli { int runFigure(Args&) { return 1; } }

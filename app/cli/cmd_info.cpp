@@ -1,0 +1,2 @@
+#include "commands.h"
+namespace posemls::cli { int runInfo(Args&) { return 1; } }

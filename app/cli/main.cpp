@@ -1,0 +1,51 @@
+// posemls-cli: batch posing, baking and export over the same core as the GUI.
+
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "commands.h"
+#include "posemls/errors.h"
+
+namespace {
+
+const char* kUsage = R"(usage: posemls-cli COMMAND [ARGS]
+
+commands:
+  info MESH [--json]             validation report of a mesh (OBJ, PLY, OFF, STL, glTF, GLB)
+  figure -o OUT.(obj|ply)        write the bundled example figure
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace posemls::cli;
+  const std::map<std::string, std::function<int(Args&)>> commands = {
+      {"info", runInfo},
+      {"figure", runFigure},
+  };
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  auto command = commands.find(argv[1]);
+  if (command == commands.end()) {
+    std::cerr << "posemls-cli: unknown command '" << argv[1] << "'\n" << kUsage;
+    return 2;
+  }
+  Args args(std::vector<std::string>(argv + 2, argv + argc));
+  try {
+    return command->second(args);
+  } catch (const UsageError& e) {
+    std::cerr << "posemls-cli " << argv[1] << ": " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const posemls::Error& e) {
+    std::cerr << "posemls-cli " << argv[1] << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "posemls-cli " << argv[1] << ": unexpected error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,19 @@
+# Project-wide compile settings through INTERFACE targets, not global flags.
+add_library(posemls_warnings INTERFACE)
+target_compile_options(posemls_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wno-unused-parameter>
+  # GCC 12 reports false positives inside Eigen's vectorised code.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+
+add_library(posemls_optimise INTERFACE)
+if(POSEMLS_NATIVE)
+  target_compile_options(posemls_optimise INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+endif()
+target_compile_options(posemls_optimise INTERFACE
+  $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O3>)
+
+add_library(posemls_sanitize INTERFACE)
+if(POSEMLS_SANITIZE)
+  target_compile_options(posemls_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(posemls_sanitize INTERFACE -fsanitize=address,undefined)
+endif()

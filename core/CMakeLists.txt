@@ -1,0 +1,22 @@
+# The engine: no Qt. Sources are listed explicitly, one concept per file pair.
+add_library(posemls_core STATIC
+  src/atomic_file.cpp
+  src/deformer.cpp
+  src/edge_graph.cpp
+  src/pose.cpp
+  src/rig.cpp
+  src/rig_io.cpp
+  src/weights.cpp
+  src/mesh.cpp
+  src/mesh_io.cpp
+  src/mesh_io_gltf.cpp
+  src/mesh_report.cpp
+  src/figure.cpp
+)
+add_library(posemls::core ALIAS posemls_core)
+target_include_directories(posemls_core PUBLIC include PRIVATE src)
+target_link_libraries(posemls_core
+  PUBLIC Eigen3::Eigen Threads::Threads OpenMP::OpenMP_CXX
+  PRIVATE OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json posemls_warnings posemls_optimise posemls_sanitize)
+target_compile_definitions(posemls_core PUBLIC _USE_MATH_DEFINES)
+set_target_properties(posemls_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,30 @@
+#pragma once
+// A validation report of a mesh: counts a user checks before rigging it.
+
+#include <string>
+
+#include "posemls/mesh.h"
+
+namespace posemls {
+
+struct MeshReport {
+  std::size_t vertices = 0;
+  std::size_t faces = 0;
+  std::size_t components = 0;          ///< connected components over faces (unused vertices not counted)
+  std::size_t boundaryEdges = 0;       ///< edges with exactly one incident face
+  std::size_t nonManifoldEdges = 0;    ///< edges with three or more incident faces
+  std::size_t degenerateFaces = 0;     ///< faces of zero area (repeated index or collinear corners)
+  std::size_t unusedVertices = 0;      ///< vertices no face uses
+  BoundingBox bounds;
+};
+
+/// Computes the report in O(V + F log F).
+MeshReport reportMesh(const Mesh& mesh);
+
+/// The report as human-readable lines ("vertices: 43,243" ...).
+std::string formatReport(const MeshReport& report);
+
+/// The report as a JSON object text (numbers as numbers, bounds as [x,y,z] arrays).
+std::string reportToJson(const MeshReport& report);
+
+}  // namespace posemls

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Paths the tests read: the repository's own data and the read-only ../shared beside it.
+set(POSEMLS_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared test meshes and method notes")
+add_library(posemls_test_paths INTERFACE)
+target_compile_definitions(posemls_test_paths INTERFACE
+  POSEMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  POSEMLS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  POSEMLS_SHARED_DIR="${POSEMLS_SHARED_DIR}"
+  POSEMLS_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  POSEMLS_CLI="$<TARGET_FILE:posemls-cli>")
+target_include_directories(posemls_test_paths INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# Unit tests of core: one file per core concept, mirroring core/src.
+file(GLOB core_test_sources CONFIGURE_DEPENDS core/*.cpp)
+add_executable(posemls_core_tests ${core_test_sources})
+target_link_libraries(posemls_core_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
+  nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF posemls_warnings posemls_optimise posemls_sanitize)
+gtest_discover_tests(posemls_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+# End-to-end tests of posemls-cli: they run the real executable on real files.
+file(GLOB cli_test_sources CONFIGURE_DEPENDS cli/*.cpp)
+if(NOT cli_test_sources)
+  message(FATAL_ERROR "tests/cli has no tests")
+endif()
+add_executable(posemls_cli_tests ${cli_test_sources})
+target_link_libraries(posemls_cli_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
+  nlohmann_json::nlohmann_json posemls_warnings posemls_sanitize)
+add_dependencies(posemls_cli_tests posemls-cli)
+gtest_discover_tests(posemls_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+
+if(POSEMLS_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
+  add_subdirectory(gui)
+endif()
+if(POSEMLS_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
