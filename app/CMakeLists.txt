@@ -4,6 +4,7 @@ add_executable(posemls-cli
   cli/cli_args.cpp
   cli/cmd_info.cpp
   cli/cmd_figure.cpp
+  cli/cmd_deform.cpp
 )
 target_include_directories(posemls-cli PRIVATE cli)
 target_link_libraries(posemls-cli PRIVATE posemls::core nlohmann_json::nlohmann_json posemls_warnings posemls_optimise posemls_sanitize)

@@ -9,8 +9,10 @@ add_library(posemls_optimise INTERFACE)
 if(POSEMLS_NATIVE)
   target_compile_options(posemls_optimise INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
 endif()
+# -fno-math-errno lets sqrt vectorise in the per-frame kernels (we never read errno).
 target_compile_options(posemls_optimise INTERFACE
-  $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O3>)
+  $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<CONFIG:Release>>:-O3>
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 
 add_library(posemls_sanitize INTERFACE)
 if(POSEMLS_SANITIZE)

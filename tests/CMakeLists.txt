@@ -11,6 +11,8 @@ target_compile_definitions(posemls_test_paths INTERFACE
   POSEMLS_BINARY_DIR="${PROJECT_BINARY_DIR}"
   POSEMLS_CLI="$<TARGET_FILE:posemls-cli>")
 target_include_directories(posemls_test_paths INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# Kernel tests reach core's private headers (core/src) on purpose.
+target_include_directories(posemls_test_paths INTERFACE ${PROJECT_SOURCE_DIR}/core/src)
 
 # Unit tests of core: one file per core concept, mirroring core/src.
 file(GLOB core_test_sources CONFIGURE_DEPENDS core/*.cpp)

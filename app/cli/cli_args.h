@@ -2,6 +2,7 @@
 // A small argument reader for posemls-cli: positional arguments and --options.
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

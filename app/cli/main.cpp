@@ -16,6 +16,9 @@ const char* kUsage = R"(usage: posemls-cli COMMAND [ARGS]
 commands:
   info MESH [--json]             validation report of a mesh (OBJ, PLY, OFF, STL, glTF, GLB)
   figure -o OUT.(obj|ply)        write the bundled example figure
+  deform MESH --rig RIG.json --pose POSE.json -o OUT.(obj|ply)
+         [--mode rigid|rigid-fast|similarity|affine] [--distance euclidean|topological] [--alpha A]
+                                 deform a mesh by a pose (same vertex order and count)
 )";
 
 }  // namespace
@@ -25,6 +28,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, std::function<int(Args&)>> commands = {
       {"info", runInfo},
       {"figure", runFigure},
+      {"deform", runDeform},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);

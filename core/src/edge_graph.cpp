@@ -38,7 +38,7 @@ std::vector<Edge> nearestNeighbourEdges(const Mesh& mesh, int knn) {
   float cell = std::cbrt(std::max(volume, 1e-30f) * 2.0f / float(n));
   cell = std::max(cell, extent.maxCoeff() / 1024.0f);
   const Eigen::Vector3i dims = ((extent / cell).array().floor().cast<int>() + 1).matrix();
-  auto cellOf = [&](const Eigen::Vector3f& x) {
+  auto cellOf = [&](const Eigen::Vector3f& x) -> Eigen::Vector3i {  // a value, not a dangling expression
     Eigen::Vector3i c = ((x - box.min) / cell).array().floor().cast<int>().matrix();
     return c.cwiseMax(0).cwiseMin(dims - Eigen::Vector3i::Ones());
   };

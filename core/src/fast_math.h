@@ -17,4 +17,20 @@ inline float atan2Positive(float y, float x) {
   return x < 0.0f ? 3.14159265359f - r : r;
 }
 
+/// sin(t) and cos(t) for t in [0, 2 pi) to about 1e-7 (Taylor polynomials on [0, pi/2]
+/// after folding by symmetry); a rotation angle never leaves that range here.
+inline void sinCos(float t, float& sine, float& cosine) {
+  constexpr float pi = 3.14159265359f, halfPi = 1.57079632679f;
+  const bool lower = t > pi;                  // sin(t) = -sin(t - pi), cos(t) = -cos(t - pi)
+  float a = lower ? t - pi : t;
+  const bool second = a > halfPi;             // sin(a) = sin(pi - a), cos(a) = -cos(pi - a)
+  a = second ? pi - a : a;
+  const float a2 = a * a;
+  float s = a * (1.0f + a2 * (-1.0f / 6 + a2 * (1.0f / 120 + a2 * (-1.0f / 5040 + a2 * (1.0f / 362880 + a2 * (-1.0f / 39916800))))));
+  float c = 1.0f + a2 * (-0.5f + a2 * (1.0f / 24 + a2 * (-1.0f / 720 + a2 * (1.0f / 40320 + a2 * (-1.0f / 3628800 + a2 * (1.0f / 479001600))))));
+  c = second ? -c : c;
+  sine = lower ? -s : s;
+  cosine = lower ? -c : c;
+}
+
 }  // namespace posemls::fastmath

@@ -119,8 +119,10 @@ inline void rotationVectorMean(Block& b, const detail::HandleFrame* frames, int 
     const float rx = b.rv[0][k] * inv, ry = b.rv[1][k] * inv, rz = b.rv[2][k] * inv;
     // Rodrigues: R = I + sin(t)/t [r]x + (1 - cos(t))/t^2 [r]x^2.
     const float t2 = rx * rx + ry * ry + rz * rz, t = std::sqrt(t2);
-    const float s = t > 1e-8f ? std::sin(t) / t : 1.0f;
-    const float c = t > 1e-8f ? (1.0f - std::cos(t)) / t2 : 0.5f;
+    float sine, cosine;
+    fastmath::sinCos(std::fmod(t, 6.28318530718f), sine, cosine);
+    const float s = t > 1e-8f ? sine / t : 1.0f;
+    const float c = t > 1e-8f ? (1.0f - cosine) / t2 : 0.5f;
     b.M[0][k] = 1 - c * (ry * ry + rz * rz); b.M[1][k] = -s * rz + c * rx * ry; b.M[2][k] = s * ry + c * rx * rz;
     b.M[3][k] = s * rz + c * rx * ry; b.M[4][k] = 1 - c * (rx * rx + rz * rz); b.M[5][k] = -s * rx + c * ry * rz;
     b.M[6][k] = -s * ry + c * rx * rz; b.M[7][k] = s * rx + c * ry * rz; b.M[8][k] = 1 - c * (rx * rx + ry * ry);

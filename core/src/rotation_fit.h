@@ -10,7 +10,9 @@
 
 namespace posemls::kernels {
 
-constexpr int kSquarings = 6;  // 64 power steps: 1e-7 accurate unless the top two eigenvalues nearly tie
+constexpr int kSquarings = 6;       // 64 power steps: enough unless the top two eigenvalues nearly tie
+constexpr int kExtraSquarings = 4;  // then 1024 steps for a block where some vertex has not converged
+constexpr float kResidualTolerance = 2e-6f;
 
 /// Horn's symmetric matrix N for S = C^T (rotation taking p to q), 10 unique entries:
 /// n[0]=N00 n[1]=N01 n[2]=N02 n[3]=N03 n[4]=N11 n[5]=N12 n[6]=N13 n[7]=N22 n[8]=N23 n[9]=N33.
@@ -59,45 +61,70 @@ void fitRotations(const float (&C)[9][Block], float (&R)[9][Block], int count) {
     float c[9], m[10];
     for (int e = 0; e < 9; ++e) c[e] = C[e][k];
     hornMatrix(c, m);
-    // Shift so every eigenvalue is >= 0: |lambda| <= s1 + s2 + s3 <= sqrt(3) |C|_F.
+    // Shift so the wanted (most positive) eigenvalue also has the largest magnitude. With
+    // N's eigenvalues s1+s2+d s3, s1-s2-d s3, -s1+s2-d s3, -s1-s2+d s3 (d = sign det C), any
+    // shift above s3 does, and |C|_F / sqrt(3) >= s3. A small shift converges fastest.
     float frob = 0.0f;
     for (int e = 0; e < 9; ++e) frob += c[e] * c[e];
-    const float shift = 1.7320508f * std::sqrt(frob);
+    const float shift = 0.58f * std::sqrt(frob);
     m[0] += shift; m[4] += shift; m[7] += shift; m[9] += shift;
     const float inv = shift > 0.0f ? 1.0f / (4.0f * shift) : 0.0f;  // trace = 4 shift
     for (int e = 0; e < 10; ++e) n[e][k] = m[e] * inv;
   }
-  for (int s = 0; s < kSquarings; ++s) {
-    for (int k = 0; k < count; ++k) {
-      const float a = n[0][k], b = n[1][k], c = n[2][k], d = n[3][k], e = n[4][k];
-      const float f = n[5][k], g = n[6][k], h = n[7][k], i = n[8][k], j = n[9][k];
-      // Symmetric [[a b c d][b e f g][c f h i][d g i j]] squared.
-      float m0 = a * a + b * b + c * c + d * d;
-      float m1 = a * b + b * e + c * f + d * g;
-      float m2 = a * c + b * f + c * h + d * i;
-      float m3 = a * d + b * g + c * i + d * j;
-      float m4 = b * b + e * e + f * f + g * g;
-      float m5 = b * c + e * f + f * h + g * i;
-      float m6 = b * d + e * g + f * i + g * j;
-      float m7 = c * c + f * f + h * h + i * i;
-      float m8 = c * d + f * g + h * i + i * j;
-      float m9 = d * d + g * g + i * i + j * j;
-      const float trace = m0 + m4 + m7 + m9;
-      const float inv = trace > 0.0f ? 1.0f / trace : 0.0f;
-      n[0][k] = m0 * inv; n[1][k] = m1 * inv; n[2][k] = m2 * inv; n[3][k] = m3 * inv; n[4][k] = m4 * inv;
-      n[5][k] = m5 * inv; n[6][k] = m6 * inv; n[7][k] = m7 * inv; n[8][k] = m8 * inv; n[9][k] = m9 * inv;
+  auto square = [&](int times) {
+    for (int s = 0; s < times; ++s) {
+      for (int k = 0; k < count; ++k) {
+        const float a = n[0][k], b = n[1][k], c = n[2][k], d = n[3][k], e = n[4][k];
+        const float f = n[5][k], g = n[6][k], h = n[7][k], i = n[8][k], j = n[9][k];
+        // Symmetric [[a b c d][b e f g][c f h i][d g i j]] squared, scaled to unit trace.
+        const float m0 = a * a + b * b + c * c + d * d;
+        const float m1 = a * b + b * e + c * f + d * g;
+        const float m2 = a * c + b * f + c * h + d * i;
+        const float m3 = a * d + b * g + c * i + d * j;
+        const float m4 = b * b + e * e + f * f + g * g;
+        const float m5 = b * c + e * f + f * h + g * i;
+        const float m6 = b * d + e * g + f * i + g * j;
+        const float m7 = c * c + f * f + h * h + i * i;
+        const float m8 = c * d + f * g + h * i + i * j;
+        const float m9 = d * d + g * g + i * i + j * j;
+        const float trace = m0 + m4 + m7 + m9;
+        const float inv = trace > 0.0f ? 1.0f / trace : 0.0f;
+        n[0][k] = m0 * inv; n[1][k] = m1 * inv; n[2][k] = m2 * inv; n[3][k] = m3 * inv; n[4][k] = m4 * inv;
+        n[5][k] = m5 * inv; n[6][k] = m6 * inv; n[7][k] = m7 * inv; n[8][k] = m8 * inv; n[9][k] = m9 * inv;
+      }
     }
+  };
+  // A rank-one unit-trace matrix u u^T has column j of squared norm u_j^2 = its diagonal
+  // entry: 1 - |column|^2 / diagonal measures what is left of the other eigenvectors.
+  auto converged = [&] {
+    bool all = true;
+    for (int k = 0; k < count; ++k) {
+      const float d0 = n[0][k], d1 = n[4][k], d2 = n[7][k], d3 = n[9][k];
+      const bool c0 = d0 >= d1 && d0 >= d2 && d0 >= d3, c1 = !c0 && d1 >= d2 && d1 >= d3, c2 = !c0 && !c1 && d2 >= d3;
+      const float x0 = c0 ? n[0][k] : c1 ? n[1][k] : c2 ? n[2][k] : n[3][k];
+      const float x1 = c0 ? n[1][k] : c1 ? n[4][k] : c2 ? n[5][k] : n[6][k];
+      const float x2 = c0 ? n[2][k] : c1 ? n[5][k] : c2 ? n[7][k] : n[8][k];
+      const float x3 = c0 ? n[3][k] : c1 ? n[6][k] : c2 ? n[8][k] : n[9][k];
+      const float best = c0 ? d0 : c1 ? d1 : c2 ? d2 : d3;
+      const float norm2 = x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3;
+      residual[k] = best > 0.0f ? std::fabs(1.0f - norm2 / best) : 0.0f;
+      all = all && residual[k] <= kResidualTolerance;
+    }
+    return all;
+  };
+  square(kSquarings);
+  if (!converged()) {
+    square(kExtraSquarings);
+    converged();
   }
   for (int k = 0; k < count; ++k) {
-    // After enough squarings N is nearly rank one, q q^T: take the column with the largest diagonal.
+    // N is now nearly rank one, q q^T: take the column with the largest diagonal.
     const float d0 = n[0][k], d1 = n[4][k], d2 = n[7][k], d3 = n[9][k];
     float w = n[0][k], x = n[1][k], y = n[2][k], z = n[3][k], best = d0;
     if (d1 > best) { best = d1; w = n[1][k]; x = n[4][k]; y = n[5][k]; z = n[6][k]; }
     if (d2 > best) { best = d2; w = n[2][k]; x = n[5][k]; y = n[7][k]; z = n[8][k]; }
     if (d3 > best) { best = d3; w = n[3][k]; x = n[6][k]; y = n[8][k]; z = n[9][k]; }
     const float norm2 = w * w + x * x + y * y + z * z;
-    // A rank-one matrix has trace == largest eigenvalue: 1 - trace(N^2)/... measures how far off.
-    residual[k] = 1.0f - (d0 + d1 + d2 + d3 > 0.0f ? norm2 / (best * (d0 + d1 + d2 + d3)) : 1.0f);
     const float inv = norm2 > 0.0f ? 1.0f / std::sqrt(norm2) : 0.0f;
     w = norm2 > 0.0f ? w * inv : 1.0f;
     float r[9];
@@ -105,7 +132,7 @@ void fitRotations(const float (&C)[9][Block], float (&R)[9][Block], int count) {
     for (int e = 0; e < 9; ++e) R[e][k] = r[e];
   }
   for (int k = 0; k < count; ++k) {
-    if (std::fabs(residual[k]) > 2e-6f) {  // the top two eigenvalues nearly tie: solve exactly
+    if (residual[k] > kResidualTolerance) {  // the top two eigenvalues nearly tie: solve exactly
       float c[9], r[9];
       for (int e = 0; e < 9; ++e) c[e] = C[e][k];
       exactRotation(c, r);

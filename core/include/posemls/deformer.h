@@ -72,6 +72,8 @@ class Deformer {
 
   /// Changes the transform mode; weights are kept (they do not depend on it).
   void setMode(TransformMode mode) { options_.mode = mode; }
+  /// Worker threads for deform(); 0 uses every core.
+  void setThreads(int threads) { options_.threads = threads < 0 ? 0 : threads; }
   const DeformOptions& options() const { return options_; }
   const HandleWeights& weights() const { return weights_; }
   const Rig& rig() const { return rig_; }

@@ -1,0 +1,13 @@
+# The performance benchmark: a harness that prints a table (and --json). Built by
+# default; not part of the timed test run, except a --quick smoke run that asserts no time.
+add_executable(posemls_bench
+  bench_main.cpp
+  bench_cases.cpp
+  baselines.cpp
+  timing.cpp
+)
+target_include_directories(posemls_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(posemls_bench PRIVATE posemls::core posemls_test_paths nlohmann_json::nlohmann_json
+  posemls_warnings posemls_optimise)
+add_test(NAME bench.quick_smoke COMMAND posemls_bench --quick --repeats 3)
+set_tests_properties(bench.quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
