@@ -1,6 +1,7 @@
 # The engine: no Qt. Sources are listed explicitly, one concept per file pair.
 add_library(posemls_core STATIC
   src/atomic_file.cpp
+  src/deformation_metrics.cpp
   src/deformer.cpp
   src/edge_graph.cpp
   src/pose.cpp
@@ -12,6 +13,7 @@ add_library(posemls_core STATIC
   src/mesh_io_gltf.cpp
   src/mesh_report.cpp
   src/figure.cpp
+  src/marching_cubes.cpp
 )
 add_library(posemls::core ALIAS posemls_core)
 target_include_directories(posemls_core PUBLIC include PRIVATE src)

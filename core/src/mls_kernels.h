@@ -3,9 +3,8 @@
 // over the handles (handle-major: each handle's weights are contiguous), then solve the
 // per-vertex fit. Plain loops over the block that the compiler vectorises.
 //
-// Coordinates are taken relative to each rest vertex v (p_i - v, q_i - v): the sums
-// sum w q p^T - q* p*^T then cancel only at the scale of the handles' spread, not of the
-// mesh's distance from the origin, which keeps float32 exact enough.
+// Coordinates are taken relative to each rest vertex v (p_i - v, q_i - v), so nothing
+// depends on the mesh's distance from the origin.
 
 #include <cmath>
 
@@ -21,54 +20,65 @@ struct Block {
   alignas(64) float x[kBlock], y[kBlock], z[kBlock];  // rest positions
   alignas(64) float P[3][kBlock];    // p* - v
   alignas(64) float Q[3][kBlock];    // q* - v
-  alignas(64) float C[9][kBlock];    // sum w q p^T (+ frame terms), row-major
-  alignas(64) float PP[6][kBlock];   // sum w p p^T: xx xy xz yy yz zz (affine)
-  alignas(64) float pp[kBlock];      // sum w |p|^2 (similarity)
+  alignas(64) float C[9][kBlock];    // sum w q^ p^^T (+ frame terms), row-major
+  alignas(64) float PP[6][kBlock];   // sum w p^ p^^T: xx xy xz yy yz zz (affine)
+  alignas(64) float pp[kBlock];      // sum w |p^|^2 (similarity)
   alignas(64) float L[kBlock];       // sum w frameWeight l^2
+  alignas(64) float W[kBlock];       // running sum of weights
   alignas(64) float M[9][kBlock];    // the fitted linear map
   alignas(64) float rv[4][kBlock];   // rigid-fast: weighted rotation vector sum and weight sum
 };
 
-// One handle's terms for the block. A point handle has no lambda and no frame term.
+// One handle's terms for the block, by West's weighted update: the running means move
+// toward the handle's point and the covariance gains w W / W' (q - q*)(p - p*)^T with the
+// means before the update. Every product is of differences at the scale of the handles'
+// spread, so float32 keeps C accurate even where one handle holds nearly all the weight
+// (the textbook sum w q p^T - q* p*^T loses it there). A point handle has no lambda and
+// no frame term.
 template <bool Ellipsoid, bool Affine, bool Similarity>
 inline void accumulateHandle(Block& b, const detail::HandleFrame& f, std::size_t begin, int count) {
   const float* __restrict w = f.weights + begin;
   const float* __restrict lam = Ellipsoid ? f.lambdas + begin : nullptr;
   for (int k = 0; k < count; ++k) {
     const float l = Ellipsoid ? lam[k] : 0.0f;
-    const float px = f.head[0] - b.x[k] + l * f.axis[0];
-    const float py = f.head[1] - b.y[k] + l * f.axis[1];
-    const float pz = f.head[2] - b.z[k] + l * f.axis[2];
-    const float qx = f.posedHead[0] - b.x[k] + l * f.posedAxis[0];
-    const float qy = f.posedHead[1] - b.y[k] + l * f.posedAxis[1];
-    const float qz = f.posedHead[2] - b.z[k] + l * f.posedAxis[2];
     const float wk = w[k];
-    b.P[0][k] += wk * px; b.P[1][k] += wk * py; b.P[2][k] += wk * pz;
-    const float wqx = wk * qx, wqy = wk * qy, wqz = wk * qz;
-    b.Q[0][k] += wqx; b.Q[1][k] += wqy; b.Q[2][k] += wqz;
-    b.C[0][k] += wqx * px; b.C[1][k] += wqx * py; b.C[2][k] += wqx * pz;
-    b.C[3][k] += wqy * px; b.C[4][k] += wqy * py; b.C[5][k] += wqy * pz;
-    b.C[6][k] += wqz * px; b.C[7][k] += wqz * py; b.C[8][k] += wqz * pz;
+    const float before = b.W[k], after = before + wk;
+    b.W[k] = after;
+    const float share = after > 0.0f ? wk / after : 0.0f;  // how far the means move
+    const float gain = before * share;                     // w W / W'
+    const float dpx = f.head[0] - b.x[k] + l * f.axis[0] - b.P[0][k];
+    const float dpy = f.head[1] - b.y[k] + l * f.axis[1] - b.P[1][k];
+    const float dpz = f.head[2] - b.z[k] + l * f.axis[2] - b.P[2][k];
+    const float dqx = f.posedHead[0] - b.x[k] + l * f.posedAxis[0] - b.Q[0][k];
+    const float dqy = f.posedHead[1] - b.y[k] + l * f.posedAxis[1] - b.Q[1][k];
+    const float dqz = f.posedHead[2] - b.z[k] + l * f.posedAxis[2] - b.Q[2][k];
+    b.P[0][k] += share * dpx; b.P[1][k] += share * dpy; b.P[2][k] += share * dpz;
+    b.Q[0][k] += share * dqx; b.Q[1][k] += share * dqy; b.Q[2][k] += share * dqz;
+    const float gx = gain * dqx, gy = gain * dqy, gz = gain * dqz;
+    b.C[0][k] += gx * dpx; b.C[1][k] += gx * dpy; b.C[2][k] += gx * dpz;
+    b.C[3][k] += gy * dpx; b.C[4][k] += gy * dpy; b.C[5][k] += gy * dpz;
+    b.C[6][k] += gz * dpx; b.C[7][k] += gz * dpy; b.C[8][k] += gz * dpz;
     if constexpr (Ellipsoid) {
       for (int e = 0; e < 9; ++e) b.C[e][k] += wk * f.frame[e];
       b.L[k] += wk * f.frameScale;
     }
-    if constexpr (Similarity) b.pp[k] += wk * (px * px + py * py + pz * pz);
+    if constexpr (Similarity) b.pp[k] += gain * (dpx * dpx + dpy * dpy + dpz * dpz);
     if constexpr (Affine) {
-      const float wpx = wk * px, wpy = wk * py;
-      b.PP[0][k] += wpx * px; b.PP[1][k] += wpx * py; b.PP[2][k] += wpx * pz;
-      b.PP[3][k] += wpy * py; b.PP[4][k] += wpy * pz; b.PP[5][k] += wk * pz * pz;
+      const float gpx = gain * dpx, gpy = gain * dpy;
+      b.PP[0][k] += gpx * dpx; b.PP[1][k] += gpx * dpy; b.PP[2][k] += gpx * dpz;
+      b.PP[3][k] += gpy * dpy; b.PP[4][k] += gpy * dpz; b.PP[5][k] += gain * dpz * dpz;
     }
   }
 }
 
+/// Weighted means p* - v, q* - v and the centred sums of the block (weights sum to one).
 template <bool Affine, bool Similarity>
 inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCount, std::size_t begin, int count) {
   for (int e = 0; e < 3; ++e)
     for (int k = 0; k < count; ++k) b.P[e][k] = b.Q[e][k] = 0.0f;
   for (int e = 0; e < 9; ++e)
     for (int k = 0; k < count; ++k) b.C[e][k] = 0.0f;
-  for (int k = 0; k < count; ++k) b.pp[k] = b.L[k] = 0.0f;
+  for (int k = 0; k < count; ++k) b.pp[k] = b.L[k] = b.W[k] = 0.0f;
   if constexpr (Affine)
     for (int e = 0; e < 6; ++e)
       for (int k = 0; k < count; ++k) b.PP[e][k] = 0.0f;
@@ -78,10 +88,6 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
     else
       accumulateHandle<false, Affine, Similarity>(b, frames[h], begin, count);
   }
-  // Centre: sum w q^ p^^T = sum w q p^T - q* p*^T (the weights sum to one).
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < count; ++k) b.C[r * 3 + c][k] -= b.Q[r][k] * b.P[c][k];
 }
 
 /// Rigid-fast's second pass: the weighted mean of rotation vectors (paper Eq. 6, 12).
@@ -134,7 +140,7 @@ inline void scaleRotations(Block& b, int count) {
   for (int k = 0; k < count; ++k) {
     float num = 0.0f;
     for (int e = 0; e < 9; ++e) num += b.M[e][k] * b.C[e][k];
-    const float den = b.pp[k] - (b.P[0][k] * b.P[0][k] + b.P[1][k] * b.P[1][k] + b.P[2][k] * b.P[2][k]) + 3.0f * b.L[k];
+    const float den = b.pp[k] + 3.0f * b.L[k];
     const float s = den > 1e-30f && num > 0.0f ? num / den : 1.0f;
     for (int e = 0; e < 9; ++e) b.M[e][k] *= s;
   }
@@ -144,9 +150,9 @@ inline void scaleRotations(Block& b, int count) {
 /// the similarity already in M (METHOD.md's fallback). Returns nothing: M is updated.
 inline void affineFits(Block& b, int count) {
   for (int k = 0; k < count; ++k) {
-    const float px = b.P[0][k], py = b.P[1][k], pz = b.P[2][k], l = b.L[k];
-    float a = b.PP[0][k] - px * px + l, bb = b.PP[1][k] - px * py, c = b.PP[2][k] - px * pz;
-    float d = b.PP[3][k] - py * py + l, e = b.PP[4][k] - py * pz, f = b.PP[5][k] - pz * pz + l;
+    const float l = b.L[k];
+    float a = b.PP[0][k] + l, bb = b.PP[1][k], c = b.PP[2][k];
+    float d = b.PP[3][k] + l, e = b.PP[4][k], f = b.PP[5][k] + l;
     // Work on the covariance scaled to unit trace, so the test below is scale-free.
     const float trace = a + d + f;
     if (!(trace > 1e-20f)) continue;  // all weight on one handle: nothing to fit

@@ -63,7 +63,7 @@ TEST(CliDeform, TopologicalDistanceAndAlphaOptions) {
   const Files f = barFiles("cli_deform_topo");
   const auto out = f.dir / "topo.obj";
   const auto r = test::runCli("deform '" + f.mesh.string() + "' --rig '" + f.rig.string() + "' --pose '" +
-                              f.pose.string() + "' --distance topological --alpha 2 -o '" + out.string() + "'");
+                              f.pose.string() + "' --distance topological --alpha 1 -o '" + out.string() + "'");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("topological"), std::string::npos);
   EXPECT_EQ(loadMesh(out).positions.size(), loadMesh(f.mesh).positions.size());

@@ -2,6 +2,7 @@
 // Small meshes built in code for the engine's property tests.
 
 #include <cmath>
+#include <Eigen/Geometry>
 #include <random>
 
 #include "posemls/mesh.h"

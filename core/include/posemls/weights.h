@@ -16,7 +16,11 @@ enum class DistanceType {
 };
 
 struct WeightOptions {
-  float alpha = 1.0f;                             ///< falloff exponent, >= 0 (paper Fig. 3: 0, 0.5, 1, 2)
+  /// Falloff exponent, >= 0 (paper Fig. 3: 0, 0.5, 1, 2; the paper's default is 1). 2 is ours:
+  /// on the armadillo with an elbow and a knee bent 60 degrees it cut the mean edge-length
+  /// change from 4.1% to 3.7% and let the hand follow its bone 62% instead of 48% of the way
+  /// (tests/core/test_rigidity_report.cpp prints the table).
+  float alpha = 2.0f;
   DistanceType distance = DistanceType::Euclidean;
   int knnNeighbours = 8;                          ///< graph degree for a mesh without faces
 };
