@@ -89,24 +89,37 @@ std::vector<Edge> nearestNeighbourEdges(const Mesh& mesh, int knn) {
   return edges;
 }
 
+// CSR from directed edges, each vertex's list sorted and deduplicated: a counting sort
+// by source, then small per-vertex sorts (a mesh vertex has about six neighbours).
+void fillAdjacency(const Mesh& mesh, const std::vector<Edge>& edges, EdgeGraph& g) {
+  const std::size_t n = mesh.positions.size();
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (const Edge& e : edges) ++start[e.first + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> slots(edges.size()), fill(start.begin(), start.end() - 1);
+  for (const Edge& e : edges) slots[fill[e.first]++] = e.second;
+  g.offsets.assign(n + 1, 0);
+  g.neighbours.clear();
+  g.neighbours.reserve(edges.size() / 2 + n);
+  for (std::size_t v = 0; v < n; ++v) {
+    auto first = slots.begin() + start[v], last = slots.begin() + start[v + 1];
+    std::sort(first, last);
+    last = std::unique(first, last);
+    g.neighbours.insert(g.neighbours.end(), first, last);
+    g.offsets[v + 1] = static_cast<std::uint32_t>(g.neighbours.size());
+  }
+  g.lengths.resize(g.neighbours.size());
+  for (std::size_t v = 0; v < n; ++v)
+    for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e)
+      g.lengths[e] = (mesh.positions[v] - mesh.positions[g.neighbours[e]]).norm();
+}
+
 }  // namespace
 
 EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn) {
   const std::size_t n = mesh.positions.size();
-  std::vector<Edge> edges = mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn) : triangleEdges(mesh);
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-
   EdgeGraph g;
-  g.offsets.assign(n + 1, 0);
-  for (const Edge& e : edges) ++g.offsets[e.first + 1];
-  std::partial_sum(g.offsets.begin(), g.offsets.end(), g.offsets.begin());
-  g.neighbours.resize(edges.size());
-  g.lengths.resize(edges.size());
-  for (std::size_t i = 0; i < edges.size(); ++i) {  // edges are sorted by source: CSR order already
-    g.neighbours[i] = edges[i].second;
-    g.lengths[i] = (mesh.positions[edges[i].first] - mesh.positions[edges[i].second]).norm();
-  }
+  fillAdjacency(mesh, mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn) : triangleEdges(mesh), g);
 
   // Components by breadth-first search.
   constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
