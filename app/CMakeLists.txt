@@ -5,11 +5,12 @@ add_executable(posemls-cli
   cli/cmd_info.cpp
   cli/cmd_figure.cpp
   cli/cmd_deform.cpp
+  cli/cmd_project.cpp
 )
 target_include_directories(posemls-cli PRIVATE cli)
 target_link_libraries(posemls-cli PRIVATE posemls::core nlohmann_json::nlohmann_json posemls_warnings posemls_optimise posemls_sanitize)
 
 if(POSEMLS_BUILD_GUI)
   qt_add_executable(posemls gui/main.cpp)
-  target_link_libraries(posemls PRIVATE posemls::ui posemls_warnings posemls_sanitize)
+  target_link_libraries(posemls PRIVATE posemls::ui posemls_warnings posemls_optimise posemls_sanitize)
 endif()

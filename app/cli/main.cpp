@@ -19,6 +19,15 @@ commands:
   deform MESH --rig RIG.json --pose POSE.json -o OUT.(obj|ply)
          [--mode rigid|rigid-fast|similarity|affine] [--distance euclidean|topological] [--alpha A]
                                  deform a mesh by a pose (same vertex order and count)
+  new-project MESH|figure --rig RIG.json -o PROJECT
+                                 a project over a mesh file (or the bundled figure)
+  key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
+      [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
+                                 insert (or delete) keys in the project's active clip
+  clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off]
+                                 the active clip's playback range
+  sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
+                                 the deformed mesh at that time
 )";
 
 }  // namespace
@@ -29,6 +38,10 @@ int main(int argc, char** argv) {
       {"info", runInfo},
       {"figure", runFigure},
       {"deform", runDeform},
+      {"new-project", runNewProject},
+      {"key", runKey},
+      {"clip", runClip},
+      {"sample", runSample},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);

@@ -1,0 +1,150 @@
+// Project commands for scripts: new-project, key, clip and sample.
+//
+//   posemls-cli new-project MESH --rig RIG.json -o PROJECT      (MESH may be "figure")
+//   posemls-cli key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
+//                   [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
+//   posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off]
+//   posemls-cli sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
+
+#include <iostream>
+
+#include "commands.h"
+#include "posemls/animation.h"
+#include "posemls/mesh_io.h"
+#include "posemls/project.h"
+#include "posemls/rig_io.h"
+#include "progress_printer.h"
+
+namespace posemls::cli {
+
+namespace {
+
+Eigen::Vector3f vector3(const std::vector<std::string>& values, const std::string& option) {
+  return {float(toNumber(values[0], option)), float(toNumber(values[1], option)), float(toNumber(values[2], option))};
+}
+
+// Rotation from Euler angles in degrees: about x, then y, then z, in the rig's rest axes.
+Eigen::Quaternionf eulerDegrees(const Eigen::Vector3f& degrees) {
+  const Eigen::Vector3f r = degrees * float(M_PI / 180.0);
+  return Eigen::AngleAxisf(r.z(), Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(r.y(), Eigen::Vector3f::UnitY()) *
+         Eigen::AngleAxisf(r.x(), Eigen::Vector3f::UnitX());
+}
+
+bool onOff(const std::string& text, const std::string& option) {
+  if (text == "on" || text == "true" || text == "1") return true;
+  if (text == "off" || text == "false" || text == "0") return false;
+  throw UsageError("option " + option + ": expected on or off, got '" + text + "'");
+}
+
+}  // namespace
+
+int runNewProject(Args& args) {
+  const std::string rigPath = args.required("--rig");
+  const std::string outPath = args.required("-o");
+  const std::string meshPath = args.positional("MESH (a mesh file, or 'figure' for the bundled figure)");
+  args.finish();
+  const Rig rig = loadRig(rigPath);
+  Project project;
+  if (meshPath == "figure") {
+    project.mesh.builtinFigure = true;
+    project.rig = rig;
+    project.clips.push_back(Clip{});
+    project.clips.back().name = "action";
+  } else {
+    project = newProject(meshPath, rig, outPath);
+  }
+  saveProject(project, outPath);
+  std::cout << "wrote " << outPath << ": mesh " << (project.mesh.builtinFigure ? "(bundled figure)" : project.mesh.path)
+            << ", rig '" << rig.name << "' with " << rig.handles.size() << " handles\n";
+  return 0;
+}
+
+int runKey(Args& args) {
+  const std::string handle = args.required("--handle");
+  const double frame = toNumber(args.required("--frame"), "--frame");
+  const auto rotate = args.values("--rotate-deg", 3);
+  const auto translate = args.values("--translate", 3);
+  const auto scale = args.option("--scale");
+  const auto scale2 = args.values("--scale-along-across", 2);
+  const auto interpolationText = args.option("--interpolation");
+  const bool remove = args.flag("--delete");
+  const std::string projectPath = args.positional("PROJECT");
+  args.finish();
+
+  Interpolation interpolation = Interpolation::Bezier;
+  if (interpolationText) {
+    const auto parsed = interpolationFromName(*interpolationText);
+    if (!parsed) throw UsageError("option --interpolation: expected constant, linear or bezier, got '" + *interpolationText + "'");
+    interpolation = *parsed;
+  }
+  Project project = loadProject(projectPath);
+  if (project.rig.find(handle) < 0)
+    throw ProjectError("project '" + projectPath + "': handle '" + handle + "' is not in the rig '" + project.rig.name + "'");
+  Clip& clip = project.clip();
+  if (remove) {
+    std::vector<KeyId> keys;
+    for (Channel c : {Channel::Translation, Channel::Rotation, Channel::Scale}) keys.push_back({handle, c, frame});
+    std::cout << "deleted " << deleteKeys(clip, keys) << " keys of '" << handle << "' at frame " << frame << "\n";
+  } else {
+    if (!rotate && !translate && !scale && !scale2)
+      throw UsageError("give --rotate-deg, --translate, --scale or --scale-along-across (or --delete)");
+    if (rotate) insertKey(clip, handle, RotationKey{frame, eulerDegrees(vector3(*rotate, "--rotate-deg")), interpolation});
+    if (translate) insertKey(clip, handle, TranslationKey{frame, vector3(*translate, "--translate"), interpolation});
+    if (scale) insertKey(clip, handle, ScaleKey{frame, Eigen::Vector2f::Constant(float(toNumber(*scale, "--scale"))), interpolation});
+    if (scale2)
+      insertKey(clip, handle,
+                ScaleKey{frame, {float(toNumber((*scale2)[0], "--scale-along-across")), float(toNumber((*scale2)[1], "--scale-along-across"))},
+                         interpolation});
+    std::cout << "keyed '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
+  }
+  saveProject(project, projectPath);
+  return 0;
+}
+
+int runClip(Args& args) {
+  const auto fps = args.option("--fps");
+  const auto start = args.option("--start");
+  const auto end = args.option("--end");
+  const auto loop = args.option("--loop");
+  const std::string projectPath = args.positional("PROJECT");
+  args.finish();
+  Project project = loadProject(projectPath);
+  Clip& clip = project.clip();
+  if (fps) setClipFps(clip, toNumber(*fps, "--fps"), true);
+  if (start) clip.startFrame = toNumber(*start, "--start");
+  if (end) clip.endFrame = toNumber(*end, "--end");
+  if (loop) clip.loop = onOff(*loop, "--loop");
+  validateClip(clip, "project '" + projectPath + "': clip '" + clip.name + "'");
+  saveProject(project, projectPath);
+  std::cout << "clip '" << clip.name << "': frames " << clip.startFrame << " to " << clip.endFrame << " at " << clip.fps
+            << " fps (" << clip.duration() << " s)" << (clip.loop ? ", looping" : "") << "\n";
+  return 0;
+}
+
+int runSample(Args& args) {
+  const auto time = args.option("--time");
+  const auto frameText = args.option("--frame");
+  const std::string outPath = args.required("-o");
+  const std::string projectPath = args.positional("PROJECT");
+  args.finish();
+  if (bool(time) == bool(frameText)) throw UsageError("give exactly one of --time SECONDS and --frame N");
+
+  const Project project = loadProject(projectPath);
+  const Clip& clip = project.clip();
+  const double frame = time ? clip.startFrame + toNumber(*time, "--time") * clip.fps : toNumber(*frameText, "--frame");
+  Mesh mesh = loadProjectMesh(project, projectPath);
+  ProgressPrinter progress("weights");
+  const Deformer deformer(mesh, project.rig, project.deformation, progress.callback());
+  progress.done();
+  std::vector<Eigen::Vector3f> posed(mesh.vertexCount());
+  evaluateFrame(deformer, clip, frame, posed);
+  mesh.positions = std::move(posed);
+  std::vector<Eigen::Vector3f> normals;
+  computeVertexNormals(mesh.positions, mesh.triangles, normals);
+  saveMesh(mesh, outPath, &normals);
+  std::cout << "sampled clip '" << clip.name << "' at frame " << frame << " (" << (frame - clip.startFrame) / clip.fps
+            << " s): " << mesh.vertexCount() << " vertices -> " << outPath << "\n";
+  return 0;
+}
+
+}  // namespace posemls::cli
