@@ -96,6 +96,8 @@ class LineReader {
     return std::nullopt;
   }
   std::size_t number() const { return number_; }
+  /// True when the line just read is the last and has no newline: the file may be cut.
+  bool lastLineCut() const { return position_ >= text_.size() && !text_.empty() && text_.back() != '\n'; }
 
  private:
   std::string_view text_;
@@ -233,7 +235,10 @@ Expected checkObj(const std::filesystem::path& path, std::string_view text) {
     if (content.empty() || content[0] == '#') continue;
     splitTokens(content, tokens);
     const std::string_view keyword = tokens[0];
-    const auto where = [&] { return lineRef(lines.number()); };
+    const auto where = [&] {
+      if (lines.lastLineCut()) fail(path, "truncated: the file ends inside line " + std::to_string(lines.number()));
+      return lineRef(lines.number());
+    };
     if (keyword == "v") {
       if (tokens.size() < 4) fail(path, where() + "vertex needs three coordinates, found " + std::to_string(tokens.size() - 1));
       for (int k = 1; k <= 3; ++k) parseCoordinate(path, where, tokens[k]);
@@ -312,6 +317,27 @@ std::size_t plySize(PlyType type) {
 
 bool isFloat(PlyType type) { return type == PlyType::Float32 || type == PlyType::Float64; }
 
+/// True if `value` fits the integer type (the PLY spec's ranges; OpenMesh's ascii reader
+/// stops reading correctly at the first value its int or unsigned cannot hold).
+bool fitsPlyInteger(long long value, PlyType type) {
+  switch (type) {
+    case PlyType::Int8: return value >= -128 && value <= 127;
+    case PlyType::UInt8: return value >= 0 && value <= 255;
+    case PlyType::Int16: return value >= -32768 && value <= 32767;
+    case PlyType::UInt16: return value >= 0 && value <= 65535;
+    case PlyType::Int32: return value >= std::numeric_limits<std::int32_t>::min() && value <= std::numeric_limits<std::int32_t>::max();
+    case PlyType::UInt32: return value >= 0 && value <= std::numeric_limits<std::uint32_t>::max();
+    default: return false;
+  }
+}
+
+/// Properties OpenMesh's ascii reader reads into a float (so a value beyond float range
+/// breaks its stream): normals, texture coordinates, float colours.
+bool readIntoFloat(const std::string& name, PlyType type) {
+  if (type == PlyType::Float32) return true;
+  return name == "nx" || name == "ny" || name == "nz" || name == "u" || name == "v" || name == "s" || name == "t";
+}
+
 struct PlyProperty {
   std::string name;
   PlyType type = PlyType::Float32;  ///< the value type (of the entries, for a list)
@@ -389,7 +415,12 @@ PlyHeader parsePlyHeader(const std::filesystem::path& path, std::string_view byt
       continue;
     }
     if (keyword == "format") {
-      if (tokens.size() != 3) fail(path, where() + "malformed format line");
+      // OpenMesh reads the three words after "ply" as the format, wherever they are, and
+      // loops forever in the header when the version is not a number.
+      double version = 0.0;
+      if (i != 1) fail(path, where() + "the format line must come right after 'ply'");
+      if (tokens.size() != 3 || parseReal(tokens[2], version) != Number::Ok)
+        fail(path, where() + "malformed format line (expected 'format ascii 1.0' or a binary format)");
       if (tokens[1] == "ascii") header.format = PlyFormat::Ascii;
       else if (tokens[1] == "binary_little_endian") header.format = PlyFormat::BinaryLittleEndian;
       else if (tokens[1] == "binary_big_endian") header.format = PlyFormat::BinaryBigEndian;
@@ -445,7 +476,7 @@ PlyHeader parsePlyHeader(const std::filesystem::path& path, std::string_view byt
     }
     fail(path, where() + "unknown header keyword " + quoted(keyword));
   }
-  if (!seenFormat) fail(path, "PLY header has no format line");
+  if (!seenFormat) fail(path, "PLY header has no format line after 'ply'");
   if (header.vertexElement < 0) fail(path, "PLY header has no vertex element");
 
   // What OpenMesh reads correctly, element by element (its reader stops after the faces).
@@ -536,7 +567,10 @@ Expected checkPlyAscii(const std::filesystem::path& path, std::string_view bytes
       if (!line)
         fail(path, "truncated: the header declares " + plural(element.count, element.name) + ", the data ends after " +
                        std::to_string(instance));
-      const auto where = [&] { return lineRef(lines.number() + offset) + elementRef(element, instance) + ": "; };
+      const auto where = [&] {
+        if (lines.lastLineCut()) fail(path, "truncated: the data ends inside " + elementRef(element, instance));
+        return lineRef(lines.number() + offset) + elementRef(element, instance) + ": ";
+      };
       splitTokens(*line, tokens);
       std::size_t t = 0;
       auto take = [&]() {
@@ -550,7 +584,7 @@ Expected checkPlyAscii(const std::filesystem::path& path, std::string_view bytes
         if (property.isList) {
           long long count = 0;
           const std::string_view countToken = take();
-          if (!parseInteger(countToken, count) || count < 0)
+          if (!parseInteger(countToken, count) || count < 0 || !fitsPlyInteger(count, property.countType))
             fail(path, where() + "malformed list length " + quoted(countToken) + " for '" + property.name + "'");
           if (isFace && p == 0 && count < 3)
             fail(path, where() + "face has " + std::to_string(count) + " vertices; at least 3 are needed");
@@ -566,6 +600,8 @@ Expected checkPlyAscii(const std::filesystem::path& path, std::string_view bytes
             if (isFace && p == 0 && (index < 0 || index >= static_cast<long long>(vertexCount)))
               fail(path, where() + "vertex index " + std::string(value) + " is out of range (the file has " +
                              std::to_string(vertexCount) + " vertices)");
+            if (!fitsPlyInteger(index, property.type))
+              fail(path, where() + "value " + quoted(value) + " does not fit type '" + property.typeName + "'");
           }
           continue;
         }
@@ -577,10 +613,16 @@ Expected checkPlyAscii(const std::filesystem::path& path, std::string_view bytes
           double number = 0.0;
           if (parseReal(value, number) != Number::Ok)
             fail(path, where() + "malformed number " + quoted(value) + " for '" + property.name + "'");
+          if ((isVertex || isFace) && readIntoFloat(property.name, property.type) &&
+              !std::isfinite(static_cast<float>(number)))
+            fail(path, where() + "value " + quoted(value) + " for '" + property.name + "' is beyond float range");
         } else {
           long long number = 0;
           if (!parseInteger(value, number))
             fail(path, where() + "malformed integer " + quoted(value) + " for '" + property.name + "'");
+          if (!fitsPlyInteger(number, property.type))
+            fail(path, where() + "value " + quoted(value) + " for '" + property.name + "' does not fit type '" +
+                           property.typeName + "'");
         }
       }
       if (t != tokens.size())
@@ -637,6 +679,18 @@ Expected checkPlyBinary(const std::filesystem::path& path, std::string_view byte
     const PlyElement& element = header.elements[e];
     const bool isVertex = static_cast<int>(e) == header.vertexElement;
     const bool isFace = static_cast<int>(e) == header.faceElement;
+    // Every instance takes at least this much (lists at their shortest: 3 face indices).
+    std::size_t minimum = 0;
+    for (std::size_t p = 0; p < element.properties.size(); ++p) {
+      const PlyProperty& property = element.properties[p];
+      minimum += property.isList ? plySize(property.countType) + (isFace && p == 0 ? 3 * plySize(property.type) : 0)
+                                 : plySize(property.type);
+    }
+    const std::size_t remaining = bytes.size() - position;
+    if (minimum > 0 && element.count > remaining / minimum)
+      fail(path, "truncated: the header declares " + plural(element.count, element.name) + " (at least " +
+                     std::to_string(static_cast<std::uint64_t>(element.count) * minimum) + " bytes), " +
+                     std::to_string(remaining) + " bytes remain");
     for (std::size_t instance = 0; instance < element.count; ++instance) {
       auto need = [&](std::size_t size) {
         if (size > bytes.size() - position)
@@ -731,7 +785,8 @@ Expected checkOff(const std::filesystem::path& path, std::string_view text) {
   long long counts[3] = {0, 0, 0};
   if (tokens.size() != 3 || !parseInteger(tokens[0], counts[0]) || !parseInteger(tokens[1], counts[1]) ||
       !parseInteger(tokens[2], counts[2]) || counts[0] < 0 || counts[1] < 0 || counts[2] < 0 ||
-      counts[0] > std::numeric_limits<std::uint32_t>::max() || counts[1] > std::numeric_limits<std::uint32_t>::max())
+      counts[0] > std::numeric_limits<std::int32_t>::max() || counts[1] > std::numeric_limits<std::int32_t>::max() ||
+      counts[2] > std::numeric_limits<std::int32_t>::max())
     fail(path, lineRef(lines.number()) + "expected three counts: vertices, faces, edges");
   const auto vertexCount = static_cast<std::size_t>(counts[0]);
   const auto faceCount = static_cast<std::size_t>(counts[1]);
@@ -740,20 +795,27 @@ Expected checkOff(const std::filesystem::path& path, std::string_view text) {
   for (std::size_t v = 0; v < vertexCount; ++v) {
     const auto line = nextLine();
     if (!line) fail(path, "truncated: the header declares " + plural(vertexCount, "vertex") + ", the file has " + std::to_string(v));
-    const auto where = [&] { return lineRef(lines.number()) + "vertex " + std::to_string(v) + ": "; };
+    const auto where = [&] {
+      if (lines.lastLineCut()) fail(path, "truncated: the file ends inside vertex " + std::to_string(v));
+      return lineRef(lines.number()) + "vertex " + std::to_string(v) + ": ";
+    };
     splitTokens(*line, tokens);
     if (tokens.size() < perVertex)
       fail(path, where() + "expected " + std::to_string(perVertex) + " numbers, found " + std::to_string(tokens.size()));
     for (std::size_t k = 0; k < 3; ++k) parseCoordinate(path, where, tokens[k]);
     for (std::size_t k = 3; k < perVertex; ++k) {
       double value = 0.0;
-      if (parseReal(tokens[k], value) != Number::Ok) fail(path, where() + "malformed normal " + quoted(tokens[k]));
+      if (parseReal(tokens[k], value) != Number::Ok || !std::isfinite(static_cast<float>(value)))
+        fail(path, where() + "malformed normal " + quoted(tokens[k]));
     }
   }
   for (std::size_t f = 0; f < faceCount; ++f) {
     const auto line = nextLine();
     if (!line) fail(path, "truncated: the header declares " + plural(faceCount, "face") + ", the file has " + std::to_string(f));
-    const auto where = [&] { return lineRef(lines.number()) + "face " + std::to_string(f) + ": "; };
+    const auto where = [&] {
+      if (lines.lastLineCut()) fail(path, "truncated: the file ends inside face " + std::to_string(f));
+      return lineRef(lines.number()) + "face " + std::to_string(f) + ": ";
+    };
     splitTokens(*line, tokens);
     long long size = 0;
     if (!parseInteger(tokens[0], size) || size < 0) fail(path, where() + "malformed vertex count " + quoted(tokens[0]));
@@ -817,7 +879,10 @@ Expected checkStl(const std::filesystem::path& path, std::string_view bytes) {
     for (int k = 0; k < 3; ++k) {
       const auto vertexLine = lines.next();
       if (!vertexLine) fail(path, "truncated: the file ends inside " + facet.substr(0, facet.size() - 2));
-      const auto where = [&] { return lineRef(lines.number()) + facet; };
+      const auto where = [&] {
+        if (lines.lastLineCut()) fail(path, "truncated: the file ends inside " + facet.substr(0, facet.size() - 2));
+        return lineRef(lines.number()) + facet;
+      };
       splitTokens(*vertexLine, tokens);
       if (tokens.empty() || lowerCase(std::string(tokens[0])) != "vertex" || tokens.size() != 4)
         fail(path, where() + "expected 'vertex X Y Z'");
@@ -827,6 +892,7 @@ Expected checkStl(const std::filesystem::path& path, std::string_view bytes) {
     if (!end) fail(path, "truncated: the file ends inside " + facet.substr(0, facet.size() - 2));
     const std::string endText = lowerCase(std::string(trim(*end)));
     if (endText.rfind("endloop", 0) != 0) {
+      if (lines.lastLineCut()) fail(path, "truncated: the file ends inside " + facet.substr(0, facet.size() - 2));
       if (endText.rfind("vertex", 0) == 0) fail(path, lineRef(lines.number()) + facet + "more than three vertices");
       fail(path, lineRef(lines.number()) + facet + "expected 'endloop'");
     }

@@ -2,6 +2,7 @@
 
 #include "posemls/mesh_report.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cfloat>
 #include <charconv>
@@ -60,10 +61,14 @@ bool isDegenerate(const Mesh& mesh, const Triangle& t) {
 
 /// "43243" -> "43,243".
 std::string withThousands(std::size_t value) {
-  std::string digits = std::to_string(value);
-  for (std::ptrdiff_t i = static_cast<std::ptrdiff_t>(digits.size()) - 3; i > 0; i -= 3)
-    digits.insert(static_cast<std::size_t>(i), ",");
-  return digits;
+  const std::string digits = std::to_string(value);
+  std::string text;
+  text.reserve(digits.size() + digits.size() / 3);
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) text.push_back(',');
+    text.push_back(digits[i]);
+  }
+  return text;
 }
 
 /// The shortest text that reads back as `value` ("0.4", not "0.4000000059604645").
@@ -83,7 +88,9 @@ double asJsonNumber(float value) {
 }
 
 std::string vectorText(const Eigen::Vector3f& v) {
-  return "[" + shortest(v.x()) + ", " + shortest(v.y()) + ", " + shortest(v.z()) + "]";
+  std::string text(1, '[');
+  text.append(shortest(v.x())).append(", ").append(shortest(v.y())).append(", ").append(shortest(v.z())).append("]");
+  return text;
 }
 
 }  // namespace
