@@ -34,7 +34,7 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
     m.builtinFigure = true;
     if (j.contains("resolution")) {
       const float r = json_fields::number<ProjectError>(j["resolution"], "mesh.resolution", where);
-      if (r < 16 || r > 1024) throw ProjectError(where + ": field 'mesh.resolution': expected 16 to 1024");
+      if (r < 64 || r > 400) throw ProjectError(where + ": field 'mesh.resolution': expected 64 to 400");
       m.figureResolution = int(r);
     }
     return m;
