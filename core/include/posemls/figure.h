@@ -11,25 +11,31 @@ namespace posemls {
 
 struct FigureOptions {
   /// Marching-cubes cells along the figure's height (1.8 / resolution is the cell size);
-  /// the default gives ~30k vertices. Accepted range [16, 1000].
-  int resolution = 140;
+  /// the default gives ~30k vertices, and the count grows with its square. Accepted range
+  /// [64, 400]: below ~54 the fingers are thinner than a cell and come apart (below ~80
+  /// the fingertips are already coarse, a few triangles folding there), and 400 (~290k
+  /// vertices) already samples a 190 MB grid.
+  int resolution = 128;
   /// Rounds of tangential smoothing after marching cubes: each moves every vertex
   /// halfway towards the centroid of its neighbours within the tangent plane, then back
-  /// onto the surface, which evens out marching cubes' slivers. 0 keeps the raw output.
-  int relaxIterations = 4;
+  /// onto the surface, which evens out marching cubes' slivers (smallest angle ~0.05
+  /// degrees raw, ~20 after 6 rounds). 0 keeps marching cubes' output as it is.
+  int relaxIterations = 6;
   /// Threads for sampling and smoothing; 0 uses one per hardware core.
   int threads = 0;
 };
 
 /// A closed, single-piece, smooth biped (head, torso, two arms, two legs, a tail),
-/// Y-up, feet at y = 0, about 1.8 units tall, facing +Z, arms out to +-X.
-/// The zero set of a smooth union of capsules, polygonised by marching cubes.
+/// Y-up, feet at y = 0, about 1.8 units tall, facing +Z, arms out to +-X in a relaxed
+/// A-pose. The zero set of a smooth union (polynomial smooth-min) of tapered capsules
+/// and ellipsoids, its soles cut flat at y = 0, polygonised by marching cubes and then
+/// smoothed tangentially (see FigureOptions).
 ///
 /// The mesh is watertight, edge- and vertex-manifold, one connected piece, oriented
 /// counter-clockwise seen from outside, with no unused vertices and no zero-area
 /// triangles; its vertices lie on the zero set of figureField() to within a small
 /// fraction of the cell size. The result depends only on `options` (the thread count
-/// changes nothing). Throws std::invalid_argument if resolution is outside [16, 1000]
+/// changes nothing). Throws std::invalid_argument if resolution is outside [64, 400]
 /// or relaxIterations < 0.
 Mesh makeFigure(const FigureOptions& options = {});
 
