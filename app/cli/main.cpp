@@ -15,7 +15,8 @@ const char* kUsage = R"(usage: posemls-cli COMMAND [ARGS]
 
 commands:
   info MESH [--json]             validation report of a mesh (OBJ, PLY, OFF, STL, glTF, GLB)
-  figure -o OUT.(obj|ply)        write the bundled example figure
+  figure -o OUT.(obj|ply) [--resolution N]
+                                 write the bundled example figure
   deform MESH --rig RIG.json --pose POSE.json -o OUT.(obj|ply)
          [--mode rigid|rigid-fast|similarity|affine] [--distance euclidean|topological] [--alpha A]
                                  deform a mesh by a pose (same vertex order and count)
