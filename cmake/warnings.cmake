@@ -7,7 +7,10 @@ target_compile_options(posemls_warnings INTERFACE
 
 add_library(posemls_optimise INTERFACE)
 if(POSEMLS_NATIVE)
-  target_compile_options(posemls_optimise INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+  # 512-bit vectors where the CPU has them: the per-frame kernels are compute-bound at
+  # mesh sizes that fit in cache (measured 1.27x on the exact rigid fit); no effect elsewhere.
+  target_compile_options(posemls_optimise INTERFACE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native -mprefer-vector-width=512>)
 endif()
 # -fno-math-errno lets sqrt vectorise in the per-frame kernels (we never read errno).
 target_compile_options(posemls_optimise INTERFACE

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <omp.h>
 #include <vector>
 
@@ -20,13 +21,15 @@ double medianMs(int repeats, const std::function<void()>& work) {
 }
 
 double readFloorMs(std::size_t bytes, int threads, int repeats) {
-  const std::size_t count = bytes / sizeof(float);
-  std::vector<float> data(count, 1.0f);
-  volatile float sink = 0.0f;
+  // Integer adds are associative, so the compiler vectorises the sum and the loop runs at
+  // memory speed (a float sum would be bound by the adds' latency instead).
+  const std::size_t count = bytes / sizeof(std::uint64_t);
+  std::vector<std::uint64_t> data(count, 1);
+  volatile std::uint64_t sink = 0;
   return medianMs(repeats, [&] {
-    float total = 0.0f;
+    std::uint64_t total = 0;
     const auto n = static_cast<std::ptrdiff_t>(count);
-#pragma omp parallel for reduction(+ : total) num_threads(threads) schedule(static)
+#pragma omp parallel for simd reduction(+ : total) num_threads(threads) schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) total += data[i];
     sink = total;
   });
