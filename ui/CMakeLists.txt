@@ -13,4 +13,5 @@ target_include_directories(posemls_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posemls_ui
   PUBLIC posemls::core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL
   PRIVATE posemls_warnings posemls_optimise posemls_sanitize)
-target_compile_definitions(posemls_ui PUBLIC POSEMLS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(posemls_ui PUBLIC POSEMLS_VERSION="${PROJECT_VERSION}"
+  POSEMLS_EXAMPLE_PROJECT="${PROJECT_SOURCE_DIR}/examples/01_figure_wave/figure_wave.posemls")

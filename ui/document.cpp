@@ -28,25 +28,41 @@ Document::FileKind Document::fileKind(const QString& path) {
   for (const auto& extension : supportedMeshExtensions()) {
     if (suffix == QLatin1String(extension.data(), qsizetype(extension.size()))) return FileKind::Mesh;
   }
+  if (suffix == QLatin1String(".posemls")) return FileKind::Project;
   return FileKind::Unknown;
 }
 
 QString Document::openFileFilter() {
-  return tr("Meshes (%1);;All files (*)").arg(meshExtensionList("*", " "));
+  return tr("Projects and meshes (*.posemls %1);;Projects (*.posemls);;Meshes (%1);;All files (*)")
+      .arg(meshExtensionList("*", " "));
 }
 
 void Document::open(const QString& path) {
   switch (fileKind(path)) {
     case FileKind::Mesh: openMesh(path); return;
+    case FileKind::Project: openProject(path); return;
     case FileKind::Unknown: break;
   }
-  throw Error("cannot open '" + path.toStdString() + "': unknown file type (expected a mesh: " +
+  throw Error("cannot open '" + path.toStdString() + "': unknown file type (expected a .posemls project or a mesh: " +
               meshExtensionList("", " ").toStdString() + ")");
 }
 
 void Document::openMesh(const QString& path) {
   Mesh mesh = loadMesh(toPath(path));  // throws MeshIoError naming the file
   setMesh(std::move(mesh), QFileInfo(path).absoluteFilePath(), QFileInfo(path).fileName());
+}
+
+void Document::openProject(const QString& path) {
+  // Everything is read and checked before the document changes: a bad file leaves it as it was.
+  auto project = std::make_unique<Project>(loadProject(toPath(path)));
+  Mesh mesh = loadProjectMesh(*project, toPath(path));
+  auto deformer = std::make_unique<Deformer>(mesh, project->rig, project->deformation);
+  std::vector<Eigen::Vector3f> posed(mesh.vertexCount());
+  evaluateFrame(*deformer, project->clip(), project->currentFrame, posed);
+  setMesh(std::move(mesh), QFileInfo(path).absoluteFilePath(), QFileInfo(path).fileName());
+  project_ = std::move(project);
+  deformer_ = std::move(deformer);
+  setDisplayedPositions(posed);
 }
 
 void Document::openFigure() {
@@ -56,6 +72,8 @@ void Document::openFigure() {
 }
 
 void Document::setMesh(Mesh mesh, const QString& path, const QString& displayName) {
+  project_.reset();  // a bare mesh; openProject() sets its project after this
+  deformer_.reset();
   rest_ = std::move(mesh);
   positions_ = rest_.positions;
   computeVertexNormals(positions_, rest_.triangles, normals_);

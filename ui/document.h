@@ -9,7 +9,11 @@
 #include <QUndoStack>
 #include <vector>
 
+#include <memory>
+
+#include "posemls/deformer.h"
 #include "posemls/mesh.h"
+#include "posemls/project.h"
 
 namespace posemls::ui {
 
@@ -18,7 +22,7 @@ class Document : public QObject {
 
  public:
   /// What a file is, judged by its extension. Opening routes on this in one place.
-  enum class FileKind { Mesh, Unknown };
+  enum class FileKind { Mesh, Project, Unknown };
 
   explicit Document(QObject* parent = nullptr);
 
@@ -29,7 +33,7 @@ class Document : public QObject {
   /// A QFileDialog name filter of every file open() reads, then "All files (*)".
   static QString openFileFilter();
 
-  /// Opens `path` by its kind (meshes for now; projects later). The document is left
+  /// Opens `path` by its kind (a mesh, or a .posemls project). The document is left
   /// unchanged on failure. Throws posemls::Error (MeshIoError for a bad mesh) whose
   /// message names the file.
   void open(const QString& path);
@@ -50,6 +54,11 @@ class Document : public QObject {
   /// Throws posemls::Error if the count differs from the rest mesh's.
   void setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions);
 
+  /// The open project (rig, clips, settings), or nullptr when a bare mesh is open.
+  const Project* project() const { return project_.get(); }
+  /// The project's deformer (weights precomputed), or nullptr without a project.
+  const Deformer* deformer() const { return deformer_.get(); }
+
   /// The file the scene came from; empty for the bundled figure or a mesh made in code.
   QString filePath() const { return filePath_; }
   /// A short name for titles: the file name, or "figure" for the bundled one.
@@ -67,6 +76,7 @@ class Document : public QObject {
 
  private:
   void openMesh(const QString& path);
+  void openProject(const QString& path);
 
   Mesh rest_;
   std::vector<Eigen::Vector3f> positions_;
@@ -74,6 +84,8 @@ class Document : public QObject {
   QString filePath_;
   QString displayName_;
   QUndoStack undoStack_;
+  std::unique_ptr<Project> project_;
+  std::unique_ptr<Deformer> deformer_;
 };
 
 }  // namespace posemls::ui

@@ -238,7 +238,11 @@ void MainWindow::reportError(const QString& title, const QString& message) {
 }
 
 void MainWindow::openStartupFile(const QString& path) {
-  if (path.isEmpty() || !openFile(path)) openFigure();
+  if (!path.isEmpty() && openFile(path)) return;
+  // The bundled example project when it is there (a source checkout), else the bare figure.
+  const QString example = QStringLiteral(POSEMLS_EXAMPLE_PROJECT);
+  if (QFileInfo::exists(example) && openFile(example)) return;
+  openFigure();
 }
 
 bool MainWindow::openFile(const QString& path) {

@@ -3,7 +3,7 @@
 //   posemls-cli new-project MESH --rig RIG.json -o PROJECT      (MESH may be "figure")
 //   posemls-cli key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
 //                   [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
-//   posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off]
+//   posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]
 //   posemls-cli sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
 
 #include <iostream>
@@ -106,6 +106,7 @@ int runClip(Args& args) {
   const auto start = args.option("--start");
   const auto end = args.option("--end");
   const auto loop = args.option("--loop");
+  const auto current = args.option("--current-frame");
   const std::string projectPath = args.positional("PROJECT");
   args.finish();
   Project project = loadProject(projectPath);
@@ -114,6 +115,7 @@ int runClip(Args& args) {
   if (start) clip.startFrame = toNumber(*start, "--start");
   if (end) clip.endFrame = toNumber(*end, "--end");
   if (loop) clip.loop = onOff(*loop, "--loop");
+  if (current) project.currentFrame = toNumber(*current, "--current-frame");
   validateClip(clip, "project '" + projectPath + "': clip '" + clip.name + "'");
   saveProject(project, projectPath);
   std::cout << "clip '" << clip.name << "': frames " << clip.startFrame << " to " << clip.endFrame << " at " << clip.fps

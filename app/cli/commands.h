@@ -10,7 +10,7 @@ int runFigure(Args& args);  ///< posemls-cli figure -o OUT.(obj|ply)
 int runDeform(Args& args);  ///< posemls-cli deform MESH --rig RIG --pose POSE -o OUT
 int runNewProject(Args& args);  ///< posemls-cli new-project MESH --rig RIG -o PROJECT
 int runKey(Args& args);         ///< posemls-cli key PROJECT --handle NAME --frame F ...
-int runClip(Args& args);        ///< posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off]
+int runClip(Args& args);        ///< posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]
 int runSample(Args& args);      ///< posemls-cli sample PROJECT (--time S | --frame N) -o OUT
 
 }  // namespace posemls::cli

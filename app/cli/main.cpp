@@ -25,8 +25,8 @@ commands:
   key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
       [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
                                  insert (or delete) keys in the project's active clip
-  clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off]
-                                 the active clip's playback range
+  clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]
+                                 the active clip's playback range (and the frame a project opens on)
   sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
                                  the deformed mesh at that time
 )";

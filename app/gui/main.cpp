@@ -6,6 +6,7 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QFileInfo>
 #include <QSurfaceFormat>
 #include <cstdio>
 #include <cstring>
@@ -40,8 +41,9 @@ int runScreenshot(const QCommandLineParser& parser, const QString& file) {
   options.render.wireframe = parser.isSet("wireframe");
   try {
     Document document;
-    if (file.isEmpty()) document.openFigure();
-    else document.open(file);
+    if (!file.isEmpty()) document.open(file);
+    else if (QFileInfo::exists(QStringLiteral(POSEMLS_EXAMPLE_PROJECT))) document.open(QStringLiteral(POSEMLS_EXAMPLE_PROJECT));
+    else document.openFigure();
     saveImage(renderScreenshot(document, options), parser.value("screenshot"));
     return 0;
   } catch (const std::exception& e) {

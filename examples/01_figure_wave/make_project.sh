@@ -41,4 +41,6 @@ done
 # The body bobs with the steps.
 for f in 0 30 60; do key --handle spine --frame $f --translate 0 0 0; done
 for f in 15 45; do key --handle spine --frame $f --translate 0 0.03 0; done
+# Open mid-wave, so the first look at the app shows a posed character.
+"$cli" clip "$project" --current-frame 20 >/dev/null
 echo "wrote $project"
