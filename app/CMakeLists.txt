@@ -5,6 +5,7 @@ add_executable(posemls-cli
   cli/cmd_info.cpp
   cli/cmd_figure.cpp
   cli/cmd_deform.cpp
+  cli/cmd_fit_rig.cpp
   cli/cmd_project.cpp
 )
 target_include_directories(posemls-cli PRIVATE cli)

@@ -7,6 +7,7 @@
 #include "posemls/deformer.h"
 #include "posemls/mesh_io.h"
 #include "posemls/rig_io.h"
+#include "posemls/rig_ops.h"
 #include "progress_printer.h"
 
 namespace posemls::cli {
@@ -17,13 +18,19 @@ int runDeform(Args& args) {
   const std::string outPath = args.required("-o");
   DeformOptions options;
   if (auto mode = args.option("--mode")) options.mode = modeFromName(*mode);
-  if (auto distance = args.option("--distance")) options.weights.distance = distanceFromName(*distance);
-  if (auto alpha = args.option("--alpha")) options.weights.alpha = float(toNumber(*alpha, "--alpha"));
+  std::optional<DistanceType> distance;
+  if (auto name = args.option("--distance")) distance = distanceFromName(*name);
+  std::optional<float> alpha;
+  if (auto value = args.option("--alpha")) alpha = float(toNumber(*value, "--alpha"));
   const std::string meshPath = args.positional("MESH");
   args.finish();
 
   const Mesh mesh = loadMesh(meshPath);
   const Rig rig = loadRig(rigPath);
+  // The rig's own "settings" first, then the command line's.
+  options.weights = weightOptionsFor(rig, options.weights);
+  if (distance) options.weights.distance = *distance;
+  if (alpha) options.weights.alpha = *alpha;
   const Pose pose = loadPose(posePath, rig);
 
   const auto start = std::chrono::steady_clock::now();

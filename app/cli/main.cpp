@@ -20,6 +20,8 @@ commands:
   deform MESH --rig RIG.json --pose POSE.json -o OUT.(obj|ply)
          [--mode rigid|rigid-fast|similarity|affine] [--distance euclidean|topological] [--alpha A]
                                  deform a mesh by a pose (same vertex order and count)
+  fit-rig MESH --template RIG.json -o OUT.json [--orientation auto|y-up] [--name NAME]
+                                 fit a template rig (rigs/biped.json, ...) into a mesh
   new-project MESH|figure --rig RIG.json -o PROJECT
                                  a project over a mesh file (or the bundled figure)
   key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
       {"info", runInfo},
       {"figure", runFigure},
       {"deform", runDeform},
+      {"fit-rig", runFitRig},
       {"new-project", runNewProject},
       {"key", runKey},
       {"clip", runClip},

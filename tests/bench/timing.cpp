@@ -28,9 +28,10 @@ double readFloorMs(std::size_t bytes, int threads, int repeats) {
   volatile std::uint64_t sink = 0;
   return medianMs(repeats, [&] {
     std::uint64_t total = 0;
+    const std::uint64_t* values = data.data();  // a plain pointer: the loop must not reload the vector
     const auto n = static_cast<std::ptrdiff_t>(count);
 #pragma omp parallel for simd reduction(+ : total) num_threads(threads) schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) total += data[i];
+    for (std::ptrdiff_t i = 0; i < n; ++i) total += values[i];
     sink = total;
   });
 }

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <limits>
 
 #include "posemls/errors.h"
 #include "posemls/rig_io.h"
+#include "posemls/weights.h"
 #include "test_paths.h"
 
 namespace posemls {
@@ -90,6 +92,119 @@ TEST(RigIo, ValidationOfARigBuiltInCode) {
   rig.handles[1].head.y() = 0.0f;
   rig.handles[2].parent = 7;
   EXPECT_EQ(errorOf([&] { validateRig(rig, "rig 'arm'"); }), "rig 'arm': handle 2 'tip': parent index out of range");
+}
+
+// A version 1 rig using every field added since the first format: mirrors (by name and
+// explicit), colours, a symmetry plane and rig settings.
+const char* kSided = R"({"format": "posemls-rig", "version": 1, "name": "sided",
+  "symmetry": {"normal": [0, 0, 1], "offset": 0.5},
+  "settings": {"alpha": 1.5, "distance": "topological"},
+  "handles": [
+  {"name": "spine", "type": "ellipsoid", "head": [0,0,0.5], "tail": [0,1,0.5], "radius": 0.1, "parent": null,
+   "color": [0.5, 0.5, 0.5]},
+  {"name": "arm.L", "type": "ellipsoid", "head": [0,1,0.7], "tail": [0,1,1.2], "radius": 0.05, "parent": "spine"},
+  {"name": "arm.R", "type": "ellipsoid", "head": [0,1,0.3], "tail": [0,1,-0.2], "radius": 0.05, "parent": "spine",
+   "color": [1, 0, 0.25]},
+  {"name": "ear_front", "type": "point", "position": [0,1.5,0.7], "radius": 0.02, "parent": "spine", "mirror": "ear_back"},
+  {"name": "ear_back", "type": "point", "position": [0,1.5,0.3], "radius": 0.02, "parent": "spine", "mirror": "ear_front"}]})";
+
+TEST(RigIo, ReadsTheNewFieldsAndTheirDefaults) {
+  const Rig rig = rigFromJsonText(kSided, "sided.json");
+  EXPECT_EQ(rig.symmetry.normal, Eigen::Vector3f(0, 0, 1));
+  EXPECT_FLOAT_EQ(rig.symmetry.offset, 0.5f);
+  EXPECT_FLOAT_EQ(*rig.settings.alpha, 1.5f);
+  EXPECT_EQ(*rig.settings.distance, DistanceType::Topological);
+  EXPECT_EQ(rig.handles[3].mirror, "ear_back");
+  EXPECT_EQ(*rig.handles[0].color, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+  EXPECT_FALSE(rig.handles[1].color.has_value());
+  EXPECT_EQ(mirrorOf(rig, 1), 2);  // by name
+  EXPECT_EQ(mirrorOf(rig, 4), 3);  // explicit
+  EXPECT_EQ(mirrorOf(rig, 0), -1);
+  // A rig of the first format without them gets the defaults: the plane x = 0, no settings.
+  const Rig arm = rigFromJsonText(kArm, "arm.json");
+  EXPECT_EQ(arm.symmetry, SymmetryPlane{});
+  EXPECT_TRUE(arm.settings.empty());
+  EXPECT_TRUE(arm.handles[0].mirror.empty());
+  EXPECT_FALSE(arm.handles[0].color.has_value());
+}
+
+TEST(RigIo, RoundTripOfEveryNewField) {
+  const Rig rig = rigFromJsonText(kSided, "sided.json");
+  const auto path = test::scratchDir("rig_io_sided") / "sided.json";
+  saveRig(rig, path);
+  const Rig again = loadRig(path);
+  EXPECT_EQ(again.symmetry, rig.symmetry);
+  EXPECT_EQ(again.settings.alpha, rig.settings.alpha);
+  EXPECT_EQ(again.settings.distance, rig.settings.distance);
+  ASSERT_EQ(again.handles.size(), rig.handles.size());
+  for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+    EXPECT_EQ(again.handles[i].mirror, rig.handles[i].mirror) << i;
+    EXPECT_EQ(again.handles[i].color, rig.handles[i].color) << i;
+    EXPECT_EQ(again.handles[i].head, rig.handles[i].head) << i;
+  }
+  // Defaults are left out of the file, so a first-format rig is written as it was.
+  const std::string text = rigToJsonText(rigFromJsonText(kArm, "arm.json"));
+  for (const char* field : {"symmetry", "settings", "mirror", "color"}) EXPECT_EQ(text.find(field), std::string::npos) << field;
+  EXPECT_NE(text.find("\"version\": 1"), std::string::npos);
+}
+
+TEST(RigIo, NewFieldErrorsNameTheFileAndTheHandle) {
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = kSided;
+    t.replace(t.find(from), from.size(), to);
+    return errorOf([&] { rigFromJsonText(t, "sided.json"); });
+  };
+  EXPECT_EQ(with("\"mirror\": \"ear_back\"", "\"mirror\": \"ear_bak\""),
+            "rig 'sided.json': handle 3 'ear_front': mirror 'ear_bak' does not exist");
+  EXPECT_EQ(with("\"mirror\": \"ear_back\"", "\"mirror\": \"ear_front\""),
+            "rig 'sided.json': handle 3 'ear_front': mirror names the handle itself (leave 'mirror' out for a handle on "
+            "the plane)");
+  EXPECT_EQ(with("\"mirror\": \"ear_front\"", "\"mirror\": \"spine\""),
+            "rig 'sided.json': handle 3 'ear_front': mirror 'ear_back' names 'spine' as its mirror, not 'ear_front'");
+  EXPECT_EQ(with("\"mirror\": \"ear_back\"", "\"mirror\": 3"),
+            "rig 'sided.json': handle 3 'ear_front': field 'mirror': expected a handle name or null");
+  EXPECT_EQ(with("\"normal\": [0, 0, 1]", "\"normal\": [0, 0, 0]"), "rig 'sided.json': symmetry: normal has zero length");
+  EXPECT_EQ(with("\"normal\": [0, 0, 1]", "\"normal\": [0, 0, 2]"),
+            "rig 'sided.json': symmetry: normal must have unit length, got [0, 0, 2] of length 2.000000");
+  EXPECT_EQ(with("\"normal\": [0, 0, 1]", "\"normal\": [0, 1]"),
+            "rig 'sided.json': field 'symmetry.normal': expected an array of 3 numbers");
+  EXPECT_EQ(with("\"symmetry\": {\"normal\": [0, 0, 1], \"offset\": 0.5}", "\"symmetry\": 1"),
+            "rig 'sided.json': field 'symmetry': expected an object");
+  EXPECT_EQ(with("\"color\": [1, 0, 0.25]", "\"color\": [1, 0, 1.5]"),
+            "rig 'sided.json': handle 2 'arm.R': color must be 3 numbers in [0, 1], got [1, 0, 1.5]");
+  EXPECT_EQ(with("\"color\": [1, 0, 0.25]", "\"color\": \"red\""),
+            "rig 'sided.json': handle 2 'arm.R': field 'color': expected an array of 3 numbers");
+  EXPECT_EQ(with("\"distance\": \"topological\"", "\"distance\": \"geodesic\""),
+            "rig 'sided.json': field 'settings.distance': expected \"euclidean\" or \"topological\", got \"geodesic\"");
+  EXPECT_EQ(with("\"alpha\": 1.5", "\"alpha\": -1"), "rig 'sided.json': settings: alpha must be a number >= 0");
+  EXPECT_EQ(with("\"alpha\": 1.5", "\"alpha\": \"2\""), "rig 'sided.json': field 'settings.alpha': expected a number");
+}
+
+TEST(RigIo, TheSchemaExampleIsValid) {
+  // The example in rigs/SCHEMA.md "Rig" reads, with the fields it shows.
+  std::ifstream in(test::sourceDir() / "rigs" / "SCHEMA.md");
+  const std::string schema((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t section = schema.find("## Rig (");
+  const std::size_t open = schema.find("```json", section), close = schema.find("```", open + 7);
+  ASSERT_NE(section, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  const Rig rig = rigFromJsonText(schema.substr(open + 7, close - open - 7), "SCHEMA.md");
+  ASSERT_EQ(rig.handles.size(), 5u);
+  EXPECT_EQ(mirrorOf(rig, 3), 4);
+  EXPECT_TRUE(rig.handles[2].color.has_value());
+  EXPECT_EQ(rig.settings.distance, DistanceType::Euclidean);
+}
+
+TEST(RigIo, MirrorsThatDisagreeInCode) {
+  Rig rig = rigFromJsonText(kSided, "sided.json");
+  rig.handles[1].mirror = "ear_back";  // ear_back is already ear_front's mirror
+  EXPECT_EQ(errorOf([&] { validateRig(rig, "rig 'sided'"); }),
+            "rig 'sided': handle 1 'arm.L': mirror 'ear_back' names 'ear_front' as its mirror, not 'arm.L'");
+  rig.handles[1].mirror.clear();
+  rig.handles[4].mirror.clear();
+  rig.handles[1].mirror = "ear_back";
+  EXPECT_EQ(errorOf([&] { validateRig(rig, "rig 'sided'"); }),
+            "rig 'sided': handle 3 'ear_front': mirror 'ear_back' is already the mirror of 'arm.L'");
 }
 
 TEST(PoseIo, ParsesAndRoundTrips) {

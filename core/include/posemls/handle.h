@@ -27,6 +27,12 @@ struct Handle {
   /// This handle's own falloff exponent; unset uses the deformer's alpha.
   std::optional<float> alpha;
 
+  /// The handle's counterpart on the other side of the rig's symmetry plane, by name.
+  /// Empty: found from the name's side suffix ("hand.L" <-> "hand.R", see mirroredName()).
+  std::string mirror;
+  /// Display colour, each channel in [0, 1]; unset: the colour of its side (sideColor()).
+  std::optional<Eigen::Vector3f> color;
+
   /// Half the focal distance, c = |tail - head| / 2 (0 for a point).
   float halfLength() const { return 0.5f * (tail - head).norm(); }
   /// The drawn ellipsoid's semi-major axis l = sqrt(c^2 + r^2) (the radius for a point).
