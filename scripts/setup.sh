@@ -6,10 +6,13 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev libqt6opengl6-dev libgl-dev libgl1-mesa-dri libglx-mesa0
-  libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+  libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth nodejs npm
+  xvfb xauth
 )
+# Node.js and npm (for the glTF validator) from Debian only where none is installed yet:
+# a machine may already have a newer Node.js that Debian's npm package conflicts with.
+if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
