@@ -7,11 +7,14 @@
 #include <functional>
 #include <random>
 
+#include "test_handles.h"
 #include "posemls/animation.h"
 #include "posemls/errors.h"
 
 namespace posemls {
 namespace {
+
+using test::errorOf;
 
 using Eigen::AngleAxisf;
 using Eigen::Quaternionf;
@@ -73,15 +76,6 @@ Clip clipWith(Interpolation mode, std::uint32_t seed = 7) {
     insertKey(clip, "upper", ScaleKey{frame, Vector2f(positive(rng), positive(rng)), mode});
   }
   return clip;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 // ---- interpolation ------------------------------------------------------------------------

@@ -7,12 +7,15 @@
 #include <sstream>
 #include <random>
 
+#include "test_handles.h"
 #include "animation_json.h"
 #include "posemls/errors.h"
 #include "test_paths.h"
 
 namespace posemls {
 namespace {
+
+std::string errorOf(const std::function<void()>& f) { return test::errorOf<ProjectError>(f); }
 
 using Eigen::Quaternionf;
 using Eigen::Vector2f;
@@ -31,15 +34,6 @@ const char* kWave = R"({"name": "wave", "fps": 24, "start": 1, "end": 49, "loop"
   },
   "hand.L": {}
 }})";
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ProjectError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 /// The error reading kWave with `from` replaced by `to`.
 std::string waveError(const std::string& from, const std::string& to) {

@@ -5,35 +5,22 @@
 #include <functional>
 #include <random>
 
+#include "test_handles.h"
 #include "posemls/errors.h"
 #include "posemls/pose_ops.h"
 
 namespace posemls {
 namespace {
 
+using test::errorOf;
+using test::bone;
+using test::point;
+
 using Eigen::AngleAxisf;
 using Eigen::Matrix3f;
 using Eigen::Quaternionf;
 using Eigen::Vector2f;
 using Eigen::Vector3f;
-
-Handle bone(const std::string& name, Vector3f head, Vector3f tail, int parent) {
-  Handle h;
-  h.name = name;
-  h.type = HandleType::Ellipsoid;
-  h.head = head;
-  h.tail = tail;
-  h.parent = parent;
-  return h;
-}
-
-Handle point(const std::string& name, Vector3f at, int parent) {
-  Handle h;
-  h.name = name;
-  h.head = h.tail = at;
-  h.parent = parent;
-  return h;
-}
 
 /// A rig symmetric about x = 0, with the sides in a different order on purpose.
 Rig symmetricRig() {
@@ -97,15 +84,6 @@ PasteOptions pasteFlipped() {
   PasteOptions options;
   options.flipped = true;
   return options;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(PoseOps, MirrorTwiceIsTheIdentity) {

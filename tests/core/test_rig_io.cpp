@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 
+#include "test_handles.h"
 #include "posemls/errors.h"
 #include "posemls/rig_io.h"
 #include "posemls/weights.h"
@@ -14,20 +15,13 @@
 namespace posemls {
 namespace {
 
+std::string errorOf(const std::function<void()>& f) { return test::errorOf<RigError>(f); }
+
 const char* kArm = R"({"format": "posemls-rig", "version": 1, "name": "arm", "handles": [
   {"name": "upper", "type": "ellipsoid", "head": [0,0,0], "tail": [1,0,0], "radius": 0.1, "parent": null},
   {"name": "forearm", "type": "ellipsoid", "head": [1,0,0], "tail": [2,0,0], "radius": 0.1, "parent": "upper"},
   {"name": "tip", "type": "point", "position": [2.5,0,0], "radius": 0.05, "parent": "forearm",
    "weight": {"size": 1.5, "alpha": 2}}]})";
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const RigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 std::string rigError(const std::string& text) {
   return errorOf([&] { rigFromJsonText(text, "arm.json"); });

@@ -5,39 +5,16 @@
 
 #include <functional>
 
+#include "test_handles.h"
 #include "posemls/errors.h"
 #include "posemls/rig_ops.h"
 
 namespace posemls {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const RigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-Handle bone(const std::string& name, Eigen::Vector3f head, Eigen::Vector3f tail, int parent, float radius = 0.05f) {
-  Handle h;
-  h.name = name;
-  h.type = HandleType::Ellipsoid;
-  h.head = head;
-  h.tail = tail;
-  h.parent = parent;
-  h.radius = radius;
-  return h;
-}
-
-Handle point(const std::string& name, Eigen::Vector3f at, int parent) {
-  Handle h;
-  h.name = name;
-  h.head = h.tail = at;
-  h.parent = parent;
-  return h;
-}
+std::string errorOf(const std::function<void()>& f) { return test::errorOf<RigError>(f); }
+using test::bone;
+using test::point;
 
 /// spine (centre) with a left arm chain: upper_arm.L -> forearm.L -> hand.L (a point).
 Rig armRig() {
