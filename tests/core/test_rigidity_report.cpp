@@ -68,16 +68,17 @@ TEST(RigidityReport, ArmadilloElbowAndKneeBentSixtyDegrees) {
     return std::make_pair(edgeStretch(mesh.positions, out, mesh.triangles), count ? follow / count * 180.0 / M_PI / 60.0 : 0.0);
   };
 
-  std::vector<Eigen::Quaternionf> rigid;
-  run(TransformMode::Rigid, 1.0f, 1.0f, &rigid);
-  std::printf("\n| mode | alpha | frame weight | mean edge change | max edge change | rotation vs exact rigid (deg) | hand follows bend |\n");
+  // The exact rigid mode's local rotations at each alpha: the reference of that alpha's rows.
+  std::map<float, std::vector<Eigen::Quaternionf>> rigidAt;
+  for (float alpha : {1.0f, 2.0f, 3.0f}) run(TransformMode::Rigid, alpha, 1.0f, &rigidAt[alpha]);
+  std::printf("\n| mode | alpha | frame weight | mean edge change | max edge change | rotation vs exact rigid, same alpha (deg) | hand follows bend |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   std::map<std::string, Measured> results;
   for (float alpha : {1.0f, 2.0f}) {
     for (TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
       std::vector<Eigen::Quaternionf> rotations;
       const auto [stretch, follow] = run(mode, alpha, 1.0f, &rotations);
-      const Measured m{stretch, meanRotationDifferenceDegrees(rotations, rigid), follow};
+      const Measured m{stretch, meanRotationDifferenceDegrees(rotations, rigidAt[alpha]), follow};
       results[std::string(modeName(mode)) + "/" + std::to_string(int(alpha))] = m;
       std::printf("| %s | %.0f | 1 | %.4f | %.3f | %.3f | %.0f%% |\n", modeName(mode), alpha, m.stretch.mean, m.stretch.max,
                   m.rotationDeviation, 100.0 * m.handFollow);
@@ -89,11 +90,12 @@ TEST(RigidityReport, ArmadilloElbowAndKneeBentSixtyDegrees) {
       std::vector<Eigen::Quaternionf> rotations;
       const auto [stretch, follow] = run(TransformMode::Rigid, alpha, frameWeight, &rotations);
       std::printf("| rigid | %.0f | %.0f | %.4f | %.3f | %.3f | %.0f%% |\n", alpha, frameWeight, stretch.mean, stretch.max,
-                  meanRotationDifferenceDegrees(rotations, rigid), 100.0 * follow);
+                  meanRotationDifferenceDegrees(rotations, rigidAt[alpha]), 100.0 * follow);
     }
   const Measured& paper = results["rigid/1"];
   const Measured& ours = results["rigid/2"];  // the default alpha
   EXPECT_NEAR(paper.rotationDeviation, 0.0, 1e-6);
+  EXPECT_NEAR(ours.rotationDeviation, 0.0, 1e-6);
   EXPECT_GT(results["rigid-fast/1"].rotationDeviation, 0.0);
   // The exact fit stretches edges no more than the paper's fast fit, and no mode tears the mesh.
   EXPECT_LE(paper.stretch.mean, results["rigid-fast/1"].stretch.mean * 1.05);
