@@ -47,12 +47,16 @@ QStringList menuTitles(MainWindow& window) {
   return titles;
 }
 
-TEST(MainWindow, StartsOnTheFigureWithItsVertexCountInTheStatusBar) {
+TEST(MainWindow, StartsOnTheExampleProjectWithItsVertexCountInTheStatusBar) {
   TestWindow t;
   t.window.openStartupFile({});
   const auto vertices = t.window.document().restMesh().vertexCount();
   EXPECT_GT(vertices, 10000u) << "the bundled figure";
-  EXPECT_TRUE(t.window.document().filePath().isEmpty());
+  // examples/01_figure_wave: the bundled figure with its rig, shown posed at the project's frame.
+  EXPECT_TRUE(t.window.document().filePath().endsWith("figure_wave.posemls")) << t.window.document().filePath().toStdString();
+  ASSERT_NE(t.window.document().project(), nullptr);
+  EXPECT_TRUE(t.window.document().project()->mesh.builtinFigure);
+  EXPECT_NE(t.window.document().positions(), t.window.document().restMesh().positions) << "posed, not at rest";
   EXPECT_TRUE(statusText(t.window, "meshStatusLabel").contains(QLocale().toString(qulonglong(vertices)) + " vertices"))
       << statusText(t.window, "meshStatusLabel").toStdString();
   EXPECT_EQ(statusText(t.window, "deformTimeLabel"), QString("deform: %1 ms").arg(QChar(0x2013)));
