@@ -2,6 +2,8 @@
 add_library(posemls_warnings INTERFACE)
 target_compile_options(posemls_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wno-unused-parameter>
+  # Designated initialisers leave defaulted fields out on purpose.
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>
   # GCC 12 reports false positives inside Eigen's vectorised code.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
