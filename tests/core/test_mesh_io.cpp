@@ -558,7 +558,9 @@ const std::string kSquareVertices = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
 const std::string kSquareFaces = "4 0 1 2 3\n3 0 1 3\n";
 
 std::string cubeBinaryPly() {
-  const fs::path path = posemls::test::scratchDir("mesh_io_cube_binary") / "cube.ply";
+  // A folder per test: ctest runs tests in parallel processes, and scratchDir empties its folder.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const fs::path path = posemls::test::scratchDir("mesh_io_cube_binary_" + test) / "cube.ply";
   posemls::saveMesh(posemls::loadMesh(meshData("cube_quads.obj")), path);
   return readBytes(path);
 }
