@@ -32,13 +32,7 @@ const Mesh& figure() {
 
 void expectClosedManifoldInOnePiece(const Mesh& mesh) {
   const Topology t = analyse(mesh);
-  EXPECT_EQ(t.components, 1);
-  EXPECT_EQ(t.boundaryEdges, 0);
-  EXPECT_EQ(t.nonManifoldEdges, 0);
-  EXPECT_EQ(t.misorientedEdges, 0);
-  EXPECT_EQ(t.nonManifoldVertices, 0);
-  EXPECT_EQ(t.unusedVertices, 0);
-  EXPECT_EQ(t.degenerateFaces, 0);
+  test::expectClosedManifold(t, 1);
   EXPECT_EQ(t.duplicatePositions, 0);
   EXPECT_GT(t.signedVolume, 0.0);  // counter-clockwise seen from outside
   // Closed, oriented, connected, genus 0 (the figure has no handles).

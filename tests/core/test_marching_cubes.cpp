@@ -20,17 +20,8 @@ namespace {
 
 using test::analyse;
 using test::Topology;
+using test::expectClosedManifold;
 
-
-void expectClosedManifold(const Topology& t, int components) {
-  EXPECT_EQ(t.components, components);
-  EXPECT_EQ(t.boundaryEdges, 0);
-  EXPECT_EQ(t.nonManifoldEdges, 0);
-  EXPECT_EQ(t.misorientedEdges, 0);
-  EXPECT_EQ(t.nonManifoldVertices, 0);
-  EXPECT_EQ(t.unusedVertices, 0);
-  EXPECT_EQ(t.degenerateFaces, 0);
-}
 
 ScalarGrid sphereGrid(float radius, float spacing, float lipschitz = 0.0f) {
   const int n = static_cast<int>(std::ceil(2.0f * (radius + 2.0f * spacing) / spacing)) + 1;
@@ -107,13 +98,7 @@ TEST(MarchingCubes, NoiseGivesAClosedManifoldThroughEveryAmbiguousFace) {
       }
   const Mesh mesh = marchingCubes(grid);
   ASSERT_GT(mesh.faceCount(), 10000u);
-  const Topology t = analyse(mesh);
-  EXPECT_EQ(t.boundaryEdges, 0);
-  EXPECT_EQ(t.nonManifoldEdges, 0);
-  EXPECT_EQ(t.misorientedEdges, 0);
-  EXPECT_EQ(t.nonManifoldVertices, 0);
-  EXPECT_EQ(t.unusedVertices, 0);
-  EXPECT_EQ(t.degenerateFaces, 0);
+  expectClosedManifold(analyse(mesh));
 }
 
 TEST(MarchingCubes, AllOutsideGivesAnEmptyMesh) {

@@ -2,6 +2,8 @@
 // A mesh's topology computed straight from its triangles, independent of core's report:
 // the figure and marching-cubes tests check core's meshes against it.
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -82,6 +84,18 @@ inline Topology analyse(const Mesh& mesh) {
   std::sort(sorted.begin(), sorted.end());
   for (std::size_t i = 1; i < sorted.size(); ++i) t.duplicatePositions += sorted[i] == sorted[i - 1];
   return t;
+}
+
+/// Expects a closed, consistently oriented manifold with no unused vertices or degenerate
+/// faces, in `components` pieces (any number when negative).
+inline void expectClosedManifold(const Topology& t, int components = -1) {
+  if (components >= 0) EXPECT_EQ(t.components, components);
+  EXPECT_EQ(t.boundaryEdges, 0);
+  EXPECT_EQ(t.nonManifoldEdges, 0);
+  EXPECT_EQ(t.misorientedEdges, 0);
+  EXPECT_EQ(t.nonManifoldVertices, 0);
+  EXPECT_EQ(t.unusedVertices, 0);
+  EXPECT_EQ(t.degenerateFaces, 0);
 }
 
 }  // namespace posemls::test
