@@ -32,6 +32,13 @@ double intersectTriangle(const Vec3d& origin, const Vec3d& dir, const Vec3d& a, 
   return e2.dot(qvec) * inv;
 }
 
+// intersectTriangle on face `t` of `positions`, in double precision.
+double intersectFace(const std::vector<Eigen::Vector3f>& positions, const Triangle& t, const Vec3d& origin,
+                     const Vec3d& dir, bool& leaving) {
+  return intersectTriangle(origin, dir, positions[t[0]].cast<double>(), positions[t[1]].cast<double>(),
+                           positions[t[2]].cast<double>(), leaving);
+}
+
 }  // namespace
 
 double windingNumber(const Mesh& mesh, const Vec3d& p) {
@@ -194,10 +201,8 @@ std::vector<RayHit> TriangleGrid::hits(const Eigen::Vector3f& origin, const Eige
     // first cell also takes hits just before it, the last those just after).
     for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
       const std::uint32_t f = cellTriangles_[i];
-      const Triangle& t = triangles_[f];
       bool leaving = false;
-      const double hit = intersectTriangle(o, d, positions_[t[0]].cast<double>(), positions_[t[1]].cast<double>(),
-                                           positions_[t[2]].cast<double>(), leaving);
+      const double hit = intersectFace(positions_, triangles_[f], o, d, leaving);
       if (!(hit > 0.0 && hit <= tMax)) continue;
       if ((!first && hit < double(enter) - slack) || (hit >= double(leave) + slack && leave < tMax)) continue;
       out.push_back({float(hit), f, leaving});
@@ -222,10 +227,8 @@ std::optional<RayHit> TriangleGrid::firstHit(const Eigen::Vector3f& origin, cons
   walk(origin, dir, tMax, [&](std::size_t c, float, float leave) {
     for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
       const std::uint32_t f = cellTriangles_[i];
-      const Triangle& t = triangles_[f];
       bool leaving = false;
-      const double hit = intersectTriangle(o, d, positions_[t[0]].cast<double>(), positions_[t[1]].cast<double>(),
-                                           positions_[t[2]].cast<double>(), leaving);
+      const double hit = intersectFace(positions_, triangles_[f], o, d, leaving);
       if (hit > 0.0 && hit <= tMax && (!best || hit < best->t)) best = RayHit{float(hit), f, leaving};
     }
     // A hit in a later cell cannot be nearer than one that lies within this cell.
