@@ -7,6 +7,7 @@ add_executable(posemls-cli
   cli/cmd_deform.cpp
   cli/cmd_fit_rig.cpp
   cli/cmd_project.cpp
+  cli/cmd_export.cpp
 )
 target_include_directories(posemls-cli PRIVATE cli)
 target_link_libraries(posemls-cli PRIVATE posemls::core nlohmann_json::nlohmann_json posemls_warnings posemls_optimise posemls_sanitize)

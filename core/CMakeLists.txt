@@ -2,6 +2,11 @@
 add_library(posemls_core STATIC
   src/animation.cpp
   src/animation_json.cpp
+  src/bake.cpp
+  src/morph_targets.cpp
+  src/gltf_export.cpp
+  src/gltf_writer.cpp
+  src/handle_nodes.cpp
   src/pose_ops.cpp
   src/atomic_file.cpp
   src/deformation_metrics.cpp

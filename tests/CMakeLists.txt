@@ -27,8 +27,9 @@ if(NOT cli_test_sources)
   message(FATAL_ERROR "tests/cli has no tests")
 endif()
 add_executable(posemls_cli_tests ${cli_test_sources})
+# posemls_optimise: the tests share Eigen types with core (alignment depends on -march).
 target_link_libraries(posemls_cli_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
-  nlohmann_json::nlohmann_json posemls_warnings posemls_sanitize)
+  nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF posemls_warnings posemls_optimise posemls_sanitize)
 add_dependencies(posemls_cli_tests posemls-cli)
 gtest_discover_tests(posemls_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 

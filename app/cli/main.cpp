@@ -31,6 +31,11 @@ commands:
                                  the active clip's playback range (and the frame a project opens on)
   sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
                                  the deformed mesh at that time
+  export PROJECT -o OUT.(glb|gltf) [--targets per-frame|compressed] [--max-error E]
+         [--frame-step N] [--no-normals] [--handles] [--max-targets N]
+                                 bake the active clip as glTF 2.0 morph-target animation;
+                                 E is a fraction of the bounding-box diagonal (default 1e-3),
+                                 N targets at most (default 256; 0: no limit)
 )";
 
 }  // namespace
@@ -46,6 +51,7 @@ int main(int argc, char** argv) {
       {"key", runKey},
       {"clip", runClip},
       {"sample", runSample},
+      {"export", runExport},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);

@@ -17,6 +17,11 @@ void computeVertexNormals(const std::vector<Eigen::Vector3f>& positions,
                           const std::vector<Triangle>& triangles,
                           std::vector<Eigen::Vector3f>& normals) {
   if (normals.size() != positions.size()) normals.resize(positions.size());
+  computeVertexNormals(std::span<const Eigen::Vector3f>(positions), triangles, std::span<Eigen::Vector3f>(normals));
+}
+
+void computeVertexNormals(std::span<const Eigen::Vector3f> positions, const std::vector<Triangle>& triangles,
+                          std::span<Eigen::Vector3f> normals) {
   std::fill(normals.begin(), normals.end(), Eigen::Vector3f::Zero());
   // The cross product's length is twice the area: summing it weights by area.
   for (const auto& t : triangles) {

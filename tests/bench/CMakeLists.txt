@@ -11,3 +11,9 @@ target_link_libraries(posemls_bench PRIVATE posemls::core posemls_test_paths nlo
   posemls_warnings posemls_optimise)
 add_test(NAME bench.quick_smoke COMMAND posemls_bench --quick --repeats 3)
 set_tests_properties(bench.quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
+
+# Bake + glTF export of the reference character, per target encoding.
+add_executable(posemls_bench_export export_bench.cpp)
+target_link_libraries(posemls_bench_export PRIVATE posemls::core posemls_test_paths posemls_warnings posemls_optimise)
+add_test(NAME bench.export_quick_smoke COMMAND posemls_bench_export --quick --out ${CMAKE_CURRENT_BINARY_DIR}/export-smoke)
+set_tests_properties(bench.export_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)

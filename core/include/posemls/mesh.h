@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace posemls {
@@ -38,5 +39,8 @@ BoundingBox boundingBox(const std::vector<Eigen::Vector3f>& positions);
 void computeVertexNormals(const std::vector<Eigen::Vector3f>& positions,
                           const std::vector<Triangle>& triangles,
                           std::vector<Eigen::Vector3f>& normals);
+/// The same into a caller's array of #V normals (for baking many frames without copies).
+void computeVertexNormals(std::span<const Eigen::Vector3f> positions, const std::vector<Triangle>& triangles,
+                          std::span<Eigen::Vector3f> normals);
 
 }  // namespace posemls

@@ -1,0 +1,55 @@
+#pragma once
+// Private to core: builds the glTF document of an export with tinygltf and writes it.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "posemls/mesh.h"
+#include "posemls/morph_targets.h"
+
+namespace posemls::detail {
+
+/// One handle as an animated empty node: its world transform at each baked frame.
+struct HandleNodeTrack {
+  std::string name;
+  std::vector<Eigen::Vector3f> translation;
+  std::vector<Eigen::Quaternionf> rotation;  ///< unit
+  std::vector<Eigen::Vector3f> scale;
+};
+
+/// Everything one export file holds.
+struct GltfScene {
+  std::string meshName;
+  std::string animationName;
+  const Mesh* rest = nullptr;
+  const std::vector<Eigen::Vector3f>* restNormals = nullptr;  ///< unit; nullptr or empty: none (points)
+  const MorphTargets* targets = nullptr;                      ///< may hold no target
+  std::vector<float> times;                                   ///< seconds, increasing, one per baked frame
+  std::vector<HandleNodeTrack> handles;                       ///< empty: no handle nodes
+};
+
+struct EncodedGltf {
+  std::string glb;                  ///< the whole file as GLB
+  std::size_t sparseAccessors = 0;  ///< target accessors written sparse
+};
+
+/// The scene as a GLB byte string. Targets whose non-zero deltas are few are stored as
+/// sparse accessors (whichever is smaller). Throws ExportError if tinygltf fails.
+EncodedGltf encodeGlb(const GltfScene& scene);
+
+/// Writes `glb` to `path`: as is for .glb; for .gltf, its JSON with the buffer's uri set
+/// to "<stem>.bin" and the binary chunk in that file beside it (written first). Each file
+/// atomically. Returns the files written. Throws ExportError naming the file.
+std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const std::filesystem::path& path);
+
+/// The world transforms of `rig`'s handles at each of `frames` of `clip`, as nodes: the
+/// translation is the posed head, the rotation is the nearest rotation of the posed
+/// frame (a bone's local +Y runs from head to tail, as Blender's bones), the scale its
+/// stretch along the node's axes.
+std::vector<HandleNodeTrack> bakeHandleNodes(const struct Rig& rig, const struct Clip& clip,
+                                             const std::vector<double>& frames);
+
+}  // namespace posemls::detail

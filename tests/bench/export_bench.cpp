@@ -1,0 +1,82 @@
+// posemls_bench_export: bake and glTF export of an animation on the reference character
+// (the armadillo, 15 handles, 240 frames), per encoding, measured side by side in one run.
+//
+//   posemls_bench_export [--quick] [--frames N] [--out DIR]
+//
+// Prints: encoding, frames, targets K, the largest vertex error (fraction of the
+// bounding-box diagonal), bytes, and the seconds of bake + encode + write (the weights
+// are precomputed once before, and timed on their own line).
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "posemls/gltf_export.h"
+#include "posemls/mesh_io.h"
+#include "posemls/rig_io.h"
+#include "test_clips.h"
+#include "test_paths.h"
+
+namespace {
+
+using namespace posemls;
+
+double secondsOf(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  int frames = 240;
+  std::filesystem::path out = std::filesystem::temp_directory_path() / "posemls_bench_export";
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: posemls_bench_export [--quick] [--frames N] [--out DIR]\n");
+      return 2;
+    }
+  }
+  if (quick) frames = std::min(frames, 48);
+  const auto meshPath = test::sharedMesh(quick ? "armadillo_14k.obj" : "armadillo.obj");
+  if (!std::filesystem::exists(meshPath)) {
+    std::fprintf(stderr, "posemls_bench_export: %s not found\n", meshPath.string().c_str());
+    return 1;
+  }
+  std::filesystem::create_directories(out);
+  const Mesh mesh = loadMesh(meshPath);
+  const Rig rig = loadRig(test::sourceDir() / "rigs" / "armadillo.json");
+  const Clip clip = test::swingClip(rig, frames, 7);
+
+  std::unique_ptr<Deformer> deformer;
+  const double weightSeconds = secondsOf([&] { deformer = std::make_unique<Deformer>(mesh, rig); });
+  std::printf("%s: %zu vertices, %zu handles, %d frames; weights %.3f s\n\n", meshPath.filename().string().c_str(),
+              mesh.vertexCount(), rig.handles.size(), frames, weightSeconds);
+  std::printf("%-11s %7s %6s %10s %12s %8s %8s %8s %8s %9s\n", "encoding", "frames", "K", "error/diag", "bytes",
+              "bake s", "encode s", "write s", "total s", "vs p-f");
+
+  std::size_t perFrameBytes = 0;
+  int failures = 0;
+  for (TargetEncoding encoding : {TargetEncoding::PerFrame, TargetEncoding::Compressed}) {
+    GltfExportOptions options;
+    options.targets = encoding;
+    const auto file = out / (std::string("armadillo_") + targetEncodingName(encoding) + ".glb");
+    ExportReport report;
+    const double total = secondsOf([&] { report = exportGltf(mesh, *deformer, clip, file, options); });
+    if (encoding == TargetEncoding::PerFrame) perFrameBytes = report.bytes;
+    const double ratio = perFrameBytes ? double(report.bytes) / double(perFrameBytes) : 0.0;
+    std::printf("%-11s %7zu %6zu %10.2e %12zu %8.3f %8.3f %8.3f %8.3f %9.3f\n", targetEncodingName(encoding),
+                report.frames, report.targets, report.maxError / report.diagonal, report.bytes, report.bakeSeconds,
+                report.encodeSeconds, report.writeSeconds, total, ratio);
+    for (const auto& warning : report.warnings) std::printf("  warning: %s\n", warning.c_str());
+    if (report.targets == 0 || !(report.maxError <= report.errorBound * 1.0001)) ++failures;  // broken, not slow
+  }
+  return failures == 0 ? 0 : 1;
+}

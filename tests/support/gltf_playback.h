@@ -1,0 +1,127 @@
+#pragma once
+// Plays a glTF morph-target animation back as a viewer does: the file read with tinygltf,
+// the `weights` channel sampled with LINEAR interpolation at time t, and
+// position = base + sum_k weight_k * target_k. Used to check exports round trip.
+
+#include <tiny_gltf.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace posemls::test {
+
+/// The elements of accessor `index` as floats (count x components), with sparse
+/// substitution and the zeros of an accessor without a buffer view.
+inline std::vector<float> readFloats(const tinygltf::Model& model, int index) {
+  const auto& accessor = model.accessors.at(std::size_t(index));
+  if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) throw std::runtime_error("accessor is not float");
+  const int components = tinygltf::GetNumComponentsInType(std::uint32_t(accessor.type));
+  std::vector<float> values(accessor.count * std::size_t(components), 0.0f);
+  const auto bytesOf = [&](int viewIndex, std::size_t offset) {
+    const auto& view = model.bufferViews.at(std::size_t(viewIndex));
+    return model.buffers.at(std::size_t(view.buffer)).data.data() + view.byteOffset + offset;
+  };
+  if (accessor.bufferView >= 0) {
+    const auto& view = model.bufferViews[std::size_t(accessor.bufferView)];
+    const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * 4;
+    for (std::size_t i = 0; i < accessor.count; ++i)
+      std::memcpy(&values[i * std::size_t(components)], bytesOf(accessor.bufferView, accessor.byteOffset + i * stride),
+                  std::size_t(components) * 4);
+  }
+  if (accessor.sparse.isSparse) {
+    const auto* indexBytes = bytesOf(accessor.sparse.indices.bufferView, std::size_t(accessor.sparse.indices.byteOffset));
+    const auto* valueBytes = bytesOf(accessor.sparse.values.bufferView, std::size_t(accessor.sparse.values.byteOffset));
+    for (int s = 0; s < accessor.sparse.count; ++s) {
+      std::uint32_t at = 0;
+      if (accessor.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+        std::uint16_t shortIndex;
+        std::memcpy(&shortIndex, indexBytes + 2 * s, 2);
+        at = shortIndex;
+      } else {
+        std::memcpy(&at, indexBytes + 4 * s, 4);
+      }
+      std::memcpy(&values.at(at * std::size_t(components)), valueBytes + std::size_t(s) * std::size_t(components) * 4,
+                  std::size_t(components) * 4);
+    }
+  }
+  return values;
+}
+
+inline std::vector<Eigen::Vector3f> readVec3(const tinygltf::Model& model, int index) {
+  const auto floats = readFloats(model, index);
+  std::vector<Eigen::Vector3f> out(floats.size() / 3);
+  std::memcpy(out.data(), floats.data(), floats.size() * 4);
+  return out;
+}
+
+/// Reads a .glb or .gltf; throws std::runtime_error with tinygltf's message.
+inline tinygltf::Model loadGltfModel(const std::filesystem::path& path) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string error, warning;
+  const bool ok = path.extension() == ".glb" ? loader.LoadBinaryFromFile(&model, &error, &warning, path.string())
+                                             : loader.LoadASCIIFromFile(&model, &error, &warning, path.string());
+  if (!ok) throw std::runtime_error("cannot read " + path.string() + ": " + error);
+  return model;
+}
+
+/// The first mesh of a file and the first animation's weights channel on its node.
+struct MorphPlayback {
+  std::vector<Eigen::Vector3f> base;
+  std::vector<std::vector<Eigen::Vector3f>> targets;  ///< position deltas, dense
+  std::vector<float> restWeights;                     ///< mesh.weights
+  std::vector<float> times;                           ///< sampler input; empty without animation
+  std::vector<float> weights;                         ///< times x targets
+
+  /// Weights at time t: LINEAR between keyframes, clamped to the first and last.
+  std::vector<float> weightsAt(double t) const {
+    const std::size_t k = targets.size();
+    if (times.empty()) return restWeights;
+    std::size_t i = std::size_t(std::upper_bound(times.begin(), times.end(), float(t)) - times.begin());
+    if (i == 0) return {weights.begin(), weights.begin() + std::ptrdiff_t(k)};
+    if (i == times.size()) return {weights.end() - std::ptrdiff_t(k), weights.end()};
+    const double u = (t - times[i - 1]) / double(times[i] - times[i - 1]);
+    std::vector<float> out(k);
+    for (std::size_t j = 0; j < k; ++j)
+      out[j] = float((1.0 - u) * weights[(i - 1) * k + j] + u * weights[i * k + j]);
+    return out;
+  }
+
+  std::vector<Eigen::Vector3f> positionsAt(double t) const {
+    const auto w = weightsAt(t);
+    std::vector<Eigen::Vector3f> out = base;
+    for (std::size_t j = 0; j < targets.size(); ++j)
+      for (std::size_t v = 0; v < out.size(); ++v) out[v] += w[j] * targets[j][v];
+    return out;
+  }
+};
+
+inline MorphPlayback loadMorphPlayback(const tinygltf::Model& model) {
+  MorphPlayback playback;
+  const auto& primitive = model.meshes.at(0).primitives.at(0);
+  playback.base = readVec3(model, primitive.attributes.at("POSITION"));
+  for (const auto& target : primitive.targets) playback.targets.push_back(readVec3(model, target.at("POSITION")));
+  playback.restWeights.assign(model.meshes[0].weights.begin(), model.meshes[0].weights.end());
+  for (const auto& animation : model.animations)
+    for (const auto& channel : animation.channels)
+      if (channel.target_path == "weights") {
+        const auto& sampler = animation.samplers.at(std::size_t(channel.sampler));
+        playback.times = readFloats(model, sampler.input);
+        playback.weights = readFloats(model, sampler.output);
+      }
+  return playback;
+}
+
+/// The largest distance between two equally long position arrays.
+inline double maxDistance(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, double((a[i] - b[i]).norm()));
+  return a.size() == b.size() ? worst : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace posemls::test
