@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -29,28 +30,42 @@ std::string basisName(std::size_t k) {
   return text;
 }
 
-/// The 3V x F matrix of each baked frame's displacement from `rest` (one column per frame).
-MatrixXfCol displacements(std::span<const Eigen::Vector3f> frames, std::size_t frameCount,
-                          const std::vector<Eigen::Vector3f>& rest) {
-  const auto rows = Eigen::Index(3 * rest.size());
-  const ConstMap all(frames.data()->data(), rows, Eigen::Index(frameCount));
-  const ConstMap restColumn(rest.data()->data(), rows, 1);
-  MatrixXfCol d(rows, Eigen::Index(frameCount));
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index f = 0; f < d.cols(); ++f) d.col(f) = all.col(f) - restColumn.col(0);
-  return d;
-}
+/// The frames' displacements from the rest state as a 3V x F matrix (one column per
+/// frame), read in blocks of whole vertices so that it is never stored whole.
+class Displacements {
+ public:
+  Displacements(const std::vector<Eigen::Vector3f>& frames, std::size_t frameCount, const std::vector<Eigen::Vector3f>& rest)
+      : frames_(frames.data()->data(), Eigen::Index(3 * rest.size()), Eigen::Index(frameCount)),
+        rest_(rest.data()->data(), Eigen::Index(3 * rest.size())) {}
+
+  Eigen::Index rows() const { return frames_.rows(); }
+  Eigen::Index cols() const { return frames_.cols(); }
+  /// Rows [r, r + n): n x F.
+  MatrixXfCol block(Eigen::Index r, Eigen::Index n) const {
+    return frames_.middleRows(r, n).colwise() - rest_.segment(r, n);
+  }
+  /// Calls work(r, block) for every block of rows on all cores (`work` must be thread-safe).
+  template <class Work>
+  void forEachBlock(Work&& work) const {
+#pragma omp parallel for schedule(dynamic, 4)
+    for (Eigen::Index r = 0; r < rows(); r += kBlockRows) work(r, block(r, std::min(kBlockRows, rows() - r)));
+  }
+
+ private:
+  ConstMap frames_;
+  Eigen::Map<const Eigen::VectorXf> rest_;
+};
 
 /// G = D^T D in double, accumulated per block of rows on all cores.
-Eigen::MatrixXd gramMatrix(const MatrixXfCol& d) {
+Eigen::MatrixXd gramMatrix(const Displacements& d) {
   const Eigen::Index n = d.cols();
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(n, n);
 #pragma omp parallel
   {
     Eigen::MatrixXd local = Eigen::MatrixXd::Zero(n, n);
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 4)
     for (Eigen::Index r = 0; r < d.rows(); r += kBlockRows) {
-      const Eigen::MatrixXd block = d.middleRows(r, std::min(kBlockRows, d.rows() - r)).cast<double>();
+      const Eigen::MatrixXd block = d.block(r, std::min(kBlockRows, d.rows() - r)).cast<double>();
       local.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
     }
 #pragma omp critical(gram_sum)
@@ -59,35 +74,28 @@ Eigen::MatrixXd gramMatrix(const MatrixXfCol& d) {
   return gram.selfadjointView<Eigen::Lower>();
 }
 
-/// The largest vertex error of D - D V V^T (V: F x K orthonormal columns), or, with
-/// `stopAbove`, any value above it as soon as one is found.
-double projectionError(const MatrixXfCol& d, const MatrixXfCol& basis, double stopAbove) {
+/// The largest vertex length over the columns of a residual block (rows: whole vertices).
+double largestVertexError(const MatrixXfCol& residual) {
+  float worst = 0.0f;
+  for (Eigen::Index f = 0; f < residual.cols(); ++f)
+    for (Eigen::Index v = 0; v < residual.rows(); v += 3) worst = std::max(worst, residual.col(f).segment<3>(v).squaredNorm());
+  return std::sqrt(double(worst));
+}
+
+/// The largest vertex error of D - D V V^T (V: F x K orthonormal columns), or, as soon as
+/// one is found, any value above `stopAbove`.
+double projectionError(const Displacements& d, const MatrixXfCol& basis, double stopAbove) {
   double worst = 0.0;
-  bool stop = false;
-#pragma omp parallel
-  {
-    double localWorst = 0.0;
-#pragma omp for schedule(dynamic, 4)
-    for (Eigen::Index r = 0; r < d.rows(); r += kBlockRows) {
-      bool skip;
-#pragma omp atomic read
-      skip = stop;
-      if (skip) continue;
-      const auto block = d.middleRows(r, std::min(kBlockRows, d.rows() - r));
-      const MatrixXfCol coefficients = block * basis;
-      const MatrixXfCol residual = block - coefficients * basis.transpose();
-      for (Eigen::Index f = 0; f < residual.cols(); ++f)
-        for (Eigen::Index v = 0; v < residual.rows(); v += 3)
-          localWorst = std::max(localWorst, double(residual.col(f).segment<3>(v).squaredNorm()));
-      if (std::sqrt(localWorst) > stopAbove) {
-#pragma omp atomic write
-        stop = true;
-      }
-    }
+  std::atomic<bool> stop = false;
+  d.forEachBlock([&](Eigen::Index, const MatrixXfCol& block) {
+    if (stop.load(std::memory_order_relaxed)) return;
+    const MatrixXfCol coefficients = block * basis;
+    const double error = largestVertexError(block - coefficients * basis.transpose());
 #pragma omp critical(projection_error)
-    worst = std::max(worst, localWorst);
-  }
-  return std::sqrt(worst);
+    worst = std::max(worst, error);
+    if (error > stopAbove) stop = true;
+  });
+  return worst;
 }
 
 void reportProgress(const ProgressCallback& progress, double fraction) {
@@ -135,7 +143,7 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
   MorphTargets targets;
   targets.vertexCount = rest.size();
   targets.frameCount = baked.frameCount();
-  const MatrixXfCol d = displacements(baked.positions, baked.frameCount(), rest);
+  const Displacements d(baked.positions, baked.frameCount(), rest);
   const Eigen::MatrixXd gram = gramMatrix(d);
   reportProgress(progress, 0.4);
 
@@ -178,12 +186,17 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
   const Eigen::VectorXd sigma = lambda.head(Eigen::Index(k)).cwiseSqrt();
   const MatrixXfCol toTargets = (v.leftCols(Eigen::Index(k)) * sigma.cwiseInverse().asDiagonal()).cast<float>();
   targets.positionDeltas.resize(k * rest.size());
-  Eigen::Map<MatrixXfCol>(targets.positionDeltas.data()->data(), d.rows(), Eigen::Index(k)).noalias() = d * toTargets;
+  Eigen::Map<MatrixXfCol> positionTargets(targets.positionDeltas.data()->data(), d.rows(), Eigen::Index(k));
+  d.forEachBlock([&](Eigen::Index r, const MatrixXfCol& block) {
+    positionTargets.middleRows(r, block.rows()).noalias() = block * toTargets;
+  });
   if (!baked.normals.empty() && restNormals.size() == rest.size() && k > 0) {
-    const MatrixXfCol normalDeltas = displacements(baked.normals, baked.frameCount(), restNormals);
+    const Displacements normalDeltas(baked.normals, baked.frameCount(), restNormals);
     targets.normalDeltas.resize(k * rest.size());
-    Eigen::Map<MatrixXfCol>(targets.normalDeltas.data()->data(), d.rows(), Eigen::Index(k)).noalias() =
-        normalDeltas * toTargets;
+    Eigen::Map<MatrixXfCol> normalTargets(targets.normalDeltas.data()->data(), d.rows(), Eigen::Index(k));
+    normalDeltas.forEachBlock([&](Eigen::Index r, const MatrixXfCol& block) {
+      normalTargets.middleRows(r, block.rows()).noalias() = block * toTargets;
+    });
   }
   targets.weights.resize(targets.frameCount * k);
   for (std::size_t f = 0; f < targets.frameCount; ++f)
@@ -196,21 +209,18 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
 
 double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest,
                            const MorphTargets& targets) {
-  const MatrixXfCol d = displacements(baked.positions, baked.frameCount(), rest);
+  const Displacements d(baked.positions, baked.frameCount(), rest);
   const auto k = Eigen::Index(targets.targetCount);
   const ConstMap deltas(targets.positionDeltas.data()->data(), d.rows(), k);
   // weights are frame-major F x K: column f of this K x F map holds frame f's weights.
   const ConstMap weights(targets.weights.data(), k, d.cols());
   double worst = 0.0;
-#pragma omp parallel for schedule(dynamic, 4) reduction(max : worst)
-  for (Eigen::Index r = 0; r < d.rows(); r += kBlockRows) {
-    const Eigen::Index n = std::min(kBlockRows, d.rows() - r);
-    MatrixXfCol residual = d.middleRows(r, n);
-    if (k > 0) residual.noalias() -= deltas.middleRows(r, n) * weights;
-    for (Eigen::Index f = 0; f < residual.cols(); ++f)
-      for (Eigen::Index i = 0; i < n; i += 3)
-        worst = std::max(worst, double(residual.col(f).segment<3>(i).norm()));
-  }
+  d.forEachBlock([&](Eigen::Index r, const MatrixXfCol& block) {
+    const double error = k > 0 ? largestVertexError(block - deltas.middleRows(r, block.rows()) * weights)
+                               : largestVertexError(block);
+#pragma omp critical(reconstruction_error)
+    worst = std::max(worst, error);
+  });
   return worst;
 }
 
