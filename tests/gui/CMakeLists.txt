@@ -4,7 +4,7 @@ file(GLOB gui_test_sources CONFIGURE_DEPENDS *.cpp)
 add_executable(posemls_gui_tests ${gui_test_sources})
 # posemls_optimise too: the tests share Eigen types with posemls_ui, so they must agree on
 # -march (fixed-size Eigen types are aligned differently with AVX-512).
-target_link_libraries(posemls_gui_tests PRIVATE posemls::ui Qt6::Test GTest::gtest posemls_test_paths
+target_link_libraries(posemls_gui_tests PRIVATE posemls::ui Qt6::Test GTest::gtest posemls_test_paths TinyGLTF::TinyGLTF
   posemls_warnings posemls_optimise posemls_sanitize)
 target_compile_definitions(posemls_gui_tests PRIVATE POSEMLS_GUI_APP="$<TARGET_FILE:posemls>")
 add_dependencies(posemls_gui_tests posemls)
@@ -25,7 +25,7 @@ set(gui_test_sanitizer_options "ASAN_OPTIONS=detect_leaks=0")
 
 # One ctest entry per suite on the offscreen platform (where the viewport draws through
 # its offscreen fallback) ...
-foreach(suite Camera Document MainWindow ViewportTest Screenshot)
+foreach(suite Camera Document MainWindow ViewportTest Screenshot ExportDialog Recovery Shortcuts)
   add_test(NAME gui.${suite}
     COMMAND ${gui_test_launcher} $<TARGET_FILE:posemls_gui_tests> --gtest_filter=${suite}.*)
   set_tests_properties(gui.${suite} PROPERTIES

@@ -55,7 +55,7 @@ inline std::vector<float> readFloats(const tinygltf::Model& model, int index) {
 inline std::vector<Eigen::Vector3f> readVec3(const tinygltf::Model& model, int index) {
   const auto floats = readFloats(model, index);
   std::vector<Eigen::Vector3f> out(floats.size() / 3);
-  std::memcpy(out.data(), floats.data(), floats.size() * 4);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Eigen::Vector3f(floats[3 * i], floats[3 * i + 1], floats[3 * i + 2]);
   return out;
 }
 
