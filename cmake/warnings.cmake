@@ -5,7 +5,9 @@ target_compile_options(posemls_warnings INTERFACE
   # Designated initialisers leave defaulted fields out on purpose.
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>
   # GCC 12 reports false positives inside Eigen's vectorised code.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
+  # GCC 12's -Wrestrict misfires inside std::string's operator+ (GCC bug 105651).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 add_library(posemls_optimise INTERFACE)
 if(POSEMLS_NATIVE)

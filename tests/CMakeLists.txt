@@ -20,6 +20,9 @@ add_executable(posemls_core_tests ${core_test_sources})
 target_link_libraries(posemls_core_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
   nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF posemls_warnings posemls_optimise posemls_sanitize)
 gtest_discover_tests(posemls_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+# GCC 12 warns about _mm512_undefined_pd inside its own AVX-512 header, reached through
+# Eigen's vectorised max in the double-precision reference fit: a false positive.
+set_source_files_properties(core/test_rotation_fit.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
 
 # End-to-end tests of posemls-cli: they run the real executable on real files.
 file(GLOB cli_test_sources CONFIGURE_DEPENDS cli/*.cpp)
@@ -35,6 +38,10 @@ gtest_discover_tests(posemls_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cl
 
 if(POSEMLS_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
   add_subdirectory(gui)
+endif()
+# libFuzzer targets (POSEMLS_BUILD_FUZZ, the "fuzz" preset; see cmake/hardening.cmake).
+if(POSEMLS_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(POSEMLS_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -2,14 +2,20 @@
 add_library(posemls_ui STATIC
   background_task.cpp
   camera.cpp
+  clip_editor.cpp
   document.cpp
   export_dialog.cpp
   main_window.cpp
   mesh_renderer.cpp
   offscreen_renderer.cpp
+  playback_controller.cpp
   recovery.cpp
   screenshot.cpp
   shortcuts_dialog.cpp
+  timeline_clip_command.cpp
+  timeline_dock.cpp
+  timeline_keying.cpp
+  timeline_widget.cpp
   viewport.cpp
 )
 add_library(posemls::ui ALIAS posemls_ui)

@@ -534,6 +534,67 @@ void pasteKeys(Clip& clip, const KeyClipboard& clipboard, double frameOffset) {
   clip = std::move(edited);
 }
 
+namespace {
+
+/// Calls f(keyFrame) for every key of the tracks named in `handles` (all when empty).
+template <class F>
+void forEachKeyFrame(const Clip& clip, const std::vector<std::string>& handles, F&& f) {
+  const auto visit = [&](const HandleTrack& track) {
+    forEachChannel(track, [&](const auto& keys, Channel) {
+      for (const auto& k : keys) f(k.frame);
+    });
+  };
+  if (handles.empty()) {
+    for (const auto& [name, track] : clip.tracks) visit(track);
+    return;
+  }
+  for (const std::string& name : handles)
+    if (const auto it = clip.tracks.find(name); it != clip.tracks.end()) visit(it->second);
+}
+
+template <class V>
+bool sameKeys(const std::vector<Key<V>>& a, const std::vector<Key<V>>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Key<V>& x, const Key<V>& y) {
+    return x.frame == y.frame && x.interpolation == y.interpolation && x.value == y.value;
+  });
+}
+
+bool sameKeys(const std::vector<RotationKey>& a, const std::vector<RotationKey>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const RotationKey& x, const RotationKey& y) {
+    return x.frame == y.frame && x.interpolation == y.interpolation && x.value.coeffs() == y.value.coeffs();
+  });
+}
+
+}  // namespace
+
+std::optional<double> nextKeyFrame(const Clip& clip, double frame, const std::vector<std::string>& handles) {
+  if (!std::isfinite(frame)) return std::nullopt;
+  std::optional<double> best;
+  forEachKeyFrame(clip, handles, [&](double k) {
+    if (k > frame + kFrameEpsilon && (!best || k < *best)) best = k;
+  });
+  return best;
+}
+
+std::optional<double> previousKeyFrame(const Clip& clip, double frame, const std::vector<std::string>& handles) {
+  if (!std::isfinite(frame)) return std::nullopt;
+  std::optional<double> best;
+  forEachKeyFrame(clip, handles, [&](double k) {
+    if (k < frame - kFrameEpsilon && (!best || k > *best)) best = k;
+  });
+  return best;
+}
+
+bool clipsEqual(const Clip& a, const Clip& b) {
+  if (a.name != b.name || a.fps != b.fps || a.startFrame != b.startFrame || a.endFrame != b.endFrame ||
+      a.loop != b.loop || a.tracks.size() != b.tracks.size())
+    return false;
+  return std::equal(a.tracks.begin(), a.tracks.end(), b.tracks.begin(), [](const auto& x, const auto& y) {
+    return x.first == y.first && sameKeys(x.second.translation, y.second.translation) &&
+           sameKeys(x.second.rotation, y.second.rotation) && sameKeys(x.second.scale, y.second.scale);
+  });
+}
+
 void validateClip(const Clip& clip, const std::string& where) {
   const std::string label = (where.empty() ? "" : where + ": ") + clipLabel(clip);
   if (!(std::isfinite(clip.fps) && clip.fps > 0.0))

@@ -581,5 +581,50 @@ TEST(Clip, ValidateClipNamesTheProblem) {
             "project 'p.posemls': clip 'test': track 'upper': rotation key 3: quaternion has zero length");
 }
 
+// ---- key navigation and comparison ----------------------------------------------------------
+
+TEST(Clip, NextAndPreviousKeyFrameAcrossChannelsAndTracks) {
+  Clip clip;
+  clip.name = "nav";
+  insertKey(clip, "a", TranslationKey{0, Vector3f::Zero()});
+  insertKey(clip, "a", RotationKey{12, Quaternionf::Identity()});
+  insertKey(clip, "b", ScaleKey{5.5, Vector2f(2, 2)});
+  insertKey(clip, "b", TranslationKey{30, Vector3f::Ones()});
+  EXPECT_EQ(nextKeyFrame(clip, 0), 5.5);
+  EXPECT_EQ(nextKeyFrame(clip, 5.5 - 1e-7), 12);  // a key within kFrameEpsilon is "here", not next
+  EXPECT_EQ(nextKeyFrame(clip, -3), 0);
+  EXPECT_EQ(nextKeyFrame(clip, 30), std::nullopt);
+  EXPECT_EQ(previousKeyFrame(clip, 30), 12);
+  EXPECT_EQ(previousKeyFrame(clip, 0), std::nullopt);
+  EXPECT_EQ(previousKeyFrame(clip, 100), 30);
+  // Only the named tracks; unknown names are skipped.
+  EXPECT_EQ(nextKeyFrame(clip, 0, {"a"}), 12);
+  EXPECT_EQ(nextKeyFrame(clip, 12, {"a", "nobody"}), std::nullopt);
+  EXPECT_EQ(previousKeyFrame(clip, 12, {"b"}), 5.5);
+  EXPECT_EQ(nextKeyFrame(clip, 0, {"nobody"}), std::nullopt);
+  EXPECT_EQ(nextKeyFrame(clip, std::nan("")), std::nullopt);
+  EXPECT_EQ(nextKeyFrame(Clip{}, 0), std::nullopt);
+}
+
+TEST(Clip, ClipsEqualComparesEveryFieldExactly) {
+  const Clip clip = clipWith(Interpolation::Bezier);
+  Clip other = clip;
+  EXPECT_TRUE(clipsEqual(clip, other));
+  other.tracks.at("upper").rotation[1].value.coeffs() *= -1.0f;  // the same rotation, other coefficients
+  EXPECT_FALSE(clipsEqual(clip, other));
+  other = clip;
+  other.tracks.at("upper").translation[2].interpolation = Interpolation::Constant;
+  EXPECT_FALSE(clipsEqual(clip, other));
+  other = clip;
+  other.tracks.at("upper").scale[0].frame += 1e-9;
+  EXPECT_FALSE(clipsEqual(clip, other));
+  other = clip;
+  other.loop = !other.loop;
+  EXPECT_FALSE(clipsEqual(clip, other));
+  other = clip;
+  other.tracks["extra"];
+  EXPECT_FALSE(clipsEqual(clip, other));
+}
+
 }  // namespace
 }  // namespace posemls

@@ -243,7 +243,7 @@ TEST(Deformer, EllipsoidTwistTwistsTheBar) {
       if (std::fabs(x - 2.0f) < 0.1f) middle += angle, ++nm;
       // The twist keeps each vertex at its distance from the axis (up to small bulging);
       // affine blends the two rotations linearly and so thins the middle, as skinning does.
-      if (mode != TransformMode::Affine) EXPECT_NEAR(out[v].tail<2>().norm(), 0.25f, 0.05f) << modeName(mode);
+      if (mode != TransformMode::Affine) { EXPECT_NEAR(out[v].tail<2>().norm(), 0.25f, 0.05f) << modeName(mode); }
     }
     leftEnd /= float(nl), rightEnd /= float(nr), middle /= float(nm);
     std::cout << "[twist] " << modeName(mode) << ": left end " << leftEnd * 180 / M_PI << " deg, middle "

@@ -38,7 +38,7 @@ TEST(Weights, SumToOneAndFavourTheNearerHandle) {
   const HandleWeights w = computeWeights(mesh, rig, {});
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     const float y = mesh.positions[v].y();
-    if (std::fabs(y) > 0.05f) EXPECT_EQ(w.weightsOf(0)[v] > w.weightsOf(1)[v], y > 0.0f);
+    if (std::fabs(y) > 0.05f) { EXPECT_EQ(w.weightsOf(0)[v] > w.weightsOf(1)[v], y > 0.0f); }
   }
 }
 
@@ -80,9 +80,9 @@ TEST(Weights, LambdaRunsFromHeadToTail) {
     const float x = bar.positions[v].x();
     EXPECT_GE(lambda[v], 0.0f);
     EXPECT_LE(lambda[v], 1.0f);
-    if (x < 0.5f) EXPECT_LT(lambda[v], 0.2f);
-    if (x > 3.5f) EXPECT_GT(lambda[v], 0.8f);
-    if (std::fabs(x - 2.0f) < 0.01f) EXPECT_NEAR(lambda[v], 0.5f, 1e-3f);
+    if (x < 0.5f) { EXPECT_LT(lambda[v], 0.2f); }
+    if (x > 3.5f) { EXPECT_GT(lambda[v], 0.8f); }
+    if (std::fabs(x - 2.0f) < 0.01f) { EXPECT_NEAR(lambda[v], 0.5f, 1e-3f); }
   }
 }
 

@@ -89,7 +89,7 @@ inline Topology analyse(const Mesh& mesh) {
 /// Expects a closed, consistently oriented manifold with no unused vertices or degenerate
 /// faces, in `components` pieces (any number when negative).
 inline void expectClosedManifold(const Topology& t, int components = -1) {
-  if (components >= 0) EXPECT_EQ(t.components, components);
+  if (components >= 0) { EXPECT_EQ(t.components, components); }
   EXPECT_EQ(t.boundaryEdges, 0);
   EXPECT_EQ(t.nonManifoldEdges, 0);
   EXPECT_EQ(t.misorientedEdges, 0);

@@ -199,6 +199,18 @@ KeyClipboard copyKeys(const Clip& clip, const std::vector<KeyId>& keys);
 /// `frameOffset` is not finite.
 void pasteKeys(Clip& clip, const KeyClipboard& clipboard, double frameOffset);
 
+/// The nearest key frame after `frame` (by more than kFrameEpsilon) in any channel of the
+/// tracks named in `handles` (every track when empty; names without a track are skipped),
+/// or nullopt when there is none. A non-finite `frame` gives nullopt.
+std::optional<double> nextKeyFrame(const Clip& clip, double frame, const std::vector<std::string>& handles = {});
+
+/// The nearest key frame before `frame` (by more than kFrameEpsilon), as nextKeyFrame.
+std::optional<double> previousKeyFrame(const Clip& clip, double frame, const std::vector<std::string>& handles = {});
+
+/// Whether two clips are exactly the same: name, fps, range, loop and every track's keys
+/// (frames, values bit for bit, quaternion coefficients without sign folding, interpolation).
+bool clipsEqual(const Clip& a, const Clip& b);
+
 /// Throws ProjectError, whose message starts with `where` (e.g. "project 'a.posemls'")
 /// then "clip 'NAME'", unless fps is finite and > 0, start and end are finite with
 /// end >= start, and every key has a finite frame, channels are sorted with distinct
