@@ -14,6 +14,7 @@ add_library(posemls_core STATIC
   src/edge_graph.cpp
   src/pose.cpp
   src/project.cpp
+  src/project_mesh.cpp
   src/rig.cpp
   src/rig_io.cpp
   src/rig_json.cpp
