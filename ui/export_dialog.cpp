@@ -37,12 +37,12 @@ QString bytesText(double bytes) { return QLocale().formattedDataSize(qint64(byte
 
 }  // namespace
 
-ExportDialog::ExportDialog(const Mesh& rest, const Deformer& deformer, const Clip& clip, const QString& suggestedPath,
-                           QWidget* parent)
+ExportDialog::ExportDialog(const Mesh& rest, const Deformer& deformer, std::vector<Clip> clips,
+                           const QString& suggestedPath, QWidget* parent)
     : QDialog(parent),
       rest_(rest),
       deformer_(std::make_shared<const Deformer>(deformer)),
-      clip_(clip),
+      clips_(std::move(clips)),
       task_(new BackgroundTask(this)) {
   setObjectName(QStringLiteral("exportDialog"));
   setWindowTitle(tr("Export glTF"));
@@ -164,9 +164,9 @@ void ExportDialog::updateEstimate() {
   const double base = vertices * (rest_.triangles.empty() ? 12.0 : 24.0) +
                       double(rest_.triangles.size()) * 3.0 * (vertices <= 65535 ? 2.0 : 4.0);
   const double perTarget = vertices * (normals_->isChecked() && !rest_.triangles.empty() ? 24.0 : 12.0);
-  std::size_t frames = 1;
+  std::size_t frames = 0;
   try {
-    frames = bakeFrames(clip_, frameStep_->value()).size();
+    for (const Clip& clip : clips_) frames += bakeFrames(clip, frameStep_->value()).size();
   } catch (const std::exception&) {
   }
   const std::size_t limit = std::size_t(maxTargets_->value());
@@ -215,8 +215,10 @@ void ExportDialog::startExport() {
   setRunning(true);
   // The worker holds its own copies: the dialog may close, the window may pose meanwhile.
   task_->start(
-      [rest = rest_, deformer = deformer_, clip = clip_, file = toPath(target), chosen, report](const ProgressCallback& progress) {
-        *report = exportGltf(rest, *deformer, clip, file, chosen, progress);
+      [rest = rest_, deformer = deformer_, clips = clips_, file = toPath(target), chosen, report](const ProgressCallback& progress) {
+        std::vector<const Clip*> pointers;
+        for (const Clip& clip : clips) pointers.push_back(&clip);
+        *report = exportGltf(rest, *deformer, pointers, file, chosen, progress);
       },
       [this](const QString& error, bool cancelled) { finishExport(error, cancelled); });
 }
@@ -234,8 +236,9 @@ void ExportDialog::finishExport(const QString& error, bool cancelled) {
   }
   report_ = *running_;
   const ExportReport& r = *report_;
-  QString text = tr("Wrote %1: %2 frames, %3 targets, largest error %4 (%5 of the size), %6 in %7 s.")
+  QString text = tr("Wrote %1: %2 animation(s), %3 frames, %4 targets, largest error %5 (%6 of the size), %7 in %8 s.")
                      .arg(QFileInfo(path()).fileName())
+                     .arg(r.animations)
                      .arg(r.frames)
                      .arg(r.targets)
                      .arg(r.maxError, 0, 'g', 3)

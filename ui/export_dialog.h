@@ -31,10 +31,10 @@ class ExportDialog : public QDialog {
   Q_OBJECT
 
  public:
-  /// Exports `clip` of the scene `rest` deformed by `deformer` (copied: the window keeps
-  /// posing while the export runs). `suggestedPath` is used when no earlier choice is
-  /// remembered.
-  ExportDialog(const Mesh& rest, const Deformer& deformer, const Clip& clip, const QString& suggestedPath,
+  /// Exports `clips` (one animation each) of the scene `rest` deformed by `deformer`
+  /// (all copied: the window keeps posing while the export runs). `suggestedPath` is used
+  /// when no earlier choice is remembered.
+  ExportDialog(const Mesh& rest, const Deformer& deformer, std::vector<Clip> clips, const QString& suggestedPath,
                QWidget* parent = nullptr);
   ~ExportDialog() override;
 
@@ -82,7 +82,7 @@ class ExportDialog : public QDialog {
 
   Mesh rest_;
   std::shared_ptr<const Deformer> deformer_;
-  Clip clip_;
+  std::vector<Clip> clips_;
   BackgroundTask* task_;
   std::shared_ptr<ExportReport> running_;  // filled by the worker
   std::optional<ExportReport> report_;

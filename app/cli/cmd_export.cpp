@@ -1,7 +1,7 @@
 // posemls-cli export PROJECT -o OUT.(glb|gltf) [--targets per-frame|compressed] [--max-error E]
 //                    [--frame-step N] [--no-normals] [--handles] [--max-targets N]
 //
-// Bakes the project's active clip and writes it as glTF 2.0 morph-target animation.
+// Bakes every clip of the project and writes them as glTF 2.0 morph-target animation.
 
 #include <chrono>
 #include <cstdio>
@@ -56,13 +56,15 @@ int runExport(Args& args) {
   const Deformer deformer(mesh, project.rig, project.deformation, weightsProgress.callback());
   weightsProgress.done();
   ProgressPrinter exportProgress("export");
-  const ExportReport report = exportGltf(mesh, deformer, project.clip(), outPath, options, exportProgress.callback());
+  std::vector<const Clip*> clips;  // every clip becomes an animation
+  for (const Clip& clip : project.clips) clips.push_back(&clip);
+  const ExportReport report = exportGltf(mesh, deformer, clips, outPath, options, exportProgress.callback());
   exportProgress.done();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   for (const auto& warning : report.warnings) std::cerr << "posemls-cli export: warning: " << warning << "\n";
-  std::printf("exported clip '%s' (%s) -> %s\n", project.clip().name.c_str(), targetEncodingName(options.targets),
-              outPath.c_str());
+  std::printf("exported %zu clip%s as %zu animation%s (%s) -> %s\n", clips.size(), clips.size() == 1 ? "" : "s",
+              report.animations, report.animations == 1 ? "" : "s", targetEncodingName(options.targets), outPath.c_str());
   std::printf("  frames   %zu (every %d)\n", report.frames, report.frameStep);
   std::printf("  targets  %zu (%zu sparse accessors)\n", report.targets, report.sparseAccessors);
   std::printf("  error    %.3g (%.3g of the diagonal; bound %.3g)\n", report.maxError,

@@ -33,7 +33,7 @@ commands:
                                  the deformed mesh at that time
   export PROJECT -o OUT.(glb|gltf) [--targets per-frame|compressed] [--max-error E]
          [--frame-step N] [--no-normals] [--handles] [--max-targets N]
-                                 bake the active clip as glTF 2.0 morph-target animation;
+                                 bake every clip as a glTF 2.0 morph-target animation;
                                  E is a fraction of the bounding-box diagonal (default 1e-3),
                                  N targets at most (default 256; 0: no limit)
 )";

@@ -28,18 +28,32 @@ std::vector<double> bakeFrames(const Clip& clip, int frameStep) {
 
 BakedAnimation bakeClip(const Deformer& deformer, const std::vector<Triangle>& triangles, const Clip& clip,
                         const BakeOptions& options, const ProgressCallback& progress) {
+  return bakeClips(deformer, triangles, {&clip}, options, progress);
+}
+
+BakedAnimation bakeClips(const Deformer& deformer, const std::vector<Triangle>& triangles,
+                         const std::vector<const Clip*>& clips, const BakeOptions& options,
+                         const ProgressCallback& progress) {
   BakedAnimation baked;
-  baked.frames = bakeFrames(clip, options.frameStep);
   baked.vertexCount = deformer.vertexCount();
+  std::vector<const Clip*> clipOfFrame;
+  for (const Clip* clip : clips) {
+    baked.clipStarts.push_back(baked.frames.size());
+    for (double frame : bakeFrames(*clip, options.frameStep)) {
+      baked.frames.push_back(frame);
+      baked.times.push_back((frame - clip->startFrame) / clip->fps);
+      clipOfFrame.push_back(clip);
+    }
+  }
+  baked.clipStarts.push_back(baked.frames.size());
   const std::size_t frameCount = baked.frames.size();
   baked.positions.resize(frameCount * baked.vertexCount);
-  for (double frame : baked.frames) baked.times.push_back((frame - clip.startFrame) / clip.fps);
 
   // Deform frame by frame (each one already runs on every core), then the normals of
   // all frames in parallel: they are serial per frame and independent across frames.
   const double deformShare = options.normals ? 0.7 : 1.0;
   for (std::size_t f = 0; f < frameCount; ++f) {
-    evaluateFrame(deformer, clip, baked.frames[f],
+    evaluateFrame(deformer, *clipOfFrame[f], baked.frames[f],
                   std::span<Eigen::Vector3f>(baked.positions.data() + f * baked.vertexCount, baked.vertexCount));
     if (progress && !progress(deformShare * double(f + 1) / double(frameCount))) throw Cancelled();
   }

@@ -28,10 +28,16 @@ std::string ordinal(int n) {
   return std::to_string(n) + (n % 10 <= 3 ? suffix[n % 10] : "th");
 }
 
-/// The smallest step >= `step` whose bake has at most `limit` frames (0: no limit).
-int stepWithin(const Clip& clip, int step, std::size_t limit) {
+std::size_t framesAt(const std::vector<const Clip*>& clips, int step) {
+  std::size_t frames = 0;
+  for (const Clip* clip : clips) frames += bakeFrames(*clip, step).size();
+  return frames;
+}
+
+/// The smallest step >= `step` whose bake of all `clips` has at most `limit` frames (0: no limit).
+int stepWithin(const std::vector<const Clip*>& clips, int step, std::size_t limit) {
   if (limit == 0) return step;
-  while (bakeFrames(clip, step).size() > limit) ++step;
+  while (framesAt(clips, step) > limit && step < 1000000) ++step;
   return step;
 }
 
@@ -63,9 +69,16 @@ void dropNegligibleDeltas(MorphTargets& targets, TargetEncoding encoding, double
 
 ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& clip, const std::filesystem::path& path,
                         const GltfExportOptions& options, const ProgressCallback& progress) {
+  return exportGltf(rest, deformer, std::vector<const Clip*>{&clip}, path, options, progress);
+}
+
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& allClips,
+                        const std::filesystem::path& path, const GltfExportOptions& options,
+                        const ProgressCallback& progress) {
   const std::string context = "cannot export '" + path.string() + "'";
   if (deformer.vertexCount() != rest.vertexCount())
     throw ExportError(context + ": the deformer was built for another mesh");
+  if (allClips.empty()) throw ExportError(context + ": no clip to export");
   if (options.frameStep < 1) throw ExportError(context + ": the frame step must be at least 1");
   if (!(options.maxError > 0.0) || !std::isfinite(options.maxError))
     throw ExportError(context + ": the error bound must be a positive number, got " + std::to_string(options.maxError));
@@ -73,6 +86,7 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& 
   for (auto& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (extension != ".glb" && extension != ".gltf")
     throw ExportError(context + ": unknown extension '" + path.extension().string() + "' (expected .glb or .gltf)");
+  for (const Clip* clip : allClips) bakeFrames(*clip, options.frameStep);  // a broken range fails before any work
 
   ExportReport report;
   const BoundingBox box = boundingBox(rest.positions);
@@ -81,15 +95,25 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& 
   const bool normals = options.normals && !rest.triangles.empty();
   if (options.normals && rest.triangles.empty())
     report.warnings.push_back("the mesh has no faces: it is written as points, without normals");
-  const bool animated = hasKeys(clip);
-  if (!animated)
-    report.warnings.push_back("clip '" + clip.name + "' has no keys: the file holds the rest pose, without morph targets or animation");
+  std::vector<const Clip*> clips;
+  for (const Clip* clip : allClips) {
+    if (hasKeys(*clip)) {
+      clips.push_back(clip);
+    } else {
+      report.warnings.push_back("clip '" + clip->name + "' has no keys: " +
+                                (allClips.size() == 1 ? "the file holds the rest pose, without morph targets or animation"
+                                                      : "left out"));
+    }
+  }
+  const bool animated = !clips.empty();
+  if (!animated && allClips.size() > 1)
+    report.warnings.push_back("no clip has keys: the file holds the rest pose, without morph targets or animation");
 
   report.frameStep = options.frameStep;
   if (animated && options.targets == TargetEncoding::PerFrame) {
-    report.frameStep = stepWithin(clip, options.frameStep, options.maxTargets);
+    report.frameStep = stepWithin(clips, options.frameStep, options.maxTargets);
     if (report.frameStep != options.frameStep) {
-      report.warnings.push_back("per-frame: " + std::to_string(bakeFrames(clip, options.frameStep).size()) +
+      report.warnings.push_back("per-frame: " + std::to_string(framesAt(clips, options.frameStep)) +
                                 " frames need as many morph targets, more than the limit of " +
                                 std::to_string(options.maxTargets) +
                                 " (three.js and many mobile GPUs fail beyond it); exported every " +
@@ -102,10 +126,8 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& 
   auto start = Clock::now();
   BakedAnimation baked;
   if (animated) {
-    baked = bakeClip(deformer, rest.triangles, clip, {report.frameStep, normals}, stage(progress, 0.0, 0.5));
+    baked = bakeClips(deformer, rest.triangles, clips, {report.frameStep, normals}, stage(progress, 0.0, 0.5));
   } else {
-    baked.frames = {clip.startFrame};
-    baked.times = {0.0};
     baked.vertexCount = rest.vertexCount();
   }
   report.frames = baked.frameCount();
@@ -134,13 +156,22 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& 
 
   detail::GltfScene scene;
   scene.meshName = options.meshName.empty() ? "character" : options.meshName;
-  scene.animationName = clip.name.empty() ? "clip" : clip.name;
   scene.rest = &rest;
   scene.restNormals = &restNormals;  // empty for points
   scene.targets = &targets;
-  for (double t : baked.times) scene.times.push_back(float(t));
-  if (!animated) scene.times.clear();  // the rest pose: static nodes, no animation
-  if (options.handles) scene.handles = detail::bakeHandleNodes(deformer.rig(), clip, baked.frames);
+  const Clip& first = animated ? *clips.front() : *allClips.front();
+  if (options.handles) scene.handleRest = detail::bakeHandleNodes(deformer.rig(), first, {first.startFrame});
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    detail::GltfAnimation animation;
+    animation.name = clips[c]->name.empty() ? "clip " + std::to_string(c) : clips[c]->name;
+    animation.firstFrame = baked.clipStarts[c];
+    const std::vector<double> frames(baked.frames.begin() + std::ptrdiff_t(baked.clipStarts[c]),
+                                     baked.frames.begin() + std::ptrdiff_t(baked.clipStarts[c + 1]));
+    for (std::size_t f = baked.clipStarts[c]; f < baked.clipStarts[c + 1]; ++f) animation.times.push_back(float(baked.times[f]));
+    if (options.handles) animation.handles = detail::bakeHandleNodes(deformer.rig(), *clips[c], frames);
+    scene.animations.push_back(std::move(animation));
+  }
+  report.animations = scene.animations.size();
   const detail::EncodedGltf encoded = detail::encodeGlb(scene);
   report.sparseAccessors = encoded.sparseAccessors;
   report.encodeSeconds = secondsSince(start);

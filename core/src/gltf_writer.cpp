@@ -3,6 +3,7 @@
 #include <tiny_gltf.h>
 
 #include <cstring>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -178,33 +179,40 @@ void addSampler(tinygltf::Animation& animation, int node, const std::string& pat
   animation.channels.push_back(channel);
 }
 
-/// The handles as empty nodes under a "rig" node, with their animation channels.
-void addHandleNodes(tinygltf::Model& model, GltfBuilder& builder, const GltfScene& scene, int timeInput,
-                    tinygltf::Animation& animation) {
+/// The handles as empty nodes under a "rig" node; returns the index of the first one.
+int addHandleNodes(tinygltf::Model& model, const std::vector<HandleNodeTrack>& handles) {
   tinygltf::Node rig;
   rig.name = "rig";
   const int rigIndex = int(model.nodes.size());
   model.nodes.push_back(rig);
-  for (const auto& handle : scene.handles) {
+  model.scenes[0].nodes.push_back(rigIndex);
+  for (const auto& handle : handles) {
     tinygltf::Node node;
     node.name = handle.name;
     node.translation = {handle.translation[0].x(), handle.translation[0].y(), handle.translation[0].z()};
     const auto& q = handle.rotation[0];
     node.rotation = {q.x(), q.y(), q.z(), q.w()};
     node.scale = {handle.scale[0].x(), handle.scale[0].y(), handle.scale[0].z()};
-    const int index = int(model.nodes.size());
-    model.nodes[std::size_t(rigIndex)].children.push_back(index);
+    model.nodes[std::size_t(rigIndex)].children.push_back(int(model.nodes.size()));
     model.nodes.push_back(node);
-    if (timeInput < 0) continue;
+  }
+  return rigIndex + 1;
+}
+
+/// The handle nodes' channels of one animation.
+void addHandleChannels(GltfBuilder& builder, const std::vector<HandleNodeTrack>& handles, int firstNode, int timeInput,
+                       tinygltf::Animation& animation) {
+  for (std::size_t i = 0; i < handles.size(); ++i) {
+    const auto& handle = handles[i];
+    const int node = firstNode + int(i);
     std::vector<float> rotations;
     for (const auto& r : handle.rotation) rotations.insert(rotations.end(), {r.x(), r.y(), r.z(), r.w()});
-    addSampler(animation, index, "translation", timeInput,
+    addSampler(animation, node, "translation", timeInput,
                builder.addFloats({handle.translation.data()->data(), handle.translation.size() * 3}, TINYGLTF_TYPE_VEC3, 3, false));
-    addSampler(animation, index, "rotation", timeInput, builder.addFloats(rotations, TINYGLTF_TYPE_VEC4, 4, false));
-    addSampler(animation, index, "scale", timeInput,
+    addSampler(animation, node, "rotation", timeInput, builder.addFloats(rotations, TINYGLTF_TYPE_VEC4, 4, false));
+    addSampler(animation, node, "scale", timeInput,
                builder.addFloats({handle.scale.data()->data(), handle.scale.size() * 3}, TINYGLTF_TYPE_VEC3, 3, false));
   }
-  model.scenes[0].nodes.push_back(rigIndex);
 }
 
 /// The primitive: rest attributes, indices (triangles) or points, and the targets.
@@ -257,14 +265,22 @@ EncodedGltf encodeGlb(const GltfScene& scene) {
   model.nodes.push_back(node);
   model.scenes[0].nodes.push_back(0);
 
-  // One animation for the clip: the mesh's weights, and the handle nodes when asked.
-  tinygltf::Animation animation;
-  animation.name = scene.animationName;
-  const bool animated = !scene.times.empty() && (targets.targetCount > 0 || !scene.handles.empty());
-  const int timeInput = animated ? builder.addFloats(scene.times, TINYGLTF_TYPE_SCALAR, 1, true) : -1;
-  if (animated && targets.targetCount > 0) addSampler(animation, 0, "weights", timeInput, builder.addFloats(targets.weights, TINYGLTF_TYPE_SCALAR, 1, false));
-  if (!scene.handles.empty()) addHandleNodes(model, builder, scene, timeInput, animation);
-  if (!animation.channels.empty()) model.animations.push_back(std::move(animation));
+  // One animation per clip: the mesh's weights, and the handle nodes when asked.
+  const int firstHandleNode = scene.handleRest.empty() ? -1 : addHandleNodes(model, scene.handleRest);
+  for (const GltfAnimation& clip : scene.animations) {
+    if (clip.times.empty()) continue;
+    tinygltf::Animation animation;
+    animation.name = clip.name;
+    const int timeInput = builder.addFloats(clip.times, TINYGLTF_TYPE_SCALAR, 1, true);
+    if (targets.targetCount > 0) {
+      const std::size_t k = targets.targetCount;
+      addSampler(animation, 0, "weights", timeInput,
+                 builder.addFloats(std::span<const float>(targets.weights).subspan(clip.firstFrame * k, clip.times.size() * k),
+                                   TINYGLTF_TYPE_SCALAR, 1, false));
+    }
+    if (firstHandleNode >= 0 && !clip.handles.empty()) addHandleChannels(builder, clip.handles, firstHandleNode, timeInput, animation);
+    if (!animation.channels.empty()) model.animations.push_back(std::move(animation));
+  }
 
   std::ostringstream stream;
   tinygltf::TinyGLTF writer;
@@ -295,6 +311,20 @@ std::string uriEncode(const std::string& name) {
   return out;
 }
 
+/// The uri of the first buffer of the .gltf at `path`, or "" (no file, not JSON, no uri).
+std::string bufferUriOf(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream text;
+  text << in.rdbuf();
+  const auto json = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  if (!json.is_object() || !json.contains("buffers") || !json["buffers"].is_array() || json["buffers"].empty())
+    return {};
+  const auto& buffer = json["buffers"][0];
+  return buffer.is_object() && buffer.contains("uri") && buffer["uri"].is_string() ? buffer["uri"].get<std::string>()
+                                                                                   : std::string();
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const std::filesystem::path& path) {
@@ -310,8 +340,16 @@ std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const 
     // GLB: a 12-byte header, the JSON chunk, then the BIN chunk (each: length, type, data).
     const std::size_t jsonLength = readUint32(glb, 12);
     auto json = nlohmann::json::parse(glb.substr(20, jsonLength));
-    std::filesystem::path binPath = path;
-    binPath.replace_extension(".bin");
+    // The .gltf is the commit point: the new buffer never overwrites the one the current
+    // .gltf at `path` uses, or a failure (or a kill) between the two writes would leave
+    // the old JSON over a new buffer. So the buffer alternates between "<stem>.bin" and
+    // "<stem>.1.bin", and the one the old JSON used is removed once the new JSON is in.
+    std::filesystem::path primary = path, alternate = path;
+    primary.replace_extension(".bin");
+    alternate.replace_extension(".1.bin");
+    const std::string inUse = bufferUriOf(path);
+    const bool primaryInUse = inUse == uriEncode(primary.filename().string());
+    const std::filesystem::path binPath = primaryInUse ? alternate : primary;
     std::vector<std::filesystem::path> files;
     if (json.contains("buffers")) {
       const std::size_t binAt = 20 + jsonLength;
@@ -320,8 +358,19 @@ std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const 
       writeFileAtomically(binPath, std::string_view(glb).substr(binAt + 8, binLength));
       files.push_back(binPath);
     }
-    writeFileAtomically(path, json.dump(1));
+    try {
+      writeFileAtomically(path, json.dump(1));
+    } catch (const Error&) {
+      std::error_code ignored;  // the new buffer is no one's: the old JSON uses the other name
+      if (!files.empty()) std::filesystem::remove(binPath, ignored);
+      throw;
+    }
     files.insert(files.begin(), path);
+    const std::filesystem::path old = primaryInUse ? primary : alternate;
+    if (old != binPath && (primaryInUse || inUse == uriEncode(alternate.filename().string()))) {
+      std::error_code ignored;  // a stale buffer left behind is harmless
+      std::filesystem::remove(old, ignored);
+    }
     return files;
   } catch (const ExportError&) {
     throw;

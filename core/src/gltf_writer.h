@@ -20,15 +20,23 @@ struct HandleNodeTrack {
   std::vector<Eigen::Vector3f> scale;
 };
 
+/// One clip's animation: its keyframe times, its rows of the targets' weights, and its
+/// handle nodes' transforms.
+struct GltfAnimation {
+  std::string name;
+  std::vector<float> times;              ///< seconds, increasing, one per baked frame of the clip
+  std::size_t firstFrame = 0;            ///< the row of targets->weights of times[0]
+  std::vector<HandleNodeTrack> handles;  ///< one per handle node (each one sample per time); empty: none
+};
+
 /// Everything one export file holds.
 struct GltfScene {
   std::string meshName;
-  std::string animationName;
   const Mesh* rest = nullptr;
   const std::vector<Eigen::Vector3f>* restNormals = nullptr;  ///< unit; nullptr or empty: none (points)
   const MorphTargets* targets = nullptr;                      ///< may hold no target
-  std::vector<float> times;                                   ///< seconds, increasing, one per baked frame
-  std::vector<HandleNodeTrack> handles;                       ///< empty: no handle nodes
+  std::vector<HandleNodeTrack> handleRest;   ///< the handle nodes (one sample each: their initial transform); empty: none
+  std::vector<GltfAnimation> animations;     ///< one per clip; empty: a still scene
 };
 
 struct EncodedGltf {
@@ -41,7 +49,9 @@ struct EncodedGltf {
 EncodedGltf encodeGlb(const GltfScene& scene);
 
 /// Writes `glb` to `path`: as is for .glb; for .gltf, its JSON with the buffer's uri set
-/// to "<stem>.bin" and the binary chunk in that file beside it (written first). Each file
+/// to "<stem>.bin" and the binary chunk in that file beside it (written first), or to
+/// "<stem>.1.bin" when the .gltf already at `path` uses "<stem>.bin" (then removed once
+/// the new .gltf is in), so that the previous export survives any failure. Each file
 /// atomically. Returns the files written. Throws ExportError naming the file.
 std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const std::filesystem::path& path);
 

@@ -120,6 +120,46 @@ TEST(GltfExport, TighterBoundsNeedMoreTargets) {
   EXPECT_GT(previous, 1u);
 }
 
+TEST(GltfExport, EveryClipIsAnAnimationOverOneSetOfTargets) {
+  const Scene& s = figureScene();
+  Clip wave = test::swingClip(s.rig, 21, 14);
+  wave.name = "wave";
+  Clip walk = test::swingClip(s.rig, 31, 15);
+  walk.name = "walk";
+  walk.startFrame = 100;  // times restart at 0 for each clip
+  walk.endFrame = 130;
+  for (auto& [name, track] : walk.tracks)
+    for (auto& key : track.rotation) key.frame += 100;
+  Clip idle;
+  idle.name = "idle";  // no keys: left out
+  const auto dir = test::scratchDir("gltf_clips");
+  for (TargetEncoding encoding : {TargetEncoding::Compressed, TargetEncoding::PerFrame}) {
+    GltfExportOptions options;
+    options.targets = encoding;
+    const auto file = dir / (std::string(targetEncodingName(encoding)) + ".glb");
+    const auto report = exportGltf(s.mesh, *s.deformer, {&wave, &walk, &idle}, file, options);
+    EXPECT_EQ(report.animations, 2u);
+    EXPECT_EQ(report.frames, 21u + 31u);
+    if (encoding == TargetEncoding::PerFrame) { EXPECT_EQ(report.targets, 52u); }
+    ASSERT_EQ(report.warnings.size(), 1u);
+    EXPECT_NE(report.warnings[0].find("'idle' has no keys: left out"), std::string::npos) << report.warnings[0];
+    EXPECT_VALID_GLTF(file);
+    const auto model = test::loadGltfModel(file);
+    ASSERT_EQ(model.animations.size(), 2u);
+    EXPECT_EQ(model.animations[0].name, "wave");
+    EXPECT_EQ(model.animations[1].name, "walk");
+    // Play the second animation as a viewer would: its own sampler, times from 0.
+    auto playback = test::loadMorphPlayback(model);
+    const auto& sampler = model.animations[1].samplers.at(0);
+    playback.times = test::readFloats(model, sampler.input);
+    playback.weights = test::readFloats(model, sampler.output);
+    EXPECT_FLOAT_EQ(playback.times.front(), 0.0f);
+    std::vector<Eigen::Vector3f> expected(s.mesh.vertexCount());
+    evaluateFrame(*s.deformer, walk, 112.0, expected);
+    EXPECT_LE(test::maxDistance(playback.positionsAt(12.0 / 30.0), expected), report.errorBound * 1.001 + 1e-6 * s.diagonal);
+  }
+}
+
 TEST(GltfExport, GltfWithBinaryBesideItMatchesTheGlb) {
   const Scene& s = figureScene();
   const Clip clip = test::swingClip(s.rig, 21, 6);

@@ -63,7 +63,7 @@ TEST(ExportDialog, ExportsAValidFileThatPlaysBackTheClip) {
   const Scene& s = scene();
   const Clip clip = test::swingClip(s.rig, 31, 21);
   const auto file = test::scratchDir("gui_export_dialog") / "figure.glb";
-  ExportDialog dialog(s.mesh, *s.deformer, clip, toQString(file));
+  ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(file));
   dialog.setPath(toQString(file));
   GltfExportOptions options;
   options.handles = true;
@@ -91,7 +91,7 @@ TEST(ExportDialog, CancelStopsALongBakeAndWritesNothing) {
   const Scene& s = scene();
   const Clip clip = test::swingClip(s.rig, 3000, 22);  // long enough to still run when cancelled
   const auto file = test::scratchDir("gui_export_cancel") / "long.glb";
-  ExportDialog dialog(s.mesh, *s.deformer, clip, toQString(file));
+  ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(file));
   dialog.setPath(toQString(file));
   QSignalSpy failed(&dialog, &ExportDialog::exportFailed);
   QSignalSpy progressed(dialog.progressBar(), &QProgressBar::valueChanged);
@@ -114,7 +114,7 @@ TEST(ExportDialog, FailuresAreReportedWithCoresMessage) {
   const Scene& s = scene();
   const Clip clip = test::swingClip(s.rig, 5, 23);
   const auto dir = test::scratchDir("gui_export_failure");
-  ExportDialog dialog(s.mesh, *s.deformer, clip, toQString(dir / "x.fbx"));
+  ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(dir / "x.fbx"));
   dialog.setPath(toQString(dir / "x.fbx"));
   dialog.startExport();
   waitForExport(dialog);
@@ -126,7 +126,7 @@ TEST(ExportDialog, RemembersTheLastChoices) {
   const Clip clip = test::swingClip(s.rig, 9, 24);
   const auto dir = test::scratchDir("gui_export_settings");
   {
-    ExportDialog dialog(s.mesh, *s.deformer, clip, toQString(dir / "first.gltf"));
+    ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(dir / "first.gltf"));
     dialog.setPath(toQString(dir / "first.gltf"));
     GltfExportOptions options;
     options.targets = TargetEncoding::PerFrame;
@@ -139,7 +139,7 @@ TEST(ExportDialog, RemembersTheLastChoices) {
     waitForExport(dialog);
     ASSERT_TRUE(dialog.lastReport()) << dialog.lastError().toStdString();
   }
-  ExportDialog again(s.mesh, *s.deformer, clip, toQString(dir / "second.glb"));
+  ExportDialog again(s.mesh, *s.deformer, {clip}, toQString(dir / "second.glb"));
   const GltfExportOptions remembered = again.options();
   EXPECT_EQ(remembered.targets, TargetEncoding::PerFrame);
   EXPECT_EQ(remembered.frameStep, 2);

@@ -18,10 +18,11 @@ struct BakeOptions {
   bool normals = true;   ///< also compute the deformed vertex normals (area weighted, unit length)
 };
 
-/// A clip baked at a list of frames.
+/// One or more clips baked at lists of frames, one clip after the other.
 struct BakedAnimation {
-  std::vector<double> frames;  ///< clip frames, increasing
+  std::vector<double> frames;  ///< clip frames, increasing within each clip
   std::vector<double> times;   ///< seconds from the clip's start, (frame - startFrame) / fps
+  std::vector<std::size_t> clipStarts;  ///< clip c's frames are [clipStarts[c], clipStarts[c + 1])
   std::size_t vertexCount = 0;
   std::vector<Eigen::Vector3f> positions;  ///< frames.size() x #V, frame-major
   std::vector<Eigen::Vector3f> normals;    ///< the same shape, or empty without normals
@@ -45,5 +46,10 @@ std::vector<double> bakeFrames(const Clip& clip, int frameStep);
 /// Cancelled when `progress` returns false.
 BakedAnimation bakeClip(const Deformer& deformer, const std::vector<Triangle>& triangles,
                         const Clip& clip, const BakeOptions& options = {}, const ProgressCallback& progress = {});
+
+/// Several clips baked one after the other (see BakedAnimation::clipStarts), as bakeClip.
+BakedAnimation bakeClips(const Deformer& deformer, const std::vector<Triangle>& triangles,
+                         const std::vector<const Clip*>& clips, const BakeOptions& options = {},
+                         const ProgressCallback& progress = {});
 
 }  // namespace posemls

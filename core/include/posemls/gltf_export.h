@@ -30,7 +30,8 @@ struct GltfExportOptions {
 /// What an export wrote, for the user.
 struct ExportReport {
   std::vector<std::filesystem::path> files;  ///< the .glb, or the .gltf then its .bin
-  std::size_t frames = 0;       ///< baked frames
+  std::size_t frames = 0;       ///< baked frames, all clips together
+  std::size_t animations = 0;   ///< clips written as animations (clips without keys are left out)
   int frameStep = 1;            ///< the step used (raised from the option to fit the target limit)
   std::size_t targets = 0;      ///< morph targets written
   std::size_t sparseAccessors = 0;  ///< target accessors stored sparsely
@@ -42,11 +43,19 @@ struct ExportReport {
   std::vector<std::string> warnings;  ///< limits hit, parts left out; each a sentence
 };
 
-/// Bakes `clip` with `deformer` (built on `rest`), encodes the frames as morph targets and
-/// writes `path` (.glb or .gltf + .bin, by extension) atomically. A clip without keys
-/// writes the rest mesh without targets or animation (with a warning); a mesh without
-/// triangles is written as points without normals. Throws ExportError naming the file
-/// (bad extension or options, a write failure), Cancelled when `progress` returns false.
+/// Bakes `clips` with `deformer` (built on `rest`), encodes all their frames as one set of
+/// morph targets (compressed: one basis for every clip; per-frame: a target per frame of
+/// each clip, the limit counting them all) and writes `path` (.glb or .gltf + .bin, by
+/// extension) atomically, with one animation per clip. A clip without keys is left out
+/// (with a warning); if no clip has keys the file holds the rest mesh without targets or
+/// animation. A mesh without triangles is written as points without normals. Throws
+/// ExportError naming the file (bad extension or options, no clip, a write failure),
+/// Cancelled when `progress` returns false.
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& clips,
+                        const std::filesystem::path& path, const GltfExportOptions& options = {},
+                        const ProgressCallback& progress = {});
+
+/// One clip: exportGltf(rest, deformer, {&clip}, path, options, progress).
 ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& clip, const std::filesystem::path& path,
                         const GltfExportOptions& options = {}, const ProgressCallback& progress = {});
 
