@@ -1,5 +1,9 @@
+// The document's files: opening projects and meshes, importing a mesh, saving.
+// Scene editing is in document_edit.cpp.
+
 #include "document.h"
 
+#include <QDir>
 #include <QFileInfo>
 #include <QStringList>
 #include <utility>
@@ -8,6 +12,8 @@
 #include "posemls/errors.h"
 #include "posemls/figure.h"
 #include "posemls/mesh_io.h"
+#include "posemls/rig_ops.h"
+#include "weights_job.h"
 
 namespace posemls::ui {
 
@@ -19,9 +25,26 @@ QString meshExtensionList(const QString& prefix, const QString& separator) {
   return list.join(separator);
 }
 
+/// A new project with an empty rig and one empty clip, as core's newProject makes.
+std::unique_ptr<Project> emptyProject() {
+  auto project = std::make_unique<Project>();
+  project->clips.push_back(Clip{});
+  project->clips.back().name = "action";
+  return project;
+}
+
 }  // namespace
 
-Document::Document(QObject* parent) : QObject(parent) {}
+Document::Document(QObject* parent)
+    : QObject(parent),
+      project_(emptyProject()),
+      weightsJob_(new WeightsJob([this](std::shared_ptr<Deformer> deformer) { acceptDeformer(std::move(deformer)); },
+                                 [this](const QString& message, bool cancelled) { weightsFailed(message, cancelled); },
+                                 this)) {
+  connect(weightsJob_, &WeightsJob::progress, this, &Document::weightsProgress);
+}
+
+Document::~Document() = default;
 
 Document::FileKind Document::fileKind(const QString& path) {
   const QString suffix = QLatin1Char('.') + QFileInfo(path).suffix().toLower();
@@ -36,6 +59,8 @@ QString Document::openFileFilter() {
   return tr("Projects and meshes (*.posemls %1);;Projects (*.posemls);;Meshes (%1);;All files (*)")
       .arg(meshExtensionList("*", " "));
 }
+
+QString Document::meshFileFilter() { return tr("Meshes (%1);;All files (*)").arg(meshExtensionList("*", " ")); }
 
 void Document::open(const QString& path) {
   switch (fileKind(path)) {
@@ -52,39 +77,122 @@ void Document::openMesh(const QString& path) {
   setMesh(std::move(mesh), QFileInfo(path).absoluteFilePath(), QFileInfo(path).fileName());
 }
 
-void Document::openProject(const QString& path) {
+void Document::openProject(const QString& path) { openLoadedProject(loadProject(toPath(path)), path); }
+
+void Document::openLoadedProject(Project loaded, const QString& path, bool acceptChangedMesh, bool modified) {
   // Everything is read and checked before the document changes: a bad file leaves it as it was.
-  auto project = std::make_unique<Project>(loadProject(toPath(path)));
-  Mesh mesh = loadProjectMesh(*project, toPath(path));
-  auto deformer = std::make_unique<Deformer>(mesh, project->rig, project->deformation);
-  std::vector<Eigen::Vector3f> posed(mesh.vertexCount());
-  evaluateFrame(*deformer, project->clip(), project->currentFrame, posed);
-  setMesh(std::move(mesh), QFileInfo(path).absoluteFilePath(), QFileInfo(path).fileName());
-  project_ = std::move(project);
-  deformer_ = std::move(deformer);
-  setDisplayedPositions(posed);
+  auto project = std::make_unique<Project>(std::move(loaded));
+  Mesh mesh = loadProjectMesh(*project, toPath(path), acceptChangedMesh);
+  std::shared_ptr<Deformer> deformer;
+  if (!project->rig.handles.empty()) deformer = std::make_shared<Deformer>(mesh, project->rig, project->deformation);
+  QString meshPath;
+  if (!project->mesh.builtinFigure) {
+    const QString stored = toQString(std::filesystem::path(project->mesh.path));
+    meshPath = QFileInfo(stored).isAbsolute() ? stored : QFileInfo(path).absoluteDir().absoluteFilePath(stored);
+  }
+  install(std::move(mesh), std::move(project), std::move(deformer), QFileInfo(path).absoluteFilePath(),
+          QDir::cleanPath(meshPath), QFileInfo(path).fileName());
+  if (modified) undoStack_.resetClean();
 }
 
 void Document::openFigure() {
   // Made once per process: it is the same every time, and takes a while to polygonise.
   static const Mesh figure = makeFigure();
-  setMesh(figure, QString(), tr("figure"));
+  auto project = emptyProject();
+  project->mesh.builtinFigure = true;
+  project->mesh.figureResolution = FigureOptions{}.resolution;
+  install(figure, std::move(project), nullptr, QString(), QString(), tr("figure"));
 }
 
-void Document::setMesh(Mesh mesh, const QString& path, const QString& displayName) {
-  project_.reset();  // a bare mesh; openProject() sets its project after this
-  deformer_.reset();
+void Document::setMesh(Mesh mesh, const QString& meshPath, const QString& displayName) {
+  install(std::move(mesh), emptyProject(), nullptr, QString(), meshPath, displayName);
+}
+
+void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_ptr<Deformer> deformer,
+                       const QString& filePath, const QString& meshPath, const QString& displayName) {
+  weightsJob_->cancel();
   rest_ = std::move(mesh);
-  positions_ = rest_.positions;
-  computeVertexNormals(positions_, rest_.triangles, normals_);
+  grid_.reset();
+  project_ = std::move(project);
+  deformer_ = std::move(deformer);
+  deformerCurrent_ = deformer_ != nullptr;
+  deformerKey_ = deformer_ ? weightsKey() : std::string();
+  requestedKey_.clear();
+  pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
+  selection_.clear();
+  editingRig_ = false;
+  meshPath_ = meshPath;
   displayName_ = displayName;
   undoStack_.clear();
   undoStack_.setClean();
-  const bool pathChanged = path != filePath_;
-  filePath_ = path;
+  const bool pathChanged = filePath != filePath_;
+  filePath_ = filePath;
+  positions_ = rest_.positions;
+  updateDisplay();
   emit meshChanged();
+  emit rigChanged();
+  emit poseChanged();
+  emit optionsChanged();
+  emit clipChanged();
+  emit selectionChanged();
+  emit editingRigChanged(false);
+  emit currentFrameChanged(project_->currentFrame);
   if (pathChanged) emit filePathChanged(filePath_);
 }
+
+void Document::importMesh(const QString& path) {
+  Mesh mesh = loadMesh(toPath(path));
+  rest_ = std::move(mesh);
+  grid_.reset();
+  meshPath_ = QFileInfo(path).absoluteFilePath();
+  project_->mesh = MeshSource{};
+  if (filePath_.isEmpty()) displayName_ = QFileInfo(path).fileName();
+  deformer_.reset();
+  deformerCurrent_ = false;
+  deformerKey_.clear();
+  requestedKey_.clear();
+  undoStack_.clear();
+  undoStack_.resetClean();  // modified until saved
+  positions_ = rest_.positions;
+  updateDisplay();
+  emit meshChanged();
+  requestWeights();
+}
+
+void Document::save() {
+  if (filePath_.isEmpty()) throw ProjectError("the project has no file yet: use Save As");
+  writeProject(filePath_);
+}
+
+void Document::saveAs(const QString& path) {
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  writeProject(absolute);
+  const bool changed = absolute != filePath_;
+  filePath_ = absolute;
+  displayName_ = QFileInfo(absolute).fileName();
+  if (changed) emit filePathChanged(filePath_);
+}
+
+void Document::writeProject(const QString& path) {
+  Project project = *project_;
+  if (!project.mesh.builtinFigure) {
+    if (meshPath_.isEmpty()) {
+      throw ProjectError("cannot save '" + path.toStdString() +
+                         "': the mesh was made in code and has no file (import a mesh file first)");
+    }
+    const auto folder = std::filesystem::absolute(toPath(path)).parent_path();
+    const auto mesh = std::filesystem::absolute(toPath(meshPath_));
+    project.mesh.path = mesh.lexically_relative(folder).generic_string();
+    if (project.mesh.path.empty()) project.mesh.path = mesh.generic_string();
+    project.mesh.contentHash = fileContentHash(mesh);
+    project.mesh.vertexCount = rest_.vertexCount();
+  }
+  saveProject(project, toPath(path));  // throws ProjectError naming the file; atomic
+  project_->mesh = project.mesh;
+  undoStack_.setClean();
+}
+
+void Document::setViewSettings(const ViewSettings& view) { project_->view = view; }
 
 void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions) {
   if (positions.size() != rest_.positions.size()) {
@@ -94,6 +202,11 @@ void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positio
   positions_ = positions;
   computeVertexNormals(positions_, rest_.triangles, normals_);
   emit positionsChanged();
+}
+
+const TriangleGrid& Document::restGrid() const {
+  if (!grid_) grid_ = std::make_unique<TriangleGrid>(rest_);
+  return *grid_;
 }
 
 }  // namespace posemls::ui

@@ -24,9 +24,15 @@
 #include <exception>
 
 #include "document.h"
-#include "posemls/errors.h"
+#include "eigen_qt.h"
+#include "outliner_dock.h"
+#include "pose_actions.h"
+#include "properties_dock.h"
+#include "recent_files.h"
+#include "rig_actions.h"
 #include "screenshot.h"
 #include "viewport.h"
+#include "weights_status.h"
 
 namespace posemls::ui {
 
@@ -34,7 +40,6 @@ namespace {
 
 const QString kGeometryKey = QStringLiteral("mainWindow/geometry");
 const QString kStateKey = QStringLiteral("mainWindow/state");
-const QString kRecentFilesKey = QStringLiteral("recentFiles");
 const QString kWireframeKey = QStringLiteral("view/wireframe");
 const QString kLastFolderKey = QStringLiteral("lastFolder");
 
@@ -46,15 +51,41 @@ MainWindow::MainWindow(QWidget* parent)
   setCentralWidget(viewport_);
   setAcceptDrops(true);
   reportError_ = [this](const QString& title, const QString& message) { QMessageBox::critical(this, title, message); };
+  projectActions_ = new ProjectActions(*document_, *viewport_, this, forwardingReporter(), this);
+  poseActions_ = new PoseActions(*document_, viewport_->poseTool(), forwardingReporter(), this);
+  rigActions_ = new RigActions(*document_, viewport_->rigTool(), this, forwardingReporter(), this);
+  connect(projectActions_, &ProjectActions::saved, this, [this](const QString& path) {
+    addRecentFile(path);
+    updateTitle();
+  });
 
   createActions();
   createMenus();
   createToolBar();
   createStatusBar();
+  createDocks();
+  animation_ = new AnimationController(*this, *document_, forwardingReporter());
+  meshProblemQuestion_ = meshProblemDialog(this);
+  recoveryQuestion_ = [this](const RecoveryCandidate& candidate) {
+    const QString what = candidate.originalPath.isEmpty() ? tr("an unsaved project")
+                                                          : QDir::toNativeSeparators(candidate.originalPath);
+    return QMessageBox::question(this, tr("Recover"),
+                                 tr("PoseMLS did not close properly. Recover the changes to %1, autosaved %2?")
+                                     .arg(what, QLocale().toString(candidate.savedAt.toLocalTime(), QLocale::ShortFormat))) ==
+           QMessageBox::Yes;
+  };
 
   connect(document_, &Document::meshChanged, this, &MainWindow::updateMeshStatus);
   connect(document_, &Document::meshChanged, this, &MainWindow::updateTitle);
+  connect(document_, &Document::filePathChanged, this, &MainWindow::updateTitle);
   connect(document_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
+  connect(document_, &Document::deformed, this, &MainWindow::showDeformTime);
+  connect(document_, &Document::errorOccurred, this, [this](const QString& message) { reportError(tr("Error"), message); });
+  connect(viewport_, &Viewport::errorOccurred, this, [this](const QString& message) { reportError(tr("Cannot edit"), message); });
+  connect(viewport_, &Viewport::statusMessage, this, [this](const QString& text) {
+    if (text.isEmpty()) statusBar()->clearMessage();
+    else statusBar()->showMessage(text);
+  });
   connect(viewport_, &Viewport::renderingFailed, this,
           [this](const QString& message) { reportError(tr("Cannot draw the view"), message); });
 
@@ -67,10 +98,28 @@ MainWindow::~MainWindow() = default;
 
 void MainWindow::setErrorReporter(ErrorReporter reporter) { reportError_ = std::move(reporter); }
 
+void MainWindow::setSaveQuestion(ProjectActions::SaveQuestion question) { projectActions_->setSaveQuestion(std::move(question)); }
+
+ErrorReporter MainWindow::forwardingReporter() {
+  return [this](const QString& title, const QString& message) { reportError(title, message); };
+}
+
+void MainWindow::createDocks() {
+  outliner_ = new OutlinerDock(
+      *document_, [this](int index, int parent) { rigActions_->reparent(index, parent); }, forwardingReporter(), this);
+  properties_ = new PropertiesDock(*document_, forwardingReporter(), this);
+  addDockWidget(Qt::LeftDockWidgetArea, outliner_);
+  addDockWidget(Qt::RightDockWidgetArea, properties_);
+  QMenu* view = viewMenu_;
+  view->addSeparator();
+  view->addAction(outliner_->toggleViewAction());
+  view->addAction(properties_->toggleViewAction());
+}
+
 void MainWindow::createActions() {
-  openAction_ = new QAction(style()->standardIcon(QStyle::SP_DialogOpenButton), tr("&Open Mesh..."), this);
+  openAction_ = new QAction(style()->standardIcon(QStyle::SP_DialogOpenButton), tr("&Open..."), this);
   openAction_->setShortcut(QKeySequence::Open);
-  openAction_->setStatusTip(tr("Open a mesh (OBJ, PLY, OFF, STL, glTF, GLB)"));
+  openAction_->setStatusTip(tr("Open a project (.posemls) or a mesh (OBJ, PLY, OFF, STL, glTF, GLB)"));
   connect(openAction_, &QAction::triggered, this, &MainWindow::chooseFileToOpen);
 
   openFigureAction_ = new QAction(tr("Open Example &Figure"), this);
@@ -98,6 +147,23 @@ void MainWindow::createActions() {
   frameAllAction_->setShortcut(QKeySequence(Qt::Key_Home));
   frameAllAction_->setStatusTip(tr("Aim the camera at the whole mesh"));
   connect(frameAllAction_, &QAction::triggered, viewport_, &Viewport::frameAll);
+  frameSelectedAction_ = new QAction(tr("Frame &Selected"), this);
+  frameSelectedAction_->setShortcut(QKeySequence(Qt::Key_F));
+  frameSelectedAction_->setStatusTip(tr("Aim the camera at the selected handles"));
+  connect(frameSelectedAction_, &QAction::triggered, viewport_, &Viewport::frameSelected);
+
+  handlesAction_ = new QAction(tr("Show &Handles"), this);
+  handlesAction_->setCheckable(true);
+  handlesAction_->setChecked(true);
+  handlesAction_->setShortcut(QKeySequence(tr("Shift+H")));
+  connect(handlesAction_, &QAction::toggled, viewport_, &Viewport::setHandlesVisible);
+  connect(viewport_, &Viewport::handlesVisibleChanged, handlesAction_, &QAction::setChecked);
+  influenceAction_ = new QAction(tr("&Influence"), this);
+  influenceAction_->setCheckable(true);
+  influenceAction_->setShortcut(QKeySequence(tr("Ctrl+Shift+I")));
+  influenceAction_->setStatusTip(tr("Colour the mesh by the selected handle's weight"));
+  connect(influenceAction_, &QAction::toggled, viewport_, &Viewport::setInfluenceVisible);
+  connect(viewport_, &Viewport::influenceVisibleChanged, influenceAction_, &QAction::setChecked);
 
   wireframeAction_ = new QAction(tr("&Wireframe"), this);
   wireframeAction_->setCheckable(true);
@@ -128,7 +194,13 @@ void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(openAction_);
   recentMenu_ = file->addMenu(tr("Open &Recent"));
+  recent_ = new RecentFiles(recentMenu_, this);
+  connect(recent_, &RecentFiles::openRequested, this, &MainWindow::openFile);
   file->addAction(openFigureAction_);
+  file->addAction(projectActions_->importAction());
+  file->addSeparator();
+  file->addAction(projectActions_->saveAction());
+  file->addAction(projectActions_->saveAsAction());
   file->addSeparator();
   file->addAction(exportImageAction_);
   file->addSeparator();
@@ -147,8 +219,12 @@ void MainWindow::createMenus() {
   }
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
+  viewMenu_ = view;
   view->addAction(frameAllAction_);
+  view->addAction(frameSelectedAction_);
   view->addAction(wireframeAction_);
+  view->addAction(handlesAction_);
+  view->addAction(influenceAction_);
   view->addSeparator();
   view->addAction(frontViewAction_);
   view->addAction(sideViewAction_);
@@ -170,6 +246,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 
 void MainWindow::createToolBar() {
   QToolBar* bar = addToolBar(tr("Main"));
+  toolBar_ = bar;
   bar->setObjectName(QStringLiteral("mainToolBar"));  // for saveState
   bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   bar->addAction(openAction_);
@@ -183,6 +260,9 @@ void MainWindow::createToolBar() {
   bar->addAction(frontViewAction_);
   bar->addAction(sideViewAction_);
   bar->addAction(threeQuarterViewAction_);
+  poseActions_->populate(poseMenu_, bar);
+  rigActions_->populate(rigMenu_, bar);
+  viewport_->addAction(rigActions_->editAction());  // Tab in the view only
 }
 
 void MainWindow::createStatusBar() {
@@ -194,6 +274,8 @@ void MainWindow::createStatusBar() {
     label->setContentsMargins(10, 0, 10, 0);
     statusBar()->addPermanentWidget(label);
   }
+  weightsStatus_ = new WeightsStatus(*document_, this);
+  statusBar()->addPermanentWidget(weightsStatus_);
   showDeformTime(-1.0);
 }
 
@@ -201,35 +283,28 @@ void MainWindow::readSettings() {
   QSettings settings;
   if (!restoreGeometry(settings.value(kGeometryKey).toByteArray())) resize(1280, 860);
   restoreState(settings.value(kStateKey).toByteArray());
-  recentFiles_ = settings.value(kRecentFilesKey).toStringList();
-  while (recentFiles_.size() > kMaxRecentFiles) recentFiles_.removeLast();
   wireframeAction_->setChecked(settings.value(kWireframeKey, false).toBool());
-  rebuildRecentMenu();
 }
 
 void MainWindow::writeSettings() const {
   QSettings settings;
   settings.setValue(kGeometryKey, saveGeometry());
   settings.setValue(kStateKey, saveState());
-  settings.setValue(kRecentFilesKey, recentFiles_);
   settings.setValue(kWireframeKey, wireframeAction_->isChecked());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!projectActions_->maybeSave()) {
+    event->ignore();
+    return;
+  }
   writeSettings();
+  animation_->endSession();  // a clean exit leaves no recovery file
   event->accept();
 }
 
 bool MainWindow::guarded(const QString& title, const std::function<void()>& action) {
-  try {
-    action();
-    return true;
-  } catch (const posemls::Error& e) {
-    reportError(title, QString::fromStdString(e.what()));
-  } catch (const std::exception& e) {
-    reportError(title, tr("Unexpected error: %1").arg(QString::fromStdString(e.what())));
-  }
-  return false;
+  return runGuarded(forwardingReporter(), title, action);
 }
 
 void MainWindow::reportError(const QString& title, const QString& message) {
@@ -238,6 +313,7 @@ void MainWindow::reportError(const QString& title, const QString& message) {
 }
 
 void MainWindow::openStartupFile(const QString& path) {
+  if (animation_->offerRecovery(recoveryQuestion_)) return;
   if (!path.isEmpty() && openFile(path)) return;
   // The bundled example project when it is there (a source checkout), else the bare figure.
   const QString example = QStringLiteral(POSEMLS_EXAMPLE_PROJECT);
@@ -246,22 +322,34 @@ void MainWindow::openStartupFile(const QString& path) {
 }
 
 bool MainWindow::openFile(const QString& path) {
-  if (!guarded(tr("Cannot open file"), [&] { document_->open(path); })) {
+  if (!projectActions_->maybeSave()) return false;
+  bool cancelled = false;
+  const auto open = [&] {
+    if (Document::fileKind(path) != Document::FileKind::Project) return document_->open(path);
+    // A project whose mesh went missing or changed: explain, and let the user locate it.
+    Project project = loadProject(toPath(path));
+    bool acceptChanged = false, modified = false;
+    cancelled = !resolveProjectMesh(project, path, meshProblemQuestion_, acceptChanged, modified);
+    if (!cancelled) document_->openLoadedProject(std::move(project), path, acceptChanged, modified);
+  };
+  if (!guarded(tr("Cannot open file"), open) || cancelled) {
     if (!QFileInfo::exists(path)) removeRecentFile(path);
     return false;
   }
-  addRecentFile(document_->filePath());
+  if (!document_->filePath().isEmpty()) viewport_->applyViewSettings(document_->project()->view);
+  addRecentFile(document_->sourcePath());
   return true;
 }
 
 void MainWindow::openFigure() {
+  if (!projectActions_->maybeSave()) return;
   guarded(tr("Cannot make the example figure"), [&] { document_->openFigure(); });
 }
 
 void MainWindow::chooseFileToOpen() {
   QSettings settings;
   const QString folder = settings.value(kLastFolderKey, QDir::homePath()).toString();
-  const QString path = QFileDialog::getOpenFileName(this, tr("Open Mesh"), folder, Document::openFileFilter());
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open"), folder, Document::openFileFilter());
   if (path.isEmpty()) return;
   settings.setValue(kLastFolderKey, QFileInfo(path).absolutePath());
   openFile(path);
@@ -290,43 +378,11 @@ void MainWindow::showAbout() {
                          .arg(QCoreApplication::applicationVersion(), gl.isEmpty() ? tr("OpenGL not started") : gl.toHtmlEscaped()));
 }
 
-void MainWindow::addRecentFile(const QString& path) {
-  if (path.isEmpty()) return;
-  recentFiles_.removeAll(path);
-  recentFiles_.prepend(path);
-  while (recentFiles_.size() > kMaxRecentFiles) recentFiles_.removeLast();
-  rebuildRecentMenu();
-  writeSettings();
-}
+void MainWindow::addRecentFile(const QString& path) { recent_->add(path); }
 
-void MainWindow::removeRecentFile(const QString& path) {
-  if (recentFiles_.removeAll(QFileInfo(path).absoluteFilePath()) + recentFiles_.removeAll(path) == 0) return;
-  rebuildRecentMenu();
-  writeSettings();
-}
+void MainWindow::removeRecentFile(const QString& path) { recent_->remove(path); }
 
-void MainWindow::clearRecentFiles() {
-  recentFiles_.clear();
-  rebuildRecentMenu();
-  writeSettings();
-}
-
-void MainWindow::rebuildRecentMenu() {
-  recentMenu_->clear();
-  for (int i = 0; i < recentFiles_.size(); ++i) {
-    const QString path = recentFiles_[i];
-    const QString label = i < 9 ? tr("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()) : QFileInfo(path).fileName();
-    QAction* action = recentMenu_->addAction(label);
-    action->setToolTip(QDir::toNativeSeparators(path));
-    action->setStatusTip(QDir::toNativeSeparators(path));
-    connect(action, &QAction::triggered, this, [this, path] { openFile(path); });
-  }
-  if (!recentFiles_.isEmpty()) recentMenu_->addSeparator();
-  QAction* clear = recentMenu_->addAction(tr("&Clear Menu"));
-  clear->setEnabled(!recentFiles_.isEmpty());
-  connect(clear, &QAction::triggered, this, &MainWindow::clearRecentFiles);
-  recentMenu_->setEnabled(!recentFiles_.isEmpty());
-}
+QStringList MainWindow::recentFiles() const { return recent_->files(); }
 
 void MainWindow::updateTitle() {
   const QString name = document_->displayName().isEmpty() ? tr("untitled") : document_->displayName();

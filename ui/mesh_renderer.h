@@ -29,6 +29,7 @@ class OrbitCamera;
 struct RenderOptions {
   bool wireframe = false;  ///< draw triangle edges over the shading
   bool ground = true;      ///< draw the ground grid and contact shadow under the mesh
+  bool influence = false;  ///< colour the mesh by setInfluence()'s values (a heat map)
 };
 
 class MeshRenderer : protected QOpenGLExtraFunctions {
@@ -59,6 +60,10 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   /// reallocation). Throws posemls::Error if either count differs from setMesh()'s.
   void setPositions(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals);
 
+  /// Uploads one value in [0, 1] per vertex for the influence view (empty: none). Throws
+  /// posemls::Error if the count differs from the mesh's. setMesh() clears it.
+  void setInfluence(const std::vector<float>& values);
+
   /// Draws into the bound framebuffer, `pixelSize` large, seen through `camera`.
   void render(const OrbitCamera& camera, QSize pixelSize, const RenderOptions& options);
 
@@ -84,9 +89,11 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   QOpenGLBuffer positionBuffer_{QOpenGLBuffer::VertexBuffer};
   QOpenGLBuffer normalBuffer_{QOpenGLBuffer::VertexBuffer};
   QOpenGLBuffer indexBuffer_{QOpenGLBuffer::IndexBuffer};
+  QOpenGLBuffer influenceBuffer_{QOpenGLBuffer::VertexBuffer};
 
   std::size_t vertexCount_ = 0;
   std::size_t indexCount_ = 0;
+  std::size_t influenceCount_ = 0;
 
   // Where the ground goes, from setMesh()'s positions.
   Eigen::Vector3f groundCenter_ = Eigen::Vector3f::Zero();  ///< on the ground, under the mesh's centre

@@ -44,6 +44,7 @@ OffscreenRenderer::~OffscreenRenderer() {
   if (context_->makeCurrent(surface_.get())) {
     framebuffer_.reset();
     renderer_.release();
+    handles_.release();
   }
 }
 
@@ -68,17 +69,19 @@ void OffscreenRenderer::makeContext() {
   context_ = std::move(context);
   surface_ = std::move(surface);
   renderer_.initialize();  // throws if the shaders do not build
+  handles_.initialize();
 }
 
-QImage OffscreenRenderer::render(QSize pixelSize, const std::function<void(MeshRenderer&)>& draw) {
+QImage OffscreenRenderer::render(QSize pixelSize, const std::function<void(MeshRenderer&, HandleRenderer&)>& draw) {
   if (pixelSize.width() < 1 || pixelSize.height() < 1) throw Error("OpenGL: cannot draw a " + sizeText(pixelSize) + " image");
   RestoreCurrentContext restore;
   if (!context_) {
     makeContext();
   } else if (!context_->makeCurrent(surface_.get())) {
     throw Error("OpenGL: cannot make the offscreen context current again");
-  } else if (!renderer_.isInitialized()) {
+  } else if (!renderer_.isInitialized() || !handles_.isInitialized()) {
     renderer_.initialize();  // failed before: throws its message again
+    handles_.initialize();
   }
   if (!framebuffer_ || framebuffer_->size() != pixelSize) {
     framebuffer_.reset();
@@ -90,7 +93,7 @@ QImage OffscreenRenderer::render(QSize pixelSize, const std::function<void(MeshR
     framebuffer_ = std::move(framebuffer);
   }
   if (!framebuffer_->bind()) throw Error("OpenGL: cannot bind the " + sizeText(pixelSize) + " framebuffer");
-  draw(renderer_);
+  draw(renderer_, handles_);
   QImage image = framebuffer_->toImage();  // resolves the multisampling
   framebuffer_->release();
   if (image.isNull()) throw Error("OpenGL: reading the " + sizeText(pixelSize) + " framebuffer back failed");

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 
+#include "handle_renderer.h"
 #include "mesh_renderer.h"
 
 class QOffscreenSurface;
@@ -26,13 +27,13 @@ class OffscreenRenderer {
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  /// Makes the context current (creating it and the renderer on first use), binds a
+  /// Makes the context current (creating it and the renderers on first use), binds a
   /// framebuffer of `pixelSize` (kept between calls of the same size), calls `draw`
-  /// with the renderer, and returns the picture as an opaque RGB32 image. Whatever
+  /// with the mesh and overlay renderers, and returns the picture as an opaque RGB32 image. Whatever
   /// context was current before is current again afterwards, also on failure.
   /// Throws posemls::Error when no OpenGL 3.3 context or framebuffer can be made
   /// (saying what failed and on which platform), and whatever `draw` throws.
-  QImage render(QSize pixelSize, const std::function<void(MeshRenderer&)>& draw);
+  QImage render(QSize pixelSize, const std::function<void(MeshRenderer&, HandleRenderer&)>& draw);
 
   /// "OpenGL <version>, <renderer>" once a context exists; empty before.
   QString glDescription() const;
@@ -44,6 +45,7 @@ class OffscreenRenderer {
   std::unique_ptr<QOffscreenSurface> surface_;
   std::unique_ptr<QOpenGLFramebufferObject> framebuffer_;
   MeshRenderer renderer_;
+  HandleRenderer handles_;
 };
 
 }  // namespace posemls::ui

@@ -8,6 +8,7 @@
 
 #include "document.h"
 #include "offscreen_renderer.h"
+#include "overlay_scene.h"
 #include "posemls/errors.h"
 
 namespace posemls::ui {
@@ -32,10 +33,25 @@ QImage renderScreenshot(const Document& document, const ScreenshotOptions& optio
   OrbitCamera camera;
   camera.setView(options.view);
   camera.frame(boundingBox(document.positions()), float(size.width()) / float(size.height()));
+  OverlayScene overlay;
+  if (options.handles) {
+    HandleHighlight highlight;
+    highlight.selection = document.selection();
+    addHandles(overlay, document.rig(), document.globals(), highlight);
+  }
+  const int active = document.activeHandle();
+  if (options.gizmo && active >= 0) {
+    const Eigen::Vector3f pivot = document.globals()[std::size_t(active)] * document.rig().handles[std::size_t(active)].head;
+    const GizmoFrame frame = makeGizmoFrame(pivot, transformAxes(document.rig(), document.globals(), active, options.gizmoSpace),
+                                            camera, float(size.height()));
+    addGizmo(overlay, *options.gizmo, frame, camera, GizmoPart::None);
+  }
   OffscreenRenderer offscreen;
-  return offscreen.render(size, [&](MeshRenderer& renderer) {
+  return offscreen.render(size, [&](MeshRenderer& renderer, HandleRenderer& handles) {
     renderer.setMesh(document.positions(), document.normals(), document.restMesh().triangles);
+    if (options.render.influence) renderer.setInfluence(document.influence(active));
     renderer.render(camera, size, options.render);
+    handles.render(camera, size, overlay);
   });
 }
 

@@ -10,6 +10,8 @@
 #include <optional>
 
 #include "camera.h"
+#include "gizmo.h"
+#include "transform_math.h"
 #include "mesh_renderer.h"
 
 namespace posemls::ui {
@@ -19,7 +21,10 @@ class Document;
 struct ScreenshotOptions {
   QSize size{1280, 960};                        ///< image size in pixels
   ViewPreset view = ViewPreset::ThreeQuarter;   ///< camera direction; the mesh is framed in it
-  RenderOptions render;                         ///< wireframe, ground
+  RenderOptions render;                         ///< wireframe, ground, influence (of the active handle)
+  bool handles = true;                          ///< draw the rig's handles over the mesh
+  std::optional<GizmoKind> gizmo;               ///< draw this gizmo on the active handle
+  TransformSpace gizmoSpace = TransformSpace::Local;
 };
 
 /// The largest width or height renderScreenshot accepts.
@@ -29,7 +34,8 @@ constexpr int kMaxScreenshotSide = 8192;
 /// nullopt for anything else.
 std::optional<QSize> parseImageSize(QStringView text);
 
-/// Renders the document's displayed mesh in its own offscreen OpenGL context (the
+/// Renders the document's displayed mesh (with its handles, the selection highlighted,
+/// and a gizmo on the active handle if asked) in its own offscreen OpenGL context (the
 /// application must exist; any current context is restored afterwards). Returns an
 /// opaque RGB32 image of options.size. Throws posemls::Error when no OpenGL 3.3
 /// context or framebuffer can be made, saying what failed and on which platform.

@@ -5,14 +5,23 @@
 #include <QOpenGLContext>
 #include <QOpenGLWidget>
 #include <QPainter>
+#include <QUndoStack>
 #include <QVBoxLayout>
+#include <QKeyEvent>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <exception>
 
 #include "document.h"
+#include "handle_geometry.h"
 #include "offscreen_renderer.h"
+#include "overlay_scene.h"
+#include "pose_tool.h"
 #include "posemls/errors.h"
+#include "rig_tool.h"
+#include "viewport_canvas.h"
 
 namespace posemls::ui {
 
@@ -23,64 +32,18 @@ constexpr float kZoomPerWheelNotch = 0.85f;  // distance factor per 15-degree wh
 
 }  // namespace
 
-// The QOpenGLWidget path: a child filling the viewport, transparent to the mouse so the
-// viewport gets the input; it owns the renderer of its context and asks the viewport
-// to draw.
-class Viewport::Canvas : public QOpenGLWidget {
- public:
-  explicit Canvas(Viewport& owner) : QOpenGLWidget(&owner), owner_(owner) {
-    setAttribute(Qt::WA_TransparentForMouseEvents);
-    setFocusPolicy(Qt::NoFocus);
-  }
-
-  ~Canvas() override {
-    // Free the GL objects now: the context outlives this part of the object, and its
-    // aboutToBeDestroyed must not call back into it.
-    QObject::disconnect(contextConnection_);
-    if (renderer_.isInitialized()) releaseGl();
-  }
-
-  QString glDescription() const {
-    return renderer_.isInitialized() ? tr("OpenGL %1, %2").arg(renderer_.glVersion(), renderer_.glRenderer()) : QString();
-  }
-
- protected:
-  void initializeGL() override {
-    try {
-      renderer_.initialize();
-      owner_.meshDirty_ = true;
-      // The context is replaced when the widget moves to another top-level window.
-      QObject::disconnect(contextConnection_);
-      contextConnection_ = connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] { releaseGl(); });
-    } catch (const std::exception& e) {
-      owner_.reportFailure(QString::fromStdString(e.what()));
-    }
-  }
-
-  void paintGL() override {
-    if (!renderer_.isInitialized() || owner_.failed_) return;
-    owner_.drawFrame(renderer_, owner_.pixelSize());
-  }
-
- private:
-  void releaseGl() {
-    makeCurrent();
-    renderer_.release();
-    doneCurrent();
-  }
-
-  Viewport& owner_;
-  MeshRenderer renderer_;
-  QMetaObject::Connection contextConnection_;
-};
-
 bool Viewport::platformSupportsOpenGlWidget() {
   const QString platform = QGuiApplication::platformName();
   return platform != "offscreen" && platform != "minimal" && platform != "vnc" && platform != "linuxfb";
 }
 
-Viewport::Viewport(Document& document, QWidget* parent) : QWidget(parent), document_(document) {
+Viewport::Viewport(Document& document, QWidget* parent)
+    : QWidget(parent),
+      document_(document),
+      poseTool_(std::make_unique<PoseTool>(*this, document)),
+      rigTool_(std::make_unique<RigTool>(*this, document)) {
   setFocusPolicy(Qt::StrongFocus);
+  setMouseTracking(true);  // hover highlights
   setMinimumSize(160, 120);
   if (platformSupportsOpenGlWidget()) {
     canvas_ = new Canvas(*this);
@@ -94,6 +57,21 @@ Viewport::Viewport(Document& document, QWidget* parent) : QWidget(parent), docum
   camera_.setView(ViewPreset::ThreeQuarter);
   connect(&document_, &Document::meshChanged, this, &Viewport::markMeshChanged);
   connect(&document_, &Document::positionsChanged, this, &Viewport::markPositionsChanged);
+  for (const auto signal : {&Document::rigChanged, &Document::selectionChanged, &Document::clipChanged}) {
+    connect(&document_, signal, this, &Viewport::markInfluenceChanged);
+  }
+  connect(&document_, &Document::editingRigChanged, this, &Viewport::markInfluenceChanged);
+  connect(&document_, &Document::weightsFinished, this, &Viewport::markInfluenceChanged);
+  connect(&document_, &Document::editingRigChanged, this, [this] {
+    poseTool_->cancel();
+    rigTool_->cancel();
+  });
+  // An undo or redo in the middle of a drag (Ctrl+Z while dragging) ends the drag where the
+  // undo left the document. The tools' own commits happen after their drags ended.
+  connect(document_.undoStack(), &QUndoStack::indexChanged, this, [this] {
+    poseTool_->cancel(false);
+    rigTool_->cancel(false);
+  });
 }
 
 Viewport::~Viewport() = default;
@@ -109,16 +87,95 @@ QSize Viewport::pixelSize() const {
 
 float Viewport::aspect() const { return height() > 0 ? float(width()) / float(height()) : 4.0f / 3.0f; }
 
-void Viewport::redraw() {
+void Viewport::refresh() {
   if (canvas_) canvas_->update();
   else update();
+}
+
+ViewportTool& Viewport::tool() {
+  if (document_.editingRig()) return *rigTool_;
+  return *poseTool_;
+}
+
+QPointF Viewport::pixelOf(const Eigen::Vector3f& point) const {
+  const auto at = projectToPixel(camera_, point, viewSize());
+  return at ? QPointF(at->x(), at->y()) : QPointF(-1e6, -1e6);
+}
+
+ViewSettings Viewport::viewSettings() const {
+  ViewSettings view;
+  const float degrees = 180.0f / std::numbers::pi_v<float>;
+  view.yawDegrees = camera_.yaw() * degrees;
+  view.pitchDegrees = camera_.pitch() * degrees;
+  view.distance = camera_.distance();
+  view.target = camera_.target();
+  view.showHandles = showHandles_;
+  view.wireframe = options_.wireframe;
+  view.influence = options_.influence;
+  return view;
+}
+
+void Viewport::applyViewSettings(const ViewSettings& view) {
+  setWireframe(view.wireframe);
+  setHandlesVisible(view.showHandles);
+  setInfluenceVisible(view.influence);
+  if (view.distance <= 0.0f) return;  // frame all, as the mesh change did
+  const float radians = std::numbers::pi_v<float> / 180.0f;
+  camera_.setAngles(view.yawDegrees * radians, view.pitchDegrees * radians);
+  camera_.setTarget(view.target);
+  camera_.setDistance(view.distance);
+  autoFramed_ = false;
+  emit cameraChanged();
+  refresh();
 }
 
 void Viewport::frameAll() {
   camera_.frame(boundingBox(document_.positions()), aspect());
   autoFramed_ = true;
   emit cameraChanged();
-  redraw();
+  refresh();
+}
+
+void Viewport::frameSelected() {
+  BoundingBox box;
+  const Rig& rig = document_.rig();
+  for (int h : document_.selection()) {
+    const Eigen::Affine3f shape = handleShapeMatrix(rig.handles[std::size_t(h)], document_.globals()[std::size_t(h)]);
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3f unit(corner & 1 ? 1.0f : -1.0f, corner & 2 ? 1.0f : -1.0f, corner & 4 ? 1.0f : -1.0f);
+      const Eigen::Vector3f p = shape * unit;
+      box.min = box.min.cwiseMin(p);
+      box.max = box.max.cwiseMax(p);
+    }
+  }
+  if (!(box.min.x() <= box.max.x())) {
+    frameAll();
+    return;
+  }
+  camera_.frame(box, aspect());
+  autoFramed_ = false;
+  emit cameraChanged();
+  refresh();
+}
+
+void Viewport::setHandlesVisible(bool on) {
+  if (on == showHandles_) return;
+  showHandles_ = on;
+  emit handlesVisibleChanged(on);
+  refresh();
+}
+
+void Viewport::setInfluenceVisible(bool on) {
+  if (on == options_.influence) return;
+  options_.influence = on;
+  influenceDirty_ = true;
+  emit influenceVisibleChanged(on);
+  refresh();
+}
+
+void Viewport::markInfluenceChanged() {
+  influenceDirty_ = true;
+  refresh();
 }
 
 void Viewport::showView(ViewPreset preset) {
@@ -130,7 +187,7 @@ void Viewport::setWireframe(bool on) {
   if (on == options_.wireframe) return;
   options_.wireframe = on;
   emit wireframeChanged(on);
-  redraw();
+  refresh();
 }
 
 void Viewport::markMeshChanged() {
@@ -140,19 +197,33 @@ void Viewport::markMeshChanged() {
 
 void Viewport::markPositionsChanged() {
   positionsDirty_ = true;
-  redraw();
+  refresh();
 }
 
-void Viewport::drawFrame(MeshRenderer& renderer, QSize pixelSize) {
+void Viewport::drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize pixelSize) {
   try {
     if (meshDirty_) {
       renderer.setMesh(document_.positions(), document_.normals(), document_.restMesh().triangles);
       meshDirty_ = positionsDirty_ = false;
+      influenceDirty_ = true;
     } else if (positionsDirty_) {
       renderer.setPositions(document_.positions(), document_.normals());
       positionsDirty_ = false;
     }
+    if (influenceDirty_) {
+      renderer.setInfluence(options_.influence ? document_.influence(document_.activeHandle()) : std::vector<float>{});
+      influenceDirty_ = false;
+    }
     renderer.render(camera_, pixelSize, options_);
+    OverlayScene overlay;
+    HandleHighlight highlight;
+    highlight.selection = document_.selection();
+    tool().decorate(overlay, highlight);
+    OverlayScene scene;
+    if (showHandles_) addHandles(scene, document_.rig(), document_.globals(), highlight);
+    scene.lines.insert(scene.lines.end(), overlay.lines.begin(), overlay.lines.end());
+    scene.points.insert(scene.points.end(), overlay.points.begin(), overlay.points.end());
+    handles.render(camera_, pixelSize, scene);
   } catch (const std::exception& e) {
     reportFailure(QString::fromStdString(e.what()));
   }
@@ -161,7 +232,8 @@ void Viewport::drawFrame(MeshRenderer& renderer, QSize pixelSize) {
 QImage Viewport::drawOffscreen() {
   if (failed_) return {};
   try {
-    QImage image = offscreen_->render(pixelSize(), [this](MeshRenderer& renderer) { drawFrame(renderer, pixelSize()); });
+    QImage image = offscreen_->render(
+        pixelSize(), [this](MeshRenderer& renderer, HandleRenderer& handles) { drawFrame(renderer, handles, pixelSize()); });
     if (failed_) return {};
     image.setDevicePixelRatio(devicePixelRatioF());
     return image;
@@ -216,12 +288,18 @@ void Viewport::mousePressEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
+  setFocus(Qt::MouseFocusReason);
+  if (tool().mousePress(event)) {
+    event->accept();
+    return;
+  }
   QWidget::mousePressEvent(event);
 }
 
 void Viewport::mouseMoveEvent(QMouseEvent* event) {
   if (drag_ == Drag::None) {
-    QWidget::mouseMoveEvent(event);
+    if (tool().mouseMove(event)) event->accept();
+    else QWidget::mouseMoveEvent(event);
     return;
   }
   const QPoint pos = event->position().toPoint();
@@ -237,7 +315,7 @@ void Viewport::mouseMoveEvent(QMouseEvent* event) {
   }
   autoFramed_ = false;
   emit cameraChanged();
-  redraw();
+  refresh();
 }
 
 void Viewport::mouseReleaseEvent(QMouseEvent* event) {
@@ -247,10 +325,26 @@ void Viewport::mouseReleaseEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
+  if (tool().mouseRelease(event)) {
+    event->accept();
+    return;
+  }
   QWidget::mouseReleaseEvent(event);
 }
 
+void Viewport::keyPressEvent(QKeyEvent* event) {
+  if (tool().keyPress(event)) {
+    event->accept();
+    return;
+  }
+  QWidget::keyPressEvent(event);
+}
+
 void Viewport::wheelEvent(QWheelEvent* event) {
+  if (tool().wheel(event)) {
+    event->accept();
+    return;
+  }
   const float notches = float(event->angleDelta().y()) / 120.0f;
   if (notches == 0.0f) {
     event->ignore();
@@ -262,7 +356,7 @@ void Viewport::wheelEvent(QWheelEvent* event) {
   camera_.zoom(std::pow(kZoomPerWheelNotch, notches), ndc, aspect());
   autoFramed_ = false;
   emit cameraChanged();
-  redraw();
+  refresh();
   event->accept();
 }
 

@@ -1,16 +1,20 @@
 // posemls: the desktop application. Start-up only; everything else is in ui/.
 //
 //   posemls [FILE]                                   open FILE, or the bundled figure
-//   posemls --screenshot OUT.png [--size WxH] [--view front|side|three-quarter] [FILE]
-//                                                    render offscreen, write OUT, exit
+//   posemls --screenshot OUT.png [--size WxH] [--frame N] [--view front|side|three-quarter]
+//           [--select HANDLE[,HANDLE...]] [--gizmo move|rotate|scale] [--influence]
+//           [--no-handles] [--wireframe] [FILE]      render offscreen, write OUT, exit
 
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QFileInfo>
 #include <QSurfaceFormat>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <optional>
+#include <vector>
 
 #include "document.h"
 #include "main_window.h"
@@ -39,11 +43,36 @@ int runScreenshot(const QCommandLineParser& parser, const QString& file) {
     options.view = *view;
   }
   options.render.wireframe = parser.isSet("wireframe");
+  options.render.influence = parser.isSet("influence");
+  options.handles = !parser.isSet("no-handles");
+  std::optional<double> frame;
+  if (parser.isSet("frame")) {
+    bool ok = false;
+    frame = parser.value("frame").toDouble(&ok);
+    if (!ok || !std::isfinite(*frame)) return fail(2, QString("--frame '%1': expected a number").arg(parser.value("frame")));
+  }
+  if (parser.isSet("gizmo")) {
+    const QString kind = parser.value("gizmo");
+    if (kind == "move") options.gizmo = GizmoKind::Translate;
+    else if (kind == "rotate") options.gizmo = GizmoKind::Rotate;
+    else if (kind == "scale") options.gizmo = GizmoKind::Scale;
+    else return fail(2, QString("--gizmo '%1': expected move, rotate or scale").arg(kind));
+  }
   try {
     Document document;
     if (!file.isEmpty()) document.open(file);
     else if (QFileInfo::exists(QStringLiteral(POSEMLS_EXAMPLE_PROJECT))) document.open(QStringLiteral(POSEMLS_EXAMPLE_PROJECT));
     else document.openFigure();
+    if (frame) document.setCurrentFrame(*frame);
+    if (parser.isSet("select")) {
+      std::vector<int> selection;
+      for (const QString& name : parser.value("select").split(',', Qt::SkipEmptyParts)) {
+        const int index = document.rig().find(name.trimmed().toStdString());
+        if (index < 0) return fail(2, QString("--select: no handle '%1' in the rig").arg(name));
+        selection.push_back(index);
+      }
+      document.setSelection(selection);
+    }
     saveImage(renderScreenshot(document, options), parser.value("screenshot"));
     return 0;
   } catch (const std::exception& e) {
@@ -78,14 +107,19 @@ int main(int argc, char** argv) {
   parser.addOption({"size", "Screenshot size, e.g. 1280x960 (the default).", "WxH"});
   parser.addOption({"view", "Screenshot view: front, side or three-quarter (the default).", "view"});
   parser.addOption({"wireframe", "Draw the screenshot's triangle edges."});
+  parser.addOption({"frame", "Screenshot at this frame of the project's clip (default: its current frame).", "N"});
+  parser.addOption({"select", "Screenshot with these handles selected (comma-separated names).", "handles"});
+  parser.addOption({"gizmo", "Screenshot with a gizmo on the last selected handle: move, rotate or scale.", "kind"});
+  parser.addOption({"influence", "Screenshot coloured by the last selected handle's weight (a heat map)."});
+  parser.addOption({"no-handles", "Screenshot without the rig's handles."});
   parser.process(app);
 
   const QStringList files = parser.positionalArguments();
   if (files.size() > 1) return fail(2, "at most one FILE may be given");
   const QString file = files.value(0);
   if (parser.isSet("screenshot")) return runScreenshot(parser, file);
-  if (parser.isSet("size") || parser.isSet("view") || parser.isSet("wireframe")) {
-    return fail(2, "--size, --view and --wireframe apply to --screenshot only");
+  for (const char* option : {"size", "view", "wireframe", "frame", "select", "gizmo", "influence", "no-handles"}) {
+    if (parser.isSet(option)) return fail(2, QString("--%1 applies to --screenshot only").arg(option));
   }
 
   posemls::ui::MainWindow window;

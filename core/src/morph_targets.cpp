@@ -186,7 +186,8 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
   const Eigen::VectorXd sigma = lambda.head(Eigen::Index(k)).cwiseSqrt();
   const MatrixXfCol toTargets = (v.leftCols(Eigen::Index(k)) * sigma.cwiseInverse().asDiagonal()).cast<float>();
   targets.positionDeltas.resize(k * rest.size());
-  Eigen::Map<MatrixXfCol> positionTargets(targets.positionDeltas.data()->data(), d.rows(), Eigen::Index(k));
+  // No target (k = 0): an empty map over no data (data()->data() on an empty vector is UB).
+  Eigen::Map<MatrixXfCol> positionTargets(k > 0 ? targets.positionDeltas.data()->data() : nullptr, d.rows(), Eigen::Index(k));
   d.forEachBlock([&](Eigen::Index r, const MatrixXfCol& block) {
     positionTargets.middleRows(r, block.rows()).noalias() = block * toTargets;
   });
@@ -211,7 +212,7 @@ double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen:
                            const MorphTargets& targets) {
   const Displacements d(baked.positions, baked.frameCount(), rest);
   const auto k = Eigen::Index(targets.targetCount);
-  const ConstMap deltas(targets.positionDeltas.data()->data(), d.rows(), k);
+  const ConstMap deltas(k > 0 ? targets.positionDeltas.data()->data() : nullptr, d.rows(), k);
   // weights are frame-major F x K: column f of this K x F map holds frame f's weights.
   const ConstMap weights(targets.weights.data(), k, d.cols());
   double worst = 0.0;

@@ -1,5 +1,6 @@
-# GUI tests: the camera maths, the document, the window, the viewport's mouse handling, and
-# headless screenshots (in-process and through the posemls executable).
+# GUI tests: the camera maths, the document, the window, the viewport's mouse handling,
+# headless screenshots (in-process and through the posemls executable), the gizmo and
+# picking maths, and posing, rig building and project files through the real widgets.
 file(GLOB gui_test_sources CONFIGURE_DEPENDS *.cpp)
 add_executable(posemls_gui_tests ${gui_test_sources})
 # posemls_optimise too: the tests share Eigen types with posemls_ui, so they must agree on
@@ -25,7 +26,7 @@ set(gui_test_sanitizer_options "ASAN_OPTIONS=detect_leaks=0")
 
 # One ctest entry per suite on the offscreen platform (where the viewport draws through
 # its offscreen fallback) ...
-foreach(suite Camera Document MainWindow ViewportTest Screenshot ExportDialog Recovery Shortcuts Timeline DockedTimeline Playback)
+foreach(suite Camera Document MainWindow ViewportTest Screenshot Gizmo DocumentEdit Posing RigBuilding ProjectFiles Timeline DockedTimeline Playback ExportDialog Recovery Shortcuts AnimationController Animate AnimateRecovery AnimateMissingMesh)
   add_test(NAME gui.${suite}
     COMMAND ${gui_test_launcher} $<TARGET_FILE:posemls_gui_tests> --gtest_filter=${suite}.*)
   set_tests_properties(gui.${suite} PROPERTIES
@@ -33,7 +34,7 @@ foreach(suite Camera Document MainWindow ViewportTest Screenshot ExportDialog Re
 endforeach()
 # ... and the window and viewport again on X (xcb), where the viewport is a QOpenGLWidget.
 if(POSEMLS_XVFB_RUN)
-  foreach(suite MainWindow ViewportTest)
+  foreach(suite MainWindow ViewportTest Posing RigBuilding Animate)
     add_test(NAME gui.xcb.${suite}
       COMMAND ${gui_test_launcher} $<TARGET_FILE:posemls_gui_tests> --gtest_filter=${suite}.*)
     set_tests_properties(gui.xcb.${suite} PROPERTIES

@@ -6,6 +6,8 @@
 #include <QApplication>
 #include <QSurfaceFormat>
 #include <filesystem>
+#include <string>
+#include <unistd.h>
 
 #include "mesh_renderer.h"
 #include "test_paths.h"
@@ -16,6 +18,12 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(config);
   std::filesystem::create_directories(config);
   qputenv("XDG_CONFIG_HOME", QByteArray::fromStdString(config.string()));
+  // Autosaves and recovery files too, per process: ctest runs suites side by side, and a
+  // suite must never find another's recovery file (it would be offered at start-up).
+  const auto data = std::filesystem::path(POSEMLS_BINARY_DIR) / "test-output" / ("gui-data-" + std::to_string(getpid()));
+  std::filesystem::remove_all(data);
+  std::filesystem::create_directories(data);
+  qputenv("XDG_DATA_HOME", QByteArray::fromStdString(data.string()));
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
 
   QSurfaceFormat::setDefaultFormat(posemls::ui::MeshRenderer::surfaceFormat());

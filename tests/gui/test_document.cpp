@@ -27,8 +27,12 @@ TEST(Document, SetMeshSignalsAndClearsTheHistory) {
   QSignalSpy pathChanged(&document, &Document::filePathChanged);
   document.setMesh(test::uvSphere(8, 12), "/tmp/ball.obj", "ball.obj");
   EXPECT_EQ(meshChanged.count(), 1);
-  EXPECT_EQ(pathChanged.count(), 1);
-  EXPECT_EQ(document.filePath(), "/tmp/ball.obj");
+  EXPECT_EQ(pathChanged.count(), 0) << "a bare mesh is a new project without a file";
+  EXPECT_EQ(document.meshPath(), "/tmp/ball.obj");
+  EXPECT_TRUE(document.filePath().isEmpty());
+  ASSERT_NE(document.project(), nullptr);
+  EXPECT_TRUE(document.rig().handles.empty());
+  EXPECT_EQ(document.project()->clips.size(), 1u);
   EXPECT_EQ(document.displayName(), "ball.obj");
   EXPECT_EQ(document.positions().size(), document.restMesh().vertexCount());
   EXPECT_EQ(document.normals().size(), document.restMesh().vertexCount());
@@ -71,7 +75,7 @@ TEST(Document, OpensAMeshFile) {
   EXPECT_EQ(document.restMesh().vertexCount(), 3u);
   EXPECT_EQ(document.restMesh().faceCount(), 1u);
   EXPECT_EQ(document.displayName(), "tri.obj");
-  EXPECT_TRUE(document.filePath().endsWith("tri.obj"));
+  EXPECT_TRUE(document.meshPath().endsWith("tri.obj"));
 }
 
 TEST(Document, DisplayedPositionsStreamWithNormals) {

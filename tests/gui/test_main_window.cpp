@@ -7,7 +7,9 @@
 #include <QLabel>
 #include <QLocale>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QMimeData>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QTest>
 #include <QUrl>
@@ -29,6 +31,7 @@ struct Report {
 struct TestWindow {
   TestWindow() {
     window.setErrorReporter([this](const QString& title, const QString& message) { reports.push_back({title, message}); });
+    window.setSaveQuestion([](const QString&) { return QMessageBox::Discard; });  // never a modal question
   }
   MainWindow window;
   std::vector<Report> reports;
@@ -59,7 +62,8 @@ TEST(MainWindow, StartsOnTheExampleProjectWithItsVertexCountInTheStatusBar) {
   EXPECT_NE(t.window.document().positions(), t.window.document().restMesh().positions) << "posed, not at rest";
   EXPECT_TRUE(statusText(t.window, "meshStatusLabel").contains(QLocale().toString(qulonglong(vertices)) + " vertices"))
       << statusText(t.window, "meshStatusLabel").toStdString();
-  EXPECT_EQ(statusText(t.window, "deformTimeLabel"), QString("deform: %1 ms").arg(QChar(0x2013)));
+  EXPECT_TRUE(QRegularExpression("^deform: [0-9.]+ ms$").match(statusText(t.window, "deformTimeLabel")).hasMatch())
+      << "the posed figure was deformed: " << statusText(t.window, "deformTimeLabel").toStdString();
   EXPECT_TRUE(t.window.windowTitle().contains("figure")) << t.window.windowTitle().toStdString();
   EXPECT_TRUE(t.reports.empty());
 }
@@ -74,12 +78,13 @@ TEST(MainWindow, ShowsTheDeformTime) {
 
 TEST(MainWindow, HasTheMenusThatHaveActions) {
   TestWindow t;
-  EXPECT_EQ(menuTitles(t.window), QStringList({"File", "Edit", "View", "Help"}));
-  // The Rig menu appears as soon as a feature puts an action in it.
-  QAction* action = t.window.rigMenu()->addAction("Load Rig...");
-  EXPECT_EQ(menuTitles(t.window), QStringList({"File", "Edit", "Rig", "View", "Help"}));
-  t.window.rigMenu()->removeAction(action);
+  EXPECT_EQ(menuTitles(t.window), QStringList({"File", "Edit", "Rig", "Pose", "View", "Playback", "Help"}));
+  // A menu shows while it has an action.
+  const QList<QAction*> actions = t.window.rigMenu()->actions();
+  for (QAction* action : actions) t.window.rigMenu()->removeAction(action);
   EXPECT_FALSE(menuTitles(t.window).contains("Rig"));
+  t.window.rigMenu()->addActions(actions);
+  EXPECT_TRUE(menuTitles(t.window).contains("Rig"));
 }
 
 TEST(MainWindow, ABadFileIsReportedWithCoresMessageAndTheSceneKept) {

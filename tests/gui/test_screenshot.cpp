@@ -150,6 +150,83 @@ TEST_F(Screenshot, EveryViewFramesTheFigure) {
   }
 }
 
+int saturatedPixels(const QImage& image) {
+  int count = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb c = image.pixel(x, y);
+      count += std::max({qRed(c), qGreen(c), qBlue(c)}) - std::min({qRed(c), qGreen(c), qBlue(c)}) > 40;
+    }
+  }
+  return count;
+}
+
+TEST_F(Screenshot, TheExampleShowsTheFigureWithItsHandles) {
+  POSEMLS_REQUIRE_OPENGL();
+  Document example;
+  example.open(QStringLiteral(POSEMLS_EXAMPLE_PROJECT));
+  ScreenshotOptions options;
+  options.size = QSize(640, 480);
+  const QImage withHandles = renderScreenshot(example, options);
+  saveImage(withHandles, output("example_handles.png"));
+  options.handles = false;
+  const QImage bare = renderScreenshot(example, options);
+  saveImage(bare, output("example_no_handles.png"));
+  options.render.ground = false;
+  Document empty;
+  const Coverage c = coverage(renderScreenshot(example, options), renderScreenshot(empty, options));
+  EXPECT_GT(c.inside, c.insideTotal / 10) << "the figure is in the picture";
+  EXPECT_EQ(c.border, 0);
+  // The handles are drawn in their side colours (left blue, right red, centre yellow) over the clay.
+  const int handlesPixels = saturatedPixels(withHandles) - saturatedPixels(bare);
+  EXPECT_GT(handlesPixels, 1500) << "coloured handles over the figure";
+  int changed = 0;
+  for (int y = 0; y < bare.height(); ++y) {
+    for (int x = 0; x < bare.width(); ++x) changed += test::colorDistance(bare.pixel(x, y), withHandles.pixel(x, y)) > 20;
+  }
+  EXPECT_LT(changed, bare.width() * bare.height() / 5) << "the handles do not cover the figure";
+}
+
+TEST_F(Screenshot, TheSelectionGizmoAndInfluenceAreDrawn) {
+  POSEMLS_REQUIRE_OPENGL();
+  Document example;
+  example.open(QStringLiteral(POSEMLS_EXAMPLE_PROJECT));
+  example.setSelection({example.rig().find("upper_arm.L")});
+  ScreenshotOptions options;
+  options.size = QSize(640, 480);
+  const QImage selected = renderScreenshot(example, options);
+  options.gizmo = GizmoKind::Rotate;
+  const QImage gizmo = renderScreenshot(example, options);
+  saveImage(gizmo, output("example_gizmo.png"));
+  EXPECT_NE(selected, gizmo);
+  options.gizmo.reset();
+  options.handles = false;
+  options.render.influence = true;
+  const QImage influence = renderScreenshot(example, options);
+  saveImage(influence, output("example_influence.png"));
+  options.render.influence = false;
+  EXPECT_GT(saturatedPixels(influence), saturatedPixels(renderScreenshot(example, options)) + 5000)
+      << "the heat map colours the mesh";
+}
+
+TEST_F(Screenshot, TheExecutableRendersAChosenFrame) {
+  POSEMLS_REQUIRE_OPENGL();
+  const QString at0 = output("cli_frame0.png"), at20 = output("cli_frame20.png"), gizmo = output("cli_gizmo.png");
+  RunResult run = runApp({"--screenshot", at0, "--size", "320x240", "--frame", "0"});
+  ASSERT_EQ(run.exitCode, 0) << run.output.toStdString();
+  run = runApp({"--screenshot", at20, "--size", "320x240", "--frame", "20"});
+  ASSERT_EQ(run.exitCode, 0) << run.output.toStdString();
+  EXPECT_NE(QImage(at0), QImage(at20)) << "the wave is at another place";
+  run = runApp({"--screenshot", gizmo, "--size", "320x240", "--select", "forearm.L", "--gizmo", "rotate"});
+  ASSERT_EQ(run.exitCode, 0) << run.output.toStdString();
+  run = runApp({"--screenshot", gizmo, "--select", "nobody"});
+  EXPECT_EQ(run.exitCode, 2);
+  EXPECT_TRUE(run.output.contains("nobody")) << run.output.toStdString();
+  run = runApp({"--screenshot", gizmo, "--frame", "soon"});
+  EXPECT_EQ(run.exitCode, 2);
+  EXPECT_TRUE(run.output.contains("--frame")) << run.output.toStdString();
+}
+
 TEST_F(Screenshot, RejectsSizesItCannotRender) {
   Document figure;
   ScreenshotOptions options;
