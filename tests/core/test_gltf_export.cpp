@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "figure_scene.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
 #include "posemls/atomic_file.h"
@@ -23,27 +24,8 @@
 namespace posemls {
 namespace {
 
-struct Scene {
-  Mesh mesh;
-  Rig rig;
-  std::unique_ptr<Deformer> deformer;
-  double diagonal = 0.0;
-};
-
-const Scene& figureScene() {
-  static const Scene scene = [] {
-    Scene s;
-    FigureOptions options;
-    options.resolution = 64;
-    s.mesh = makeFigure(options);
-    s.rig = loadRig(test::sourceDir() / "rigs" / "figure.json");
-    s.deformer = std::make_unique<Deformer>(s.mesh, s.rig);
-    const auto box = boundingBox(s.mesh.positions);
-    s.diagonal = double((box.max - box.min).norm());
-    return s;
-  }();
-  return scene;
-}
+using Scene = test::FigureScene;
+const Scene& figureScene() { return test::smallFigureScene(); }
 
 /// What PoseMLS shows at `frame`.
 std::vector<Eigen::Vector3f> evaluated(const Deformer& deformer, const Clip& clip, double frame) {

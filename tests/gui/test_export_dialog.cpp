@@ -14,6 +14,7 @@
 
 #include "eigen_qt.h"
 #include "export_dialog.h"
+#include "figure_scene.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
 #include "posemls/figure.h"
@@ -25,24 +26,7 @@
 namespace posemls::ui {
 namespace {
 
-struct Scene {
-  Mesh mesh;
-  Rig rig;
-  std::unique_ptr<Deformer> deformer;
-};
-
-const Scene& scene() {
-  static const Scene s = [] {
-    Scene out;
-    FigureOptions options;
-    options.resolution = 64;
-    out.mesh = makeFigure(options);
-    out.rig = loadRig(test::sourceDir() / "rigs" / "figure.json");
-    out.deformer = std::make_unique<Deformer>(out.mesh, out.rig);
-    return out;
-  }();
-  return s;
-}
+const test::FigureScene& scene() { return test::smallFigureScene(); }
 
 /// Waits for the dialog's export to end, measuring the longest pause of the event loop.
 qint64 waitForExport(ExportDialog& dialog, int timeoutMs = 60000) {
@@ -60,7 +44,7 @@ qint64 waitForExport(ExportDialog& dialog, int timeoutMs = 60000) {
 }
 
 TEST(ExportDialog, ExportsAValidFileThatPlaysBackTheClip) {
-  const Scene& s = scene();
+  const test::FigureScene& s = scene();
   const Clip clip = test::swingClip(s.rig, 31, 21);
   const auto file = test::scratchDir("gui_export_dialog") / "figure.glb";
   ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(file));
@@ -88,7 +72,7 @@ TEST(ExportDialog, ExportsAValidFileThatPlaysBackTheClip) {
 }
 
 TEST(ExportDialog, CancelStopsALongBakeAndWritesNothing) {
-  const Scene& s = scene();
+  const test::FigureScene& s = scene();
   const Clip clip = test::swingClip(s.rig, 3000, 22);  // long enough to still run when cancelled
   const auto file = test::scratchDir("gui_export_cancel") / "long.glb";
   ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(file));
@@ -111,7 +95,7 @@ TEST(ExportDialog, CancelStopsALongBakeAndWritesNothing) {
 }
 
 TEST(ExportDialog, FailuresAreReportedWithCoresMessage) {
-  const Scene& s = scene();
+  const test::FigureScene& s = scene();
   const Clip clip = test::swingClip(s.rig, 5, 23);
   const auto dir = test::scratchDir("gui_export_failure");
   ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(dir / "x.fbx"));
@@ -122,7 +106,7 @@ TEST(ExportDialog, FailuresAreReportedWithCoresMessage) {
 }
 
 TEST(ExportDialog, RemembersTheLastChoices) {
-  const Scene& s = scene();
+  const test::FigureScene& s = scene();
   const Clip clip = test::swingClip(s.rig, 9, 24);
   const auto dir = test::scratchDir("gui_export_settings");
   {
