@@ -26,3 +26,7 @@ if(POSEMLS_SANITIZE)
   target_compile_options(posemls_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(posemls_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
+
+# Hardening builds (issue 9): libFuzzer targets and ThreadSanitizer, both through the
+# same posemls_sanitize INTERFACE target every library and test links.
+include(${CMAKE_CURRENT_LIST_DIR}/hardening.cmake)

@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # Installs what PoseMLS needs to build, test and run on Debian 12: only what is missing.
 # Runs as root, or through sudo when it is available.
+#   --clang   also clang 14 with its sanitizer and libFuzzer runtimes and LLVM's OpenMP
+#             (the "fuzz" and "tsan" presets: scripts/run-fuzz.sh, run-sanitized-tests.sh)
 set -euo pipefail
+
+with_clang=0
+for argument in "$@"; do
+  case "$argument" in
+    --clang) with_clang=1 ;;
+    *) echo "setup: unknown option '$argument' (known: --clang)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -10,6 +20,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
 )
+# clang-14 compiles, libclang-rt-14-dev holds libFuzzer and the sanitizer runtimes
+# (libclang_rt.fuzzer-x86_64.a, .asan, .tsan), libomp-14-dev is the OpenMP clang links
+# (with libarcher.so, the Archer tool that makes OpenMP barriers visible to TSan).
+if ((with_clang)); then packages+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
 # Node.js and npm (for the glTF validator) from Debian only where none is installed yet:
 # a machine may already have a newer Node.js that Debian's npm package conflicts with.
 if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi

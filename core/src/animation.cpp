@@ -410,10 +410,10 @@ std::vector<KeyId> allKeys(const Clip& clip) {
 
 std::vector<KeyId> keysInRange(const Clip& clip, double from, double to) {
   std::vector<KeyId> out;
-  for (const auto& [name, track] : clip.tracks)
-    forEachChannel(track, [&](const auto& keys, Channel channel) {
+  for (const auto& entry : clip.tracks)  // not a structured binding: lambdas capture it (clang < 16)
+    forEachChannel(entry.second, [&](const auto& keys, Channel channel) {
       for (const auto& k : keys)
-        if (k.frame >= from - kFrameEpsilon && k.frame <= to + kFrameEpsilon) out.push_back({name, channel, k.frame});
+        if (k.frame >= from - kFrameEpsilon && k.frame <= to + kFrameEpsilon) out.push_back({entry.first, channel, k.frame});
     });
   return out;
 }
@@ -459,9 +459,9 @@ std::vector<KeyId> moveKeys(Clip& clip, const std::vector<KeyId>& keys, double o
   // Lift every moved key out first, then put them down: a key never lands on one that moves.
   KeyClipboard lifted = copyKeys(clip, keys);
   std::vector<KeyId> liftedIds;
-  for (const auto& [name, track] : lifted.tracks)
-    forEachChannel(track, [&](const auto& channel, Channel c) {
-      for (const auto& k : channel) liftedIds.push_back({name, c, k.frame});
+  for (const auto& entry : lifted.tracks)
+    forEachChannel(entry.second, [&](const auto& channel, Channel c) {
+      for (const auto& k : channel) liftedIds.push_back({entry.first, c, k.frame});
     });
   for (const KeyId& id : liftedIds)
     withChannel(clip.tracks.at(id.handle), id.channel,
@@ -524,11 +524,11 @@ KeyClipboard copyKeys(const Clip& clip, const std::vector<KeyId>& keys) {
 void pasteKeys(Clip& clip, const KeyClipboard& clipboard, double frameOffset) {
   if (!std::isfinite(frameOffset)) throw ProjectError(clipLabel(clip) + ": paste offset is not finite");
   Clip edited = clip;
-  for (const auto& [name, track] : clipboard.tracks)
-    forEachChannel(track, [&](const auto& keys, Channel) {
+  for (const auto& entry : clipboard.tracks)
+    forEachChannel(entry.second, [&](const auto& keys, Channel) {
       for (auto k : keys) {
         k.frame += frameOffset;
-        insertKey(edited, name, k);
+        insertKey(edited, entry.first, k);
       }
     });
   clip = std::move(edited);

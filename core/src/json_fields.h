@@ -3,8 +3,11 @@
 // field: "rig 'arm.json': handle 3 'forearm': field 'radius': expected a number".
 
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -68,6 +71,12 @@ float number(const json& value, const std::string& field, const std::string& whe
   if (!value.is_number()) throw E(where + ": field '" + field + "': expected a number");
   const double v = value.get<double>();
   if (!std::isfinite(v)) throw E(where + ": field '" + field + "': value is not finite (NaN or Inf)");
+  // Beyond float range the conversion below would give Inf (as clips' readFloat says too).
+  if (std::abs(v) > std::numeric_limits<float>::max()) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    throw E(where + ": field '" + field + "': value " + text + " is too large");
+  }
   return static_cast<float>(v);
 }
 

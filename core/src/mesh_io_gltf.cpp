@@ -6,15 +6,54 @@
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "posemls/errors.h"
 
 namespace posemls::detail {
 namespace {
+
+/// tinygltf turns "extras" and "extensions" into its own values recursively, so a file
+/// nested a million deep overflows the stack: deeper JSON than this is refused first.
+constexpr std::size_t kMaxJsonDepth = 512;
+
+/// The deepest nesting of arrays and objects in JSON text (strings skipped); stops
+/// counting once past `limit`.
+std::size_t jsonDepth(std::string_view text, std::size_t limit) {
+  std::size_t depth = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return depth;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return 0;  // never deeper than the limit
+}
+
+/// The JSON chunk of a GLB, or nothing when the container is malformed (tinygltf says how).
+std::string_view glbJsonChunk(std::string_view bytes) {
+  if (bytes.size() < 20) return {};
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  return bytes.substr(20, length);
+}
 
 /// Images are not needed for geometry: accept them without decoding.
 bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
@@ -231,13 +270,28 @@ class GltfReader {
 }  // namespace
 
 Mesh loadGltf(const std::filesystem::path& path, bool binary) {
+  // Read here rather than by tinygltf, so that the JSON's depth is checked first.
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MeshIoError("mesh '" + path.string() + "': cannot open: " + std::strerror(errno));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw MeshIoError("mesh '" + path.string() + "': cannot read the file");
+  const std::string bytes = std::move(buffer).str();
+  if (jsonDepth(binary ? glbJsonChunk(bytes) : std::string_view(bytes), kMaxJsonDepth) > kMaxJsonDepth)
+    throw MeshIoError("mesh '" + path.string() + "': JSON nested more than " + std::to_string(kMaxJsonDepth) +
+                      " levels deep");
+
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skipImage, nullptr);
   tinygltf::Model model;
   std::string error;
   std::string warning;
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path.string())
-                         : loader.LoadASCIIFromFile(&model, &error, &warning, path.string());
+  const std::string folder = path.parent_path().string();  // where external buffers are found
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data,
+                                                       static_cast<unsigned int>(std::min<std::size_t>(bytes.size(), 0xFFFFFFFFu)), folder)
+                         : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
+                                                      static_cast<unsigned int>(std::min<std::size_t>(bytes.size(), 0xFFFFFFFFu)), folder);
   if (!ok) {
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
     throw MeshIoError("mesh '" + path.string() + "': not a valid " + (binary ? "GLB" : "glTF") + " file" +

@@ -49,10 +49,13 @@ Expected checkOff(const std::filesystem::path& path, std::string_view text) {
   splitTokens(*countsLine, tokens);
   long long counts[3] = {0, 0, 0};
   if (tokens.size() != 3 || !parseInteger(tokens[0], counts[0]) || !parseInteger(tokens[1], counts[1]) ||
-      !parseInteger(tokens[2], counts[2]) || counts[0] < 0 || counts[1] < 0 || counts[2] < 0 ||
-      counts[0] > std::numeric_limits<std::int32_t>::max() || counts[1] > std::numeric_limits<std::int32_t>::max() ||
-      counts[2] > std::numeric_limits<std::int32_t>::max())
+      !parseInteger(tokens[2], counts[2]) || counts[0] < 0 || counts[1] < 0 || counts[2] < 0)
     fail(path, lineRef(lines.number()) + "expected three counts: vertices, faces, edges");
+  static const char* const kCountNames[3] = {"vertex", "face", "edge"};
+  for (int k = 0; k < 3; ++k)
+    if (counts[k] > std::numeric_limits<std::int32_t>::max())
+      fail(path, lineRef(lines.number()) + kCountNames[k] + " count " + std::string(tokens[static_cast<std::size_t>(k)]) +
+                     " is too large (at most 2147483647)");
   const auto vertexCount = static_cast<std::size_t>(counts[0]);
   const auto faceCount = static_cast<std::size_t>(counts[1]);
 

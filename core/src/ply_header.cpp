@@ -99,9 +99,11 @@ PlyHeader parsePlyHeader(const std::filesystem::path& path, std::string_view byt
     }
     if (keyword == "element") {
       long long count = 0;
-      if (tokens.size() != 3 || !parseInteger(tokens[2], count) || count < 0 ||
-          count > std::numeric_limits<std::uint32_t>::max())
+      if (tokens.size() != 3 || !parseInteger(tokens[2], count) || count < 0)
         fail(path, where() + "malformed element line (expected 'element NAME COUNT')");
+      if (count > std::numeric_limits<std::uint32_t>::max())
+        fail(path, where() + "element '" + std::string(tokens[1]) + "' count " + std::string(tokens[2]) +
+                       " is too large (at most 4294967295)");
       PlyElement element{std::string(tokens[1]), static_cast<std::size_t>(count), {}};
       const int index = static_cast<int>(header.elements.size());
       if (element.name == "vertex") {

@@ -1,5 +1,6 @@
 #include "posemls/project.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -42,7 +43,15 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
   m.path = json_fields::stringField<ProjectError>(j, "path", where + ": field 'mesh'");
   if (m.path.empty()) throw ProjectError(where + ": field 'mesh.path': is empty");
   if (j.contains("hash")) m.contentHash = json_fields::stringField<ProjectError>(j, "hash", where + ": field 'mesh'");
-  if (j.contains("vertices")) m.vertexCount = std::size_t(json_fields::number<ProjectError>(j["vertices"], "mesh.vertices", where));
+  if (j.contains("vertices")) {
+    // A whole number a mesh can have, read as a double (a float would round counts above
+    // 2^24; converting a negative or huge value to size_t is undefined).
+    const json& value = j["vertices"];
+    const double count = value.is_number() ? value.get<double>() : -1.0;
+    if (!(count >= 0 && count <= 4294967295.0 && count == std::floor(count)))
+      throw ProjectError(where + ": field 'mesh.vertices': expected a whole number of vertices, 0 to 4294967295");
+    m.vertexCount = std::size_t(count);
+  }
   return m;
 }
 

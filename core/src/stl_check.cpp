@@ -40,7 +40,10 @@ Expected checkStl(const std::filesystem::path& path, std::string_view bytes) {
     }
   }
   const std::string_view start = trim(bytes.substr(0, 512));
-  if (lowerCase(std::string(start.substr(0, 5))) != "solid") {
+  // Ascii STL never holds a NUL byte; binary STL almost always does (in its counts and
+  // attribute bytes), even when its 80-byte header starts with "solid", as many do.
+  const bool looksBinary = bytes.size() >= 84 && bytes.find('\0', 80) != std::string_view::npos;
+  if (lowerCase(std::string(start.substr(0, 5))) != "solid" || looksBinary) {
     if (bytes.size() < 84) fail(path, "truncated: too short for a binary STL (" + std::to_string(bytes.size()) + " bytes)");
     const std::uint32_t triangles = readUInt32LE(bytes.data() + 80);
     fail(path, "truncated or malformed binary STL: the header declares " + std::to_string(triangles) + " triangles (" +

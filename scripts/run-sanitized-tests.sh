@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The test suite under sanitizers:
+#   1. the "dev" preset (GCC, Debug, AddressSanitizer + UndefinedBehaviorSanitizer): the
+#      core and CLI tests (ctest labels core and cli; the GUI and benchmark are left out
+#      to fit CI's time, and the long soak and 3,000,000-vertex cases stay off);
+#   2. the "tsan" preset (clang 14 with libomp and its Archer tool, ThreadSanitizer): the
+#      tests of the threaded evaluation (Deformer::deform, computeWeights, bakeClip, the
+#      morph-target compression, the export, the figure's thread pool).
+# Each step says what it does; any failure fails the script.
+#
+#   bash scripts/run-sanitized-tests.sh [asan|tsan]...   (default: both)
+#   POSEMLS_SANITIZE_SKIP_SETUP=1   do not run scripts/setup.sh --clang first
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$here"
+
+steps=("$@")
+((${#steps[@]})) || steps=(asan tsan)
+jobs=${POSEMLS_JOBS:-$(nproc)}
+step() { echo "== run-sanitized-tests: $*"; }
+elapsed() { echo "$(($(date +%s) - $1)) s"; }
+
+if [ -z "${POSEMLS_SANITIZE_SKIP_SETUP:-}" ]; then
+  step "setup (compilers, sanitizer runtimes, libomp)"
+  bash scripts/setup.sh --clang
+fi
+
+for s in "${steps[@]}"; do
+  start=$(date +%s)
+  case "$s" in
+    asan)
+      step "configure the dev preset (Debug, ASan + UBSan, build/dev)"
+      cmake --preset dev -DPOSEMLS_BUILD_GUI=OFF >/dev/null
+      step "build the core and CLI tests"
+      cmake --build build/dev -j "$jobs" --target posemls_core_tests posemls_cli_tests posemls-cli
+      step "run the core and CLI tests under ASan + UBSan"
+      # halt_on_error: any report fails its test; detect_leaks: leaks too.
+      ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1" \
+      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+        ctest --preset dev -L 'core|cli' -j "$jobs"
+      ;;
+    tsan)
+      step "configure the tsan preset (clang, ThreadSanitizer, build/tsan)"
+      cmake --preset tsan >/dev/null
+      step "build the core tests"
+      cmake --build --preset tsan -j "$jobs"
+      step "run the threaded evaluation tests under ThreadSanitizer"
+      ctest --preset tsan -j "$jobs"
+      ;;
+    *)
+      echo "run-sanitized-tests: unknown step '$s' (known: asan tsan)" >&2
+      exit 2
+      ;;
+  esac
+  step "$s passed in $(elapsed "$start")"
+done

@@ -1,0 +1,4 @@
+// libFuzzer target: OFF files through loadMesh.
+#include "fuzz_main.h"
+
+POSEMLS_FUZZ_TARGET("off")

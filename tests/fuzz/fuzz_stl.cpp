@@ -1,0 +1,4 @@
+// libFuzzer target: STL files, ascii and binary, through loadMesh.
+#include "fuzz_main.h"
+
+POSEMLS_FUZZ_TARGET("stl")
