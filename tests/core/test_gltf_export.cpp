@@ -165,9 +165,9 @@ struct TwoBars {
   Clip clip;
 };
 
-TwoBars twoBars() {
+TwoBars twoBars(int segments = 40) {
   TwoBars scene;
-  scene.mesh = test::barMesh(4.0f, 0.25f, 40);
+  scene.mesh = test::barMesh(4.0f, 0.25f, segments);
   const std::size_t n = scene.mesh.positions.size();
   for (std::size_t v = 0; v < n; ++v) scene.mesh.positions.push_back(scene.mesh.positions[v] + Eigen::Vector3f(0, 0, 100));
   for (std::size_t t = 0, count = scene.mesh.triangles.size(); t < count; ++t) {
@@ -273,7 +273,7 @@ TEST(GltfExport, AMeshWithoutFacesIsWrittenAsPoints) {
 }
 
 TEST(GltfExport, PerFrameRespectsTheTargetLimitUnlessLifted) {
-  const TwoBars scene = twoBars();
+  const TwoBars scene = twoBars(4);  // 300 targets: keep the mesh tiny (the sanitizer run is slow)
   const Deformer deformer(scene.mesh, scene.rig);
   Clip clip = scene.clip;
   clip.endFrame = 299;  // 300 frames
