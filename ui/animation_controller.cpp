@@ -166,9 +166,7 @@ void AnimationController::connectDocument() {
   connect(dock_, &TimelineDock::editFailed, this, [this](const QString& message) { reportError_(tr("Cannot edit the clip"), message); });
   connect(dock_->insertKeyAction(), &QAction::triggered, this, [this] {
     if (!document_.project()) return;
-    QStringList names;
-    for (int handle : document_.selection()) names << QString::fromStdString(document_.rig().handles[std::size_t(handle)].name);
-    dock_->insertPoseKeys(document_.rig(), document_.pose(), names);
+    dock_->insertPoseKeys(document_.rig(), document_.pose(), selectedHandleNames());
   });
   QAction* autoKey = dock_->autoKeyAction();
   autoKey->setChecked(document_.autoKey());
@@ -182,14 +180,16 @@ void AnimationController::updateClip() {
   updateHandleFilter();
 }
 
-void AnimationController::updateHandleFilter() {
+QStringList AnimationController::selectedHandleNames() const {
   QStringList names;
   if (document_.project())
     for (int handle : document_.selection())
       if (handle >= 0 && std::size_t(handle) < document_.rig().handles.size())
         names << QString::fromStdString(document_.rig().handles[std::size_t(handle)].name);
-  dock_->setHandleFilter(names);
+  return names;
 }
+
+void AnimationController::updateHandleFilter() { dock_->setHandleFilter(selectedHandleNames()); }
 
 TimelineDock* AnimationController::timelineDock() const { return dock_.data(); }
 

@@ -8,6 +8,7 @@
 #include <QList>
 #include <QObject>
 #include <QPointer>
+#include <QStringList>
 #include <functional>
 #include <memory>
 
@@ -77,6 +78,8 @@ class AnimationController : public QObject {
   void connectDocument();
   void updateClip();
   void updateHandleFilter();
+  /// The selected handles' names (the timeline's filter, what I keys).
+  QStringList selectedHandleNames() const;
   void choosePoseFile();
   QString suggestedPath(const QString& extension) const;
 
