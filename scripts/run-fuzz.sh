@@ -4,7 +4,7 @@
 # Prints a table of executions and time per target; fails if any target crashed, leaked,
 # hung (-timeout) or went past the memory limit. Crash inputs are kept in
 # build/fuzz/artifacts/<target>/: fix the loader, then add the input to
-# tests/data/fuzz_regressions/ (tests/core/test_fuzz_regressions.cpp replays them).
+# tests/data/fuzz_regressions/ (tests/core/robustness/test_fuzz_regressions.cpp replays them).
 #
 #   bash scripts/run-fuzz.sh [SECONDS] [TARGET...]
 #   POSEMLS_FUZZ_SKIP_SETUP=1   do not run scripts/setup.sh --clang first

@@ -14,15 +14,16 @@ target_include_directories(posemls_test_paths INTERFACE ${CMAKE_CURRENT_SOURCE_D
 # Kernel tests reach core's private headers (core/src) on purpose.
 target_include_directories(posemls_test_paths INTERFACE ${PROJECT_SOURCE_DIR}/core/src)
 
-# Unit tests of core: one file per core concept, mirroring core/src.
-file(GLOB core_test_sources CONFIGURE_DEPENDS core/*.cpp)
+# Unit tests of core: tests/core/<subsystem>/ mirrors core/src/<subsystem>/ (robustness/
+# holds the cross-cutting hostile-input, data-loss, soak and fuzz-regression tests).
+file(GLOB_RECURSE core_test_sources CONFIGURE_DEPENDS core/*.cpp)
 add_executable(posemls_core_tests ${core_test_sources})
 target_link_libraries(posemls_core_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
   nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF posemls_warnings posemls_optimise posemls_sanitize)
 gtest_discover_tests(posemls_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 # GCC 12 warns about _mm512_undefined_pd inside its own AVX-512 header, reached through
 # Eigen's vectorised max in the double-precision reference fit: a false positive.
-set_source_files_properties(core/test_rotation_fit.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
+set_source_files_properties(core/mls/test_rotation_fit.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
 
 # End-to-end tests of posemls-cli: they run the real executable on real files.
 file(GLOB cli_test_sources CONFIGURE_DEPENDS cli/*.cpp)

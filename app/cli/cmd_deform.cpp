@@ -4,10 +4,10 @@
 #include <iostream>
 
 #include "commands.h"
-#include "posemls/deformer.h"
-#include "posemls/mesh_io.h"
-#include "posemls/rig_io.h"
-#include "posemls/rig_ops.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mls/deformer.h"
+#include "posemls/rig/rig_io.h"
+#include "posemls/rig/rig_ops.h"
 #include "progress_printer.h"
 
 namespace posemls::cli {

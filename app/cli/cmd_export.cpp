@@ -8,9 +8,9 @@
 #include <iostream>
 
 #include "commands.h"
-#include "posemls/errors.h"
-#include "posemls/gltf_export.h"
-#include "posemls/project.h"
+#include "posemls/base/errors.h"
+#include "posemls/export/gltf_export.h"
+#include "posemls/project/project.h"
 #include "progress_printer.h"
 
 namespace posemls::cli {

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "commands.h"
-#include "posemls/figure.h"
-#include "posemls/mesh.h"
-#include "posemls/mesh_io.h"
+#include "posemls/figure/figure.h"
+#include "posemls/mesh/mesh.h"
+#include "posemls/mesh/mesh_io.h"
 
 namespace posemls::cli {
 

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "commands.h"
-#include "posemls/errors.h"
-#include "posemls/mesh_io.h"
-#include "posemls/rig_io.h"
-#include "posemls/rig_ops.h"
+#include "posemls/base/errors.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/rig/rig_io.h"
+#include "posemls/rig/rig_ops.h"
 
 namespace posemls::cli {
 

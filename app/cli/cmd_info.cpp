@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "posemls/mesh_io.h"
-#include "posemls/mesh_report.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_report.h"
 
 namespace posemls::cli {
 

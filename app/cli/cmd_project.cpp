@@ -9,10 +9,10 @@
 #include <iostream>
 
 #include "commands.h"
-#include "posemls/animation.h"
-#include "posemls/mesh_io.h"
-#include "posemls/project.h"
-#include "posemls/rig_io.h"
+#include "posemls/animation/animation.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/project/project.h"
+#include "posemls/rig/rig_io.h"
 #include "progress_printer.h"
 
 namespace posemls::cli {
@@ -44,15 +44,8 @@ int runNewProject(Args& args) {
   const std::string meshPath = args.positional("MESH (a mesh file, or 'figure' for the bundled figure)");
   args.finish();
   const Rig rig = loadRig(rigPath);
-  Project project;
-  if (meshPath == "figure") {
-    project.mesh.builtinFigure = true;
-    project.rig = rig;
-    project.clips.push_back(Clip{});
-    project.clips.back().name = "action";
-  } else {
-    project = newProject(meshPath, rig, outPath);
-  }
+  Project project = meshPath == "figure" ? newProject(rig) : newProject(meshPath, rig, outPath);
+  if (meshPath == "figure") project.mesh.builtinFigure = true;
   saveProject(project, outPath);
   std::cout << "wrote " << outPath << ": mesh " << (project.mesh.builtinFigure ? "(bundled figure)" : project.mesh.path)
             << ", rig '" << rig.name << "' with " << rig.handles.size() << " handles\n";

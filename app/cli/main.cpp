@@ -7,7 +7,7 @@
 #include <string>
 
 #include "commands.h"
-#include "posemls/errors.h"
+#include "posemls/base/errors.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "posemls/progress.h"
+#include "posemls/base/progress.h"
 
 namespace posemls::cli {
 

@@ -16,10 +16,10 @@
 #include <optional>
 #include <vector>
 
-#include "document.h"
-#include "main_window.h"
-#include "mesh_renderer.h"
-#include "screenshot.h"
+#include "document/document.h"
+#include "viewport/mesh_renderer.h"
+#include "viewport/screenshot.h"
+#include "window/main_window.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "posemls/deformer.h"
+#include "posemls/mls/deformer.h"
 
 namespace posemls::bench {
 

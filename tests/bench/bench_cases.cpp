@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <random>
 
-#include "posemls/mesh_io.h"
-#include "posemls/rig_io.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/rig/rig_io.h"
 #include "test_paths.h"
 
 namespace posemls::bench {

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "posemls/mesh.h"
-#include "posemls/pose.h"
-#include "posemls/rig.h"
+#include "posemls/mesh/mesh.h"
+#include "posemls/rig/pose.h"
+#include "posemls/rig/rig.h"
 
 namespace posemls::bench {
 

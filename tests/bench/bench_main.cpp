@@ -13,7 +13,7 @@
 
 #include "baselines.h"
 #include "bench_cases.h"
-#include "posemls/deformer.h"
+#include "posemls/mls/deformer.h"
 #include "timing.h"
 
 namespace posemls::bench {

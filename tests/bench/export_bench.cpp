@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <string>
 
-#include "posemls/gltf_export.h"
-#include "posemls/mesh_io.h"
-#include "posemls/rig_io.h"
+#include "posemls/export/gltf_export.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/rig/rig_io.h"
 #include "test_clips.h"
 #include "test_paths.h"
 

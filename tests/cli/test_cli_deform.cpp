@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "cli_runner.h"
-#include "posemls/mesh_io.h"
+#include "posemls/mesh/mesh_io.h"
 #include "test_meshes.h"
 
 namespace posemls {

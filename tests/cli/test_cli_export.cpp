@@ -9,7 +9,7 @@
 #include "cli_runner.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
-#include "posemls/project.h"
+#include "posemls/project/project.h"
 
 namespace posemls {
 namespace {

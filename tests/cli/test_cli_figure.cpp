@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cli_runner.h"
-#include "posemls/figure.h"
+#include "posemls/figure/figure.h"
 
 namespace posemls {
 namespace {

@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include "cli_runner.h"
-#include "posemls/mesh_io.h"
-#include "posemls/mesh_queries.h"
-#include "posemls/rig_io.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_queries.h"
+#include "posemls/rig/rig_io.h"
 
 namespace posemls {
 namespace {

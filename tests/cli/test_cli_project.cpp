@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "cli_runner.h"
-#include "posemls/mesh_io.h"
-#include "posemls/project.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/project/project.h"
 #include "test_meshes.h"
 
 namespace posemls {

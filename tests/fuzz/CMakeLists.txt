@@ -1,5 +1,5 @@
 # libFuzzer targets, one per loader (POSEMLS_BUILD_FUZZ, clang; the "fuzz" preset).
-# scripts/run-fuzz.sh builds and runs them; tests/core/test_fuzz_regressions.cpp replays
+# scripts/run-fuzz.sh builds and runs them; tests/core/robustness/test_fuzz_regressions.cpp replays
 # corpus/ and tests/data/fuzz_regressions/ through the same code (fuzz_loaders.h) in
 # every build.
 set(POSEMLS_FUZZ_TARGETS obj ply ply_binary off stl gltf glb rig pose project)

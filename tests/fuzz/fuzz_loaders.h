@@ -2,7 +2,7 @@
 // One function per fuzz target: feeds bytes to a loader exactly as a user's file would
 // reach it, then checks what a successful load promises. Shared by the libFuzzer targets
 // (fuzz_<target>.cpp) and by the regression test, which replays the seed corpus and
-// every input a fuzz run ever crashed on (tests/core/test_fuzz_regressions.cpp).
+// every input a fuzz run ever crashed on (tests/core/robustness/test_fuzz_regressions.cpp).
 //
 // A rejected input throws posemls::Error: that is the loader working. Anything else is
 // a bug: another exception type (std::out_of_range, nlohmann's type_error, bad_alloc...)
@@ -19,11 +19,11 @@
 #include <string_view>
 #include <vector>
 
-#include "posemls/errors.h"
-#include "posemls/mesh_io.h"
-#include "posemls/mesh_report.h"
-#include "posemls/project.h"
-#include "posemls/rig_io.h"
+#include "posemls/base/errors.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_report.h"
+#include "posemls/project/project.h"
+#include "posemls/rig/rig_io.h"
 
 namespace posemls::fuzz {
 

@@ -1,12 +1,14 @@
 # GUI tests: the camera maths, the document, the window, the viewport's mouse handling,
 # headless screenshots (in-process and through the posemls executable), the gizmo and
 # picking maths, and posing, rig building and project files through the real widgets.
-file(GLOB gui_test_sources CONFIGURE_DEPENDS *.cpp)
+# tests/gui/<area>/ mirrors ui/<area>/; the shared fixtures stay at the top.
+file(GLOB_RECURSE gui_test_sources CONFIGURE_DEPENDS *.cpp)
 add_executable(posemls_gui_tests ${gui_test_sources})
 # posemls_optimise too: the tests share Eigen types with posemls_ui, so they must agree on
 # -march (fixed-size Eigen types are aligned differently with AVX-512).
 target_link_libraries(posemls_gui_tests PRIVATE posemls::ui Qt6::Test GTest::gtest posemls_test_paths TinyGLTF::TinyGLTF
   posemls_warnings posemls_optimise posemls_sanitize)
+target_include_directories(posemls_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(posemls_gui_tests PRIVATE POSEMLS_GUI_APP="$<TARGET_FILE:posemls>")
 add_dependencies(posemls_gui_tests posemls)
 

@@ -13,10 +13,10 @@
 #include <numbers>
 #include <string>
 
-#include "eigen_qt.h"
-#include "mesh_renderer.h"
-#include "posemls/mesh.h"
+#include "common/eigen_qt.h"
+#include "posemls/mesh/mesh.h"
 #include "test_paths.h"
+#include "viewport/mesh_renderer.h"
 
 namespace posemls::test {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <unistd.h>
 
-#include "mesh_renderer.h"
 #include "test_paths.h"
+#include "viewport/mesh_renderer.h"
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);

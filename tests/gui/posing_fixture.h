@@ -9,12 +9,12 @@
 #include <QMessageBox>
 #include <QTest>
 
-#include "document.h"
-#include "eigen_qt.h"
-#include "gizmo.h"
-#include "main_window.h"
-#include "pose_tool.h"
-#include "viewport.h"
+#include "common/eigen_qt.h"
+#include "document/document.h"
+#include "tools/pose_tool.h"
+#include "viewport/gizmo.h"
+#include "viewport/viewport.h"
+#include "window/main_window.h"
 
 namespace posemls::test {
 

@@ -4,9 +4,9 @@
 
 #include <memory>
 
-#include "posemls/deformer.h"
-#include "posemls/figure.h"
-#include "posemls/rig_io.h"
+#include "posemls/figure/figure.h"
+#include "posemls/mls/deformer.h"
+#include "posemls/rig/rig_io.h"
 #include "test_paths.h"
 
 namespace posemls::test {

@@ -11,7 +11,7 @@
 #include <numeric>
 #include <vector>
 
-#include "posemls/mesh.h"
+#include "posemls/mesh/mesh.h"
 
 namespace posemls::test {
 

@@ -7,8 +7,8 @@
 #include <random>
 #include <string>
 
-#include "posemls/animation.h"
-#include "posemls/rig.h"
+#include "posemls/animation/animation.h"
+#include "posemls/rig/rig.h"
 
 namespace posemls::test {
 

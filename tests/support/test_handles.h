@@ -4,8 +4,8 @@
 #include <functional>
 #include <string>
 
-#include "posemls/errors.h"
-#include "posemls/handle.h"
+#include "posemls/base/errors.h"
+#include "posemls/mls/handle.h"
 
 namespace posemls::test {
 

@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "posemls/mesh.h"
-#include "posemls/rig.h"
+#include "posemls/mesh/mesh.h"
+#include "posemls/rig/rig.h"
 
 namespace posemls::test {
 

@@ -1,0 +1,30 @@
+#pragma once
+// Measures of how rigid a deformation is, for reports, tests and the benchmark.
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "posemls/mesh/mesh.h"
+
+namespace posemls {
+
+struct EdgeStretch {
+  double mean = 0.0;  ///< mean over edges of |l' - l| / l
+  double max = 0.0;   ///< the largest such relative change
+};
+
+/// Relative edge-length change between `rest` and `deformed` (same vertex order) over
+/// the edges of `triangles`; edges of zero rest length are skipped.
+EdgeStretch edgeStretch(const std::vector<Eigen::Vector3f>& rest, const std::vector<Eigen::Vector3f>& deformed,
+                        const std::vector<Triangle>& triangles);
+
+/// Each vertex's local rotation: the nearest rotation to sum e' e^T over its incident
+/// edges (e rest, e' deformed). Identity for a vertex no edge touches.
+std::vector<Eigen::Quaternionf> localRotations(const std::vector<Eigen::Vector3f>& rest,
+                                               const std::vector<Eigen::Vector3f>& deformed,
+                                               const std::vector<Triangle>& triangles);
+
+/// Mean angle in degrees between two per-vertex rotation fields of the same size.
+double meanRotationDifferenceDegrees(const std::vector<Eigen::Quaternionf>& a, const std::vector<Eigen::Quaternionf>& b);
+
+}  // namespace posemls

@@ -1,0 +1,96 @@
+#pragma once
+// Moving-least-squares deformation with point and ellipsoidal handles (METHOD.md).
+//
+//   Deformer deformer(restMesh, rig, options);        // precomputes weights (slow, once)
+//   deformer.deform(poseRig(rig, pose), positions);   // per frame (fast, no allocation)
+
+#include <span>
+#include <vector>
+
+#include "posemls/base/progress.h"
+#include "posemls/mesh/mesh.h"
+#include "posemls/mls/weights.h"
+#include "posemls/rig/pose.h"
+#include "posemls/rig/rig.h"
+
+namespace posemls {
+
+enum class TransformMode {
+  Rigid,       ///< exact rigid fit per vertex (polar decomposition), the default
+  RigidFast,   ///< the paper's weighted mean of rotation vectors (Eq. 4-6, 12)
+  Similarity,  ///< rotation and uniform scale (Eq. 7, 8)
+  Affine,      ///< general linear fit; falls back to similarity where ill-conditioned
+};
+
+/// Name used in files and on the command line: "rigid", "rigid-fast", "similarity", "affine".
+const char* modeName(TransformMode mode);
+/// Inverse of modeName; throws SolveError listing the valid names.
+TransformMode modeFromName(const std::string& name);
+/// "euclidean" or "topological".
+const char* distanceName(DistanceType distance);
+/// Inverse of distanceName; throws SolveError listing the valid names.
+DistanceType distanceFromName(const std::string& name);
+
+namespace detail {
+/// Per-frame constants of one handle, in the form the kernels stream through.
+struct HandleFrame {
+  float head[3];        ///< rest head a
+  float axis[3];        ///< rest b - a (zero for a point)
+  float posedHead[3];   ///< a'
+  float posedAxis[3];   ///< b' - a'
+  float frame[9];       ///< frameWeight * l^2 * A, row-major (zero for a point)
+  float frameScale;     ///< frameWeight * l^2 (zero for a point)
+  float logRotation[3]; ///< axis * angle of the handle's rotation (rigid-fast)
+  const float* weights; ///< #V weights of this handle
+  const float* lambdas; ///< #V lambdas, or nullptr for a point
+};
+}  // namespace detail
+
+struct DeformOptions {
+  TransformMode mode = TransformMode::Rigid;  ///< the exact rigid fit: best quality at about the fast mode's cost
+  WeightOptions weights;                      ///< alpha = 1, Euclidean distances
+  /// Scale of an ellipsoid's frame term w l^2 A (METHOD.md "An ellipsoid's rotation"):
+  /// 1 is the point-cloud derivation; larger makes bones' rotations more local.
+  float frameWeight = 1.0f;
+  int threads = 0;  ///< worker threads for deform(); 0 uses every core
+};
+
+/// A deformer for one rest mesh and rig. Construction computes the weights (the paper's
+/// Step 2); deform() evaluates one pose (Step 3) on all cores without allocating.
+/// deform() may not be called concurrently on one object.
+class Deformer {
+ public:
+  /// Throws RigError/SolveError on an invalid rig, empty mesh or bad option; Cancelled
+  /// if `progress` returns false.
+  Deformer(const Mesh& rest, const Rig& rig, const DeformOptions& options = {},
+           const ProgressCallback& progress = {});
+
+  /// Writes the deformed position of every rest vertex into `out` (#V, the rest order).
+  /// `posed` holds one PosedHandle per rig handle (see poseRig). Throws SolveError if a
+  /// size does not match.
+  void deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Vector3f> out) const;
+
+  /// Changes the transform mode; weights are kept (they do not depend on it).
+  void setMode(TransformMode mode) { options_.mode = mode; }
+  /// Worker threads for deform(); 0 uses every core.
+  void setThreads(int threads) { options_.threads = threads < 0 ? 0 : threads; }
+  const DeformOptions& options() const { return options_; }
+  const HandleWeights& weights() const { return weights_; }
+  const Rig& rig() const { return rig_; }
+  std::size_t vertexCount() const { return weights_.vertexCount; }
+  /// Bytes the deformer keeps per frame: weights, lambdas and rest positions.
+  std::size_t stateBytes() const;
+
+ private:
+  Rig rig_;
+  DeformOptions options_;
+  HandleWeights weights_;
+  std::vector<float> restSoA_;  ///< x of all vertices, then y, then z
+  mutable std::vector<detail::HandleFrame> frame_;  ///< per-frame handle constants, sized once
+};
+
+/// One-shot: deform `rest` by `pose` (builds a Deformer; for tests and scripts).
+std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose,
+                                        const DeformOptions& options = {});
+
+}  // namespace posemls

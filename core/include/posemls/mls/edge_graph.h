@@ -1,0 +1,38 @@
+#pragma once
+// The graph topological distances run on: a mesh's edges, or k nearest neighbours
+// for a mesh without faces.
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "posemls/mesh/mesh.h"
+
+namespace posemls {
+
+/// An undirected weighted graph in compressed sparse row form.
+struct EdgeGraph {
+  std::vector<std::uint32_t> offsets;     ///< #V + 1; neighbours of v are [offsets[v], offsets[v+1])
+  std::vector<std::uint32_t> neighbours;  ///< neighbour vertex indices
+  std::vector<float> lengths;             ///< edge lengths, parallel to neighbours
+  std::vector<std::uint32_t> component;   ///< connected component of each vertex
+  std::size_t componentCount = 0;
+
+  std::size_t vertexCount() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+};
+
+/// The edge graph of `mesh`'s triangles; if the mesh has no triangles, a symmetric graph
+/// joining each vertex to its `knn` nearest neighbours. Vertices no triangle uses stay isolated.
+EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn = 8);
+
+/// A start vertex for shortest paths and the distance it starts at.
+struct Seed {
+  std::uint32_t vertex;
+  float distance;
+};
+
+/// Dijkstra from `seeds` over `graph`: `distance` (#V) gets the shortest path length,
+/// +infinity where no seed reaches.
+void shortestPaths(const EdgeGraph& graph, const std::vector<Seed>& seeds, std::vector<float>& distance);
+
+}  // namespace posemls

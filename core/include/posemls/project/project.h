@@ -1,0 +1,74 @@
+#pragma once
+// A PoseMLS project: the mesh it poses (by reference), the rig, the deformation settings,
+// the animation clips and what the GUI needs to reopen it as it was.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "posemls/animation/animation.h"
+#include "posemls/mesh/mesh.h"
+#include "posemls/mls/deformer.h"
+#include "posemls/rig/rig.h"
+
+namespace posemls {
+
+/// Where the project's rest mesh comes from: a file beside the project, or the bundled figure.
+struct MeshSource {
+  bool builtinFigure = false;    ///< the figure core generates (no file)
+  int figureResolution = 120;    ///< its marching-cubes resolution
+  std::string path;              ///< a file, relative to the project's folder (or absolute)
+  std::string contentHash;       ///< "fnv1a64:<16 hex digits>" of the file's bytes when saved
+  std::size_t vertexCount = 0;   ///< when saved, to explain a mismatch
+};
+
+/// What the viewport showed: restored on open.
+struct ViewSettings {
+  float yawDegrees = 30.0f, pitchDegrees = 15.0f, distance = 0.0f;  ///< distance 0: frame all
+  Eigen::Vector3f target = Eigen::Vector3f::Zero();
+  bool showHandles = true, wireframe = false, influence = false;
+};
+
+struct Project {
+  MeshSource mesh;
+  Rig rig;
+  DeformOptions deformation;
+  std::vector<Clip> clips;  ///< at least one
+  int activeClip = 0;
+  double currentFrame = 0.0;
+  ViewSettings view;
+
+  Clip& clip() { return clips.at(std::size_t(activeClip)); }
+  const Clip& clip() const { return clips.at(std::size_t(activeClip)); }
+};
+
+/// A new project posing `rig`, with no mesh yet and one empty clip ("action", 0 to 60 at
+/// 30 fps). Its deformation starts from the rig's own settings (weightOptionsFor): from
+/// then on the project's `deformation` is the one that counts (SCHEMA.md).
+Project newProject(const Rig& rig);
+
+/// A new project over `meshPath` (stored relative to `projectPath`'s folder) with `rig`
+/// and one empty clip (0 to 60 at 30 fps). Hashes the mesh file.
+Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const std::filesystem::path& projectPath);
+
+/// Reads a project file (not its mesh). Throws ProjectError naming the file and the field:
+/// broken or truncated JSON, a missing or mistyped field, a newer version, a bad rig or clip.
+Project loadProject(const std::filesystem::path& path);
+
+/// Writes the project atomically: the previous file survives any failure.
+void saveProject(const Project& project, const std::filesystem::path& path);
+
+/// The project's rest mesh: the bundled figure, or its file resolved against the project's
+/// folder. Throws ProjectError if the file is missing, or if its content changed since the
+/// project was saved (a changed mesh is reported, never silently used) unless
+/// `acceptChanged`; the message names the file and says what changed.
+Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projectPath, bool acceptChanged = false);
+
+/// "fnv1a64:<hex>" of a file's bytes. Throws ProjectError if it cannot be read.
+std::string fileContentHash(const std::filesystem::path& path);
+
+/// Samples the clip at `frame`, poses the rig (forward kinematics) and deforms into `out`.
+/// Deterministic for a given project and frame.
+void evaluateFrame(const Deformer& deformer, const Clip& clip, double frame, std::span<Eigen::Vector3f> out);
+
+}  // namespace posemls

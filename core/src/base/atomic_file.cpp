@@ -1,0 +1,122 @@
+// Atomic file writes (POSIX): temporary file beside the target, fsync, rename.
+
+#include "posemls/base/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "posemls/base/errors.h"
+
+namespace posemls {
+namespace {
+
+constexpr std::size_t kNoFault = std::numeric_limits<std::size_t>::max();
+
+/// Bytes the next writes may put into a file before failing (kNoFault: no limit).
+std::atomic<std::size_t> gWriteFault{kNoFault};
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& reason) {
+  throw Error("cannot write '" + path.string() + "': " + reason);
+}
+
+std::string errnoText(int error) { return std::strerror(error); }
+
+/// A name for the temporary file, unique per process, call and attempt:
+/// ".<name>.tmp-<pid>-<counter>-<random>" in the target's folder.
+std::filesystem::path temporaryPath(const std::filesystem::path& path) {
+  static std::atomic<unsigned long> counter{0};
+  thread_local std::mt19937_64 random{std::random_device{}()};
+  std::string name(1, '.');
+  name.append(path.filename().string());
+  name.append(".tmp-");
+  name.append(std::to_string(::getpid()));
+  name.append("-");
+  name.append(std::to_string(counter.fetch_add(1)));
+  name.append("-");
+  name.append(std::to_string(random() % 1000000007ULL));
+  return path.parent_path() / name;
+}
+
+/// Closes the descriptor and removes the temporary file unless released.
+class TemporaryFile {
+ public:
+  TemporaryFile(int fd, std::filesystem::path path) : fd_(fd), path_(std::move(path)) {}
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!released_) ::unlink(path_.c_str());
+  }
+  int fd() const { return fd_; }
+  const std::filesystem::path& path() const { return path_; }
+  /// Closes the descriptor; returns 0 or the errno of a failed close.
+  int close() {
+    const int result = ::close(fd_);
+    fd_ = -1;
+    return result == 0 ? 0 : errno;
+  }
+  void release() { released_ = true; }
+
+ private:
+  int fd_;
+  std::filesystem::path path_;
+  bool released_ = false;
+};
+
+}  // namespace
+
+void setWriteFaultForTesting(std::optional<std::size_t> bytes) { gWriteFault = bytes.value_or(kNoFault); }
+
+void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+  if (path.empty() || !path.has_filename()) fail(path, "not a file name");
+
+  // Create the temporary file; retry on the (unlikely) clash of names.
+  int fd = -1;
+  std::filesystem::path temporary;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    temporary = temporaryPath(path);
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) fail(path, errnoText(errno));
+  }
+  if (fd < 0) fail(path, "cannot create a unique temporary file");
+  TemporaryFile file(fd, temporary);
+
+  // Keep the permissions of the file being replaced.
+  struct stat existing {};
+  if (::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) (void)::fchmod(file.fd(), existing.st_mode & 07777);
+
+  const std::size_t limit = gWriteFault.load();
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    if (written >= limit) fail(path, errnoText(ENOSPC) + " (simulated)");
+    const std::size_t chunk = std::min(bytes.size() - written, limit - written);
+    const ssize_t n = ::write(file.fd(), bytes.data() + written, chunk);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(path, errnoText(errno));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fsync(file.fd()) != 0) fail(path, errnoText(errno));
+  if (const int error = file.close(); error != 0) fail(path, errnoText(error));
+  if (::rename(file.path().c_str(), path.c_str()) != 0) fail(path, errnoText(errno));
+  file.release();
+
+  // Make the rename itself durable; a failure here does not undo the write.
+  const std::filesystem::path folder = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+}
+
+}  // namespace posemls

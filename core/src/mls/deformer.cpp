@@ -1,0 +1,150 @@
+#include "posemls/mls/deformer.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <omp.h>
+
+#include "mls/mls_kernels.h"
+#include "posemls/base/errors.h"
+
+namespace posemls {
+
+namespace {
+
+struct NamedMode {
+  TransformMode mode;
+  const char* name;
+};
+constexpr NamedMode kModes[] = {{TransformMode::Rigid, "rigid"},
+                                {TransformMode::RigidFast, "rigid-fast"},
+                                {TransformMode::Similarity, "similarity"},
+                                {TransformMode::Affine, "affine"}};
+
+void copy3(const Eigen::Vector3f& v, float out[3]) { out[0] = v.x(), out[1] = v.y(), out[2] = v.z(); }
+
+template <TransformMode Mode>
+void deformBlocks(const std::vector<detail::HandleFrame>& frames, const std::vector<float>& rest, std::size_t n,
+                  float* out, int threads) {
+  using namespace kernels;
+  const auto blocks = static_cast<std::ptrdiff_t>((n + kBlock - 1) / kBlock);
+  const int handleCount = static_cast<int>(frames.size());
+  const float* xs = rest.data();
+  const float* ys = xs + n;
+  const float* zs = ys + n;
+#pragma omp parallel num_threads(threads)
+  {
+    Block b;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t blockIndex = 0; blockIndex < blocks; ++blockIndex) {
+      const std::size_t begin = std::size_t(blockIndex) * kBlock;
+      const int count = static_cast<int>(std::min<std::size_t>(kBlock, n - begin));
+      std::copy_n(xs + begin, count, b.x);
+      std::copy_n(ys + begin, count, b.y);
+      std::copy_n(zs + begin, count, b.z);
+      constexpr bool affine = Mode == TransformMode::Affine;
+      constexpr bool similarity = Mode == TransformMode::Similarity || affine;
+      accumulate<affine, similarity>(b, frames.data(), handleCount, begin, count);
+      if constexpr (Mode == TransformMode::RigidFast) {
+        rotationVectorMean(b, frames.data(), handleCount, begin, count);
+      } else {
+        fitRotations<kBlock>(b.C, b.M, count);
+        if constexpr (similarity) scaleRotations(b, count);
+        if constexpr (affine) affineFits(b, count);
+      }
+      writePositions(b, out + 3 * begin, count);
+    }
+  }
+}
+
+}  // namespace
+
+const char* modeName(TransformMode mode) {
+  for (const auto& m : kModes)
+    if (m.mode == mode) return m.name;
+  return "rigid";
+}
+
+TransformMode modeFromName(const std::string& name) {
+  for (const auto& m : kModes)
+    if (name == m.name) return m.mode;
+  throw SolveError("unknown transform mode '" + name + "' (expected rigid, rigid-fast, similarity or affine)");
+}
+
+const char* distanceName(DistanceType distance) {
+  return distance == DistanceType::Topological ? "topological" : "euclidean";
+}
+
+DistanceType distanceFromName(const std::string& name) {
+  if (name == "euclidean") return DistanceType::Euclidean;
+  if (name == "topological") return DistanceType::Topological;
+  throw SolveError("unknown distance '" + name + "' (expected euclidean or topological)");
+}
+
+Deformer::Deformer(const Mesh& rest, const Rig& rig, const DeformOptions& options, const ProgressCallback& progress)
+    : rig_(rig), options_(options) {
+  validateRig(rig_, "rig '" + rig_.name + "'");
+  if (!std::isfinite(options.frameWeight) || options.frameWeight < 0.0f)
+    throw SolveError("deformer: frame weight must be a finite number >= 0");
+  if (options.threads < 0) throw SolveError("deformer: threads must be >= 0");
+  for (std::size_t v = 0; v < rest.positions.size(); ++v)
+    if (!rest.positions[v].allFinite()) throw SolveError("deformer: vertex " + std::to_string(v) + " is not finite");
+  weights_ = computeWeights(rest, rig_, options_.weights, progress);
+
+  const std::size_t n = rest.positions.size();
+  restSoA_.resize(3 * n);
+  for (std::size_t v = 0; v < n; ++v)
+    for (int a = 0; a < 3; ++a) restSoA_[a * n + v] = rest.positions[v][a];
+  frame_.resize(rig_.handles.size());
+}
+
+std::size_t Deformer::stateBytes() const { return weights_.bytes() + restSoA_.size() * sizeof(float); }
+
+void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Vector3f> out) const {
+  const std::size_t n = weights_.vertexCount;
+  if (posed.size() != rig_.handles.size())
+    throw SolveError("deform: " + std::to_string(posed.size()) + " posed handles for a rig of " +
+                     std::to_string(rig_.handles.size()));
+  if (out.size() != n)
+    throw SolveError("deform: output has " + std::to_string(out.size()) + " positions, the mesh " + std::to_string(n));
+
+  for (std::size_t i = 0; i < posed.size(); ++i) {
+    const Handle& h = rig_.handles[i];
+    const PosedHandle& p = posed[i];
+    detail::HandleFrame& f = frame_[i];
+    f.weights = weights_.weightsOf(i);
+    f.lambdas = weights_.lambdasOf(i);
+    copy3(h.head, f.head);
+    copy3(p.head, f.posedHead);
+    copy3(f.lambdas ? Eigen::Vector3f(h.tail - h.head) : Eigen::Vector3f::Zero(), f.axis);
+    copy3(f.lambdas ? Eigen::Vector3f(p.tail - p.head) : Eigen::Vector3f::Zero(), f.posedAxis);
+    // The frame term of METHOD.md: a ring of points at radius l about e(v), moved by A.
+    const float l2 = h.semiMajor() * h.semiMajor();
+    f.frameScale = f.lambdas ? options_.frameWeight * l2 : 0.0f;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) f.frame[r * 3 + c] = f.frameScale * p.linear(r, c);
+    const Eigen::AngleAxisf log(p.rotation);
+    copy3(log.axis() * log.angle(), f.logRotation);
+    if (!std::isfinite(f.logRotation[0])) copy3(Eigen::Vector3f::Zero(), f.logRotation);
+  }
+  for (const auto& p : posed)
+    if (!p.head.allFinite() || !p.tail.allFinite() || !p.linear.allFinite())
+      throw SolveError("deform: a posed handle is not finite");
+
+  const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
+  float* target = out.data()->data();
+  switch (options_.mode) {
+    case TransformMode::Rigid: deformBlocks<TransformMode::Rigid>(frame_, restSoA_, n, target, threads); break;
+    case TransformMode::RigidFast: deformBlocks<TransformMode::RigidFast>(frame_, restSoA_, n, target, threads); break;
+    case TransformMode::Similarity: deformBlocks<TransformMode::Similarity>(frame_, restSoA_, n, target, threads); break;
+    case TransformMode::Affine: deformBlocks<TransformMode::Affine>(frame_, restSoA_, n, target, threads); break;
+  }
+}
+
+std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose, const DeformOptions& options) {
+  Deformer deformer(rest, rig, options);
+  std::vector<Eigen::Vector3f> out(rest.positions.size());
+  deformer.deform(poseRig(rig, pose), out);
+  return out;
+}
+
+}  // namespace posemls

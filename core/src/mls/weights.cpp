@@ -1,0 +1,218 @@
+#include "posemls/mls/weights.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include "posemls/base/errors.h"
+#include "posemls/mls/edge_graph.h"
+
+namespace posemls {
+
+namespace {
+
+// Keeps a vertex exactly on a point handle finite: its weight dominates by 1/eps^(2 alpha).
+constexpr float kMinDistance = 1e-6f;
+constexpr std::size_t kChunk = 1024;
+
+float handleSize(const Handle& h) { return h.semiMajor() * h.influence; }
+
+// d of vertices [begin, end) to one handle, normalised by its size: 1 on the drawn surface.
+void euclideanDistances(const Mesh& rest, const Handle& h, std::size_t begin, std::size_t end, float* out) {
+  const Eigen::Vector3f a = h.head, b = h.tail;
+  const float scale = 1.0f / (2.0f * handleSize(h));
+  for (std::size_t v = begin; v < end; ++v) {
+    const Eigen::Vector3f& x = rest.positions[v];
+    out[v] = ((x - a).norm() + (x - b).norm()) * scale;  // a point: 2|x - p| / (2 r)
+  }
+}
+
+void ellipsoidLambdas(const Mesh& rest, const Handle& h, std::size_t begin, std::size_t end, float* out) {
+  const float c = h.halfLength();
+  const float scale = 1.0f / (4.0f * c);
+  for (std::size_t v = begin; v < end; ++v) {
+    const Eigen::Vector3f& x = rest.positions[v];
+    // lambda = |e(v) - a| / 2c with |e - a| = c + (|x - a| - |x - b|) / 2 (METHOD.md Eq. 10-11).
+    out[v] = std::clamp(0.5f + ((x - h.head).norm() - (x - h.tail).norm()) * scale, 0.0f, 1.0f);
+  }
+}
+
+// Shortest-path seeds: an ellipsoid starts from the vertices inside it (at their elliptic
+// distance, in length units), a point from its nearest vertex; either from the nearest
+// vertex when nothing is inside.
+std::vector<Seed> topologicalSeeds(const Mesh& rest, const Handle& h, const float* elliptic) {
+  std::vector<Seed> seeds;
+  const float size = handleSize(h);
+  std::uint32_t nearest = 0;
+  for (std::uint32_t v = 0; v < rest.positions.size(); ++v) {
+    if (elliptic[v] < elliptic[nearest]) nearest = v;
+    if (h.type == HandleType::Ellipsoid && elliptic[v] <= 1.0f) seeds.push_back({v, elliptic[v] * size});
+  }
+  if (seeds.empty()) seeds.push_back({nearest, elliptic[nearest] * size});
+  return seeds;
+}
+
+void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+                          std::vector<float>& distances, const ProgressCallback& progress) {
+  const std::size_t n = rest.positions.size();
+  const EdgeGraph graph = buildEdgeGraph(rest, options.knnNeighbours);
+  const auto handleCount = static_cast<std::ptrdiff_t>(rig.handles.size());
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  std::mutex progressMutex;
+#pragma omp parallel
+  {
+    std::vector<float> path;
+#pragma omp for schedule(dynamic, 1)
+    for (std::ptrdiff_t i = 0; i < handleCount; ++i) {
+      if (cancelled) continue;
+      const Handle& h = rig.handles[i];
+      float* d = distances.data() + std::size_t(i) * n;  // holds the Euclidean distance on entry
+      shortestPaths(graph, topologicalSeeds(rest, h, d), path);
+      const float inverseSize = 1.0f / handleSize(h);
+      // Components the handle does not reach keep the Euclidean distance (METHOD.md's fallback).
+      for (std::size_t v = 0; v < n; ++v)
+        if (std::isfinite(path[v])) d[v] = path[v] * inverseSize;
+      const int finished = ++done;
+      if (progress) {
+        std::lock_guard lock(progressMutex);
+        if (!progress(0.1 + 0.8 * finished / double(handleCount))) cancelled = true;
+      }
+    }
+  }
+  if (cancelled) throw Cancelled();
+}
+
+// The falloff exponents 2 alpha_h, and whether every handle shares one.
+struct Exponents {
+  std::vector<float> perHandle;
+  bool uniform = true;
+};
+
+Exponents exponentsOf(const Rig& rig, float alpha) {
+  Exponents e;
+  for (const Handle& h : rig.handles) {
+    e.perHandle.push_back(2.0f * h.alpha.value_or(alpha));
+    e.uniform = e.uniform && e.perHandle.back() == e.perHandle.front();
+  }
+  return e;
+}
+
+// For vertices [begin, begin + count): w_h = (d_min / d_h)^(2 alpha) then normalised. The
+// same ratios as 1/d^(2 alpha), without overflow for a vertex on a handle or a large alpha.
+// `reference` and `sum` are scratch of at least `count` floats.
+void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, std::size_t begin, std::size_t count,
+                    float* reference, float* sum) {
+  const std::size_t h = exponents.perHandle.size();
+  std::fill_n(sum, count, 0.0f);
+  if (exponents.uniform) {
+    std::fill_n(reference, count, std::numeric_limits<float>::max());
+    for (std::size_t i = 0; i < h; ++i) {
+      float* d = values + i * n + begin;
+      for (std::size_t k = 0; k < count; ++k) {
+        d[k] = std::max(d[k], kMinDistance);
+        reference[k] = std::min(reference[k], d[k]);
+      }
+    }
+    const float e = exponents.perHandle[0];
+    for (std::size_t i = 0; i < h; ++i) {
+      float* d = values + i * n + begin;
+      for (std::size_t k = 0; k < count; ++k) {
+        const float ratio = reference[k] / d[k];
+        const float r2 = ratio * ratio;
+        const float w = e == 2.0f ? r2 : e == 4.0f ? r2 * r2 : e == 0.0f ? 1.0f : std::pow(ratio, e);
+        d[k] = w;
+        sum[k] += w;
+      }
+    }
+  } else {  // per-handle alphas: log domain, shifted by the largest log weight
+    std::fill_n(reference, count, std::numeric_limits<float>::lowest());
+    for (std::size_t i = 0; i < h; ++i) {
+      float* d = values + i * n + begin;
+      for (std::size_t k = 0; k < count; ++k) {
+        d[k] = -exponents.perHandle[i] * std::log(std::max(d[k], kMinDistance));
+        reference[k] = std::max(reference[k], d[k]);
+      }
+    }
+    for (std::size_t i = 0; i < h; ++i) {
+      float* d = values + i * n + begin;
+      for (std::size_t k = 0; k < count; ++k) {
+        d[k] = std::exp(d[k] - reference[k]);
+        sum[k] += d[k];
+      }
+    }
+  }
+  for (std::size_t k = 0; k < count; ++k) sum[k] = 1.0f / sum[k];
+  for (std::size_t i = 0; i < h; ++i) {
+    float* w = values + i * n + begin;
+    for (std::size_t k = 0; k < count; ++k) w[k] *= sum[k];
+  }
+}
+
+// Runs `work(begin, end)` over vertex chunks in one parallel region: one fork and join
+// for the whole pass, which matters on a loaded machine.
+template <class Work>
+void forChunks(std::size_t n, Work work) {
+  const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = std::size_t(c) * kChunk;
+    work(begin, std::min(n, begin + kChunk));
+  }
+}
+
+void checkInputs(const Mesh& rest, const Rig& rig, const WeightOptions& options) {
+  if (rig.handles.empty()) throw RigError("weights: the rig has no handles");
+  if (rest.positions.empty()) throw SolveError("weights: the mesh has no vertices");
+  if (!std::isfinite(options.alpha) || options.alpha < 0.0f)
+    throw SolveError("weights: alpha must be a finite number >= 0, got " + std::to_string(options.alpha));
+}
+
+}  // namespace
+
+std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+                                   const ProgressCallback& progress) {
+  checkInputs(rest, rig, options);
+  const std::size_t n = rest.positions.size();
+  std::vector<float> distances(n * rig.handles.size());
+  forChunks(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = 0; i < rig.handles.size(); ++i) euclideanDistances(rest, rig.handles[i], begin, end, distances.data() + i * n);
+  });
+  if (progress && !progress(0.1)) throw Cancelled();
+  if (options.distance == DistanceType::Topological) topologicalDistances(rest, rig, options, distances, progress);
+  return distances;
+}
+
+HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+                             const ProgressCallback& progress) {
+  checkInputs(rest, rig, options);
+  HandleWeights result;
+  const std::size_t n = result.vertexCount = rest.positions.size();
+  result.handleCount = rig.handles.size();
+  result.lambdaSlot.assign(rig.handles.size(), -1);
+  int slots = 0;
+  for (std::size_t i = 0; i < rig.handles.size(); ++i)
+    if (rig.handles[i].type == HandleType::Ellipsoid && rig.handles[i].halfLength() > 0.0f) result.lambdaSlot[i] = slots++;
+  result.lambdas.resize(std::size_t(slots) * n);
+
+  const bool topological = options.distance == DistanceType::Topological;
+  if (topological) result.weights = handleDistances(rest, rig, options, progress);
+  else result.weights.resize(n * rig.handles.size());
+  const Exponents exponents = exponentsOf(rig, options.alpha);
+  // One pass over the vertices: distances (Euclidean), lambdas, then the weights.
+  forChunks(n, [&](std::size_t begin, std::size_t end) {
+    float reference[kChunk], sum[kChunk];
+    for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+      if (!topological) euclideanDistances(rest, rig.handles[i], begin, end, result.weights.data() + i * n);
+      if (result.lambdaSlot[i] >= 0)
+        ellipsoidLambdas(rest, rig.handles[i], begin, end, result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n);
+    }
+    chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum);
+  });
+  if (progress && !progress(1.0)) throw Cancelled();
+  return result;
+}
+
+}  // namespace posemls

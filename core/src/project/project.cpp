@@ -1,0 +1,214 @@
+#include "posemls/project/project.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "animation/animation_json.h"
+#include "base/json_fields.h"
+#include "posemls/base/atomic_file.h"
+#include "posemls/base/errors.h"
+#include "posemls/figure/figure.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/rig/rig_ops.h"
+#include "rig/rig_json.h"
+
+namespace posemls {
+
+namespace {
+
+using json_fields::json;
+constexpr int kProjectVersion = 1;
+
+std::string projectLabel(const std::filesystem::path& path) { return "project '" + path.filename().string() + "'"; }
+
+json meshToJson(const MeshSource& m) {
+  if (m.builtinFigure) return {{"builtin", "figure"}, {"resolution", m.figureResolution}};
+  return {{"path", m.path}, {"hash", m.contentHash}, {"vertices", m.vertexCount}};
+}
+
+MeshSource meshFromJson(const json& j, const std::string& where) {
+  MeshSource m;
+  if (!j.is_object()) throw ProjectError(where + ": field 'mesh': expected an object");
+  if (j.contains("builtin")) {
+    if (j["builtin"] != "figure") throw ProjectError(where + ": field 'mesh.builtin': expected \"figure\"");
+    m.builtinFigure = true;
+    if (j.contains("resolution")) {
+      const float r = json_fields::number<ProjectError>(j["resolution"], "mesh.resolution", where);
+      if (r < 64 || r > 400) throw ProjectError(where + ": field 'mesh.resolution': expected 64 to 400");
+      m.figureResolution = int(r);
+    }
+    return m;
+  }
+  m.path = json_fields::stringField<ProjectError>(j, "path", where + ": field 'mesh'");
+  if (m.path.empty()) throw ProjectError(where + ": field 'mesh.path': is empty");
+  if (j.contains("hash")) m.contentHash = json_fields::stringField<ProjectError>(j, "hash", where + ": field 'mesh'");
+  if (j.contains("vertices")) {
+    // A whole number a mesh can have, read as a double (a float would round counts above
+    // 2^24; converting a negative or huge value to size_t is undefined).
+    const json& value = j["vertices"];
+    const double count = value.is_number() ? value.get<double>() : -1.0;
+    if (!(count >= 0 && count <= 4294967295.0 && count == std::floor(count)))
+      throw ProjectError(where + ": field 'mesh.vertices': expected a whole number of vertices, 0 to 4294967295");
+    m.vertexCount = std::size_t(count);
+  }
+  return m;
+}
+
+json deformationToJson(const DeformOptions& d) {
+  return {{"mode", modeName(d.mode)}, {"distance", distanceName(d.weights.distance)}, {"alpha", d.weights.alpha},
+          {"frameWeight", d.frameWeight}};
+}
+
+/// The `deformation` block over `d` (the fields it leaves out keep their values).
+DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::string& where) {
+  if (!j.is_object()) throw ProjectError(where + ": field 'deformation': expected an object");
+  try {
+    if (j.contains("mode")) d.mode = modeFromName(json_fields::stringField<ProjectError>(j, "mode", where + ": deformation"));
+    if (j.contains("distance"))
+      d.weights.distance = distanceFromName(json_fields::stringField<ProjectError>(j, "distance", where + ": deformation"));
+  } catch (const SolveError& e) {
+    throw ProjectError(where + ": field 'deformation': " + e.what());
+  }
+  if (j.contains("alpha")) d.weights.alpha = json_fields::number<ProjectError>(j["alpha"], "deformation.alpha", where);
+  if (d.weights.alpha < 0) throw ProjectError(where + ": field 'deformation.alpha': must be >= 0");
+  if (j.contains("frameWeight")) d.frameWeight = json_fields::number<ProjectError>(j["frameWeight"], "deformation.frameWeight", where);
+  if (d.frameWeight < 0) throw ProjectError(where + ": field 'deformation.frameWeight': must be >= 0");
+  return d;
+}
+
+json viewToJson(const ViewSettings& v) {
+  return {{"yaw", v.yawDegrees}, {"pitch", v.pitchDegrees}, {"distance", v.distance},
+          {"target", json_fields::toJson(v.target)}, {"showHandles", v.showHandles}, {"wireframe", v.wireframe},
+          {"influence", v.influence}};
+}
+
+ViewSettings viewFromJson(const json& j, const std::string& where) {
+  ViewSettings v;
+  if (!j.is_object()) throw ProjectError(where + ": field 'view': expected an object");
+  const std::string at = where + ": view";
+  if (j.contains("yaw")) v.yawDegrees = json_fields::number<ProjectError>(j["yaw"], "yaw", at);
+  if (j.contains("pitch")) v.pitchDegrees = json_fields::number<ProjectError>(j["pitch"], "pitch", at);
+  if (j.contains("distance")) v.distance = json_fields::number<ProjectError>(j["distance"], "distance", at);
+  if (j.contains("target")) v.target = json_fields::vector<ProjectError, 3>(j["target"], "target", at);
+  auto flag = [&](const char* key, bool& out) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_boolean()) throw ProjectError(at + ": field '" + key + "': expected true or false");
+    out = j[key].get<bool>();
+  };
+  flag("showHandles", v.showHandles);
+  flag("wireframe", v.wireframe);
+  flag("influence", v.influence);
+  return v;
+}
+
+}  // namespace
+
+std::string fileContentHash(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ProjectError("mesh '" + path.string() + "': cannot open file");
+  std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a 64: fast, and enough to notice a changed file
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) hash = (hash ^ std::uint8_t(buffer[i])) * 0x100000001b3ull;
+    if (!in) break;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+Project newProject(const Rig& rig) {
+  Project p;
+  p.rig = rig;
+  p.deformation.weights = weightOptionsFor(rig, p.deformation.weights);
+  p.clips.push_back(Clip{});
+  p.clips.back().name = "action";
+  return p;
+}
+
+Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const std::filesystem::path& projectPath) {
+  Project p = newProject(rig);
+  const Mesh mesh = loadMesh(meshPath);  // validates it now rather than at the first open
+  const auto folder = std::filesystem::absolute(projectPath).parent_path();
+  p.mesh.path = std::filesystem::absolute(meshPath).lexically_relative(folder).generic_string();
+  if (p.mesh.path.empty()) p.mesh.path = std::filesystem::absolute(meshPath).generic_string();
+  p.mesh.contentHash = fileContentHash(meshPath);
+  p.mesh.vertexCount = mesh.vertexCount();
+  return p;
+}
+
+Project loadProject(const std::filesystem::path& path) {
+  const std::string where = projectLabel(path);
+  const json doc = json_fields::parseFile<ProjectError>(path, where);
+  json_fields::checkFormat<ProjectError>(doc, "posemls-project", kProjectVersion, where);
+  Project p;
+  if (!doc.contains("mesh")) throw ProjectError(where + ": missing field 'mesh'");
+  p.mesh = meshFromJson(doc["mesh"], where);
+  if (!doc.contains("rig")) throw ProjectError(where + ": missing field 'rig'");
+  try {
+    p.rig = rigFromJson(doc["rig"], where + ": rig");
+  } catch (const RigError& e) {
+    throw ProjectError(e.what());
+  }
+  // The project's block wins; a project without one starts from the rig's settings.
+  p.deformation.weights = weightOptionsFor(p.rig, p.deformation.weights);
+  if (doc.contains("deformation")) p.deformation = deformationFromJson(doc["deformation"], p.deformation, where);
+  if (!doc.contains("clips") || !doc["clips"].is_array() || doc["clips"].empty())
+    throw ProjectError(where + ": field 'clips': expected a non-empty array");
+  for (const json& c : doc["clips"]) p.clips.push_back(clipFromJson(c, where));
+  if (doc.contains("activeClip")) {
+    const float active = json_fields::number<ProjectError>(doc["activeClip"], "activeClip", where);
+    if (active < 0 || active >= float(p.clips.size()) || active != std::floor(active))
+      throw ProjectError(where + ": field 'activeClip': expected a clip index below " + std::to_string(p.clips.size()));
+    p.activeClip = int(active);
+  }
+  if (doc.contains("currentFrame")) p.currentFrame = json_fields::number<ProjectError>(doc["currentFrame"], "currentFrame", where);
+  if (doc.contains("view")) p.view = viewFromJson(doc["view"], where);
+  return p;
+}
+
+void saveProject(const Project& project, const std::filesystem::path& path) {
+  json clips = json::array();
+  for (const Clip& c : project.clips) clips.push_back(clipToJson(c));
+  const json doc = {{"format", "posemls-project"}, {"version", kProjectVersion},
+                    {"mesh", meshToJson(project.mesh)},    {"rig", rigToJson(project.rig)},
+                    {"deformation", deformationToJson(project.deformation)},
+                    {"clips", clips},                       {"activeClip", project.activeClip},
+                    {"currentFrame", project.currentFrame}, {"view", viewToJson(project.view)}};
+  try {
+    writeFileAtomically(path, doc.dump(1) + "\n");
+  } catch (const Error& e) {
+    throw ProjectError(e.what());
+  }
+}
+
+Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projectPath, bool acceptChanged) {
+  if (project.mesh.builtinFigure) {
+    FigureOptions options;
+    options.resolution = project.mesh.figureResolution;
+    return makeFigure(options);
+  }
+  std::filesystem::path meshPath = project.mesh.path;
+  if (meshPath.is_relative()) meshPath = std::filesystem::absolute(projectPath).parent_path() / meshPath;
+  const std::string where = projectLabel(projectPath) + ": mesh '" + project.mesh.path + "'";
+  if (!std::filesystem::exists(meshPath)) throw ProjectError(where + ": file not found (looked for " + meshPath.string() + ")");
+  if (!acceptChanged && !project.mesh.contentHash.empty()) {
+    const std::string hash = fileContentHash(meshPath);
+    if (hash != project.mesh.contentHash)
+      throw ProjectError(where + ": the file changed since the project was saved (content hash " + hash + ", saved " +
+                         project.mesh.contentHash + ")");
+  }
+  Mesh mesh = loadMesh(meshPath);
+  if (project.mesh.vertexCount && mesh.vertexCount() != project.mesh.vertexCount && !acceptChanged)
+    throw ProjectError(where + ": has " + std::to_string(mesh.vertexCount()) + " vertices, the project was made for " +
+                       std::to_string(project.mesh.vertexCount));
+  return mesh;
+}
+
+void evaluateFrame(const Deformer& deformer, const Clip& clip, double frame, std::span<Eigen::Vector3f> out) {
+  deformer.deform(poseRig(deformer.rig(), sampleClip(clip, deformer.rig(), frame)), out);
+}
+
+}  // namespace posemls

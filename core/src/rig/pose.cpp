@@ -1,0 +1,66 @@
+#include "posemls/rig/pose.h"
+
+#include <Eigen/SVD>
+
+#include "posemls/base/errors.h"
+
+namespace posemls {
+
+bool LocalTransform::isIdentity() const {
+  return translation.isZero(0.0f) && rotation.coeffs() == Eigen::Quaternionf::Identity().coeffs() &&
+         scale == Eigen::Vector2f::Ones();
+}
+
+Eigen::Matrix3f localScaleMatrix(const Handle& handle, const Eigen::Vector2f& scale) {
+  if (handle.type == HandleType::Point) return scale.x() * Eigen::Matrix3f::Identity();
+  const Eigen::Vector3f axis = handle.tail - handle.head;
+  const float length = axis.norm();
+  if (length <= 0.0f) return scale.y() * Eigen::Matrix3f::Identity();
+  // S = across * I + (along - across) * u u^T: along the bone by `along`, across by `across`.
+  const Eigen::Vector3f u = axis / length;
+  return scale.y() * Eigen::Matrix3f::Identity() + (scale.x() - scale.y()) * (u * u.transpose());
+}
+
+std::vector<Eigen::Affine3f> globalTransforms(const Rig& rig, const Pose& pose) {
+  if (pose.locals.size() != rig.handles.size())
+    throw SolveError("pose has " + std::to_string(pose.locals.size()) + " transforms for a rig of " +
+                     std::to_string(rig.handles.size()) + " handles");
+  std::vector<Eigen::Affine3f> globals(rig.handles.size(), Eigen::Affine3f::Identity());
+  for (int i : parentFirstOrder(rig)) {
+    const Handle& h = rig.handles[i];
+    const LocalTransform& l = pose.locals[i];
+    Eigen::Affine3f local = Eigen::Affine3f::Identity();
+    local.linear() = l.rotation.normalized().toRotationMatrix() * localScaleMatrix(h, l.scale);
+    local.translation() = l.translation + h.pivot() - local.linear() * h.pivot();
+    globals[i] = h.parent >= 0 ? globals[h.parent] * local : local;
+  }
+  return globals;
+}
+
+Eigen::Matrix3f nearestRotation(const Eigen::Matrix3f& m) {
+  Eigen::JacobiSVD<Eigen::Matrix3f> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  if (!(svd.singularValues()(0) > 0.0f)) return Eigen::Matrix3f::Identity();
+  Eigen::Matrix3f d = Eigen::Matrix3f::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0f ? -1.0f : 1.0f;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+void posedHandles(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, std::vector<PosedHandle>& out) {
+  out.resize(rig.handles.size());
+  for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+    const Handle& h = rig.handles[i];
+    PosedHandle& p = out[i];
+    p.head = globals[i] * h.head;
+    p.tail = h.type == HandleType::Point ? p.head : Eigen::Vector3f(globals[i] * h.tail);
+    p.linear = globals[i].linear();
+    p.rotation = nearestRotation(p.linear);
+  }
+}
+
+std::vector<PosedHandle> poseRig(const Rig& rig, const Pose& pose) {
+  std::vector<PosedHandle> out;
+  posedHandles(rig, globalTransforms(rig, pose), out);
+  return out;
+}
+
+}  // namespace posemls

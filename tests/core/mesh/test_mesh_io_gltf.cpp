@@ -1,0 +1,119 @@
+// glTF / GLB import: node transforms, indexed and non-indexed primitives, strips and fans,
+// and the errors broken glTF and GLB files give.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mesh_io_fixtures.h"
+
+namespace fs = std::filesystem;
+using posemls::Mesh;
+using posemls::Triangle;
+using namespace posemls::test::mesh_io_fixtures;
+
+TEST(MeshIo, GltfWithEmbeddedBufferAppliesComposedNodeTransforms) {
+  // Scene nodes: "parent" (translate 10,0,0) > "child" (rotate 90 deg about z, scale 2)
+  // holding the unit square, and "matrix" (translate 0,5,0) holding a non-indexed
+  // triangle. A points primitive is skipped; node 3 is outside the scene.
+  const Mesh mesh = posemls::loadMesh(meshData("square_and_triangle.gltf"));
+  const std::vector<Eigen::Vector3f> expected = {{10, 0, 0}, {10, 2, 0}, {8, 2, 0}, {8, 0, 0},
+                                                 {0, 5, 1},  {1, 5, 1},  {0, 6, 1}};
+  ASSERT_EQ(mesh.vertexCount(), expected.size());
+  for (std::size_t v = 0; v < expected.size(); ++v)
+    EXPECT_LT((mesh.positions[v] - expected[v]).norm(), 1e-5f)
+        << "vertex " << v << ": " << mesh.positions[v].transpose();
+  EXPECT_EQ(mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}, {4, 5, 6}}));
+}
+
+TEST(MeshIo, GlbWrittenByTinygltfLoads) {
+  const std::vector<Eigen::Vector3f> tetrahedron = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {7, 7, 7}};
+  const std::vector<std::uint32_t> indices = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  const fs::path path = posemls::test::scratchDir("mesh_io_glb") / "tetrahedron.glb";
+  writeGltf(oneMeshModel(tetrahedron, &indices, TINYGLTF_MODE_TRIANGLES, {1, 2, 3}), path, true);
+  ASSERT_EQ(readBytes(path).substr(0, 4), "glTF");
+  const Mesh mesh = posemls::loadMesh(path);
+  ASSERT_EQ(mesh.vertexCount(), 5u);  // vertex 4 is in the accessor but no index uses it: kept
+  for (std::size_t v = 0; v < tetrahedron.size(); ++v)
+    EXPECT_EQ(mesh.positions[v], tetrahedron[v] + Eigen::Vector3f(1, 2, 3)) << v;
+  ASSERT_EQ(mesh.faceCount(), 4u);
+  for (std::size_t f = 0; f < 4; ++f)
+    EXPECT_EQ(mesh.triangles[f], (Triangle{indices[3 * f], indices[3 * f + 1], indices[3 * f + 2]}));
+  const auto report = posemls::reportMesh(mesh);
+  EXPECT_EQ(report.boundaryEdges, 0u);
+  EXPECT_EQ(report.unusedVertices, 1u);
+}
+
+TEST(MeshIo, GltfTriangleStripAndFanAreTriangulated) {
+  const std::vector<Eigen::Vector3f> points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 2, 0}};
+  const fs::path folder = posemls::test::scratchDir("mesh_io_gltf_modes");
+  writeGltf(oneMeshModel(points, nullptr, TINYGLTF_MODE_TRIANGLE_STRIP), folder / "strip.gltf", false);
+  const Mesh strip = posemls::loadMesh(folder / "strip.gltf");
+  // Strip triangle i is (i, i + 1 + i % 2, i + 2 - i % 2): every other one flipped.
+  EXPECT_EQ(strip.triangles, (std::vector<Triangle>{{0, 1, 2}, {1, 3, 2}, {2, 3, 4}}));
+  writeGltf(oneMeshModel(points, nullptr, TINYGLTF_MODE_TRIANGLE_FAN), folder / "fan.gltf", false);
+  const Mesh fan = posemls::loadMesh(folder / "fan.gltf");
+  EXPECT_EQ(fan.triangles, (std::vector<Triangle>{{1, 2, 0}, {2, 3, 0}, {3, 4, 0}}));
+}
+
+namespace {
+
+std::string minimalGltf(const std::string& primitive, const std::string& accessors, const std::string& bufferBase64,
+                        std::size_t bufferLength, const std::string& node = R"({"mesh":0})") {
+  return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[)" + node + "],"
+         R"("meshes":[{"primitives":[)" + primitive + R"(]}],)"
+         R"("buffers":[{"byteLength":)" + std::to_string(bufferLength) +
+         R"(,"uri":"data:application/octet-stream;base64,)" + bufferBase64 + R"("}],)"
+         R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" + std::to_string(bufferLength) + R"(}],)"
+         R"("accessors":[)" + accessors + "]}";
+}
+
+// 36 bytes: the float triangle (0,0,0) (1,0,0) (0,1,0).
+const std::string kTriangleBase64 = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA";
+const std::string kTriangleAccessor = R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"})";
+
+}  // namespace
+
+TEST(MeshIoErrors, GltfBrokenFiles) {
+  // The well-formed base first, so the broken variants below fail for their own reason.
+  const fs::path good = posemls::test::scratchDir("mesh_io_gltf_good") / "triangle.gltf";
+  writeBytes(good, minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36));
+  EXPECT_EQ(posemls::loadMesh(good).triangles, (std::vector<Triangle>{{0, 1, 2}}));
+
+  expectLoadError("gltf_json", "broken.gltf", R"({"asset":{"version":"2.0"},)", {"not a valid glTF"});
+  expectLoadError("gltf_points", "points.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0},"mode":0})", kTriangleAccessor, kTriangleBase64, 36),
+                  {"no triangle primitives", "1 point or line primitives were skipped"});
+  expectLoadError("gltf_past_buffer", "past_buffer.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0}})",
+                              R"({"bufferView":0,"componentType":5126,"count":4,"type":"VEC3"})", kTriangleBase64, 36),
+                  {"mesh 0 primitive 0 POSITION", "reach past the end"});
+  expectLoadError("gltf_index", "index.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0},"indices":1})",
+                              kTriangleAccessor + R"(,{"bufferView":0,"byteOffset":12,"componentType":5121,"count":3,"type":"SCALAR"})",
+                              kTriangleBase64, 36),
+                  {"index 128 is out of range"});
+  expectLoadError("gltf_int_positions", "int_positions.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0}})",
+                              R"({"bufferView":0,"componentType":5125,"count":3,"type":"VEC3"})", kTriangleBase64, 36),
+                  {"float VEC3"});
+  expectLoadError("gltf_empty", "empty.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0}})",
+                              R"({"bufferView":0,"componentType":5126,"count":0,"type":"VEC3"})", kTriangleBase64, 36),
+                  {"no vertices"});
+  expectLoadError("gltf_no_mesh", "no_mesh.gltf", R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{}]})",
+                  {"no triangle primitives"});
+  expectLoadError("gltf_nan", "nan.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36,
+                              R"({"mesh":0,"scale":[1e300,1,1]})"),
+                  {"non-finite"});
+
+  // A GLB cut short.
+  const fs::path folder = posemls::test::scratchDir("mesh_io_glb_cut");
+  const std::vector<Eigen::Vector3f> triangle = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  writeGltf(oneMeshModel(triangle, nullptr, TINYGLTF_MODE_TRIANGLES), folder / "whole.glb", true);
+  const std::string glb = readBytes(folder / "whole.glb");
+  expectLoadError("glb_cut", "cut.glb", glb.substr(0, glb.size() - 10), {"not a valid GLB"});
+}

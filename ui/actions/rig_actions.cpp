@@ -1,0 +1,147 @@
+#include "actions/rig_actions.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenu>
+#include <QToolBar>
+#include <algorithm>
+
+#include "common/eigen_qt.h"
+#include "document/document.h"
+#include "posemls/rig/rig_io.h"
+#include "posemls/rig/rig_ops.h"
+#include "tools/rig_tool.h"
+
+namespace posemls::ui {
+
+RigActions::RigActions(Document& document, RigTool& tool, QWidget* dialogParent, ErrorReporter report, QObject* parent)
+    : QObject(parent), document_(document), tool_(tool), dialogParent_(dialogParent), report_(std::move(report)) {
+  edit_ = new QAction(tr("&Edit Rig"), this);
+  edit_->setObjectName("editRigAction");
+  edit_->setCheckable(true);
+  edit_->setShortcut(QKeySequence(Qt::Key_Tab));
+  edit_->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+  edit_->setStatusTip(tr("Show the rest pose to move joints, add and remove handles (Tab)"));
+  connect(edit_, &QAction::toggled, this, [this](bool on) {
+    document_.setEditingRig(on);
+    if (!on) tool_.setMode(RigTool::Mode::Edit);
+  });
+
+  const auto mode = [this](const QString& text, const QString& shortcut, const char* name, RigTool::Mode m) {
+    auto* action = new QAction(text, this);
+    action->setObjectName(name);
+    action->setCheckable(true);
+    action->setShortcut(QKeySequence(shortcut));
+    connect(action, &QAction::triggered, this, [this, m](bool on) {
+      document_.setEditingRig(true);
+      tool_.setMode(on ? m : RigTool::Mode::Edit);
+      updateActions();
+    });
+    return action;
+  };
+  addBone_ = mode(tr("Add &Bone"), tr("Shift+B"), "addBoneAction", RigTool::Mode::AddBone);
+  addBone_->setStatusTip(tr("Click along a limb: each click puts a joint in the middle of the limb; Esc ends the chain"));
+  addPoint_ = mode(tr("Add &Point Handle"), tr("Shift+P"), "addPointAction", RigTool::Mode::AddPoint);
+  addPoint_->setStatusTip(tr("Click on the surface to add a point handle there"));
+
+  delete_ = new QAction(tr("&Delete Handles"), this);
+  delete_->setObjectName("deleteHandlesAction");
+  delete_->setShortcut(QKeySequence::Delete);
+  connect(delete_, &QAction::triggered, this, &RigActions::deleteSelected);
+  mirror_ = new QAction(tr("&Mirror Chain"), this);
+  mirror_->setObjectName("mirrorChainAction");
+  mirror_->setStatusTip(tr("Copy the selected handle and its children to the other side (hand.L -> hand.R)"));
+  connect(mirror_, &QAction::triggered, this, &RigActions::mirrorChain);
+  template_ = new QAction(tr("Load &Template..."), this);
+  template_->setObjectName("loadTemplateAction");
+  template_->setStatusTip(tr("Load a rig template from rigs/ and fit it into the mesh"));
+  connect(template_, &QAction::triggered, this, &RigActions::chooseTemplate);
+
+  connect(&document_, &Document::editingRigChanged, this, &RigActions::updateActions);
+  connect(&document_, &Document::selectionChanged, this, &RigActions::updateActions);
+  connect(&document_, &Document::rigChanged, this, &RigActions::updateActions);
+  updateActions();
+}
+
+void RigActions::populate(QMenu* menu, QToolBar* toolBar) {
+  menu->addAction(edit_);
+  menu->addAction(addBone_);
+  menu->addAction(addPoint_);
+  menu->addSeparator();
+  menu->addAction(delete_);
+  menu->addAction(mirror_);
+  menu->addSeparator();
+  menu->addAction(template_);
+  toolBar->addSeparator();
+  toolBar->addAction(edit_);
+  toolBar->addAction(addBone_);
+  toolBar->addAction(addPoint_);
+}
+
+void RigActions::updateActions() {
+  const QSignalBlocker block(edit_);
+  edit_->setChecked(document_.editingRig());
+  addBone_->setChecked(document_.editingRig() && tool_.mode() == RigTool::Mode::AddBone);
+  addPoint_->setChecked(document_.editingRig() && tool_.mode() == RigTool::Mode::AddPoint);
+  delete_->setEnabled(!document_.selection().empty());
+  mirror_->setEnabled(document_.activeHandle() >= 0);
+}
+
+void RigActions::chooseTemplate() {
+  const QString folder = QFileInfo::exists(POSEMLS_RIGS_DIR) ? QStringLiteral(POSEMLS_RIGS_DIR) : QString();
+  const QString path = QFileDialog::getOpenFileName(dialogParent_, tr("Load Rig Template"), folder,
+                                                    tr("Rigs (*.json);;All files (*)"));
+  if (!path.isEmpty()) loadTemplate(path);
+}
+
+bool RigActions::loadTemplate(const QString& path) {
+  return runGuarded(report_, tr("Cannot load the rig template"), [&] {
+    const Rig templateRig = loadRig(toPath(path));
+    QApplication::setOverrideCursor(Qt::WaitCursor);
+    FitResult fit;
+    try {
+      fit = fitRig(templateRig, document_.restMesh());
+    } catch (...) {
+      QApplication::restoreOverrideCursor();
+      throw;
+    }
+    QApplication::restoreOverrideCursor();
+    document_.setSelection({});
+    document_.setRig(fit.rig, tr("Fit Template '%1'").arg(QFileInfo(path).completeBaseName()));
+  });
+}
+
+void RigActions::deleteSelected() {
+  runGuarded(report_, tr("Cannot delete the handles"), [&] {
+    std::vector<int> selected = document_.selection();
+    if (selected.empty()) return;
+    std::sort(selected.rbegin(), selected.rend());
+    Rig rig = document_.rig();
+    for (int h : selected) removeHandle(rig, h);
+    document_.setSelection({});
+    document_.setRig(rig, selected.size() == 1 ? tr("Delete Handle") : tr("Delete Handles"));
+  });
+}
+
+void RigActions::mirrorChain() {
+  runGuarded(report_, tr("Cannot mirror the chain"), [&] {
+    const int active = document_.activeHandle();
+    if (active < 0) return;
+    Rig rig = document_.rig();
+    const std::vector<int> created = mirrorHandles(rig, active, true);
+    document_.setRig(rig, tr("Mirror Chain"));
+    if (!created.empty()) document_.setSelection(created);
+  });
+}
+
+void RigActions::reparent(int index, int parent) {
+  runGuarded(report_, tr("Cannot reparent the handle"), [&] {
+    Rig rig = document_.rig();
+    reparentHandle(rig, index, parent);
+    document_.setRig(rig, tr("Reparent '%1'").arg(QString::fromStdString(rig.handles[std::size_t(index)].name)));
+  });
+}
+
+}  // namespace posemls::ui

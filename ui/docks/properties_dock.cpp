@@ -1,0 +1,236 @@
+#include "docks/properties_dock.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QScrollArea>
+#include <QVBoxLayout>
+#include <cmath>
+#include <numbers>
+
+#include "document/document.h"
+#include "posemls/rig/rig_ops.h"
+
+namespace posemls::ui {
+
+namespace {
+
+constexpr float kDegrees = 180.0f / std::numbers::pi_v<float>;
+// Merge keys: a run of edits of one field of one handle is one undo step.
+constexpr int kTransformMergeBase = 1 << 24;
+constexpr int kRadiusMergeBase = 2 << 24;
+constexpr int kOptionsMergeBase = 3 << 24;
+
+const TransformMode kModes[] = {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity,
+                                TransformMode::Affine};
+
+QHBoxLayout* row(std::initializer_list<QWidget*> widgets) {
+  auto* layout = new QHBoxLayout;
+  layout->setContentsMargins(0, 0, 0, 0);
+  for (QWidget* w : widgets) layout->addWidget(w);
+  return layout;
+}
+
+}  // namespace
+
+PropertiesDock::PropertiesDock(Document& document, ErrorReporter report, QWidget* parent)
+    : QDockWidget(tr("Properties"), parent), document_(document), report_(std::move(report)) {
+  setObjectName("propertiesDock");
+  auto* content = new QWidget;
+  auto* layout = new QVBoxLayout(content);
+  layout->addWidget(buildHandleGroup());
+  layout->addWidget(buildOptionsGroup());
+  layout->addStretch(1);
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(content);
+  scroll->setWidgetResizable(true);
+  setWidget(scroll);
+
+  for (const auto signal : {&Document::selectionChanged, &Document::poseChanged, &Document::rigChanged}) {
+    connect(&document_, signal, this, &PropertiesDock::showHandle);
+  }
+  connect(&document_, &Document::optionsChanged, this, &PropertiesDock::showOptions);
+  showHandle();
+  showOptions();
+}
+
+QDoubleSpinBox* PropertiesDock::spin(double min, double max, double step, int decimals, const QString& name) {
+  auto* box = new QDoubleSpinBox;
+  box->setObjectName(name);
+  box->setRange(min, max);
+  box->setSingleStep(step);
+  box->setDecimals(decimals);
+  box->setKeyboardTracking(false);  // typed values apply on Enter or focus out; arrows and the wheel live
+  box->setMinimumWidth(60);
+  return box;
+}
+
+QWidget* PropertiesDock::buildHandleGroup() {
+  handleGroup_ = new QGroupBox(tr("Handle"));
+  auto* form = new QFormLayout(handleGroup_);
+  type_ = new QLabel;
+  name_ = new QLineEdit;
+  name_->setObjectName("handleNameEdit");
+  parent_ = new QComboBox;
+  parent_->setObjectName("handleParentCombo");
+  radius_ = spin(1e-5, 1e4, 0.005, 4, "handleRadiusSpin");
+  for (int i = 0; i < 3; ++i) {
+    translation_[i] = spin(-1e4, 1e4, 0.01, 4, QString("translation%1Spin").arg("XYZ"[i]));
+    rotation_[i] = spin(-360.0, 360.0, 5.0, 2, QString("rotation%1Spin").arg("XYZ"[i]));
+    rotation_[i]->setWrapping(true);
+    rotation_[i]->setSuffix(QStringLiteral("°"));
+  }
+  for (int i = 0; i < 2; ++i) scale_[i] = spin(0.01, 100.0, 0.05, 3, i == 0 ? "scaleAlongSpin" : "scaleAcrossSpin");
+  form->addRow(tr("Type"), type_);
+  form->addRow(tr("Name"), name_);
+  form->addRow(tr("Parent"), parent_);
+  form->addRow(tr("Radius"), radius_);
+  form->addRow(tr("Location"), row({translation_[0], translation_[1], translation_[2]}));
+  form->addRow(tr("Rotation"), row({rotation_[0], rotation_[1], rotation_[2]}));
+  form->addRow(tr("Scale"), row({scale_[0], scale_[1]}));
+  scale_[0]->setToolTip(tr("Along the bone (a point handle's uniform scale)"));
+  scale_[1]->setToolTip(tr("Across the bone"));
+
+  connect(name_, &QLineEdit::editingFinished, this, &PropertiesDock::applyName);
+  connect(parent_, &QComboBox::activated, this, &PropertiesDock::applyParent);
+  connect(radius_, &QDoubleSpinBox::valueChanged, this, &PropertiesDock::applyRadius);
+  for (int i = 0; i < 3; ++i) {
+    connect(translation_[i], &QDoubleSpinBox::valueChanged, this, [this, i] { applyTransform(i); });
+    connect(rotation_[i], &QDoubleSpinBox::valueChanged, this, [this, i] { applyTransform(3 + i); });
+  }
+  for (int i = 0; i < 2; ++i) connect(scale_[i], &QDoubleSpinBox::valueChanged, this, [this, i] { applyTransform(6 + i); });
+  return handleGroup_;
+}
+
+QWidget* PropertiesDock::buildOptionsGroup() {
+  auto* group = new QGroupBox(tr("Deformation"));
+  auto* form = new QFormLayout(group);
+  mode_ = new QComboBox;
+  mode_->setObjectName("modeCombo");
+  mode_->addItems({tr("Rigid"), tr("Rigid (fast)"), tr("Similarity"), tr("Affine")});
+  distance_ = new QComboBox;
+  distance_->setObjectName("distanceCombo");
+  distance_->addItems({tr("Euclidean"), tr("Topological")});
+  alpha_ = spin(0.0, 8.0, 0.25, 2, "alphaSpin");
+  alpha_->setToolTip(tr("How fast a handle's influence falls off with distance (weights recompute in the background)"));
+  form->addRow(tr("Mode"), mode_);
+  form->addRow(tr("Distance"), distance_);
+  form->addRow(tr("Alpha"), alpha_);
+  connect(mode_, &QComboBox::activated, this, [this] { applyOptions(0); });
+  connect(distance_, &QComboBox::activated, this, [this] { applyOptions(1); });
+  connect(alpha_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(2); });
+  return group;
+}
+
+void PropertiesDock::showHandle() {
+  if (updating_) return;
+  updating_ = true;
+  const int active = document_.activeHandle();
+  const Rig& rig = document_.rig();
+  handleGroup_->setEnabled(active >= 0);
+  const QSignalBlocker blockParent(parent_);
+  parent_->clear();
+  if (active < 0) {
+    type_->setText(tr("(nothing selected)"));
+    name_->clear();
+    updating_ = false;
+    return;
+  }
+  const Handle& h = rig.handles[std::size_t(active)];
+  type_->setText(h.type == HandleType::Point ? tr("point") : tr("bone"));
+  name_->setText(QString::fromStdString(h.name));
+  parent_->addItem(tr("(none)"), -1);
+  const std::vector<int> subtree = handleSubtree(rig, active);
+  for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+    if (std::find(subtree.begin(), subtree.end(), int(i)) != subtree.end()) continue;  // no cycles offered
+    parent_->addItem(QString::fromStdString(rig.handles[i].name), int(i));
+  }
+  parent_->setCurrentIndex(std::max(parent_->findData(h.parent), 0));
+  const LocalTransform& local = document_.pose().locals[std::size_t(active)];
+  const Eigen::Vector3f euler = local.rotation.toRotationMatrix().eulerAngles(2, 1, 0);  // z, y, x of Rz Ry Rx
+  const double values[] = {local.translation.x(), local.translation.y(), local.translation.z(),
+                           euler[2] * kDegrees,   euler[1] * kDegrees,   euler[0] * kDegrees,
+                           local.scale.x(),       local.scale.y()};
+  QDoubleSpinBox* boxes[] = {translation_[0], translation_[1], translation_[2], rotation_[0],
+                             rotation_[1],    rotation_[2],    scale_[0],       scale_[1]};
+  for (int i = 0; i < 8; ++i) {
+    const QSignalBlocker block(boxes[i]);
+    boxes[i]->setValue(values[i]);
+  }
+  scale_[1]->setEnabled(h.type == HandleType::Ellipsoid);
+  const QSignalBlocker blockRadius(radius_);
+  radius_->setValue(h.radius);
+  updating_ = false;
+}
+
+void PropertiesDock::showOptions() {
+  const DeformOptions& o = document_.options();
+  const QSignalBlocker a(mode_), b(distance_), c(alpha_);
+  mode_->setCurrentIndex(int(std::find(std::begin(kModes), std::end(kModes), o.mode) - std::begin(kModes)));
+  distance_->setCurrentIndex(o.weights.distance == DistanceType::Euclidean ? 0 : 1);
+  alpha_->setValue(o.weights.alpha);
+}
+
+void PropertiesDock::applyTransform(int field) {
+  const int active = document_.activeHandle();
+  if (active < 0 || updating_) return;
+  updating_ = true;  // keep the fields as typed (Euler angles do not survive a round trip)
+  runGuarded(report_, tr("Cannot change the pose"), [&] {
+    Pose pose = document_.pose();
+    LocalTransform& local = pose.locals[std::size_t(active)];
+    local.translation = {float(translation_[0]->value()), float(translation_[1]->value()), float(translation_[2]->value())};
+    const Eigen::Matrix3f r = (Eigen::AngleAxisf(float(rotation_[2]->value()) / kDegrees, Eigen::Vector3f::UnitZ()) *
+                               Eigen::AngleAxisf(float(rotation_[1]->value()) / kDegrees, Eigen::Vector3f::UnitY()) *
+                               Eigen::AngleAxisf(float(rotation_[0]->value()) / kDegrees, Eigen::Vector3f::UnitX()))
+                                  .toRotationMatrix();
+    if (field >= 3 && field < 6) local.rotation = Eigen::Quaternionf(r).normalized();
+    local.scale = {float(scale_[0]->value()), float(scale_[1]->value())};
+    document_.setPose(pose, tr("Edit '%1'").arg(name_->text()), kTransformMergeBase + 8 * active + field);
+  });
+  updating_ = false;
+}
+
+void PropertiesDock::applyName() {
+  const int active = document_.activeHandle();
+  if (active < 0 || name_->text().toStdString() == document_.rig().handles[std::size_t(active)].name) return;
+  if (!runGuarded(report_, tr("Cannot rename the handle"), [&] { document_.renameHandle(active, name_->text()); })) showHandle();
+}
+
+void PropertiesDock::applyParent(int comboIndex) {
+  const int active = document_.activeHandle();
+  if (active < 0) return;
+  const int parent = parent_->itemData(comboIndex).toInt();
+  runGuarded(report_, tr("Cannot reparent the handle"), [&] {
+    Rig rig = document_.rig();
+    reparentHandle(rig, active, parent);
+    document_.setRig(rig, tr("Reparent '%1'").arg(name_->text()));
+  });
+}
+
+void PropertiesDock::applyRadius(double radius) {
+  const int active = document_.activeHandle();
+  if (active < 0 || updating_) return;
+  updating_ = true;
+  runGuarded(report_, tr("Cannot change the radius"), [&] {
+    Rig rig = document_.rig();
+    rig.handles[std::size_t(active)].radius = float(radius);
+    document_.setRig(rig, tr("Change Radius"), kRadiusMergeBase + active);
+  });
+  updating_ = false;
+}
+
+void PropertiesDock::applyOptions(int field) {
+  runGuarded(report_, tr("Cannot change the deformation"), [&] {
+    DeformOptions options = document_.options();
+    options.mode = kModes[std::clamp(mode_->currentIndex(), 0, 3)];
+    options.weights.distance = distance_->currentIndex() == 1 ? DistanceType::Topological : DistanceType::Euclidean;
+    options.weights.alpha = float(alpha_->value());
+    document_.setOptions(options, tr("Change Deformation"), kOptionsMergeBase + field);
+  });
+}
+
+}  // namespace posemls::ui

@@ -1,0 +1,207 @@
+// The document's files: opening projects and meshes, importing a mesh, saving.
+// Scene editing is in document_edit.cpp.
+
+#include "document/document.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QStringList>
+#include <utility>
+
+#include "common/eigen_qt.h"
+#include "document/weights_job.h"
+#include "posemls/base/errors.h"
+#include "posemls/figure/figure.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/rig/rig_ops.h"
+
+namespace posemls::ui {
+
+namespace {
+
+QString meshExtensionList(const QString& prefix, const QString& separator) {
+  QStringList list;
+  for (const auto& extension : supportedMeshExtensions()) list << prefix + QString::fromStdString(extension);
+  return list.join(separator);
+}
+
+/// A new project with an empty rig and one empty clip.
+std::unique_ptr<Project> emptyProject() { return std::make_unique<Project>(newProject(Rig{})); }
+
+}  // namespace
+
+Document::Document(QObject* parent)
+    : QObject(parent),
+      project_(emptyProject()),
+      weightsJob_(new WeightsJob([this](std::shared_ptr<Deformer> deformer) { acceptDeformer(std::move(deformer)); },
+                                 [this](const QString& message, bool cancelled) { weightsFailed(message, cancelled); },
+                                 this)) {
+  connect(weightsJob_, &WeightsJob::progress, this, &Document::weightsProgress);
+}
+
+Document::~Document() = default;
+
+Document::FileKind Document::fileKind(const QString& path) {
+  const QString suffix = QLatin1Char('.') + QFileInfo(path).suffix().toLower();
+  for (const auto& extension : supportedMeshExtensions()) {
+    if (suffix == QLatin1String(extension.data(), qsizetype(extension.size()))) return FileKind::Mesh;
+  }
+  if (suffix == QLatin1String(".posemls")) return FileKind::Project;
+  return FileKind::Unknown;
+}
+
+QString Document::openFileFilter() {
+  return tr("Projects and meshes (*.posemls %1);;Projects (*.posemls);;Meshes (%1);;All files (*)")
+      .arg(meshExtensionList("*", " "));
+}
+
+QString Document::meshFileFilter() { return tr("Meshes (%1);;All files (*)").arg(meshExtensionList("*", " ")); }
+
+void Document::open(const QString& path) {
+  switch (fileKind(path)) {
+    case FileKind::Mesh: openMesh(path); return;
+    case FileKind::Project: openProject(path); return;
+    case FileKind::Unknown: break;
+  }
+  throw Error("cannot open '" + path.toStdString() + "': unknown file type (expected a .posemls project or a mesh: " +
+              meshExtensionList("", " ").toStdString() + ")");
+}
+
+void Document::openMesh(const QString& path) {
+  Mesh mesh = loadMesh(toPath(path));  // throws MeshIoError naming the file
+  setMesh(std::move(mesh), QFileInfo(path).absoluteFilePath(), QFileInfo(path).fileName());
+}
+
+void Document::openProject(const QString& path) { openLoadedProject(loadProject(toPath(path)), path); }
+
+void Document::openLoadedProject(Project loaded, const QString& path, bool acceptChangedMesh, bool modified) {
+  // Everything is read and checked before the document changes: a bad file leaves it as it was.
+  auto project = std::make_unique<Project>(std::move(loaded));
+  Mesh mesh = loadProjectMesh(*project, toPath(path), acceptChangedMesh);
+  std::shared_ptr<Deformer> deformer;
+  if (!project->rig.handles.empty()) deformer = std::make_shared<Deformer>(mesh, project->rig, project->deformation);
+  QString meshPath;
+  if (!project->mesh.builtinFigure) {
+    const QString stored = toQString(std::filesystem::path(project->mesh.path));
+    meshPath = QFileInfo(stored).isAbsolute() ? stored : QFileInfo(path).absoluteDir().absoluteFilePath(stored);
+  }
+  install(std::move(mesh), std::move(project), std::move(deformer), QFileInfo(path).absoluteFilePath(),
+          QDir::cleanPath(meshPath), QFileInfo(path).fileName());
+  if (modified) undoStack_.resetClean();
+}
+
+void Document::openFigure() {
+  // Made once per process: it is the same every time, and takes a while to polygonise.
+  static const Mesh figure = makeFigure();
+  auto project = emptyProject();
+  project->mesh.builtinFigure = true;
+  project->mesh.figureResolution = FigureOptions{}.resolution;
+  install(figure, std::move(project), nullptr, QString(), QString(), tr("figure"));
+}
+
+void Document::setMesh(Mesh mesh, const QString& meshPath, const QString& displayName) {
+  install(std::move(mesh), emptyProject(), nullptr, QString(), meshPath, displayName);
+}
+
+void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_ptr<Deformer> deformer,
+                       const QString& filePath, const QString& meshPath, const QString& displayName) {
+  weightsJob_->cancel();
+  rest_ = std::move(mesh);
+  grid_.reset();
+  project_ = std::move(project);
+  deformer_ = std::move(deformer);
+  deformerCurrent_ = deformer_ != nullptr;
+  deformerKey_ = deformer_ ? weightsKey() : std::string();
+  requestedKey_.clear();
+  pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
+  selection_.clear();
+  editingRig_ = false;
+  meshPath_ = meshPath;
+  displayName_ = displayName;
+  undoStack_.clear();
+  undoStack_.setClean();
+  const bool pathChanged = filePath != filePath_;
+  filePath_ = filePath;
+  positions_ = rest_.positions;
+  updateDisplay();
+  emit meshChanged();
+  emit rigChanged();
+  emit poseChanged();
+  emit optionsChanged();
+  emit clipChanged();
+  emit selectionChanged();
+  emit editingRigChanged(false);
+  emit currentFrameChanged(project_->currentFrame);
+  if (pathChanged) emit filePathChanged(filePath_);
+}
+
+void Document::importMesh(const QString& path) {
+  Mesh mesh = loadMesh(toPath(path));
+  rest_ = std::move(mesh);
+  grid_.reset();
+  meshPath_ = QFileInfo(path).absoluteFilePath();
+  project_->mesh = MeshSource{};
+  if (filePath_.isEmpty()) displayName_ = QFileInfo(path).fileName();
+  deformer_.reset();
+  deformerCurrent_ = false;
+  deformerKey_.clear();
+  requestedKey_.clear();
+  undoStack_.clear();
+  undoStack_.resetClean();  // modified until saved
+  positions_ = rest_.positions;
+  updateDisplay();
+  emit meshChanged();
+  requestWeights();
+}
+
+void Document::save() {
+  if (filePath_.isEmpty()) throw ProjectError("the project has no file yet: use Save As");
+  writeProject(filePath_);
+}
+
+void Document::saveAs(const QString& path) {
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  writeProject(absolute);
+  const bool changed = absolute != filePath_;
+  filePath_ = absolute;
+  displayName_ = QFileInfo(absolute).fileName();
+  if (changed) emit filePathChanged(filePath_);
+}
+
+void Document::writeProject(const QString& path) {
+  Project project = *project_;
+  if (!project.mesh.builtinFigure) {
+    if (meshPath_.isEmpty()) {
+      throw ProjectError("cannot save '" + path.toStdString() +
+                         "': the mesh was made in code and has no file (import a mesh file first)");
+    }
+    const auto folder = std::filesystem::absolute(toPath(path)).parent_path();
+    const auto mesh = std::filesystem::absolute(toPath(meshPath_));
+    project.mesh.path = mesh.lexically_relative(folder).generic_string();
+    if (project.mesh.path.empty()) project.mesh.path = mesh.generic_string();
+    project.mesh.contentHash = fileContentHash(mesh);
+    project.mesh.vertexCount = rest_.vertexCount();
+  }
+  saveProject(project, toPath(path));  // throws ProjectError naming the file; atomic
+  project_->mesh = project.mesh;
+  undoStack_.setClean();
+}
+
+void Document::setViewSettings(const ViewSettings& view) { project_->view = view; }
+
+void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions) {
+  if (positions.size() != rest_.positions.size()) {
+    throw Error("displayed positions: " + std::to_string(positions.size()) + " given, expected " +
+                std::to_string(rest_.positions.size()) + " (the rest mesh's vertex count)");
+  }
+  positions_ = positions;
+  computeVertexNormals(positions_, rest_.triangles, normals_);
+  emit positionsChanged();
+}
+
+const TriangleGrid& Document::restGrid() const {
+  if (!grid_) grid_ = std::make_unique<TriangleGrid>(rest_);
+  return *grid_;
+}
+
+}  // namespace posemls::ui

@@ -1,0 +1,264 @@
+#pragma once
+// The open document: the scene the widgets show and edit, and its undo history.
+// Widgets talk to this object, never to core directly. Once anything is open there is a
+// project (a bare mesh gets a new one with an empty rig and one empty clip, and no file
+// until it is saved). Every change of the rig, the pose, the deformation options or the
+// clip is a QUndoCommand (ui/commands/) pushed on undoStack(); drags show live previews
+// (no undo step) and commit once at the end.
+//
+// The pose is sampled from the active clip at the current frame. With auto keying on (the
+// default, as in Blender with the record button down) a committed pose change keys the
+// edited handles at the current frame, so the clip, the saved file and the view agree.
+//
+// Deformation runs synchronously whenever the pose changes (about a millisecond on the
+// figure). A change of the rig or of the weight options rebuilds the Deformer (its
+// weights) on a worker thread; until it is ready the mesh keeps its last shape.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+#include <memory>
+#include <vector>
+
+#include "posemls/mesh/mesh.h"
+#include "posemls/mesh/mesh_queries.h"
+#include "posemls/mls/deformer.h"
+#include "posemls/project/project.h"
+
+namespace posemls::ui {
+
+class WeightsJob;
+
+/// What a pose command restores: the pose and the active clip (auto keying edits it).
+struct PoseState {
+  Pose pose;
+  Clip clip;
+};
+
+/// What a rig command restores: the rig, the pose (sized to it) and every clip (renaming
+/// a handle renames its tracks).
+struct RigState {
+  Rig rig;
+  Pose pose;
+  std::vector<Clip> clips;
+};
+
+class Document : public QObject {
+  Q_OBJECT
+
+ public:
+  /// What a file is, judged by its extension. Opening routes on this in one place.
+  enum class FileKind { Mesh, Project, Unknown };
+
+  explicit Document(QObject* parent = nullptr);
+  ~Document() override;
+
+  /// The kind of file `path` is by its extension (case-insensitive).
+  static FileKind fileKind(const QString& path);
+  /// True when open() knows the file's kind (it may still fail to read it).
+  static bool canOpen(const QString& path) { return fileKind(path) != FileKind::Unknown; }
+  /// A QFileDialog name filter of every file open() reads, then "All files (*)".
+  static QString openFileFilter();
+  /// A QFileDialog name filter of the meshes core reads.
+  static QString meshFileFilter();
+
+  // ---- Files (document.cpp) ------------------------------------------------------------
+
+  /// Opens `path` by its kind: a .posemls project, or a mesh as a new unsaved project. The
+  /// document is left unchanged on failure. Throws posemls::Error (MeshIoError for a bad
+  /// mesh, ProjectError for a bad project) whose message names the file.
+  void open(const QString& path);
+  /// Opens `project`, already read from `path` (e.g. after the user located its mesh), as
+  /// open() would; `acceptChangedMesh` opens a mesh whose content changed since the
+  /// project was saved; `modified` leaves the document with unsaved changes (the project
+  /// differs from the file). Throws as open().
+  void openLoadedProject(Project project, const QString& path, bool acceptChangedMesh = false, bool modified = false);
+  /// Replaces the scene with the bundled example figure (posemls::makeFigure(), made on
+  /// the first call and kept for the next) in a new project with an empty rig.
+  void openFigure();
+  /// Replaces the scene with `mesh` read from `meshPath` (empty for a mesh made in code),
+  /// shown as `displayName`, in a new project with an empty rig and one empty clip;
+  /// clears the undo history. Emits meshChanged().
+  void setMesh(Mesh mesh, const QString& meshPath, const QString& displayName);
+  /// Replaces the rest mesh with the one in `path` keeping the rig and the animation
+  /// (weights are recomputed). Not undoable: clears the history and marks the document
+  /// modified. Throws MeshIoError naming the file.
+  void importMesh(const QString& path);
+  /// Writes the project to filePath(). Throws ProjectError if it has no file yet or the
+  /// write fails (the previous file survives), or if the mesh was made in code.
+  void save();
+  /// Writes the project to `path` (the mesh is referenced relative to its folder) and
+  /// makes it the document's file. Throws ProjectError as save().
+  void saveAs(const QString& path);
+  /// Stores what the viewport shows, saved with the project (no undo step).
+  void setViewSettings(const ViewSettings& view);
+
+  /// The rest (undeformed) mesh.
+  const Mesh& restMesh() const { return rest_; }
+  /// The displayed (posed) positions and their unit normals, #V by 3 each.
+  const std::vector<Eigen::Vector3f>& positions() const { return positions_; }
+  const std::vector<Eigen::Vector3f>& normals() const { return normals_; }
+  /// Replaces the displayed positions (same count as the rest mesh), recomputes the
+  /// normals and emits positionsChanged(). Throws posemls::Error if the count differs.
+  void setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions);
+  /// A ray-cast grid over the rest mesh (built on first use, kept until the mesh changes).
+  const TriangleGrid& restGrid() const;
+
+  /// The open project (rig, clips, settings); never null once something is open.
+  const Project* project() const { return project_.get(); }
+  /// The deformer matching the current rig and options, or nullptr (an empty rig, or
+  /// weights still being computed).
+  const Deformer* deformer() const { return deformerCurrent_ ? deformer_.get() : nullptr; }
+
+  /// The project file; empty until a new project is saved.
+  QString filePath() const { return filePath_; }
+  /// The mesh file of the project (absolute); empty for the figure or a mesh made in code.
+  QString meshPath() const { return meshPath_; }
+  /// What was last opened (the project, else the mesh): for recent files.
+  QString sourcePath() const { return filePath_.isEmpty() ? meshPath_ : filePath_; }
+  /// A short name for titles: the project's file name, the mesh's, or "figure".
+  QString displayName() const { return displayName_; }
+
+  QUndoStack* undoStack() { return &undoStack_; }
+
+  // ---- Scene state (document_edit.cpp) --------------------------------------------------
+
+  const Rig& rig() const { return project_->rig; }
+  const Pose& pose() const { return pose_; }
+  const DeformOptions& options() const { return project_->deformation; }
+  const Clip& clip() const { return project_->clip(); }
+  double currentFrame() const { return project_->currentFrame; }
+  /// Global transforms of the handles as drawn: the pose's, or identities while editing the rig.
+  const std::vector<Eigen::Affine3f>& globals() const { return globals_; }
+
+  /// Selected handle indices, the active (last clicked) one last.
+  const std::vector<int>& selection() const { return selection_; }
+  /// The active handle, or -1.
+  int activeHandle() const { return selection_.empty() ? -1 : selection_.back(); }
+  /// Selects `handles` (out-of-range and repeated indices dropped; the last is active).
+  void setSelection(std::vector<int> handles);
+  /// Selects `handle` alone, or with `add` adds it (making it active; an active one is removed).
+  void selectHandle(int handle, bool add = false);
+
+  /// Shows `pose` (deforming the mesh) without an undo step: for drags.
+  void previewPose(const Pose& pose);
+  /// Pushes one undo step from `before` to the pose shown now (auto keying the handles that
+  /// changed). Steps with the same `mergeKey` >= 0 in a row merge into one.
+  void commitPose(const PoseState& before, const QString& text, int mergeKey = -1);
+  /// previewPose + commitPose in one.
+  void setPose(const Pose& pose, const QString& text, int mergeKey = -1);
+  /// The state commitPose starts from: the shown pose and the active clip.
+  PoseState poseState() const { return {pose_, project_->clip()}; }
+
+  /// Shows `rig` (the pose is matched to it by handle name) without an undo step and
+  /// without recomputing weights: for joint drags.
+  void previewRig(const Rig& rig);
+  /// Pushes one undo step from `before` to the rig shown now and recomputes the weights.
+  void commitRig(const RigState& before, const QString& text, int mergeKey = -1);
+  /// previewRig + commitRig in one.
+  void setRig(const Rig& rig, const QString& text, int mergeKey = -1);
+  RigState rigState() const { return {project_->rig, pose_, project_->clips}; }
+  /// Renames handle `index` (its tracks in every clip follow). Throws RigError.
+  void renameHandle(int index, const QString& name);
+
+  /// Sets the deformation options as one undo step (mergeable); a change of the weight
+  /// options recomputes the weights, a change of mode only re-deforms.
+  void setOptions(const DeformOptions& options, const QString& text, int mergeKey = -1);
+
+  /// Replaces the active clip as one undo step and re-samples the pose at the current frame.
+  /// Steps with the same `mergeKey` >= 0 in a row merge (a key drag). Throws ProjectError
+  /// (validateClip) for an invalid clip, leaving the document unchanged.
+  void replaceClip(const Clip& clip, const QString& text, int mergeKey = -1);
+  /// Moves to `frame`: the pose is re-sampled from the active clip (dropping unkeyed
+  /// changes) and the mesh deformed. Not an undo step. currentFrameChanged() is emitted
+  /// only when the frame differs, poseChanged() always.
+  void setCurrentFrame(double frame);
+
+  /// Whether committed pose changes key the active clip at the current frame.
+  bool autoKey() const { return autoKey_; }
+  void setAutoKey(bool on) { autoKey_ = on; }
+
+  /// Rig editing (Blender's edit mode): handles and mesh are shown at rest.
+  bool editingRig() const { return editingRig_; }
+  void setEditingRig(bool on);
+
+  /// Whether weights are being computed on the worker thread.
+  bool computingWeights() const;
+  /// Stops the weight computation; the mesh keeps its shape until the next rig change.
+  void cancelWeights();
+  /// Handle `handle`'s normalised weight per vertex (#V, in [0, 1]), or empty without
+  /// current weights.
+  std::vector<float> influence(int handle) const;
+
+  // ---- For the undo commands (ui/commands/) ---------------------------------------------
+  void restorePoseState(const PoseState& state);
+  void restoreRigState(const RigState& state);
+  void restoreOptions(const DeformOptions& options);
+  void restoreClip(const Clip& clip);
+
+ signals:
+  /// A new rest mesh replaced the old one (new topology): everything derived is stale.
+  void meshChanged();
+  /// The displayed positions moved; the topology is the same.
+  void positionsChanged();
+  /// The document now stands for another project file (empty: none).
+  void filePathChanged(const QString& path);
+  void selectionChanged();
+  void poseChanged();
+  /// The rig's handles changed (geometry, names, hierarchy, count).
+  void rigChanged();
+  void optionsChanged();
+  /// The active clip's keys or range changed.
+  void clipChanged();
+  void currentFrameChanged(double frame);
+  void editingRigChanged(bool on);
+  /// The mesh was deformed, taking `milliseconds`.
+  void deformed(double milliseconds);
+  /// Weights: started, progress in [0, 1], and finished (`ok` false: failed or cancelled).
+  void weightsStarted();
+  void weightsProgress(double fraction);
+  void weightsFinished(bool ok, const QString& message);
+  /// Something failed outside a caller's reach (deforming after an undo, say): core's message.
+  void errorOccurred(const QString& message);
+
+ private:
+  void openMesh(const QString& path);
+  void openProject(const QString& path);
+  /// Installs a new scene; `deformer` may be null (an empty rig).
+  void install(Mesh mesh, std::unique_ptr<Project> project, std::shared_ptr<Deformer> deformer, const QString& filePath,
+               const QString& meshPath, const QString& displayName);
+  void writeProject(const QString& path);
+  void updateDisplay();  ///< globals and displayed positions from the pose
+  void matchPoseToRig(const Rig& oldRig);
+  void requestWeights();  ///< rebuild the deformer if the rig or weight options changed
+  void acceptDeformer(std::shared_ptr<Deformer> deformer);
+  void weightsFailed(const QString& message, bool cancelled);
+  std::string weightsKey() const;
+  void refreshDeformerCurrent();
+  void remapSelection(const Rig& oldRig);  ///< keeps the selected handles that are still there, by name
+
+  Mesh rest_;
+  std::vector<Eigen::Vector3f> positions_;
+  std::vector<Eigen::Vector3f> normals_;
+  std::vector<Eigen::Affine3f> globals_;
+  QString filePath_;
+  QString meshPath_;
+  QString displayName_;
+  QUndoStack undoStack_;
+  std::unique_ptr<Project> project_;
+  Pose pose_;
+  std::vector<int> selection_;
+  bool autoKey_ = true;
+  bool editingRig_ = false;
+
+  std::shared_ptr<Deformer> deformer_;
+  bool deformerCurrent_ = false;  ///< deformer_ was built for the current rig and weight options
+  std::string deformerKey_;       ///< weightsKey() deformer_ was built for
+  std::string requestedKey_;      ///< weightsKey() of the running build (empty: none)
+  WeightsJob* weightsJob_;
+  mutable std::unique_ptr<TriangleGrid> grid_;
+};
+
+}  // namespace posemls::ui

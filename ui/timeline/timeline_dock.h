@@ -1,0 +1,93 @@
+#pragma once
+// The timeline dock: transport buttons, the current frame, the clip's range, fps and
+// loop, insert key and auto-key, above the TimelineWidget; with the PlaybackController
+// that plays it. Clip edits (range, fps, loop, keys) go through the ClipEditor.
+
+#include <QDockWidget>
+#include <QList>
+#include <QStringList>
+
+#include "posemls/animation/animation.h"
+#include "posemls/rig/pose.h"
+#include "posemls/rig/rig.h"
+
+class QAction;
+class QDoubleSpinBox;
+class QLabel;
+class QToolButton;
+
+namespace posemls::ui {
+
+class ClipEditor;
+class PlaybackController;
+class TimelineWidget;
+
+class TimelineDock : public QDockWidget {
+  Q_OBJECT
+
+ public:
+  explicit TimelineDock(QWidget* parent = nullptr);
+
+  /// The key timeline inside.
+  TimelineWidget* timeline() const { return timeline_; }
+  /// The transport (owned by the dock): connect its frameChanged() to evaluate the pose.
+  PlaybackController* playback() const { return playback_; }
+
+  /// Shows and plays `clip` (not owned; nullptr: none). Call refresh() when it changes.
+  void setClip(const Clip* clip);
+  /// The editor that receives every clip edit (not owned; nullptr: read only).
+  void setClipEditor(ClipEditor* editor);
+  /// The handles whose keys are shown and jumped between (the selected ones); empty: all.
+  void setHandleFilter(const QStringList& handles);
+
+  /// Insert key (I): triggers only; connect it to call insertPoseKeys() with the pose.
+  QAction* insertKeyAction() const { return insertKeyAction_; }
+  /// Auto key (checkable): when checked, the integrator calls autoKeyPose() on every
+  /// pose change.
+  QAction* autoKeyAction() const { return autoKeyAction_; }
+  /// The playback actions then insert key and auto key, for the main window's menus
+  /// (their shortcuts work once the window holds them).
+  QList<QAction*> shortcutActions() const;
+
+  /// Keys `handles` (empty: every handle) of `pose` (a Pose of `rig`) at the current
+  /// frame, as one edit "Insert key". Returns false (and emits editFailed() when core
+  /// refused) if nothing was keyed.
+  bool insertPoseKeys(const Rig& rig, const Pose& pose, const QStringList& handles);
+  /// When auto key is on: keys, at the current frame, the handles that changed from
+  /// `before` to `after`, as one edit "Auto key". Returns whether it keyed anything.
+  bool autoKeyPose(const Rig& rig, const Pose& before, const Pose& after);
+
+  /// The range controls, for tests.
+  QDoubleSpinBox* startFrameBox() const { return startBox_; }
+  QDoubleSpinBox* endFrameBox() const { return endBox_; }
+  QDoubleSpinBox* fpsBox() const { return fpsBox_; }
+  QDoubleSpinBox* currentFrameBox() const { return frameBox_; }
+  QToolButton* loopButton() const { return loopButton_; }
+
+ public slots:
+  /// The clip changed: the timeline, the transport and the controls follow it.
+  void refresh();
+
+ signals:
+  /// A timeline edit or a frame failed; `message` says why (the clip is unchanged).
+  void editFailed(const QString& message);
+
+ private:
+  void editClip(const QString& undoText, bool mergeable, const std::function<void(Clip&)>& change);
+  void applyEdit(const Clip& after, const QString& undoText);
+
+  const Clip* clip_ = nullptr;
+  ClipEditor* editor_ = nullptr;
+  TimelineWidget* timeline_ = nullptr;
+  PlaybackController* playback_ = nullptr;
+  QDoubleSpinBox* frameBox_ = nullptr;
+  QDoubleSpinBox* startBox_ = nullptr;
+  QDoubleSpinBox* endBox_ = nullptr;
+  QDoubleSpinBox* fpsBox_ = nullptr;
+  QToolButton* loopButton_ = nullptr;
+  QLabel* fpsLabel_ = nullptr;
+  QAction* insertKeyAction_ = nullptr;
+  QAction* autoKeyAction_ = nullptr;
+};
+
+}  // namespace posemls::ui

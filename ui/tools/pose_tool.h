@@ -1,0 +1,67 @@
+#pragma once
+// Posing in the viewport: click a handle to select it (Shift adds), drag a gizmo part
+// (translate axes and planes, rotate rings and the view ring, scale axial, radial and
+// uniform; local or parent space), or press G, R or S for Blender's modal transforms: X,
+// Y or Z constrain (Shift: the plane), typed numbers set the amount, Enter or a click
+// confirms, Esc or a right click cancels. Each confirmed transform is one undo step.
+
+#include <Eigen/Core>
+#include <QString>
+#include <memory>
+#include <optional>
+
+#include "document/document.h"
+#include "tools/transform_math.h"
+#include "tools/transform_session.h"
+#include "tools/viewport_tool.h"
+#include "viewport/gizmo.h"
+
+namespace posemls::ui {
+
+class Viewport;
+
+class PoseTool : public ViewportTool {
+ public:
+  PoseTool(Viewport& viewport, Document& document);
+  ~PoseTool() override;
+
+  GizmoKind gizmoKind() const { return kind_; }
+  void setGizmoKind(GizmoKind kind) { kind_ = kind; }
+  TransformSpace space() const { return space_; }
+  void setSpace(TransformSpace space) { space_ = space; }
+  /// The gizmo of the active handle as drawn now, or nullopt (nothing selected).
+  std::optional<GizmoFrame> gizmoFrame() const;
+
+  /// Starts a modal transform of the selection at the cursor `pixel`. False without a selection.
+  bool beginModal(GizmoKind kind, const Eigen::Vector2f& pixel);
+
+  bool mousePress(QMouseEvent* event) override;
+  bool mouseMove(QMouseEvent* event) override;
+  bool mouseRelease(QMouseEvent* event) override;
+  bool keyPress(QKeyEvent* event) override;
+  void decorate(OverlayScene& scene, HandleHighlight& highlight) const override;
+  bool busy() const override { return session_ != nullptr; }
+  void cancel(bool restore = true) override;
+
+ private:
+  void begin(GizmoKind kind, const Eigen::Vector2f& pixel, GizmoPart part);
+  void update(const Eigen::Vector2f& pixel);
+  void confirm();
+  void updateHover(const Eigen::Vector2f& pixel);
+  void showStatus();
+
+  Viewport& viewport_;
+  Document& document_;
+  GizmoKind kind_ = GizmoKind::Rotate;
+  TransformSpace space_ = TransformSpace::Local;
+  std::unique_ptr<TransformSession> session_;
+  bool modal_ = false;         ///< a G/R/S transform (confirmed by a click), not a gizmo drag
+  GizmoPart dragPart_ = GizmoPart::None;
+  GizmoPart hoveredPart_ = GizmoPart::None;
+  int hoveredHandle_ = -1;
+  QString typed_;
+  Eigen::Vector2f lastPixel_ = Eigen::Vector2f::Zero();
+  std::optional<PoseState> before_;
+};
+
+}  // namespace posemls::ui

@@ -1,0 +1,106 @@
+#pragma once
+// Draws the scene with OpenGL 3.3 core: a gradient background, the mesh smooth-shaded
+// in a neutral clay with a studio light rig (hemisphere, key, fill, rim; tone-mapped,
+// gamma-correct), an optional anti-aliased wireframe overlay (screen-space edge
+// distances from a geometry shader), and a fading ground grid with a contact shadow.
+// One class for the interactive viewport and the headless screenshot, so they agree.
+//
+// Positions and normals live in separate vertex buffers: setPositions() streams a
+// deformed frame with glBufferSubData and leaves the topology (index buffer) alone.
+// Every call needs the owner's OpenGL context current.
+
+#include <Eigen/Core>
+#include <QOpenGLBuffer>
+#include <QOpenGLExtraFunctions>
+#include <QOpenGLShaderProgram>
+#include <QOpenGLVertexArrayObject>
+#include <QSize>
+#include <QString>
+#include <QSurfaceFormat>
+#include <memory>
+#include <vector>
+
+#include "posemls/mesh/mesh.h"
+
+namespace posemls::ui {
+
+class OrbitCamera;
+
+struct RenderOptions {
+  bool wireframe = false;  ///< draw triangle edges over the shading
+  bool ground = true;      ///< draw the ground grid and contact shadow under the mesh
+  bool influence = false;  ///< colour the mesh by setInfluence()'s values (a heat map)
+};
+
+class MeshRenderer : protected QOpenGLExtraFunctions {
+ public:
+  MeshRenderer();
+  ~MeshRenderer();
+  MeshRenderer(const MeshRenderer&) = delete;
+  MeshRenderer& operator=(const MeshRenderer&) = delete;
+
+  /// The surface format the renderer needs: OpenGL 3.3 core, 24-bit depth, 4x MSAA.
+  /// main() makes it the default before the QApplication exists.
+  static QSurfaceFormat surfaceFormat();
+
+  /// Compiles the shaders and creates the buffers in the current context. Throws
+  /// posemls::Error naming the shader and quoting the driver's log if the context
+  /// cannot run them (it needs OpenGL 3.3).
+  void initialize();
+  bool isInitialized() const { return initialized_; }
+  /// Frees every GL object; the context they were made in must be current. Safe to
+  /// call twice. initialize() may be called again afterwards (e.g. a new context).
+  void release();
+
+  /// Uploads a new mesh: #V positions and normals, #F triangles. Places the ground and
+  /// its contact shadow under these positions. An empty mesh draws only the background.
+  void setMesh(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals,
+               const std::vector<Triangle>& triangles);
+  /// Streams new positions and normals for the same topology (glBufferSubData, no
+  /// reallocation). Throws posemls::Error if either count differs from setMesh()'s.
+  void setPositions(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals);
+
+  /// Uploads one value in [0, 1] per vertex for the influence view (empty: none). Throws
+  /// posemls::Error if the count differs from the mesh's. setMesh() clears it.
+  void setInfluence(const std::vector<float>& values);
+
+  /// Draws into the bound framebuffer, `pixelSize` large, seen through `camera`.
+  void render(const OrbitCamera& camera, QSize pixelSize, const RenderOptions& options);
+
+  /// The context's GL_VERSION and GL_RENDERER strings, e.g. for the About box.
+  QString glVersion() const { return glVersion_; }
+  QString glRenderer() const { return glRenderer_; }
+  std::size_t vertexCount() const { return vertexCount_; }
+
+ private:
+  void drawBackground();
+  void drawMesh(const OrbitCamera& camera, QSize pixelSize, const RenderOptions& options);
+  void drawGround(const OrbitCamera& camera, QSize pixelSize);
+
+  bool initialized_ = false;
+  QString glVersion_;
+  QString glRenderer_;
+
+  std::unique_ptr<QOpenGLShaderProgram> backgroundProgram_;
+  std::unique_ptr<QOpenGLShaderProgram> meshProgram_;
+  std::unique_ptr<QOpenGLShaderProgram> groundProgram_;
+  QOpenGLVertexArrayObject meshVao_;
+  QOpenGLVertexArrayObject emptyVao_;  // core profile draws need a bound VAO
+  QOpenGLBuffer positionBuffer_{QOpenGLBuffer::VertexBuffer};
+  QOpenGLBuffer normalBuffer_{QOpenGLBuffer::VertexBuffer};
+  QOpenGLBuffer indexBuffer_{QOpenGLBuffer::IndexBuffer};
+  QOpenGLBuffer influenceBuffer_{QOpenGLBuffer::VertexBuffer};
+
+  std::size_t vertexCount_ = 0;
+  std::size_t indexCount_ = 0;
+  std::size_t influenceCount_ = 0;
+
+  // Where the ground goes, from setMesh()'s positions.
+  Eigen::Vector3f groundCenter_ = Eigen::Vector3f::Zero();  ///< on the ground, under the mesh's centre
+  float groundHalfSize_ = 1.0f;
+  float gridSpacing_ = 0.1f;                                 ///< minor lines; major every 10
+  Eigen::Vector2f shadowCenter_ = Eigen::Vector2f::Zero();   ///< xz of the contact shadow
+  Eigen::Vector2f shadowRadii_ = Eigen::Vector2f::Zero();    ///< its half extents in x and z
+};
+
+}  // namespace posemls::ui

@@ -1,0 +1,146 @@
+#pragma once
+// The 3D view: shows the document's mesh and its handles through an orbit camera. Middle
+// drag (or Alt + left drag, for trackpads) orbits, Shift with either pans, the wheel
+// zooms towards the point under the cursor. The left button, the keys and the wheel over
+// a handle go to the active tool: posing (PoseTool) or, while the rig is edited, building
+// it (RigTool).
+//
+// It draws through a QOpenGLWidget filling it. On platforms whose windows cannot show
+// one (Qt 6.4's "offscreen", "minimal", "vnc", "linuxfb": showing it there crashes in
+// Qt), it draws with the same renderers into an offscreen framebuffer and paints the
+// picture instead, so the window works, and is testable, everywhere.
+
+#include <Eigen/Core>
+#include <QImage>
+#include <QPoint>
+#include <QWidget>
+#include <memory>
+
+#include "viewport/camera.h"
+#include "viewport/handle_renderer.h"
+#include "viewport/mesh_renderer.h"
+#include "viewport/view_ray.h"
+
+namespace posemls {
+struct ViewSettings;
+}
+
+namespace posemls::ui {
+
+class Document;
+class OffscreenRenderer;
+class PoseTool;
+class RigTool;
+class ViewportTool;
+
+class Viewport : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit Viewport(Document& document, QWidget* parent = nullptr);
+  ~Viewport() override;
+
+  const OrbitCamera& camera() const { return camera_; }
+  bool wireframe() const { return options_.wireframe; }
+  bool handlesVisible() const { return showHandles_; }
+  bool influenceVisible() const { return options_.influence; }
+  /// True when drawing through a QOpenGLWidget, false for the offscreen fallback.
+  bool usesOpenGlWidget() const { return canvas_ != nullptr; }
+  /// "OpenGL <version>, <renderer>" once the view has drawn; empty before.
+  QString glDescription() const;
+  /// Draws a frame now and returns it (device pixels); a null image if OpenGL failed.
+  QImage grabFramebuffer();
+
+  PoseTool& poseTool() { return *poseTool_; }
+  RigTool& rigTool() { return *rigTool_; }
+
+  /// The view's size in widget pixels, and the ray under a widget pixel.
+  Eigen::Vector2f viewSize() const { return {float(std::max(width(), 1)), float(std::max(height(), 1))}; }
+  Ray rayAt(const Eigen::Vector2f& pixel) const { return viewRay(camera_, pixel, viewSize()); }
+  /// Where a world point appears (widget pixels), or a point off the view when behind the eye.
+  QPointF pixelOf(const Eigen::Vector3f& point) const;
+
+  /// The camera and display flags as a project stores them, and back.
+  ViewSettings viewSettings() const;
+  void applyViewSettings(const ViewSettings& view);
+
+  QSize sizeHint() const override { return {960, 720}; }
+
+  /// Whether the platform's windows can show a QOpenGLWidget.
+  static bool platformSupportsOpenGlWidget();
+
+ public slots:
+  /// Aims the camera at the whole mesh (keeps the viewing direction).
+  void frameAll();
+  /// Aims the camera at the selected handles (all of the mesh without a selection).
+  void frameSelected();
+  /// Turns to a named view and frames the mesh.
+  void showView(ViewPreset preset);
+  void setWireframe(bool on);
+  void setHandlesVisible(bool on);
+  /// Colours the mesh by the active handle's weight (a heat map).
+  void setInfluenceVisible(bool on);
+  /// Draws again (the scene or the tools changed).
+  void refresh();
+  /// For the tools: a message for the status bar (empty clears it) and an error report.
+  void showStatus(const QString& text) { emit statusMessage(text); }
+  void reportError(const QString& message) { emit errorOccurred(message); }
+
+ signals:
+  /// The camera moved (orbit, pan, zoom, frame).
+  void cameraChanged();
+  void wireframeChanged(bool on);
+  void handlesVisibleChanged(bool on);
+  void influenceVisibleChanged(bool on);
+  /// OpenGL could not draw (no context, old driver, shader error); `message` says why.
+  /// Sent once, queued, so a receiver may open a dialog.
+  void renderingFailed(const QString& message);
+  /// What a tool is doing, for the status bar; empty when done.
+  void statusMessage(const QString& text);
+  /// An edit from the view failed; core's message.
+  void errorOccurred(const QString& message);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+ private:
+  class Canvas;  // the QOpenGLWidget, defined in viewport.cpp
+  enum class Drag { None, Orbit, Pan };
+
+  /// Uploads what changed and draws a frame with the renderers, whose context is current.
+  void drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize pixelSize);
+  QImage drawOffscreen();
+  void markMeshChanged();
+  void markPositionsChanged();
+  void markInfluenceChanged();
+  void reportFailure(const QString& message);
+  ViewportTool& tool();
+  QSize pixelSize() const;
+  float aspect() const;
+
+  Document& document_;
+  OrbitCamera camera_;
+  RenderOptions options_;
+  bool showHandles_ = true;
+  Canvas* canvas_ = nullptr;                       // the QOpenGLWidget path
+  std::unique_ptr<OffscreenRenderer> offscreen_;   // or the fallback path
+  std::unique_ptr<PoseTool> poseTool_;
+  std::unique_ptr<RigTool> rigTool_;
+
+  bool meshDirty_ = true;        // upload the whole mesh at the next frame
+  bool positionsDirty_ = false;  // stream positions and normals at the next frame
+  bool influenceDirty_ = true;   // upload the influence values at the next frame
+  bool failed_ = false;          // rendering failed: stop trying, say so once
+  QString failure_;
+  bool autoFramed_ = true;       // the user has not moved the camera since the last frame: reframe on resize
+  Drag drag_ = Drag::None;
+  QPoint lastPos_;
+};
+
+}  // namespace posemls::ui
