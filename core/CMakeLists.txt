@@ -41,6 +41,7 @@ add_library(posemls_core STATIC
   src/rig/rig_io.cpp
   src/rig/rig_json.cpp
   src/rig/rig_ops.cpp
+  src/rig/rotation_angles.cpp
 )
 add_library(posemls::core ALIAS posemls_core)
 target_include_directories(posemls_core PUBLIC include PRIVATE src)
