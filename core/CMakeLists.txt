@@ -18,6 +18,8 @@ add_library(posemls_core STATIC
   src/mesh/mesh_io_gltf.cpp
   src/mesh/mesh_queries.cpp
   src/mesh/mesh_report.cpp
+  src/mesh/mesh_orientation.cpp
+  src/mesh/mesh_up_axis.cpp
   src/mesh/mesh_text.cpp
   src/mesh/mesh_writers.cpp
   src/mesh/obj_check.cpp
@@ -31,11 +33,13 @@ add_library(posemls_core STATIC
   src/mls/edge_graph.cpp
   src/mls/weights.cpp
   src/project/project.cpp
+  src/project/mesh_frame.cpp
   src/project/project_mesh.cpp
   src/rig/pose.cpp
   src/rig/pose_ops.cpp
   src/rig/rig.cpp
   src/rig/rig_fit.cpp
+  src/rig/rig_chains.cpp
   src/rig/rig_fit_alignment.cpp
   src/rig/rig_fit_probe.cpp
   src/rig/rig_io.cpp

@@ -7,6 +7,8 @@ add_library(posemls_ui STATIC
   common/background_task.cpp
   dialogs/export_dialog.cpp
   dialogs/mesh_relink.cpp
+  dialogs/mesh_report_dialog.cpp
+  dialogs/fit_report_dialog.cpp
   dialogs/recovery.cpp
   dialogs/shortcuts_dialog.cpp
   docks/outliner_dock.cpp

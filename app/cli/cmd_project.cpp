@@ -1,6 +1,7 @@
 // Project commands for scripts: new-project, key, clip and sample.
 //
-//   posemls-cli new-project MESH --rig RIG.json -o PROJECT      (MESH may be "figure")
+//   posemls-cli new-project MESH --rig RIG.json -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
+//                                                               (MESH may be "figure")
 //   posemls-cli key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
 //                   [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
 //   posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]
@@ -12,6 +13,7 @@
 #include "posemls/animation/animation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/project.h"
+#include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
 #include "progress_printer.h"
 
@@ -41,14 +43,36 @@ bool onOff(const std::string& text, const std::string& option) {
 int runNewProject(Args& args) {
   const std::string rigPath = args.required("--rig");
   const std::string outPath = args.required("-o");
+  const std::optional<std::string> upText = args.option("--up");
+  const std::optional<std::string> flipText = args.option("--flip");
   const std::string meshPath = args.positional("MESH (a mesh file, or 'figure' for the bundled figure)");
   args.finish();
+  // --up and --flip: "auto" (the default) detects the up axis and flips an inside-out mesh.
+  std::optional<UpAxis> up;
+  if (upText && *upText != "auto") {
+    up = parseUpAxis(*upText);
+    if (!up) throw UsageError("option --up: expected auto, +x, -x, +y, -y, +z or -z, got '" + *upText + "'");
+  }
+  std::optional<bool> flip;
+  if (flipText && *flipText != "auto") {
+    if (*flipText != "yes" && *flipText != "no") throw UsageError("option --flip: expected auto, yes or no, got '" + *flipText + "'");
+    flip = *flipText == "yes";
+  }
   const Rig rig = loadRig(rigPath);
-  Project project = meshPath == "figure" ? newProject(rig) : newProject(meshPath, rig, outPath);
-  if (meshPath == "figure") project.mesh.builtinFigure = true;
+  Project project = meshPath == "figure" ? newProject(rig) : newProject(meshPath, rig, outPath, up, flip);
+  if (meshPath == "figure") {
+    project.mesh.builtinFigure = true;
+    if (up) {
+      project.mesh.upAxis = *up;
+      rotateRig(project.rig, rotationToYUp(*up));
+    }
+    project.mesh.flipWinding = flip.value_or(false);
+  }
   saveProject(project, outPath);
   std::cout << "wrote " << outPath << ": mesh " << (project.mesh.builtinFigure ? "(bundled figure)" : project.mesh.path)
-            << ", rig '" << rig.name << "' with " << rig.handles.size() << " handles\n";
+            << ", rig '" << rig.name << "' with " << rig.handles.size() << " handles\n"
+            << "  mesh up axis " << upAxisName(project.mesh.upAxis) << (up ? " (given)" : " (detected)")
+            << (project.mesh.flipWinding ? "; faces flipped (the file is wound inside-out)" : "") << "\n";
   return 0;
 }
 

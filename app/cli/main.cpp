@@ -14,15 +14,15 @@ namespace {
 const char* kUsage = R"(usage: posemls-cli COMMAND [ARGS]
 
 commands:
-  info MESH [--json]             validation report of a mesh (OBJ, PLY, OFF, STL, glTF, GLB)
+  info MESH [--json]             validation report, orientation, up axis of a mesh (OBJ, PLY, OFF, STL, glTF, GLB)
   figure -o OUT.(obj|ply) [--resolution N]
                                  write the bundled example figure
   deform MESH --rig RIG.json --pose POSE.json -o OUT.(obj|ply)
          [--mode rigid|rigid-fast|similarity|affine] [--distance euclidean|topological] [--alpha A]
                                  deform a mesh by a pose (same vertex order and count)
-  fit-rig MESH --template RIG.json -o OUT.json [--orientation auto|y-up] [--name NAME]
+  fit-rig MESH --template RIG.json -o OUT.json [--up auto|+y|+z|...] [--orientation auto|y-up] [--name NAME]
                                  fit a template rig (rigs/biped.json, ...) into a mesh
-  new-project MESH|figure --rig RIG.json -o PROJECT
+  new-project MESH|figure --rig RIG.json -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
                                  a project over a mesh file (or the bundled figure)
   key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
       [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]

@@ -17,3 +17,10 @@ add_executable(posemls_bench_export export_bench.cpp)
 target_link_libraries(posemls_bench_export PRIVATE posemls::core posemls_test_paths posemls_warnings posemls_optimise)
 add_test(NAME bench.export_quick_smoke COMMAND posemls_bench_export --quick --out ${CMAKE_CURRENT_BINARY_DIR}/export-smoke)
 set_tests_properties(bench.export_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
+
+# Opening (up axis, orientation) at a million triangles and fit-rig at 100k vertices.
+add_executable(posemls_bench_open_fit open_fit_bench.cpp timing.cpp)
+target_include_directories(posemls_bench_open_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(posemls_bench_open_fit PRIVATE posemls::core posemls_test_paths posemls_warnings posemls_optimise)
+add_test(NAME bench.open_fit_quick_smoke COMMAND posemls_bench_open_fit --quick)
+set_tests_properties(bench.open_fit_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)

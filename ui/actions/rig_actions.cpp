@@ -4,11 +4,15 @@
 #include <QApplication>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QMainWindow>
+#include <QStatusBar>
 #include <QMenu>
 #include <QToolBar>
 #include <algorithm>
 
 #include "common/eigen_qt.h"
+#include "dialogs/fit_report_dialog.h"
+#include "posemls/mesh/mesh_up_axis.h"
 #include "document/document.h"
 #include "posemls/rig/rig_io.h"
 #include "posemls/rig/rig_ops.h"
@@ -102,7 +106,9 @@ bool RigActions::loadTemplate(const QString& path) {
     QApplication::setOverrideCursor(Qt::WaitCursor);
     FitResult fit;
     try {
-      fit = fitRig(templateRig, document_.restMesh());
+      FitOptions options;
+      options.up = detectUpAxis(document_.restMesh()).axis;
+      fit = fitRig(templateRig, document_.restMesh(), options);
     } catch (...) {
       QApplication::restoreOverrideCursor();
       throw;
@@ -110,6 +116,21 @@ bool RigActions::loadTemplate(const QString& path) {
     QApplication::restoreOverrideCursor();
     document_.setSelection({});
     document_.setRig(fit.rig, tr("Fit Template '%1'").arg(QFileInfo(path).completeBaseName()));
+    // The per-chain report: a line in the status bar; failed chains open the report panel
+    // (without taking the focus) with their handles selected, so they show highlighted.
+    const QString line = tr("Fitted '%1': %2 chains, %3 with warnings, %4 failed")
+                             .arg(QFileInfo(path).completeBaseName())
+                             .arg(fit.chains.size())
+                             .arg(fit.warningChains())
+                             .arg(fit.failedChains());
+    if (auto* window = qobject_cast<QMainWindow*>(dialogParent_)) window->statusBar()->showMessage(line, 15000);
+    auto* panel = dialogParent_ ? dialogParent_->findChild<FitReportDialog*>(QStringLiteral("fitReportDialog")) : nullptr;
+    if (!panel) panel = new FitReportDialog(document_, dialogParent_);
+    panel->setReport(fit.chains);
+    if (fit.failedChains() > 0) {
+      panel->selectFailed();
+      panel->show();
+    }
   });
 }
 

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "posemls/mesh/mesh_queries.h"
+#include "posemls/rig/rig.h"
 #include "viewport/view_ray.h"
 
 namespace posemls::ui {
@@ -19,9 +20,21 @@ struct LimbCrossing {
   float halfChord() const { return 0.5f * (exit - entry).norm(); }
 };
 
-/// The first stretch of `ray` inside the mesh: from its first entering hit (or the origin
-/// when the ray starts inside) to the next leaving one. nullopt if it misses the mesh.
+/// The first stretch of `ray` inside the mesh: from its first crossing to its second (or
+/// from the origin to the first when the origin is inside, by ray parity), whatever the
+/// faces' winding. nullopt if it misses the mesh.
 std::optional<LimbCrossing> firstCrossing(const TriangleGrid& grid, const Ray& ray);
+
+/// The limb's radius at `p` across `axis`: the mean half chord of 8 rays around the axis
+/// (opposite pairs, each to its first crossing), ignoring a pair with a ray longer than
+/// `reach` (it ran into the torso or along the limb). `fallback` when p is outside or
+/// no pair closes.
+float sectionRadius(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis, float reach,
+                    float fallback);
+
+/// The bone of `rig` (an ellipsoid; or a point handle when there is no bone) nearest to
+/// `p`, by distance to its axis segment; -1 for an empty rig.
+int nearestHandle(const Rig& rig, const Eigen::Vector3f& p);
 
 /// The first point where `ray` meets the surface, or nullopt.
 std::optional<Eigen::Vector3f> surfacePoint(const TriangleGrid& grid, const Ray& ray);

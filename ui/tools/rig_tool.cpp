@@ -34,7 +34,9 @@ void RigTool::setMode(Mode mode) {
   mode_ = mode;
   switch (mode) {
     case Mode::Edit: viewport_.showStatus(QObject::tr("Edit rig: drag joints, wheel over a handle for its radius")); break;
-    case Mode::AddBone: viewport_.showStatus(QObject::tr("Add bone: click along a limb; Esc ends the chain")); break;
+    case Mode::AddBone:
+      viewport_.showStatus(QObject::tr("Add bone: click along a limb (Ctrl+click starts a root chain); Esc ends the chain"));
+      break;
     case Mode::AddPoint: viewport_.showStatus(QObject::tr("Add point: click on the surface")); break;
   }
   viewport_.refresh();
@@ -46,7 +48,7 @@ void RigTool::endChain() {
   viewport_.refresh();
 }
 
-void RigTool::placeBoneJoint(const Eigen::Vector2f& pixel) {
+void RigTool::placeBoneJoint(const Eigen::Vector2f& pixel, Qt::KeyboardModifiers modifiers) {
   const auto crossing = firstCrossing(document_.restGrid(), viewport_.rayAt(pixel));
   if (!crossing) {
     viewport_.showStatus(QObject::tr("Add bone: no mesh under the cursor"));
@@ -56,8 +58,14 @@ void RigTool::placeBoneJoint(const Eigen::Vector2f& pixel) {
   if (!chainJoint_) {
     chainJoint_ = joint;
     chainRadius_ = crossing->halfChord();
-    chainParent_ = document_.activeHandle();
-    viewport_.showStatus(QObject::tr("Add bone: click where the bone ends"));
+    // A new chain hangs from the selected bone, else from the bone nearest its first
+    // joint; Ctrl+click starts a root.
+    chainParent_ = (modifiers & Qt::ControlModifier) ? -1
+                   : document_.activeHandle() >= 0   ? document_.activeHandle()
+                                                     : nearestHandle(document_.rig(), joint);
+    viewport_.showStatus(chainParent_ < 0 ? QObject::tr("Add bone (a root): click where the bone ends")
+                                          : QObject::tr("Add bone under '%1': click where the bone ends")
+                                                .arg(QString::fromStdString(document_.rig().handles[std::size_t(chainParent_)].name)));
     viewport_.refresh();
     return;
   }
@@ -68,7 +76,13 @@ void RigTool::placeBoneJoint(const Eigen::Vector2f& pixel) {
   bone.type = HandleType::Ellipsoid;
   bone.head = *chainJoint_;
   bone.tail = joint;
-  bone.radius = std::max(kRadiusFraction * std::min(chainRadius_, crossing->halfChord()), 1e-4f * meshScale());
+  // The radius from the limb's cross-section across the bone at both joints (the view
+  // ray's chord is only the fallback: it cuts the limb obliquely).
+  const Eigen::Vector3f along = joint - *chainJoint_;
+  const float reach = 4.0f * std::max(along.norm(), std::max(chainRadius_, crossing->halfChord()));
+  const float section = std::min(sectionRadius(document_.restGrid(), *chainJoint_, along, reach, chainRadius_),
+                                 sectionRadius(document_.restGrid(), joint, along, reach, crossing->halfChord()));
+  bone.radius = std::max(kRadiusFraction * section, 1e-4f * meshScale());
   bone.parent = chainParent_;
   const int index = addHandle(rig, bone);
   document_.setRig(rig, QObject::tr("Add Bone"));
@@ -163,7 +177,7 @@ bool RigTool::mousePress(QMouseEvent* event) {
   }
   if (event->button() != Qt::LeftButton) return false;
   try {
-    if (mode_ == Mode::AddBone) placeBoneJoint(pixel);
+    if (mode_ == Mode::AddBone) placeBoneJoint(pixel, event->modifiers());
     else if (mode_ == Mode::AddPoint) placePoint(pixel);
     else if (const auto joint = pickJoint(document_.rig(), document_.globals(), viewport_.camera(), pixel,
                                           viewport_.viewSize(), 8.0f)) {

@@ -48,7 +48,7 @@ class RigTool : public ViewportTool {
   void cancel(bool restore = true) override;
 
  private:
-  void placeBoneJoint(const Eigen::Vector2f& pixel);
+  void placeBoneJoint(const Eigen::Vector2f& pixel, Qt::KeyboardModifiers modifiers);
   void placePoint(const Eigen::Vector2f& pixel);
   void beginJointDrag(const JointRef& joint, const Eigen::Vector2f& pixel, bool modal);
   void dragTo(const Eigen::Vector2f& pixel);

@@ -27,6 +27,7 @@
 #include "actions/recent_files.h"
 #include "actions/rig_actions.h"
 #include "common/eigen_qt.h"
+#include "dialogs/mesh_report_dialog.h"
 #include "docks/outliner_dock.h"
 #include "docks/properties_dock.h"
 #include "document/document.h"
@@ -229,6 +230,16 @@ void MainWindow::createMenus() {
   view->addAction(frontViewAction_);
   view->addAction(sideViewAction_);
   view->addAction(threeQuarterViewAction_);
+  view->addSeparator();
+  // The open-file report's details.
+  QAction* report = view->addAction(tr("Mesh &Report..."));
+  report->setObjectName(QStringLiteral("meshReportAction"));
+  connect(report, &QAction::triggered, this, [this] {
+    auto* dialog = findChild<MeshReportDialog*>(QStringLiteral("meshReportDialog"));
+    if (!dialog) dialog = new MeshReportDialog(*document_, this);
+    dialog->show();
+    dialog->raise();
+  });
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(aboutAction_);
@@ -393,6 +404,9 @@ void MainWindow::updateTitle() {
 
 void MainWindow::updateMeshStatus() {
   const auto& mesh = document_->restMesh();
+  // The open-file checks: one line here, the details in View > Mesh Report.
+  const QString summary = meshReportSummary(mesh, document_->displayName());
+  if (!summary.isEmpty()) statusBar()->showMessage(summary, 15000);
   const QLocale locale;
   meshLabel_->setText(tr("%1 vertices, %2 triangles")
                           .arg(locale.toString(qulonglong(mesh.vertexCount())), locale.toString(qulonglong(mesh.faceCount()))));

@@ -14,36 +14,12 @@
 #include <vector>
 
 #include "posemls/base/errors.h"
+#include "mesh/disjoint_sets.h"
 
 namespace posemls {
 namespace {
 
-/// Union-find with path halving and union by size.
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t count) : parent_(count), size_(count, 1) {
-    std::iota(parent_.begin(), parent_.end(), std::uint32_t{0});
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> size_;
-};
+using mesh_detail::DisjointSets;
 
 /// A face is degenerate when two of its indices are equal, or when twice its area,
 /// |(b - a) x (c - a)| computed in double, is at most FLT_EPSILON times the square of
@@ -143,7 +119,31 @@ MeshReport reportMesh(const Mesh& mesh) {
     else if (incident >= 3) ++report.nonManifoldEdges;
     i = j;
   }
+  report.orientation = analyzeOrientation(mesh);
   return report;
+}
+
+std::vector<std::string> reportWarnings(const MeshReport& r) {
+  std::vector<std::string> lines;
+  const auto count = [](std::size_t n, const char* one, const char* many) {
+    return withThousands(n) + " " + (n == 1 ? one : many);
+  };
+  if (r.faces == 0) lines.push_back("no faces: nothing to deform or rig (a point cloud?)");
+  if (r.boundaryEdges > 0)
+    lines.push_back(count(r.boundaryEdges, "boundary edge", "boundary edges") +
+                    ": the surface has holes or is cut open (was the file cut short?)");
+  if (r.unusedVertices > 0)
+    lines.push_back(count(r.unusedVertices, "vertex no face uses", "vertices no face uses"));
+  if (r.nonManifoldEdges > 0)
+    lines.push_back(count(r.nonManifoldEdges, "non-manifold edge", "non-manifold edges") + " (three or more faces)");
+  if (r.degenerateFaces > 0) lines.push_back(count(r.degenerateFaces, "degenerate face", "degenerate faces") + " (zero area)");
+  if (r.components > 1) lines.push_back(count(r.components, "separate piece", "separate pieces"));
+  const SurfaceOrientation o = r.orientation.orientation;
+  if (o == SurfaceOrientation::InsideOut || o == SurfaceOrientation::Mixed)
+    lines.push_back("orientation " + describeOrientation(r.orientation) + ": flip it to face outward");
+  else if (o == SurfaceOrientation::Undetermined && r.faces > 0)
+    lines.push_back("the surface encloses no volume (a flat sheet?): a rig needs a solid body");
+  return lines;
 }
 
 std::string formatReport(const MeshReport& report) {
@@ -171,6 +171,7 @@ std::string formatReport(const MeshReport& report) {
     text += "bounding box: empty\n";
   }
   text += std::string("closed: ") + (report.faces > 0 && report.boundaryEdges == 0 ? "yes" : "no") + "\n";
+  text += "orientation: " + describeOrientation(report.orientation) + "\n";
   return text;
 }
 
@@ -192,6 +193,11 @@ std::string reportToJson(const MeshReport& report) {
   } else {
     json["bounds"] = nullptr;
   }
+  const OrientationReport& o = report.orientation;
+  json["orientation"] = orientationName(o.orientation);
+  json["orientationPieces"] = {{"outward", o.outwardPieces}, {"insideOut", o.insideOutPieces},
+                               {"inconsistent", o.mixedPieces}, {"flat", o.flatPieces},
+                               {"disagreeingEdges", o.disagreeingEdges}};
   return json.dump(2);
 }
 

@@ -11,6 +11,8 @@
 #include "posemls/base/errors.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/project/mesh_frame.h"
+#include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_ops.h"
 #include "rig/rig_json.h"
 
@@ -24,8 +26,31 @@ constexpr int kProjectVersion = 1;
 std::string projectLabel(const std::filesystem::path& path) { return "project '" + path.filename().string() + "'"; }
 
 json meshToJson(const MeshSource& m) {
-  if (m.builtinFigure) return {{"builtin", "figure"}, {"resolution", m.figureResolution}};
-  return {{"path", m.path}, {"hash", m.contentHash}, {"vertices", m.vertexCount}};
+  if (m.builtinFigure) {
+    json figure = {{"builtin", "figure"}, {"resolution", m.figureResolution}};
+    if (m.upAxis != UpAxis::PosY) figure["up"] = upAxisName(m.upAxis);
+    if (m.flipWinding) figure["flipWinding"] = true;
+    return figure;
+  }
+  return {{"path", m.path},
+          {"hash", m.contentHash},
+          {"vertices", m.vertexCount},
+          {"up", upAxisName(m.upAxis)},
+          {"flipWinding", m.flipWinding}};
+}
+
+/// The optional "up" and "flipWinding" fields of a mesh block (mesh_frame.h).
+void readFrame(const json& j, MeshSource& m, const std::string& where) {
+  if (j.contains("up")) {
+    const std::string up = json_fields::stringField<ProjectError>(j, "up", where + ": field 'mesh'");
+    const auto axis = parseUpAxis(up);
+    if (!axis) throw ProjectError(where + ": field 'mesh.up': expected +x, -x, +y, -y, +z or -z, got '" + up + "'");
+    m.upAxis = *axis;
+  }
+  if (j.contains("flipWinding")) {
+    if (!j["flipWinding"].is_boolean()) throw ProjectError(where + ": field 'mesh.flipWinding': expected true or false");
+    m.flipWinding = j["flipWinding"].get<bool>();
+  }
 }
 
 MeshSource meshFromJson(const json& j, const std::string& where) {
@@ -39,6 +64,7 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
       if (r < 64 || r > 400) throw ProjectError(where + ": field 'mesh.resolution': expected 64 to 400");
       m.figureResolution = int(r);
     }
+    readFrame(j, m, where);
     return m;
   }
   m.path = json_fields::stringField<ProjectError>(j, "path", where + ": field 'mesh'");
@@ -53,6 +79,7 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
       throw ProjectError(where + ": field 'mesh.vertices': expected a whole number of vertices, 0 to 4294967295");
     m.vertexCount = std::size_t(count);
   }
+  readFrame(j, m, where);
   return m;
 }
 
@@ -128,7 +155,8 @@ Project newProject(const Rig& rig) {
   return p;
 }
 
-Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const std::filesystem::path& projectPath) {
+Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const std::filesystem::path& projectPath,
+                   std::optional<UpAxis> up, std::optional<bool> flip) {
   Project p = newProject(rig);
   const Mesh mesh = loadMesh(meshPath);  // validates it now rather than at the first open
   const auto folder = std::filesystem::absolute(projectPath).parent_path();
@@ -136,6 +164,10 @@ Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const 
   if (p.mesh.path.empty()) p.mesh.path = std::filesystem::absolute(meshPath).generic_string();
   p.mesh.contentHash = fileContentHash(meshPath);
   p.mesh.vertexCount = mesh.vertexCount();
+  const MeshFrame detected = up && flip ? MeshFrame{} : detectMeshFrame(mesh);
+  p.mesh.upAxis = up.value_or(detected.upAxis);
+  p.mesh.flipWinding = flip.value_or(detected.flipWinding);
+  rotateRig(p.rig, workingFrameRotation(p.mesh));
   return p;
 }
 
@@ -188,7 +220,9 @@ Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projec
   if (project.mesh.builtinFigure) {
     FigureOptions options;
     options.resolution = project.mesh.figureResolution;
-    return makeFigure(options);
+    Mesh figure = makeFigure(options);
+    toWorkingFrame(figure, project.mesh);
+    return figure;
   }
   std::filesystem::path meshPath = project.mesh.path;
   if (meshPath.is_relative()) meshPath = std::filesystem::absolute(projectPath).parent_path() / meshPath;
@@ -204,6 +238,7 @@ Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projec
   if (project.mesh.vertexCount && mesh.vertexCount() != project.mesh.vertexCount && !acceptChanged)
     throw ProjectError(where + ": has " + std::to_string(mesh.vertexCount()) + " vertices, the project was made for " +
                        std::to_string(project.mesh.vertexCount));
+  toWorkingFrame(mesh, project.mesh);
   return mesh;
 }
 

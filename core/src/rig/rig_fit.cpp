@@ -8,7 +8,9 @@
 #include <cmath>
 
 #include "posemls/base/errors.h"
+#include "posemls/mesh/mesh_orientation.h"
 #include "posemls/mesh/mesh_queries.h"
+#include "posemls/rig/rig_ops.h"
 #include "rig/rig_fit_internal.h"
 
 namespace posemls {
@@ -43,9 +45,8 @@ struct Motion {
   Vec3 apply(const Vec3& x) const { return fittedHead + rotation * (x - alignedHead); }
 };
 
-}  // namespace
-
-FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& options) {
+/// One fit in the mesh's own frame (options.up unset).
+FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& options) {
   const std::string where = "fitting rig '" + (templateRig.name.empty() ? std::string("template") : templateRig.name) + "'";
   validateRig(templateRig, "rig '" + templateRig.name + "'");
   if (templateRig.handles.empty()) throw RigError(where + ": the template has no handles");
@@ -221,9 +222,17 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
     }
   }
 
-  // Every joint inside by winding number; one outside gets one more try.
+  // Every joint inside by winding number (of the mesh wound outward, so an inside-out or
+  // mixed mesh gives +1 inside too); one outside gets one more try.
+  Mesh outward;
+  const bool reoriented = analyzeOrientation(mesh).orientation != SurfaceOrientation::Outward;
+  if (reoriented) {
+    outward = mesh;
+    orientOutward(outward);
+  }
+  const Mesh& oriented = reoriented ? outward : mesh;
+  const auto in = [&](const Vec3& p) { return windingNumber(oriented, p.cast<double>()) > 0.5; };
   for (Joint& joint : joints) {
-    const auto in = [&](const Vec3& p) { return windingNumber(mesh, p.cast<double>()) > 0.5; };
     if (in(joint.position)) continue;
     Vec3 p = joint.position;
     const int h = joint.handles.front();
@@ -256,9 +265,77 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
   }
   validateRig(fitted, where);
 
+  // The per-chain report, and a failed chain replaced by its counterpart's mirror image.
+  result.chains = checkRigChains(fitted, grid, options.radiusFraction);
+  if (fit_detail::mirrorFailedChains(fitted, result.chains, grid, options.radiusFraction) > 0) {
+    std::vector<std::string> still;
+    for (const std::string& label : result.outside) {
+      const auto space = label.rfind(' ');
+      const int h = fitted.find(label.substr(0, space));
+      const bool tail = space != std::string::npos && label.substr(space + 1) == "tail";
+      if (h < 0 || !in(tail ? fitted.handles[h].tail : fitted.handles[h].head)) still.push_back(label);
+    }
+    result.outside = std::move(still);
+  }
+  for (ChainReport& chain : result.chains)
+    for (int h : chain.handles)
+      for (const std::string& label : result.outside)
+        if (label.rfind(fitted.handles[h].name + " ", 0) == 0 || label == fitted.handles[h].name) {
+          if (std::find(chain.failedJoints.begin(), chain.failedJoints.end(), label) == chain.failedJoints.end()) {
+            chain.failedJoints.push_back(label);
+            chain.problems.push_back("joint " + label + " outside the mesh by winding number");
+          }
+          chain.status = ChainStatus::Failed;
+        }
+
   result.joints = static_cast<int>(joints.size());
   for (const Joint& joint : joints)
     if ((joint.position - joint.aligned).norm() > 0.01f * height) ++result.jointsMoved;
+  return result;
+}
+
+}  // namespace
+
+FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& options) {
+  // A given up axis: fit the mesh turned to +Y with only headings about up, turn the rig back.
+  const auto attempt = [&](const FitOptions& o) -> FitResult {
+    if (!o.up) return fitOnce(templateRig, mesh, o);
+    const Mat3 toY = rotationToYUp(*o.up);
+    Mesh turned = mesh;
+    for (Vec3& p : turned.positions) p = toY * p;
+    FitOptions yUp = o;
+    yUp.up.reset();
+    yUp.orientation = FitOrientation::YUp;
+    FitResult r = fitOnce(templateRig, turned, yUp);
+    rotateRig(r.rig, toY.transpose());
+    r.rotation = toY.transpose() * r.rotation;
+    r.translation = toY.transpose() * r.translation;
+    return r;
+  };
+  FitResult result = attempt(options);
+  if (result.failedChains() == 0) return result;
+  // Chains failed: try the other orientation search and keep whichever fails fewer.
+  FitOptions other = options;
+  std::string label;
+  if (options.up) {
+    other.up.reset();
+    other.orientation = FitOrientation::Auto;
+    label = "orientation auto (every axis layout)";
+  } else {
+    other.up = detectUpAxis(mesh).axis;
+    label = std::string("up ") + upAxisName(*other.up) + " (the detected up axis)";
+  }
+  std::vector<std::string> retries = result.retries;
+  try {
+    FitResult second = attempt(other);
+    retries.push_back("retried with " + label + ": " + std::to_string(second.failedChains()) + " chain" +
+                      (second.failedChains() == 1 ? "" : "s") + " failed against " + std::to_string(result.failedChains()) +
+                      (second.failedChains() < result.failedChains() ? " (kept)" : " (not kept)"));
+    if (second.failedChains() < result.failedChains()) result = std::move(second);
+  } catch (const RigError& e) {
+    retries.push_back("retried with " + label + ": " + e.what());
+  }
+  result.retries = std::move(retries);
   return result;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "posemls/mesh/mesh.h"
 #include "posemls/mesh/mesh_queries.h"
@@ -114,5 +115,13 @@ class Snapper {
   const TriangleGrid& grid_;
   const FitOptions& options_;
 };
+
+// ---- the chain report's retry (rig_chains.cpp) ----------------------------------------------
+
+/// Replaces each failed chain of `rig` by the mirror image, across the rig's symmetry
+/// plane, of its counterpart chain where that one did not fail, and keeps it when the
+/// mirrored chain passes its checks; `chains` is re-checked after each change. Returns
+/// how many chains it fixed.
+int mirrorFailedChains(Rig& rig, std::vector<ChainReport>& chains, const TriangleGrid& grid, float radiusFraction);
 
 }  // namespace posemls::fit_detail

@@ -1,4 +1,5 @@
 #include "posemls/rig/rig_ops.h"
+#include "posemls/rig/rig_fit.h"
 
 #include <algorithm>
 #include <cctype>
@@ -164,6 +165,14 @@ WeightOptions weightOptionsFor(const Rig& rig, WeightOptions defaults) {
   if (rig.settings.alpha) defaults.alpha = *rig.settings.alpha;
   if (rig.settings.distance) defaults.distance = *rig.settings.distance;
   return defaults;
+}
+
+void rotateRig(Rig& rig, const Eigen::Matrix3f& rotation) {
+  for (Handle& h : rig.handles) {
+    h.head = rotation * h.head;
+    h.tail = rotation * h.tail;
+  }
+  rig.symmetry.normal = (rotation * rig.symmetry.normal).normalized();
 }
 
 }  // namespace posemls

@@ -2,8 +2,10 @@
 // A validation report of a mesh: counts a user checks before rigging it.
 
 #include <string>
+#include <vector>
 
 #include "posemls/mesh/mesh.h"
+#include "posemls/mesh/mesh_orientation.h"
 
 namespace posemls {
 
@@ -17,6 +19,8 @@ struct MeshReport {
                                        ///< |(b-a) x (c-a)| <= FLT_EPSILON * longest edge^2, in double)
   std::size_t unusedVertices = 0;      ///< vertices no face uses
   BoundingBox bounds;
+  /// Which way the faces are wound, per piece and overall (mesh_orientation.h).
+  OrientationReport orientation;
 };
 
 /// Computes the report in O(V + F log F): faces are connected when they share a vertex
@@ -24,6 +28,11 @@ struct MeshReport {
 /// from a vertex to itself (a repeated index) is not an edge.
 /// Throws posemls::Error if a triangle index is out of range.
 MeshReport reportMesh(const Mesh& mesh);
+
+/// What a user should know before rigging the mesh, one line each ("214 boundary edges:
+/// the surface has holes", "the surface is inside-out ..."); empty for a clean closed mesh.
+/// The CLI prints them as warnings, the GUI in its open-file report.
+std::vector<std::string> reportWarnings(const MeshReport& report);
 
 /// The report as human-readable lines ("vertices: 43,243" ...).
 std::string formatReport(const MeshReport& report);

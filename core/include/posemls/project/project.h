@@ -3,11 +3,13 @@
 // the animation clips and what the GUI needs to reopen it as it was.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "posemls/animation/animation.h"
 #include "posemls/mesh/mesh.h"
+#include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/rig/rig.h"
 
@@ -20,6 +22,12 @@ struct MeshSource {
   std::string path;              ///< a file, relative to the project's folder (or absolute)
   std::string contentHash;       ///< "fnv1a64:<16 hex digits>" of the file's bytes when saved
   std::size_t vertexCount = 0;   ///< when saved, to explain a mismatch
+  /// The file's up axis: the project works in a +Y-up frame (the file's turned by
+  /// rotationToYUp(upAxis)), so the camera, grid, views, templates and the glTF export
+  /// all see a +Y-up character. The rig and the keys are stored in that working frame.
+  UpAxis upAxis = UpAxis::PosY;
+  /// The file's faces are wound inside-out and the project flips them on open.
+  bool flipWinding = false;
 };
 
 /// What the viewport showed: restored on open.
@@ -27,6 +35,12 @@ struct ViewSettings {
   float yawDegrees = 30.0f, pitchDegrees = 15.0f, distance = 0.0f;  ///< distance 0: frame all
   Eigen::Vector3f target = Eigen::Vector3f::Zero();
   bool showHandles = true, wireframe = false, influence = false;
+};
+
+/// A mesh file's frame as a project reads it: its up axis and whether its faces are flipped.
+struct MeshFrame {
+  UpAxis upAxis = UpAxis::PosY;
+  bool flipWinding = false;
 };
 
 struct Project {
@@ -48,8 +62,12 @@ struct Project {
 Project newProject(const Rig& rig);
 
 /// A new project over `meshPath` (stored relative to `projectPath`'s folder) with `rig`
-/// and one empty clip (0 to 60 at 30 fps). Hashes the mesh file.
-Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const std::filesystem::path& projectPath);
+/// and one empty clip (0 to 60 at 30 fps). Hashes the mesh file. The mesh's up axis is
+/// `up`, else the detected one; its faces are flipped if `flip`, else if it is inside-out
+/// (detectMeshFrame). `rig` is given in the mesh file's frame (as fit-rig writes it) and
+/// turned into the project's +Y-up working frame.
+Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const std::filesystem::path& projectPath,
+                   std::optional<UpAxis> up = std::nullopt, std::optional<bool> flip = std::nullopt);
 
 /// Reads a project file (not its mesh). Throws ProjectError naming the file and the field:
 /// broken or truncated JSON, a missing or mistyped field, a newer version, a bad rig or clip.

@@ -4,10 +4,13 @@
 // mesh's cross-section there.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "posemls/mesh/mesh.h"
+#include "posemls/mesh/mesh_queries.h"
+#include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/rig/rig.h"
 
 namespace posemls {
@@ -36,6 +39,10 @@ enum class FitOrientation {
 
 struct FitOptions {
   FitOrientation orientation = FitOrientation::Auto;  ///< see FitOrientation
+  /// The mesh's up axis, when known (detectUpAxis() or the user's choice): the mesh is
+  /// turned so it points +Y, fitted with FitOrientation::YUp (only headings about up are
+  /// tried), and the rig turned back into the mesh's frame. Unset: `orientation` decides.
+  std::optional<UpAxis> up;
   /// How far (a fraction of the best score) a candidate orientation may trail the best
   /// one and still win by keeping the template's up axis.
   float orientationTolerance = 0.25f;
@@ -63,6 +70,42 @@ struct FitOptions {
   float radiusFraction = 0.6f;
 };
 
+/// How one chain of the fitted rig came out.
+enum class ChainStatus { Placed, Warnings, Failed };
+/// "placed", "placed with warnings", "failed".
+const char* chainStatusName(ChainStatus status);
+
+/// A chain: a run of handles from a root or a branching point to the next branching
+/// point or a leaf (hips; spine, chest; upper_arm.L, forearm.L, hand.L; ...).
+struct ChainReport {
+  std::string name;                       ///< its first handle's name
+  std::vector<int> handles;               ///< indices into the rig, parents first
+  ChainStatus status = ChainStatus::Placed;
+  std::vector<std::string> problems;      ///< why it failed or warns, one sentence each
+  std::vector<std::string> failedJoints;  ///< "hand.R tail": the joints to look at
+  std::string retry;                      ///< what the fit did to place it ("mirrored from upper_arm.L"), or empty
+};
+
+/// The chains of `rig` (see ChainReport), parents' chains first.
+std::vector<std::vector<int>> rigChains(const Rig& rig);
+
+/// Checks every chain of a rig placed in the mesh `grid` was built over:
+///  - every joint inside (ray parity, so the winding does not matter) -> failed;
+///  - the end joint of a chain lying in another chain's limb (within that bone's expected
+///    cross-section radius, radius / radiusFraction, of its axis), or the ends of two
+///    chains within their radii of each other -> both failed ("shares a limb with ...");
+///  - a leaf chain lying in no limb (the mesh round the middle of its longest bone wider
+///    than 0.6 of the chain's length in most directions: a ball, a block) -> failed;
+///  - a bone whose middle or quarter points leave the mesh -> warning;
+///  - a leaf chain whose end joint stops short of its limb's extremity (the ray on along
+///    the last bone runs more than its length or three expected radii inside) -> warning.
+std::vector<ChainReport> checkRigChains(const Rig& rig, const TriangleGrid& grid, float radiusFraction = 0.6f);
+
+/// Turns the whole rig about the origin by the proper rotation `rotation` (heads, tails,
+/// the symmetry plane's normal; radii and the plane's offset are unchanged): what putting
+/// a mesh's up axis onto +Y does to the rig fitted in the file's frame (rig_ops.cpp).
+void rotateRig(Rig& rig, const Eigen::Matrix3f& rotation);
+
 /// What fitRig() did.
 struct FitResult {
   Rig rig;  ///< the fitted rig: the template's handles, names, hierarchy and settings in mesh units
@@ -79,6 +122,16 @@ struct FitResult {
   /// Joints left outside the mesh (by winding number), as "hand.L tail"; empty when every
   /// joint was placed inside.
   std::vector<std::string> outside;
+  /// Every chain, checked (checkRigChains) after the retries: a failed chain was first
+  /// replaced by the mirror image of its counterpart across the symmetry plane where that
+  /// one was placed, and, if chains still failed, the whole fit was tried with the other
+  /// orientation search (FitOrientation::Auto for a given up axis, the detected up axis for
+  /// Auto); the result with fewer failed chains is kept.
+  std::vector<ChainReport> chains;
+  int failedChains() const;
+  int warningChains() const;
+  /// What was retried, in order ("orientation auto: 1 chain still failed"), for the CLI's log.
+  std::vector<std::string> retries;
 };
 
 /// Fits `templateRig` (authored Y-up, facing +Z, its symmetry plane its side axis) to

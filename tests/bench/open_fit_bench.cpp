@@ -1,0 +1,84 @@
+// What opening a mesh and fitting a template cost: the up-axis detection and the
+// orientation check on a mesh of about a million triangles (goal: under 100 ms together),
+// against the validation report measured in the same run; and fit-rig of the biped into a
+// 100k-vertex human (goal: under 1 s), against the same fit at the file's own 7k vertices.
+//   posemls_bench_open_fit [--quick] [--repeats N]
+// --quick (the CI smoke) uses the meshes as they are, one repeat, and asserts no time.
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "hard_meshes.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_orientation.h"
+#include "posemls/mesh/mesh_report.h"
+#include "posemls/mesh/mesh_up_axis.h"
+#include "posemls/rig/rig_fit.h"
+#include "posemls/rig/rig_io.h"
+#include "test_paths.h"
+#include "timing.h"
+
+using namespace posemls;
+
+namespace {
+
+void row(const char* what, const Mesh& mesh, double ms, double baselineMs, const char* goal) {
+  std::printf("| %-34s | %9zu | %9zu | %9.1f | %7.2f | %-8s |\n", what, mesh.vertexCount(), mesh.faceCount(), ms,
+              ms / baselineMs, goal);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  int repeats = 5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else {
+      std::fprintf(stderr, "usage: posemls_bench_open_fit [--quick] [--repeats N]\n");
+      return 2;
+    }
+  }
+  if (quick) repeats = 1;
+  const auto armadilloPath = test::sharedMesh(quick ? "armadillo_14k.obj" : "armadillo.obj");
+  const auto humanPath = test::sharedMesh("human_man.obj");
+  if (!std::filesystem::exists(armadilloPath) || !std::filesystem::exists(humanPath)) {
+    std::printf("shared meshes not found: nothing to measure\n");
+    return 0;
+  }
+  std::printf("| %-34s | %9s | %9s | %9s | %7s | %-8s |\n", "work", "vertices", "triangles", "ms", "ratio", "goal");
+  std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(36, '-').c_str(), std::string(11, '-').c_str(),
+              std::string(11, '-').c_str(), std::string(11, '-').c_str(), std::string(9, '-').c_str(),
+              std::string(10, '-').c_str());
+
+  // Opening: the armadillo subdivided twice (1.38M triangles), Z-up and inside-out as a scan may come.
+  Mesh big = loadMesh(armadilloPath);
+  if (!quick) big = test::subdivided(test::subdivided(big));
+  big = test::mirroredX(test::turnedUp(big, Eigen::Vector3f::UnitZ()));
+  const double report = bench::medianMs(repeats, [&] { (void)reportMesh(big); });
+  const double up = bench::medianMs(repeats, [&] { (void)detectUpAxis(big); });
+  const double orientation = bench::medianMs(repeats, [&] { (void)analyzeOrientation(big); });
+  row("validation report (baseline)", big, report, report, "");
+  row("detectUpAxis", big, up, report, "");
+  row("analyzeOrientation", big, orientation, report, "");
+  row("detection + orientation on open", big, up + orientation, report, "< 100 ms");
+  std::printf("  (detected %s, orientation %s)\n", upAxisName(detectUpAxis(big).axis),
+              orientationName(analyzeOrientation(big).orientation));
+
+  // Fitting: the biped into the human, as it is and subdivided to 110k vertices.
+  const Rig biped = loadRig(test::sourceDir() / "rigs" / "biped.json");
+  const Mesh human = loadMesh(humanPath);
+  Mesh dense = quick ? human : test::subdivided(test::subdivided(human));
+  FitOptions options;
+  options.up = detectUpAxis(human).axis;
+  int failed = 0;
+  const double small = bench::medianMs(repeats, [&] { failed = fitRig(biped, human, options).failedChains(); });
+  const double large = bench::medianMs(repeats, [&] { failed += fitRig(biped, dense, options).failedChains(); });
+  row("fit-rig biped, human as is (base)", human, small, small, "");
+  row("fit-rig biped, human subdivided", dense, large, small, "< 1 s");
+  std::printf("  (failed chains: %d)\n", failed);
+  return 0;
+}

@@ -1,0 +1,80 @@
+// posemls-cli end to end on a Z-up, inside-out scan: info reports the orientation and the
+// up axis, fit-rig fits along the detected up and prints the per-chain report.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "hard_meshes.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_orientation.h"
+#include "posemls/mesh/mesh_queries.h"
+#include "posemls/rig/rig_io.h"
+
+namespace posemls {
+namespace {
+
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+const std::filesystem::path kBiped = test::sourceDir() / "rigs" / "biped.json";
+
+/// The human turned Z-up and mirrored (so wound inside-out), written as OBJ.
+std::filesystem::path zUpInsideOutHuman(const std::filesystem::path& dir) {
+  const Mesh human = loadMesh(test::sharedMesh("human_man.obj"));
+  const auto path = dir / "human_zup_inverted.obj";
+  saveMesh(test::mirroredX(test::turnedUp(human, Eigen::Vector3f::UnitZ())), path);
+  return path;
+}
+
+TEST(CliUpAxis, InfoReportsOrientationUpAxisAndWarnings) {
+  const auto dir = test::scratchDir("cli_up_axis_info");
+  const auto mesh = zUpInsideOutHuman(dir);
+  const auto text = test::runCli("info " + quoted(mesh));
+  ASSERT_EQ(text.exitCode, 0) << text.output;
+  for (const char* said : {"orientation: inside-out", "up axis: +z", "warning: orientation inside-out"})
+    EXPECT_NE(text.output.find(said), std::string::npos) << said << " in:\n" << text.output;
+  const auto json = test::runCli("info --json " + quoted(mesh));
+  ASSERT_EQ(json.exitCode, 0) << json.output;
+  const auto doc = nlohmann::json::parse(json.output);
+  EXPECT_EQ(doc["orientation"], "inside-out");
+  EXPECT_EQ(doc["upAxis"], "+z");
+  EXPECT_EQ(doc["orientationPieces"]["insideOut"], 1);
+  EXPECT_FALSE(doc["warnings"].empty());
+  // The human as it is: outward, +y, no warnings.
+  const auto plain = test::runCli("info --json " + quoted(test::sharedMesh("human_man.obj")));
+  const auto plainDoc = nlohmann::json::parse(plain.output);
+  EXPECT_EQ(plainDoc["orientation"], "outward");
+  EXPECT_EQ(plainDoc["upAxis"], "+y");
+  EXPECT_TRUE(plainDoc["warnings"].empty());
+}
+
+TEST(CliUpAxis, FitRigAndNewProjectOnAZUpInsideOutScan) {
+  const auto dir = test::scratchDir("cli_up_axis_fit");
+  const auto mesh = zUpInsideOutHuman(dir);
+  const auto rigPath = dir / "rig.json";
+  const auto fit = test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " -o " + quoted(rigPath));
+  ASSERT_EQ(fit.exitCode, 0) << fit.output;
+  for (const char* said : {"mesh up axis +z (detected)", "chains: ", " 0 failed", "every joint inside"})
+    EXPECT_NE(fit.output.find(said), std::string::npos) << said << " in:\n" << fit.output;
+  const Rig rig = loadRig(rigPath);
+  Mesh outward = loadMesh(mesh);
+  orientOutward(outward);
+  for (const Handle& h : rig.handles)
+    EXPECT_GT(windingNumber(outward, h.tail.cast<double>()), 0.5) << h.name;
+  EXPECT_GT(rig.handles[rig.find("head")].tail.z(), rig.handles[rig.find("foot.L")].tail.z());
+
+  const auto given = test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up +z -o " +
+                                  quoted(dir / "given.json"));
+  EXPECT_NE(given.output.find("mesh up axis +z (given)"), std::string::npos) << given.output;
+  const auto bad = test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up sideways -o " +
+                                quoted(dir / "bad.json"));
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("option --up: expected auto, +x, -x, +y, -y, +z or -z, got 'sideways'"), std::string::npos)
+      << bad.output;
+
+}
+
+}  // namespace
+}  // namespace posemls

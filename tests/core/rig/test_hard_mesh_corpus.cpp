@@ -1,0 +1,104 @@
+// The hard-mesh corpus (tests/support/hard_meshes.h) end to end in core: detect the up
+// axis and the orientation, fit the biped, check every chain independently, pose and
+// export. Every variant gives a rig whose placed chains are inside and in their own limbs,
+// or a report naming what failed; the closed, whole variants must fit completely.
+// The 500k-vertex subdivided case runs with POSEMLS_LARGE_TESTS=1.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "hard_meshes.h"
+#include "posemls/export/gltf_export.h"
+#include "posemls/figure/figure.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_orientation.h"
+#include "posemls/mesh/mesh_up_axis.h"
+#include "posemls/mls/deformer.h"
+#include "posemls/rig/rig_fit.h"
+#include "posemls/rig/rig_io.h"
+#include "test_clips.h"
+#include "test_paths.h"
+
+using namespace posemls;
+
+namespace {
+
+void runCorpusCase(const test::HardMesh& hard, const Rig& templ, const std::filesystem::path& dir, bool exportIt) {
+  SCOPED_TRACE(hard.name);
+  const UpAxisGuess up = detectUpAxis(hard.mesh);
+  if (hard.closed) {
+    EXPECT_TRUE(upVector(up.axis).isApprox(hard.up)) << "detected " << upAxisName(up.axis);
+  }
+  const OrientationReport orientation = analyzeOrientation(hard.mesh);
+  EXPECT_EQ(orientation.orientation == SurfaceOrientation::InsideOut, hard.insideOut);
+
+  FitOptions options;
+  options.up = up.axis;
+  const FitResult fit = fitRig(templ, hard.mesh, options);
+  ASSERT_EQ(fit.chains.size(), rigChains(templ).size());
+  if (hard.closed) {
+    EXPECT_EQ(fit.failedChains(), 0);
+  }
+  // An independent check agrees with the report: no chain called placed is outside or in another's limb.
+  const TriangleGrid grid(hard.mesh);
+  const std::vector<ChainReport> again = checkRigChains(fit.rig, grid);
+  for (std::size_t i = 0; i < fit.chains.size(); ++i) {
+    const ChainReport& reported = fit.chains[i];
+    if (reported.status == ChainStatus::Failed) {
+      EXPECT_FALSE(reported.problems.empty()) << reported.name;
+      EXPECT_FALSE(reported.failedJoints.empty()) << reported.name;
+      continue;
+    }
+    EXPECT_NE(again[i].status, ChainStatus::Failed) << reported.name << ": " << again[i].problems.front();
+  }
+  // Pose: bend the left forearm; the mesh moves and stays finite.
+  const int forearm = fit.rig.find("forearm.L");
+  ASSERT_GE(forearm, 0);
+  Pose pose = Pose::rest(fit.rig.handles.size());
+  pose.locals[forearm].rotation = Eigen::Quaternionf(Eigen::AngleAxisf(0.6f, Eigen::Vector3f::UnitX()));
+  const auto posed = deformMesh(hard.mesh, fit.rig, pose);
+  float moved = 0.0f;
+  for (std::size_t v = 0; v < posed.size(); ++v) {
+    ASSERT_TRUE(posed[v].allFinite());
+    moved = std::max(moved, (posed[v] - hard.mesh.positions[v]).norm());
+  }
+  EXPECT_GT(moved, 0.01f * boundingBox(hard.mesh.positions).diagonal());
+  if (exportIt) {
+    const Deformer deformer(hard.mesh, fit.rig);
+    const auto path = dir / "corpus.glb";
+    exportGltf(hard.mesh, deformer, test::swingClip(fit.rig, 6, 3), path);
+    EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  }
+}
+
+}  // namespace
+
+TEST(HardMeshCorpus, HumanVariantsFitPoseAndExport) {
+  const Rig templ = loadRig(test::sourceDir() / "rigs" / "biped.json");
+  const auto dir = test::scratchDir("hard_mesh_corpus_human");
+  const Mesh base = loadMesh(test::sharedMesh("human_man.obj"));
+  bool first = true;
+  for (const test::HardMesh& hard : test::hardMeshes("human", base)) {
+    runCorpusCase(hard, templ, dir, first);
+    first = false;
+  }
+}
+
+TEST(HardMeshCorpus, FigureVariantsFitAndPose) {
+  const Rig templ = loadRig(test::sourceDir() / "rigs" / "biped.json");
+  const auto dir = test::scratchDir("hard_mesh_corpus_figure");
+  FigureOptions figure;
+  figure.resolution = 80;
+  const Mesh base = makeFigure(figure);
+  for (const test::HardMesh& hard : test::hardMeshes("figure", base)) runCorpusCase(hard, templ, dir, false);
+}
+
+TEST(HardMeshCorpus, SubdividedTo500kVertices) {
+  if (!std::getenv("POSEMLS_LARGE_TESTS")) GTEST_SKIP() << "set POSEMLS_LARGE_TESTS=1";
+  const Rig templ = loadRig(test::sourceDir() / "rigs" / "biped.json");
+  Mesh mesh = loadMesh(test::sharedMesh("armadillo_14k.obj"));
+  while (mesh.positions.size() < 500000) mesh = test::subdivided(mesh);
+  runCorpusCase({"armadillo subdivided", test::turnedUp(mesh, Eigen::Vector3f::UnitZ()), Eigen::Vector3f::UnitZ(), false, true},
+                templ, test::scratchDir("hard_mesh_corpus_large"), false);
+}

@@ -1,0 +1,52 @@
+#include "dialogs/mesh_report_dialog.h"
+
+#include <QDialogButtonBox>
+#include <QPlainTextEdit>
+#include <QVBoxLayout>
+
+#include "document/document.h"
+#include "posemls/mesh/mesh_report.h"
+#include "posemls/mesh/mesh_up_axis.h"
+
+namespace posemls::ui {
+
+QString meshReportSummary(const Mesh& mesh, const QString& name) {
+  const std::vector<std::string> warnings = reportWarnings(reportMesh(mesh));
+  if (warnings.empty()) return QString();
+  QString line = name + QStringLiteral(": ") + QString::fromStdString(warnings.front());
+  if (warnings.size() > 1) line += QObject::tr(" (+%1 more, View > Mesh Report)").arg(warnings.size() - 1);
+  else line += QObject::tr(" (View > Mesh Report)");
+  return line;
+}
+
+MeshReportDialog::MeshReportDialog(Document& document, QWidget* parent) : QDialog(parent), document_(document) {
+  setObjectName(QStringLiteral("meshReportDialog"));
+  setWindowTitle(tr("Mesh Report"));
+  setModal(false);
+  text_ = new QPlainTextEdit(this);
+  text_->setReadOnly(true);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::close);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(text_);
+  layout->addWidget(buttons);
+  resize(520, 380);
+  connect(&document_, &Document::meshChanged, this, &MeshReportDialog::refresh);
+  refresh();
+}
+
+void MeshReportDialog::refresh() {
+  const Mesh& mesh = document_.restMesh();
+  const MeshReport report = reportMesh(mesh);
+  const UpAxisGuess guess = detectUpAxis(mesh);
+  QString text = QString::fromStdString(formatReport(report));
+  text += tr("detected up axis: %1 (confidence %2)\n")
+              .arg(upAxisName(guess.axis))
+              .arg(double(guess.confidence), 0, 'f', 2);
+  for (const std::string& w : reportWarnings(report)) text += tr("warning: ") + QString::fromStdString(w) + QLatin1Char('\n');
+  text_->setPlainText(text);
+}
+
+QString MeshReportDialog::text() const { return text_->toPlainText(); }
+
+}  // namespace posemls::ui
