@@ -1,6 +1,7 @@
 # The Qt Widgets application library over core: the document, the window and the viewport.
 add_library(posemls_ui STATIC
   actions/pose_actions.cpp
+  actions/mesh_frame_actions.cpp
   actions/project_actions.cpp
   actions/recent_files.cpp
   actions/rig_actions.cpp

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "gltf_validator.h"
 #include "hard_meshes.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mesh/mesh_orientation.h"
@@ -74,6 +75,37 @@ TEST(CliUpAxis, FitRigAndNewProjectOnAZUpInsideOutScan) {
   EXPECT_NE(bad.output.find("option --up: expected auto, +x, -x, +y, -y, +z or -z, got 'sideways'"), std::string::npos)
       << bad.output;
 
+  // new-project over the scan with the rig in the file's frame: +z detected, faces flipped,
+  // the rig turned into the +Y-up working frame; a keyed bend exports as a +Y-up glTF.
+  const auto project = dir / "scan.posemls";
+  const auto made = test::runCli("new-project " + quoted(mesh) + " --rig " + quoted(rigPath) + " -o " + quoted(project));
+  ASSERT_EQ(made.exitCode, 0) << made.output;
+  EXPECT_NE(made.output.find("mesh up axis +z (detected); faces flipped"), std::string::npos) << made.output;
+  const auto projectJson = nlohmann::json::parse(std::ifstream(project));
+  EXPECT_EQ(projectJson["mesh"]["up"], "+z");
+  EXPECT_EQ(projectJson["mesh"]["flipWinding"], true);
+  for (const char* frame : {"0", "20"})
+    ASSERT_EQ(test::runCli("key " + quoted(project) + " --handle shin.L --frame " + frame + " --rotate-deg " +
+                           (frame[0] == '0' ? "0 0 0" : "60 0 0"))
+                  .exitCode,
+              0);
+  const auto posed = dir / "posed.obj";
+  ASSERT_EQ(test::runCli("sample " + quoted(project) + " --frame 20 -o " + quoted(posed)).exitCode, 0);
+  const Mesh sampled = loadMesh(posed);
+  const BoundingBox box = boundingBox(sampled.positions);
+  EXPECT_GT(box.max.y() - box.min.y(), 2.0f * (box.max.z() - box.min.z())) << "sampled in the +Y-up working frame";
+  const auto glb = dir / "scan.glb";
+  const auto exported = test::runCli("export " + quoted(project) + " -o " + quoted(glb));
+  ASSERT_EQ(exported.exitCode, 0) << exported.output;
+  EXPECT_VALID_GLTF(glb);
+  const auto explicitUp = test::runCli("new-project " + quoted(mesh) + " --rig " + quoted(rigPath) + " --up +y --flip no -o " +
+                                       quoted(dir / "asis.posemls"));
+  EXPECT_NE(explicitUp.output.find("mesh up axis +y (given)"), std::string::npos) << explicitUp.output;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "asis.posemls"))["mesh"]["flipWinding"], false);
+  const auto badFlip = test::runCli("new-project " + quoted(mesh) + " --rig " + quoted(rigPath) + " --flip maybe -o " +
+                                    quoted(dir / "bad.posemls"));
+  EXPECT_NE(badFlip.exitCode, 0);
+  EXPECT_NE(badFlip.output.find("option --flip: expected auto, yes or no, got 'maybe'"), std::string::npos) << badFlip.output;
 }
 
 }  // namespace

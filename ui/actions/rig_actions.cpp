@@ -12,7 +12,6 @@
 
 #include "common/eigen_qt.h"
 #include "dialogs/fit_report_dialog.h"
-#include "posemls/mesh/mesh_up_axis.h"
 #include "document/document.h"
 #include "posemls/rig/rig_io.h"
 #include "posemls/rig/rig_ops.h"
@@ -107,7 +106,7 @@ bool RigActions::loadTemplate(const QString& path) {
     FitResult fit;
     try {
       FitOptions options;
-      options.up = detectUpAxis(document_.restMesh()).axis;
+      options.up = UpAxis::PosY;  // the document's working frame is +Y up (View > Up Axis turns the file)
       fit = fitRig(templateRig, document_.restMesh(), options);
     } catch (...) {
       QApplication::restoreOverrideCursor();

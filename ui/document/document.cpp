@@ -13,6 +13,8 @@
 #include "posemls/base/errors.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_up_axis.h"
+#include "posemls/project/mesh_frame.h"
 #include "posemls/rig/rig_ops.h"
 
 namespace posemls::ui {
@@ -69,7 +71,13 @@ void Document::open(const QString& path) {
 
 void Document::openMesh(const QString& path) {
   Mesh mesh = loadMesh(toPath(path));  // throws MeshIoError naming the file
-  setMesh(std::move(mesh), QFileInfo(path).absoluteFilePath(), QFileInfo(path).fileName());
+  // Shown +Y up from the start; a flip is the window's question (meshFileOpened).
+  auto project = emptyProject();
+  project->mesh.upAxis = detectUpAxis(mesh).axis;
+  toWorkingFrame(mesh, project->mesh);
+  install(std::move(mesh), std::move(project), nullptr, QString(), QFileInfo(path).absoluteFilePath(),
+          QFileInfo(path).fileName());
+  emit meshFileOpened();
 }
 
 void Document::openProject(const QString& path) { openLoadedProject(loadProject(toPath(path)), path); }
@@ -137,10 +145,12 @@ void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_
 
 void Document::importMesh(const QString& path) {
   Mesh mesh = loadMesh(toPath(path));
+  project_->mesh = MeshSource{};
+  project_->mesh.upAxis = detectUpAxis(mesh).axis;  // the rig is in the +Y-up working frame already
+  toWorkingFrame(mesh, project_->mesh);
   rest_ = std::move(mesh);
   grid_.reset();
   meshPath_ = QFileInfo(path).absoluteFilePath();
-  project_->mesh = MeshSource{};
   if (filePath_.isEmpty()) displayName_ = QFileInfo(path).fileName();
   deformer_.reset();
   deformerCurrent_ = false;
@@ -151,6 +161,31 @@ void Document::importMesh(const QString& path) {
   positions_ = rest_.positions;
   updateDisplay();
   emit meshChanged();
+  requestWeights();
+  emit meshFileOpened();
+}
+
+MeshFrame Document::meshFrame() const { return {project_->mesh.upAxis, project_->mesh.flipWinding}; }
+
+void Document::setMeshFrame(const MeshFrame& frame) {
+  const MeshFrame now = meshFrame();
+  if (frame.upAxis == now.upAxis && frame.flipWinding == now.flipWinding) return;
+  weightsJob_->cancel();
+  reframeProject(*project_, rest_, frame);
+  grid_.reset();
+  deformer_.reset();
+  deformerCurrent_ = false;
+  deformerKey_.clear();
+  requestedKey_.clear();
+  pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
+  undoStack_.clear();
+  undoStack_.resetClean();  // modified until saved
+  positions_ = rest_.positions;
+  updateDisplay();
+  emit meshChanged();
+  emit rigChanged();
+  emit poseChanged();
+  emit clipChanged();
   requestWeights();
 }
 

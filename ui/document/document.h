@@ -86,6 +86,13 @@ class Document : public QObject {
   /// (weights are recomputed). Not undoable: clears the history and marks the document
   /// modified. Throws MeshIoError naming the file.
   void importMesh(const QString& path);
+  /// The mesh file's frame the document shows it in (its up axis turned to +Y, its faces
+  /// flipped or not): the project stores it (mesh_frame.h).
+  MeshFrame meshFrame() const;
+  /// Turns the mesh, the rig and every key into another frame (View > Up Axis, Flip
+  /// Faces); weights are recomputed. Not undoable, like Import Mesh: clears the history
+  /// and marks the document modified. Emits meshChanged().
+  void setMeshFrame(const MeshFrame& frame);
   /// Writes the project to filePath(). Throws ProjectError if it has no file yet or the
   /// write fails (the previous file survives), or if the mesh was made in code.
   void save();
@@ -201,6 +208,8 @@ class Document : public QObject {
  signals:
   /// A new rest mesh replaced the old one (new topology): everything derived is stale.
   void meshChanged();
+  /// A mesh file was opened or imported (not a project): the window may offer to flip it.
+  void meshFileOpened();
   /// The displayed positions moved; the topology is the same.
   void positionsChanged();
   /// The document now stands for another project file (empty: none).

@@ -24,6 +24,7 @@
 #include <exception>
 
 #include "actions/pose_actions.h"
+#include "actions/mesh_frame_actions.h"
 #include "actions/recent_files.h"
 #include "actions/rig_actions.h"
 #include "common/eigen_qt.h"
@@ -53,6 +54,7 @@ MainWindow::MainWindow(QWidget* parent)
   setAcceptDrops(true);
   reportError_ = [this](const QString& title, const QString& message) { QMessageBox::critical(this, title, message); };
   projectActions_ = new ProjectActions(*document_, *viewport_, this, forwardingReporter(), this);
+  meshFrameActions_ = new MeshFrameActions(*document_, this, forwardingReporter(), this);
   poseActions_ = new PoseActions(*document_, viewport_->poseTool(), forwardingReporter(), this);
   rigActions_ = new RigActions(*document_, viewport_->rigTool(), this, forwardingReporter(), this);
   connect(projectActions_, &ProjectActions::saved, this, [this](const QString& path) {
@@ -100,6 +102,10 @@ MainWindow::~MainWindow() = default;
 void MainWindow::setErrorReporter(ErrorReporter reporter) { reportError_ = std::move(reporter); }
 
 void MainWindow::setSaveQuestion(ProjectActions::SaveQuestion question) { projectActions_->setSaveQuestion(std::move(question)); }
+
+void MainWindow::setFlipQuestion(MeshFrameActions::FlipQuestion question) {
+  meshFrameActions_->setFlipQuestion(std::move(question));
+}
 
 ErrorReporter MainWindow::forwardingReporter() {
   return [this](const QString& title, const QString& message) { reportError(title, message); };
@@ -240,6 +246,7 @@ void MainWindow::createMenus() {
     dialog->show();
     dialog->raise();
   });
+  meshFrameActions_->addTo(view);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(aboutAction_);
@@ -408,8 +415,9 @@ void MainWindow::updateMeshStatus() {
   const QString summary = meshReportSummary(mesh, document_->displayName());
   if (!summary.isEmpty()) statusBar()->showMessage(summary, 15000);
   const QLocale locale;
-  meshLabel_->setText(tr("%1 vertices, %2 triangles")
-                          .arg(locale.toString(qulonglong(mesh.vertexCount())), locale.toString(qulonglong(mesh.faceCount()))));
+  meshLabel_->setText(tr("%1 vertices, %2 triangles, %3 up")
+                          .arg(locale.toString(qulonglong(mesh.vertexCount())), locale.toString(qulonglong(mesh.faceCount())),
+                               QString::fromLatin1(upAxisName(document_->meshFrame().upAxis))));
 }
 
 void MainWindow::showDeformTime(double milliseconds) {

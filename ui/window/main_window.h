@@ -7,6 +7,7 @@
 #include <QStringList>
 #include <functional>
 
+#include "actions/mesh_frame_actions.h"
 #include "actions/project_actions.h"
 #include "common/error_reporter.h"
 #include "dialogs/mesh_relink.h"
@@ -67,6 +68,8 @@ class MainWindow : public QMainWindow {
   /// Replaces the question asked when a project's mesh is missing or changed (default: a
   /// message box with Locate Mesh..., Open Anyway and Cancel).
   void setMeshProblemQuestion(MeshProblemQuestion question) { meshProblemQuestion_ = std::move(question); }
+  /// Replaces the question an inside-out mesh asks on open (default: Yes/No message box).
+  void setFlipQuestion(MeshFrameActions::FlipQuestion question);
 
   /// Most recent first; at most kMaxRecentFiles.
   QStringList recentFiles() const;
@@ -122,6 +125,7 @@ class MainWindow : public QMainWindow {
   MeshProblemQuestion meshProblemQuestion_;
   ErrorReporter reportError_;
   ProjectActions* projectActions_ = nullptr;
+  MeshFrameActions* meshFrameActions_ = nullptr;
   PoseActions* poseActions_ = nullptr;
   RigActions* rigActions_ = nullptr;
   OutlinerDock* outliner_ = nullptr;
