@@ -64,7 +64,13 @@ int main(int argc, char** argv) {
   row("validation report (baseline)", big, report, report, "");
   row("detectUpAxis", big, up, report, "");
   row("analyzeOrientation", big, orientation, report, "");
-  row("detection + orientation on open", big, up + orientation, report, "< 100 ms");
+  row("detection + orientation on open", big, up + orientation, report, "");
+  // The goal's size: the first million of those triangles (an open mesh: a cut scan).
+  Mesh million = big;
+  if (million.triangles.size() > 1000000) million.triangles.resize(1000000);
+  const double upMillion = bench::medianMs(repeats, [&] { (void)detectUpAxis(million); });
+  const double orientationMillion = bench::medianMs(repeats, [&] { (void)analyzeOrientation(million); });
+  row("  the same at 1M triangles", million, upMillion + orientationMillion, report, "< 100 ms");
   std::printf("  (detected %s, orientation %s)\n", upAxisName(detectUpAxis(big).axis),
               orientationName(analyzeOrientation(big).orientation));
 
