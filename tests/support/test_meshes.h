@@ -27,6 +27,14 @@ Mesh gridMesh(int ns, int nt, Place place) {
 
 /// A square bar along +x from 0 to `length` with half-width `half`: its four sides as a
 /// tube of quads (open ends), `segments` rings along x.
+/// The unit-corner tetrahedron, wound outward.
+inline Mesh tetrahedron() {
+  Mesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return mesh;
+}
+
 inline Mesh barMesh(float length, float half, int segments) {
   return gridMesh(segments + 1, 33, [&](float s, float t) {
     const float angle = t * 2.0f * float(M_PI);

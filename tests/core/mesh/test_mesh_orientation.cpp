@@ -16,12 +16,7 @@ using namespace posemls;
 
 namespace {
 
-Mesh tetrahedron() {
-  Mesh mesh;
-  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  return mesh;
-}
+Mesh tetrahedron() { return test::tetrahedron(); }
 
 Mesh twoPieces(const Mesh& a, const Mesh& b, const Eigen::Vector3f& offset) {
   Mesh m = a;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_meshes.h"
+
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -18,12 +20,7 @@ using posemls::reportMesh;
 
 namespace {
 
-Mesh tetrahedron() {
-  Mesh mesh;
-  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  return mesh;
-}
+Mesh tetrahedron() { return posemls::test::tetrahedron(); }
 
 /// `mesh` with a copy of itself, moved by `offset`, appended.
 Mesh withCopy(const Mesh& mesh, const Eigen::Vector3f& offset) {
