@@ -23,6 +23,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(nanoflann REQUIRED)  # k-d tree for point clouds (header-only, libnanoflann-dev)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED)
 

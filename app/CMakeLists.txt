@@ -2,6 +2,7 @@
 add_executable(posemls-cli
   cli/main.cpp
   cli/cli_args.cpp
+  cli/cli_checks.cpp
   cli/cmd_info.cpp
   cli/cmd_figure.cpp
   cli/cmd_deform.cpp

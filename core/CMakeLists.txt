@@ -7,12 +7,14 @@ add_library(posemls_core STATIC
   src/animation/animation_sampling.cpp
   src/animation/bake.cpp
   src/base/atomic_file.cpp
+  src/base/input_file.cpp
   src/export/gltf_export.cpp
   src/export/gltf_writer.cpp
   src/export/handle_nodes.cpp
   src/export/morph_targets.cpp
   src/figure/figure.cpp
   src/figure/marching_cubes.cpp
+  src/mesh/first_bytes_check.cpp
   src/mesh/mesh.cpp
   src/mesh/mesh_io.cpp
   src/mesh/mesh_io_gltf.cpp
@@ -51,6 +53,6 @@ add_library(posemls::core ALIAS posemls_core)
 target_include_directories(posemls_core PUBLIC include PRIVATE src)
 target_link_libraries(posemls_core
   PUBLIC Eigen3::Eigen Threads::Threads OpenMP::OpenMP_CXX
-  PRIVATE OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json posemls_warnings posemls_optimise posemls_sanitize)
+  PRIVATE OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json nanoflann::nanoflann posemls_warnings posemls_optimise posemls_sanitize)
 target_compile_definitions(posemls_core PUBLIC _USE_MATH_DEFINES)
 set_target_properties(posemls_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -16,7 +16,7 @@ done
 packages=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev libqt6opengl6-dev libgl-dev libgl1-mesa-dri libglx-mesa0
-  libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev
+  libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
 )

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/gltf_export.h"
@@ -50,6 +51,7 @@ int runExport(Args& args) {
 
   const auto start = std::chrono::steady_clock::now();
   const Project project = loadProject(projectPath);
+  refuseProjectInput(outPath, project, projectPath);
   const Mesh mesh = loadProjectMesh(project, projectPath);
   options.meshName = project.mesh.builtinFigure ? "figure" : std::filesystem::path(project.mesh.path).stem().string();
   ProgressPrinter weightsProgress("weights");
@@ -58,6 +60,7 @@ int runExport(Args& args) {
   ProgressPrinter exportProgress("export");
   std::vector<const Clip*> clips;  // every clip becomes an animation
   for (const Clip& clip : project.clips) clips.push_back(&clip);
+  checkExportSize(clips, mesh.vertexCount(), options);  // before the work, not at bad_alloc
   const ExportReport report = exportGltf(mesh, deformer, clips, outPath, options, exportProgress.callback());
   exportProgress.done();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

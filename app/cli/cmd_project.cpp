@@ -9,10 +9,13 @@
 
 #include <iostream>
 
+#include "cli_checks.h"
 #include "commands.h"
+#include "posemls/base/atomic_file.h"
 #include "posemls/animation/animation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/project.h"
+#include "posemls/project/project_save.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
 #include "progress_printer.h"
@@ -30,6 +33,12 @@ Eigen::Quaternionf eulerDegrees(const Eigen::Vector3f& degrees) {
   const Eigen::Vector3f r = degrees * float(M_PI / 180.0);
   return Eigen::AngleAxisf(r.z(), Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(r.y(), Eigen::Vector3f::UnitY()) *
          Eigen::AngleAxisf(r.x(), Eigen::Vector3f::UnitX());
+}
+
+std::size_t keyCount(const Clip& clip) {
+  std::size_t count = 0;
+  for (const auto& [name, track] : clip.tracks) count += track.translation.size() + track.rotation.size() + track.scale.size();
+  return count;
 }
 
 bool onOff(const std::string& text, const std::string& option) {
@@ -78,7 +87,7 @@ int runNewProject(Args& args) {
 
 int runKey(Args& args) {
   const std::string handle = args.required("--handle");
-  const double frame = toNumber(args.required("--frame"), "--frame");
+  const double frame = frameNumber(args.required("--frame"), "--frame");
   const auto rotate = args.values("--rotate-deg", 3);
   const auto translate = args.values("--translate", 3);
   const auto scale = args.option("--scale");
@@ -94,6 +103,7 @@ int runKey(Args& args) {
     if (!parsed) throw UsageError("option --interpolation: expected constant, linear or bezier, got '" + *interpolationText + "'");
     interpolation = *parsed;
   }
+  const std::string readHash = currentContentHash(projectPath);  // a concurrent writer's edit is not lost
   Project project = loadProject(projectPath);
   if (project.rig.find(handle) < 0)
     throw ProjectError("project '" + projectPath + "': handle '" + handle + "' is not in the rig '" + project.rig.name + "'");
@@ -114,7 +124,7 @@ int runKey(Args& args) {
                          interpolation});
     std::cout << "keyed '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
   }
-  saveProject(project, projectPath);
+  saveProjectUnlessChanged(project, projectPath, readHash);
   return 0;
 }
 
@@ -126,15 +136,23 @@ int runClip(Args& args) {
   const auto current = args.option("--current-frame");
   const std::string projectPath = args.positional("PROJECT");
   args.finish();
+  const std::string readHash = currentContentHash(projectPath);
   Project project = loadProject(projectPath);
   Clip& clip = project.clip();
-  if (fps) setClipFps(clip, toNumber(*fps, "--fps"), true);
-  if (start) clip.startFrame = toNumber(*start, "--start");
-  if (end) clip.endFrame = toNumber(*end, "--end");
+  if (fps) {
+    // Retiming keeps each key's time; a rate so low that keys fall on one frame would merge them.
+    const std::size_t before = keyCount(clip);
+    setClipFps(clip, fpsNumber(*fps), true);
+    if (const std::size_t after = keyCount(clip); after != before)
+      throw UsageError("option --fps: at " + *fps + " fps keys would fall on the same frame and merge (" +
+                       std::to_string(before) + " keys would become " + std::to_string(after) + "); nothing was written");
+  }
+  if (start) clip.startFrame = frameNumber(*start, "--start");
+  if (end) clip.endFrame = frameNumber(*end, "--end");
   if (loop) clip.loop = onOff(*loop, "--loop");
-  if (current) project.currentFrame = toNumber(*current, "--current-frame");
+  if (current) project.currentFrame = frameNumber(*current, "--current-frame");
   validateClip(clip, "project '" + projectPath + "': clip '" + clip.name + "'");
-  saveProject(project, projectPath);
+  saveProjectUnlessChanged(project, projectPath, readHash);
   std::cout << "clip '" << clip.name << "': frames " << clip.startFrame << " to " << clip.endFrame << " at " << clip.fps
             << " fps (" << clip.duration() << " s)" << (clip.loop ? ", looping" : "") << "\n";
   return 0;
@@ -150,7 +168,8 @@ int runSample(Args& args) {
 
   const Project project = loadProject(projectPath);
   const Clip& clip = project.clip();
-  const double frame = time ? clip.startFrame + toNumber(*time, "--time") * clip.fps : toNumber(*frameText, "--frame");
+  const double frame = time ? clip.startFrame + toNumber(*time, "--time") * clip.fps : frameNumber(*frameText, "--frame");
+  refuseProjectInput(outPath, project, projectPath);
   Mesh mesh = loadProjectMesh(project, projectPath);
   ProgressPrinter progress("weights");
   const Deformer deformer(mesh, project.rig, project.deformation, progress.callback());

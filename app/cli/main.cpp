@@ -1,6 +1,8 @@
 // posemls-cli: batch posing, baking and export over the same core as the GUI.
 
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -8,6 +10,8 @@
 
 #include "commands.h"
 #include "posemls/base/errors.h"
+#include "posemls/base/progress.h"
+#include "progress_printer.h"
 
 namespace {
 
@@ -63,8 +67,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   Args args(std::vector<std::string>(argv + 2, argv + argc));
+  // Ctrl+C once: the running work stops at its next progress report; twice: at once.
+  std::signal(SIGINT, [](int) {
+    if (posemls::cli::gInterrupted) std::_Exit(130);
+    posemls::cli::gInterrupted = 1;
+  });
   try {
     return command->second(args);
+  } catch (const posemls::Cancelled&) {
+    std::cerr << "posemls-cli " << argv[1] << ": cancelled\n";
+    return 130;
   } catch (const UsageError& e) {
     std::cerr << "posemls-cli " << argv[1] << ": " << e.what() << "\n" << kUsage;
     return 2;

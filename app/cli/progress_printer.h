@@ -3,6 +3,7 @@
 // few plain lines otherwise. Quiet for work that ends within a second.
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <unistd.h>
@@ -11,15 +12,19 @@
 
 namespace posemls::cli {
 
+/// Set by the SIGINT handler main() installs: long work stops at its next progress report
+/// (Cancelled, exit 130 with "cancelled") instead of the process dying mid-write.
+inline volatile std::sig_atomic_t gInterrupted = 0;
+
 class ProgressPrinter {
  public:
   explicit ProgressPrinter(std::string label) : label_(std::move(label)), start_(std::chrono::steady_clock::now()) {}
 
-  /// A callback for core's long operations; it never cancels.
+  /// A callback for core's long operations; it cancels after Ctrl+C.
   ProgressCallback callback() {
     return [this](double fraction) {
       report(fraction);
-      return true;
+      return gInterrupted == 0;
     };
   }
 

@@ -243,6 +243,9 @@ void Document::updateDisplay() {
       }
     }
   } catch (const std::exception& e) {
+    // A failed deformation (a non-finite result names its handle) shows the rest mesh and
+    // the message, never NaN positions that draw nothing.
+    positions_ = rest_.positions;
     emit errorOccurred(QString::fromStdString(e.what()));
   }
   computeVertexNormals(positions_, rest_.triangles, normals_);

@@ -3,11 +3,16 @@
 #include "posemls/base/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -45,6 +50,42 @@ std::filesystem::path temporaryPath(const std::filesystem::path& path) {
   return path.parent_path() / name;
 }
 
+/// Removes temporary files of ours for `path` that a killed process left behind: the name
+/// carries the writer's pid, and a pid that no longer runs cannot finish its rename. Temps
+/// of running processes (this one included) are left alone; failures are ignored.
+void removeStaleTemporaries(const std::filesystem::path& path) {
+  const std::string prefix = "." + path.filename().string() + ".tmp-";
+  const std::filesystem::path folder = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    char* rest = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &rest, 10);
+    if (pid <= 0 || rest == nullptr || *rest != '-' || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) ::unlink(it->path().c_str());
+  }
+}
+
+/// Holds an exclusive flock on "<folder>/.<name>.lock" (created if missing) while alive,
+/// so that a check of the target and the rename over it are one step for every writer.
+class TargetLock {
+ public:
+  explicit TargetLock(const std::filesystem::path& path) {
+    const std::filesystem::path lock = path.parent_path() / ("." + path.filename().string() + ".lock");
+    fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd_ < 0) fail(path, "cannot create the lock file '" + lock.string() + "': " + errnoText(errno));
+    while (::flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) fail(path, "cannot lock '" + lock.string() + "': " + errnoText(errno));
+  }
+  TargetLock(const TargetLock&) = delete;
+  TargetLock& operator=(const TargetLock&) = delete;
+  ~TargetLock() { ::close(fd_); }  // closing releases the lock
+
+ private:
+  int fd_ = -1;
+};
+
 /// Closes the descriptor and removes the temporary file unless released.
 class TemporaryFile {
  public:
@@ -75,8 +116,39 @@ class TemporaryFile {
 
 void setWriteFaultForTesting(std::optional<std::size_t> bytes) { gWriteFault = bytes.value_or(kNoFault); }
 
+std::string currentContentHash(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return {};
+    throw Error("cannot read '" + path.string() + "': " + errnoText(errno));
+  }
+  struct stat info {};
+  std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a 64
+  if (::fstat(fd, &info) == 0 && S_ISREG(info.st_mode)) {
+    char buffer[1 << 16];
+    for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) != 0;) {
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        ::close(fd);
+        throw Error("cannot read '" + path.string() + "': " + errnoText(errno));
+      }
+      for (ssize_t i = 0; i < n; ++i) hash = (hash ^ std::uint8_t(buffer[i])) * 0x100000001b3ull;
+    }
+  }
+  ::close(fd);
+  char text[32];
+  std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+  writeFileAtomically(path, bytes, std::nullopt);
+}
+
+void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes,
+                         const std::optional<std::string>& readHash) {
   if (path.empty() || !path.has_filename()) fail(path, "not a file name");
+  removeStaleTemporaries(path);
 
   // Create the temporary file; retry on the (unlikely) clash of names.
   int fd = -1;
@@ -107,7 +179,16 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
   }
   if (::fsync(file.fd()) != 0) fail(path, errnoText(errno));
   if (const int error = file.close(); error != 0) fail(path, errnoText(error));
-  if (::rename(file.path().c_str(), path.c_str()) != 0) fail(path, errnoText(errno));
+  {
+    // Lost-update check: the target must still be what the writer read, up to the rename.
+    std::optional<TargetLock> lock;
+    if (readHash) {
+      lock.emplace(path);
+      if (currentContentHash(path) != *readHash)
+        fail(path, "the file changed on disk since it was read (another program wrote it); nothing was written");
+    }
+    if (::rename(file.path().c_str(), path.c_str()) != 0) fail(path, errnoText(errno));
+  }
   file.release();
 
   // Make the rename itself durable; a failure here does not undo the write.

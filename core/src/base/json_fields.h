@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "posemls/base/input_file.h"
+
 namespace posemls::json_fields {
 
 using nlohmann::json;
@@ -42,14 +44,11 @@ json parseText(const std::string& text, const std::string& where) {
   return doc;
 }
 
-/// Reads and parses a JSON file; throws E naming it on a missing file or bad JSON.
+/// Reads and parses a JSON file; throws E naming it on a missing or irregular file or bad JSON.
 template <class E>
 json parseFile(const std::filesystem::path& path, const std::string& where) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw E(where + ": cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parseText<E>(text.str(), where);
+  // Through the input gate: regular files only, at most kMaxJsonFileBytes, JSON from the first byte.
+  return parseText<E>(withErrorType<E>([&] { return readJsonInputFile(path, where); }), where);
 }
 
 /// Throws E unless doc["format"] == format and 1 <= doc["version"] <= maxVersion.

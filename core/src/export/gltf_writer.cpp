@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "posemls/base/atomic_file.h"
+#include "posemls/base/input_file.h"
 #include "posemls/base/errors.h"
 
 namespace posemls::detail {
@@ -313,11 +314,13 @@ std::string uriEncode(const std::string& name) {
 
 /// The uri of the first buffer of the .gltf at `path`, or "" (no file, not JSON, no uri).
 std::string bufferUriOf(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream text;
-  text << in.rdbuf();
-  const auto json = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  std::string text;
+  try {
+    text = readJsonInputFile(path, path.string());  // the gate: a FIFO there must not hang the export
+  } catch (const Error&) {
+    return {};
+  }
+  const auto json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!json.is_object() || !json.contains("buffers") || !json["buffers"].is_array() || json["buffers"].empty())
     return {};
   const auto& buffer = json["buffers"][0];
@@ -350,6 +353,9 @@ std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const 
     const std::string inUse = bufferUriOf(path);
     const bool primaryInUse = inUse == uriEncode(primary.filename().string());
     const std::filesystem::path binPath = primaryInUse ? alternate : primary;
+    // A buffer file there that the current .gltf does not use belongs to someone else.
+    if (std::error_code ignored; std::filesystem::exists(binPath, ignored) && inUse != uriEncode(binPath.filename().string()))
+      fail("'" + binPath.filename().string() + "' beside it is not this .gltf's buffer; not overwriting it (move it or choose another name)");
     std::vector<std::filesystem::path> files;
     if (json.contains("buffers")) {
       const std::size_t binAt = 20 + jsonLength;

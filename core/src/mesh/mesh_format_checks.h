@@ -12,10 +12,26 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace posemls::detail {
+
+/// STL that is not binary (its size is not 84 + 50 x the declared count) must be ascii:
+/// "solid" first and no NUL byte after the 80-byte header; `head` is the first bytes (at
+/// least 84 when the file has them), `size` the file's. Throws MeshIoError otherwise.
+void checkStlIsAscii(const std::filesystem::path& path, std::string_view head, std::uintmax_t size);
+
+/// Bytes checkFirstBytes looks at.
+inline constexpr std::size_t kFirstBytes = 4096;
+
+/// Refuses, from the first bytes (`head`) and the size alone, a file that cannot be the
+/// format `extension` names: a NUL byte in a text format, no 'ply' line, no GLB magic,
+/// a .gltf that does not start like JSON. Runs before the file is read whole.
+void checkFirstBytes(const std::filesystem::path& path, const std::string& extension, std::string_view head,
+                     std::uintmax_t size);
 
 /// What a checked file must give: OpenMesh's result is compared with it.
 struct Expected {

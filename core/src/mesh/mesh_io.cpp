@@ -28,26 +28,12 @@
 #include "mesh/openmesh_import.h"
 #include "posemls/base/atomic_file.h"
 #include "posemls/base/errors.h"
+#include "posemls/base/input_file.h"
 
 namespace posemls {
 namespace {
 
 using detail::fail;
-
-std::string readWholeFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
-  std::string bytes;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size > 0) {
-    bytes.resize(static_cast<std::size_t>(size));
-    in.seekg(0, std::ios::beg);
-    in.read(bytes.data(), size);
-  }
-  if (in.bad() || (size > 0 && in.gcount() != size)) fail(path, "cannot read the file");
-  return bytes;
-}
 
 std::string extensionOf(const std::filesystem::path& path) { return detail::lowerCase(path.extension().string()); }
 
@@ -74,20 +60,22 @@ const std::vector<std::string>& supportedMeshExtensions() {
 }
 
 Mesh loadMesh(const std::filesystem::path& path) {
-  std::error_code error;
-  const auto status = std::filesystem::status(path, error);
-  if (!std::filesystem::exists(status)) fail(path, "file not found");
-  if (!std::filesystem::is_regular_file(status)) fail(path, "not a regular file");
+  if (std::error_code error; !std::filesystem::exists(path, error)) fail(path, "file not found");
+  // The gate: a regular file (not a FIFO or /dev/zero), opened without blocking.
+  const InputFile file = withErrorType<MeshIoError>(
+      [&] { return InputFile(path, "mesh '" + path.string() + "'", std::numeric_limits<std::uintmax_t>::max()); });
   const std::string extension = extensionOf(path);
   const auto& supported = supportedMeshExtensions();
   if (std::find(supported.begin(), supported.end(), extension) == supported.end())
     fail(path, "unknown extension '" + path.extension().string() + "' (supported: " + extensionList(supported) + ")");
 
+  // Decided from the first bytes and the size before the file is read whole.
+  withErrorType<MeshIoError>([&] { detail::checkFirstBytes(path, extension, file.head(detail::kFirstBytes), file.size()); });
+  const std::string bytes = withErrorType<MeshIoError>([&] { return file.readAll(); });
   Mesh mesh;
   if (extension == ".gltf" || extension == ".glb") {
-    mesh = detail::loadGltf(path, extension == ".glb");
+    mesh = detail::loadGltf(path, bytes, extension == ".glb");
   } else {
-    const std::string bytes = readWholeFile(path);
     detail::Expected expected;
     if (extension == ".obj") expected = detail::checkObj(path, bytes);
     else if (extension == ".ply") expected = detail::checkPly(path, bytes);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "posemls/base/errors.h"
+#include "posemls/base/input_file.h"
 
 namespace posemls::detail {
 namespace {
@@ -267,22 +268,31 @@ class GltfReader {
   std::size_t skippedPrimitives_ = 0;
 };
 
+/// tinygltf's reader for external buffers, through the input gate (a .bin that is a FIFO
+/// or /dev/zero is refused instead of hanging or filling memory).
+bool readBufferThroughGate(std::vector<unsigned char>* out, std::string* error, const std::string& path, void*) {
+  try {
+    const InputFile file(path, "buffer '" + path + "'", std::numeric_limits<std::uint32_t>::max());
+    const std::string bytes = file.readAll();
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const std::exception& e) {
+    if (error) *error += e.what();
+    return false;
+  }
+}
+
 }  // namespace
 
-Mesh loadGltf(const std::filesystem::path& path, bool binary) {
-  // Read here rather than by tinygltf, so that the JSON's depth is checked first.
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshIoError("mesh '" + path.string() + "': cannot open: " + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw MeshIoError("mesh '" + path.string() + "': cannot read the file");
-  const std::string bytes = std::move(buffer).str();
+Mesh loadGltf(const std::filesystem::path& path, const std::string& bytes, bool binary) {
+  // Read by loadMesh rather than by tinygltf, so that the JSON's depth is checked first.
   if (jsonDepth(binary ? glbJsonChunk(bytes) : std::string_view(bytes), kMaxJsonDepth) > kMaxJsonDepth)
     throw MeshIoError("mesh '" + path.string() + "': JSON nested more than " + std::to_string(kMaxJsonDepth) +
                       " levels deep");
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skipImage, nullptr);
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readBufferThroughGate, &tinygltf::WriteWholeFile, nullptr});
   tinygltf::Model model;
   std::string error;
   std::string warning;

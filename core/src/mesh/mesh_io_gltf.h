@@ -2,6 +2,7 @@
 // Private to core: the glTF / GLB reader behind loadMesh.
 
 #include <filesystem>
+#include <string>
 
 #include "posemls/mesh/mesh.h"
 
@@ -19,6 +20,6 @@ namespace posemls::detail {
 /// float VEC3 (positions) or an unsigned integer SCALAR (indices), an accessor reaching
 /// past its buffer, an index out of range, a node cycle, no triangle primitive, no vertex.
 /// Does not check coordinates for NaN or Inf: loadMesh does that for every format.
-Mesh loadGltf(const std::filesystem::path& path, bool binary);
+Mesh loadGltf(const std::filesystem::path& path, const std::string& bytes, bool binary);
 
 }  // namespace posemls::detail

@@ -24,6 +24,20 @@ std::uint32_t readUInt32LE(const char* data) {
 
 }  // namespace
 
+void checkStlIsAscii(const std::filesystem::path& path, std::string_view head, std::uintmax_t size) {
+  const std::string_view start = trim(head.substr(0, 512));
+  // Ascii STL never holds a NUL byte; binary STL almost always does (in its counts and
+  // attribute bytes), even when its 80-byte header starts with "solid", as many do.
+  const bool looksBinary = head.size() >= 84 && head.find('\0', 80) != std::string_view::npos;
+  if (lowerCase(std::string(start.substr(0, 5))) != "solid" || looksBinary) {
+    if (size < 84) fail(path, "truncated: too short for a binary STL (" + std::to_string(size) + " bytes)");
+    const std::uint32_t triangles = readUInt32LE(head.data() + 80);
+    fail(path, "truncated or malformed binary STL: the header declares " + std::to_string(triangles) + " triangles (" +
+                   std::to_string(84 + 50 * static_cast<std::uint64_t>(triangles)) + " bytes), the file has " +
+                   std::to_string(size) + " bytes");
+  }
+}
+
 Expected checkStl(const std::filesystem::path& path, std::string_view bytes) {
   Expected expected;  // vertices unknown: OpenMesh merges corners with equal coordinates
   if (bytes.size() >= 84) {
@@ -39,17 +53,7 @@ Expected checkStl(const std::filesystem::path& path, std::string_view bytes) {
       return expected;
     }
   }
-  const std::string_view start = trim(bytes.substr(0, 512));
-  // Ascii STL never holds a NUL byte; binary STL almost always does (in its counts and
-  // attribute bytes), even when its 80-byte header starts with "solid", as many do.
-  const bool looksBinary = bytes.size() >= 84 && bytes.find('\0', 80) != std::string_view::npos;
-  if (lowerCase(std::string(start.substr(0, 5))) != "solid" || looksBinary) {
-    if (bytes.size() < 84) fail(path, "truncated: too short for a binary STL (" + std::to_string(bytes.size()) + " bytes)");
-    const std::uint32_t triangles = readUInt32LE(bytes.data() + 80);
-    fail(path, "truncated or malformed binary STL: the header declares " + std::to_string(triangles) + " triangles (" +
-                   std::to_string(84 + 50 * static_cast<std::uint64_t>(triangles)) + " bytes), the file has " +
-                   std::to_string(bytes.size()) + " bytes");
-  }
+  checkStlIsAscii(path, bytes.substr(0, 4096), bytes.size());
   // Ascii: OpenMesh reads the three lines after any line containing "outer" as vertices.
   LineReader lines(bytes);
   std::vector<std::string_view> tokens;

@@ -56,6 +56,22 @@ void deformBlocks(const std::vector<detail::HandleFrame>& frames, const std::vec
   }
 }
 
+void checkFinite(std::span<const Eigen::Vector3f> out, const Rig& rig, const HandleWeights& weights, TransformMode mode) {
+  // A rig or pose beyond what float arithmetic holds (sizes near 1e38, scales multiplying
+  // to overflow) must fail here rather than be written or drawn as NaN.
+  std::size_t bad = out.size();
+#pragma omp parallel for reduction(min : bad)
+  for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(out.size()); ++v)
+    if (!out[std::size_t(v)].allFinite()) bad = std::min(bad, std::size_t(v));
+  if (bad == out.size()) return;
+  std::size_t strongest = 0;
+  for (std::size_t i = 1; i < rig.handles.size(); ++i)
+    if (weights.weightsOf(i)[bad] > weights.weightsOf(strongest)[bad]) strongest = i;
+  throw SolveError("deform: vertex " + std::to_string(bad) + " came out non-finite (NaN or Inf) in mode " +
+                   modeName(mode) + "; handle '" + rig.handles[strongest].name +
+                   "' weighs most there: check its position and radius, the pose's scales, and alpha");
+}
+
 }  // namespace
 
 const char* modeName(TransformMode mode) {
@@ -138,7 +154,9 @@ void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Ve
     case TransformMode::Similarity: deformBlocks<TransformMode::Similarity>(frame_, restSoA_, n, target, threads); break;
     case TransformMode::Affine: deformBlocks<TransformMode::Affine>(frame_, restSoA_, n, target, threads); break;
   }
+  checkFinite(out, rig_, weights_, options_.mode);
 }
+
 
 std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose, const DeformOptions& options) {
   Deformer deformer(rest, rig, options);

@@ -1,9 +1,13 @@
 #include "posemls/mls/edge_graph.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <nanoflann.hpp>
 #include <queue>
 
 namespace posemls {
@@ -26,66 +30,61 @@ std::vector<Edge> triangleEdges(const Mesh& mesh) {
   return edges;
 }
 
-// k nearest neighbours through a uniform grid with about two points per cell.
-std::vector<Edge> nearestNeighbourEdges(const Mesh& mesh, int knn) {
+// The point cloud as nanoflann reads it.
+struct Cloud {
+  const std::vector<Eigen::Vector3f>& points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  float kdtree_get_pt(std::size_t index, std::size_t dim) const { return points[index][int(dim)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const { return false; }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3, std::uint32_t>;
+
+// k nearest neighbours through a k-d tree (nanoflann), queried on every core: O(n log n),
+// 10M points in seconds where a grid with a sorted cell list took minutes. Each vertex is
+// joined both ways to its k nearest other vertices.
+std::vector<Edge> nearestNeighbourEdges(const Mesh& mesh, int knn, const ProgressCallback& progress) {
   const auto& p = mesh.positions;
   const std::size_t n = p.size();
   std::vector<Edge> edges;
   if (n < 2 || knn <= 0) return edges;
-  const BoundingBox box = boundingBox(p);
-  const Eigen::Vector3f extent = (box.max - box.min).cwiseMax(1e-12f);
-  const float volume = extent.prod();
-  float cell = std::cbrt(std::max(volume, 1e-30f) * 2.0f / float(n));
-  cell = std::max(cell, extent.maxCoeff() / 1024.0f);
-  const Eigen::Vector3i dims = ((extent / cell).array().floor().cast<int>() + 1).matrix();
-  auto cellOf = [&](const Eigen::Vector3f& x) -> Eigen::Vector3i {  // a value, not a dangling expression
-    Eigen::Vector3i c = ((x - box.min) / cell).array().floor().cast<int>().matrix();
-    return c.cwiseMax(0).cwiseMin(dims - Eigen::Vector3i::Ones());
-  };
-  auto key = [&](int x, int y, int z) { return (std::size_t(z) * dims.y() + y) * dims.x() + x; };
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::vector<std::size_t> keys(n);
-  for (std::size_t v = 0; v < n; ++v) {
-    const Eigen::Vector3i c = cellOf(p[v]);
-    keys[v] = key(c.x(), c.y(), c.z());
-  }
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return keys[a] < keys[b]; });
-  std::vector<std::size_t> sortedKeys(n);
-  for (std::size_t i = 0; i < n; ++i) sortedKeys[i] = keys[order[i]];
-
-  const int k = std::min<int>(knn, int(n) - 1);
-  std::vector<std::pair<float, std::uint32_t>> found;
-  for (std::uint32_t v = 0; v < n; ++v) {
-    const Eigen::Vector3i c = cellOf(p[v]);
-    // Grow the searched cube until it holds k points and the k-th is within its inner radius.
-    for (int ring = 1;; ++ring) {
-      found.clear();
-      for (int z = std::max(0, c.z() - ring); z <= std::min(dims.z() - 1, c.z() + ring); ++z)
-        for (int y = std::max(0, c.y() - ring); y <= std::min(dims.y() - 1, c.y() + ring); ++y)
-          for (int x = std::max(0, c.x() - ring); x <= std::min(dims.x() - 1, c.x() + ring); ++x) {
-            const std::size_t kk = key(x, y, z);
-            auto range = std::equal_range(sortedKeys.begin(), sortedKeys.end(), kk);
-            for (auto it = range.first; it != range.second; ++it) {
-              const std::uint32_t u = order[it - sortedKeys.begin()];
-              if (u != v) found.emplace_back((p[u] - p[v]).squaredNorm(), u);
-            }
-          }
-      const bool coversAll = ring >= dims.maxCoeff();
-      if (int(found.size()) >= k) {
-        std::nth_element(found.begin(), found.begin() + (k - 1), found.end());
-        const float reach = float(ring) * cell;
-        if (found[k - 1].first <= reach * reach || coversAll) break;
-      } else if (coversAll) {
-        break;
+  const Cloud cloud{p};
+  const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  if (progress && !progress(0.3)) throw Cancelled();
+  const std::size_t k = std::min<std::size_t>(std::size_t(knn), n - 1);
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> nearest(n * k, kNone);
+  std::atomic<std::size_t> done{0};
+  std::atomic<bool> cancelled{false};
+  constexpr std::ptrdiff_t kBatch = 4096;
+  const auto batches = static_cast<std::ptrdiff_t>((n + kBatch - 1) / kBatch);
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> index(k + 1);
+    std::vector<float> distance(k + 1);
+#pragma omp for schedule(dynamic, 1)
+    for (std::ptrdiff_t batch = 0; batch < batches; ++batch) {
+      if (cancelled) continue;
+      const std::size_t begin = std::size_t(batch) * kBatch, end = std::min(n, begin + kBatch);
+      for (std::size_t v = begin; v < end; ++v) {
+        // k + 1: the vertex itself is among them (or a coincident one in its place).
+        const std::size_t found = tree.knnSearch(p[v].data(), k + 1, index.data(), distance.data());
+        std::size_t taken = 0;
+        for (std::size_t i = 0; i < found && taken < k; ++i)
+          if (index[i] != v) nearest[v * k + taken++] = index[i];
       }
-    }
-    const int take = std::min<int>(k, int(found.size()));
-    for (int i = 0; i < take; ++i) {
-      edges.emplace_back(v, found[i].second);
-      edges.emplace_back(found[i].second, v);
+      const std::size_t finished = done += end - begin;
+      if (progress && omp_get_thread_num() == 0 && !progress(0.3 + 0.6 * double(finished) / double(n))) cancelled = true;
     }
   }
+  if (cancelled) throw Cancelled();
+  edges.reserve(2 * n * k);
+  for (std::size_t v = 0; v < n; ++v)
+    for (std::size_t i = 0; i < k; ++i)
+      if (const std::uint32_t u = nearest[v * k + i]; u != kNone) {
+        edges.emplace_back(std::uint32_t(v), u);
+        edges.emplace_back(u, std::uint32_t(v));
+      }
   return edges;
 }
 
@@ -116,10 +115,11 @@ void fillAdjacency(const Mesh& mesh, const std::vector<Edge>& edges, EdgeGraph& 
 
 }  // namespace
 
-EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn) {
+EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& progress) {
   const std::size_t n = mesh.positions.size();
   EdgeGraph g;
-  fillAdjacency(mesh, mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn) : triangleEdges(mesh), g);
+  fillAdjacency(mesh, mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn, progress) : triangleEdges(mesh), g);
+  if (progress && !progress(0.95)) throw Cancelled();
 
   // Components by breadth-first search.
   constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();

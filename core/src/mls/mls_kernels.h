@@ -7,6 +7,7 @@
 // depends on the mesh's distance from the origin.
 
 #include <cmath>
+#include <limits>
 
 #include "mls/fast_math.h"
 #include "mls/rotation_fit.h"
@@ -121,7 +122,9 @@ inline void rotationVectorMean(Block& b, const detail::HandleFrame* frames, int 
     }
   }
   for (int k = 0; k < count; ++k) {
-    const float inv = b.rv[3][k] > 0.0f ? 1.0f / b.rv[3][k] : 0.0f;
+    // A total weight below the smallest normal float (far handles at a high alpha) has no
+    // finite inverse: the rotation is then the identity rather than NaN.
+    const float inv = b.rv[3][k] >= std::numeric_limits<float>::min() ? 1.0f / b.rv[3][k] : 0.0f;
     const float rx = b.rv[0][k] * inv, ry = b.rv[1][k] * inv, rz = b.rv[2][k] * inv;
     // Rodrigues: R = I + sin(t)/t [r]x + (1 - cos(t))/t^2 [r]x^2.
     const float t2 = rx * rx + ry * ry + rz * rz, t = std::sqrt(t2);

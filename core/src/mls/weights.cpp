@@ -57,7 +57,8 @@ std::vector<Seed> topologicalSeeds(const Mesh& rest, const Handle& h, const floa
 void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                           std::vector<float>& distances, const ProgressCallback& progress) {
   const std::size_t n = rest.positions.size();
-  const EdgeGraph graph = buildEdgeGraph(rest, options.knnNeighbours);
+  // The graph takes [0.1, 0.2) of the progress: for a large point cloud it is most of the work.
+  const EdgeGraph graph = buildEdgeGraph(rest, options.knnNeighbours, [&](double f) { return !progress || progress(0.1 + 0.1 * f); });
   const auto handleCount = static_cast<std::ptrdiff_t>(rig.handles.size());
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
@@ -78,7 +79,7 @@ void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions&
       const int finished = ++done;
       if (progress) {
         std::lock_guard lock(progressMutex);
-        if (!progress(0.1 + 0.8 * finished / double(handleCount))) cancelled = true;
+        if (!progress(0.2 + 0.7 * finished / double(handleCount))) cancelled = true;
       }
     }
   }

@@ -3,12 +3,16 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "animation/animation_json.h"
 #include "base/json_fields.h"
 #include "posemls/base/atomic_file.h"
 #include "posemls/base/errors.h"
+#include "posemls/base/input_file.h"
+#include "posemls/project/project_save.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/mesh_frame.h"
@@ -133,17 +137,10 @@ ViewSettings viewFromJson(const json& j, const std::string& where) {
 }  // namespace
 
 std::string fileContentHash(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ProjectError("mesh '" + path.string() + "': cannot open file");
-  std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a 64: fast, and enough to notice a changed file
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) hash = (hash ^ std::uint8_t(buffer[i])) * 0x100000001b3ull;
-    if (!in) break;
-  }
-  char text[32];
-  std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
-  return text;
+  // Through the input gate first: a FIFO or /dev/zero as the project's mesh is refused, not hashed forever.
+  withErrorType<ProjectError>(
+      [&] { (void)InputFile(path, "mesh '" + path.string() + "'", std::numeric_limits<std::uintmax_t>::max()); });
+  return withErrorType<ProjectError>([&] { return currentContentHash(path); });
 }
 
 Project newProject(const Rig& rig) {
@@ -201,7 +198,9 @@ Project loadProject(const std::filesystem::path& path) {
   return p;
 }
 
-void saveProject(const Project& project, const std::filesystem::path& path) {
+namespace {
+
+void writeProject(const Project& project, const std::filesystem::path& path, const std::optional<std::string>& readHash) {
   json clips = json::array();
   for (const Clip& c : project.clips) clips.push_back(clipToJson(c));
   const json doc = {{"format", "posemls-project"}, {"version", kProjectVersion},
@@ -210,10 +209,18 @@ void saveProject(const Project& project, const std::filesystem::path& path) {
                     {"clips", clips},                       {"activeClip", project.activeClip},
                     {"currentFrame", project.currentFrame}, {"view", viewToJson(project.view)}};
   try {
-    writeFileAtomically(path, doc.dump(1) + "\n");
+    writeFileAtomically(path, doc.dump(1) + "\n", readHash);
   } catch (const Error& e) {
     throw ProjectError(e.what());
   }
+}
+
+}  // namespace
+
+void saveProject(const Project& project, const std::filesystem::path& path) { writeProject(project, path, std::nullopt); }
+
+void saveProjectUnlessChanged(const Project& project, const std::filesystem::path& path, const std::string& readHash) {
+  writeProject(project, path, readHash);
 }
 
 Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projectPath, bool acceptChanged) {

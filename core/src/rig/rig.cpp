@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "posemls/base/errors.h"
+#include "posemls/rig/rig_limits.h"
 
 namespace posemls {
 
@@ -121,6 +122,9 @@ void validateRig(const Rig& rig, const std::string& context) {
   if (rig.settings.alpha && (!std::isfinite(*rig.settings.alpha) || *rig.settings.alpha < 0.0f))
     throw RigError(context + ": settings: alpha must be a number >= 0");
 
+  if (rig.handles.size() > static_cast<std::size_t>(kMaxRigHandles))
+    throw RigError(context + ": " + std::to_string(rig.handles.size()) + " handles, more than the limit of " +
+                   std::to_string(kMaxRigHandles));
   std::unordered_set<std::string> names;
   const int count = static_cast<int>(rig.handles.size());
   for (int i = 0; i < count; ++i) {
@@ -157,13 +161,24 @@ void validateRig(const Rig& rig, const std::string& context) {
     if (const auto [it, fresh] = mirroredBy.emplace(h.mirror, h.name); !fresh)
       throw RigError(label + ": mirror '" + h.mirror + "' is already the mirror of '" + it->second + "'");
   }
-  // Walk up from each handle; more steps than handles means a cycle.
+  // Each handle's depth (ancestors above it), walking up only to a handle already known: O(handles).
+  constexpr int kUnknown = -1, kOnWalk = -2;
+  std::vector<int> depth(static_cast<std::size_t>(count), kUnknown);
+  std::vector<int> walk;
   for (int i = 0; i < count; ++i) {
-    int steps = 0;
-    for (int p = rig.handles[i].parent; p != -1; p = rig.handles[p].parent) {
-      if (++steps > count)
-        throw RigError(handleLabel(context, i, rig.handles[i].name) + ": parent chain forms a cycle");
+    walk.clear();
+    int p = i;
+    while (p != -1 && depth[p] == kUnknown) {
+      depth[p] = kOnWalk;
+      walk.push_back(p);
+      p = rig.handles[p].parent;
     }
+    if (p != -1 && depth[p] == kOnWalk) throw RigError(handleLabel(context, i, rig.handles[i].name) + ": parent chain forms a cycle");
+    int d = p == -1 ? -1 : depth[p];
+    for (auto it = walk.rbegin(); it != walk.rend(); ++it) depth[*it] = ++d;
+    if (d > kMaxRigDepth)
+      throw RigError(handleLabel(context, i, rig.handles[i].name) + ": parent chain is " + std::to_string(d) +
+                     " handles deep, more than the limit of " + std::to_string(kMaxRigDepth));
   }
 }
 

@@ -27,11 +27,7 @@ Rig rigFromJsonText(const std::string& text, const std::string& source) {
 
 Rig loadRig(const std::filesystem::path& path) {
   const std::string where = fileLabel("rig", path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RigError(where + ": cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  Rig rig = rigFromJsonText(text.str(), path.filename().string());
+  Rig rig = rigFromJsonText(withErrorType<RigError>([&] { return readJsonInputFile(path, where); }), path.filename().string());
   if (rig.name.empty()) rig.name = path.stem().string();
   return rig;
 }
@@ -77,11 +73,8 @@ Pose poseFromJsonText(const std::string& text, const Rig& rig, const std::string
 }
 
 Pose loadPose(const std::filesystem::path& path, const Rig& rig) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RigError(fileLabel("pose", path) + ": cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return poseFromJsonText(text.str(), rig, path.filename().string());
+  const std::string text = withErrorType<RigError>([&] { return readJsonInputFile(path, fileLabel("pose", path)); });
+  return poseFromJsonText(text, rig, path.filename().string());
 }
 
 std::string poseToJsonText(const Pose& pose, const Rig& rig) {

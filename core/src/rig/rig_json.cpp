@@ -4,6 +4,7 @@
 #include "posemls/base/errors.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/mls/weights.h"
+#include "posemls/rig/rig_limits.h"
 
 namespace posemls {
 
@@ -91,6 +92,9 @@ Rig rigFromJson(const json& doc, const std::string& where) {
   if (doc.contains("settings")) rig.settings = readSettings(doc["settings"], where);
   if (!doc.contains("handles") || !doc["handles"].is_array()) throw RigError(where + ": field 'handles': expected an array");
   const json& handles = doc["handles"];
+  if (handles.size() > static_cast<std::size_t>(kMaxRigHandles))  // before reading them: linking parents is quadratic
+    throw RigError(where + ": " + std::to_string(handles.size()) + " handles, more than the limit of " +
+                   std::to_string(kMaxRigHandles));
   std::vector<std::string> parentNames;
   for (std::size_t i = 0; i < handles.size(); ++i) {
     const std::string name = handles[i].is_object() && handles[i].contains("name") && handles[i]["name"].is_string()

@@ -91,7 +91,10 @@ void reparentHandle(Rig& rig, int index, int parent) {
                    (parent == index ? "a handle cannot be its own parent"
                                     : "'" + target + "' is a descendant of '" + child + "' (that would make a cycle)"));
   }
-  rig.handles[index].parent = parent;
+  Rig next = rig;  // the depth limit holds for rigs edited in the program too
+  next.handles[index].parent = parent;
+  validateRig(next, rigLabel(rig));
+  rig = std::move(next);
 }
 
 std::vector<int> handleSubtree(const Rig& rig, int index) {

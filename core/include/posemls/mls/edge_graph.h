@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "posemls/base/progress.h"
 #include "posemls/mesh/mesh.h"
 
 namespace posemls {
@@ -22,8 +23,9 @@ struct EdgeGraph {
 };
 
 /// The edge graph of `mesh`'s triangles; if the mesh has no triangles, a symmetric graph
-/// joining each vertex to its `knn` nearest neighbours. Vertices no triangle uses stay isolated.
-EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn = 8);
+/// joining each vertex to its `knn` nearest neighbours (a k-d tree). Vertices no triangle
+/// uses stay isolated. `progress` gets [0, 1]; Cancelled is thrown when it returns false.
+EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn = 8, const ProgressCallback& progress = {});
 
 /// A start vertex for shortest paths and the distance it starts at.
 struct Seed {
