@@ -14,6 +14,7 @@ add_library(posemls_ui STATIC
   dialogs/shortcuts_dialog.cpp
   docks/outliner_dock.cpp
   docks/properties_dock.cpp
+  document/disk_watch.cpp
   document/document.cpp
   document/document_edit.cpp
   document/weights_job.cpp
@@ -43,6 +44,7 @@ add_library(posemls_ui STATIC
   viewport/screenshot.cpp
   viewport/view_ray.cpp
   viewport/viewport.cpp
+  window/disk_change_prompt.cpp
   window/main_window.cpp
   window/weights_status.cpp
 )

@@ -23,6 +23,11 @@ class WindowFixture : public testing::Test {
   void SetUp() override {
     window_.setErrorReporter([this](const QString& title, const QString& message) { errors_ << title + ": " + message; });
     window_.setSaveQuestion([](const QString&) { return QMessageBox::Discard; });
+    // A file changed on disk unexpectedly is a failure here, not a modal dialog that hangs.
+    window_.setDiskChangeQuestion([this](const QString& text) {
+      errors_ << "unexpected disk-change question: " + text;
+      return ui::DiskChangeAnswer::KeepMine;
+    });
     window_.resize(1100, 1000);  // the viewport keeps about 1100 x 700 beside the docks
     window_.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&window_));

@@ -66,6 +66,7 @@ bool ProjectActions::saveAs() {
 }
 
 bool ProjectActions::saveTo(const QString& path) {
+  if (overwriteCheck_ && !overwriteCheck_(QFileInfo(path).absoluteFilePath())) return false;
   const bool ok = runGuarded(report_, tr("Cannot save the project"), [&] {
     document_.setViewSettings(viewport_.viewSettings());
     if (path == document_.filePath()) document_.save();

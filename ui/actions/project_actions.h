@@ -36,6 +36,9 @@ class ProjectActions : public QObject {
 
   void setSaveQuestion(SaveQuestion question) { question_ = std::move(question); }
   void setPathChooser(PathChooser chooser) { chooser_ = std::move(chooser); }
+  /// Asked before a save writes `path`: false cancels it (another program changed the file).
+  using OverwriteCheck = std::function<bool(const QString& path)>;
+  void setOverwriteCheck(OverwriteCheck check) { overwriteCheck_ = std::move(check); }
 
   /// With unsaved changes, asks whether to save them; true when the caller may go on
   /// (saved, discarded, or nothing to save), false when cancelled or the save failed.
@@ -65,6 +68,7 @@ class ProjectActions : public QObject {
   ErrorReporter report_;
   SaveQuestion question_;
   PathChooser chooser_;
+  OverwriteCheck overwriteCheck_;
   QAction* save_ = nullptr;
   QAction* saveAs_ = nullptr;
   QAction* import_ = nullptr;

@@ -57,6 +57,8 @@ MainWindow::MainWindow(QWidget* parent)
   meshFrameActions_ = new MeshFrameActions(*document_, this, forwardingReporter(), this);
   poseActions_ = new PoseActions(*document_, viewport_->poseTool(), forwardingReporter(), this);
   rigActions_ = new RigActions(*document_, viewport_->rigTool(), this, forwardingReporter(), this);
+  diskChange_ = new DiskChangePrompt(*document_, *projectActions_, this, [this] { return openFromDisk(document_->sourcePath()); },
+                                     this);
   connect(projectActions_, &ProjectActions::saved, this, [this](const QString& path) {
     addRecentFile(path);
     updateTitle();
@@ -102,6 +104,8 @@ MainWindow::~MainWindow() = default;
 void MainWindow::setErrorReporter(ErrorReporter reporter) { reportError_ = std::move(reporter); }
 
 void MainWindow::setSaveQuestion(ProjectActions::SaveQuestion question) { projectActions_->setSaveQuestion(std::move(question)); }
+
+void MainWindow::setDiskChangeQuestion(DiskChangeQuestion question) { diskChange_->setQuestion(std::move(question)); }
 
 void MainWindow::setFlipQuestion(MeshFrameActions::FlipQuestion question) {
   meshFrameActions_->setFlipQuestion(std::move(question));
@@ -341,6 +345,15 @@ void MainWindow::openStartupFile(const QString& path) {
 
 bool MainWindow::openFile(const QString& path) {
   if (!projectActions_->maybeSave()) return false;
+  if (!openFromDisk(path)) {
+    if (!QFileInfo::exists(path)) removeRecentFile(path);
+    return false;
+  }
+  addRecentFile(document_->sourcePath());
+  return true;
+}
+
+bool MainWindow::openFromDisk(const QString& path) {
   bool cancelled = false;
   const auto open = [&] {
     if (Document::fileKind(path) != Document::FileKind::Project) return document_->open(path);
@@ -350,18 +363,16 @@ bool MainWindow::openFile(const QString& path) {
     cancelled = !resolveProjectMesh(project, path, meshProblemQuestion_, acceptChanged, modified);
     if (!cancelled) document_->openLoadedProject(std::move(project), path, acceptChanged, modified);
   };
-  if (!guarded(tr("Cannot open file"), open) || cancelled) {
-    if (!QFileInfo::exists(path)) removeRecentFile(path);
-    return false;
-  }
+  if (!guarded(tr("Cannot open file"), open) || cancelled) return false;
   if (!document_->filePath().isEmpty()) viewport_->applyViewSettings(document_->project()->view);
-  addRecentFile(document_->sourcePath());
+  diskChange_->trackDocument();
   return true;
 }
 
 void MainWindow::openFigure() {
   if (!projectActions_->maybeSave()) return;
   guarded(tr("Cannot make the example figure"), [&] { document_->openFigure(); });
+  diskChange_->trackDocument();
 }
 
 void MainWindow::chooseFileToOpen() {

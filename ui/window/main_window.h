@@ -12,6 +12,7 @@
 #include "common/error_reporter.h"
 #include "dialogs/mesh_relink.h"
 #include "timeline/animation_controller.h"
+#include "window/disk_change_prompt.h"
 #include "viewport/camera.h"
 
 class QAction;
@@ -68,6 +69,9 @@ class MainWindow : public QMainWindow {
   /// Replaces the question asked when a project's mesh is missing or changed (default: a
   /// message box with Locate Mesh..., Open Anyway and Cancel).
   void setMeshProblemQuestion(MeshProblemQuestion question) { meshProblemQuestion_ = std::move(question); }
+  /// Replaces the question asked when another program changes the project or its mesh on
+  /// disk (default: Reload from Disk / Keep My Version).
+  void setDiskChangeQuestion(DiskChangeQuestion question);
   /// Replaces the question an inside-out mesh asks on open (default: Yes/No message box).
   void setFlipQuestion(MeshFrameActions::FlipQuestion question);
 
@@ -110,6 +114,8 @@ class MainWindow : public QMainWindow {
   void readSettings();
   void writeSettings() const;
   void addRecentFile(const QString& path);
+  /// Opens `path` as openFile does, without asking about unsaved changes (a reload).
+  bool openFromDisk(const QString& path);
   void removeRecentFile(const QString& path);
   /// Runs `action`, turning any exception into a report titled `title`. True if it threw nothing.
   bool guarded(const QString& title, const std::function<void()>& action);
@@ -126,6 +132,7 @@ class MainWindow : public QMainWindow {
   ErrorReporter reportError_;
   ProjectActions* projectActions_ = nullptr;
   MeshFrameActions* meshFrameActions_ = nullptr;
+  DiskChangePrompt* diskChange_ = nullptr;
   PoseActions* poseActions_ = nullptr;
   RigActions* rigActions_ = nullptr;
   OutlinerDock* outliner_ = nullptr;

@@ -52,7 +52,8 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 class InputGate : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::scratchDir("input_gate");
+    // One folder per test: ctest runs them as parallel processes, and scratchDir empties it.
+    dir_ = test::scratchDir(std::string("input_gate_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     rig_ = loadRig(test::sourceDir() / "rigs" / "armadillo.json");
   }
   fs::path fifo(const std::string& name) {
