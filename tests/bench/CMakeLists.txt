@@ -13,7 +13,8 @@ add_test(NAME bench.quick_smoke COMMAND posemls_bench --quick --repeats 3)
 set_tests_properties(bench.quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
 
 # Bake + glTF export of the reference character, per target encoding.
-add_executable(posemls_bench_export export_bench.cpp)
+add_executable(posemls_bench_export export_bench.cpp timing.cpp)
+target_include_directories(posemls_bench_export PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posemls_bench_export PRIVATE posemls::core posemls_test_paths posemls_warnings posemls_optimise)
 add_test(NAME bench.export_quick_smoke COMMAND posemls_bench_export --quick --out ${CMAKE_CURRENT_BINARY_DIR}/export-smoke)
 set_tests_properties(bench.export_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
@@ -25,7 +26,8 @@ target_link_libraries(posemls_bench_open_fit PRIVATE posemls::core posemls_test_
 add_test(NAME bench.open_fit_quick_smoke COMMAND posemls_bench_open_fit --quick)
 set_tests_properties(bench.open_fit_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
 # Topological weights on point clouds: the k-d tree neighbour graph (1M points; 10M with --huge).
-add_executable(posemls_bench_cloud cloud_bench.cpp)
+add_executable(posemls_bench_cloud cloud_bench.cpp timing.cpp)
+target_include_directories(posemls_bench_cloud PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posemls_bench_cloud PRIVATE posemls::core posemls_warnings posemls_optimise)
 add_test(NAME bench.cloud_quick_smoke COMMAND posemls_bench_cloud --quick)
 set_tests_properties(bench.cloud_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)

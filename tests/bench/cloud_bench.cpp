@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "timing.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/mls/weights.h"
 #include "posemls/rig/rig.h"
@@ -23,11 +24,7 @@ namespace {
 
 using namespace posemls;
 
-double secondsOf(const std::function<void()>& work) {
-  const auto start = std::chrono::steady_clock::now();
-  work();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using bench::secondsOf;
 
 /// Points on a noisy unit-sphere shell (a scanned surface, as a point cloud is).
 Mesh shell(std::size_t n) {

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <string>
 
+#include "timing.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/rig/rig_io.h"
@@ -23,11 +24,7 @@ namespace {
 
 using namespace posemls;
 
-double secondsOf(const std::function<void()>& work) {
-  const auto start = std::chrono::steady_clock::now();
-  work();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using bench::secondsOf;
 
 }  // namespace
 

@@ -8,6 +8,12 @@
 
 namespace posemls::bench {
 
+double secondsOf(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 double medianMs(int repeats, const std::function<void()>& work) {
   work();  // warm caches, page in buffers, start the thread pool
   std::vector<double> times;

@@ -6,6 +6,9 @@
 
 namespace posemls::bench {
 
+/// Wall time in seconds of one call of `work`.
+double secondsOf(const std::function<void()>& work);
+
 /// Median wall time in milliseconds of `repeats` calls of `work` (after one warm-up call).
 double medianMs(int repeats, const std::function<void()>& work);
 

@@ -43,11 +43,16 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<
 // k nearest neighbours through a k-d tree (nanoflann), queried on every core: O(n log n),
 // 10M points in seconds where a grid with a sorted cell list took minutes. Each vertex is
 // joined both ways to its k nearest other vertices.
-std::vector<Edge> nearestNeighbourEdges(const Mesh& mesh, int knn, const ProgressCallback& progress) {
+/// Directed edges grouped by source: slots[start[v] .. start[v + 1]) are v's neighbours,
+/// unsorted and possibly repeated.
+struct Buckets {
+  std::vector<std::uint32_t> start, slots;
+};
+
+Buckets nearestNeighbourEdges(const Mesh& mesh, int knn, const ProgressCallback& progress) {
   const auto& p = mesh.positions;
   const std::size_t n = p.size();
-  std::vector<Edge> edges;
-  if (n < 2 || knn <= 0) return edges;
+  if (n < 2 || knn <= 0) return {std::vector<std::uint32_t>(n + 1, 0), {}};
   const Cloud cloud{p};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   if (progress && !progress(0.3)) throw Cancelled();
@@ -66,7 +71,10 @@ std::vector<Edge> nearestNeighbourEdges(const Mesh& mesh, int knn, const Progres
     for (std::ptrdiff_t batch = 0; batch < batches; ++batch) {
       if (cancelled) continue;
       const std::size_t begin = std::size_t(batch) * kBatch, end = std::min(n, begin + kBatch);
-      for (std::size_t v = begin; v < end; ++v) {
+      for (std::size_t i = begin; i < end; ++i) {
+        // In the tree's leaf order: consecutive queries are neighbours in space and walk
+        // the same nodes, where the file's order (a scan's, or random) misses the cache.
+        const std::size_t v = tree.vAcc[i];
         // k + 1: the vertex itself is among them (or a coincident one in its place).
         const std::size_t found = tree.knnSearch(p[v].data(), k + 1, index.data(), distance.data());
         std::size_t taken = 0;
@@ -78,39 +86,58 @@ std::vector<Edge> nearestNeighbourEdges(const Mesh& mesh, int knn, const Progres
     }
   }
   if (cancelled) throw Cancelled();
-  edges.reserve(2 * n * k);
+  // Both ways: v's own k, and v in the lists of those that chose it.
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (std::size_t v = 0; v < n; ++v)
+    for (std::size_t i = 0; i < k; ++i)
+      if (const std::uint32_t u = nearest[v * k + i]; u != kNone) ++start[v + 1], ++start[u + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> slots(start[n]), fill(start.begin(), start.end() - 1);
   for (std::size_t v = 0; v < n; ++v)
     for (std::size_t i = 0; i < k; ++i)
       if (const std::uint32_t u = nearest[v * k + i]; u != kNone) {
-        edges.emplace_back(std::uint32_t(v), u);
-        edges.emplace_back(u, std::uint32_t(v));
+        slots[fill[v]++] = u;
+        slots[fill[u]++] = std::uint32_t(v);
       }
-  return edges;
+  return {std::move(start), std::move(slots)};
 }
 
-// CSR from directed edges, each vertex's list sorted and deduplicated: a counting sort
-// by source, then small per-vertex sorts (a mesh vertex has about six neighbours).
-void fillAdjacency(const Mesh& mesh, const std::vector<Edge>& edges, EdgeGraph& g) {
+Buckets bucketsOf(std::size_t n, const std::vector<Edge>& edges) {
+  Buckets b;
+  b.start.assign(n + 1, 0);
+  for (const Edge& e : edges) ++b.start[e.first + 1];
+  std::partial_sum(b.start.begin(), b.start.end(), b.start.begin());
+  b.slots.resize(edges.size());
+  std::vector<std::uint32_t> fill(b.start.begin(), b.start.end() - 1);
+  for (const Edge& e : edges) b.slots[fill[e.first]++] = e.second;
+  return b;
+}
+
+// The CSR from buckets: each vertex's list sorted and deduplicated in place (a vertex has
+// a handful of neighbours), then packed, with the lengths; every step in parallel.
+void fillAdjacency(const Mesh& mesh, Buckets b, EdgeGraph& g) {
   const std::size_t n = mesh.positions.size();
-  std::vector<std::uint32_t> start(n + 1, 0);
-  for (const Edge& e : edges) ++start[e.first + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> slots(edges.size()), fill(start.begin(), start.end() - 1);
-  for (const Edge& e : edges) slots[fill[e.first]++] = e.second;
-  g.offsets.assign(n + 1, 0);
-  g.neighbours.clear();
-  g.neighbours.reserve(edges.size() / 2 + n);
-  for (std::size_t v = 0; v < n; ++v) {
-    auto first = slots.begin() + start[v], last = slots.begin() + start[v + 1];
+  std::vector<std::uint32_t> unique(n + 1, 0);
+#pragma omp parallel for schedule(static, 8192)
+  for (std::int64_t v = 0; v < std::int64_t(n); ++v) {
+    const auto first = b.slots.begin() + b.start[std::size_t(v)], last = b.slots.begin() + b.start[std::size_t(v) + 1];
     std::sort(first, last);
-    last = std::unique(first, last);
-    g.neighbours.insert(g.neighbours.end(), first, last);
-    g.offsets[v + 1] = static_cast<std::uint32_t>(g.neighbours.size());
+    unique[std::size_t(v) + 1] = std::uint32_t(std::unique(first, last) - first);
   }
-  g.lengths.resize(g.neighbours.size());
-  for (std::size_t v = 0; v < n; ++v)
-    for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e)
-      g.lengths[e] = (mesh.positions[v] - mesh.positions[g.neighbours[e]]).norm();
+  std::partial_sum(unique.begin(), unique.end(), unique.begin());
+  g.offsets = std::move(unique);
+  g.neighbours.resize(g.offsets[n]);
+  g.lengths.resize(g.offsets[n]);
+#pragma omp parallel for schedule(static, 8192)
+  for (std::int64_t v = 0; v < std::int64_t(n); ++v) {
+    const std::size_t from = b.start[std::size_t(v)], to = g.offsets[std::size_t(v)];
+    const std::size_t count = g.offsets[std::size_t(v) + 1] - to;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t u = b.slots[from + i];
+      g.neighbours[to + i] = u;
+      g.lengths[to + i] = (mesh.positions[std::size_t(v)] - mesh.positions[u]).norm();
+    }
+  }
 }
 
 }  // namespace
@@ -118,7 +145,8 @@ void fillAdjacency(const Mesh& mesh, const std::vector<Edge>& edges, EdgeGraph& 
 EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& progress) {
   const std::size_t n = mesh.positions.size();
   EdgeGraph g;
-  fillAdjacency(mesh, mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn, progress) : triangleEdges(mesh), g);
+  fillAdjacency(mesh,
+                mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn, progress) : bucketsOf(n, triangleEdges(mesh)), g);
   if (progress && !progress(0.95)) throw Cancelled();
 
   // Components by breadth-first search.
