@@ -1,5 +1,5 @@
 // The up-axis guess: one pass for the bounding box of the face centroids, one for the
-// area in the bottom and top slices along each axis.
+// area in the bottom and top slices along each axis (both shared among the threads).
 
 #include "posemls/mesh/mesh_up_axis.h"
 
@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <omp.h>
+#include <vector>
 
 namespace posemls {
 
@@ -44,37 +46,82 @@ Eigen::Matrix3f rotationToYUp(UpAxis axis) {
   return Eigen::Matrix3f::Identity();
 }
 
-UpAxisGuess detectUpAxis(const Mesh& mesh) {
-  UpAxisGuess guess;
+namespace {
+
+/// The bounding box of the face centroids (faces with a bad index or a non-finite corner skipped).
+Eigen::AlignedBox3d centroidBox(const Mesh& mesh) {
   const std::size_t n = mesh.positions.size();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
-  for (const Triangle& t : mesh.triangles) {
-    if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
-    const Eigen::Vector3d c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]).cast<double>() / 3.0;
-    if (!c.allFinite()) continue;
-    lo = lo.cwiseMin(c);
-    hi = hi.cwiseMax(c);
-  }
-  if (!(lo.x() <= hi.x())) return guess;
-  const Eigen::Vector3d slice = 0.03 * (hi - lo);
-  // Per direction (UpAxis order): area in its bottom slice, and the part of it facing along the axis.
-  std::array<double, 6> inSlice{}, facing{};
-  double total = 0.0;
-  for (const Triangle& t : mesh.triangles) {
-    if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
-    const Eigen::Vector3d a = mesh.positions[t[0]].cast<double>(), b = mesh.positions[t[1]].cast<double>(),
-                          c = mesh.positions[t[2]].cast<double>();
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    const double area = 0.5 * cross.norm();
-    if (!(area > 0.0) || !std::isfinite(area)) continue;
-    total += area;
-    const Eigen::Vector3d centroid = (a + b + c) / 3.0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const bool flat = std::abs(cross[axis]) > 0.8 * 2.0 * area;  // winding does not matter
-      if (centroid[axis] - lo[axis] <= slice[axis]) inSlice[2 * axis] += area, facing[2 * axis] += flat ? area : 0.0;
-      if (hi[axis] - centroid[axis] <= slice[axis]) inSlice[2 * axis + 1] += area, facing[2 * axis + 1] += flat ? area : 0.0;
+  const std::int64_t faces = std::int64_t(mesh.triangles.size());
+  std::vector<Eigen::AlignedBox3d> perThread(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel if (faces > 100000)
+  {
+    Eigen::AlignedBox3d& box = perThread[std::size_t(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::int64_t f = 0; f < faces; ++f) {
+      const Triangle& t = mesh.triangles[std::size_t(f)];
+      if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
+      const Eigen::Vector3d c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]).cast<double>() / 3.0;
+      if (c.allFinite()) box.extend(c);
     }
   }
+  Eigen::AlignedBox3d box;
+  for (const auto& b : perThread) box.extend(b);
+  return box;
+}
+
+/// Per direction (UpAxis order): the area in its bottom slice, and the part of it facing along the axis.
+struct SliceAreas {
+  std::array<double, 6> inSlice{}, facing{};
+  double total = 0.0;
+};
+
+SliceAreas sliceAreas(const Mesh& mesh, const Eigen::AlignedBox3d& box) {
+  const std::size_t n = mesh.positions.size();
+  const std::int64_t faces = std::int64_t(mesh.triangles.size());
+  const Eigen::Vector3d lo = box.min(), hi = box.max(), slice = 0.03 * (hi - lo);
+  // Per thread, summed in thread order: the same scores every run.
+  std::vector<SliceAreas> perThread(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel if (faces > 100000)
+  {
+    SliceAreas& sums = perThread[std::size_t(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::int64_t f = 0; f < faces; ++f) {
+      const Triangle& t = mesh.triangles[std::size_t(f)];
+      if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
+      const Eigen::Vector3d a = mesh.positions[t[0]].cast<double>(), b = mesh.positions[t[1]].cast<double>(),
+                            c = mesh.positions[t[2]].cast<double>();
+      const Eigen::Vector3d cross = (b - a).cross(c - a);
+      const double area = 0.5 * cross.norm();
+      if (!(area > 0.0) || !std::isfinite(area)) continue;
+      sums.total += area;
+      const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double facing = std::abs(cross[axis]) > 0.8 * 2.0 * area ? area : 0.0;  // winding does not matter
+        if (centroid[axis] - lo[axis] <= slice[axis]) sums.inSlice[2 * axis] += area, sums.facing[2 * axis] += facing;
+        if (hi[axis] - centroid[axis] <= slice[axis])
+          sums.inSlice[2 * axis + 1] += area, sums.facing[2 * axis + 1] += facing;
+      }
+    }
+  }
+  SliceAreas sums;
+  for (const SliceAreas& s : perThread) {
+    sums.total += s.total;
+    for (int i = 0; i < 6; ++i) sums.inSlice[i] += s.inSlice[i], sums.facing[i] += s.facing[i];
+  }
+  return sums;
+}
+
+}  // namespace
+
+UpAxisGuess detectUpAxis(const Mesh& mesh) {
+  UpAxisGuess guess;
+  const Eigen::AlignedBox3d box = centroidBox(mesh);
+  if (box.isEmpty()) return guess;
+  const Eigen::Vector3d lo = box.min(), hi = box.max();
+  const SliceAreas sums = sliceAreas(mesh, box);
+  const auto& inSlice = sums.inSlice;
+  const auto& facing = sums.facing;
+  const double total = sums.total;
   if (!(total > 0.0)) return guess;
   for (int i = 0; i < 6; ++i) {
     // A direction whose extent is nil (a flat sheet lying in that plane) has no bottom.

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hard_meshes.h"
 #include "mesh_topology.h"
 #include "posemls/base/errors.h"
@@ -26,7 +28,44 @@ Mesh twoPieces(const Mesh& a, const Mesh& b, const Eigen::Vector3f& offset) {
   return m;
 }
 
+/// A closed double cone around the Y axis, wound outward: each apex a hub of `segments` faces.
+Mesh doubleCone(std::uint32_t segments) {
+  Mesh m;
+  m.positions = {{0, 1, 0}, {0, -1, 0}};
+  for (std::uint32_t i = 0; i < segments; ++i) {
+    const float angle = 6.2831853f * float(i) / float(segments);
+    m.positions.emplace_back(std::cos(angle), 0.0f, std::sin(angle));
+  }
+  for (std::uint32_t i = 0; i < segments; ++i) {
+    const std::uint32_t a = 2 + i, b = 2 + (i + 1) % segments;
+    m.triangles.push_back({0, b, a});
+    m.triangles.push_back({1, a, b});
+  }
+  return m;
+}
+
 }  // namespace
+
+TEST(MeshOrientation, HubVerticesOfAnyValence) {
+  // 24 faces round an apex take the quadratic pairing; 200,000 (a fan's centre) take the
+  // sorted one, which must give the same answers, and at once rather than in minutes.
+  for (const std::uint32_t segments : {12u, 100000u}) {
+    Mesh cone = doubleCone(segments);
+    OrientationReport r = analyzeOrientation(cone);
+    EXPECT_EQ(r.orientation, SurfaceOrientation::Outward) << segments;
+    ASSERT_EQ(r.pieces.size(), 1u);
+    EXPECT_EQ(r.pieces[0].faces, cone.triangles.size());
+    EXPECT_EQ(r.disagreeingEdges, 0u);
+    EXPECT_NEAR(r.pieces[0].signedVolume, test::analyse(cone).signedVolume, 1e-9);
+
+    std::swap(cone.triangles[5][1], cone.triangles[5][2]);  // one face against its three neighbours
+    r = analyzeOrientation(cone);
+    EXPECT_EQ(r.orientation, SurfaceOrientation::Mixed) << segments;
+    EXPECT_EQ(r.disagreeingEdges, 3u) << segments;
+    EXPECT_EQ(orientOutward(cone), 1u) << segments;
+    EXPECT_EQ(analyzeOrientation(cone).orientation, SurfaceOrientation::Outward) << segments;
+  }
+}
 
 TEST(MeshOrientation, OutwardInsideOutAndMixed) {
   Mesh tet = tetrahedron();
