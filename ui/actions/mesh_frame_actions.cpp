@@ -55,7 +55,7 @@ void MeshFrameActions::syncChecks() {
 
 void MeshFrameActions::offerFlip() {
   if (document_.meshFrame().flipWinding) return;
-  if (analyzeOrientation(document_.restMesh()).orientation != SurfaceOrientation::InsideOut) return;
+  if (document_.restMeshReport().orientation.orientation != SurfaceOrientation::InsideOut) return;
   const QString text = tr("The surface of %1 is inside-out: every face is wound the wrong way, so its inside "
                           "reads as outside. Flip the faces? (The project remembers the choice; View > Flip Faces "
                           "changes it.)")

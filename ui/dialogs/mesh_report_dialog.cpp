@@ -10,8 +10,8 @@
 
 namespace posemls::ui {
 
-QString meshReportSummary(const Mesh& mesh, const QString& name) {
-  const std::vector<std::string> warnings = reportWarnings(reportMesh(mesh));
+QString meshReportSummary(const MeshReport& report, const QString& name) {
+  const std::vector<std::string> warnings = reportWarnings(report);
   if (warnings.empty()) return QString();
   QString line = name + QStringLiteral(": ") + QString::fromStdString(warnings.front());
   if (warnings.size() > 1) line += QObject::tr(" (+%1 more, View > Mesh Report)").arg(warnings.size() - 1);
@@ -37,7 +37,7 @@ MeshReportDialog::MeshReportDialog(Document& document, QWidget* parent) : QDialo
 
 void MeshReportDialog::refresh() {
   const Mesh& mesh = document_.restMesh();
-  const MeshReport report = reportMesh(mesh);
+  const MeshReport& report = document_.restMeshReport();
   const UpAxisGuess guess = detectUpAxis(mesh);
   QString text = QString::fromStdString(formatReport(report));
   text += tr("detected up axis: %1 (confidence %2)\n")

@@ -7,7 +7,7 @@
 #include <QDialog>
 #include <QString>
 
-#include "posemls/mesh/mesh.h"
+#include "posemls/mesh/mesh_report.h"
 
 class QLabel;
 class QPlainTextEdit;
@@ -18,7 +18,7 @@ class Document;
 
 /// The one status-bar line for a freshly opened mesh ("bunny.obj: 223 boundary edges: ...
 /// (+1 more, View > Mesh Report)"); empty when the checks found nothing.
-QString meshReportSummary(const Mesh& mesh, const QString& name);
+QString meshReportSummary(const MeshReport& report, const QString& name);
 
 class MeshReportDialog : public QDialog {
   Q_OBJECT

@@ -116,6 +116,7 @@ void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_
   weightsJob_->cancel();
   rest_ = std::move(mesh);
   grid_.reset();
+  report_.reset();
   project_ = std::move(project);
   deformer_ = std::move(deformer);
   deformerCurrent_ = deformer_ != nullptr;
@@ -149,9 +150,17 @@ void Document::importMesh(const QString& path) {
   project_->mesh.upAxis = detectUpAxis(mesh).axis;  // the rig is in the +Y-up working frame already
   toWorkingFrame(mesh, project_->mesh);
   rest_ = std::move(mesh);
-  grid_.reset();
   meshPath_ = QFileInfo(path).absoluteFilePath();
   if (filePath_.isEmpty()) displayName_ = QFileInfo(path).fileName();
+  restMeshReplaced();
+  emit meshChanged();
+  requestWeights();
+  emit meshFileOpened();
+}
+
+void Document::restMeshReplaced() {
+  grid_.reset();
+  report_.reset();
   deformer_.reset();
   deformerCurrent_ = false;
   deformerKey_.clear();
@@ -160,9 +169,6 @@ void Document::importMesh(const QString& path) {
   undoStack_.resetClean();  // modified until saved
   positions_ = rest_.positions;
   updateDisplay();
-  emit meshChanged();
-  requestWeights();
-  emit meshFileOpened();
 }
 
 MeshFrame Document::meshFrame() const { return {project_->mesh.upAxis, project_->mesh.flipWinding}; }
@@ -172,16 +178,8 @@ void Document::setMeshFrame(const MeshFrame& frame) {
   if (frame.upAxis == now.upAxis && frame.flipWinding == now.flipWinding) return;
   weightsJob_->cancel();
   reframeProject(*project_, rest_, frame);
-  grid_.reset();
-  deformer_.reset();
-  deformerCurrent_ = false;
-  deformerKey_.clear();
-  requestedKey_.clear();
   pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
-  undoStack_.clear();
-  undoStack_.resetClean();  // modified until saved
-  positions_ = rest_.positions;
-  updateDisplay();
+  restMeshReplaced();
   emit meshChanged();
   emit rigChanged();
   emit poseChanged();
@@ -237,6 +235,11 @@ void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positio
 const TriangleGrid& Document::restGrid() const {
   if (!grid_) grid_ = std::make_unique<TriangleGrid>(rest_);
   return *grid_;
+}
+
+const MeshReport& Document::restMeshReport() const {
+  if (!report_) report_ = reportMesh(rest_);
+  return *report_;
 }
 
 }  // namespace posemls::ui

@@ -20,10 +20,12 @@
 #include <QString>
 #include <QUndoStack>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "posemls/mesh/mesh.h"
 #include "posemls/mesh/mesh_queries.h"
+#include "posemls/mesh/mesh_report.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/project/project.h"
 
@@ -112,6 +114,9 @@ class Document : public QObject {
   void setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions);
   /// A ray-cast grid over the rest mesh (built on first use, kept until the mesh changes).
   const TriangleGrid& restGrid() const;
+  /// The rest mesh's validation report with its orientation (made on first use, kept until
+  /// the mesh changes: the status bar, the flip question and the Mesh Report share it).
+  const MeshReport& restMeshReport() const;
 
   /// The open project (rig, clips, settings); never null once something is open.
   const Project* project() const { return project_.get(); }
@@ -240,6 +245,9 @@ class Document : public QObject {
                const QString& meshPath, const QString& displayName);
   void writeProject(const QString& path);
   void updateDisplay();  ///< globals and displayed positions from the pose
+  /// The rest mesh was replaced or turned under the same project: drops what was derived
+  /// from it (grid, report, deformer, undo history) and marks the document modified.
+  void restMeshReplaced();
   void matchPoseToRig(const Rig& oldRig);
   void requestWeights();  ///< rebuild the deformer if the rig or weight options changed
   void acceptDeformer(std::shared_ptr<Deformer> deformer);
@@ -268,6 +276,7 @@ class Document : public QObject {
   std::string requestedKey_;      ///< weightsKey() of the running build (empty: none)
   WeightsJob* weightsJob_;
   mutable std::unique_ptr<TriangleGrid> grid_;
+  mutable std::optional<MeshReport> report_;
 };
 
 }  // namespace posemls::ui

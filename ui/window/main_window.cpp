@@ -423,7 +423,7 @@ void MainWindow::updateTitle() {
 void MainWindow::updateMeshStatus() {
   const auto& mesh = document_->restMesh();
   // The open-file checks: one line here, the details in View > Mesh Report.
-  const QString summary = meshReportSummary(mesh, document_->displayName());
+  const QString summary = meshReportSummary(document_->restMeshReport(), document_->displayName());
   if (!summary.isEmpty()) statusBar()->showMessage(summary, 15000);
   const QLocale locale;
   meshLabel_->setText(tr("%1 vertices, %2 triangles, %3 up")

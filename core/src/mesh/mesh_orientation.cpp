@@ -55,13 +55,13 @@ EdgeBuckets bucketEdges(const Mesh& mesh) {
   EdgeBuckets buckets;
   std::vector<std::uint32_t>& start = buckets.start;
   start.resize(n + 1);
-  const std::size_t threads = faces > 100000 ? std::size_t(omp_get_max_threads()) : 1;
-  std::vector<std::vector<std::uint32_t>> cursor(threads);  // per thread and vertex: a count, then where to file
-  std::vector<std::uint32_t> rangeTotal(threads + 1, 0);
+  const std::size_t maxThreads = std::size_t(omp_get_max_threads());
+  std::vector<std::vector<std::uint32_t>> cursor(maxThreads);  // per thread and vertex: a count, then where to file
+  std::vector<std::uint32_t> rangeTotal(maxThreads + 1, 0);
   bool badIndex = false;
-#pragma omp parallel num_threads(int(threads)) reduction(|| : badIndex)
+#pragma omp parallel if (faces > 100000) reduction(|| : badIndex)
   {
-    const std::size_t me = std::size_t(omp_get_thread_num());
+    const std::size_t threads = std::size_t(omp_get_num_threads()), me = std::size_t(omp_get_thread_num());
     const std::uint32_t first = std::uint32_t(faces * me / threads), last = std::uint32_t(faces * (me + 1) / threads);
     std::vector<std::uint32_t>& mine = cursor[me];
     mine.assign(n, 0);

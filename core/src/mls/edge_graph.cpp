@@ -8,7 +8,8 @@
 #include <limits>
 #include <numeric>
 #include <nanoflann.hpp>
-#include <queue>
+
+#include "mls/radix_heap.h"
 
 namespace posemls {
 
@@ -176,26 +177,23 @@ EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& prog
 void shortestPaths(const EdgeGraph& graph, const std::vector<Seed>& seeds, std::vector<float>& distance) {
   const std::size_t n = graph.vertexCount();
   distance.assign(n, std::numeric_limits<float>::infinity());
-  using Entry = std::pair<float, std::uint32_t>;
-  std::vector<Entry> heapStorage;
-  heapStorage.reserve(n);
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap(std::greater<>{}, std::move(heapStorage));
+  mls_detail::RadixHeap heap;
   for (const Seed& s : seeds) {
-    if (s.distance < distance[s.vertex]) {
-      distance[s.vertex] = s.distance;
-      heap.emplace(s.distance, s.vertex);
+    const float start = s.distance > 0.0f ? s.distance : 0.0f;  // and -0 to +0: the heap compares bits
+    if (start < distance[s.vertex]) {
+      distance[s.vertex] = start;
+      heap.push(start, s.vertex);
     }
   }
   while (!heap.empty()) {
-    const auto [d, v] = heap.top();
-    heap.pop();
+    const auto [d, v] = heap.pop();
     if (d > distance[v]) continue;  // a stale entry
     for (std::uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) {
       const float nd = d + graph.lengths[e];
       const std::uint32_t u = graph.neighbours[e];
       if (nd < distance[u]) {
         distance[u] = nd;
-        heap.emplace(nd, u);
+        heap.push(nd, u);
       }
     }
   }

@@ -8,6 +8,7 @@
 
 #include "posemls/base/errors.h"
 #include "posemls/mls/edge_graph.h"
+#include "mls/spatial_order.h"
 
 namespace posemls {
 
@@ -57,8 +58,24 @@ std::vector<Seed> topologicalSeeds(const Mesh& rest, const Handle& h, const floa
 void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                           std::vector<float>& distances, const ProgressCallback& progress) {
   const std::size_t n = rest.positions.size();
+  // A point cloud's graph and paths run on its points renumbered along a space-filling
+  // curve (rank i is vertex order[i]): in the file's order neighbours are far apart in memory.
+  std::vector<std::uint32_t> order, rank;
+  Mesh renumbered;
+  if (rest.triangles.empty()) {
+    order = mls_detail::spatialOrder(rest.positions);
+    rank.resize(n);
+    renumbered.positions.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
+      rank[order[std::size_t(i)]] = std::uint32_t(i);
+      renumbered.positions[std::size_t(i)] = rest.positions[order[std::size_t(i)]];
+    }
+  }
+  const Mesh& graphMesh = order.empty() ? rest : renumbered;
   // The graph takes [0.1, 0.2) of the progress: for a large point cloud it is most of the work.
-  const EdgeGraph graph = buildEdgeGraph(rest, options.knnNeighbours, [&](double f) { return !progress || progress(0.1 + 0.1 * f); });
+  const EdgeGraph graph =
+      buildEdgeGraph(graphMesh, options.knnNeighbours, [&](double f) { return !progress || progress(0.1 + 0.1 * f); });
   const auto handleCount = static_cast<std::ptrdiff_t>(rig.handles.size());
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
@@ -71,11 +88,14 @@ void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions&
       if (cancelled) continue;
       const Handle& h = rig.handles[i];
       float* d = distances.data() + std::size_t(i) * n;  // holds the Euclidean distance on entry
-      shortestPaths(graph, topologicalSeeds(rest, h, d), path);
+      std::vector<Seed> seeds = topologicalSeeds(rest, h, d);
+      if (!order.empty())
+        for (Seed& s : seeds) s.vertex = rank[s.vertex];
+      shortestPaths(graph, seeds, path);
       const float inverseSize = 1.0f / handleSize(h);
       // Components the handle does not reach keep the Euclidean distance (METHOD.md's fallback).
-      for (std::size_t v = 0; v < n; ++v)
-        if (std::isfinite(path[v])) d[v] = path[v] * inverseSize;
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::isfinite(path[i])) d[order.empty() ? i : order[i]] = path[i] * inverseSize;
       const int finished = ++done;
       if (progress) {
         std::lock_guard lock(progressMutex);

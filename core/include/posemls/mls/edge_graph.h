@@ -33,8 +33,8 @@ struct Seed {
   float distance;
 };
 
-/// Dijkstra from `seeds` over `graph`: `distance` (#V) gets the shortest path length,
-/// +infinity where no seed reaches.
+/// Dijkstra from `seeds` (a negative start counts as 0) over `graph`, with a radix heap:
+/// `distance` (#V) gets the shortest path length, +infinity where no seed reaches.
 void shortestPaths(const EdgeGraph& graph, const std::vector<Seed>& seeds, std::vector<float>& distance);
 
 }  // namespace posemls
