@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (the "fuzz" preset: clang, ASan + UBSan) and runs each for
-# SECONDS (default 30), one after another, from the seed corpus in tests/fuzz/corpus/.
+# SECONDS (default 30), as many at once as there are cores (POSEMLS_JOBS), from the seed
+# corpus in tests/fuzz/corpus/.
 # Prints a table of executions and time per target; fails if any target crashed, leaked,
 # hung (-timeout) or went past the memory limit. Crash inputs are kept in
 # build/fuzz/artifacts/<target>/: fix the loader, then add the input to
@@ -46,10 +47,10 @@ mkdir -p "$work"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
-failed=()
-rows=()
-for target in "${targets[@]}"; do
-  [ -n "${max_len[$target]:-}" ] || { echo "run-fuzz: unknown target '$target' (known: ${all_targets[*]})" >&2; exit 2; }
+# One target: its run, its table row in $work/$target.row and its exit status in
+# $work/$target.status (files, since the targets run as background jobs).
+fuzz_one() {
+  local target=$1 seeds corpus artifacts log start status elapsed runs rate rss units result
   seeds=tests/fuzz/corpus/$target
   corpus=$work/corpus/$target        # grows across runs; the seeds stay as they are
   artifacts=$work/artifacts/$target
@@ -60,7 +61,6 @@ for target in "${targets[@]}"; do
   status=0
   build/fuzz/tests/fuzz/fuzz_"$target" -max_total_time="$seconds" -max_len="${max_len[$target]}" \
     -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 -print_final_stats=1 \
- \
     -dict="tests/fuzz/dict/${dictionary[$target]}.dict" -artifact_prefix="$artifacts/" "$corpus" "$seeds" >"$log" 2>&1 || status=$?
   elapsed=$(echo "$(date +%s.%N) - $start" | bc)
   stat() { sed -n "s/^stat::$1: *//p" "$log" | tail -1; }
@@ -71,12 +71,32 @@ for target in "${targets[@]}"; do
   result=ok
   if ((status != 0)); then
     result="FAILED (exit $status)"
-    failed+=("$target")
     echo "-- fuzz_$target failed; the end of its log:" >&2
     tail -40 "$log" >&2
     ls -1 "$artifacts" >&2 || true
   fi
-  rows+=("$(printf '| %-10s | %10s | %7.1f | %8s | %6s | %7s | %s |' "$target" "$runs" "$elapsed" "$rate" "$units" "$rss" "$result")")
+  printf '| %-10s | %10s | %7.1f | %8s | %6s | %7s | %s |\n' "$target" "$runs" "$elapsed" "$rate" "$units" "$rss" "$result" \
+    >"$work/$target.row"
+  echo "$status" >"$work/$target.status"
+}
+
+for target in "${targets[@]}"; do
+  [ -n "${max_len[$target]:-}" ] || { echo "run-fuzz: unknown target '$target' (known: ${all_targets[*]})" >&2; exit 2; }
+done
+# A libFuzzer run uses one core: as many targets at once as there are cores (each still
+# gets its full time).
+parallel=${POSEMLS_JOBS:-$(nproc)}
+failed=()
+for target in "${targets[@]}"; do
+  while (($(jobs -rp | wc -l) >= parallel)); do wait -n || true; done
+  rm -f "$work/$target.row" "$work/$target.status"
+  fuzz_one "$target" &
+done
+wait
+rows=()
+for target in "${targets[@]}"; do
+  rows+=("$(cat "$work/$target.row" 2>/dev/null || echo "| $target | (no result) |")")
+  [ "$(cat "$work/$target.status" 2>/dev/null || echo missing)" = 0 ] || failed+=("$target")
 done
 
 echo

@@ -2,7 +2,8 @@
 # The test suite under sanitizers:
 #   1. the "dev" preset (GCC, Debug, AddressSanitizer + UndefinedBehaviorSanitizer): the
 #      core and CLI tests (ctest labels core and cli; the GUI and benchmark are left out
-#      to fit CI's time, and the long soak and 3,000,000-vertex cases stay off);
+#      to fit CI's time, as are the template fits into whole real meshes and the rigidity
+#      report, and the long soak and 3,000,000-vertex cases stay off);
 #   2. the "tsan" preset (clang 14 with libomp and its Archer tool, ThreadSanitizer): the
 #      tests of the threaded evaluation (Deformer::deform, computeWeights, bakeClip, the
 #      morph-target compression, the export, the figure's thread pool).
@@ -35,9 +36,12 @@ for s in "${steps[@]}"; do
       cmake --build build/dev -j "$jobs" --target posemls_core_tests posemls_cli_tests posemls-cli
       step "run the core and CLI tests under ASan + UBSan"
       # halt_on_error: any report fails its test; detect_leaks: leaks too.
+      # Left to the release suite: fitting templates into whole real meshes and their hard
+      # variants, and the rigidity report's bends (minutes of the same loops unoptimised;
+      # their loaders, fits and exports are exercised here by the smaller tests).
       ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-        ctest --preset dev -L 'core|cli' -j "$jobs"
+        ctest --preset dev -L 'core|cli' -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.' -j "$jobs"
       ;;
     tsan)
       step "configure the tsan preset (clang, ThreadSanitizer, build/tsan)"

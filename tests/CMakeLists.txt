@@ -17,6 +17,14 @@ target_include_directories(posemls_test_paths INTERFACE ${PROJECT_SOURCE_DIR}/co
 # Unit tests of core: tests/core/<subsystem>/ mirrors core/src/<subsystem>/ (robustness/
 # holds the cross-cutting hostile-input, data-loss, soak and fuzz-regression tests).
 file(GLOB_RECURSE core_test_sources CONFIGURE_DEPENDS core/*.cpp)
+if(POSEMLS_SANITIZE_THREAD)
+  # ThreadSanitizer runs only the tests of the threaded code (the tsan preset's filter):
+  # the files that hold them, not minutes of compiling the rest for nothing.
+  set(core_test_sources core/export/test_gltf_export.cpp core/export/test_morph_targets.cpp
+    core/mesh/test_mesh_orientation.cpp core/mls/test_deformer.cpp core/mls/test_deformer_range.cpp
+    core/mls/test_weights.cpp core/mls/test_shortest_paths.cpp core/robustness/test_data_loss.cpp
+    core/robustness/test_soak.cpp)
+endif()
 add_executable(posemls_core_tests ${core_test_sources})
 target_link_libraries(posemls_core_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
   nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF posemls_warnings posemls_optimise posemls_sanitize)

@@ -27,7 +27,7 @@ add_test(NAME bench.open_fit_quick_smoke COMMAND posemls_bench_open_fit --quick)
 set_tests_properties(bench.open_fit_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
 # Topological weights on point clouds: the k-d tree neighbour graph (1M points; 10M with --huge).
 add_executable(posemls_bench_cloud cloud_bench.cpp timing.cpp)
-target_include_directories(posemls_bench_cloud PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(posemls_bench_cloud PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(posemls_bench_cloud PRIVATE posemls::core posemls_warnings posemls_optimise)
 add_test(NAME bench.cloud_quick_smoke COMMAND posemls_bench_cloud --quick)
 set_tests_properties(bench.cloud_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)

@@ -4,8 +4,10 @@
 //
 //   posemls_bench_cloud [--quick] [--huge]
 //
-// Prints: points, handles, seconds for the graph alone, seconds for the whole weights,
-// and the whole weights' seconds per point relative to the 100k row (1.0 = linear).
+// Prints: points, handles, seconds for the graph alone on the points as generated (random
+// order, as a scan's may be) and renumbered along the Morton curve as computeWeights does
+// (the renumbering included), seconds for the whole weights, and the whole weights'
+// seconds per point relative to the 100k row (1.0 = linear).
 
 #include <chrono>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "mls/spatial_order.h"
 #include "timing.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/mls/weights.h"
@@ -69,15 +72,22 @@ int main(int argc, char** argv) {
   const Rig rig = fiveHandles();
   WeightOptions options;
   options.distance = DistanceType::Topological;
-  std::printf("%10s %8s %10s %12s %14s\n", "points", "handles", "graph s", "weights s", "s/point ratio");
+  std::printf("%10s %8s %10s %12s %12s %14s\n", "points", "handles", "graph s", "curve graph s", "weights s",
+              "s/point ratio");
   double baseline = 0;
   for (const std::size_t n : sizes) {
     const Mesh cloud = shell(n);
     const double graph = secondsOf([&] { (void)buildEdgeGraph(cloud, options.knnNeighbours); });
+    const double curveGraph = secondsOf([&] {
+      Mesh renumbered;
+      for (const std::uint32_t v : mls_detail::spatialOrder(cloud.positions)) renumbered.positions.push_back(cloud.positions[v]);
+      (void)buildEdgeGraph(renumbered, options.knnNeighbours);
+    });
     const double weights = secondsOf([&] { (void)computeWeights(cloud, rig, options); });
     const double perPoint = weights / double(n);
     if (baseline == 0) baseline = perPoint;
-    std::printf("%10zu %8zu %10.2f %12.2f %14.2f\n", n, rig.handles.size(), graph, weights, perPoint / baseline);
+    std::printf("%10zu %8zu %10.2f %13.2f %12.2f %14.2f\n", n, rig.handles.size(), graph, curveGraph, weights,
+                perPoint / baseline);
     std::fflush(stdout);
   }
   return 0;

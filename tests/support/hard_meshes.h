@@ -2,15 +2,22 @@
 // The hard-mesh corpus: variants of meshes the tests did not make (the shared meshes, the
 // figure) as real users' files come: turned to Z-up or X-up, mirrored (so wound
 // inside-out), rescaled, moved far from the origin, subdivided, with holes cut, split
-// into pieces.
+// into pieces, remeshed into quads and read back from an OBJ file.
+
+#include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdio>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "posemls/mesh/mesh.h"
+#include "posemls/mesh/mesh_io.h"
+#include "test_paths.h"
 
 namespace posemls::test {
 
@@ -80,6 +87,44 @@ inline Mesh subdivided(const Mesh& mesh) {
   return out;
 }
 
+/// Every triangle split into three quads (corner, two edge midpoints, centroid), written
+/// as an OBJ of quad faces and read back through the loader, which triangulates them.
+inline Mesh quadMeshThroughObj(const Mesh& mesh, const std::string& name) {
+  std::vector<Eigen::Vector3f> points = mesh.positions;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+  const auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+    const auto key = std::minmax(a, b);
+    auto [it, added] = mid.try_emplace({key.first, key.second}, std::uint32_t(points.size()));
+    if (added) points.push_back(0.5f * (mesh.positions[a] + mesh.positions[b]));
+    return it->second;
+  };
+  std::string faces;
+  char line[96];
+  for (const Triangle& t : mesh.triangles) {
+    const std::uint32_t ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+    const auto g = std::uint32_t(points.size());
+    points.push_back((mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0f);
+    for (const auto& q : {std::array{t[0], ab, g, ca}, std::array{t[1], bc, g, ab}, std::array{t[2], ca, g, bc}}) {
+      std::snprintf(line, sizeof line, "f %u %u %u %u\n", q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
+      faces += line;
+    }
+  }
+  // A folder per process and mesh: tests running at once must not share the file.
+  const auto dir = scratchDir("hard_mesh_quads_" + std::to_string(getpid()) + "_" + name);
+  const auto path = dir / "quads.obj";
+  {
+    std::ofstream out(path);
+    for (const Eigen::Vector3f& p : points) {
+      std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
+      out << line;
+    }
+    out << faces;
+  }
+  Mesh loaded = loadMesh(path);
+  std::filesystem::remove_all(dir);
+  return loaded;
+}
+
 struct HardMesh {
   std::string name;
   Mesh mesh;
@@ -114,6 +159,7 @@ inline std::vector<HardMesh> hardMeshes(const std::string& name, const Mesh& bas
                                                       centre + Eigen::Vector3f(0, 0.2f * size.y(), 0.5f * size.z())}, r),
                     y, false, false});
   corpus.push_back({name + " split", splitByPlane(base, y, centre.y()), y, false, false});
+  corpus.push_back({name + " quads", quadMeshThroughObj(base, name), y, false, true});
   return corpus;
 }
 

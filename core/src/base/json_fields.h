@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "base/json_depth.h"
 #include "posemls/base/input_file.h"
 
 namespace posemls::json_fields {
@@ -22,25 +23,18 @@ using nlohmann::json;
 template <class E>
 json parseText(const std::string& text, const std::string& where) {
   // A depth limit keeps a hostile file (a million nested brackets) from exhausting memory or stack.
-  constexpr int kMaxDepth = 64;
-  bool tooDeep = false;
-  json::parser_callback_t limit = [&](int depth, json::parse_event_t event, json&) {
-    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) && depth > kMaxDepth)
-      tooDeep = true;
-    return !tooDeep;
-  };
+  constexpr std::size_t kMaxDepth = 64;
+  if (detail::jsonNestedDeeperThan(text, kMaxDepth))
+    throw E(where + ": JSON nested more than " + std::to_string(kMaxDepth) + " levels deep");
   json doc;
   try {
-    doc = json::parse(text, limit);
+    doc = json::parse(text);
   } catch (const json::exception& e) {
-    if (!tooDeep) {
-      std::string message = e.what();  // drop nlohmann's "[json.exception.parse_error.101] " tag
-      if (const auto tag = message.find("] "); message.rfind("[json.exception", 0) == 0 && tag != std::string::npos)
-        message.erase(0, tag + 2);
-      throw E(where + ": not valid JSON: " + message);
-    }
+    std::string message = e.what();  // drop nlohmann's "[json.exception.parse_error.101] " tag
+    if (const auto tag = message.find("] "); message.rfind("[json.exception", 0) == 0 && tag != std::string::npos)
+      message.erase(0, tag + 2);
+    throw E(where + ": not valid JSON: " + message);
   }
-  if (tooDeep) throw E(where + ": JSON nested more than " + std::to_string(kMaxDepth) + " levels deep");
   return doc;
 }
 

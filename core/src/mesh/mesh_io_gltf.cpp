@@ -19,6 +19,7 @@
 
 #include "posemls/base/errors.h"
 #include "posemls/base/input_file.h"
+#include "base/json_depth.h"
 
 namespace posemls::detail {
 namespace {
@@ -26,27 +27,6 @@ namespace {
 /// tinygltf turns "extras" and "extensions" into its own values recursively, so a file
 /// nested a million deep overflows the stack: deeper JSON than this is refused first.
 constexpr std::size_t kMaxJsonDepth = 512;
-
-/// The deepest nesting of arrays and objects in JSON text (strings skipped); stops
-/// counting once past `limit`.
-std::size_t jsonDepth(std::string_view text, std::size_t limit) {
-  std::size_t depth = 0;
-  bool inString = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (inString) {
-      if (c == '\\') ++i;
-      else if (c == '"') inString = false;
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > limit) return depth;
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    }
-  }
-  return 0;  // never deeper than the limit
-}
 
 /// The JSON chunk of a GLB, or nothing when the container is malformed (tinygltf says how).
 std::string_view glbJsonChunk(std::string_view bytes) {
@@ -286,7 +266,7 @@ bool readBufferThroughGate(std::vector<unsigned char>* out, std::string* error, 
 
 Mesh loadGltf(const std::filesystem::path& path, const std::string& bytes, bool binary) {
   // Read by loadMesh rather than by tinygltf, so that the JSON's depth is checked first.
-  if (jsonDepth(binary ? glbJsonChunk(bytes) : std::string_view(bytes), kMaxJsonDepth) > kMaxJsonDepth)
+  if (jsonNestedDeeperThan(binary ? glbJsonChunk(bytes) : std::string_view(bytes), kMaxJsonDepth))
     throw MeshIoError("mesh '" + path.string() + "': JSON nested more than " + std::to_string(kMaxJsonDepth) +
                       " levels deep");
 
