@@ -17,6 +17,13 @@
 namespace posemls {
 namespace {
 
+/// A thread's own accumulator, alone on its cache line (side by side, the threads' writes
+/// would fight over the line).
+template <class T>
+struct alignas(64) OwnLine {
+  T value;
+};
+
 /// Faces f and g meet along an edge of exactly two faces; `agree` when they run opposite
 /// ways along it (the consistent case).
 struct Adjacency {
@@ -299,17 +306,17 @@ OrientationReport analyzeOrientation(const Mesh& mesh) {
   // Unite across each two-face edge as it is found (no list of them); keep only the few
   // faces whose edge disagrees.
   mesh_detail::ConcurrentDisjointSets sets(mesh.triangles.size());
-  std::vector<std::vector<std::uint32_t>> disagreeing{std::size_t(omp_get_max_threads())};
+  std::vector<OwnLine<std::vector<std::uint32_t>>> disagreeing(static_cast<std::size_t>(omp_get_max_threads()));
   forEachAdjacency(buckets, [&](std::size_t thread, const Adjacency& a) {
     sets.unite(a.f, a.g);
-    if (!a.agree) disagreeing[thread].push_back(a.f);
+    if (!a.agree) disagreeing[thread].value.push_back(a.f);
   }, [&](std::uint32_t f) { sets.prefetch(f); });
   const Pieces pieces = labelPieces(sets, mesh.triangles.size());
   const std::vector<VolumeSums> sums = volumes(mesh, pieces, nullptr);
   report.pieces.resize(pieces.count());
   for (std::size_t i = 0; i < pieces.count(); ++i) report.pieces[i].faces = pieces.faces[i];
   for (const auto& faces : disagreeing)
-    for (const std::uint32_t f : faces) ++report.pieces[pieces.ofFace[f]].disagreeingEdges, ++report.disagreeingEdges;
+    for (const std::uint32_t f : faces.value) ++report.pieces[pieces.ofFace[f]].disagreeingEdges, ++report.disagreeingEdges;
   for (std::size_t i = 0; i < pieces.count(); ++i) {
     PieceOrientation& p = report.pieces[i];
     p.signedVolume = sums[i].volume();
@@ -332,22 +339,22 @@ void flipWinding(Mesh& mesh) {
 std::size_t orientOutward(Mesh& mesh) {
   const EdgeBuckets buckets = bucketEdges(mesh);
   mesh_detail::ConcurrentDisjointSets sets(mesh.triangles.size());
-  std::vector<std::vector<Adjacency>> adjacencies{std::size_t(omp_get_max_threads())};
+  std::vector<OwnLine<std::vector<Adjacency>>> adjacencies(static_cast<std::size_t>(omp_get_max_threads()));
   forEachAdjacency(buckets, [&](std::size_t thread, const Adjacency& a) {
     sets.unite(a.f, a.g);
-    adjacencies[thread].push_back(a);
+    adjacencies[thread].value.push_back(a);
   }, [](std::uint32_t) {});
   const Pieces pieces = labelPieces(sets, mesh.triangles.size());
   // Walk each piece breadth first from its first face, flipping a neighbour that disagrees
   // with the face it is reached from.
   std::vector<std::uint32_t> start(mesh.triangles.size() + 1, 0);
   for (const auto& list : adjacencies)
-    for (const Adjacency& a : list) ++start[a.f + 1], ++start[a.g + 1];
+    for (const Adjacency& a : list.value) ++start[a.f + 1], ++start[a.g + 1];
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) start[f + 1] += start[f];
   std::vector<std::pair<std::uint32_t, bool>> links(start.back());
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (const auto& list : adjacencies)
-    for (const Adjacency& a : list) links[fill[a.f]++] = {a.g, a.agree}, links[fill[a.g]++] = {a.f, a.agree};
+    for (const Adjacency& a : list.value) links[fill[a.f]++] = {a.g, a.agree}, links[fill[a.g]++] = {a.f, a.agree};
   std::vector<char> flipped(mesh.triangles.size(), 0), seen(mesh.triangles.size(), 0);
   std::queue<std::uint32_t> queue;
   for (std::uint32_t s = 0; s < mesh.triangles.size(); ++s) {

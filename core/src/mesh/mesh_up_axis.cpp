@@ -55,14 +55,15 @@ Eigen::AlignedBox3d centroidBox(const Mesh& mesh) {
   std::vector<Eigen::AlignedBox3d> perThread(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel if (faces > 100000)
   {
-    Eigen::AlignedBox3d& box = perThread[std::size_t(omp_get_thread_num())];
-#pragma omp for schedule(static)
+    Eigen::AlignedBox3d box;  // local: the per-thread slots share cache lines
+#pragma omp for schedule(static) nowait
     for (std::int64_t f = 0; f < faces; ++f) {
       const Triangle& t = mesh.triangles[std::size_t(f)];
       if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
       const Eigen::Vector3d c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]).cast<double>() / 3.0;
       if (c.allFinite()) box.extend(c);
     }
+    perThread[std::size_t(omp_get_thread_num())] = box;
   }
   Eigen::AlignedBox3d box;
   for (const auto& b : perThread) box.extend(b);
@@ -83,8 +84,8 @@ SliceAreas sliceAreas(const Mesh& mesh, const Eigen::AlignedBox3d& box) {
   std::vector<SliceAreas> perThread(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel if (faces > 100000)
   {
-    SliceAreas& sums = perThread[std::size_t(omp_get_thread_num())];
-#pragma omp for schedule(static)
+    SliceAreas sums;  // local: the per-thread slots share cache lines
+#pragma omp for schedule(static) nowait
     for (std::int64_t f = 0; f < faces; ++f) {
       const Triangle& t = mesh.triangles[std::size_t(f)];
       if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
@@ -102,6 +103,7 @@ SliceAreas sliceAreas(const Mesh& mesh, const Eigen::AlignedBox3d& box) {
           sums.inSlice[2 * axis + 1] += area, sums.facing[2 * axis + 1] += facing;
       }
     }
+    perThread[std::size_t(omp_get_thread_num())] = sums;
   }
   SliceAreas sums;
   for (const SliceAreas& s : perThread) {
