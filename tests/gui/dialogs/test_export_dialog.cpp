@@ -5,12 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <QComboBox>
-#include <QElapsedTimer>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTest>
-#include <QTimer>
 
 #include "common/eigen_qt.h"
 #include "dialogs/export_dialog.h"
@@ -28,19 +26,36 @@ namespace {
 
 const test::FigureScene& scene() { return test::smallFigureScene(); }
 
-/// Waits for the dialog's export to end, measuring the longest pause of the event loop.
-qint64 waitForExport(ExportDialog& dialog, int timeoutMs = 60000) {
-  QElapsedTimer sinceTick;
-  sinceTick.start();
-  qint64 longest = 0;
-  QTimer ticker;
-  QObject::connect(&ticker, &QTimer::timeout, [&] {
-    longest = std::max(longest, sinceTick.restart());
-  });
-  ticker.start(5);
+/// Counts the events the window services while the dialog exports: a chain of queued
+/// calls, each posting the next while the export runs. Work on the GUI thread would let
+/// none through until it ended; work on a worker lets them through all along. No clock:
+/// a loaded machine slows both sides alike (a wall-clock bound here once failed under
+/// ctest -j2 with other work running).
+class EventLoopProbe {
+ public:
+  /// Start once the export has started.
+  explicit EventLoopProbe(ExportDialog& dialog) : dialog_(dialog) { post(); }
+  int serviced() const { return serviced_; }
+
+ private:
+  void post() {
+    QMetaObject::invokeMethod(
+        &dialog_,
+        [this] {
+          if (!dialog_.exporting()) return;
+          ++serviced_;
+          post();
+        },
+        Qt::QueuedConnection);
+  }
+  ExportDialog& dialog_;
+  int serviced_ = 0;
+};
+
+/// Waits for the dialog's export to end.
+void waitForExport(ExportDialog& dialog, int timeoutMs = 60000) {
   const bool ended = QTest::qWaitFor([&] { return !dialog.exporting(); }, timeoutMs);
   EXPECT_TRUE(ended) << "the export did not end";
-  return longest;
 }
 
 TEST(ExportDialog, ExportsAValidFileThatPlaysBackTheClip) {
@@ -56,13 +71,14 @@ TEST(ExportDialog, ExportsAValidFileThatPlaysBackTheClip) {
   QSignalSpy exported(&dialog, &ExportDialog::exported);
   dialog.show();
   QTest::mouseClick(dialog.exportButton(), Qt::LeftButton);
-  EXPECT_TRUE(dialog.exporting() || exported.count() == 1);
-  const qint64 longestPause = waitForExport(dialog);
+  ASSERT_TRUE(dialog.exporting()) << "the export ran inside the click: the window froze for all of it";
+  EventLoopProbe probe(dialog);
+  waitForExport(dialog);
   ASSERT_EQ(exported.count(), 1) << dialog.lastError().toStdString();
   ASSERT_TRUE(dialog.lastReport());
   EXPECT_EQ(dialog.lastReport()->frames, 31u);
   EXPECT_EQ(dialog.progressBar()->value(), dialog.progressBar()->maximum());
-  EXPECT_LT(longestPause, 100) << "the window froze while baking";
+  EXPECT_GE(probe.serviced(), 3) << "the window serviced no events while baking";
   EXPECT_VALID_GLTF(file);
   const auto playback = test::loadMorphPlayback(test::loadGltfModel(file));
   std::vector<Eigen::Vector3f> expected(s.mesh.vertexCount());
@@ -81,12 +97,13 @@ TEST(ExportDialog, CancelStopsALongBakeAndWritesNothing) {
   QSignalSpy progressed(dialog.progressBar(), &QProgressBar::valueChanged);
   dialog.startExport();
   ASSERT_TRUE(dialog.exporting());
+  EventLoopProbe probe(dialog);
   EXPECT_FALSE(dialog.exportButton()->isEnabled());
   EXPECT_TRUE(dialog.cancelButton()->isEnabled());
   ASSERT_TRUE(QTest::qWaitFor([&] { return dialog.progressBar()->value() > 0; }, 30000)) << "no progress shown";
   QTest::mouseClick(dialog.cancelButton(), Qt::LeftButton);
-  const qint64 longestPause = waitForExport(dialog);
-  EXPECT_LT(longestPause, 100);
+  waitForExport(dialog);
+  EXPECT_GE(probe.serviced(), 3) << "the window serviced no events while baking";
   ASSERT_EQ(failed.count(), 1);
   EXPECT_TRUE(dialog.lastError().contains("cancelled"));
   EXPECT_FALSE(dialog.lastReport());
