@@ -43,7 +43,7 @@ void deformBlocks(const std::vector<detail::HandleFrame>& frames, const std::vec
       std::copy_n(zs + begin, count, b.z);
       constexpr bool affine = Mode == TransformMode::Affine;
       constexpr bool similarity = Mode == TransformMode::Similarity || affine;
-      accumulate<affine, similarity>(b, frames.data(), handleCount, begin, count);
+      accumulate<affine, similarity, Mode != TransformMode::RigidFast>(b, frames.data(), handleCount, begin, count);
       if constexpr (Mode == TransformMode::RigidFast) {
         rotationVectorMean(b, frames.data(), handleCount, begin, count);
       } else {

@@ -35,8 +35,9 @@ struct Block {
 // means before the update. Every product is of differences at the scale of the handles'
 // spread, so float32 keeps C accurate even where one handle holds nearly all the weight
 // (the textbook sum w q p^T - q* p*^T loses it there). A point handle has no lambda and
-// no frame term.
-template <bool Ellipsoid, bool Affine, bool Similarity>
+// no frame term. Without `Covariance` (rigid-fast, which needs only the means) C and the
+// frame terms are skipped.
+template <bool Ellipsoid, bool Affine, bool Similarity, bool Covariance = true>
 inline void accumulateHandle(Block& b, const detail::HandleFrame& f, std::size_t begin, int count) {
   const float* __restrict w = f.weights + begin;
   const float* __restrict lam = Ellipsoid ? f.lambdas + begin : nullptr;
@@ -55,6 +56,7 @@ inline void accumulateHandle(Block& b, const detail::HandleFrame& f, std::size_t
     const float dqz = f.posedHead[2] - b.z[k] + l * f.posedAxis[2] - b.Q[2][k];
     b.P[0][k] += share * dpx; b.P[1][k] += share * dpy; b.P[2][k] += share * dpz;
     b.Q[0][k] += share * dqx; b.Q[1][k] += share * dqy; b.Q[2][k] += share * dqz;
+    if constexpr (!Covariance) continue;
     const float gx = gain * dqx, gy = gain * dqy, gz = gain * dqz;
     b.C[0][k] += gx * dpx; b.C[1][k] += gx * dpy; b.C[2][k] += gx * dpz;
     b.C[3][k] += gy * dpx; b.C[4][k] += gy * dpy; b.C[5][k] += gy * dpz;
@@ -72,22 +74,24 @@ inline void accumulateHandle(Block& b, const detail::HandleFrame& f, std::size_t
   }
 }
 
-/// Weighted means p* - v, q* - v and the centred sums of the block (weights sum to one).
-template <bool Affine, bool Similarity>
+/// Weighted means p* - v, q* - v and (with `Covariance`) the centred sums of the block
+/// (weights sum to one).
+template <bool Affine, bool Similarity, bool Covariance = true>
 inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCount, std::size_t begin, int count) {
   for (int e = 0; e < 3; ++e)
     for (int k = 0; k < count; ++k) b.P[e][k] = b.Q[e][k] = 0.0f;
-  for (int e = 0; e < 9; ++e)
-    for (int k = 0; k < count; ++k) b.C[e][k] = 0.0f;
+  if constexpr (Covariance)
+    for (int e = 0; e < 9; ++e)
+      for (int k = 0; k < count; ++k) b.C[e][k] = 0.0f;
   for (int k = 0; k < count; ++k) b.pp[k] = b.L[k] = b.W[k] = 0.0f;
   if constexpr (Affine)
     for (int e = 0; e < 6; ++e)
       for (int k = 0; k < count; ++k) b.PP[e][k] = 0.0f;
   for (int h = 0; h < handleCount; ++h) {
     if (frames[h].lambdas)
-      accumulateHandle<true, Affine, Similarity>(b, frames[h], begin, count);
+      accumulateHandle<true, Affine, Similarity, Covariance>(b, frames[h], begin, count);
     else
-      accumulateHandle<false, Affine, Similarity>(b, frames[h], begin, count);
+      accumulateHandle<false, Affine, Similarity, Covariance>(b, frames[h], begin, count);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <mutex>
 
+#include "base/huge_pages.h"
 #include "posemls/base/errors.h"
 #include "posemls/mls/edge_graph.h"
 #include "mls/spatial_order.h"
@@ -197,7 +198,8 @@ std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const Weigh
                                    const ProgressCallback& progress) {
   checkInputs(rest, rig, options);
   const std::size_t n = rest.positions.size();
-  std::vector<float> distances(n * rig.handles.size());
+  std::vector<float> distances;
+  detail::resizeOnHugePages(distances, n * rig.handles.size());
   forChunks(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = 0; i < rig.handles.size(); ++i) euclideanDistances(rest, rig.handles[i], begin, end, distances.data() + i * n);
   });
@@ -216,11 +218,11 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
   int slots = 0;
   for (std::size_t i = 0; i < rig.handles.size(); ++i)
     if (rig.handles[i].type == HandleType::Ellipsoid && rig.handles[i].halfLength() > 0.0f) result.lambdaSlot[i] = slots++;
-  result.lambdas.resize(std::size_t(slots) * n);
+  detail::resizeOnHugePages(result.lambdas, std::size_t(slots) * n);
 
   const bool topological = options.distance == DistanceType::Topological;
   if (topological) result.weights = handleDistances(rest, rig, options, progress);
-  else result.weights.resize(n * rig.handles.size());
+  else detail::resizeOnHugePages(result.weights, n * rig.handles.size());
   const Exponents exponents = exponentsOf(rig, options.alpha);
   // One pass over the vertices: distances (Euclidean), lambdas, then the weights.
   forChunks(n, [&](std::size_t begin, std::size_t end) {
