@@ -6,7 +6,7 @@
 #   scripts/run-fuzz.sh 30           every loader's libFuzzer target for 30 s
 # Each step says what it does and how long it took; the first failure stops the run.
 #
-#   bash scripts/run-tests.sh            everything (about 35 minutes on 2 cores)
+#   bash scripts/run-tests.sh            everything (about 49 minutes on 2 cores)
 #   bash scripts/run-tests.sh --quick    the release suite only (about 6 minutes)
 #   POSEMLS_FUZZ_SECONDS=N               seconds per fuzz target (default 30)
 set -euo pipefail
