@@ -30,6 +30,8 @@ add_library(posemls_core STATIC
   src/mesh/ply_check.cpp
   src/mesh/ply_header.cpp
   src/mesh/stl_check.cpp
+  src/mesh/vertex_normals.cpp
+  src/mesh/decimate.cpp
   src/mls/deformation_metrics.cpp
   src/mls/deformer.cpp
   src/mls/edge_graph.cpp
@@ -54,6 +56,6 @@ add_library(posemls::core ALIAS posemls_core)
 target_include_directories(posemls_core PUBLIC include PRIVATE src)
 target_link_libraries(posemls_core
   PUBLIC Eigen3::Eigen Threads::Threads OpenMP::OpenMP_CXX
-  PRIVATE OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json nanoflann::nanoflann posemls_warnings posemls_optimise posemls_sanitize)
+  PRIVATE OpenMeshCore OpenMeshTools TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json nanoflann::nanoflann posemls_warnings posemls_optimise posemls_sanitize)
 target_compile_definitions(posemls_core PUBLIC _USE_MATH_DEFINES)
 set_target_properties(posemls_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -6,6 +6,7 @@ add_library(posemls_ui STATIC
   actions/recent_files.cpp
   actions/rig_actions.cpp
   common/background_task.cpp
+  common/progress_wait.cpp
   dialogs/export_dialog.cpp
   dialogs/mesh_relink.cpp
   dialogs/mesh_report_dialog.cpp
@@ -16,7 +17,10 @@ add_library(posemls_ui STATIC
   docks/properties_dock.cpp
   document/disk_watch.cpp
   document/document.cpp
+  document/document_display.cpp
   document/document_edit.cpp
+  document/display_proxy.cpp
+  document/scene_loading.cpp
   document/weights_job.cpp
   timeline/animation_controller.cpp
   timeline/clip_editor.cpp
@@ -46,6 +50,7 @@ add_library(posemls_ui STATIC
   viewport/viewport.cpp
   window/disk_change_prompt.cpp
   window/main_window.cpp
+  window/proxy_menu.cpp
   window/weights_status.cpp
 )
 add_library(posemls::ui ALIAS posemls_ui)

@@ -31,3 +31,15 @@ target_include_directories(posemls_bench_cloud PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(posemls_bench_cloud PRIVATE posemls::core posemls_warnings posemls_optimise)
 add_test(NAME bench.cloud_quick_smoke COMMAND posemls_bench_cloud --quick)
 set_tests_properties(bench.cloud_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
+# The GUI's pose-update pipeline (document, viewport, display proxy) at up to 3M vertices.
+if(TARGET posemls_ui)
+  add_executable(posemls_bench_pipeline pipeline_bench.cpp pipeline_scene.cpp)
+  target_link_libraries(posemls_bench_pipeline PRIVATE posemls::ui posemls_test_paths posemls_warnings posemls_optimise)
+  find_program(POSEMLS_XVFB_RUN xvfb-run)
+  if(POSEMLS_XVFB_RUN)
+    add_test(NAME bench.pipeline_quick_smoke
+      COMMAND ${POSEMLS_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:posemls_bench_pipeline> --quick)
+    set_tests_properties(bench.pipeline_quick_smoke PROPERTIES LABELS bench TIMEOUT 600
+      ENVIRONMENT "QT_QPA_PLATFORM=offscreen" RESOURCE_LOCK xvfb)
+  endif()
+endif()

@@ -10,7 +10,7 @@ target_link_libraries(posemls_gui_tests PRIVATE posemls::ui Qt6::Test GTest::gte
   posemls_warnings posemls_optimise posemls_sanitize)
 target_include_directories(posemls_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(posemls_gui_tests PRIVATE POSEMLS_GUI_APP="$<TARGET_FILE:posemls>")
-add_dependencies(posemls_gui_tests posemls)
+add_dependencies(posemls_gui_tests posemls posemls-cli)
 
 # Qt's offscreen platform gets OpenGL through GLX, so it needs an X display too: the tests
 # run under xvfb-run when it is installed, one at a time (RESOURCE_LOCK) as xvfb-run -a
@@ -28,7 +28,7 @@ set(gui_test_sanitizer_options "ASAN_OPTIONS=detect_leaks=0")
 
 # One ctest entry per suite on the offscreen platform (where the viewport draws through
 # its offscreen fallback) ...
-foreach(suite Camera Document MainWindow RealMeshes DiskChanges ViewportTest Screenshot Gizmo DocumentEdit Posing RigBuilding ProjectFiles Timeline DockedTimeline Playback ExportDialog Recovery Shortcuts AnimationController Animate AnimateRecovery AnimateMissingMesh)
+foreach(suite Camera Document MainWindow RealMeshes DiskChanges ViewportTest Screenshot Gizmo DocumentEdit Posing RigBuilding ProjectFiles Timeline DockedTimeline Playback ExportDialog Recovery Shortcuts AnimationController Animate AnimateRecovery AnimateMissingMesh DisplayProxyTest)
   add_test(NAME gui.${suite}
     COMMAND ${gui_test_launcher} $<TARGET_FILE:posemls_gui_tests> --gtest_filter=${suite}.*)
   set_tests_properties(gui.${suite} PROPERTIES

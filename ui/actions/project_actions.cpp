@@ -7,7 +7,9 @@
 #include <QSettings>
 #include <QUndoStack>
 
+#include "common/progress_wait.h"
 #include "document/document.h"
+#include "document/scene_loading.h"
 #include "viewport/viewport.h"
 
 namespace posemls::ui {
@@ -80,7 +82,12 @@ bool ProjectActions::saveTo(const QString& path) {
 }
 
 bool ProjectActions::importMesh(const QString& path) {
-  return runGuarded(report_, tr("Cannot import the mesh"), [&] { document_.importMesh(path); });
+  return runGuarded(report_, tr("Cannot import the mesh"), [&] {
+    LoadedScene scene;
+    runWithProgress(dialogParent_, tr("Importing %1...").arg(QFileInfo(path).fileName()),
+                    [&](const ProgressCallback& progress) { scene = readMeshScene(path, progress); });
+    document_.importScene(std::move(scene));
+  });
 }
 
 void ProjectActions::chooseMeshToImport() {

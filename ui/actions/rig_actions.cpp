@@ -11,6 +11,7 @@
 #include <algorithm>
 
 #include "common/eigen_qt.h"
+#include "common/progress_wait.h"
 #include "dialogs/fit_report_dialog.h"
 #include "document/document.h"
 #include "posemls/rig/rig_io.h"
@@ -102,17 +103,14 @@ void RigActions::chooseTemplate() {
 bool RigActions::loadTemplate(const QString& path) {
   return runGuarded(report_, tr("Cannot load the rig template"), [&] {
     const Rig templateRig = loadRig(toPath(path));
-    QApplication::setOverrideCursor(Qt::WaitCursor);
+    // On a worker (the window stays responsive); the rest mesh cannot change meanwhile,
+    // as the progress dialog is window-modal.
     FitResult fit;
-    try {
-      FitOptions options;
-      options.up = UpAxis::PosY;  // the document's working frame is +Y up (View > Up Axis turns the file)
-      fit = fitRig(templateRig, document_.restMesh(), options);
-    } catch (...) {
-      QApplication::restoreOverrideCursor();
-      throw;
-    }
-    QApplication::restoreOverrideCursor();
+    FitOptions options;
+    options.up = UpAxis::PosY;  // the document's working frame is +Y up (View > Up Axis turns the file)
+    const Mesh& rest = document_.restMesh();
+    runWithProgress(dialogParent_, tr("Fitting %1...").arg(QFileInfo(path).completeBaseName()),
+                    [&](const ProgressCallback&) { fit = fitRig(templateRig, rest, options); });
     document_.setSelection({});
     document_.setRig(fit.rig, tr("Fit Template '%1'").arg(QFileInfo(path).completeBaseName()));
     // The per-chain report: a line in the status bar; failed chains open the report panel

@@ -9,6 +9,8 @@
 #include <utility>
 
 #include "common/eigen_qt.h"
+#include "document/display_proxy.h"
+#include "document/scene_loading.h"
 #include "document/weights_job.h"
 #include "posemls/base/errors.h"
 #include "posemls/figure/figure.h"
@@ -27,18 +29,19 @@ QString meshExtensionList(const QString& prefix, const QString& separator) {
   return list.join(separator);
 }
 
-/// A new project with an empty rig and one empty clip.
-std::unique_ptr<Project> emptyProject() { return std::make_unique<Project>(newProject(Rig{})); }
-
 }  // namespace
 
 Document::Document(QObject* parent)
     : QObject(parent),
+      proxy_(new DisplayProxy(this)),
       project_(emptyProject()),
       weightsJob_(new WeightsJob([this](std::shared_ptr<Deformer> deformer) { acceptDeformer(std::move(deformer)); },
                                  [this](const QString& message, bool cancelled) { weightsFailed(message, cancelled); },
                                  this)) {
   connect(weightsJob_, &WeightsJob::progress, this, &Document::weightsProgress);
+  connect(proxy_, &DisplayProxy::changed, this, [this] {
+    if (interacting()) updateDisplay();  // a proxy ready mid-drag takes over at once
+  });
 }
 
 Document::~Document() = default;
@@ -69,33 +72,19 @@ void Document::open(const QString& path) {
               meshExtensionList("", " ").toStdString() + ")");
 }
 
-void Document::openMesh(const QString& path) {
-  Mesh mesh = loadMesh(toPath(path));  // throws MeshIoError naming the file
-  // Shown +Y up from the start; a flip is the window's question (meshFileOpened).
-  auto project = emptyProject();
-  project->mesh.upAxis = detectUpAxis(mesh).axis;
-  toWorkingFrame(mesh, project->mesh);
-  install(std::move(mesh), std::move(project), nullptr, QString(), QFileInfo(path).absoluteFilePath(),
-          QFileInfo(path).fileName());
-  emit meshFileOpened();
-}
+void Document::openMesh(const QString& path) { installScene(readMeshScene(path)); }
 
 void Document::openProject(const QString& path) { openLoadedProject(loadProject(toPath(path)), path); }
 
 void Document::openLoadedProject(Project loaded, const QString& path, bool acceptChangedMesh, bool modified) {
-  // Everything is read and checked before the document changes: a bad file leaves it as it was.
-  auto project = std::make_unique<Project>(std::move(loaded));
-  Mesh mesh = loadProjectMesh(*project, toPath(path), acceptChangedMesh);
-  std::shared_ptr<Deformer> deformer;
-  if (!project->rig.handles.empty()) deformer = std::make_shared<Deformer>(mesh, project->rig, project->deformation);
-  QString meshPath;
-  if (!project->mesh.builtinFigure) {
-    const QString stored = toQString(std::filesystem::path(project->mesh.path));
-    meshPath = QFileInfo(stored).isAbsolute() ? stored : QFileInfo(path).absoluteDir().absoluteFilePath(stored);
-  }
-  install(std::move(mesh), std::move(project), std::move(deformer), QFileInfo(path).absoluteFilePath(),
-          QDir::cleanPath(meshPath), QFileInfo(path).fileName());
-  if (modified) undoStack_.resetClean();
+  installScene(readProjectScene(std::move(loaded), path, acceptChangedMesh, modified));
+}
+
+void Document::installScene(LoadedScene scene) {
+  install(std::move(scene.mesh), std::move(scene.project), std::move(scene.deformer), scene.filePath, scene.meshPath,
+          scene.displayName, std::move(scene.report));
+  if (scene.modified) undoStack_.resetClean();
+  if (scene.meshFile) emit meshFileOpened();
 }
 
 void Document::openFigure() {
@@ -112,11 +101,12 @@ void Document::setMesh(Mesh mesh, const QString& meshPath, const QString& displa
 }
 
 void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_ptr<Deformer> deformer,
-                       const QString& filePath, const QString& meshPath, const QString& displayName) {
+                       const QString& filePath, const QString& meshPath, const QString& displayName,
+                       std::optional<MeshReport> report) {
   weightsJob_->cancel();
   rest_ = std::move(mesh);
   grid_.reset();
-  report_.reset();
+  report_ = std::move(report);
   project_ = std::move(project);
   deformer_ = std::move(deformer);
   deformerCurrent_ = deformer_ != nullptr;
@@ -131,7 +121,7 @@ void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_
   undoStack_.setClean();
   const bool pathChanged = filePath != filePath_;
   filePath_ = filePath;
-  positions_ = rest_.positions;
+  meshReplaced();
   updateDisplay();
   emit meshChanged();
   emit rigChanged();
@@ -144,15 +134,15 @@ void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_
   if (pathChanged) emit filePathChanged(filePath_);
 }
 
-void Document::importMesh(const QString& path) {
-  Mesh mesh = loadMesh(toPath(path));
-  project_->mesh = MeshSource{};
-  project_->mesh.upAxis = detectUpAxis(mesh).axis;  // the rig is in the +Y-up working frame already
-  toWorkingFrame(mesh, project_->mesh);
-  rest_ = std::move(mesh);
-  meshPath_ = QFileInfo(path).absoluteFilePath();
-  if (filePath_.isEmpty()) displayName_ = QFileInfo(path).fileName();
+void Document::importMesh(const QString& path) { importScene(readMeshScene(path)); }
+
+void Document::importScene(LoadedScene scene) {
+  project_->mesh = scene.project->mesh;  // its up axis: the rig is in the +Y-up working frame already
+  rest_ = std::move(scene.mesh);
+  meshPath_ = scene.meshPath;
+  if (filePath_.isEmpty()) displayName_ = scene.displayName;
   restMeshReplaced();
+  report_ = std::move(scene.report);
   emit meshChanged();
   requestWeights();
   emit meshFileOpened();
@@ -167,7 +157,7 @@ void Document::restMeshReplaced() {
   requestedKey_.clear();
   undoStack_.clear();
   undoStack_.resetClean();  // modified until saved
-  positions_ = rest_.positions;
+  meshReplaced();
   updateDisplay();
 }
 
@@ -228,7 +218,8 @@ void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positio
                 std::to_string(rest_.positions.size()) + " (the rest mesh's vertex count)");
   }
   positions_ = positions;
-  computeVertexNormals(positions_, rest_.triangles, normals_);
+  fullStale_ = showingProxy_ = false;
+  normalIndex_.compute(positions_, rest_.triangles, normals_);
   emit positionsChanged();
 }
 

@@ -26,12 +26,15 @@
 #include "posemls/mesh/mesh.h"
 #include "posemls/mesh/mesh_queries.h"
 #include "posemls/mesh/mesh_report.h"
+#include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/project/project.h"
 
 namespace posemls::ui {
 
 class WeightsJob;
+class DisplayProxy;
+struct LoadedScene;
 
 /// What a pose command restores: the pose and the active clip (auto keying edits it).
 struct PoseState {
@@ -80,6 +83,9 @@ class Document : public QObject {
   /// Replaces the scene with the bundled example figure (posemls::makeFigure(), made on
   /// the first call and kept for the next) in a new project with an empty rig.
   void openFigure();
+  /// Shows a scene read by readMeshScene or readProjectScene (scene_loading.h), perhaps
+  /// on a worker thread: what open() does after reading.
+  void installScene(LoadedScene scene);
   /// Replaces the scene with `mesh` read from `meshPath` (empty for a mesh made in code),
   /// shown as `displayName`, in a new project with an empty rig and one empty clip;
   /// clears the undo history. Emits meshChanged().
@@ -88,6 +94,8 @@ class Document : public QObject {
   /// (weights are recomputed). Not undoable: clears the history and marks the document
   /// modified. Throws MeshIoError naming the file.
   void importMesh(const QString& path);
+  /// importMesh() after reading: the mesh of a scene read by readMeshScene.
+  void importScene(LoadedScene scene);
   /// The mesh file's frame the document shows it in (its up axis turned to +Y, its faces
   /// flipped or not): the project stores it (mesh_frame.h).
   MeshFrame meshFrame() const;
@@ -106,9 +114,11 @@ class Document : public QObject {
 
   /// The rest (undeformed) mesh.
   const Mesh& restMesh() const { return rest_; }
-  /// The displayed (posed) positions and their unit normals, #V by 3 each.
-  const std::vector<Eigen::Vector3f>& positions() const { return positions_; }
-  const std::vector<Eigen::Vector3f>& normals() const { return normals_; }
+  /// The posed positions of every rest vertex and their unit normals, #V by 3 each:
+  /// always the full mesh (while the view draws the display proxy they are deformed on
+  /// first use), so nothing saved or exported ever sees the proxy.
+  const std::vector<Eigen::Vector3f>& positions() const;
+  const std::vector<Eigen::Vector3f>& normals() const;
   /// Replaces the displayed positions (same count as the rest mesh), recomputes the
   /// normals and emits positionsChanged(). Throws posemls::Error if the count differs.
   void setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions);
@@ -204,6 +214,30 @@ class Document : public QObject {
   /// current weights.
   std::vector<float> influence(int handle) const;
 
+  // ---- Interaction and the display proxy (document_display.cpp) ------------------------
+
+  /// A drag, a modal transform or playback starts (calls nest); until the matching
+  /// endInteraction() the view may draw the display proxy instead of the full mesh.
+  void beginInteraction();
+  /// The interaction ended: the full mesh is deformed and shown again.
+  void endInteraction();
+  bool interacting() const { return interactions_ > 0; }
+  /// True while the view should draw displayProxy() rather than the full mesh: interacting,
+  /// the proxy built and the weights current.
+  bool showingProxy() const { return showingProxy_; }
+  const DisplayProxy& displayProxy() const { return *proxy_; }
+  /// The proxy size (DisplayProxy::setTargetSetting: -1 automatic, 0 off); rebuilds it.
+  void setProxySetting(int vertices);
+  int proxySetting() const;
+
+  /// What the last display update cost (for the status bar and the pipeline benchmark).
+  struct UpdateTimings {
+    double deformMs = 0.0;   ///< the MLS deformation (0 at rest)
+    double normalsMs = 0.0;  ///< the vertex normals
+    std::size_t vertices = 0;  ///< how many vertices were updated (the proxy's, or all)
+  };
+  const UpdateTimings& lastUpdateTimings() const { return timings_; }
+
   // ---- For the undo commands (ui/commands/) ---------------------------------------------
   void restorePoseState(const PoseState& state);
   void restoreRigState(const RigState& state);
@@ -241,13 +275,17 @@ class Document : public QObject {
   void openMesh(const QString& path);
   void openProject(const QString& path);
   /// Installs a new scene; `deformer` may be null (an empty rig).
+  /// `report` is the rest mesh's, when made already (else made on first use).
   void install(Mesh mesh, std::unique_ptr<Project> project, std::shared_ptr<Deformer> deformer, const QString& filePath,
-               const QString& meshPath, const QString& displayName);
+               const QString& meshPath, const QString& displayName, std::optional<MeshReport> report = {});
   void writeProject(const QString& path);
   void updateDisplay();  ///< globals and displayed positions from the pose
   /// The rest mesh was replaced or turned under the same project: drops what was derived
   /// from it (grid, report, deformer, undo history) and marks the document modified.
   void restMeshReplaced();
+  bool updateProxy();    ///< deforms the proxy instead when it should be shown; false if not
+  void meshReplaced();   ///< the rest mesh changed: normals index and proxy anew
+  void ensureFullPositions() const;  ///< deforms the full mesh if the proxy was shown instead
   void matchPoseToRig(const Rig& oldRig);
   void requestWeights();  ///< rebuild the deformer if the rig or weight options changed
   void acceptDeformer(std::shared_ptr<Deformer> deformer);
@@ -257,8 +295,14 @@ class Document : public QObject {
   void remapSelection(const Rig& oldRig);  ///< keeps the selected handles that are still there, by name
 
   Mesh rest_;
-  std::vector<Eigen::Vector3f> positions_;
-  std::vector<Eigen::Vector3f> normals_;
+  mutable std::vector<Eigen::Vector3f> positions_;  // mutable: deformed on first use after the proxy was shown
+  mutable std::vector<Eigen::Vector3f> normals_;
+  mutable bool fullStale_ = false;  ///< positions_ lag the pose (the proxy was shown)
+  VertexNormals normalIndex_;       ///< rest_'s vertex-to-triangle index, for parallel normals
+  DisplayProxy* proxy_;
+  int interactions_ = 0;
+  bool showingProxy_ = false;
+  UpdateTimings timings_;
   std::vector<Eigen::Affine3f> globals_;
   QString filePath_;
   QString meshPath_;

@@ -228,6 +228,9 @@ void Document::setEditingRig(bool on) {
 
 void Document::updateDisplay() {
   const Rig& r = rig();
+  if (updateProxy()) return;
+  fullStale_ = false;
+  timings_ = {0.0, 0.0, rest_.vertexCount()};
   try {
     if (editingRig_ || r.handles.empty() || pose_.locals.size() != r.handles.size()) {
       globals_.assign(r.handles.size(), Eigen::Affine3f::Identity());
@@ -239,7 +242,8 @@ void Document::updateDisplay() {
         timer.start();
         positions_.resize(rest_.positions.size());
         d->deform(poseRig(r, pose_), positions_);
-        emit deformed(double(timer.nsecsElapsed()) * 1e-6);
+        timings_.deformMs = double(timer.nsecsElapsed()) * 1e-6;
+        emit deformed(timings_.deformMs);
       }
     }
   } catch (const std::exception& e) {
@@ -248,7 +252,10 @@ void Document::updateDisplay() {
     positions_ = rest_.positions;
     emit errorOccurred(QString::fromStdString(e.what()));
   }
-  computeVertexNormals(positions_, rest_.triangles, normals_);
+  QElapsedTimer normalsTimer;
+  normalsTimer.start();
+  normalIndex_.compute(positions_, rest_.triangles, normals_);
+  timings_.normalsMs = double(normalsTimer.nsecsElapsed()) * 1e-6;
   emit positionsChanged();
 }
 

@@ -160,6 +160,9 @@ void AnimationController::connectDocument() {
   });
   connect(playback, &PlaybackController::playingChanged, this, [this](bool playing) {
     if (!playing) fpsLabel_->hide();
+    // While it plays the view may draw the display proxy; stopped, the full mesh.
+    if (playing) document_.beginInteraction();
+    else document_.endInteraction();
   });
   connect(playback, &PlaybackController::playbackFailed, this,
           [this](const QString& message) { reportError_(tr("Playback stopped"), message); });

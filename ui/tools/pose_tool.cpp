@@ -3,6 +3,7 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <exception>
+#include <utility>
 
 #include "common/eigen_qt.h"
 #include "viewport/handle_geometry.h"
@@ -57,6 +58,7 @@ void PoseTool::begin(GizmoKind kind, const Eigen::Vector2f& pixel, GizmoPart par
                                                   frame->pivot, frame->axes, viewport_.camera(), viewport_.viewSize(), pixel);
     if (part != GizmoPart::None) session_->setConstraintFromPart(part);
     before_ = document_.poseState();
+    if (!std::exchange(interacting_, true)) document_.beginInteraction();  // the view may draw the proxy
     dragPart_ = part;
     typed_.clear();
     lastPixel_ = pixel;
@@ -89,6 +91,7 @@ void PoseTool::confirm() {
   } catch (const std::exception& e) {
     viewport_.reportError(QString::fromStdString(e.what()));
   }
+  if (std::exchange(interacting_, false)) document_.endInteraction();  // the full mesh again
   before_.reset();
   viewport_.showStatus({});
   viewport_.refresh();
@@ -106,6 +109,7 @@ void PoseTool::cancel(bool restore) {
   } catch (const std::exception& e) {
     viewport_.reportError(QString::fromStdString(e.what()));
   }
+  if (std::exchange(interacting_, false)) document_.endInteraction();
   viewport_.showStatus(QObject::tr("Cancelled"));
   viewport_.refresh();
 }

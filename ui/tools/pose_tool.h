@@ -56,6 +56,7 @@ class PoseTool : public ViewportTool {
   TransformSpace space_ = TransformSpace::Local;
   std::unique_ptr<TransformSession> session_;
   bool modal_ = false;         ///< a G/R/S transform (confirmed by a click), not a gizmo drag
+  bool interacting_ = false;   ///< the document was told an interaction began (display proxy)
   GizmoPart dragPart_ = GizmoPart::None;
   GizmoPart hoveredPart_ = GizmoPart::None;
   int hoveredHandle_ = -1;

@@ -90,7 +90,7 @@ void MeshRenderer::release() {
 }
 
 void MeshRenderer::setMesh(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals,
-                           const std::vector<Triangle>& triangles) {
+                           const std::vector<Triangle>& triangles, bool placeGround) {
   if (!initialized_) throw Error("OpenGL: setMesh before the renderer was initialised");
   if (normals.size() != positions.size()) {
     throw Error("renderer: " + std::to_string(normals.size()) + " normals for " + std::to_string(positions.size()) +
@@ -109,6 +109,7 @@ void MeshRenderer::setMesh(const std::vector<Eigen::Vector3f>& positions, const 
   vertexCount_ = positions.size();
   indexCount_ = 3 * triangles.size();
   influenceCount_ = 0;
+  if (!placeGround) return;
 
   // The ground: under the lowest point, round the centre, sized to the mesh.
   const BoundingBox box = boundingBox(positions);

@@ -54,8 +54,9 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
 
   /// Uploads a new mesh: #V positions and normals, #F triangles. Places the ground and
   /// its contact shadow under these positions. An empty mesh draws only the background.
+  /// `placeGround` false keeps the ground where it is (the display proxy of the same mesh).
   void setMesh(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals,
-               const std::vector<Triangle>& triangles);
+               const std::vector<Triangle>& triangles, bool placeGround = true);
   /// Streams new positions and normals for the same topology (glBufferSubData, no
   /// reallocation). Throws posemls::Error if either count differs from setMesh()'s.
   void setPositions(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals);
@@ -66,6 +67,9 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
 
   /// Draws into the bound framebuffer, `pixelSize` large, seen through `camera`.
   void render(const OrbitCamera& camera, QSize pixelSize, const RenderOptions& options);
+
+  /// Waits until the GPU has finished every command given so far (for measurements).
+  void finish() { glFinish(); }
 
   /// The context's GL_VERSION and GL_RENDERER strings, e.g. for the About box.
   QString glVersion() const { return glVersion_; }

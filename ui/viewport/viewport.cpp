@@ -1,5 +1,6 @@
 #include "viewport/viewport.h"
 
+#include <QElapsedTimer>
 #include <QGuiApplication>
 #include <QMouseEvent>
 #include <QOpenGLContext>
@@ -15,6 +16,7 @@
 #include <exception>
 
 #include "document/document.h"
+#include "document/display_proxy.h"
 #include "posemls/base/errors.h"
 #include "tools/pose_tool.h"
 #include "tools/rig_tool.h"
@@ -192,6 +194,7 @@ void Viewport::setWireframe(bool on) {
 
 void Viewport::markMeshChanged() {
   meshDirty_ = true;
+  uploadedProxy_ = kNothingUploaded;  // a new mesh: place the ground anew
   frameAll();
 }
 
@@ -202,18 +205,11 @@ void Viewport::markPositionsChanged() {
 
 void Viewport::drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize pixelSize) {
   try {
-    if (meshDirty_) {
-      renderer.setMesh(document_.positions(), document_.normals(), document_.restMesh().triangles);
-      meshDirty_ = positionsDirty_ = false;
-      influenceDirty_ = true;
-    } else if (positionsDirty_) {
-      renderer.setPositions(document_.positions(), document_.normals());
-      positionsDirty_ = false;
-    }
-    if (influenceDirty_) {
-      renderer.setInfluence(options_.influence ? document_.influence(document_.activeHandle()) : std::vector<float>{});
-      influenceDirty_ = false;
-    }
+    QElapsedTimer timer;
+    timer.start();
+    uploadScene(renderer);
+    timings_.uploadMs = double(timer.nsecsElapsed()) * 1e-6;
+    timer.restart();
     renderer.render(camera_, pixelSize, options_);
     OverlayScene overlay;
     HandleHighlight highlight;
@@ -224,8 +220,41 @@ void Viewport::drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize 
     scene.lines.insert(scene.lines.end(), overlay.lines.begin(), overlay.lines.end());
     scene.points.insert(scene.points.end(), overlay.points.begin(), overlay.points.end());
     handles.render(camera_, pixelSize, scene);
+    if (finishFrames_) renderer.finish();
+    timings_.drawMs = double(timer.nsecsElapsed()) * 1e-6;
   } catch (const std::exception& e) {
     reportFailure(QString::fromStdString(e.what()));
+  }
+}
+
+void Viewport::uploadScene(MeshRenderer& renderer) {
+  // The full mesh, or the display proxy while the document shows it (its own topology).
+  const bool proxy = document_.showingProxy();
+  const int generation = proxy ? document_.displayProxy().generation() : -1;
+  if (generation != uploadedProxy_) meshDirty_ = true;
+  const auto& positions = proxy ? document_.displayProxy().positions() : document_.positions();
+  const auto& normals = proxy ? document_.displayProxy().normals() : document_.normals();
+  if (meshDirty_) {
+    const auto& triangles = proxy ? document_.displayProxy().mesh().mesh.triangles : document_.restMesh().triangles;
+    renderer.setMesh(positions, normals, triangles, uploadedProxy_ == kNothingUploaded);
+    uploadedProxy_ = generation;
+    meshDirty_ = positionsDirty_ = false;
+    influenceDirty_ = true;
+  } else if (positionsDirty_) {
+    renderer.setPositions(positions, normals);
+    positionsDirty_ = false;
+  }
+  if (influenceDirty_) {
+    std::vector<float> influence;
+    if (options_.influence) influence = document_.influence(document_.activeHandle());
+    if (proxy && !influence.empty()) {
+      std::vector<float> subset;
+      subset.reserve(document_.displayProxy().mesh().sourceVertex.size());
+      for (std::uint32_t v : document_.displayProxy().mesh().sourceVertex) subset.push_back(influence[v]);
+      influence = std::move(subset);
+    }
+    renderer.setInfluence(influence);
+    influenceDirty_ = false;
   }
 }
 

@@ -66,6 +66,16 @@ class Viewport : public QWidget {
 
   QSize sizeHint() const override { return {960, 720}; }
 
+  /// What the last frame cost: uploading what changed, and drawing (mesh, ground, overlays).
+  struct FrameTimings {
+    double uploadMs = 0.0;
+    double drawMs = 0.0;
+  };
+  const FrameTimings& lastFrameTimings() const { return timings_; }
+  /// Waits for the GPU at the end of every frame, so drawMs is the drawing's real cost
+  /// (the pipeline benchmark; interactive use leaves it off).
+  void setFinishFrames(bool on) { finishFrames_ = on; }
+
   /// Whether the platform's windows can show a QOpenGLWidget.
   static bool platformSupportsOpenGlWidget();
 
@@ -115,6 +125,7 @@ class Viewport : public QWidget {
 
   /// Uploads what changed and draws a frame with the renderers, whose context is current.
   void drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize pixelSize);
+  void uploadScene(MeshRenderer& renderer);
   QImage drawOffscreen();
   void markMeshChanged();
   void markPositionsChanged();
@@ -133,7 +144,11 @@ class Viewport : public QWidget {
   std::unique_ptr<PoseTool> poseTool_;
   std::unique_ptr<RigTool> rigTool_;
 
+  static constexpr int kNothingUploaded = -2;
   bool meshDirty_ = true;        // upload the whole mesh at the next frame
+  int uploadedProxy_ = kNothingUploaded;  // the proxy generation on the GPU; -1 the full mesh
+  FrameTimings timings_;
+  bool finishFrames_ = false;
   bool positionsDirty_ = false;  // stream positions and normals at the next frame
   bool influenceDirty_ = true;   // upload the influence values at the next frame
   bool failed_ = false;          // rendering failed: stop trying, say so once

@@ -28,10 +28,13 @@
 #include "actions/recent_files.h"
 #include "actions/rig_actions.h"
 #include "common/eigen_qt.h"
+#include "common/progress_wait.h"
 #include "dialogs/mesh_report_dialog.h"
 #include "docks/outliner_dock.h"
 #include "docks/properties_dock.h"
 #include "document/document.h"
+#include "document/scene_loading.h"
+#include "window/proxy_menu.h"
 #include "viewport/screenshot.h"
 #include "viewport/viewport.h"
 #include "window/weights_status.h"
@@ -236,6 +239,7 @@ void MainWindow::createMenus() {
   view->addAction(wireframeAction_);
   view->addAction(handlesAction_);
   view->addAction(influenceAction_);
+  addDisplayProxyMenu(view, *document_);
   view->addSeparator();
   view->addAction(frontViewAction_);
   view->addAction(sideViewAction_);
@@ -355,14 +359,31 @@ bool MainWindow::openFile(const QString& path) {
 
 bool MainWindow::openFromDisk(const QString& path) {
   bool cancelled = false;
+  // The reading runs on a worker thread (runWithProgress): the window stays responsive
+  // and the user can cancel; the document changes only once everything is read.
   const auto open = [&] {
-    if (Document::fileKind(path) != Document::FileKind::Project) return document_->open(path);
-    // A project whose mesh went missing or changed: explain, and let the user locate it.
-    Project project = loadProject(toPath(path));
-    bool acceptChanged = false, modified = false;
-    cancelled = !resolveProjectMesh(project, path, meshProblemQuestion_, acceptChanged, modified);
-    if (!cancelled) document_->openLoadedProject(std::move(project), path, acceptChanged, modified);
+    LoadedScene scene;
+    const QString label = tr("Opening %1...").arg(QFileInfo(path).fileName());
+    switch (Document::fileKind(path)) {
+      case Document::FileKind::Mesh:
+        runWithProgress(this, label, [&](const ProgressCallback& progress) { scene = readMeshScene(path, progress); });
+        break;
+      case Document::FileKind::Project: {
+        // A project whose mesh went missing or changed: explain, and let the user locate it.
+        Project project = loadProject(toPath(path));
+        bool acceptChanged = false, modified = false;
+        cancelled = !resolveProjectMesh(project, path, meshProblemQuestion_, acceptChanged, modified);
+        if (cancelled) return;
+        runWithProgress(this, label, [&](const ProgressCallback& progress) {
+          scene = readProjectScene(std::move(project), path, acceptChanged, modified, progress);
+        });
+        break;
+      }
+      case Document::FileKind::Unknown: return document_->open(path);  // throws the message naming the file
+    }
+    document_->installScene(std::move(scene));
   };
+  if (progressWaitsRunning() > 0) return false;  // a file is being opened already
   if (!guarded(tr("Cannot open file"), open) || cancelled) return false;
   if (!document_->filePath().isEmpty()) viewport_->applyViewSettings(document_->project()->view);
   diskChange_->trackDocument();

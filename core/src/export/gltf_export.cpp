@@ -16,12 +16,6 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-/// Progress of one stage mapped into [from, to] of the whole export.
-ProgressCallback stage(const ProgressCallback& progress, double from, double to) {
-  if (!progress) return {};
-  return [=](double fraction) { return progress(from + (to - from) * fraction); };
-}
-
 std::string ordinal(int n) {
   if (n % 100 >= 11 && n % 100 <= 13) return std::to_string(n) + "th";
   const char* suffix[] = {"th", "st", "nd", "rd"};
@@ -126,7 +120,7 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
   auto start = Clock::now();
   BakedAnimation baked;
   if (animated) {
-    baked = bakeClips(deformer, rest.triangles, clips, {report.frameStep, normals}, stage(progress, 0.0, 0.5));
+    baked = bakeClips(deformer, rest.triangles, clips, {report.frameStep, normals}, progressStage(progress, 0.0, 0.5));
   } else {
     baked.vertexCount = rest.vertexCount();
   }
@@ -143,7 +137,7 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
     targets = perFrameTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{});
   } else if (animated) {
     targets = compressedTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{},
-                                {float(report.errorBound), options.maxTargets}, stage(progress, 0.5, 0.85));
+                                {float(report.errorBound), options.maxTargets}, progressStage(progress, 0.5, 0.85));
   }
   dropNegligibleDeltas(targets, options.targets, report.diagonal, report.errorBound);
   report.targets = targets.targetCount;
@@ -175,7 +169,7 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
   const detail::EncodedGltf encoded = detail::encodeGlb(scene);
   report.sparseAccessors = encoded.sparseAccessors;
   report.encodeSeconds = secondsSince(start);
-  if (progress && !progress(0.9)) throw Cancelled();
+  reportProgress(progress, 0.9);
 
   // Write.
   start = Clock::now();

@@ -98,10 +98,6 @@ double projectionError(const Displacements& d, const MatrixXfCol& basis, double 
   return worst;
 }
 
-void reportProgress(const ProgressCallback& progress, double fraction) {
-  if (progress && !progress(fraction)) throw Cancelled();
-}
-
 }  // namespace
 
 const char* targetEncodingName(TargetEncoding encoding) {

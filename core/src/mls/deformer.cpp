@@ -113,6 +113,30 @@ Deformer::Deformer(const Mesh& rest, const Rig& rig, const DeformOptions& option
   frame_.resize(rig_.handles.size());
 }
 
+Deformer::Deformer(const Deformer& full, std::span<const std::uint32_t> subset)
+    : rig_(full.rig_), options_(full.options_) {
+  const std::size_t fullCount = full.vertexCount(), n = subset.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (subset[i] >= fullCount) {
+      throw SolveError("deformer: subset vertex " + std::to_string(subset[i]) + " of a mesh of " +
+                       std::to_string(fullCount));
+    }
+  }
+  weights_.vertexCount = n;
+  weights_.handleCount = full.weights_.handleCount;
+  weights_.lambdaSlot = full.weights_.lambdaSlot;
+  const auto gather = [&](const std::vector<float>& from, std::vector<float>& to) {
+    const std::size_t rows = fullCount == 0 ? 0 : from.size() / fullCount;
+    to.resize(rows * n);
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t i = 0; i < n; ++i) to[r * n + i] = from[r * fullCount + subset[i]];
+  };
+  gather(full.weights_.weights, weights_.weights);
+  gather(full.weights_.lambdas, weights_.lambdas);
+  gather(full.restSoA_, restSoA_);
+  frame_.resize(rig_.handles.size());
+}
+
 std::size_t Deformer::stateBytes() const { return weights_.bytes() + restSoA_.size() * sizeof(float); }
 
 void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Vector3f> out) const {

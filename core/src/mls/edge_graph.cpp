@@ -56,7 +56,7 @@ Buckets nearestNeighbourEdges(const Mesh& mesh, int knn, const ProgressCallback&
   if (n < 2 || knn <= 0) return {std::vector<std::uint32_t>(n + 1, 0), {}};
   const Cloud cloud{p};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  if (progress && !progress(0.3)) throw Cancelled();
+  reportProgress(progress, 0.3);
   const std::size_t k = std::min<std::size_t>(std::size_t(knn), n - 1);
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> nearest(n * k, kNone);
@@ -148,7 +148,7 @@ EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& prog
   EdgeGraph g;
   fillAdjacency(mesh,
                 mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn, progress) : bucketsOf(n, triangleEdges(mesh)), g);
-  if (progress && !progress(0.95)) throw Cancelled();
+  reportProgress(progress, 0.95);
 
   // Components by breadth-first search.
   constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();

@@ -203,7 +203,7 @@ std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const Weigh
   forChunks(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = 0; i < rig.handles.size(); ++i) euclideanDistances(rest, rig.handles[i], begin, end, distances.data() + i * n);
   });
-  if (progress && !progress(0.1)) throw Cancelled();
+  reportProgress(progress, 0.1);
   if (options.distance == DistanceType::Topological) topologicalDistances(rest, rig, options, distances, progress);
   return distances;
 }
@@ -234,7 +234,7 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
     }
     chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum);
   });
-  if (progress && !progress(1.0)) throw Cancelled();
+  reportProgress(progress, 1.0);
   return result;
 }
 

@@ -17,4 +17,15 @@ class Cancelled : public Error {
   Cancelled() : Error("cancelled") {}
 };
 
+/// The progress of one stage of longer work, mapped into [from, to] of the whole.
+inline ProgressCallback progressStage(const ProgressCallback& progress, double from, double to) {
+  if (!progress) return {};
+  return [=](double fraction) { return progress(from + (to - from) * fraction); };
+}
+
+/// Throws Cancelled when `progress` (if any) asks to stop at `fraction`.
+inline void reportProgress(const ProgressCallback& progress, double fraction) {
+  if (progress && !progress(fraction)) throw Cancelled();
+}
+
 }  // namespace posemls

@@ -65,6 +65,12 @@ class Deformer {
   Deformer(const Mesh& rest, const Rig& rig, const DeformOptions& options = {},
            const ProgressCallback& progress = {});
 
+  /// A deformer of the rest vertices `subset` of `full` (indices < full.vertexCount()),
+  /// with their weights copied, not recomputed: deform() then writes subset.size()
+  /// positions, vertex i being full's vertex subset[i], equal to what full computes for
+  /// it. For the display proxy. Throws SolveError for an index out of range.
+  Deformer(const Deformer& full, std::span<const std::uint32_t> subset);
+
   /// Writes the deformed position of every rest vertex into `out` (#V, the rest order).
   /// `posed` holds one PosedHandle per rig handle (see poseRig). Throws SolveError if a
   /// size does not match.

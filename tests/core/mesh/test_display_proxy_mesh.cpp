@@ -1,0 +1,120 @@
+// The display proxy's parts in core: the parallel vertex normals, the decimated subset of
+// rest vertices (OpenMesh's Decimater), and a deformer over a subset of the vertices.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <set>
+
+#include "posemls/mesh/decimate.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/vertex_normals.h"
+#include "posemls/mls/deformer.h"
+#include "test_meshes.h"
+#include "test_paths.h"
+
+namespace posemls {
+namespace {
+
+/// The armadillo (not made for the test), turned and mirrored so no axis is special.
+Mesh armadillo() {
+  Mesh mesh = loadMesh(test::sharedMesh("armadillo_14k.obj"));
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized()).toRotationMatrix();
+  for (auto& p : mesh.positions) p = turn * Eigen::Vector3f(-p.x(), p.y(), p.z());
+  for (auto& t : mesh.triangles) std::swap(t[1], t[2]);  // mirrored: keep the outward winding
+  return mesh;
+}
+
+TEST(VertexNormals, MatchTheSerialNormalsOnAPosedMesh) {
+  const Mesh mesh = armadillo();
+  std::vector<Eigen::Vector3f> moved = mesh.positions;
+  for (std::size_t v = 0; v < moved.size(); ++v) moved[v] += 0.01f * Eigen::Vector3f(std::sin(float(v)), 0, 0);
+  std::vector<Eigen::Vector3f> serial, parallel;
+  computeVertexNormals(moved, mesh.triangles, serial);
+  const VertexNormals index(mesh.triangles, mesh.vertexCount());
+  index.compute(moved, mesh.triangles, parallel);
+  ASSERT_EQ(parallel.size(), serial.size());
+  float worst = 0.0f;
+  for (std::size_t v = 0; v < serial.size(); ++v) worst = std::max(worst, (parallel[v] - serial[v]).norm());
+  EXPECT_LT(worst, 1e-5f);
+}
+
+TEST(VertexNormals, AnUnusedVertexGetsUnitZAndBadInputIsAnError) {
+  Mesh mesh = test::sphereMesh(8, 12);
+  mesh.positions.push_back({5, 5, 5});  // no triangle uses it
+  const VertexNormals index(mesh.triangles, mesh.vertexCount());
+  std::vector<Eigen::Vector3f> normals;
+  index.compute(mesh.positions, mesh.triangles, normals);
+  EXPECT_EQ(normals.back(), Eigen::Vector3f::UnitZ());
+  std::vector<Eigen::Vector3f> fewer(mesh.positions.begin(), mesh.positions.end() - 1);
+  EXPECT_THROW(index.compute(fewer, mesh.triangles, normals), Error);
+  EXPECT_THROW(VertexNormals(mesh.triangles, 3), Error);
+}
+
+TEST(Decimate, KeepsASubsetOfTheRestVerticesNearTheTarget) {
+  const Mesh mesh = armadillo();
+  const DecimatedMesh proxy = decimateMesh(mesh, 2000);
+  EXPECT_LE(proxy.mesh.vertexCount(), 2000u);
+  EXPECT_GE(proxy.mesh.vertexCount(), 1900u);
+  ASSERT_EQ(proxy.sourceVertex.size(), proxy.mesh.vertexCount());
+  for (std::size_t i = 0; i < proxy.sourceVertex.size(); ++i) {
+    ASSERT_LT(proxy.sourceVertex[i], mesh.vertexCount());
+    if (i > 0) {
+      EXPECT_LT(proxy.sourceVertex[i - 1], proxy.sourceVertex[i]);
+    }
+    EXPECT_EQ(proxy.mesh.positions[i], mesh.positions[proxy.sourceVertex[i]]);  // collapses move no vertex
+  }
+  // A closed genus-0 surface stays one: V - E + F = 2 with E = 3F/2.
+  std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const Triangle& t : proxy.mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_LT(t[std::size_t(k)], proxy.mesh.vertexCount());
+      const std::uint32_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+      edges.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
+  EXPECT_EQ(long(proxy.mesh.vertexCount()) - long(edges.size()) + long(proxy.mesh.triangles.size()), 2);
+  // Its shape is the mesh's: the same bounding box to a few percent of the diagonal.
+  const BoundingBox a = boundingBox(mesh.positions), b = boundingBox(proxy.mesh.positions);
+  EXPECT_LT((a.min - b.min).norm() + (a.max - b.max).norm(), 0.05f * a.diagonal());
+}
+
+TEST(Decimate, BadInputAndCancelling) {
+  EXPECT_THROW(decimateMesh(Mesh{}, 100), Error);
+  const Mesh sphere = test::sphereMesh(30, 40);
+  EXPECT_THROW(decimateMesh(sphere, 3), Error);
+  EXPECT_THROW(decimateMesh(sphere, 100, [](double fraction) { return fraction < 0.5; }), Cancelled);
+  // A target above the vertex count simplifies nothing.
+  EXPECT_EQ(decimateMesh(sphere, 100000).mesh.triangles.size(), sphere.triangles.size());
+}
+
+TEST(SubsetDeformer, EvaluatesTheSubsetExactlyAsTheFullDeformer) {
+  const Mesh mesh = armadillo();
+  const BoundingBox box = boundingBox(mesh.positions);
+  const Rig rig = test::randomRig(7, 5, box.min, box.max);
+  std::mt19937 rng(11);
+  Pose pose = Pose::rest(rig.handles.size());
+  for (auto& local : pose.locals) {
+    local.rotation = test::randomRotation(rng, 0.6f);
+    local.translation = 0.02f * box.diagonal() * Eigen::Vector3f::Random();
+  }
+  const std::vector<std::uint32_t> subset = decimateMesh(mesh, 1500).sourceVertex;
+  for (TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Affine}) {
+    DeformOptions options;
+    options.mode = mode;
+    const Deformer full(mesh, rig, options);
+    const Deformer part(full, subset);
+    EXPECT_EQ(part.vertexCount(), subset.size());
+    std::vector<Eigen::Vector3f> all(mesh.vertexCount()), some(subset.size());
+    full.deform(poseRig(rig, pose), all);
+    part.deform(poseRig(rig, pose), some);
+    for (std::size_t i = 0; i < subset.size(); ++i) ASSERT_LT((some[i] - all[subset[i]]).norm(), 1e-6f) << modeName(mode);
+  }
+  const Deformer full(mesh, rig);
+  const std::vector<std::uint32_t> bad{0, std::uint32_t(mesh.vertexCount())};
+  EXPECT_THROW(Deformer(full, bad), SolveError);
+}
+
+}  // namespace
+}  // namespace posemls

@@ -1,0 +1,79 @@
+#include "document/display_proxy.h"
+
+#include <QElapsedTimer>
+#include <algorithm>
+
+#include "common/background_task.h"
+
+namespace posemls::ui {
+
+DisplayProxy::DisplayProxy(QObject* parent) : QObject(parent), task_(new BackgroundTask(this)) {}
+
+DisplayProxy::~DisplayProxy() = default;
+
+std::size_t DisplayProxy::targetFor(int setting, std::size_t vertexCount) {
+  if (setting == 0) return 0;
+  if (setting < 0) return vertexCount > std::size_t(kAutoAboveVertices) ? std::size_t(kAutoTargetVertices) : 0;
+  const std::size_t target = std::max<std::size_t>(std::size_t(setting), 4);
+  return vertexCount > 2 * target ? target : 0;  // hardly smaller: not worth a different picture
+}
+
+void DisplayProxy::setTargetSetting(int vertices) {
+  if (vertices == setting_) return;
+  setting_ = vertices < 0 ? -1 : vertices;
+}
+
+bool DisplayProxy::building() const { return task_->running(); }
+
+void DisplayProxy::rebuild(const Mesh& rest) {
+  task_->abandon();
+  const bool had = proxy_ != nullptr;
+  proxy_.reset();
+  deformer_.reset();
+  deformerSource_.reset();
+  ++generation_;
+  if (had) emit changed();
+  const std::size_t target = targetFor(setting_, rest.vertexCount());
+  if (target == 0 || rest.triangles.empty()) return;
+  auto result = std::make_shared<std::shared_ptr<const DecimatedMesh>>();
+  auto mesh = std::make_shared<const Mesh>(rest);  // the worker's copy, freed when it ends
+  task_->restart(
+      [mesh, target, result](const ProgressCallback& progress) {
+        *result = std::make_shared<const DecimatedMesh>(decimateMesh(*mesh, target, progress));
+      },
+      [this, result](const QString& error, bool) {
+        if (!error.isEmpty() || !*result) return;  // no proxy: the view draws the full mesh
+        proxy_ = *result;
+        normalIndex_ = VertexNormals(proxy_->mesh.triangles, proxy_->mesh.vertexCount());
+        positions_ = proxy_->mesh.positions;
+        normalIndex_.compute(positions_, proxy_->mesh.triangles, normals_);
+        ++generation_;
+        emit changed();
+      });
+}
+
+const Deformer& DisplayProxy::deformerFor(const std::shared_ptr<Deformer>& full) {
+  if (!deformer_ || deformerSource_.lock() != full) {
+    deformer_ = std::make_unique<Deformer>(*full, proxy_->sourceVertex);
+    deformerSource_ = full;
+  }
+  deformer_->setMode(full->options().mode);
+  return *deformer_;
+}
+
+double DisplayProxy::deform(const std::shared_ptr<Deformer>& full, const std::vector<PosedHandle>& posed) {
+  const Deformer& d = deformerFor(full);
+  positions_.resize(proxy_->mesh.vertexCount());
+  d.deform(posed, positions_);
+  QElapsedTimer timer;
+  timer.start();
+  normalIndex_.compute(positions_, proxy_->mesh.triangles, normals_);
+  return double(timer.nsecsElapsed()) * 1e-6;
+}
+
+void DisplayProxy::showRest() {
+  positions_ = proxy_->mesh.positions;
+  normalIndex_.compute(positions_, proxy_->mesh.triangles, normals_);
+}
+
+}  // namespace posemls::ui

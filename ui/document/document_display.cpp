@@ -1,0 +1,84 @@
+// The document's display: interactions, the display proxy while they last, and the full
+// positions every reader outside the view gets (deformed on first use after the proxy).
+
+#include <QElapsedTimer>
+#include <exception>
+
+#include "document/display_proxy.h"
+#include "document/document.h"
+
+namespace posemls::ui {
+
+void Document::meshReplaced() {
+  positions_ = rest_.positions;
+  fullStale_ = showingProxy_ = false;
+  normalIndex_ = VertexNormals(rest_.triangles, rest_.vertexCount());
+  proxy_->rebuild(rest_);
+}
+
+void Document::beginInteraction() { ++interactions_; }
+
+void Document::endInteraction() {
+  if (interactions_ == 0) return;
+  if (--interactions_ == 0 && (showingProxy_ || fullStale_)) updateDisplay();
+}
+
+void Document::setProxySetting(int vertices) {
+  if (vertices == proxy_->targetSetting()) return;
+  proxy_->setTargetSetting(vertices);
+  proxy_->rebuild(rest_);
+  if (showingProxy_) updateDisplay();
+}
+
+int Document::proxySetting() const { return proxy_->targetSetting(); }
+
+bool Document::updateProxy() {
+  const bool wanted = interactions_ > 0 && proxy_->ready() && !editingRig_ && !rig().handles.empty() &&
+                      pose_.locals.size() == rig().handles.size() && deformer() != nullptr;
+  if (!wanted) {
+    showingProxy_ = false;
+    return false;
+  }
+  try {
+    globals_ = globalTransforms(rig(), pose_);
+    QElapsedTimer timer;
+    timer.start();
+    const double normalsMs = proxy_->deform(deformer_, poseRig(rig(), pose_));
+    timings_ = {double(timer.nsecsElapsed()) * 1e-6 - normalsMs, normalsMs, proxy_->mesh().mesh.vertexCount()};
+    emit deformed(timings_.deformMs);
+  } catch (const std::exception& e) {
+    emit errorOccurred(QString::fromStdString(e.what()));
+    showingProxy_ = false;
+    return false;
+  }
+  showingProxy_ = true;
+  fullStale_ = true;
+  emit positionsChanged();
+  return true;
+}
+
+void Document::ensureFullPositions() const {
+  if (!fullStale_) return;
+  fullStale_ = false;
+  if (const Deformer* d = deformer()) {
+    try {
+      positions_.resize(rest_.positions.size());
+      d->deform(poseRig(rig(), pose_), positions_);
+    } catch (const std::exception&) {
+      positions_ = rest_.positions;  // as updateDisplay leaves them after a failed deform
+    }
+  }
+  normalIndex_.compute(positions_, rest_.triangles, normals_);
+}
+
+const std::vector<Eigen::Vector3f>& Document::positions() const {
+  ensureFullPositions();
+  return positions_;
+}
+
+const std::vector<Eigen::Vector3f>& Document::normals() const {
+  ensureFullPositions();
+  return normals_;
+}
+
+}  // namespace posemls::ui

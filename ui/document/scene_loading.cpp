@@ -1,0 +1,59 @@
+#include "document/scene_loading.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <filesystem>
+#include <utility>
+
+#include "common/eigen_qt.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_up_axis.h"
+#include "posemls/project/mesh_frame.h"
+
+namespace posemls::ui {
+
+std::unique_ptr<Project> emptyProject() { return std::make_unique<Project>(newProject(Rig{})); }
+
+LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress) {
+  LoadedScene scene;
+  reportProgress(progress, 0.0);
+  scene.mesh = loadMesh(toPath(path));  // throws MeshIoError naming the file
+  reportProgress(progress, 0.6);
+  // Shown +Y up from the start; a flip is the window's question (meshFileOpened).
+  scene.project = emptyProject();
+  scene.project->mesh.upAxis = detectUpAxis(scene.mesh).axis;
+  toWorkingFrame(scene.mesh, scene.project->mesh);
+  reportProgress(progress, 0.7);
+  scene.report = reportMesh(scene.mesh);  // the status bar and the flip question read it at once
+  reportProgress(progress, 1.0);
+  scene.meshPath = QFileInfo(path).absoluteFilePath();
+  scene.displayName = QFileInfo(path).fileName();
+  scene.meshFile = true;
+  return scene;
+}
+
+LoadedScene readProjectScene(Project project, const QString& path, bool acceptChangedMesh, bool modified,
+                             const ProgressCallback& progress) {
+  // Everything is read and checked before the document changes: a bad file leaves it as it was.
+  LoadedScene scene;
+  scene.project = std::make_unique<Project>(std::move(project));
+  reportProgress(progress, 0.0);
+  scene.mesh = loadProjectMesh(*scene.project, toPath(path), acceptChangedMesh);
+  reportProgress(progress, 0.3);
+  const Project& p = *scene.project;
+  if (!p.rig.handles.empty())
+    scene.deformer = std::make_shared<Deformer>(scene.mesh, p.rig, p.deformation, progressStage(progress, 0.3, 0.9));
+  scene.report = reportMesh(scene.mesh);
+  reportProgress(progress, 1.0);
+  if (!p.mesh.builtinFigure) {
+    const QString stored = toQString(std::filesystem::path(p.mesh.path));
+    const QString meshPath = QFileInfo(stored).isAbsolute() ? stored : QFileInfo(path).absoluteDir().absoluteFilePath(stored);
+    scene.meshPath = QDir::cleanPath(meshPath);
+  }
+  scene.filePath = QFileInfo(path).absoluteFilePath();
+  scene.displayName = QFileInfo(path).fileName();
+  scene.modified = modified;
+  return scene;
+}
+
+}  // namespace posemls::ui

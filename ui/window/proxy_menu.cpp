@@ -1,0 +1,46 @@
+#include "window/proxy_menu.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QMenu>
+#include <QSettings>
+
+#include "document/display_proxy.h"
+#include "document/document.h"
+
+namespace posemls::ui {
+
+namespace {
+constexpr const char* kSettingKey = "view/displayProxyVertices";
+}
+
+void addDisplayProxyMenu(QMenu* view, Document& document) {
+  QMenu* menu = view->addMenu(QObject::tr("Display &Proxy While Interacting"));
+  menu->setObjectName("displayProxyMenu");
+  auto* group = new QActionGroup(menu);
+  const int remembered = QSettings().value(kSettingKey, -1).toInt();
+  const struct {
+    const char* text;
+    int vertices;
+  } choices[] = {{"&Automatic (above 200,000 vertices)", -1},
+                 {"&Off: always the full mesh", 0},
+                 {"30,000 vertices", 30000},
+                 {"60,000 vertices", 60000},
+                 {"120,000 vertices", 120000},
+                 {"250,000 vertices", 250000}};
+  for (const auto& choice : choices) {
+    QAction* action = menu->addAction(QObject::tr(choice.text));
+    action->setCheckable(true);
+    action->setChecked(choice.vertices == remembered);
+    action->setData(choice.vertices);
+    group->addAction(action);
+    QObject::connect(action, &QAction::triggered, &document, [&document, vertices = choice.vertices] {
+      QSettings().setValue(kSettingKey, vertices);
+      document.setProxySetting(vertices);
+    });
+  }
+  if (!group->checkedAction()) group->actions().front()->setChecked(true);
+  document.setProxySetting(group->checkedAction()->data().toInt());
+}
+
+}  // namespace posemls::ui

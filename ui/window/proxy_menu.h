@@ -1,0 +1,15 @@
+#pragma once
+// View > Display Proxy: how many vertices the view deforms and draws while a gizmo drags,
+// a modal transform runs or playback plays (Automatic: a proxy for meshes above 200,000
+// vertices; Off: always the full mesh). Remembered in the settings.
+
+class QMenu;
+
+namespace posemls::ui {
+
+class Document;
+
+/// Adds the submenu to `view` and applies the remembered choice to `document`.
+void addDisplayProxyMenu(QMenu* view, Document& document);
+
+}  // namespace posemls::ui
