@@ -16,12 +16,16 @@
 #include <cstdio>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <numeric>
 #include <string>
 #include <vector>
 
+#include "common/eigen_qt.h"
+#include "common/progress_wait.h"
 #include "document/display_proxy.h"
+#include "document/scene_loading.h"
 #include "document/document.h"
 #include "pipeline_scene.h"
 #include "posemls/mesh/mesh_io.h"
@@ -113,11 +117,20 @@ void runScene(Scene scene, int updates) {
   viewport.setFinishFrames(true);
   document.setProxySetting(scene.proxySetting);
 
+  // Opened from a file as the window opens one: read on a worker, installed on the GUI thread.
+  const auto file = std::filesystem::temp_directory_path() / "posemls_bench_pipeline.ply";
+  saveMesh(scene.mesh, file);
+  const std::size_t vertices = scene.mesh.vertexCount();
+  scene.mesh = Mesh{};
   QElapsedTimer open;
   open.start();
   stalls.reset();
-  const std::size_t vertices = scene.mesh.vertexCount();
-  document.setMesh(std::move(scene.mesh), QString(), QString::fromStdString(scene.label));
+  ui::LoadedScene loaded;
+  ui::runWithProgress(nullptr, "opening", [&](const ProgressCallback& progress) {
+    loaded = ui::readMeshScene(ui::toQString(file), progress);
+  });
+  document.installScene(std::move(loaded));
+  std::filesystem::remove(file);
   const double meshStall = stalls.longestMs();
   document.setRig(scene.rig, "rig");
   document.replaceClip(scene.clip, "clip");

@@ -45,7 +45,8 @@ void MeshRenderer::initialize() {
   glRenderer_ = QString::fromLatin1(reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
 
   backgroundProgram_ = buildGlProgram("background", shaders::kBackgroundVertex, nullptr, shaders::kBackgroundFragment);
-  meshProgram_ = buildGlProgram("mesh", shaders::kMeshVertex, shaders::kMeshGeometry, shaders::kMeshFragment);
+  meshProgram_ = buildGlProgram("mesh", shaders::kMeshVertexSolid, nullptr, shaders::kMeshFragment);
+  wireProgram_ = buildGlProgram("wireframe mesh", shaders::kMeshVertex, shaders::kMeshGeometry, shaders::kMeshFragment);
   groundProgram_ = buildGlProgram("ground", shaders::kGroundVertex, nullptr, shaders::kGroundFragment);
 
   if (!meshVao_.create() || !emptyVao_.create()) throw Error("OpenGL: cannot create a vertex array object");
@@ -78,6 +79,7 @@ void MeshRenderer::initialize() {
 void MeshRenderer::release() {
   backgroundProgram_.reset();
   meshProgram_.reset();
+  wireProgram_.reset();
   groundProgram_.reset();
   meshVao_.destroy();
   emptyVao_.destroy();
@@ -198,16 +200,17 @@ void MeshRenderer::drawMesh(const OrbitCamera& camera, QSize pixelSize, const Re
   glDepthMask(GL_TRUE);
   const float aspect = float(pixelSize.width()) / float(std::max(pixelSize.height(), 1));
   const Eigen::Matrix4f view = camera.viewMatrix();
-  meshProgram_->bind();
-  meshProgram_->setUniformValue("uView", toQt(view));
-  meshProgram_->setUniformValue("uProjection", toQt(camera.projectionMatrix(aspect)));
-  meshProgram_->setUniformValue("uViewportSize", QVector2D(float(pixelSize.width()), float(pixelSize.height())));
-  meshProgram_->setUniformValue("uUpView", toQt(Eigen::Vector3f(view.block<3, 3>(0, 0) * Eigen::Vector3f::UnitY())));
-  meshProgram_->setUniformValue("uAlbedo", toQt(srgb(0.74f, 0.70f, 0.65f)));
-  meshProgram_->setUniformValue("uWireframe", options.wireframe);
-  meshProgram_->setUniformValue("uWireColor", toQt(srgb(0.16f, 0.17f, 0.20f)));
+  QOpenGLShaderProgram& program = options.wireframe ? *wireProgram_ : *meshProgram_;
+  program.bind();
+  program.setUniformValue("uView", toQt(view));
+  program.setUniformValue("uProjection", toQt(camera.projectionMatrix(aspect)));
+  program.setUniformValue("uViewportSize", QVector2D(float(pixelSize.width()), float(pixelSize.height())));
+  program.setUniformValue("uUpView", toQt(Eigen::Vector3f(view.block<3, 3>(0, 0) * Eigen::Vector3f::UnitY())));
+  program.setUniformValue("uAlbedo", toQt(srgb(0.74f, 0.70f, 0.65f)));
+  program.setUniformValue("uWireframe", options.wireframe);
+  program.setUniformValue("uWireColor", toQt(srgb(0.16f, 0.17f, 0.20f)));
   const bool influence = options.influence && influenceCount_ == vertexCount_ && vertexCount_ > 0;
-  meshProgram_->setUniformValue("uInfluence", influence);
+  program.setUniformValue("uInfluence", influence);
   meshVao_.bind();
   if (influence) {
     glEnableVertexAttribArray(2);
@@ -217,7 +220,7 @@ void MeshRenderer::drawMesh(const OrbitCamera& camera, QSize pixelSize, const Re
   }
   glDrawElements(GL_TRIANGLES, GLsizei(indexCount_), GL_UNSIGNED_INT, nullptr);
   meshVao_.release();
-  meshProgram_->release();
+  program.release();
 }
 
 void MeshRenderer::drawGround(const OrbitCamera& camera, QSize pixelSize) {

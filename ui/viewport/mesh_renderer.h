@@ -86,7 +86,8 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   QString glRenderer_;
 
   std::unique_ptr<QOpenGLShaderProgram> backgroundProgram_;
-  std::unique_ptr<QOpenGLShaderProgram> meshProgram_;
+  std::unique_ptr<QOpenGLShaderProgram> meshProgram_;  ///< solid: no geometry stage
+  std::unique_ptr<QOpenGLShaderProgram> wireProgram_;  ///< a geometry stage for the edge distances
   std::unique_ptr<QOpenGLShaderProgram> groundProgram_;
   QOpenGLVertexArrayObject meshVao_;
   QOpenGLVertexArrayObject emptyVao_;  // core profile draws need a bound VAO

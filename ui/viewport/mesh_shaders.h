@@ -61,6 +61,31 @@ void main() {
 }
 )";
 
+// The same, feeding the fragment shader directly when no wireframe is drawn: a geometry
+// stage is dear on software OpenGL (llvmpipe runs it serially: it was most of a frame at
+// 700k vertices), so the solid view goes without one.
+inline constexpr const char* kMeshVertexSolid = R"(#version 330 core
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+layout(location = 2) in float aInfluence;
+uniform mat4 uView;
+uniform mat4 uProjection;
+out vec3 gViewPosition;
+out vec3 gViewNormal;
+out float gInfluence;
+noperspective out vec3 gEdgeDistance;
+flat out float gSmallestHeight;
+void main() {
+  gInfluence = aInfluence;
+  vec4 p = uView * vec4(aPosition, 1.0);
+  gViewPosition = p.xyz;
+  gViewNormal = mat3(uView) * aNormal;
+  gEdgeDistance = vec3(1e6);
+  gSmallestHeight = 1e6;
+  gl_Position = uProjection * p;
+}
+)";
+
 // Passes triangles through and gives each corner its distance in pixels to the opposite
 // edge; interpolated without perspective, the minimum is the distance to the nearest edge.
 inline constexpr const char* kMeshGeometry = R"(#version 330 core

@@ -2,6 +2,7 @@
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/McDecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <OpenMesh/Tools/Decimater/Observer.hh>
 #include <algorithm>
@@ -16,17 +17,19 @@ using ProxyMesh = OpenMesh::TriMesh_ArrayKernelT<>;
 // Reports the decimater's steps as progress and stops it when the callback asks to.
 class ProgressObserver : public OpenMesh::Decimater::Observer {
  public:
-  ProgressObserver(const ProgressCallback& progress, std::size_t collapses)
-      : Observer(std::max<std::size_t>(1, collapses / 100)), progress_(progress), collapses_(collapses) {}
+  /// `collapses` in all, `done` of them before this decimater's.
+  ProgressObserver(const ProgressCallback& progress, std::size_t collapses, std::size_t done = 0)
+      : Observer(std::max<std::size_t>(1, collapses / 100)), progress_(progress), collapses_(collapses), done_(done) {}
   void notify(std::size_t step) override {
-    if (progress_ && !progress_(0.1 + 0.85 * double(step) / double(std::max<std::size_t>(1, collapses_)))) cancelled_ = true;
+    const double fraction = double(done_ + step) / double(std::max<std::size_t>(1, collapses_));
+    if (progress_ && !progress_(0.1 + 0.85 * std::min(fraction, 1.0))) cancelled_ = true;
   }
   bool abort() const override { return cancelled_; }
   bool cancelled() const { return cancelled_; }
 
  private:
   const ProgressCallback& progress_;
-  std::size_t collapses_;
+  std::size_t collapses_, done_;
   bool cancelled_ = false;
 };
 
@@ -37,6 +40,11 @@ DecimatedMesh decimateMesh(const Mesh& rest, std::size_t targetVertices, const P
   if (targetVertices < 4) throw Error("display proxy: a target of " + std::to_string(targetVertices) + " vertices is too few");
 
   ProxyMesh mesh;
+  // Kept for the whole function (each decimater requests and releases its own): the
+  // garbage collection and the face walk below need them.
+  mesh.request_vertex_status();
+  mesh.request_edge_status();
+  mesh.request_face_status();
   OpenMesh::VPropHandleT<std::uint32_t> source;
   mesh.add_property(source);
   std::vector<OpenMesh::VertexHandle> handles(rest.positions.size());
@@ -61,16 +69,37 @@ DecimatedMesh decimateMesh(const Mesh& rest, std::size_t targetVertices, const P
 
   const std::size_t current = mesh.n_vertices();
   if (targetVertices < current) {
-    OpenMesh::Decimater::DecimaterT<ProxyMesh> decimater(mesh);
-    OpenMesh::Decimater::ModQuadricT<ProxyMesh>::Handle quadric;
-    decimater.add(quadric);
-    decimater.module(quadric).unset_max_err();
-    decimater.initialize();
-    ProgressObserver observer(progress, current - targetVertices);
-    decimater.set_observer(&observer);
-    decimater.decimate_to(targetVertices);
-    decimater.set_observer(nullptr);
-    if (observer.cancelled()) throw Cancelled();
+    // Multiple choice first (the best of a few random collapses each step, Wu and
+    // Kobbelt 2002): 3-4x faster than the priority queue, much the same quadric error.
+    // It gives up where few random collapses are legal; the queue takes it the rest.
+    const std::size_t collapses = current - targetVertices;
+    std::size_t done = 0;
+    {
+      ProgressObserver observer(progress, collapses);
+      OpenMesh::Decimater::McDecimaterT<ProxyMesh> decimater(mesh);
+      OpenMesh::Decimater::ModQuadricT<ProxyMesh>::Handle quadric;
+      decimater.add(quadric);
+      decimater.module(quadric).unset_max_err();
+      decimater.initialize();
+      decimater.set_samples(8);
+      decimater.set_observer(&observer);
+      done = decimater.decimate(collapses);
+      decimater.set_observer(nullptr);
+      if (observer.cancelled()) throw Cancelled();
+    }
+    if (done + targetVertices / 20 < collapses) {
+      mesh.garbage_collection();  // the queue walks every edge: drop the collapsed ones first
+      ProgressObserver observer(progress, collapses, done);
+      OpenMesh::Decimater::DecimaterT<ProxyMesh> decimater(mesh);
+      OpenMesh::Decimater::ModQuadricT<ProxyMesh>::Handle quadric;
+      decimater.add(quadric);
+      decimater.module(quadric).unset_max_err();
+      decimater.initialize();
+      decimater.set_observer(&observer);
+      decimater.decimate(collapses - done);
+      decimater.set_observer(nullptr);
+      if (observer.cancelled()) throw Cancelled();
+    }
     mesh.garbage_collection();
   }
 
