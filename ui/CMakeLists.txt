@@ -38,6 +38,7 @@ add_library(posemls_ui STATIC
   tools/transform_session.cpp
   viewport/camera.cpp
   viewport/gizmo.cpp
+  viewport/gl_capabilities.cpp
   viewport/gl_program.cpp
   viewport/handle_geometry.cpp
   viewport/handle_renderer.cpp
@@ -49,6 +50,7 @@ add_library(posemls_ui STATIC
   viewport/view_ray.cpp
   viewport/viewport.cpp
   window/disk_change_prompt.cpp
+  window/antialiasing_menu.cpp
   window/main_window.cpp
   window/proxy_menu.cpp
   window/weights_status.cpp

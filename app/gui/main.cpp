@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "document/document.h"
+#include "viewport/gl_capabilities.h"
 #include "viewport/mesh_renderer.h"
 #include "viewport/screenshot.h"
 #include "window/main_window.h"
@@ -117,11 +118,12 @@ int main(int argc, char** argv) {
   const QStringList files = parser.positionalArguments();
   if (files.size() > 1) return fail(2, "at most one FILE may be given");
   const QString file = files.value(0);
-  if (parser.isSet("screenshot")) return runScreenshot(parser, file);
+  if (parser.isSet("screenshot")) return runScreenshot(parser, file);  // one picture: always 4x multisampled
   for (const char* option : {"size", "view", "wireframe", "frame", "select", "gizmo", "influence", "no-handles"}) {
     if (parser.isSet(option)) return fail(2, QString("--%1 applies to --screenshot only").arg(option));
   }
 
+  posemls::ui::applyAntialiasingAtStart();  // before the window: a view's samples are fixed when it is made
   posemls::ui::MainWindow window;
   window.show();
   window.openStartupFile(file);

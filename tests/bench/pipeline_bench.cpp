@@ -32,6 +32,8 @@
 #include "posemls/project/project.h"
 #include "posemls/rig/rig_io.h"
 #include "test_paths.h"
+#include "viewport/gl_capabilities.h"
+#include "viewport/mesh_renderer.h"
 #include "viewport/viewport.h"
 
 namespace posemls::bench {
@@ -210,6 +212,12 @@ int main(int argc, char** argv) {
     }
   }
   QApplication app(argc, argv);
+  // As the application starts: no multisampling on a software rasteriser unless asked.
+  const QString renderer = ui::probeGlRenderer();
+  const int samples = ui::antialiasingSamples(ui::Antialiasing::Automatic, renderer);
+  ui::MeshRenderer::setSamples(samples);
+  std::printf("OpenGL renderer: %s; multisampling: %d samples (the application's automatic choice)\n\n",
+              renderer.toStdString().c_str(), samples);
   std::printf("| mesh | update | vertices | deform ms | normals ms | upload ms | draw ms | other ms | total ms | per s |\n"
               "|---|---|---|---|---|---|---|---|---|---|\n");
   try {

@@ -80,49 +80,49 @@ void Document::openLoadedProject(Project loaded, const QString& path, bool accep
   installScene(readProjectScene(std::move(loaded), path, acceptChangedMesh, modified));
 }
 
-void Document::installScene(LoadedScene scene) {
-  install(std::move(scene.mesh), std::move(scene.project), std::move(scene.deformer), scene.filePath, scene.meshPath,
-          scene.displayName, std::move(scene.report));
-  if (scene.modified) undoStack_.resetClean();
-  if (scene.meshFile) emit meshFileOpened();
-}
-
 void Document::openFigure() {
   // Made once per process: it is the same every time, and takes a while to polygonise.
   static const Mesh figure = makeFigure();
-  auto project = emptyProject();
-  project->mesh.builtinFigure = true;
-  project->mesh.figureResolution = FigureOptions{}.resolution;
-  install(figure, std::move(project), nullptr, QString(), QString(), tr("figure"));
+  LoadedScene scene;
+  scene.mesh = figure;
+  scene.project = emptyProject();
+  scene.project->mesh.builtinFigure = true;
+  scene.project->mesh.figureResolution = FigureOptions{}.resolution;
+  scene.displayName = tr("figure");
+  installScene(std::move(scene));
 }
 
 void Document::setMesh(Mesh mesh, const QString& meshPath, const QString& displayName) {
-  install(std::move(mesh), emptyProject(), nullptr, QString(), meshPath, displayName);
+  LoadedScene scene;
+  scene.mesh = std::move(mesh);
+  scene.project = emptyProject();
+  scene.meshPath = meshPath;
+  scene.displayName = displayName;
+  installScene(std::move(scene));
 }
 
-void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_ptr<Deformer> deformer,
-                       const QString& filePath, const QString& meshPath, const QString& displayName,
-                       std::optional<MeshReport> report) {
+void Document::installScene(LoadedScene scene) {
   weightsJob_->cancel();
-  rest_ = std::move(mesh);
+  rest_ = std::move(scene.mesh);
   grid_.reset();
-  report_ = std::move(report);
-  project_ = std::move(project);
-  deformer_ = std::move(deformer);
+  report_ = std::move(scene.report);
+  project_ = std::move(scene.project);
+  deformer_ = std::move(scene.deformer);
   deformerCurrent_ = deformer_ != nullptr;
   deformerKey_ = deformer_ ? weightsKey() : std::string();
   requestedKey_.clear();
   pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
   selection_.clear();
   editingRig_ = false;
-  meshPath_ = meshPath;
-  displayName_ = displayName;
+  meshPath_ = scene.meshPath;
+  displayName_ = scene.displayName;
   undoStack_.clear();
   undoStack_.setClean();
-  const bool pathChanged = filePath != filePath_;
-  filePath_ = filePath;
-  meshReplaced();
+  const bool pathChanged = scene.filePath != filePath_;
+  filePath_ = scene.filePath;
+  meshReplaced(std::move(scene.normalIndex));
   updateDisplay();
+  if (scene.modified) undoStack_.resetClean();
   emit meshChanged();
   emit rigChanged();
   emit poseChanged();
@@ -132,6 +132,7 @@ void Document::install(Mesh mesh, std::unique_ptr<Project> project, std::shared_
   emit editingRigChanged(false);
   emit currentFrameChanged(project_->currentFrame);
   if (pathChanged) emit filePathChanged(filePath_);
+  if (scene.meshFile) emit meshFileOpened();
 }
 
 void Document::importMesh(const QString& path) { importScene(readMeshScene(path)); }
@@ -141,14 +142,14 @@ void Document::importScene(LoadedScene scene) {
   rest_ = std::move(scene.mesh);
   meshPath_ = scene.meshPath;
   if (filePath_.isEmpty()) displayName_ = scene.displayName;
-  restMeshReplaced();
+  restMeshReplaced(std::move(scene.normalIndex));
   report_ = std::move(scene.report);
   emit meshChanged();
   requestWeights();
   emit meshFileOpened();
 }
 
-void Document::restMeshReplaced() {
+void Document::restMeshReplaced(VertexNormals normalIndex) {
   grid_.reset();
   report_.reset();
   deformer_.reset();
@@ -157,7 +158,7 @@ void Document::restMeshReplaced() {
   requestedKey_.clear();
   undoStack_.clear();
   undoStack_.resetClean();  // modified until saved
-  meshReplaced();
+  meshReplaced(std::move(normalIndex));
   updateDisplay();
 }
 

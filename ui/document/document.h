@@ -274,17 +274,14 @@ class Document : public QObject {
  private:
   void openMesh(const QString& path);
   void openProject(const QString& path);
-  /// Installs a new scene; `deformer` may be null (an empty rig).
-  /// `report` is the rest mesh's, when made already (else made on first use).
-  void install(Mesh mesh, std::unique_ptr<Project> project, std::shared_ptr<Deformer> deformer, const QString& filePath,
-               const QString& meshPath, const QString& displayName, std::optional<MeshReport> report = {});
   void writeProject(const QString& path);
   void updateDisplay();  ///< globals and displayed positions from the pose
   /// The rest mesh was replaced or turned under the same project: drops what was derived
   /// from it (grid, report, deformer, undo history) and marks the document modified.
-  void restMeshReplaced();
+  /// `normalIndex` is rest_'s when built already (by the reader), else built here.
+  void restMeshReplaced(VertexNormals normalIndex = {});
   bool updateProxy();    ///< deforms the proxy instead when it should be shown; false if not
-  void meshReplaced();   ///< the rest mesh changed: normals index and proxy anew
+  void meshReplaced(VertexNormals normalIndex);  ///< the rest mesh changed: normals index and proxy anew
   void ensureFullPositions() const;  ///< deforms the full mesh if the proxy was shown instead
   void matchPoseToRig(const Rig& oldRig);
   void requestWeights();  ///< rebuild the deformer if the rig or weight options changed

@@ -9,10 +9,12 @@
 
 namespace posemls::ui {
 
-void Document::meshReplaced() {
+void Document::meshReplaced(VertexNormals normalIndex) {
   positions_ = rest_.positions;
   fullStale_ = showingProxy_ = false;
-  normalIndex_ = VertexNormals(rest_.triangles, rest_.vertexCount());
+  // Built on the worker that read the mesh, when it was (O(#F) on the GUI thread otherwise).
+  const bool fits = normalIndex.vertexCount() == rest_.vertexCount() && !rest_.triangles.empty();
+  normalIndex_ = fits ? std::move(normalIndex) : VertexNormals(rest_.triangles, rest_.vertexCount());
   proxy_->rebuild(rest_);
 }
 

@@ -25,6 +25,7 @@ LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress)
   toWorkingFrame(scene.mesh, scene.project->mesh);
   reportProgress(progress, 0.7);
   scene.report = reportMesh(scene.mesh);  // the status bar and the flip question read it at once
+  scene.normalIndex = VertexNormals(scene.mesh.triangles, scene.mesh.vertexCount());
   reportProgress(progress, 1.0);
   scene.meshPath = QFileInfo(path).absoluteFilePath();
   scene.displayName = QFileInfo(path).fileName();
@@ -44,6 +45,7 @@ LoadedScene readProjectScene(Project project, const QString& path, bool acceptCh
   if (!p.rig.handles.empty())
     scene.deformer = std::make_shared<Deformer>(scene.mesh, p.rig, p.deformation, progressStage(progress, 0.3, 0.9));
   scene.report = reportMesh(scene.mesh);
+  scene.normalIndex = VertexNormals(scene.mesh.triangles, scene.mesh.vertexCount());
   reportProgress(progress, 1.0);
   if (!p.mesh.builtinFigure) {
     const QString stored = toQString(std::filesystem::path(p.mesh.path));

@@ -10,6 +10,7 @@
 #include "posemls/base/progress.h"
 #include "posemls/mesh/mesh.h"
 #include "posemls/mesh/mesh_report.h"
+#include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/project/project.h"
 
@@ -21,6 +22,7 @@ struct LoadedScene {
   std::unique_ptr<Project> project;     ///< never null
   std::shared_ptr<Deformer> deformer;   ///< null for an empty rig
   std::optional<MeshReport> report;     ///< the rest mesh's report, when made already
+  VertexNormals normalIndex;            ///< the rest mesh's, when built already
   QString filePath;                     ///< the project file, empty for a mesh
   QString meshPath;                     ///< the mesh file, empty for the figure
   QString displayName;

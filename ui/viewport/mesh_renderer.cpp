@@ -23,6 +23,10 @@ Eigen::Vector3f srgb(float r, float g, float b) { return {r, g, b}; }
 
 }  // namespace
 
+int MeshRenderer::samples_ = 4;
+
+void MeshRenderer::setSamples(int samples) { samples_ = std::max(0, samples); }
+
 QSurfaceFormat MeshRenderer::surfaceFormat() {
   QSurfaceFormat format;
   format.setRenderableType(QSurfaceFormat::OpenGL);
@@ -30,7 +34,7 @@ QSurfaceFormat MeshRenderer::surfaceFormat() {
   format.setProfile(QSurfaceFormat::CoreProfile);
   format.setDepthBufferSize(24);
   format.setStencilBufferSize(8);
-  format.setSamples(4);
+  format.setSamples(samples_);
   return format;
 }
 

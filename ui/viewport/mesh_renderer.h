@@ -42,6 +42,9 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   /// The surface format the renderer needs: OpenGL 3.3 core, 24-bit depth, 4x MSAA.
   /// main() makes it the default before the QApplication exists.
   static QSurfaceFormat surfaceFormat();
+  /// The multisampling of every view and offscreen picture made after the call (4 by
+  /// default; the application chooses at start, see gl_capabilities.h).
+  static void setSamples(int samples);
 
   /// Compiles the shaders and creates the buffers in the current context. Throws
   /// posemls::Error naming the shader and quoting the driver's log if the context
@@ -85,6 +88,7 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   QString glVersion_;
   QString glRenderer_;
 
+  static int samples_;
   std::unique_ptr<QOpenGLShaderProgram> backgroundProgram_;
   std::unique_ptr<QOpenGLShaderProgram> meshProgram_;  ///< solid: no geometry stage
   std::unique_ptr<QOpenGLShaderProgram> wireProgram_;  ///< a geometry stage for the edge distances

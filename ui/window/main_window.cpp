@@ -34,6 +34,7 @@
 #include "docks/properties_dock.h"
 #include "document/document.h"
 #include "document/scene_loading.h"
+#include "window/antialiasing_menu.h"
 #include "window/proxy_menu.h"
 #include "viewport/screenshot.h"
 #include "viewport/viewport.h"
@@ -240,6 +241,7 @@ void MainWindow::createMenus() {
   view->addAction(handlesAction_);
   view->addAction(influenceAction_);
   addDisplayProxyMenu(view, *document_);
+  addAntialiasingMenu(view);
   view->addSeparator();
   view->addAction(frontViewAction_);
   view->addAction(sideViewAction_);
