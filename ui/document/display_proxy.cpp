@@ -1,6 +1,7 @@
 #include "document/display_proxy.h"
 
 #include <QElapsedTimer>
+#include <sys/resource.h>
 #include <algorithm>
 
 #include "common/background_task.h"
@@ -39,6 +40,11 @@ void DisplayProxy::rebuild(const Mesh& rest) {
   auto mesh = std::make_shared<const Mesh>(rest);  // the worker's copy, freed when it ends
   task_->restart(
       [mesh, target, result](const ProgressCallback& progress) {
+        // A long build (a minute at 3M vertices) must not slow the view it is for: on 2
+        // cores the GUI's parallel deform waits for whichever core this thread holds.
+        // Nice 10 (a tenth of a core's share when both are busy), not SCHED_IDLE
+        // (QThread::IdlePriority), which starves it while anything else runs.
+        setpriority(PRIO_PROCESS, 0, 10);  // Linux: the calling thread only
         *result = std::make_shared<const DecimatedMesh>(decimateMesh(*mesh, target, progress));
       },
       [this, result](const QString& error, bool) {

@@ -26,7 +26,7 @@ class DisplayProxy : public QObject {
   /// Meshes above this many vertices get a proxy when the size is automatic.
   static constexpr int kAutoAboveVertices = 200000;
   /// The automatic proxy size, in vertices.
-  static constexpr int kAutoTargetVertices = 60000;
+  static constexpr int kAutoTargetVertices = 30000;
 
   explicit DisplayProxy(QObject* parent = nullptr);
   ~DisplayProxy() override;
