@@ -26,7 +26,7 @@ void DisplayProxy::setTargetSetting(int vertices) {
 
 bool DisplayProxy::building() const { return task_->running(); }
 
-void DisplayProxy::rebuild(const Mesh& rest) {
+void DisplayProxy::rebuild(std::shared_ptr<const Mesh> mesh) {
   task_->abandon();
   const bool had = proxy_ != nullptr;
   proxy_.reset();
@@ -34,10 +34,9 @@ void DisplayProxy::rebuild(const Mesh& rest) {
   deformerSource_.reset();
   ++generation_;
   if (had) emit changed();
-  const std::size_t target = targetFor(setting_, rest.vertexCount());
-  if (target == 0 || rest.triangles.empty()) return;
+  const std::size_t target = mesh ? targetFor(setting_, mesh->vertexCount()) : 0;
+  if (target == 0 || mesh->triangles.empty()) return;
   auto result = std::make_shared<std::shared_ptr<const DecimatedMesh>>();
-  auto mesh = std::make_shared<const Mesh>(rest);  // the worker's copy, freed when it ends
   task_->restart(
       [mesh, target, result](const ProgressCallback& progress) {
         // A long build (a minute at 3M vertices) must not slow the view it is for: on 2

@@ -40,8 +40,8 @@ class DisplayProxy : public QObject {
   static std::size_t targetFor(int setting, std::size_t vertexCount);
 
   /// Starts building the proxy of `rest` (abandoning any older build); none if the setting
-  /// gives it none. The rest mesh is copied: the caller may change it.
-  void rebuild(const Mesh& rest);
+  /// gives it none. The worker keeps `rest` alive: the caller may replace its own mesh.
+  void rebuild(std::shared_ptr<const Mesh> rest);
   /// True once the proxy of the current mesh is built.
   bool ready() const { return proxy_ != nullptr; }
   bool building() const;

@@ -120,7 +120,7 @@ void Document::installScene(LoadedScene scene) {
   undoStack_.setClean();
   const bool pathChanged = scene.filePath != filePath_;
   filePath_ = scene.filePath;
-  meshReplaced(std::move(scene.normalIndex));
+  meshReplaced(std::move(scene.display));
   updateDisplay();
   if (scene.modified) undoStack_.resetClean();
   emit meshChanged();
@@ -142,14 +142,14 @@ void Document::importScene(LoadedScene scene) {
   rest_ = std::move(scene.mesh);
   meshPath_ = scene.meshPath;
   if (filePath_.isEmpty()) displayName_ = scene.displayName;
-  restMeshReplaced(std::move(scene.normalIndex));
+  restMeshReplaced(std::move(scene.display));
   report_ = std::move(scene.report);
   emit meshChanged();
   requestWeights();
   emit meshFileOpened();
 }
 
-void Document::restMeshReplaced(VertexNormals normalIndex) {
+void Document::restMeshReplaced(DisplayBuffers display) {
   grid_.reset();
   report_.reset();
   deformer_.reset();
@@ -158,7 +158,7 @@ void Document::restMeshReplaced(VertexNormals normalIndex) {
   requestedKey_.clear();
   undoStack_.clear();
   undoStack_.resetClean();  // modified until saved
-  meshReplaced(std::move(normalIndex));
+  meshReplaced(std::move(display));
   updateDisplay();
 }
 
@@ -170,7 +170,7 @@ void Document::setMeshFrame(const MeshFrame& frame) {
   weightsJob_->cancel();
   reframeProject(*project_, rest_, frame);
   pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
-  restMeshReplaced();
+  restMeshReplaced({});
   emit meshChanged();
   emit rigChanged();
   emit poseChanged();

@@ -35,6 +35,7 @@ namespace posemls::ui {
 class WeightsJob;
 class DisplayProxy;
 struct LoadedScene;
+struct DisplayBuffers;
 
 /// What a pose command restores: the pose and the active clip (auto keying edits it).
 struct PoseState {
@@ -278,10 +279,10 @@ class Document : public QObject {
   void updateDisplay();  ///< globals and displayed positions from the pose
   /// The rest mesh was replaced or turned under the same project: drops what was derived
   /// from it (grid, report, deformer, undo history) and marks the document modified.
-  /// `normalIndex` is rest_'s when built already (by the reader), else built here.
-  void restMeshReplaced(VertexNormals normalIndex = {});
+  /// `display` holds rest_'s buffers when made already (by the reader), else made here.
+  void restMeshReplaced(DisplayBuffers display);
   bool updateProxy();    ///< deforms the proxy instead when it should be shown; false if not
-  void meshReplaced(VertexNormals normalIndex);  ///< the rest mesh changed: normals index and proxy anew
+  void meshReplaced(DisplayBuffers display);  ///< the rest mesh changed: normals index and proxy anew
   void ensureFullPositions() const;  ///< deforms the full mesh if the proxy was shown instead
   void matchPoseToRig(const Rig& oldRig);
   void requestWeights();  ///< rebuild the deformer if the rig or weight options changed

@@ -6,16 +6,18 @@
 
 #include "document/display_proxy.h"
 #include "document/document.h"
+#include "document/scene_loading.h"
 
 namespace posemls::ui {
 
-void Document::meshReplaced(VertexNormals normalIndex) {
-  positions_ = rest_.positions;
+void Document::meshReplaced(DisplayBuffers display) {
   fullStale_ = showingProxy_ = false;
-  // Built on the worker that read the mesh, when it was (O(#F) on the GUI thread otherwise).
-  const bool fits = normalIndex.vertexCount() == rest_.vertexCount() && !rest_.triangles.empty();
-  normalIndex_ = fits ? std::move(normalIndex) : VertexNormals(rest_.triangles, rest_.vertexCount());
-  proxy_->rebuild(rest_);
+  // Made on the worker that read the mesh, when it was (on the GUI thread otherwise).
+  if (!display.fit(rest_.vertexCount())) display = prepareDisplay(rest_);
+  normalIndex_ = std::move(display.normalIndex);
+  positions_ = std::move(display.positions);
+  normals_ = std::move(display.normals);
+  proxy_->rebuild(std::move(display.proxySource));
 }
 
 void Document::beginInteraction() { ++interactions_; }
@@ -28,7 +30,7 @@ void Document::endInteraction() {
 void Document::setProxySetting(int vertices) {
   if (vertices == proxy_->targetSetting()) return;
   proxy_->setTargetSetting(vertices);
-  proxy_->rebuild(rest_);
+  proxy_->rebuild(std::make_shared<const Mesh>(rest_));
   if (showingProxy_) updateDisplay();
 }
 

@@ -14,6 +14,15 @@ namespace posemls::ui {
 
 std::unique_ptr<Project> emptyProject() { return std::make_unique<Project>(newProject(Rig{})); }
 
+DisplayBuffers prepareDisplay(const Mesh& mesh) {
+  DisplayBuffers display;
+  display.normalIndex = VertexNormals(mesh.triangles, mesh.vertexCount());
+  display.positions = mesh.positions;
+  display.normalIndex.compute(display.positions, mesh.triangles, display.normals);
+  display.proxySource = std::make_shared<const Mesh>(mesh);
+  return display;
+}
+
 LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress) {
   LoadedScene scene;
   reportProgress(progress, 0.0);
@@ -25,7 +34,7 @@ LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress)
   toWorkingFrame(scene.mesh, scene.project->mesh);
   reportProgress(progress, 0.7);
   scene.report = reportMesh(scene.mesh);  // the status bar and the flip question read it at once
-  scene.normalIndex = VertexNormals(scene.mesh.triangles, scene.mesh.vertexCount());
+  scene.display = prepareDisplay(scene.mesh);
   reportProgress(progress, 1.0);
   scene.meshPath = QFileInfo(path).absoluteFilePath();
   scene.displayName = QFileInfo(path).fileName();
@@ -45,7 +54,7 @@ LoadedScene readProjectScene(Project project, const QString& path, bool acceptCh
   if (!p.rig.handles.empty())
     scene.deformer = std::make_shared<Deformer>(scene.mesh, p.rig, p.deformation, progressStage(progress, 0.3, 0.9));
   scene.report = reportMesh(scene.mesh);
-  scene.normalIndex = VertexNormals(scene.mesh.triangles, scene.mesh.vertexCount());
+  scene.display = prepareDisplay(scene.mesh);
   reportProgress(progress, 1.0);
   if (!p.mesh.builtinFigure) {
     const QString stored = toQString(std::filesystem::path(p.mesh.path));

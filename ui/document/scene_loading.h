@@ -16,13 +16,31 @@
 
 namespace posemls::ui {
 
+/// What the view of a mesh needs besides the mesh, made where the mesh is read: on a
+/// worker, the first touch of these buffers (page faults, dear on a virtual machine) and
+/// the index build stay off the GUI thread (130 ms at 700k vertices otherwise).
+struct DisplayBuffers {
+  VertexNormals normalIndex;
+  std::vector<Eigen::Vector3f> positions;  ///< the rest positions
+  std::vector<Eigen::Vector3f> normals;    ///< their normals
+  std::shared_ptr<const Mesh> proxySource;  ///< a copy of the mesh for the display proxy's build
+
+  /// Whether these were made for a mesh of `vertexCount` vertices.
+  bool fit(std::size_t vertexCount) const {
+    return proxySource && positions.size() == vertexCount && normalIndex.vertexCount() == vertexCount;
+  }
+};
+
+/// The display buffers of `mesh` (O(#V + #F), all cores for the normals).
+DisplayBuffers prepareDisplay(const Mesh& mesh);
+
 /// Everything a document needs to show a newly opened file.
 struct LoadedScene {
   Mesh mesh;                            ///< in the working frame
   std::unique_ptr<Project> project;     ///< never null
   std::shared_ptr<Deformer> deformer;   ///< null for an empty rig
   std::optional<MeshReport> report;     ///< the rest mesh's report, when made already
-  VertexNormals normalIndex;            ///< the rest mesh's, when built already
+  DisplayBuffers display;               ///< the rest mesh's, when made already
   QString filePath;                     ///< the project file, empty for a mesh
   QString meshPath;                     ///< the mesh file, empty for the figure
   QString displayName;
