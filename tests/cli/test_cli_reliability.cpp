@@ -49,7 +49,7 @@ class CliReliability : public ::testing::Test {
 };
 
 TEST_F(CliReliability, NonFiniteDeformationFailsInsteadOfWritingNaN) {
-  ASSERT_EQ(run("key " + quoted(project_) + " --handle right --frame 0 --scale 1e30").exitCode, 0);
+  ASSERT_EQ(run("key " + quoted(project_) + " --handle right --frame 0 --scale 3e38").exitCode, 0);  // 4 x 3e38 overflows float
   const auto out = dir_ / "nan.obj";
   const auto r = run("sample " + quoted(project_) + " --frame 0 -o " + quoted(out));
   EXPECT_NE(r.exitCode, 0) << r.output;

@@ -142,6 +142,12 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
   dropNegligibleDeltas(targets, options.targets, report.diagonal, report.errorBound);
   report.targets = targets.targetCount;
   report.maxError = animated ? reconstructionError(baked, rest.positions, targets) : 0.0;
+  if (!std::isfinite(report.maxError)) {
+    // Finite positions far beyond the mesh (a scale of 1e30, say) overflow the targets'
+    // arithmetic: no file whose error nobody can bound.
+    throw ExportError("export: the baked animation overflows float arithmetic (its encoding error is not finite); "
+                      "check the pose's scales and the handles' positions");
+  }
   if (options.targets == TargetEncoding::Compressed && report.maxError > report.errorBound) {
     report.warnings.push_back("compressed: the limit of " + std::to_string(options.maxTargets) +
                               " targets reaches an error of " + std::to_string(report.maxError) + ", above the bound " +
