@@ -24,13 +24,13 @@ namespace {
 /// waits, calling `each` every time: it counts how often the GUI thread came round.
 class WaitProbe {
  public:
-  WaitProbe(QObject& context, std::function<void()> each = {}) : context_(context), each_(std::move(each)) { post(); }
+  explicit WaitProbe(std::function<void()> each = {}) : each_(std::move(each)) { post(); }
   int serviced() const { return serviced_; }
 
  private:
   void post() {
     QMetaObject::invokeMethod(
-        &context_,
+        &context_,  // its own: a call still queued when the probe goes is dropped with it
         [this] {
           if (progressWaitsRunning() == 0) {
             if (serviced_ == 0) post();  // the wait has not begun yet
@@ -42,7 +42,7 @@ class WaitProbe {
         },
         Qt::QueuedConnection);
   }
-  QObject& context_;
+  QObject context_;
   std::function<void()> each_;
   int serviced_ = 0;
 };
@@ -52,7 +52,7 @@ class ResponsiveWork : public test::WindowFixture {};
 TEST_F(ResponsiveWork, OpeningAProjectServicesEventsAndChangesTheDocumentOnlyAtTheEnd) {
   document().openFigure();
   bool changedEarly = false;
-  WaitProbe probe(window_, [&] { changedEarly |= !document().filePath().isEmpty(); });
+  WaitProbe probe([&] { changedEarly |= !document().filePath().isEmpty(); });
   ASSERT_TRUE(window_.openFile(QStringLiteral(POSEMLS_EXAMPLE_PROJECT)));
   EXPECT_GE(probe.serviced(), 3) << "the window serviced no events while the project was read";
   EXPECT_FALSE(changedEarly) << "the document changed before the reading ended";
@@ -67,7 +67,7 @@ TEST_F(ResponsiveWork, CancellingTheOpeningOfABigMeshLeavesTheDocumentAsItWas) {
   const auto file = test::scratchDir("gui_responsive_work") / "armadillo_x2.ply";
   saveMesh(test::subdivided(test::subdivided(loadMesh(test::sharedMesh("armadillo.obj")))), file);
   bool clicked = false;
-  WaitProbe probe(window_, [&] {
+  WaitProbe probe([&] {
     auto* dialog = window_.findChild<QProgressDialog*>("progressWaitDialog");
     if (clicked || !dialog || !dialog->isVisible()) return;
     auto* cancel = dialog->findChild<QPushButton*>();
@@ -84,7 +84,7 @@ TEST_F(ResponsiveWork, CancellingTheOpeningOfABigMeshLeavesTheDocumentAsItWas) {
 
 TEST_F(ResponsiveWork, FittingATemplateServicesEvents) {
   document().setMesh(loadMesh(test::sharedMesh("human_man.obj")), {}, "human");
-  WaitProbe probe(window_);
+  WaitProbe probe;
   ASSERT_TRUE(window_.rigActions().loadTemplate(QStringLiteral(POSEMLS_RIGS_DIR) + "/biped.json"));
   EXPECT_GE(probe.serviced(), 3) << "the window serviced no events while fitting";
   EXPECT_GT(document().rig().handles.size(), 10u);
