@@ -13,7 +13,9 @@ namespace posemls::ui {
 void Document::meshReplaced(DisplayBuffers display) {
   fullStale_ = showingProxy_ = false;
   // Made on the worker that read the mesh, when it was (on the GUI thread otherwise).
-  if (!display.fit(rest_.vertexCount())) display = prepareDisplay(rest_);
+  const std::size_t vertices = rest_.vertexCount();
+  const bool proxyWanted = DisplayProxy::targetFor(proxy_->targetSetting(), vertices) > 0;
+  if (!display.fit(vertices)) display = prepareDisplay(rest_, proxyWanted);  // no copy for a proxy never built
   normalIndex_ = std::move(display.normalIndex);
   positions_ = std::move(display.positions);
   normals_ = std::move(display.normals);

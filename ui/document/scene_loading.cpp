@@ -14,12 +14,12 @@ namespace posemls::ui {
 
 std::unique_ptr<Project> emptyProject() { return std::make_unique<Project>(newProject(Rig{})); }
 
-DisplayBuffers prepareDisplay(const Mesh& mesh) {
+DisplayBuffers prepareDisplay(const Mesh& mesh, bool withProxySource) {
   DisplayBuffers display;
   display.normalIndex = VertexNormals(mesh.triangles, mesh.vertexCount());
   display.positions = mesh.positions;
   display.normalIndex.compute(display.positions, mesh.triangles, display.normals);
-  display.proxySource = std::make_shared<const Mesh>(mesh);
+  if (withProxySource) display.proxySource = std::make_shared<const Mesh>(mesh);
   return display;
 }
 

@@ -23,16 +23,17 @@ struct DisplayBuffers {
   VertexNormals normalIndex;
   std::vector<Eigen::Vector3f> positions;  ///< the rest positions
   std::vector<Eigen::Vector3f> normals;    ///< their normals
-  std::shared_ptr<const Mesh> proxySource;  ///< a copy of the mesh for the display proxy's build
+  std::shared_ptr<const Mesh> proxySource;  ///< a copy of the mesh for the display proxy's build, or null
 
   /// Whether these were made for a mesh of `vertexCount` vertices.
   bool fit(std::size_t vertexCount) const {
-    return proxySource && positions.size() == vertexCount && normalIndex.vertexCount() == vertexCount;
+    return positions.size() == vertexCount && normalIndex.vertexCount() == vertexCount;
   }
 };
 
-/// The display buffers of `mesh` (O(#V + #F), all cores for the normals).
-DisplayBuffers prepareDisplay(const Mesh& mesh);
+/// The display buffers of `mesh` (O(#V + #F), all cores for the normals); the proxy's
+/// copy of the mesh only `withProxySource` (a reader does not know the proxy setting).
+DisplayBuffers prepareDisplay(const Mesh& mesh, bool withProxySource = true);
 
 /// Everything a document needs to show a newly opened file.
 struct LoadedScene {
