@@ -35,7 +35,7 @@ add_library(posemls_core STATIC
   src/mls/deformation_metrics.cpp
   src/mls/deformer.cpp
   src/mls/edge_graph.cpp
-  src/mls/spatial_order.cpp
+  src/mesh/spatial_order.cpp
   src/mls/weights.cpp
   src/project/project.cpp
   src/project/mesh_frame.cpp

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "mls/spatial_order.h"
+#include "mesh/spatial_order.h"
 #include "timing.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/mls/weights.h"
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     const double graph = secondsOf([&] { (void)buildEdgeGraph(cloud, options.knnNeighbours); });
     const double curveGraph = secondsOf([&] {
       Mesh renumbered;
-      for (const std::uint32_t v : mls_detail::spatialOrder(cloud.positions)) renumbered.positions.push_back(cloud.positions[v]);
+      for (const std::uint32_t v : mesh_detail::spatialOrder(cloud.positions)) renumbered.positions.push_back(cloud.positions[v]);
       (void)buildEdgeGraph(renumbered, options.knnNeighbours);
     });
     const double weights = secondsOf([&] { (void)computeWeights(cloud, rig, options); });

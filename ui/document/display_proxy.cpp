@@ -49,9 +49,9 @@ void DisplayProxy::rebuild(std::shared_ptr<const Mesh> mesh) {
       [this, result](const QString& error, bool) {
         if (!error.isEmpty() || !*result) return;  // no proxy: the view draws the full mesh
         proxy_ = *result;
-        normalIndex_ = VertexNormals(proxy_->mesh.triangles, proxy_->mesh.vertexCount());
+        normalIndex_ = VertexNormals(proxy_->mesh.triangles, proxy_->mesh.positions);
         positions_ = proxy_->mesh.positions;
-        normalIndex_.compute(positions_, proxy_->mesh.triangles, normals_);
+        normalIndex_.compute(positions_, normals_);
         ++generation_;
         emit changed();
       });
@@ -72,13 +72,13 @@ double DisplayProxy::deform(const std::shared_ptr<Deformer>& full, const std::ve
   d.deform(posed, positions_);
   QElapsedTimer timer;
   timer.start();
-  normalIndex_.compute(positions_, proxy_->mesh.triangles, normals_);
+  normalIndex_.compute(positions_, normals_);
   return double(timer.nsecsElapsed()) * 1e-6;
 }
 
 void DisplayProxy::showRest() {
   positions_ = proxy_->mesh.positions;
-  normalIndex_.compute(positions_, proxy_->mesh.triangles, normals_);
+  normalIndex_.compute(positions_, normals_);
 }
 
 }  // namespace posemls::ui

@@ -220,7 +220,7 @@ void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positio
   }
   positions_ = positions;
   fullStale_ = showingProxy_ = false;
-  normalIndex_.compute(positions_, rest_.triangles, normals_);
+  normalIndex_.compute(positions_, normals_);
   emit positionsChanged();
 }
 

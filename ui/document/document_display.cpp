@@ -74,7 +74,7 @@ void Document::ensureFullPositions() const {
       positions_ = rest_.positions;  // as updateDisplay leaves them after a failed deform
     }
   }
-  normalIndex_.compute(positions_, rest_.triangles, normals_);
+  normalIndex_.compute(positions_, normals_);
 }
 
 const std::vector<Eigen::Vector3f>& Document::positions() const {

@@ -254,7 +254,7 @@ void Document::updateDisplay() {
   }
   QElapsedTimer normalsTimer;
   normalsTimer.start();
-  normalIndex_.compute(positions_, rest_.triangles, normals_);
+  normalIndex_.compute(positions_, normals_);
   timings_.normalsMs = double(normalsTimer.nsecsElapsed()) * 1e-6;
   emit positionsChanged();
 }

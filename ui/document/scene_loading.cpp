@@ -16,9 +16,9 @@ std::unique_ptr<Project> emptyProject() { return std::make_unique<Project>(newPr
 
 DisplayBuffers prepareDisplay(const Mesh& mesh, bool withProxySource) {
   DisplayBuffers display;
-  display.normalIndex = VertexNormals(mesh.triangles, mesh.vertexCount());
+  display.normalIndex = VertexNormals(mesh.triangles, mesh.positions);
   display.positions = mesh.positions;
-  display.normalIndex.compute(display.positions, mesh.triangles, display.normals);
+  display.normalIndex.compute(display.positions, display.normals);
   if (withProxySource) display.proxySource = std::make_shared<const Mesh>(mesh);
   return display;
 }

@@ -7,9 +7,9 @@
 #include <mutex>
 
 #include "base/huge_pages.h"
+#include "mesh/spatial_order.h"
 #include "posemls/base/errors.h"
 #include "posemls/mls/edge_graph.h"
-#include "mls/spatial_order.h"
 
 namespace posemls {
 
@@ -64,7 +64,7 @@ void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions&
   std::vector<std::uint32_t> order, rank;
   Mesh renumbered;
   if (rest.triangles.empty()) {
-    order = mls_detail::spatialOrder(rest.positions);
+    order = mesh_detail::spatialOrder(rest.positions);
     rank.resize(n);
     renumbered.positions.resize(n);
 #pragma omp parallel for schedule(static)

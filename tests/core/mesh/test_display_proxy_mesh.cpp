@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
+#include <span>
 
 #include "posemls/mesh/decimate.h"
 #include "posemls/mesh/mesh_io.h"
@@ -32,8 +35,8 @@ TEST(VertexNormals, MatchTheSerialNormalsOnAPosedMesh) {
   for (std::size_t v = 0; v < moved.size(); ++v) moved[v] += 0.01f * Eigen::Vector3f(std::sin(float(v)), 0, 0);
   std::vector<Eigen::Vector3f> serial, parallel;
   computeVertexNormals(moved, mesh.triangles, serial);
-  const VertexNormals index(mesh.triangles, mesh.vertexCount());
-  index.compute(moved, mesh.triangles, parallel);
+  const VertexNormals index(mesh.triangles, mesh.positions);
+  index.compute(moved, parallel);
   ASSERT_EQ(parallel.size(), serial.size());
   float worst = 0.0f;
   for (std::size_t v = 0; v < serial.size(); ++v) worst = std::max(worst, (parallel[v] - serial[v]).norm());
@@ -43,13 +46,19 @@ TEST(VertexNormals, MatchTheSerialNormalsOnAPosedMesh) {
 TEST(VertexNormals, AnUnusedVertexGetsUnitZAndBadInputIsAnError) {
   Mesh mesh = test::sphereMesh(8, 12);
   mesh.positions.push_back({5, 5, 5});  // no triangle uses it
-  const VertexNormals index(mesh.triangles, mesh.vertexCount());
+  const VertexNormals index(mesh.triangles, mesh.positions);
   std::vector<Eigen::Vector3f> normals;
-  index.compute(mesh.positions, mesh.triangles, normals);
+  index.compute(mesh.positions, normals);
   EXPECT_EQ(normals.back(), Eigen::Vector3f::UnitZ());
   std::vector<Eigen::Vector3f> fewer(mesh.positions.begin(), mesh.positions.end() - 1);
-  EXPECT_THROW(index.compute(fewer, mesh.triangles, normals), Error);
-  EXPECT_THROW(VertexNormals(mesh.triangles, 3), Error);
+  EXPECT_THROW(index.compute(fewer, normals), Error);
+  EXPECT_THROW(VertexNormals(mesh.triangles, std::span(mesh.positions).first(3)), Error);
+  // A non-finite rest position only changes the visiting order, not the result.
+  std::vector<Eigen::Vector3f> odd = mesh.positions;
+  odd[2] = Eigen::Vector3f(std::nanf(""), 0, std::numeric_limits<float>::infinity());
+  std::vector<Eigen::Vector3f> again;
+  VertexNormals(mesh.triangles, odd).compute(mesh.positions, again);
+  EXPECT_EQ(again, normals);
 }
 
 TEST(Decimate, KeepsASubsetOfTheRestVerticesNearTheTarget) {

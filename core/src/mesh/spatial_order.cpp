@@ -1,4 +1,4 @@
-#include "mls/spatial_order.h"
+#include "mesh/spatial_order.h"
 
 #include <omp.h>
 
@@ -8,7 +8,7 @@
 #include <parallel/algorithm>
 #include <utility>
 
-namespace posemls::mls_detail {
+namespace posemls::mesh_detail {
 namespace {
 
 /// The 21 low bits of x spread to every third bit.
@@ -24,7 +24,7 @@ std::uint64_t spread(std::uint64_t x) {
 
 }  // namespace
 
-std::vector<std::uint32_t> spatialOrder(const std::vector<Eigen::Vector3f>& points) {
+std::vector<std::uint32_t> spatialOrder(std::span<const Eigen::Vector3f> points) {
   const std::int64_t n = std::int64_t(points.size());
   Eigen::AlignedBox3f box;
   for (const Eigen::Vector3f& p : points)
@@ -50,4 +50,4 @@ std::vector<std::uint32_t> spatialOrder(const std::vector<Eigen::Vector3f>& poin
   return order;
 }
 
-}  // namespace posemls::mls_detail
+}  // namespace posemls::mesh_detail
