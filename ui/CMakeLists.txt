@@ -53,6 +53,7 @@ add_library(posemls_ui STATIC
   window/antialiasing_menu.cpp
   window/main_window.cpp
   window/proxy_menu.cpp
+  window/viewport_key_router.cpp
   window/weights_status.cpp
 )
 add_library(posemls::ui ALIAS posemls_ui)

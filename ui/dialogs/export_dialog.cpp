@@ -258,9 +258,10 @@ void ExportDialog::reject() {
 
 void ExportDialog::readSettings() {
   QSettings settings;
-  if (settings.contains(kPathKey)) {
-    // Keep the remembered folder and format, with the scene's suggested name.
-    const QFileInfo remembered(settings.value(kPathKey).toString());
+  const QFileInfo remembered(settings.value(kPathKey).toString());
+  if (settings.contains(kPathKey) && QFileInfo(remembered.absolutePath()).isWritable()) {
+    // Keep the remembered folder (while it can still be written) and format, with the
+    // scene's suggested name.
     const QFileInfo suggested(path());
     setPath(remembered.absolutePath() + QLatin1Char('/') + suggested.completeBaseName() + QLatin1Char('.') +
             remembered.suffix());

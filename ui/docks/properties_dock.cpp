@@ -10,21 +10,23 @@
 #include <QScrollArea>
 #include <QVBoxLayout>
 #include <cmath>
-#include <numbers>
 
 #include "document/document.h"
 #include "posemls/rig/rig_ops.h"
+#include "posemls/rig/rotation_angles.h"
+#include "viewport/handle_geometry.h"
 
 namespace posemls::ui {
 
 namespace {
 
-constexpr float kDegrees = 180.0f / std::numbers::pi_v<float>;
 // Merge keys: a run of edits of one field of one handle is one undo step.
 constexpr int kTransformMergeBase = 1 << 24;
 constexpr int kRadiusMergeBase = 2 << 24;
 constexpr int kOptionsMergeBase = 3 << 24;
 
+const RotationOrder kOrders[] = {RotationOrder::XYZ, RotationOrder::XZY, RotationOrder::YXZ,
+                                 RotationOrder::YZX, RotationOrder::ZXY, RotationOrder::ZYX};
 const TransformMode kModes[] = {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity,
                                 TransformMode::Affine};
 
@@ -80,8 +82,8 @@ QWidget* PropertiesDock::buildHandleGroup() {
   radius_ = spin(1e-5, 1e4, 0.005, 4, "handleRadiusSpin");
   for (int i = 0; i < 3; ++i) {
     translation_[i] = spin(-1e4, 1e4, 0.01, 4, QString("translation%1Spin").arg("XYZ"[i]));
-    rotation_[i] = spin(-360.0, 360.0, 5.0, 2, QString("rotation%1Spin").arg("XYZ"[i]));
-    rotation_[i]->setWrapping(true);
+    // Continuous readings may pass +-360 (a bone twisted round twice).
+    rotation_[i] = spin(-3600.0, 3600.0, 5.0, 2, QString("rotation%1Spin").arg("XYZ"[i]));
     rotation_[i]->setSuffix(QStringLiteral("°"));
   }
   for (int i = 0; i < 2; ++i) scale_[i] = spin(0.01, 100.0, 0.05, 3, i == 0 ? "scaleAlongSpin" : "scaleAcrossSpin");
@@ -90,7 +92,11 @@ QWidget* PropertiesDock::buildHandleGroup() {
   form->addRow(tr("Parent"), parent_);
   form->addRow(tr("Radius"), radius_);
   form->addRow(tr("Location"), row({translation_[0], translation_[1], translation_[2]}));
-  form->addRow(tr("Rotation"), row({rotation_[0], rotation_[1], rotation_[2]}));
+  order_ = new QComboBox;
+  order_->setObjectName("rotationOrderCombo");
+  order_->setToolTip(tr("The order the rotations apply in (XYZ: about X first), in the bone's frame, Y along the bone"));
+  for (RotationOrder order : kOrders) order_->addItem(rotationOrderName(order));
+  form->addRow(tr("Rotation"), row({rotation_[0], rotation_[1], rotation_[2], order_}));
   form->addRow(tr("Scale"), row({scale_[0], scale_[1]}));
   scale_[0]->setToolTip(tr("Along the bone (a point handle's uniform scale)"));
   scale_[1]->setToolTip(tr("Across the bone"));
@@ -102,6 +108,10 @@ QWidget* PropertiesDock::buildHandleGroup() {
     connect(translation_[i], &QDoubleSpinBox::valueChanged, this, [this, i] { applyTransform(i); });
     connect(rotation_[i], &QDoubleSpinBox::valueChanged, this, [this, i] { applyTransform(3 + i); });
   }
+  connect(order_, &QComboBox::activated, this, [this] {
+    shownHandle_ = -1;  // read afresh: small numbers in the new order
+    showHandle();
+  });
   for (int i = 0; i < 2; ++i) connect(scale_[i], &QDoubleSpinBox::valueChanged, this, [this, i] { applyTransform(6 + i); });
   return handleGroup_;
 }
@@ -151,9 +161,15 @@ void PropertiesDock::showHandle() {
   }
   parent_->setCurrentIndex(std::max(parent_->findData(h.parent), 0));
   const LocalTransform& local = document_.pose().locals[std::size_t(active)];
-  const Eigen::Vector3f euler = local.rotation.toRotationMatrix().eulerAngles(2, 1, 0);  // z, y, x of Rz Ry Rx
+  // The rotation is relative to the rest pose already; read it in the bone's frame, near
+  // the last reading of the same handle so a drag reads continuously.
+  const Eigen::Matrix3d bone = handleBoneAxes(h).cast<double>();
+  const Eigen::Quaterniond inBone(bone.transpose() * local.rotation.cast<double>().toRotationMatrix() * bone);
+  const Eigen::Vector3d near = shownHandle_ == active ? shownAngles_ : Eigen::Vector3d::Zero();
+  shownAngles_ = anglesFromRotation(inBone, currentOrder(), near);
+  shownHandle_ = active;
   const double values[] = {local.translation.x(), local.translation.y(), local.translation.z(),
-                           euler[2] * kDegrees,   euler[1] * kDegrees,   euler[0] * kDegrees,
+                           shownAngles_.x(),      shownAngles_.y(),      shownAngles_.z(),
                            local.scale.x(),       local.scale.y()};
   QDoubleSpinBox* boxes[] = {translation_[0], translation_[1], translation_[2], rotation_[0],
                              rotation_[1],    rotation_[2],    scale_[0],       scale_[1]};
@@ -166,6 +182,8 @@ void PropertiesDock::showHandle() {
   radius_->setValue(h.radius);
   updating_ = false;
 }
+
+RotationOrder PropertiesDock::currentOrder() const { return kOrders[std::clamp(order_->currentIndex(), 0, 5)]; }
 
 void PropertiesDock::showOptions() {
   const DeformOptions& o = document_.options();
@@ -183,11 +201,14 @@ void PropertiesDock::applyTransform(int field) {
     Pose pose = document_.pose();
     LocalTransform& local = pose.locals[std::size_t(active)];
     local.translation = {float(translation_[0]->value()), float(translation_[1]->value()), float(translation_[2]->value())};
-    const Eigen::Matrix3f r = (Eigen::AngleAxisf(float(rotation_[2]->value()) / kDegrees, Eigen::Vector3f::UnitZ()) *
-                               Eigen::AngleAxisf(float(rotation_[1]->value()) / kDegrees, Eigen::Vector3f::UnitY()) *
-                               Eigen::AngleAxisf(float(rotation_[0]->value()) / kDegrees, Eigen::Vector3f::UnitX()))
-                                  .toRotationMatrix();
-    if (field >= 3 && field < 6) local.rotation = Eigen::Quaternionf(r).normalized();
+    if (field >= 3 && field < 6) {
+      const Eigen::Vector3d angles(rotation_[0]->value(), rotation_[1]->value(), rotation_[2]->value());
+      const Eigen::Matrix3d bone = handleBoneAxes(document_.rig().handles[std::size_t(active)]).cast<double>();
+      const Eigen::Matrix3d r = bone * rotationFromAngles(angles, currentOrder()).toRotationMatrix() * bone.transpose();
+      local.rotation = Eigen::Quaterniond(r).cast<float>().normalized();
+      shownAngles_ = angles;
+      shownHandle_ = active;
+    }
     local.scale = {float(scale_[0]->value()), float(scale_[1]->value())};
     document_.setPose(pose, tr("Edit '%1'").arg(name_->text()), kTransformMergeBase + 8 * active + field);
   });

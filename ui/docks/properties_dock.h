@@ -1,12 +1,15 @@
 #pragma once
 // The Properties dock: the active handle's name, parent, radius and its local transform
-// in the pose (translation, rotation in degrees as XYZ Euler angles, scale along and
-// across), and the deformation options (global mode, distance, alpha). Edits apply live;
+// in the pose (translation; rotation as Euler angles in degrees, in an order the user
+// picks, relative to the rest pose and in the bone's frame, Y along the bone, so a
+// twist reads as a turn about Y, continuous while it changes; scale along and across), and the deformation options (global mode, distance, alpha). Edits apply live;
 // a run of edits of one field is one undo step.
 
+#include <Eigen/Core>
 #include <QDockWidget>
 
 #include "common/error_reporter.h"
+#include "posemls/rig/rotation_angles.h"
 
 class QComboBox;
 class QDoubleSpinBox;
@@ -30,6 +33,7 @@ class PropertiesDock : public QDockWidget {
   QDoubleSpinBox* radiusSpin() const { return radius_; }
   QDoubleSpinBox* translationSpin(int axis) const { return translation_[axis]; }
   QDoubleSpinBox* rotationSpin(int axis) const { return rotation_[axis]; }
+  QComboBox* rotationOrderCombo() const { return order_; }
   QDoubleSpinBox* scaleSpin(int i) const { return scale_[i]; }
   QComboBox* modeCombo() const { return mode_; }
   QComboBox* distanceCombo() const { return distance_; }
@@ -47,6 +51,7 @@ class PropertiesDock : public QDockWidget {
  private:
   QWidget* buildHandleGroup();
   QWidget* buildOptionsGroup();
+  RotationOrder currentOrder() const;
   QDoubleSpinBox* spin(double min, double max, double step, int decimals, const QString& name);
 
   Document& document_;
@@ -59,6 +64,9 @@ class PropertiesDock : public QDockWidget {
   QDoubleSpinBox* radius_ = nullptr;
   QDoubleSpinBox* translation_[3] = {};
   QDoubleSpinBox* rotation_[3] = {};
+  QComboBox* order_ = nullptr;
+  int shownHandle_ = -1;                              // whose angles the fields show
+  Eigen::Vector3d shownAngles_ = Eigen::Vector3d::Zero();  // the next reading stays near these
   QDoubleSpinBox* scale_[2] = {};
   QComboBox* mode_ = nullptr;
   QComboBox* distance_ = nullptr;

@@ -8,6 +8,8 @@
 #include <QMainWindow>
 #include <QMenu>
 #include <QMenuBar>
+#include <QSettings>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QUndoStack>
 #include <exception>
@@ -127,7 +129,7 @@ void AnimationController::createActions(QMainWindow& window) {
   } else {
     window.addAction(exportGltfAction_);
   }
-  QMenu* playback = new QMenu(tr("&Playback"), &window);
+  QMenu* playback = new QMenu(tr("Play&back"), &window);  // Alt+P is the Pose menu
   playback->addActions(dock_->shortcutActions());
   // Space, the arrows and I belong to the viewport and the timeline: window-wide they
   // would take the arrow keys from every spin box and text field of the docks.
@@ -204,8 +206,16 @@ void AnimationController::autosaveNow() {
 }
 
 QString AnimationController::suggestedPath(const QString& extension) const {
+  // Beside the project when it can be written there (a mesh's folder may be read-only, a
+  // project's may have gone), else the user's documents; the dialogs remember the last choice.
   const QFileInfo source(document_.sourcePath());
-  const QString folder = source.fileName().isEmpty() ? QDir::homePath() : source.absolutePath();
+  const QFileInfo projectFolder(QFileInfo(document_.filePath()).absolutePath());
+  QString folder = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+  if (!document_.filePath().isEmpty() && projectFolder.isDir() && projectFolder.isWritable()) {
+    folder = projectFolder.absoluteFilePath();
+  } else if (folder.isEmpty() || !QFileInfo(folder).isDir()) {
+    folder = QDir::homePath();
+  }
   const QString stem = source.fileName().isEmpty() ? QStringLiteral("figure") : source.completeBaseName();
   return folder + QLatin1Char('/') + stem + extension;
 }
@@ -239,8 +249,16 @@ void AnimationController::showExportDialog() {
 }
 
 void AnimationController::choosePoseFile() {
-  const QString path = chooseFile_(tr("Export Pose as Mesh"), suggestedPath(".obj"), tr("Meshes (*.obj *.ply)"));
-  if (!path.isEmpty()) exportPoseAsMesh(path);
+  QSettings settings;
+  const QString key = QStringLiteral("export/poseMeshFolder");
+  QString suggested = suggestedPath(".obj");
+  if (const QFileInfo last(settings.value(key).toString()); !last.filePath().isEmpty() && last.isDir() && last.isWritable()) {
+    suggested = last.absoluteFilePath() + QLatin1Char('/') + QFileInfo(suggested).fileName();
+  }
+  const QString path = chooseFile_(tr("Export Pose as Mesh"), suggested, tr("Meshes (*.obj *.ply)"));
+  if (path.isEmpty()) return;
+  settings.setValue(key, QFileInfo(path).absolutePath());
+  exportPoseAsMesh(path);
 }
 
 bool AnimationController::exportPoseAsMesh(const QString& path) {

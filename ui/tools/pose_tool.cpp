@@ -57,6 +57,9 @@ void PoseTool::begin(GizmoKind kind, const Eigen::Vector2f& pixel, GizmoPart par
     session_ = std::make_unique<TransformSession>(kind, rig, document_.pose(), topmostHandles(rig, document_.selection()),
                                                   frame->pivot, frame->axes, viewport_.camera(), viewport_.viewSize(), pixel);
     if (part != GizmoPart::None) session_->setConstraintFromPart(part);
+    const int active = document_.activeHandle();
+    keyAxes_[0] = transformAxes(rig, document_.globals(), active, TransformSpace::Parent);
+    keyAxes_[1] = transformAxes(rig, document_.globals(), active, TransformSpace::Local);
     before_ = document_.poseState();
     if (!std::exchange(interacting_, true)) document_.beginInteraction();  // the view may draw the proxy
     dragPart_ = part;
@@ -192,7 +195,7 @@ bool PoseTool::keyPress(QKeyEvent* event) {
     case Qt::Key_Y:
     case Qt::Key_Z: {
       const bool plane = event->modifiers() & Qt::ShiftModifier && session_->kind() == GizmoKind::Translate;
-      session_->toggleConstraint(plane ? Constraint::Plane : Constraint::Axis, key - Qt::Key_X);
+      session_->cycleConstraint(plane ? Constraint::Plane : Constraint::Axis, key - Qt::Key_X, keyAxes_[0], keyAxes_[1]);
       update(lastPixel_);
       return true;
     }

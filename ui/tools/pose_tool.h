@@ -1,9 +1,11 @@
 #pragma once
 // Posing in the viewport: click a handle to select it (Shift adds), drag a gizmo part
 // (translate axes and planes, rotate rings and the view ring, scale axial, radial and
-// uniform; local or parent space), or press G, R or S for Blender's modal transforms: X,
-// Y or Z constrain (Shift: the plane), typed numbers set the amount, Enter or a click
-// confirms, Esc or a right click cancels. Each confirmed transform is one undo step.
+// uniform; local space has Y along the bone, as in Blender), or press G, R or S for
+// Blender's modal transforms: X, Y or Z constrain (Shift: the plane) to the parent's
+// axis, the same key again to the handle's own (R Y Y twists), a third time frees it;
+// typed numbers set the amount, Enter or a click confirms, Esc or a right click cancels.
+// Each confirmed transform is one undo step.
 
 #include <Eigen/Core>
 #include <QString>
@@ -54,6 +56,7 @@ class PoseTool : public ViewportTool {
   Document& document_;
   GizmoKind kind_ = GizmoKind::Rotate;
   TransformSpace space_ = TransformSpace::Local;
+  Eigen::Matrix3f keyAxes_[2];  // the X, Y, Z keys' frames: the parent's, then the handle's own
   std::unique_ptr<TransformSession> session_;
   bool modal_ = false;         ///< a G/R/S transform (confirmed by a click), not a gizmo drag
   bool interacting_ = false;   ///< the document was told an interaction began (display proxy)

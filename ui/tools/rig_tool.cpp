@@ -33,7 +33,7 @@ void RigTool::setMode(Mode mode) {
   endChain();
   mode_ = mode;
   switch (mode) {
-    case Mode::Edit: viewport_.showStatus(QObject::tr("Edit rig: drag joints, wheel over a handle for its radius")); break;
+    case Mode::Edit: viewport_.showStatus(QObject::tr("Edit rig: drag joints, Ctrl+wheel over a handle for its radius")); break;
     case Mode::AddBone:
       viewport_.showStatus(QObject::tr("Add bone: click along a limb (Ctrl+click starts a root chain); Esc ends the chain"));
       break;
@@ -249,6 +249,8 @@ bool RigTool::keyPress(QKeyEvent* event) {
 }
 
 bool RigTool::wheel(QWheelEvent* event) {
+  // The plain wheel zooms as everywhere else: a user zooming must not resize a bone.
+  if (!(event->modifiers() & Qt::ControlModifier)) return false;
   if (hovered_ < 0 || hovered_ >= int(document_.rig().handles.size()) || dragging_) return false;
   const float notches = float(event->angleDelta().y()) / 120.0f;
   if (notches == 0.0f) return false;

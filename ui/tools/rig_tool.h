@@ -2,8 +2,8 @@
 // Building and adjusting the rig in the viewport (the mesh and handles shown at rest):
 //  - Edit: click a handle to select it; drag a joint (a head or tail dot) to move it, and
 //    the joints glued to it (a bone's tail and its children's heads) with it; G moves the
-//    active joint modally (Enter or click confirms, Esc or right click cancels); the wheel
-//    over a handle changes its radius.
+//    active joint modally (Enter or click confirms, Esc or right click cancels); Ctrl+wheel
+//    over a handle changes its radius (the plain wheel zooms, as in every mode).
 //  - Add bone: each click casts a ray and puts a joint midway between where it enters the
 //    mesh and where it leaves; from the second click on, each click adds a bone from the
 //    last joint, the child of the previous one (the first, of the active handle). Esc ends

@@ -67,7 +67,7 @@ float screenScale(const Eigen::Vector2f& centre, const Eigen::Vector2f& from, co
 
 Eigen::Matrix3f transformAxes(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index, TransformSpace space) {
   if (space == TransformSpace::Parent) return parentRotation(rig, globals, index);
-  return posedHandleFrame(rig.handles[std::size_t(index)], globals[std::size_t(index)]).axes;
+  return nearestRotation(globals[std::size_t(index)].linear()) * handleBoneAxes(rig.handles[std::size_t(index)]);
 }
 
 LocalTransform translatedInWorld(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index,

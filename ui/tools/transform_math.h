@@ -33,9 +33,12 @@ float screenScale(const Eigen::Vector2f& centre, const Eigen::Vector2f& from, co
 
 /// The space a gizmo's axes are in.
 enum class TransformSpace {
-  Local,   ///< the handle's own posed frame: X along the bone
+  Local,   ///< the handle's own posed frame: Y along the bone, as in Blender (handleBoneAxes)
   Parent,  ///< the parent's posed frame (the world's for a root)
 };
+
+/// The axis (column of the Local axes) along the bone.
+constexpr int kBoneAxis = 1;
 
 /// The gizmo axes of handle `index` in `space` (globals: the pose's global transforms).
 Eigen::Matrix3f transformAxes(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index, TransformSpace space);

@@ -38,6 +38,22 @@ void TransformSession::toggleConstraint(Constraint constraint, int axis) {
   }
 }
 
+void TransformSession::cycleConstraint(Constraint constraint, int axis, const Eigen::Matrix3f& first,
+                                       const Eigen::Matrix3f& second) {
+  const bool again = constraint_ == constraint && axis_ == axis && keyPresses_ > 0;
+  if (again && keyPresses_ == 2) {
+    constraint_ = Constraint::None;
+    keyPresses_ = 0;
+    axesName_ = "";
+    return;
+  }
+  constraint_ = constraint;
+  axis_ = axis;
+  keyPresses_ = again ? 2 : 1;
+  axes_ = again ? second : first;
+  axesName_ = again ? " local" : " parent";
+}
+
 void TransformSession::setConstraintFromPart(GizmoPart part) {
   axis_ = std::max(gizmoAxis(part), 0);
   if (part >= GizmoPart::PlaneX && part <= GizmoPart::PlaneZ) constraint_ = Constraint::Plane;
@@ -74,7 +90,9 @@ Pose TransformSession::update(const Eigen::Vector2f& pixel) {
       const float factor = typed_ ? std::max(*typed_, 0.01f) : screenScale(centre, startPixel_, pixel);
       lastValue_ = factor;
       Eigen::Vector2f factors = Eigen::Vector2f::Constant(factor);
-      if (constraint_ != Constraint::None) factors = axis_ == 0 ? Eigen::Vector2f(factor, 1.0f) : Eigen::Vector2f(1.0f, factor);
+      if (constraint_ != Constraint::None) {
+        factors = axis_ == kBoneAxis ? Eigen::Vector2f(factor, 1.0f) : Eigen::Vector2f(1.0f, factor);
+      }
       return apply(Eigen::Vector3f::Zero(), 0.0f, factors);
     }
   }
@@ -101,7 +119,8 @@ Pose TransformSession::apply(const Eigen::Vector3f& vector, float angle, const E
 
 std::string TransformSession::describe() const {
   char text[96];
-  const char* along = constraint_ == Constraint::None ? "" : axisName(axis_);
+  char along[16] = "";
+  if (constraint_ != Constraint::None) std::snprintf(along, sizeof along, "%s%s", axisName(axis_), axesName_);
   switch (kind_) {
     case GizmoKind::Translate:
       std::snprintf(text, sizeof text, "Move %.3f%s%s", double(lastValue_),

@@ -37,6 +37,10 @@ class TransformSession {
   int axis() const { return axis_; }
   /// Constrains to `axis` (0, 1, 2); the same constraint again removes it (Blender's X X).
   void toggleConstraint(Constraint constraint, int axis);
+  /// Blender's axis keys: the key of `axis` once constrains to that axis of `first` (the
+  /// parent's frame, like Blender's global), the same key again to that axis of `second`
+  /// (the handle's own, Y along the bone: R Y Y twists), a third time frees it.
+  void cycleConstraint(Constraint constraint, int axis, const Eigen::Matrix3f& first, const Eigen::Matrix3f& second);
   /// Sets a constraint from a gizmo part (AxisY -> Axis 1, PlaneZ -> Plane 2, RingView -> None, ...).
   void setConstraintFromPart(GizmoPart part);
 
@@ -56,6 +60,8 @@ class TransformSession {
   Pose apply(const Eigen::Vector3f& worldDelta, float angle, const Eigen::Vector2f& factors) const;
 
   GizmoKind kind_;
+  int keyPresses_ = 0;  // cycleConstraint's step: 1 the first frame, 2 the second
+  const char* axesName_ = "";  // which frame a key constraint is in, for describe()
   Rig rig_;
   Pose start_;
   std::vector<Eigen::Affine3f> globals_;  ///< of the start pose

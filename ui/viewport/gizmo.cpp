@@ -74,11 +74,12 @@ std::vector<GizmoStroke> gizmoStrokes(GizmoKind kind, const GizmoFrame& frame, c
       strokes.push_back({GizmoPart::RingView, circle(c, camera.right(), camera.up(), 1.2f * s), true});
       break;
     case GizmoKind::Scale:
-      strokes.push_back({GizmoPart::ScaleAxial, {c + 0.15f * s * axis(0), c + s * axis(0)}, false});
-      strokes.push_back({GizmoPart::ScaleAxial, circle(c + s * axis(0), axis(1), axis(2), 0.07f * s), true});
-      for (int i = 1; i < 3; ++i) {
+      // Along the bone is axis Y (as in Blender), across are X and Z.
+      strokes.push_back({GizmoPart::ScaleAxial, {c + 0.15f * s * axis(1), c + s * axis(1)}, false});
+      strokes.push_back({GizmoPart::ScaleAxial, circle(c + s * axis(1), axis(2), axis(0), 0.07f * s), true});
+      for (int i : {0, 2}) {
         strokes.push_back({GizmoPart::ScaleRadial, {c + 0.15f * s * axis(i), c + s * axis(i)}, false});
-        strokes.push_back({GizmoPart::ScaleRadial, circle(c + s * axis(i), axis(0), axis(3 - i), 0.07f * s), true});
+        strokes.push_back({GizmoPart::ScaleRadial, circle(c + s * axis(i), axis(1), axis(2 - i), 0.07f * s), true});
       }
       strokes.push_back({GizmoPart::ScaleUniform, circle(c, camera.right(), camera.up(), 1.2f * s), true});
       break;
@@ -115,15 +116,15 @@ GizmoPart hitGizmo(GizmoKind kind, const GizmoFrame& frame, const OrbitCamera& c
 
 int gizmoAxis(GizmoPart part) {
   switch (part) {
-    case GizmoPart::AxisX: case GizmoPart::PlaneX: case GizmoPart::RingX: case GizmoPart::ScaleAxial: return 0;
-    case GizmoPart::AxisY: case GizmoPart::PlaneY: case GizmoPart::RingY: case GizmoPart::ScaleRadial: return 1;
+    case GizmoPart::AxisX: case GizmoPart::PlaneX: case GizmoPart::RingX: case GizmoPart::ScaleRadial: return 0;
+    case GizmoPart::AxisY: case GizmoPart::PlaneY: case GizmoPart::RingY: case GizmoPart::ScaleAxial: return 1;
     case GizmoPart::AxisZ: case GizmoPart::PlaneZ: case GizmoPart::RingZ: return 2;
     default: return -1;
   }
 }
 
 Eigen::Vector3f gizmoColor(GizmoPart part) {
-  if (part == GizmoPart::ScaleRadial) return {0.35f, 0.85f, 0.35f};
+  if (part == GizmoPart::ScaleRadial) return {0.95f, 0.45f, 0.40f};
   switch (gizmoAxis(part)) {
     case 0: return {0.95f, 0.30f, 0.30f};
     case 1: return {0.40f, 0.90f, 0.35f};

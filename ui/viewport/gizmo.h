@@ -20,8 +20,8 @@ enum class GizmoPart {
   PlaneX, PlaneY, PlaneZ,    ///< translate in the plane normal to an axis
   RingX, RingY, RingZ,       ///< rotate about an axis
   RingView,                  ///< rotate about the view direction
-  ScaleAxial,                ///< scale along the bone (axis X)
-  ScaleRadial,               ///< scale across the bone (axes Y and Z)
+  ScaleAxial,                ///< scale along the bone (axis Y)
+  ScaleRadial,               ///< scale across the bone (axes X and Z)
   ScaleUniform,              ///< scale both
 };
 

@@ -19,6 +19,14 @@ Eigen::Matrix3f handleRestAxes(const Handle& handle) {
   return axes;
 }
 
+Eigen::Matrix3f handleBoneAxes(const Handle& handle) {
+  const Eigen::Matrix3f rest = handleRestAxes(handle);  // (along, v, w), v = w x along
+  if (handle.type == HandleType::Point || (handle.tail - handle.head).norm() < 1e-8f) return rest;
+  Eigen::Matrix3f axes;
+  axes << -rest.col(1), rest.col(0), rest.col(2);  // (-v) x along = w: right-handed
+  return axes;
+}
+
 Eigen::Affine3f handleShapeMatrix(const Handle& handle, const Eigen::Affine3f& global) {
   Eigen::Affine3f shape = Eigen::Affine3f::Identity();
   if (handle.type == HandleType::Point) {

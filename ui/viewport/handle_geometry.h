@@ -18,6 +18,12 @@ Eigen::Affine3f handleShapeMatrix(const Handle& handle, const Eigen::Affine3f& g
 /// (right-handed); the identity for a point or a zero-length bone.
 Eigen::Matrix3f handleRestAxes(const Handle& handle);
 
+/// The bone's frame as Blender has it: Y along the bone (head to tail), X and Z across
+/// (right-handed; X is the rest frame's first perpendicular turned to lie near world X
+/// for a bone pointing up). The identity for a point or a zero-length bone. Local gizmos,
+/// modal constraints and the angles in Properties are in this frame.
+Eigen::Matrix3f handleBoneAxes(const Handle& handle);
+
 /// A handle's posed frame: its pivot (the posed head) and unit axes, the rest frame turned
 /// by the rotation of `global` (column 0 along the posed bone).
 struct HandleFrame {

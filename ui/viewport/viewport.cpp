@@ -1,5 +1,6 @@
 #include "viewport/viewport.h"
 
+#include <QAction>
 #include <QElapsedTimer>
 #include <QGuiApplication>
 #include <QMouseEvent>
@@ -367,6 +368,23 @@ void Viewport::keyPressEvent(QKeyEvent* event) {
     return;
   }
   QWidget::keyPressEvent(event);
+}
+
+bool Viewport::takeKey(QKeyEvent* event) {
+  const QKeySequence pressed(event->keyCombination());
+  bool taken = false;
+  const QList<QAction*> own = actions();
+  for (QAction* action : own) {
+    if (!taken && action->isEnabled() && action->shortcuts().contains(pressed)) {
+      action->trigger();
+      taken = true;
+    }
+  }
+  if (!taken) taken = tool().keyPress(event);
+  if (!taken) return false;
+  event->accept();
+  setFocus(Qt::ShortcutFocusReason);
+  return true;
 }
 
 void Viewport::wheelEvent(QWheelEvent* event) {

@@ -60,6 +60,11 @@ class Viewport : public QWidget {
   /// Where a world point appears (widget pixels), or a point off the view when behind the eye.
   QPointF pixelOf(const Eigen::Vector3f& point) const;
 
+  /// A key pressed while the focus is elsewhere (ViewportKeyRouter): the view's own
+  /// shortcuts (Tab, the playback keys) or the active tool take it. True if one did; the
+  /// view then takes the focus, so the keys that follow (X, Y, Z, digits, Enter) reach it.
+  bool takeKey(QKeyEvent* event);
+
   /// The camera and display flags as a project stores them, and back.
   ViewSettings viewSettings() const;
   void applyViewSettings(const ViewSettings& view);

@@ -38,6 +38,7 @@
 #include "window/proxy_menu.h"
 #include "viewport/screenshot.h"
 #include "viewport/viewport.h"
+#include "window/viewport_key_router.h"
 #include "window/weights_status.h"
 
 namespace posemls::ui {
@@ -123,6 +124,7 @@ void MainWindow::createDocks() {
   outliner_ = new OutlinerDock(
       *document_, [this](int index, int parent) { rigActions_->reparent(index, parent); }, forwardingReporter(), this);
   properties_ = new PropertiesDock(*document_, forwardingReporter(), this);
+  new ViewportKeyRouter(*viewport_, *outliner_, this);  // G, R, S, Tab after picking in the Outliner
   addDockWidget(Qt::LeftDockWidgetArea, outliner_);
   addDockWidget(Qt::RightDockWidgetArea, properties_);
   QMenu* view = viewMenu_;
@@ -225,8 +227,9 @@ void MainWindow::createMenus() {
   edit->addAction(undoAction_);
   edit->addAction(redoAction_);
 
-  // Filled by the rig and pose features; a menu shows once it has an action.
-  rigMenu_ = menuBar()->addMenu(tr("&Rig"));
+  // Filled by the rig and pose features; a menu shows once it has an action. Alt+R is
+  // Reset Selected (as in Blender), so the Rig menu opens with Alt+I.
+  rigMenu_ = menuBar()->addMenu(tr("R&ig"));
   poseMenu_ = menuBar()->addMenu(tr("&Pose"));
   for (QMenu* menu : {rigMenu_, poseMenu_}) {
     menu->menuAction()->setVisible(false);

@@ -20,6 +20,8 @@
 #include "posing_fixture.h"
 #include "tools/pose_tool.h"
 #include "viewport/gizmo.h"
+#include "viewport/handle_geometry.h"
+#include "posemls/rig/rotation_angles.h"
 
 namespace posemls::ui {
 namespace {
@@ -82,7 +84,7 @@ TEST_F(Posing, TheTwistRingTurnsTheBoneAboutItsOwnAxis) {
   window_.findChild<QAction*>("localSpaceAction")->trigger();
   const Handle& h = document().rig().handles[std::size_t(shin)];
   const Eigen::Vector3f tailBefore = document().globals()[std::size_t(shin)] * h.tail;
-  const QPoint from = gizmoPoint(GizmoPart::RingX);
+  const QPoint from = gizmoPoint(GizmoPart::RingY);  // Y along the bone, as in Blender
   drag(from, from + QPoint(25, 18));
   const Eigen::Vector3f tailAfter = document().globals()[std::size_t(shin)] * h.tail;
   EXPECT_GT(angleOf(shin), 0.01f) << "it turned";
@@ -187,8 +189,11 @@ TEST_F(Posing, ThePropertiesDockEditsLiveAndOneFieldIsOneStep) {
   QDoubleSpinBox* rz = props.rotationSpin(2);
   rz->setFocus();
   for (int i = 0; i < 4; ++i) QTest::keyClick(rz, Qt::Key_Up);  // 4 steps of 5 degrees
-  const Eigen::Vector3f euler = document().pose().locals[std::size_t(forearm)].rotation.toRotationMatrix().eulerAngles(2, 1, 0);
-  EXPECT_NEAR(rz->value(), euler[0] * 180.0f / 3.14159265f, 0.05f);
+  // The fields are angles relative to the rest pose in the bone's frame (XYZ order).
+  const Eigen::Matrix3d bone = handleBoneAxes(document().rig().handles[std::size_t(forearm)]).cast<double>();
+  const Eigen::Vector3d shown(props.rotationSpin(0)->value(), props.rotationSpin(1)->value(), rz->value());
+  const Eigen::Matrix3d expected = bone * rotationFromAngles(shown, RotationOrder::XYZ).toRotationMatrix() * bone.transpose();
+  EXPECT_TRUE(document().pose().locals[std::size_t(forearm)].rotation.cast<double>().toRotationMatrix().isApprox(expected, 1e-4));
   EXPECT_GT(maxMove(before, document().positions()), 0.01f);
   EXPECT_EQ(document().undoStack()->count(), 1) << "the four steps merge";
   props.alphaSpin()->setValue(1.5);

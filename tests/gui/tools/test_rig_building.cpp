@@ -1,6 +1,6 @@
 // Building a rig through the real widgets: a two-bone chain placed by clicks lies inside
 // the mesh, point handles land on the surface, joints drag with what is glued to them,
-// the wheel changes a radius, delete, mirror a chain and fit a template; each one undo step.
+// Ctrl+wheel changes a radius, delete, mirror a chain and fit a template; each one undo step.
 
 #include <gtest/gtest.h>
 
@@ -26,8 +26,8 @@ class RigBuilding : public test::WindowFixture {
     viewport().showView(ViewPreset::Front);
   }
   QPoint pixelOf(const Eigen::Vector3f& p) { return viewport().pixelOf(p).toPoint(); }
-  void wheel(QPoint at, int angle) {
-    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, Qt::NoModifier,
+  void wheel(QPoint at, int angle, Qt::KeyboardModifiers modifiers = Qt::ControlModifier) {
+    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, modifiers,
                       Qt::NoScrollPhase, false);
     QApplication::sendEvent(&viewport(), &event);
   }
@@ -102,7 +102,7 @@ TEST_F(RigBuilding, PointHandlesLandOnTheSurface) {
   EXPECT_EQ(document().selection(), std::vector<int>{0});
 }
 
-TEST_F(RigBuilding, JointsDragWithWhatIsGluedToThemAndTheWheelSetsTheRadius) {
+TEST_F(RigBuilding, JointsDragWithWhatIsGluedToThemAndCtrlWheelSetsTheRadius) {
   window_.findChild<QAction*>("addBoneAction")->trigger();
   for (float y : {0.25f, 0.6f, 0.95f}) click(pixelOf({0, y, 0}));
   key(Qt::Key_Escape);

@@ -120,8 +120,9 @@ TEST(Gizmo, HitTestsFindEachPartWhereItIsDrawn) {
   EXPECT_EQ(hitGizmo(GizmoKind::Rotate, frame, camera, pixel({c, s, 0}), kView), GizmoPart::RingZ);
   EXPECT_EQ(hitGizmo(GizmoKind::Rotate, frame, camera, pixel({0, 0.6f, 0}), kView), GizmoPart::RingX);
   EXPECT_EQ(hitGizmo(GizmoKind::Rotate, frame, camera, pixel({1.2f * c, 1.2f * s, 0}), kView), GizmoPart::RingView);
-  EXPECT_EQ(hitGizmo(GizmoKind::Scale, frame, camera, pixel({0.6f, 0, 0}), kView), GizmoPart::ScaleAxial);
-  EXPECT_EQ(hitGizmo(GizmoKind::Scale, frame, camera, pixel({0, 0.6f, 0}), kView), GizmoPart::ScaleRadial);
+  // Scale: along the bone is Y (as in Blender), across X and Z.
+  EXPECT_EQ(hitGizmo(GizmoKind::Scale, frame, camera, pixel({0.6f, 0, 0}), kView), GizmoPart::ScaleRadial);
+  EXPECT_EQ(hitGizmo(GizmoKind::Scale, frame, camera, pixel({0, 0.6f, 0}), kView), GizmoPart::ScaleAxial);
 }
 
 TEST(Gizmo, DragDeltasFollowTheCursorAlongAxesAndPlanes) {
@@ -161,11 +162,12 @@ TEST(Gizmo, WorldMovesBecomeLocalTransformsThatReproduceThem) {
   const Eigen::Matrix3f expected = Eigen::AngleAxisf(0.5f, axis).toRotationMatrix() * globals[1].linear();
   EXPECT_TRUE(after[1].linear().isApprox(expected, 1e-5f));
   EXPECT_EQ(topmostHandles(rig, {1, 0}), std::vector<int>{0}) << "the child follows its selected parent";
-  // Local axes: X along the posed bone.
+  // Local axes: Y along the posed bone (as in Blender), right-handed.
   const Eigen::Matrix3f local = transformAxes(rig, globals, 1, TransformSpace::Local);
   const Eigen::Vector3f bone = (globals[1] * rig.handles[1].tail - globals[1] * rig.handles[1].head).normalized();
-  EXPECT_TRUE(Eigen::Vector3f(local.col(0)).isApprox(bone, 1e-5f));
+  EXPECT_TRUE(Eigen::Vector3f(local.col(kBoneAxis)).isApprox(bone, 1e-5f));
   EXPECT_TRUE((local.transpose() * local).isIdentity(1e-5f));
+  EXPECT_NEAR(local.determinant(), 1.0f, 1e-5f);
 }
 
 TEST(Gizmo, ASessionRotatesAboutItsConstraintAndTakesTypedDegrees) {
@@ -191,6 +193,30 @@ TEST(Gizmo, ASessionRotatesAboutItsConstraintAndTakesTypedDegrees) {
   EXPECT_NE(session.describe().find("30.0"), std::string::npos) << session.describe();
   session.toggleConstraint(Constraint::Axis, 2);
   EXPECT_EQ(session.constraint(), Constraint::None) << "Z twice frees it";
+}
+
+TEST(Gizmo, AnAxisKeyCyclesParentThenLocalThenFree) {
+  const Rig rig = arm();
+  const OrbitCamera camera = frontCamera();
+  const Eigen::Vector3f pivot = rig.handles[1].head;
+  const Eigen::Vector2f centre = *projectToPixel(camera, pivot, kView);
+  const Eigen::Matrix3f parent = Eigen::Matrix3f::Identity();
+  const Eigen::Matrix3f local = Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized()).toRotationMatrix();
+  TransformSession session(GizmoKind::Rotate, rig, Pose::rest(2), {1}, pivot, parent, camera, kView,
+                           centre + Eigen::Vector2f(50, 0));
+  session.setTypedValue(30.0f);
+  const auto turnAxis = [&] { return Eigen::AngleAxisf(session.update(centre).locals[1].rotation).axis(); };
+  session.cycleConstraint(Constraint::Axis, 1, parent, local);
+  EXPECT_TRUE(turnAxis().isApprox(Eigen::Vector3f::UnitY(), 1e-5f)) << "Y: the parent's Y";
+  EXPECT_NE(session.describe().find("parent"), std::string::npos) << session.describe();
+  session.cycleConstraint(Constraint::Axis, 1, parent, local);
+  EXPECT_TRUE(turnAxis().isApprox(Eigen::Vector3f(local.col(1)), 1e-5f)) << "Y Y: the handle's own Y";
+  EXPECT_NE(session.describe().find("local"), std::string::npos) << session.describe();
+  session.cycleConstraint(Constraint::Axis, 1, parent, local);
+  EXPECT_EQ(session.constraint(), Constraint::None) << "Y Y Y frees it";
+  session.cycleConstraint(Constraint::Axis, 2, parent, local);
+  EXPECT_EQ(session.axis(), 2);
+  EXPECT_TRUE(turnAxis().isApprox(Eigen::Vector3f::UnitZ(), 1e-5f)) << "another key starts on the parent's axes again";
 }
 
 TEST(Gizmo, AJointGoesMidwayThroughTheLimbUnderTheRay) {
