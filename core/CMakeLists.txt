@@ -6,6 +6,7 @@ add_library(posemls_core STATIC
   src/animation/animation_json.cpp
   src/animation/animation_sampling.cpp
   src/animation/bake.cpp
+  src/animation/pose_evaluation.cpp
   src/base/atomic_file.cpp
   src/base/input_file.cpp
   src/export/gltf_export.cpp
@@ -40,6 +41,8 @@ add_library(posemls_core STATIC
   src/project/project.cpp
   src/project/mesh_frame.cpp
   src/project/project_mesh.cpp
+  src/rig/ik.cpp
+  src/rig/ik_chains.cpp
   src/rig/pose.cpp
   src/rig/pose_ops.cpp
   src/rig/rig.cpp

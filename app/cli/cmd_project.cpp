@@ -4,7 +4,9 @@
 //                                                               (MESH may be "figure")
 //   posemls-cli key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
 //                   [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
-//   posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]
+//                   NAME may be an IK chain (its target), CHAIN.pole or CHAIN.blend; for those also
+//                   [--at X Y Z] (a position instead of an offset) and [--blend W] (CHAIN)
+//   posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F] [--bake-ik]
 //   posemls-cli sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
 
 #include <iostream>
@@ -13,6 +15,7 @@
 #include "commands.h"
 #include "posemls/base/atomic_file.h"
 #include "posemls/animation/animation.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/project.h"
 #include "posemls/project/project_save.h"
@@ -45,6 +48,21 @@ bool onOff(const std::string& text, const std::string& option) {
   if (text == "on" || text == "true" || text == "1") return true;
   if (text == "off" || text == "false" || text == "0") return false;
   throw UsageError("option " + option + ": expected on or off, got '" + text + "'");
+}
+
+// What a key's NAME stands for besides a handle: an IK chain's target, pole or blend.
+struct IkControlName {
+  const IkChain* chain = nullptr;
+  enum Part { Target, Pole, Blend } part = Target;
+};
+
+IkControlName ikControlNamed(const Rig& rig, const std::string& name) {
+  for (const IkChain& chain : rig.ikChains) {
+    if (name == chain.name) return {&chain, IkControlName::Target};
+    if (name == ikPoleTrack(chain) && chain.poleHandle.empty()) return {&chain, IkControlName::Pole};
+    if (name == ikBlendTrack(chain)) return {&chain, IkControlName::Blend};
+  }
+  return {};
 }
 
 }  // namespace
@@ -93,6 +111,8 @@ int runKey(Args& args) {
   const auto scale = args.option("--scale");
   const auto scale2 = args.values("--scale-along-across", 2);
   const auto interpolationText = args.option("--interpolation");
+  const auto at = args.values("--at", 3);
+  const auto blend = args.option("--blend");
   const bool remove = args.flag("--delete");
   const std::string projectPath = args.positional("PROJECT");
   args.finish();
@@ -105,10 +125,40 @@ int runKey(Args& args) {
   }
   const std::string readHash = currentContentHash(projectPath);  // a concurrent writer's edit is not lost
   Project project = loadProject(projectPath);
-  if (project.rig.find(handle) < 0)
-    throw ProjectError("project '" + projectPath + "': handle '" + handle + "' is not in the rig '" + project.rig.name + "'");
+  const IkControlName control = ikControlNamed(project.rig, handle);
+  if (project.rig.find(handle) < 0 && !control.chain)
+    throw ProjectError("project '" + projectPath + "': handle '" + handle + "' is not in the rig '" + project.rig.name +
+                       "' (nor an IK chain's target, pole or blend)");
+  if ((at || blend) && !control.chain) throw UsageError("--at and --blend key an IK chain's target, pole or blend, not a handle");
+  if (control.chain && (scale || scale2 || (rotate && control.part != IkControlName::Target)))
+    throw UsageError("an IK " + std::string(control.part == IkControlName::Target ? "target" : "pole or blend") +
+                     " is keyed with " +
+                     (control.part == IkControlName::Target ? "--translate, --at or --rotate-deg" : "--translate or --at") +
+                     (control.part == IkControlName::Target ? " (and its chain's blend with --blend)" : ""));
   Clip& clip = project.clip();
-  if (remove) {
+  if (control.chain && !remove) {
+    const IkChain& chain = *control.chain;
+    if (blend && control.part == IkControlName::Pole) throw UsageError("--blend goes with the chain's name, '" + chain.name + "'");
+    const bool pole = control.part == IkControlName::Pole;
+    const Eigen::Vector3f rest = pole ? chain.pole : chain.target;
+    if (at && translate) throw UsageError("give --at or --translate, not both");
+    if (!at && !translate && !rotate && !blend) throw UsageError("give --at, --translate, --rotate-deg or --blend (or --delete)");
+    const std::string track = control.part == IkControlName::Blend ? ikBlendTrack(chain) : pole ? ikPoleTrack(chain) : chain.name;
+    if (control.part == IkControlName::Blend) {
+      if (at || rotate) throw UsageError("key a blend with --blend W");
+      if (translate) insertKey(clip, track, TranslationKey{frame, vector3(*translate, "--translate"), interpolation});
+    } else {
+      if (at) insertKey(clip, track, TranslationKey{frame, vector3(*at, "--at") - rest, interpolation});
+      if (translate) insertKey(clip, track, TranslationKey{frame, vector3(*translate, "--translate"), interpolation});
+      if (rotate) insertKey(clip, track, RotationKey{frame, eulerDegrees(vector3(*rotate, "--rotate-deg")), interpolation});
+    }
+    if (blend) {
+      const double w = toNumber(*blend, "--blend");
+      if (!(w >= 0.0 && w <= 1.0)) throw UsageError("option --blend: expected a number in [0, 1], got '" + *blend + "'");
+      insertKey(clip, ikBlendTrack(chain), TranslationKey{frame, {float(w), 0.0f, 0.0f}, interpolation});
+    }
+    std::cout << "keyed IK '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
+  } else if (remove) {
     std::vector<KeyId> keys;
     for (Channel c : {Channel::Translation, Channel::Rotation, Channel::Scale}) keys.push_back({handle, c, frame});
     std::cout << "deleted " << deleteKeys(clip, keys) << " keys of '" << handle << "' at frame " << frame << "\n";
@@ -134,11 +184,16 @@ int runClip(Args& args) {
   const auto end = args.option("--end");
   const auto loop = args.option("--loop");
   const auto current = args.option("--current-frame");
+  const bool bakeIk = args.flag("--bake-ik");
   const std::string projectPath = args.positional("PROJECT");
   args.finish();
   const std::string readHash = currentContentHash(projectPath);
   Project project = loadProject(projectPath);
   Clip& clip = project.clip();
+  if (bakeIk) {
+    if (project.rig.ikChains.empty()) throw ProjectError("project '" + projectPath + "': the rig has no IK chains to bake");
+    std::cout << "baked IK into " << bakeIkToFk(clip, project.rig) << " keys\n";
+  }
   if (fps) {
     // Retiming keeps each key's time; a rate so low that keys fall on one frame would merge them.
     const std::size_t before = keyCount(clip);

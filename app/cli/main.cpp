@@ -30,9 +30,11 @@ commands:
                                  a project over a mesh file (or the bundled figure)
   key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
       [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
+      [--at X Y Z] [--blend W]   (NAME an IK chain's target CHAIN, its CHAIN.pole or CHAIN.blend)
                                  insert (or delete) keys in the project's active clip
-  clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]
-                                 the active clip's playback range (and the frame a project opens on)
+  clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F] [--bake-ik]
+                                 the active clip's playback range (and the frame a project opens on);
+                                 --bake-ik bakes the IK chains into FK keys (blend 0)
   sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
                                  the deformed mesh at that time
   export PROJECT -o OUT.(glb|gltf) [--targets per-frame|compressed] [--max-error E]

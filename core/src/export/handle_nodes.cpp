@@ -2,6 +2,7 @@
 
 #include "export/gltf_writer.h"
 #include "posemls/animation/animation.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/rig/pose.h"
 #include "posemls/rig/rig.h"
 
@@ -26,7 +27,7 @@ std::vector<HandleNodeTrack> bakeHandleNodes(const Rig& rig, const Clip& clip, c
     rest.push_back(restFrame(rig.handles[i]));
   }
   for (double frame : frames) {
-    const auto globals = globalTransforms(rig, sampleClip(clip, rig, frame));
+    const auto globals = globalTransforms(rig, evaluatePose(clip, rig, frame));
     for (std::size_t i = 0; i < rig.handles.size(); ++i) {
       const Eigen::Matrix3f posed = globals[i].linear() * rest[i];
       const Eigen::Matrix3f rotation = nearestRotation(posed);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "posemls/animation/pose_evaluation.h"
 #include "animation/animation_json.h"
 #include "base/json_fields.h"
 #include "posemls/base/atomic_file.h"
@@ -250,7 +251,7 @@ Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projec
 }
 
 void evaluateFrame(const Deformer& deformer, const Clip& clip, double frame, std::span<Eigen::Vector3f> out) {
-  deformer.deform(poseRig(deformer.rig(), sampleClip(clip, deformer.rig(), frame)), out);
+  deformer.deform(poseRig(deformer.rig(), evaluatePose(clip, deformer.rig(), frame)), out);
 }
 
 }  // namespace posemls

@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "posemls/base/errors.h"
+#include "posemls/rig/ik.h"
 #include "posemls/rig/rig_limits.h"
 
 namespace posemls {
@@ -180,6 +181,7 @@ void validateRig(const Rig& rig, const std::string& context) {
       throw RigError(handleLabel(context, i, rig.handles[i].name) + ": parent chain is " + std::to_string(d) +
                      " handles deep, more than the limit of " + std::to_string(kMaxRigDepth));
   }
+  validateIkChains(rig, context);
 }
 
 std::vector<int> parentFirstOrder(const Rig& rig) {

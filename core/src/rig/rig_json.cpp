@@ -80,6 +80,53 @@ RigSettings readSettings(const json& s, const std::string& where) {
   return settings;
 }
 
+std::string optionalName(const json& object, const char* field, const std::string& where) {
+  if (!object.contains(field) || object[field].is_null()) return "";
+  if (!object[field].is_string() || object[field].get<std::string>().empty())
+    throw RigError(where + ": field '" + field + "': expected a handle name or null");
+  return object[field].get<std::string>();
+}
+
+// One "ik" entry; the target position defaults to the end bone's pivot.
+IkChain readIkChain(const json& c, const Rig& rig, const std::string& where) {
+  if (!c.is_object()) throw RigError(where + ": expected an object");
+  IkChain chain;
+  chain.name = json_fields::stringField<RigError>(c, "name", where);
+  const std::string label = where + " '" + chain.name + "'";
+  chain.upper = json_fields::stringField<RigError>(c, "upper", label);
+  chain.lower = json_fields::stringField<RigError>(c, "lower", label);
+  chain.end = json_fields::stringField<RigError>(c, "end", label);
+  if (const int end = rig.find(chain.end); end >= 0) chain.target = rig.handles[end].pivot();
+  if (c.contains("target")) {
+    const json& t = objectField(c, "target", label);
+    if (t.contains("position")) chain.target = json_fields::vec3Field<RigError>(t, "position", label + ": target");
+    chain.targetParent = optionalName(t, "parent", label + ": target");
+  }
+  if (!c.contains("pole")) throw RigError(label + ": field 'pole': expected an object");
+  const json& p = objectField(c, "pole", label);
+  chain.poleHandle = optionalName(p, "handle", label + ": pole");
+  if (chain.poleHandle.empty()) {
+    chain.pole = json_fields::vec3Field<RigError>(p, "position", label + ": pole");
+    chain.poleParent = optionalName(p, "parent", label + ": pole");
+  }
+  if (c.contains("blend")) chain.blend = json_fields::number<RigError>(c["blend"], "blend", label);
+  return chain;
+}
+
+json ikChainToJson(const IkChain& chain) {
+  const auto name = [](const std::string& n) { return n.empty() ? json() : json(n); };
+  json pole = chain.poleHandle.empty()
+                  ? json{{"position", json_fields::toJson(chain.pole)}, {"parent", name(chain.poleParent)}}
+                  : json{{"handle", chain.poleHandle}};
+  return {{"name", chain.name},
+          {"upper", chain.upper},
+          {"lower", chain.lower},
+          {"end", chain.end},
+          {"target", {{"position", json_fields::toJson(chain.target)}, {"parent", name(chain.targetParent)}}},
+          {"pole", pole},
+          {"blend", chain.blend}};
+}
+
 }  // namespace
 
 Rig rigFromJson(const json& doc, const std::string& where) {
@@ -112,6 +159,11 @@ Rig rigFromJson(const json& doc, const std::string& where) {
     if (parent < 0)
       throw RigError(handleLabel(where, i, rig.handles[i].name) + ": parent '" + parentNames[i] + "' does not exist");
     rig.handles[i].parent = parent;
+  }
+  if (doc.contains("ik")) {
+    if (!doc["ik"].is_array()) throw RigError(where + ": field 'ik': expected an array of chains");
+    for (std::size_t c = 0; c < doc["ik"].size(); ++c)
+      rig.ikChains.push_back(readIkChain(doc["ik"][c], rig, where + ": ik chain " + std::to_string(c)));
   }
   validateRig(rig, where);
   return rig;
@@ -148,6 +200,11 @@ json rigToJson(const Rig& rig) {
     doc["settings"] = settings;
   }
   doc["handles"] = handles;
+  if (!rig.ikChains.empty()) {
+    json chains = json::array();
+    for (const IkChain& chain : rig.ikChains) chains.push_back(ikChainToJson(chain));
+    doc["ik"] = chains;
+  }
   return doc;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "posemls/base/errors.h"
+#include "posemls/rig/ik.h"
 
 namespace posemls {
 
@@ -67,6 +68,7 @@ void removeHandle(Rig& rig, int index) {
     if (h.parent > index) --h.parent;
     if (h.mirror == removed) h.mirror.clear();
   }
+  pruneIkChains(rig);  // a chain through the removed handle no longer holds
 }
 
 void renameHandle(Rig& rig, int index, const std::string& name) {
@@ -79,6 +81,9 @@ void renameHandle(Rig& rig, int index, const std::string& name) {
   rig.handles[index].name = name;
   for (Handle& h : rig.handles)
     if (h.mirror == old) h.mirror = name;
+  for (IkChain& c : rig.ikChains)
+    for (std::string* ref : {&c.upper, &c.lower, &c.end, &c.targetParent, &c.poleHandle, &c.poleParent})
+      if (*ref == old) *ref = name;
 }
 
 void reparentHandle(Rig& rig, int index, int parent) {
@@ -93,6 +98,7 @@ void reparentHandle(Rig& rig, int index, int parent) {
   }
   Rig next = rig;  // the depth limit holds for rigs edited in the program too
   next.handles[index].parent = parent;
+  pruneIkChains(next);  // a chain whose bones are no longer parent and child is dropped
   validateRig(next, rigLabel(rig));
   rig = std::move(next);
 }

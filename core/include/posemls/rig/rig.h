@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "posemls/mls/handle.h"
+#include "posemls/rig/ik_chain.h"
 
 namespace posemls {
 
@@ -39,6 +40,7 @@ struct Rig {
   std::vector<Handle> handles;
   SymmetryPlane symmetry;  ///< default x = 0
   RigSettings settings;    ///< default: none
+  std::vector<IkChain> ikChains;  ///< two-bone IK chains (rig/ik.h); default: none
 
   /// Index of the handle called `name`, or -1.
   int find(const std::string& name) const;

@@ -1,0 +1,61 @@
+#include "posemls/animation/pose_evaluation.h"
+
+#include <cmath>
+
+#include "posemls/base/errors.h"
+
+namespace posemls {
+
+std::vector<IkControls> sampleIkControls(const Clip& clip, const Rig& rig, double frame) {
+  std::vector<IkControls> controls = restIkControls(rig);
+  if (controls.empty()) return controls;
+  const double at = wrapFrame(clip, frame);
+  for (std::size_t c = 0; c < rig.ikChains.size(); ++c) {
+    const IkChain& chain = rig.ikChains[c];
+    IkControls& control = controls[c];
+    if (const auto it = clip.tracks.find(chain.name); it != clip.tracks.end()) {
+      control.targetOffset = sampleChannel(it->second.translation, at);
+      control.targetRotation = sampleChannel(it->second.rotation, at);
+    }
+    if (const auto it = clip.tracks.find(ikPoleTrack(chain)); it != clip.tracks.end())
+      control.poleOffset = sampleChannel(it->second.translation, at);
+    if (const auto it = clip.tracks.find(ikBlendTrack(chain)); it != clip.tracks.end() && !it->second.translation.empty())
+      control.blend = sampleChannel(it->second.translation, at).x();
+  }
+  return controls;
+}
+
+Pose evaluatePose(const Clip& clip, const Rig& rig, double frame) {
+  Pose pose = sampleClip(clip, rig, frame);
+  solveIk(rig, sampleIkControls(clip, rig, frame), pose);
+  return pose;
+}
+
+std::size_t bakeIkToFk(Clip& clip, const Rig& rig, int frameStep) {
+  const std::string where = "clip '" + clip.name + "'";
+  if (frameStep < 1) throw ProjectError(where + ": frame step must be at least 1, got " + std::to_string(frameStep));
+  if (!std::isfinite(clip.startFrame) || !std::isfinite(clip.endFrame) || clip.endFrame < clip.startFrame)
+    throw ProjectError(where + ": the frame range must be finite with end >= start");
+  if (rig.ikChains.empty()) return 0;
+  std::vector<double> frames;
+  for (double f = clip.startFrame; f <= clip.endFrame + kFrameEpsilon; f += frameStep) frames.push_back(f);
+  if (clip.endFrame - frames.back() > kFrameEpsilon) frames.push_back(clip.endFrame);
+  // Evaluate every frame first: the keys written must not feed back into later frames.
+  std::vector<Pose> poses;
+  for (double f : frames) poses.push_back(evaluatePose(clip, rig, f));
+  std::size_t written = 0;
+  for (const IkChain& chain : rig.ikChains) {
+    for (const std::string& bone : {chain.upper, chain.lower, chain.end}) {
+      const int index = rig.find(bone);
+      for (std::size_t i = 0; i < frames.size(); ++i, ++written)
+        insertKey(clip, bone, RotationKey{frames[i], poses[i].locals[index].rotation, Interpolation::Linear});
+    }
+    HandleTrack& blend = clip.tracks[ikBlendTrack(chain)];
+    blend.translation.clear();
+    insertKey(clip, ikBlendTrack(chain), TranslationKey{clip.startFrame, Eigen::Vector3f::Zero(), Interpolation::Constant});
+    ++written;
+  }
+  return written;
+}
+
+}  // namespace posemls
