@@ -1,5 +1,6 @@
 # The Qt Widgets application library over core: the document, the window and the viewport.
 add_library(posemls_ui STATIC
+  actions/ik_actions.cpp
   actions/pose_actions.cpp
   actions/mesh_frame_actions.cpp
   actions/project_actions.cpp
@@ -21,6 +22,7 @@ add_library(posemls_ui STATIC
   document/document_edit.cpp
   document/display_proxy.cpp
   document/scene_loading.cpp
+  document/document_ik.cpp
   document/weights_job.cpp
   timeline/animation_controller.cpp
   timeline/clip_editor.cpp
@@ -31,6 +33,7 @@ add_library(posemls_ui STATIC
   timeline/timeline_widget.cpp
   timeline/timeline_widget_input.cpp
   timeline/timeline_widget_paint.cpp
+  tools/ik_controls.cpp
   tools/limb_probe.cpp
   tools/pose_tool.cpp
   tools/rig_tool.cpp

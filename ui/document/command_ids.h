@@ -16,5 +16,7 @@ inline constexpr int kNoMerge = -1;
 /// The merge key of the timeline's mergeable clip edits (spin-box steps): those of the
 /// same text in a row merge.
 inline constexpr int kTimelineFieldMerge = 4 << 24;
+/// The merge key of a drag of an IK target or pole in the viewport.
+inline constexpr int kIkDragMerge = (4 << 24) + 1;
 
 }  // namespace posemls::ui::commands

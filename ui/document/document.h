@@ -29,6 +29,7 @@
 #include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/project/project.h"
+#include "posemls/rig/ik.h"
 
 namespace posemls::ui {
 
@@ -214,6 +215,21 @@ class Document : public QObject {
   /// Handle `handle`'s normalised weight per vertex (#V, in [0, 1]), or empty without
   /// current weights.
   std::vector<float> influence(int handle) const;
+
+  // ---- IK chains (document_ik.cpp) -------------------------------------------------------
+  /// Each chain's controls at the current frame (sampled from the active clip).
+  std::vector<IkControls> ikControls() const;
+  /// The pose shown: the FK pose with every chain solved on it (as evaluatePose does for
+  /// bake, sample and export), what the view deforms and draws, proxy or full.
+  Pose solvedPose() const;
+  /// Adds a two-bone chain ending at handle `end` (makeIkChain) as one rig undo step.
+  /// Throws RigError (no grandparent, already in a chain, ...).
+  void addIkChain(int end);
+  /// Keys chain `chain`'s target (or its pole point) at the current frame so that it sits
+  /// at `world`; one undo step per `mergeKey` run (a drag). Targets are always keyed.
+  void moveIkControl(int chain, bool pole, const Eigen::Vector3f& world, int mergeKey = -1);
+  /// Bakes the IK of every chain into FK keys over the active clip (bakeIkToFk), one step.
+  void bakeIkToFk();
 
   // ---- Interaction and the display proxy (document_display.cpp) ------------------------
 

@@ -46,10 +46,11 @@ bool Document::updateProxy() {
     return false;
   }
   try {
-    globals_ = globalTransforms(rig(), pose_);
+    const Pose solved = solvedPose();
+    globals_ = globalTransforms(rig(), solved);
     QElapsedTimer timer;
     timer.start();
-    const double normalsMs = proxy_->deform(deformer_, poseRig(rig(), pose_));
+    const double normalsMs = proxy_->deform(deformer_, poseRig(rig(), solved));
     timings_ = {double(timer.nsecsElapsed()) * 1e-6 - normalsMs, normalsMs, proxy_->mesh().mesh.vertexCount()};
     emit deformed(timings_.deformMs);
   } catch (const std::exception& e) {
@@ -69,7 +70,7 @@ void Document::ensureFullPositions() const {
   if (const Deformer* d = deformer()) {
     try {
       positions_.resize(rest_.positions.size());
-      d->deform(poseRig(rig(), pose_), positions_);
+      d->deform(poseRig(rig(), solvedPose()), positions_);
     } catch (const std::exception&) {
       positions_ = rest_.positions;  // as updateDisplay leaves them after a failed deform
     }

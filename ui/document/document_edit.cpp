@@ -236,12 +236,13 @@ void Document::updateDisplay() {
       globals_.assign(r.handles.size(), Eigen::Affine3f::Identity());
       positions_ = rest_.positions;
     } else {
-      globals_ = globalTransforms(r, pose_);
+      const Pose solved = solvedPose();
+      globals_ = globalTransforms(r, solved);
       if (const Deformer* d = deformer()) {
         QElapsedTimer timer;
         timer.start();
         positions_.resize(rest_.positions.size());
-        d->deform(poseRig(r, pose_), positions_);
+        d->deform(poseRig(r, solved), positions_);
         timings_.deformMs = double(timer.nsecsElapsed()) * 1e-6;
         emit deformed(timings_.deformMs);
       }
@@ -261,7 +262,9 @@ void Document::updateDisplay() {
 
 std::string Document::weightsKey() const {
   const DeformOptions& o = options();
-  return rigToJsonText(rig()) + "|" + std::to_string(o.weights.alpha) + "|" + std::to_string(int(o.weights.distance)) +
+  Rig weighted = rig();
+  weighted.ikChains.clear();  // the chains do not change the weights
+  return rigToJsonText(weighted) + "|" + std::to_string(o.weights.alpha) + "|" + std::to_string(int(o.weights.distance)) +
          "|" + std::to_string(o.weights.knnNeighbours) + "|" + std::to_string(o.frameWeight);
 }
 

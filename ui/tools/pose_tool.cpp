@@ -2,10 +2,12 @@
 
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <cmath>
 #include <exception>
 #include <utility>
 
 #include "common/eigen_qt.h"
+#include "document/command_ids.h"
 #include "viewport/handle_geometry.h"
 #include "viewport/overlay_scene.h"
 #include "viewport/picking.h"
@@ -125,11 +127,39 @@ void PoseTool::showStatus() {
   viewport_.showStatus(text);
 }
 
+bool PoseTool::dragIk(const Eigen::Vector2f& pixel) {
+  if (!draggedIk_) return false;
+  // The control moves in the plane facing the camera through where it was grabbed.
+  const Ray ray = viewport_.rayAt(pixel);
+  const Eigen::Vector3f forward = viewport_.camera().forward();
+  const float along = ray.direction.dot(forward);
+  if (std::abs(along) < 1e-6f) return true;
+  const float t = (ikDepth_ - (ray.origin - viewport_.camera().eye()).dot(forward)) / along;
+  try {
+    document_.moveIkControl(draggedIk_->chain, draggedIk_->pole, ray.at(t) + ikGrab_,
+                            commands::kIkDragMerge + 2 * (ikDragCount_ % 4096));
+  } catch (const std::exception& e) {
+    viewport_.reportError(QString::fromStdString(e.what()));
+  }
+  viewport_.refresh();
+  return true;
+}
+
 void PoseTool::updateHover(const Eigen::Vector2f& pixel) {
   GizmoPart part = GizmoPart::None;
   int handle = -1;
-  if (const auto frame = gizmoFrame()) part = hitGizmo(kind_, *frame, viewport_.camera(), pixel, viewport_.viewSize());
-  if (part == GizmoPart::None && viewport_.handlesVisible()) {  // hidden handles cannot be clicked
+  std::optional<IkControlRef> ik;
+  // An IK target or pole under the cursor wins over the gizmo: it often sits on the
+  // selected foot's pivot, where no gizmo part is.
+  if (viewport_.handlesVisible())
+    if (const auto marker = pickIkMarker(ikMarkers(document_), viewport_.camera(), pixel, viewport_.viewSize())) ik = marker->ref;
+  if (ik != hoveredIk_) {
+    hoveredIk_ = ik;
+    viewport_.refresh();
+  }
+  if (const auto frame = gizmoFrame(); frame && !ik)
+    part = hitGizmo(kind_, *frame, viewport_.camera(), pixel, viewport_.viewSize());
+  if (part == GizmoPart::None && !ik && viewport_.handlesVisible()) {  // hidden handles cannot be clicked
     if (const auto pick = pickHandle(document_.rig(), document_.globals(), viewport_.rayAt(pixel))) handle = pick->handle;
   }
   if (part != hoveredPart_ || handle != hoveredHandle_) {
@@ -152,6 +182,22 @@ bool PoseTool::mousePress(QMouseEvent* event) {
     begin(kind_, pixel, hoveredPart_);
     return true;
   }
+  if (hoveredIk_) {
+    const auto markers = ikMarkers(document_);
+    for (const IkMarker& marker : markers) {
+      if (!(marker.ref == *hoveredIk_)) continue;
+      const Ray ray = viewport_.rayAt(pixel);
+      const Eigen::Vector3f forward = viewport_.camera().forward();
+      ikDepth_ = (marker.position - viewport_.camera().eye()).dot(forward);
+      const float t = (ikDepth_ - (ray.origin - viewport_.camera().eye()).dot(forward)) / ray.direction.dot(forward);
+      ikGrab_ = marker.position - ray.at(t);
+      draggedIk_ = marker.ref;
+      ++ikDragCount_;
+      viewport_.showStatus(marker.ref.pole ? QObject::tr("Moving the IK pole (keyed at this frame)")
+                                           : QObject::tr("Moving the IK target (keyed at this frame)"));
+    }
+    return true;
+  }
   const bool add = event->modifiers() & Qt::ShiftModifier;
   if (hoveredHandle_ >= 0) document_.selectHandle(hoveredHandle_, add);
   else if (!add) document_.setSelection({});
@@ -166,11 +212,18 @@ bool PoseTool::mouseMove(QMouseEvent* event) {
     return true;
   }
   lastPixel_ = pixel;
+  if (dragIk(pixel)) return true;
   if (event->buttons() == Qt::NoButton) updateHover(pixel);
   return false;
 }
 
 bool PoseTool::mouseRelease(QMouseEvent* event) {
+  if (draggedIk_ && event->button() == Qt::LeftButton) {
+    dragIk(pixelOf(event));
+    draggedIk_.reset();
+    viewport_.showStatus({});
+    return true;
+  }
   if (session_ && !modal_ && event->button() == Qt::LeftButton) {
     confirm();
     return true;
@@ -216,6 +269,9 @@ bool PoseTool::keyPress(QKeyEvent* event) {
 
 void PoseTool::decorate(OverlayScene& scene, HandleHighlight& highlight) const {
   highlight.hovered = session_ ? -1 : hoveredHandle_;
+  if (viewport_.handlesVisible())
+    addIkMarkers(scene, document_, ikMarkers(document_), viewport_.camera(), viewport_.viewSize().y(),
+                 draggedIk_ ? draggedIk_ : hoveredIk_);
   if (modal_) return;  // Blender hides the gizmo during G, R and S
   if (const auto frame = gizmoFrame()) {
     addGizmo(scene, session_ ? session_->kind() : kind_, *frame, viewport_.camera(), session_ ? dragPart_ : hoveredPart_);

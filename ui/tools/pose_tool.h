@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "document/document.h"
+#include "tools/ik_controls.h"
 #include "tools/transform_math.h"
 #include "tools/transform_session.h"
 #include "tools/viewport_tool.h"
@@ -51,6 +52,7 @@ class PoseTool : public ViewportTool {
   void confirm();
   void updateHover(const Eigen::Vector2f& pixel);
   void showStatus();
+  bool dragIk(const Eigen::Vector2f& pixel);  ///< moves the dragged IK control; false without one
 
   Viewport& viewport_;
   Document& document_;
@@ -66,6 +68,11 @@ class PoseTool : public ViewportTool {
   QString typed_;
   Eigen::Vector2f lastPixel_ = Eigen::Vector2f::Zero();
   std::optional<PoseState> before_;
+  std::optional<IkControlRef> hoveredIk_;
+  std::optional<IkControlRef> draggedIk_;   ///< an IK target or pole being dragged in the view plane
+  Eigen::Vector3f ikGrab_ = Eigen::Vector3f::Zero();  ///< the control minus the grab point
+  float ikDepth_ = 0.0f;                    ///< the grab point's distance along the view direction
+  int ikDragCount_ = 0;                     ///< each drag its own merge key: one undo step per drag
 };
 
 }  // namespace posemls::ui

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <exception>
 
+#include "actions/ik_actions.h"
 #include "actions/pose_actions.h"
 #include "actions/mesh_frame_actions.h"
 #include "actions/recent_files.h"
@@ -293,6 +294,7 @@ void MainWindow::createToolBar() {
   bar->addAction(threeQuarterViewAction_);
   poseActions_->populate(poseMenu_, bar);
   rigActions_->populate(rigMenu_, bar);
+  (new IkActions(*document_, forwardingReporter(), this))->populate(rigMenu_);
   viewport_->addAction(rigActions_->editAction());  // Tab in the view only
 }
 
