@@ -19,7 +19,8 @@ Pose Document::solvedPose() const {
 
 void Document::addIkChain(int end) {
   Rig changed = rig();
-  const IkChain chain = makeIkChain(changed, end);
+  // Placed on the joints as shown, so that adding the chain at a posed frame moves nothing.
+  const IkChain chain = makeIkChain(changed, end, globals_.size() == changed.handles.size() ? globals_ : std::vector<Eigen::Affine3f>{});
   changed.ikChains.push_back(chain);
   setRig(changed, tr("Add IK Chain %1").arg(QString::fromStdString(chain.name)));
 }

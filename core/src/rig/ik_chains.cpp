@@ -102,7 +102,7 @@ std::size_t pruneIkChains(Rig& rig) {
   return dropped;
 }
 
-IkChain makeIkChain(const Rig& rig, int end) {
+IkChain makeIkChain(const Rig& rig, int end, const std::vector<Eigen::Affine3f>& posed) {
   if (end < 0 || end >= static_cast<int>(rig.handles.size())) throw RigError("ik chain: no such handle");
   const Handle& endHandle = rig.handles[end];
   const int lower = endHandle.parent;
@@ -122,8 +122,12 @@ IkChain makeIkChain(const Rig& rig, int end) {
     name = endHandle.name + ".ik." + std::to_string(n);
   }
   chain.name = name;
-  chain.target = endHandle.pivot();
-  const Eigen::Vector3f root = rig.handles[upper].pivot(), knee = rig.handles[lower].pivot(), ankle = endHandle.pivot();
+  const auto joint = [&](int h) -> Eigen::Vector3f {
+    const Eigen::Vector3f rest = rig.handles[std::size_t(h)].pivot();
+    return posed.size() == rig.handles.size() ? Eigen::Vector3f(posed[std::size_t(h)] * rest) : rest;
+  };
+  const Eigen::Vector3f root = joint(upper), knee = joint(lower), ankle = joint(end);
+  chain.target = ankle;
   const float length = (knee - root).norm() + (ankle - knee).norm();
   const Eigen::Vector3f axis = (ankle - root).normalized();
   Eigen::Vector3f bend = (knee - root) - (knee - root).dot(axis) * axis;

@@ -42,6 +42,24 @@ TEST(Ik, MakeChainFromTheEndBone) {
   EXPECT_THROW(makeIkChain(rig, rig.find("chest")), RigError);
 }
 
+TEST(Ik, AChainMadeOnAPosedLegPlantsTheFootWhereItIsShown) {
+  Rig rig = loadRig(test::sourceDir() / "rigs" / "figure.json");
+  Pose pose = Pose::rest(rig.handles.size());
+  pose.locals[std::size_t(rig.find("thigh.L"))].rotation = Eigen::AngleAxisf(0.6f, Eigen::Vector3f::UnitX());
+  pose.locals[std::size_t(rig.find("shin.L"))].rotation = Eigen::AngleAxisf(-0.8f, Eigen::Vector3f::UnitX());
+  pose.locals[std::size_t(rig.find("spine"))].translation = {0.02f, -0.05f, 0.03f};
+  const Eigen::Vector3f shown = pivot(rig, pose, "foot.L");
+  ASSERT_GT((shown - rig.handles[std::size_t(rig.find("foot.L"))].pivot()).norm(), 0.05f) << "the leg is posed";
+  rig.ikChains.push_back(makeIkChain(rig, rig.find("foot.L"), globalTransforms(rig, pose)));
+  validateRig(rig, "figure");
+  EXPECT_LT((rig.ikChains[0].target - shown).norm(), 1e-6f);
+  Pose solved = pose;
+  solveIk(rig, restIkControls(rig), solved);
+  EXPECT_LT((pivot(rig, solved, "foot.L") - shown).norm(), 1e-5f) << "adding the chain moved the foot";
+  // The pole is in front of the posed knee, so the knee keeps bending the way it is shown.
+  EXPECT_LT((pivot(rig, solved, "shin.L") - pivot(rig, pose, "shin.L")).norm(), 1e-4f);
+}
+
 TEST(Ik, RestControlsLeaveTheRestPoseAlone) {
   const Rig rig = figureWithLegChain();
   Pose pose = Pose::rest(rig.handles.size());

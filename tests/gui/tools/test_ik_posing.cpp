@@ -66,6 +66,8 @@ TEST_F(IkPosing, ChainFromTheRigMenuTargetDraggedFootPlantedWhileScrubbing) {
   // Key the hips where they are 8 frames back (I), then sink them with G at this frame
   // (auto key), in the parent's (world) axes.
   const double frame = document().currentFrame();
+  click(QPoint(4, 4));  // the background: the foot's gizmo would otherwise take the click
+  ASSERT_TRUE(document().selection().empty());
   click(handlePixel(spine));
   ASSERT_EQ(document().activeHandle(), spine);
   for (int i = 0; i < 8; ++i) key(Qt::Key_Left);

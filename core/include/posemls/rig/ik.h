@@ -39,8 +39,10 @@ std::size_t pruneIkChains(Rig& rig);
 /// "<end>.ik" (made unique), the target at end's pivot in world space, the pole point in
 /// front of the middle joint (toward its bend, else +Z) at half the chain's length.
 /// Throws RigError if `end` lacks a parent or grandparent, the bones have no length, or
-/// one of them is already in a chain.
-IkChain makeIkChain(const Rig& rig, int end);
+/// one of them is already in a chain. With `posed` (the handles' global transforms, one
+/// per handle) the target and pole are placed from the posed joints instead of the rest
+/// ones, so that adding a chain to a posed character moves nothing.
+IkChain makeIkChain(const Rig& rig, int end, const std::vector<Eigen::Affine3f>& posed = {});
 
 /// The target's world position and rotation for `controls` given the pose's globals.
 Eigen::Vector3f ikTargetPosition(const Rig& rig, const IkChain& chain, const IkControls& controls,
