@@ -17,6 +17,7 @@ add_library(posemls_ui STATIC
   docks/outliner_dock.cpp
   docks/properties_dock.cpp
   document/disk_watch.cpp
+  docks/undo_history_dock.cpp
   document/document.cpp
   document/document_display.cpp
   document/document_edit.cpp
@@ -26,6 +27,11 @@ add_library(posemls_ui STATIC
   document/weights_job.cpp
   timeline/animation_controller.cpp
   timeline/clip_editor.cpp
+  timeline/graph_editor_curves.cpp
+  timeline/graph_editor_dock.cpp
+  timeline/graph_editor_view.cpp
+  timeline/graph_editor_widget.cpp
+  timeline/graph_editor_widget_paint.cpp
   timeline/playback_controller.cpp
   timeline/timeline_dock.cpp
   timeline/timeline_keying.cpp

@@ -20,6 +20,8 @@
 #include "document/document.h"
 #include "posemls/mesh/mesh_io.h"
 #include "timeline/clip_editor.h"
+#include "timeline/graph_editor_dock.h"
+#include "timeline/graph_editor_widget.h"
 #include "timeline/playback_controller.h"
 #include "timeline/timeline_dock.h"
 
@@ -82,6 +84,13 @@ AnimationController::AnimationController(QMainWindow& window, Document& document
   dock_->setClipEditor(clipEditor_.get());
   window.addDockWidget(Qt::BottomDockWidgetArea, dock_);
   connect(&document_, &QObject::destroyed, dock_, [dock = dock_] { dock->setClip(nullptr); });
+  graphDock_ = new GraphEditorDock(&window);
+  graphDock_->graph()->setClipEditor(clipEditor_.get());
+  window.addDockWidget(Qt::BottomDockWidgetArea, graphDock_);
+  graphDock_->hide();  // View > Graph Editor
+  connect(&document_, &QObject::destroyed, graphDock_, [dock = graphDock_] { dock->graph()->setClip(nullptr); });
+  connect(graphDock_->graph(), &GraphEditorWidget::editFailed, this,
+          [this](const QString& message) { reportError_(tr("Cannot edit the clip"), message); });
 
   autosaver_ = new Autosaver([this] { autosaveNow(); }, [this] { return !document_.undoStack()->isClean(); }, this);
   autosaver_->setErrorHandler([this](const QString& message) {
@@ -102,6 +111,10 @@ AnimationController::~AnimationController() {
   if (dock_) {
     dock_->setClip(nullptr);
     dock_->setClipEditor(nullptr);
+  }
+  if (graphDock_) {
+    graphDock_->graph()->setClip(nullptr);
+    graphDock_->graph()->setClipEditor(nullptr);
   }
 }
 
@@ -138,6 +151,10 @@ void AnimationController::createActions(QMainWindow& window) {
     dock_->addAction(action);
     if (QWidget* view = window.centralWidget()) view->addAction(action);
   }
+  QAction* graphToggle = graphDock_->toggleViewAction();
+  graphToggle->setObjectName(QStringLiteral("graphEditorAction"));
+  graphToggle->setText(tr("&Graph Editor"));
+  if (QMenu* view = menuTitled(window, tr("View"))) view->addAction(graphToggle);
   QMenu* help = menuTitled(window, tr("Help"));
   window.menuBar()->insertMenu(help ? help->menuAction() : nullptr, playback);
   if (help) {
@@ -156,6 +173,7 @@ void AnimationController::connectDocument() {
   PlaybackController* playback = dock_->playback();
   connect(playback, &PlaybackController::frameChanged, &document_, &Document::setCurrentFrame);
   connect(&document_, &Document::currentFrameChanged, playback, &PlaybackController::setCurrentFrame);
+  connect(&document_, &Document::currentFrameChanged, graphDock_->graph(), &GraphEditorWidget::setCurrentFrame);
   connect(playback, &PlaybackController::achievedFpsMeasured, this, [this](double fps) {
     fpsLabel_->setText(tr("playback: %1 fps").arg(fps, 0, 'f', 1));
     fpsLabel_->show();
@@ -181,7 +199,11 @@ void AnimationController::connectDocument() {
 void AnimationController::updateClip() {
   dock_->setClip(document_.project() ? &document_.clip() : nullptr);
   dock_->refresh();
-  if (document_.project()) dock_->playback()->setCurrentFrame(document_.currentFrame());
+  graphDock_->graph()->setClip(document_.project() ? &document_.clip() : nullptr);
+  if (document_.project()) {
+    dock_->playback()->setCurrentFrame(document_.currentFrame());
+    graphDock_->graph()->setCurrentFrame(document_.currentFrame());
+  }
   updateHandleFilter();
 }
 
@@ -194,9 +216,14 @@ QStringList AnimationController::selectedHandleNames() const {
   return names;
 }
 
-void AnimationController::updateHandleFilter() { dock_->setHandleFilter(selectedHandleNames()); }
+void AnimationController::updateHandleFilter() {
+  dock_->setHandleFilter(selectedHandleNames());
+  graphDock_->graph()->setHandleFilter(selectedHandleNames());
+}
 
 TimelineDock* AnimationController::timelineDock() const { return dock_.data(); }
+
+GraphEditorDock* AnimationController::graphEditorDock() const { return graphDock_.data(); }
 
 ExportDialog* AnimationController::exportDialog() const { return exportDialog_.data(); }
 

@@ -23,6 +23,7 @@ namespace posemls::ui {
 
 class Document;
 class ExportDialog;
+class GraphEditorDock;
 class TimelineDock;
 class UndoStackClipEditor;
 
@@ -45,6 +46,8 @@ class AnimationController : public QObject {
   ~AnimationController() override;
 
   TimelineDock* timelineDock() const;
+  /// The graph editor (View > Graph Editor), editing the same clip as the timeline.
+  GraphEditorDock* graphEditorDock() const;
   QAction* exportGltfAction() const { return exportGltfAction_; }
   QAction* exportPoseAction() const { return exportPoseAction_; }
   QAction* shortcutsAction() const { return shortcutsAction_; }
@@ -89,6 +92,7 @@ class AnimationController : public QObject {
   RecoveryStore recovery_;
   std::unique_ptr<UndoStackClipEditor> clipEditor_;
   QPointer<TimelineDock> dock_;
+  QPointer<GraphEditorDock> graphDock_;
   Autosaver* autosaver_ = nullptr;
   QLabel* fpsLabel_ = nullptr;
   QAction* exportGltfAction_ = nullptr;

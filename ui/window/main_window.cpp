@@ -33,6 +33,7 @@
 #include "dialogs/mesh_report_dialog.h"
 #include "docks/outliner_dock.h"
 #include "docks/properties_dock.h"
+#include "docks/undo_history_dock.h"
 #include "document/document.h"
 #include "document/scene_loading.h"
 #include "window/antialiasing_menu.h"
@@ -132,6 +133,18 @@ void MainWindow::createDocks() {
   view->addSeparator();
   view->addAction(outliner_->toggleViewAction());
   view->addAction(properties_->toggleViewAction());
+
+  undoHistory_ = new UndoHistoryDock(document_->undoStack(), this);
+  addDockWidget(Qt::RightDockWidgetArea, undoHistory_);
+  undoHistory_->hide();
+  QAction* history = undoHistory_->toggleViewAction();
+  history->setObjectName(QStringLiteral("undoHistoryAction"));
+  history->setText(tr("Undo &History"));
+  for (QAction* menu : menuBar()->actions())
+    if (menu->menu() && menu->menu()->actions().contains(undoAction_)) {
+      menu->menu()->addSeparator();
+      menu->menu()->addAction(history);
+    }
 }
 
 void MainWindow::createActions() {

@@ -27,6 +27,7 @@ class Document;
 class OutlinerDock;
 class PoseActions;
 class PropertiesDock;
+class UndoHistoryDock;
 class RecentFiles;
 class RigActions;
 class Viewport;
@@ -51,6 +52,8 @@ class MainWindow : public QMainWindow {
   QMenu* poseMenu() const { return poseMenu_; }
   OutlinerDock& outliner() { return *outliner_; }
   PropertiesDock& properties() { return *properties_; }
+  /// Edit > Undo History.
+  UndoHistoryDock& undoHistory() { return *undoHistory_; }
   ProjectActions& projectActions() { return *projectActions_; }
   PoseActions& poseActions() { return *poseActions_; }
   RigActions& rigActions() { return *rigActions_; }
@@ -137,6 +140,7 @@ class MainWindow : public QMainWindow {
   RigActions* rigActions_ = nullptr;
   OutlinerDock* outliner_ = nullptr;
   PropertiesDock* properties_ = nullptr;
+  UndoHistoryDock* undoHistory_ = nullptr;
   WeightsStatus* weightsStatus_ = nullptr;
   RecentFiles* recent_ = nullptr;
 

@@ -33,6 +33,26 @@ std::optional<Interpolation> interpolationFromName(std::string_view name) {
   return std::nullopt;
 }
 
+const char* keyHandleTypeName(KeyHandleType type) {
+  switch (type) {
+    case KeyHandleType::Aligned:
+      return "aligned";
+    case KeyHandleType::Free:
+      return "free";
+    case KeyHandleType::Vector:
+      return "vector";
+    case KeyHandleType::AutoClamped:
+      break;
+  }
+  return "auto_clamped";
+}
+
+std::optional<KeyHandleType> keyHandleTypeFromName(std::string_view name) {
+  for (KeyHandleType type : {KeyHandleType::AutoClamped, KeyHandleType::Aligned, KeyHandleType::Free, KeyHandleType::Vector})
+    if (name == keyHandleTypeName(type)) return type;
+  return std::nullopt;
+}
+
 const char* channelName(Channel channel) {
   switch (channel) {
     case Channel::Translation:

@@ -81,20 +81,28 @@ void checkVector(const auto& v, const std::string& label) {
   if (!v.allFinite()) throw ProjectError(label + ": value is not finite (NaN or Inf)");
 }
 
+template <class K>
+void checkSlopes(const K& key, const std::string& label) {
+  if (!key.slopeIn.allFinite() || !key.slopeOut.allFinite()) throw ProjectError(label + ": slope is not finite (NaN or Inf)");
+}
+
 TranslationKey checkedKey(TranslationKey key, const std::string& label) {
   checkFrame(key.frame, label);
+  checkSlopes(key, label);
   checkVector(key.value, label);
   return key;
 }
 
 RotationKey checkedKey(RotationKey key, const std::string& label) {
   checkFrame(key.frame, label);
+  checkSlopes(key, label);
   key.value = unitRotation(key.value, label);
   return key;
 }
 
 ScaleKey checkedKey(ScaleKey key, const std::string& label) {
   checkFrame(key.frame, label);
+  checkSlopes(key, label);
   checkVector(key.value, label);
   if (!(key.value.minCoeff() > 0.0f)) throw ProjectError(label + ": scale must be positive");
   return key;
@@ -267,6 +275,56 @@ std::size_t setInterpolation(Clip& clip, const std::vector<KeyId>& keys, Interpo
   return changed;
 }
 
+std::size_t setHandleType(Clip& clip, const std::vector<KeyId>& keys, KeyHandleType type) {
+  std::size_t changed = 0;
+  for (const KeyId& id : keys) {
+    const auto it = clip.tracks.find(id.handle);
+    if (it == clip.tracks.end()) continue;
+    withChannel(it->second, id.channel, [&](auto& channel) {
+      const std::ptrdiff_t at = findKey(channel, id.frame);
+      if (at < 0) return;
+      auto& key = channel[static_cast<std::size_t>(at)];
+      const auto [in, out] = keySlopes(channel, static_cast<std::size_t>(at));
+      key.slopeIn = in;
+      key.slopeOut = out;
+      if (type == KeyHandleType::Aligned) key.slopeIn = key.slopeOut = (in + out) / 2.0f;
+      key.handles = type;
+      ++changed;
+    });
+  }
+  return changed;
+}
+
+namespace {
+
+template <class S>
+void setSlopes(Clip& clip, const KeyId& id, const S& in, const S& out) {
+  const std::string label = trackLabel(clip, id.handle) + ": " + channelName(id.channel) + " key";
+  if (!hasKey(clip, id)) throw ProjectError(label + ": no key at frame " + formatNumber(id.frame));
+  if (!in.allFinite() || !out.allFinite()) throw ProjectError(label + ": slope is not finite (NaN or Inf)");
+  withChannel(clip.tracks.at(id.handle), id.channel, [&](auto& channel) {
+    auto& key = channel[static_cast<std::size_t>(findKey(channel, id.frame))];
+    if constexpr (std::is_same_v<typename std::decay_t<decltype(key)>::Slope, S>) {
+      if (key.handles == KeyHandleType::AutoClamped) key.handles = KeyHandleType::Aligned;
+      if (key.handles == KeyHandleType::Vector) key.handles = KeyHandleType::Free;
+      key.slopeIn = key.handles == KeyHandleType::Aligned ? out : in;
+      key.slopeOut = out;
+    } else {
+      throw ProjectError(label + ": slopes of the wrong size for the channel");
+    }
+  });
+}
+
+}  // namespace
+
+void setKeySlopes(Clip& clip, const KeyId& key, const Eigen::Vector3f& in, const Eigen::Vector3f& out) {
+  setSlopes(clip, key, in, out);
+}
+
+void setKeySlopes(Clip& clip, const KeyId& key, const Eigen::Vector2f& in, const Eigen::Vector2f& out) {
+  setSlopes(clip, key, in, out);
+}
+
 KeyClipboard copyKeys(const Clip& clip, const std::vector<KeyId>& keys) {
   KeyClipboard out;
   for (const KeyId& id : keys) {
@@ -317,13 +375,15 @@ void forEachKeyFrame(const Clip& clip, const std::vector<std::string>& handles, 
 template <class V>
 bool sameKeys(const std::vector<Key<V>>& a, const std::vector<Key<V>>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Key<V>& x, const Key<V>& y) {
-    return x.frame == y.frame && x.interpolation == y.interpolation && x.value == y.value;
+    return x.frame == y.frame && x.interpolation == y.interpolation && x.value == y.value && x.handles == y.handles &&
+           x.slopeIn == y.slopeIn && x.slopeOut == y.slopeOut;
   });
 }
 
 bool sameKeys(const std::vector<RotationKey>& a, const std::vector<RotationKey>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const RotationKey& x, const RotationKey& y) {
-    return x.frame == y.frame && x.interpolation == y.interpolation && x.value.coeffs() == y.value.coeffs();
+    return x.frame == y.frame && x.interpolation == y.interpolation && x.value.coeffs() == y.value.coeffs() &&
+           x.handles == y.handles && x.slopeIn == y.slopeIn && x.slopeOut == y.slopeOut;
   });
 }
 

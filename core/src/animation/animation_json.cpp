@@ -55,9 +55,17 @@ json valueJson(const Eigen::Quaternionf& q) { return vectorJson(Eigen::Vector4f(
 template <class K>
 json keysJson(const std::vector<K>& keys) {
   json out = json::array();
-  for (const K& k : keys)
-    out.push_back({{"frame", numberJson(k.frame)}, {"value", valueJson(k.value)},
-                   {"interpolation", interpolationName(k.interpolation)}});
+  for (const K& k : keys) {
+    json key = {{"frame", numberJson(k.frame)}, {"value", valueJson(k.value)},
+                {"interpolation", interpolationName(k.interpolation)}};
+    if (k.handles != KeyHandleType::AutoClamped) key["handles"] = keyHandleTypeName(k.handles);  // old readers: unchanged
+    if (k.handles == KeyHandleType::Aligned) key["slope"] = vectorJson(k.slopeOut);
+    if (k.handles == KeyHandleType::Free) {
+      key["slope_in"] = vectorJson(k.slopeIn);
+      key["slope_out"] = vectorJson(k.slopeOut);
+    }
+    out.push_back(key);
+  }
   return out;
 }
 
@@ -116,6 +124,28 @@ Eigen::Vector2f readValue(const json& value, const std::string& where, const Eig
   return s;
 }
 
+/// The key's optional "handles" type and the slopes it needs (absent: auto-clamped).
+template <class K>
+void readHandles(const json& entry, K& key, const std::string& label) {
+  if (!entry.contains("handles")) return;
+  const json& name = entry["handles"];
+  const auto type = name.is_string() ? keyHandleTypeFromName(name.get<std::string>()) : std::nullopt;
+  if (!type)
+    throw ProjectError(label + ": field 'handles': expected \"auto_clamped\", \"aligned\", \"free\" or \"vector\"");
+  key.handles = *type;
+  constexpr int size = K::Slope::RowsAtCompileTime;
+  const auto slope = [&](const char* field) {
+    if (!entry.contains(field))
+      throw ProjectError(label + ": missing field '" + field + "' (\"" + keyHandleTypeName(*type) + "\" handles need it)");
+    return readVector<size>(entry[field], field, label);
+  };
+  if (key.handles == KeyHandleType::Aligned) key.slopeIn = key.slopeOut = slope("slope");
+  if (key.handles == KeyHandleType::Free) {
+    key.slopeIn = slope("slope_in");
+    key.slopeOut = slope("slope_out");
+  }
+}
+
 template <class K>
 std::vector<K> readKeys(const json& array, const char* channel, const std::string& where) {
   if (!array.is_array()) throw ProjectError(where + ": field '" + channel + "': expected an array of keys");
@@ -142,6 +172,7 @@ std::vector<K> readKeys(const json& array, const char* channel, const std::strin
                            name.get<std::string>() + "\"");
       key.interpolation = *interpolation;
     }
+    readHandles(entry, key, label);
     keys.push_back(key);
   }
   return keys;

@@ -39,6 +39,42 @@ double autoClampedSlope(const std::vector<Key<V>>& keys, std::size_t j, int c) {
   return std::abs(mean) > limit ? std::copysign(limit, mean) : mean;
 }
 
+/// The slopes (in, out) of component c at key j, by the key's handle type.
+template <class V>
+std::pair<double, double> componentSlopes(const std::vector<Key<V>>& keys, std::size_t j, int c) {
+  const Key<V>& k = keys[j];
+  switch (k.handles) {
+    case KeyHandleType::Aligned:
+      return {k.slopeOut[c], k.slopeOut[c]};
+    case KeyHandleType::Free:
+      return {k.slopeIn[c], k.slopeOut[c]};
+    case KeyHandleType::Vector: {
+      const bool hasBefore = j > 0;
+      const bool hasAfter = j + 1 < keys.size();
+      double in = hasBefore ? (k.value[c] - keys[j - 1].value[c]) / (k.frame - keys[j - 1].frame) : 0.0;
+      double out = hasAfter ? (keys[j + 1].value[c] - k.value[c]) / (keys[j + 1].frame - k.frame) : 0.0;
+      if (!hasBefore) in = out;
+      if (!hasAfter) out = in;
+      return {in, out};
+    }
+    case KeyHandleType::AutoClamped:
+      break;
+  }
+  const double slope = autoClampedSlope(keys, j, c);
+  return {slope, slope};
+}
+
+template <class V>
+std::pair<V, V> vectorSlopes(const std::vector<Key<V>>& keys, std::size_t j) {
+  V in, out;
+  for (int c = 0; c < in.size(); ++c) {
+    const auto [a, b] = componentSlopes(keys, j, c);
+    in[c] = static_cast<float>(a);
+    out[c] = static_cast<float>(b);
+  }
+  return {in, out};
+}
+
 template <class V>
 V sampleVector(const std::vector<Key<V>>& keys, double frame, const V& rest) {
   if (keys.empty()) return rest;
@@ -50,6 +86,8 @@ V sampleVector(const std::vector<Key<V>>& keys, double frame, const V& rest) {
   if (frame == k0.frame || k0.interpolation == Interpolation::Constant) return k0.value;
   const double h = k1.frame - k0.frame;
   const double u = (frame - k0.frame) / h;
+  // Auto-clamped handles on both ends keep the segment within its keys' values.
+  const bool clamped = k0.handles == KeyHandleType::AutoClamped && k1.handles == KeyHandleType::AutoClamped;
   V out;
   for (int c = 0; c < out.size(); ++c) {
     const double p0 = k0.value[c];
@@ -59,10 +97,14 @@ V sampleVector(const std::vector<Key<V>>& keys, double frame, const V& rest) {
       value = (1.0 - u) * p0 + u * p3;
     } else {
       // Handles at 1/3 of the interval on both sides: x(u) is linear, so u is the frame fraction.
-      const double p1 = p0 + autoClampedSlope(keys, i, c) * h / 3.0;
-      const double p2 = p3 - autoClampedSlope(keys, i + 1, c) * h / 3.0;
+      const double p1 = p0 + componentSlopes(keys, i, c).second * h / 3.0;
+      const double p2 = p3 - componentSlopes(keys, i + 1, c).first * h / 3.0;
       const double s = 1.0 - u;
       value = s * s * s * p0 + 3.0 * s * s * u * p1 + 3.0 * s * u * u * p2 + u * u * u * p3;
+      if (!clamped) {
+        out[c] = static_cast<float>(value);
+        continue;
+      }
     }
     // The control values lie in [p0, p3], so this only removes rounding.
     out[c] = static_cast<float>(std::clamp(value, std::min(p0, p3), std::max(p0, p3)));
@@ -119,6 +161,33 @@ Vec3d autoClampedVelocity(const std::vector<RotationKey>& keys, std::size_t j) {
   return mean;
 }
 
+/// The angular velocities (in, out; radians per frame, body frame) at key j, by its handle type.
+std::pair<Vec3d, Vec3d> rotationSlopes(const std::vector<RotationKey>& keys, std::size_t j) {
+  const RotationKey& k = keys[j];
+  switch (k.handles) {
+    case KeyHandleType::Aligned:
+      return {k.slopeOut.cast<double>(), k.slopeOut.cast<double>()};
+    case KeyHandleType::Free:
+      return {k.slopeIn.cast<double>(), k.slopeOut.cast<double>()};
+    case KeyHandleType::Vector: {
+      const Quatd q = toDouble(k.value);
+      const bool hasBefore = j > 0;
+      const bool hasAfter = j + 1 < keys.size();
+      Vec3d in = hasBefore ? Vec3d(logShort(toDouble(keys[j - 1].value).conjugate() * q) / (k.frame - keys[j - 1].frame))
+                           : Vec3d::Zero();
+      Vec3d out = hasAfter ? Vec3d(logShort(q.conjugate() * toDouble(keys[j + 1].value)) / (keys[j + 1].frame - k.frame))
+                           : Vec3d::Zero();
+      if (!hasBefore) in = out;
+      if (!hasAfter) out = in;
+      return {in, out};
+    }
+    case KeyHandleType::AutoClamped:
+      break;
+  }
+  const Vec3d velocity = autoClampedVelocity(keys, j);
+  return {velocity, velocity};
+}
+
 Eigen::Quaternionf toFloat(const Quatd& q) { return q.normalized().cast<float>(); }
 
 Eigen::Quaternionf sampleRotation(const std::vector<RotationKey>& keys, double frame, const Eigen::Quaternionf& rest) {
@@ -145,8 +214,8 @@ Eigen::Quaternionf sampleRotation(const std::vector<RotationKey>& keys, double f
   }
   // Cumulative cubic Bezier (Kim, Kim and Shin 1995) in q0's body frame:
   // q(u) = q0 exp(b1 w1) exp(b2 w2) exp(b3 w3), whose end velocities are 3 w1 and 3 w3.
-  const Vec3d w1 = autoClampedVelocity(keys, i) * (h / 3.0);
-  const Vec3d w3 = autoClampedVelocity(keys, i + 1) * (h / 3.0);
+  const Vec3d w1 = rotationSlopes(keys, i).second * (h / 3.0);
+  const Vec3d w3 = rotationSlopes(keys, i + 1).first * (h / 3.0);
   const Quatd middle = expRotation(-w1) * (q0.conjugate() * q1) * expRotation(-w3);
   const Vec3d w2 = logShort(middle);
   // exp(w2) is +-middle; the sign makes q(1) land on q1 rather than -q1.
@@ -183,6 +252,19 @@ Eigen::Quaternionf sampleChannel(const std::vector<RotationKey>& keys, double fr
 
 Eigen::Vector2f sampleChannel(const std::vector<ScaleKey>& keys, double frame, const Eigen::Vector2f& rest) {
   return sampleVector(keys, frame, rest);
+}
+
+std::pair<Eigen::Vector3f, Eigen::Vector3f> keySlopes(const std::vector<TranslationKey>& keys, std::size_t j) {
+  return vectorSlopes(keys, j);
+}
+
+std::pair<Eigen::Vector3f, Eigen::Vector3f> keySlopes(const std::vector<RotationKey>& keys, std::size_t j) {
+  const auto [in, out] = rotationSlopes(keys, j);
+  return {in.cast<float>(), out.cast<float>()};
+}
+
+std::pair<Eigen::Vector2f, Eigen::Vector2f> keySlopes(const std::vector<ScaleKey>& keys, std::size_t j) {
+  return vectorSlopes(keys, j);
 }
 
 LocalTransform sampleTrack(const HandleTrack& track, double frame) {

@@ -10,6 +10,8 @@
 // Interpolation (see sampleClip):
 // - Constant holds the left key's value.
 // - Linear lerps vectors and slerps rotations the short way.
+// Bezier handles follow each key's KeyHandleType (auto-clamped unless set; see KeyHandleType):
+// what follows describes auto-clamped handles.
 // - Bezier, for vector channels (per component), is Blender's cubic with "auto-clamped"
 //   handles: the tangent at a key is the mean of the slopes to its two neighbours, set
 //   flat at a local extremum and at the first and last key, and clamped so that neither
@@ -35,6 +37,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "posemls/rig/pose.h"
@@ -50,6 +53,22 @@ const char* interpolationName(Interpolation interpolation);
 
 /// The Interpolation called `name` ("constant", "linear", "bezier"), or nullopt.
 std::optional<Interpolation> interpolationFromName(std::string_view name);
+
+/// How a key's Bezier handles are set (they shape the Bezier segments touching the key;
+/// see sampleClip). Each handle sits a third of the way to the neighbouring key on the
+/// frame axis (non-weighted tangents), so a handle is a slope: value per frame, for a
+/// rotation the angular velocity in the key's body frame (radians per frame).
+/// - AutoClamped: computed from the neighbours (the default, and what old clips load as).
+/// - Aligned: one stored slope on both sides (the curve stays smooth through the key).
+/// - Free: stored slopes in and out, independent (a corner).
+/// - Vector: each side points straight at the neighbouring key (computed).
+enum class KeyHandleType { AutoClamped, Aligned, Free, Vector };
+
+/// "auto_clamped", "aligned", "free" or "vector".
+const char* keyHandleTypeName(KeyHandleType type);
+
+/// The KeyHandleType called `name` (as keyHandleTypeName writes it), or nullopt.
+std::optional<KeyHandleType> keyHandleTypeFromName(std::string_view name);
 
 /// One of a track's three channels.
 enum class Channel { Translation, Rotation, Scale };
@@ -72,12 +91,27 @@ struct ChannelSet {
 /// Keys whose frames differ by at most this are the same key.
 inline constexpr double kFrameEpsilon = 1e-6;
 
-/// A key: a value at a frame, and how the segment that starts here is interpolated.
+/// The type of a key's slope (handle): the value's type, an angular velocity for rotations.
+template <class T>
+struct KeySlope {
+  using type = T;
+};
+template <>
+struct KeySlope<Eigen::Quaternionf> {
+  using type = Eigen::Vector3f;
+};
+
+/// A key: a value at a frame, how the segment that starts here is interpolated, and its
+/// Bezier handles (slopeIn, slopeOut are used only by Aligned (slopeOut both sides) and Free).
 template <class T>
 struct Key {
+  using Slope = typename KeySlope<T>::type;
   double frame = 0.0;
   T value;
   Interpolation interpolation = Interpolation::Bezier;
+  KeyHandleType handles = KeyHandleType::AutoClamped;
+  Slope slopeIn = Slope::Zero();
+  Slope slopeOut = Slope::Zero();
 };
 
 using TranslationKey = Key<Eigen::Vector3f>;  ///< in the rig's rest axes
@@ -191,6 +225,20 @@ void setClipFps(Clip& clip, double fps, bool keepTimes = true);
 /// number of keys changed.
 std::size_t setInterpolation(Clip& clip, const std::vector<KeyId>& keys, Interpolation interpolation);
 
+/// Sets the handle type of the named keys (ids naming no key are skipped). Aligned and Free
+/// start from the slopes the key has now (keySlopes; Aligned from their mean), so the curve
+/// only changes where the type says it must. Returns the number of keys changed.
+std::size_t setHandleType(Clip& clip, const std::vector<KeyId>& keys, KeyHandleType type);
+
+/// Sets the slopes of one key's handles (translation and rotation: 3 components, rotation in
+/// radians per frame in the key's body frame; scale: 2). As in Blender, a dragged handle
+/// stops being computed: AutoClamped becomes Aligned and Vector becomes Free; an Aligned
+/// key takes `out` on both sides. Throws ProjectError if `key` names no key of that
+/// channel's size or a slope is not finite.
+void setKeySlopes(Clip& clip, const KeyId& key, const Eigen::Vector3f& in, const Eigen::Vector3f& out);
+/// \copydoc setKeySlopes(Clip&, const KeyId&, const Eigen::Vector3f&, const Eigen::Vector3f&)
+void setKeySlopes(Clip& clip, const KeyId& key, const Eigen::Vector2f& in, const Eigen::Vector2f& out);
+
 /// Copies the named keys (ids naming no key are skipped).
 KeyClipboard copyKeys(const Clip& clip, const std::vector<KeyId>& keys);
 
@@ -236,6 +284,15 @@ Eigen::Quaternionf sampleChannel(const std::vector<RotationKey>& keys, double fr
 /// \copydoc sampleChannel(const std::vector<TranslationKey>&, double, const Eigen::Vector3f&)
 Eigen::Vector2f sampleChannel(const std::vector<ScaleKey>& keys, double frame,
                               const Eigen::Vector2f& rest = Eigen::Vector2f::Ones());
+
+/// The slopes (in, out) that sampling uses at key `j` of a channel, whatever its handle
+/// type: value per frame; for rotations the body-frame angular velocity in radians per
+/// frame. Precondition: j < keys.size().
+std::pair<Eigen::Vector3f, Eigen::Vector3f> keySlopes(const std::vector<TranslationKey>& keys, std::size_t j);
+/// \copydoc keySlopes(const std::vector<TranslationKey>&, std::size_t)
+std::pair<Eigen::Vector3f, Eigen::Vector3f> keySlopes(const std::vector<RotationKey>& keys, std::size_t j);
+/// \copydoc keySlopes(const std::vector<TranslationKey>&, std::size_t)
+std::pair<Eigen::Vector2f, Eigen::Vector2f> keySlopes(const std::vector<ScaleKey>& keys, std::size_t j);
 
 /// A track's local transform at `frame` (no wrapping); channels without keys stay at rest.
 LocalTransform sampleTrack(const HandleTrack& track, double frame);
