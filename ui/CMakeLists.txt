@@ -1,6 +1,7 @@
 # The Qt Widgets application library over core: the document, the window and the viewport.
 add_library(posemls_ui STATIC
   actions/ik_actions.cpp
+  actions/onion_skin_actions.cpp
   actions/pose_actions.cpp
   actions/mesh_frame_actions.cpp
   actions/project_actions.cpp
@@ -58,6 +59,9 @@ add_library(posemls_ui STATIC
   viewport/screenshot.cpp
   viewport/view_ray.cpp
   viewport/viewport.cpp
+  viewport/viewport_onion_skin.cpp
+  viewport/onion_skin.cpp
+  viewport/ghost_renderer.cpp
   window/disk_change_prompt.cpp
   window/antialiasing_menu.cpp
   window/main_window.cpp

@@ -243,6 +243,10 @@ class Document : public QObject {
   /// the proxy built and the weights current.
   bool showingProxy() const { return showingProxy_; }
   const DisplayProxy& displayProxy() const { return *proxy_; }
+  /// The vertices of the display proxy (`proxy`, when it is built) or of the full mesh
+  /// posed by `pose` (IK already solved), for the onion skin's ghosts; the rest positions
+  /// without a deformer.
+  std::vector<Eigen::Vector3f> posedForDisplay(const Pose& pose, bool proxy) const;
   /// The proxy size (DisplayProxy::setTargetSetting: -1 automatic, 0 off); rebuilds it.
   void setProxySetting(int vertices);
   int proxySetting() const;

@@ -64,6 +64,16 @@ bool Document::updateProxy() {
   return true;
 }
 
+std::vector<Eigen::Vector3f> Document::posedForDisplay(const Pose& pose, bool proxy) const {
+  proxy = proxy && proxy_->ready();
+  const Mesh& mesh = proxy ? proxy_->mesh().mesh : rest_;
+  if (!deformer() || pose.locals.size() != rig().handles.size()) return mesh.positions;
+  std::vector<Eigen::Vector3f> positions(mesh.positions.size());
+  const Deformer& d = proxy ? proxy_->deformerFor(deformer_) : *deformer_;
+  d.deform(poseRig(rig(), pose), positions);
+  return positions;
+}
+
 void Document::ensureFullPositions() const {
   if (!fullStale_) return;
   fullStale_ = false;

@@ -76,6 +76,7 @@ void MeshRenderer::initialize() {
   meshVao_.release();
   normalBuffer_.release();
 
+  ghosts_.initialize();
   vertexCount_ = indexCount_ = influenceCount_ = 0;
   initialized_ = true;
 }
@@ -91,6 +92,7 @@ void MeshRenderer::release() {
   normalBuffer_.destroy();
   indexBuffer_.destroy();
   influenceBuffer_.destroy();
+  ghosts_.release();
   vertexCount_ = indexCount_ = influenceCount_ = 0;
   initialized_ = false;
 }
@@ -182,6 +184,7 @@ void MeshRenderer::render(const OrbitCamera& camera, QSize pixelSize, const Rend
   drawBackground();
   if (indexCount_ > 0) {
     drawMesh(camera, pixelSize, options);
+    ghosts_.draw(camera, pixelSize);
     if (options.ground) drawGround(camera, pixelSize);
   }
 }

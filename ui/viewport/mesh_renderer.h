@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "posemls/mesh/mesh.h"
+#include "viewport/ghost_renderer.h"
 
 namespace posemls::ui {
 
@@ -78,6 +79,8 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   QString glVersion() const { return glVersion_; }
   QString glRenderer() const { return glRenderer_; }
   std::size_t vertexCount() const { return vertexCount_; }
+  /// The onion-skin ghosts, drawn after the mesh (none until given some).
+  GhostRenderer& ghosts() { return ghosts_; }
 
  private:
   void drawBackground();
@@ -100,6 +103,7 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   QOpenGLBuffer indexBuffer_{QOpenGLBuffer::IndexBuffer};
   QOpenGLBuffer influenceBuffer_{QOpenGLBuffer::VertexBuffer};
 
+  GhostRenderer ghosts_;
   std::size_t vertexCount_ = 0;
   std::size_t indexCount_ = 0;
   std::size_t influenceCount_ = 0;

@@ -69,6 +69,7 @@ Viewport::Viewport(Document& document, QWidget* parent)
     poseTool_->cancel();
     rigTool_->cancel();
   });
+  connectOnionSkin();
   // An undo or redo in the middle of a drag (Ctrl+Z while dragging) ends the drag where the
   // undo left the document. The tools' own commits happen after their drags ended.
   connect(document_.undoStack(), &QUndoStack::indexChanged, this, [this] {
@@ -115,6 +116,9 @@ ViewSettings Viewport::viewSettings() const {
   view.showHandles = showHandles_;
   view.wireframe = options_.wireframe;
   view.influence = options_.influence;
+  view.onionSkin = onion_.on;
+  view.onionFrames = onion_.frames;
+  view.onionStep = onion_.step;
   return view;
 }
 
@@ -122,6 +126,9 @@ void Viewport::applyViewSettings(const ViewSettings& view) {
   setWireframe(view.wireframe);
   setHandlesVisible(view.showHandles);
   setInfluenceVisible(view.influence);
+  setOnionFrames(view.onionFrames);
+  setOnionStep(view.onionStep);
+  setOnionSkin(view.onionSkin);
   if (view.distance <= 0.0f) return;  // frame all, as the mesh change did
   const float radians = std::numbers::pi_v<float> / 180.0f;
   camera_.setAngles(view.yawDegrees * radians, view.pitchDegrees * radians);
@@ -209,6 +216,7 @@ void Viewport::drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize 
     QElapsedTimer timer;
     timer.start();
     uploadScene(renderer);
+    updateGhosts(renderer);
     timings_.uploadMs = double(timer.nsecsElapsed()) * 1e-6;
     timer.restart();
     renderer.render(camera_, pixelSize, options_);
@@ -240,7 +248,7 @@ void Viewport::uploadScene(MeshRenderer& renderer) {
     renderer.setMesh(positions, normals, triangles, uploadedProxy_ == kNothingUploaded);
     uploadedProxy_ = generation;
     meshDirty_ = positionsDirty_ = false;
-    influenceDirty_ = true;
+    influenceDirty_ = ghostUploadDirty_ = true;  // a new mesh upload (or renderer) has no ghosts yet
   } else if (positionsDirty_) {
     renderer.setPositions(positions, normals);
     positionsDirty_ = false;

@@ -19,6 +19,7 @@
 #include "viewport/camera.h"
 #include "viewport/handle_renderer.h"
 #include "viewport/mesh_renderer.h"
+#include "viewport/onion_skin.h"
 #include "viewport/view_ray.h"
 
 namespace posemls {
@@ -44,6 +45,11 @@ class Viewport : public QWidget {
   bool wireframe() const { return options_.wireframe; }
   bool handlesVisible() const { return showHandles_; }
   bool influenceVisible() const { return options_.influence; }
+  /// The onion skin (viewport_onion_skin.cpp): on, ghosts each side, frames between them.
+  bool onionSkin() const { return onion_.on; }
+  int onionFrames() const { return onion_.frames; }
+  int onionStep() const { return onion_.step; }
+  const OnionSkinCache& onionSkinCache() const { return onionCache_; }
   /// True when drawing through a QOpenGLWidget, false for the offscreen fallback.
   bool usesOpenGlWidget() const { return canvas_ != nullptr; }
   /// "OpenGL <version>, <renderer>" once the view has drawn; empty before.
@@ -95,6 +101,11 @@ class Viewport : public QWidget {
   void setHandlesVisible(bool on);
   /// Colours the mesh by the active handle's weight (a heat map).
   void setInfluenceVisible(bool on);
+  /// Shows the posed mesh at onionFrames() frames onionStep() apart before (blue) and
+  /// after (green) the current frame, tinted and translucent. Off by default.
+  void setOnionSkin(bool on);
+  void setOnionFrames(int frames);  ///< clamped to 1..ViewSettings::kMaxOnionFrames
+  void setOnionStep(int step);      ///< clamped to 1..ViewSettings::kMaxOnionStep
   /// Draws again (the scene or the tools changed).
   void refresh();
   /// For the tools: a message for the status bar (empty clears it) and an error report.
@@ -107,6 +118,9 @@ class Viewport : public QWidget {
   void wireframeChanged(bool on);
   void handlesVisibleChanged(bool on);
   void influenceVisibleChanged(bool on);
+  void onionSkinChanged(bool on);
+  void onionFramesChanged(int frames);
+  void onionStepChanged(int step);
   /// OpenGL could not draw (no context, old driver, shader error); `message` says why.
   /// Sent once, queued, so a receiver may open a dialog.
   void renderingFailed(const QString& message);
@@ -135,6 +149,11 @@ class Viewport : public QWidget {
   void markMeshChanged();
   void markPositionsChanged();
   void markInfluenceChanged();
+  /// The ghosts must be posed again (`edited`: an edit, not a move to another frame).
+  void markGhostsChanged(bool edited);
+  void connectOnionSkin();
+  /// Poses (or takes from the cache) and uploads the ghosts for this frame.
+  void updateGhosts(MeshRenderer& renderer);
   void reportFailure(const QString& message);
   ViewportTool& tool();
   QSize pixelSize() const;
@@ -156,6 +175,15 @@ class Viewport : public QWidget {
   bool finishFrames_ = false;
   bool positionsDirty_ = false;  // stream positions and normals at the next frame
   bool influenceDirty_ = true;   // upload the influence values at the next frame
+  struct Onion {
+    bool on = false;
+    int frames = 2, step = 1;
+  } onion_;
+  OnionSkinCache onionCache_;
+  bool ghostsDirty_ = true;      // pose and upload the ghosts at the next frame
+  bool ghostTopologyDirty_ = true;  // a new ghost source (mesh or proxy): the cache starts over
+  bool ghostUploadDirty_ = true;    // the renderer needs the ghosts' triangles again
+  double ghostsFrame_ = 0.0;     // the current frame the ghosts were made round
   bool failed_ = false;          // rendering failed: stop trying, say so once
   QString failure_;
   bool autoFramed_ = true;       // the user has not moved the camera since the last frame: reframe on resize

@@ -24,6 +24,7 @@
 #include <exception>
 
 #include "actions/ik_actions.h"
+#include "actions/onion_skin_actions.h"
 #include "actions/pose_actions.h"
 #include "actions/mesh_frame_actions.h"
 #include "actions/recent_files.h"
@@ -257,6 +258,7 @@ void MainWindow::createMenus() {
   view->addAction(wireframeAction_);
   view->addAction(handlesAction_);
   view->addAction(influenceAction_);
+  addOnionSkinActions(view, *viewport_, this);
   addDisplayProxyMenu(view, *document_);
   addAntialiasingMenu(view);
   view->addSeparator();

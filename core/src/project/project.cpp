@@ -113,7 +113,8 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
 json viewToJson(const ViewSettings& v) {
   return {{"yaw", v.yawDegrees}, {"pitch", v.pitchDegrees}, {"distance", v.distance},
           {"target", json_fields::toJson(v.target)}, {"showHandles", v.showHandles}, {"wireframe", v.wireframe},
-          {"influence", v.influence}};
+          {"influence", v.influence}, {"onionSkin", v.onionSkin}, {"onionFrames", v.onionFrames},
+          {"onionStep", v.onionStep}};
 }
 
 ViewSettings viewFromJson(const json& j, const std::string& where) {
@@ -132,6 +133,16 @@ ViewSettings viewFromJson(const json& j, const std::string& where) {
   flag("showHandles", v.showHandles);
   flag("wireframe", v.wireframe);
   flag("influence", v.influence);
+  flag("onionSkin", v.onionSkin);
+  auto count = [&](const char* key, int& out, int most) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_number_integer() || j[key].get<long long>() < 1 || j[key].get<long long>() > most) {
+      throw ProjectError(at + ": field '" + key + "': expected a whole number from 1 to " + std::to_string(most));
+    }
+    out = j[key].get<int>();
+  };
+  count("onionFrames", v.onionFrames, ViewSettings::kMaxOnionFrames);
+  count("onionStep", v.onionStep, ViewSettings::kMaxOnionStep);
   return v;
 }
 

@@ -35,6 +35,13 @@ struct ViewSettings {
   float yawDegrees = 30.0f, pitchDegrees = 15.0f, distance = 0.0f;  ///< distance 0: frame all
   Eigen::Vector3f target = Eigen::Vector3f::Zero();
   bool showHandles = true, wireframe = false, influence = false;
+  /// Onion skin: the posed mesh `onionFrames` times `onionStep` frames before and after
+  /// the current frame, drawn tinted and translucent (View menu).
+  bool onionSkin = false;
+  int onionFrames = 2;  ///< ghosts on each side, 1 to kMaxOnionFrames
+  int onionStep = 1;    ///< frames between ghosts, 1 to kMaxOnionStep
+  static constexpr int kMaxOnionFrames = 10;
+  static constexpr int kMaxOnionStep = 100;
 };
 
 /// A mesh file's frame as a project reads it: its up axis and whether its faces are flipped.
