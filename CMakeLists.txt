@@ -18,6 +18,7 @@ option(POSEMLS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(POSEMLS_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 
 include(cmake/warnings.cmake)
+include(cmake/precompiled_headers.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)

@@ -1,4 +1,5 @@
-# Hardening builds, selected by cache options (CMakePresets.json: "fuzz", "tsan"):
+# Hardening builds, selected by cache options (CMakePresets.json: "fuzz", which the ASan
+# tests share, and "tsan"):
 #   POSEMLS_BUILD_FUZZ      libFuzzer targets in tests/fuzz (clang only): everything that
 #                           links posemls_sanitize is built with coverage instrumentation
 #                           (-fsanitize=fuzzer-no-link) plus ASan and UBSan; the fuzz

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (the "fuzz" preset: clang, ASan + UBSan) and runs each for
-# SECONDS (default 30), as many at once as there are cores (POSEMLS_JOBS), from the seed
-# corpus in tests/fuzz/corpus/.
+# Builds the libFuzzer targets (the "fuzz" preset: clang, ASan + UBSan; the build that the
+# ASan tests of scripts/run-sanitized-tests.sh use, so after them only the fuzz mains
+# compile) and runs each for SECONDS (default 30), as many at once as there are cores
+# (POSEMLS_JOBS), from the seed corpus in tests/fuzz/corpus/.
 # Prints a table of executions and time per target; fails if any target crashed, leaked,
 # hung (-timeout) or went past the memory limit. Crash inputs are kept in
 # build/fuzz/artifacts/<target>/: fix the loader, then add the input to

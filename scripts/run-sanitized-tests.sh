@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The test suite under sanitizers:
-#   1. the "dev" preset (GCC, Debug, AddressSanitizer + UndefinedBehaviorSanitizer): the
-#      core and CLI tests (ctest labels core and cli; the GUI and benchmark are left out
-#      to fit CI's time, as are the template fits into whole real meshes and the rigidity
-#      report, and the long soak and 3,000,000-vertex cases stay off);
+#   1. the "fuzz" build (clang 14 at -O1, AddressSanitizer + UndefinedBehaviorSanitizer,
+#      coverage-instrumented): the core and CLI tests (ctest labels core and cli; the GUI
+#      and benchmark are left out to fit CI's time, as are the template fits into whole
+#      real meshes and the rigidity report, and the long soak and 3,000,000-vertex cases
+#      stay off). The same build then serves scripts/run-fuzz.sh, so core is compiled with
+#      ASan once, not twice (the "dev" preset, GCC -O0, stays for debugging by hand);
 #   2. the "tsan" preset (clang 14 with libomp and its Archer tool, ThreadSanitizer): the
 #      tests of the threaded evaluation (Deformer::deform, computeWeights, bakeClip, the
 #      morph-target compression, the export, the figure's thread pool).
@@ -30,18 +32,16 @@ for s in "${steps[@]}"; do
   start=$(date +%s)
   case "$s" in
     asan)
-      step "configure the dev preset (Debug, ASan + UBSan, build/dev)"
-      cmake --preset dev -DPOSEMLS_BUILD_GUI=OFF >/dev/null
+      step "configure the fuzz preset (clang -O1, ASan + UBSan, build/fuzz)"
+      cmake --preset fuzz >/dev/null
       step "build the core and CLI tests"
-      cmake --build build/dev -j "$jobs" --target posemls_core_tests posemls_cli_tests posemls-cli
+      cmake --build --preset asan -j "$jobs"
       step "run the core and CLI tests under ASan + UBSan"
-      # halt_on_error: any report fails its test; detect_leaks: leaks too.
+      # The asan test preset: halt_on_error, so any report fails its test; leaks too.
       # Left to the release suite: fitting templates into whole real meshes and their hard
-      # variants, and the rigidity report's bends (minutes of the same loops unoptimised;
+      # variants, and the rigidity report's bends (minutes of the same loops under ASan;
       # their loaders, fits and exports are exercised here by the smaller tests).
-      ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1" \
-      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-        ctest --preset dev -L 'core|cli' -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.' -j "$jobs"
+      ctest --preset asan -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.' -j "$jobs"
       ;;
     tsan)
       step "configure the tsan preset (clang, ThreadSanitizer, build/tsan)"

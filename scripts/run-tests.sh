@@ -3,10 +3,11 @@
 # suite through ctest (GUI tests run on Qt's offscreen platform). Then, as CI does
 # (.ci/run), the hardening steps:
 #   scripts/run-sanitized-tests.sh   core + CLI tests under ASan/UBSan, threaded ones under TSan
-#   scripts/run-fuzz.sh 30           every loader's libFuzzer target for 30 s
+#   scripts/run-fuzz.sh 30           every loader's libFuzzer target for 30 s (the same clang
+#                                    build as the ASan tests: only the fuzz mains compile)
 # Each step says what it does and how long it took; the first failure stops the run.
 #
-#   bash scripts/run-tests.sh            everything (about 49 minutes on 2 cores)
+#   bash scripts/run-tests.sh            everything (about 41 minutes on 2 cores)
 #   bash scripts/run-tests.sh --quick    the release suite only (about 6 minutes)
 #   POSEMLS_FUZZ_SECONDS=N               seconds per fuzz target (default 30)
 set -euo pipefail

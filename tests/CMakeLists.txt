@@ -28,6 +28,7 @@ endif()
 add_executable(posemls_core_tests ${core_test_sources})
 target_link_libraries(posemls_core_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
   nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF posemls_warnings posemls_optimise posemls_sanitize)
+posemls_precompile_headers(posemls_core_tests GTEST)
 gtest_discover_tests(posemls_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 # GCC 12 warns about _mm512_undefined_pd inside its own AVX-512 header, reached through
 # Eigen's vectorised max in the double-precision reference fit: a false positive.
@@ -43,6 +44,7 @@ add_executable(posemls_cli_tests ${cli_test_sources})
 target_link_libraries(posemls_cli_tests PRIVATE posemls::core posemls_test_paths GTest::gtest_main
   nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF posemls_warnings posemls_optimise posemls_sanitize)
 add_dependencies(posemls_cli_tests posemls-cli)
+posemls_precompile_headers(posemls_cli_tests GTEST)
 gtest_discover_tests(posemls_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 
 if(POSEMLS_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)

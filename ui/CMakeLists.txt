@@ -77,3 +77,4 @@ target_link_libraries(posemls_ui
 target_compile_definitions(posemls_ui PUBLIC POSEMLS_VERSION="${PROJECT_VERSION}"
   POSEMLS_EXAMPLE_PROJECT="${PROJECT_SOURCE_DIR}/examples/01_figure_wave/figure_wave.posemls"
   POSEMLS_RIGS_DIR="${PROJECT_SOURCE_DIR}/rigs")
+posemls_precompile_headers(posemls_ui QT)

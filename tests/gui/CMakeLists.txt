@@ -11,6 +11,7 @@ target_link_libraries(posemls_gui_tests PRIVATE posemls::ui Qt6::Test GTest::gte
 target_include_directories(posemls_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(posemls_gui_tests PRIVATE POSEMLS_GUI_APP="$<TARGET_FILE:posemls>")
 add_dependencies(posemls_gui_tests posemls posemls-cli)
+posemls_precompile_headers(posemls_gui_tests GTEST QT)
 
 # Qt's offscreen platform gets OpenGL through GLX, so it needs an X display too: the tests
 # run under xvfb-run when it is installed, one at a time (RESOURCE_LOCK) as xvfb-run -a

@@ -114,7 +114,9 @@ TEST(Ik, TheKneeNeverFlipsWhenTheTargetCrossesThePolePlane) {
       const Eigen::Vector3f bend = (knee - hip) - (knee - hip).dot(axis) * axis;
       const Eigen::Vector3f poleSide = (chain.pole - hip) - (chain.pole - hip).dot(axis) * axis;
       EXPECT_GT(bend.dot(poleSide), 0.0f) << "step " << s;  // the knee points at the pole
-      if (s > 0) EXPECT_LT((knee - previousKnee).norm(), 0.02f) << "step " << s;  // continuous: no jump
+      if (s > 0) {  // continuous: no jump
+        EXPECT_LT((knee - previousKnee).norm(), 0.02f) << "step " << s;
+      }
       previousKnee = knee;
       EXPECT_LT((pivot(rig, pose, "foot.L") - target).norm(), 1e-5f) << "step " << s;
     }
@@ -146,7 +148,9 @@ TEST(Ik, TheAnalyticSolveHitsReachableTargetsWithBoneLengthsKept) {
     EXPECT_NEAR((middle - root).norm(), 0.7f, 1e-5f);
     EXPECT_NEAR((end - middle).norm(), 0.5f, 1e-5f);
     const float d = (target - root).norm();
-    if (d <= 1.2f && d >= 0.2f) EXPECT_LT((end - target).norm(), 1e-5f);
+    if (d <= 1.2f && d >= 0.2f) {
+      EXPECT_LT((end - target).norm(), 1e-5f);
+    }
   }
 }
 
@@ -161,9 +165,15 @@ TEST(Ik, BlendGoesFromFkToIk) {
     Pose pose = fk;
     solveIk(rig, {control}, pose);
     const float toTarget = (pivot(rig, pose, "foot.L") - (rig.ikChains[0].target + control.targetOffset)).norm();
-    if (blend == 0.0f) EXPECT_TRUE(pose.locals[rig.find("thigh.L")].rotation.isApprox(fk.locals[rig.find("thigh.L")].rotation));
-    if (blend == 0.5f) EXPECT_GT(toTarget, 1e-3f);
-    if (blend == 1.0f) EXPECT_LT(toTarget, 1e-5f);
+    if (blend == 0.0f) {
+      EXPECT_TRUE(pose.locals[rig.find("thigh.L")].rotation.isApprox(fk.locals[rig.find("thigh.L")].rotation));
+    }
+    if (blend == 0.5f) {
+      EXPECT_GT(toTarget, 1e-3f);
+    }
+    if (blend == 1.0f) {
+      EXPECT_LT(toTarget, 1e-5f);
+    }
   }
 }
 

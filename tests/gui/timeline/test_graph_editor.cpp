@@ -310,7 +310,9 @@ TEST_F(GraphEditorWindow, OpenDragUndoWithCtrlZAndTheDopeSheetAgrees) {
       if (c.red() > 180 && c.green() < 120 && c.blue() < 120) ++coloured;  // the red X curve
     }
   EXPECT_GT(coloured, 10) << "the curves are drawn";
-  if (const char* out = std::getenv("POSEMLS_GRAPH_EDITOR_SCREENSHOT")) EXPECT_TRUE(shot.save(QString::fromLocal8Bit(out)));
+  if (const char* out = std::getenv("POSEMLS_GRAPH_EDITOR_SCREENSHOT")) {
+    EXPECT_TRUE(shot.save(QString::fromLocal8Bit(out)));
+  }
 }
 
 TEST_F(GraphEditorWindow, UndoHistoryListsStepsAndClickingOneGoesBack) {
