@@ -203,11 +203,13 @@ int main(int argc, char** argv) {
   using namespace posemls::bench;
   bool quick = false;
   int updates = 15;
+  std::string only;  // run the scenes whose label contains this
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--updates") && i + 1 < argc) updates = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
     else {
-      std::fprintf(stderr, "usage: posemls_bench_pipeline [--quick] [--updates N]\n");
+      std::fprintf(stderr, "usage: posemls_bench_pipeline [--quick] [--updates N] [--only LABEL]\n");
       return 2;
     }
   }
@@ -227,13 +229,17 @@ int main(int argc, char** argv) {
       runScene(std::move(small), 3);
       return 0;
     }
-    const Project figure = loadProject(test::sourceDir() / "examples/01_figure_wave/figure_wave.posemls");
-    runScene({"figure", loadProjectMesh(figure, test::sourceDir() / "examples/01_figure_wave/figure_wave.posemls"),
-              figure.rig, figure.clip()},
-             updates);
-    runScene(armadilloScene("armadillo", "armadillo.obj", 0), updates);
-    runScene(armadilloScene("armadillo x2 subdivided", "armadillo.obj", 2), updates);
-    runScene(armadilloScene("armadillo x3 subdivided", "armadillo.obj", 3), std::max(3, updates / 3));
+    const auto wanted = [&](const std::string& label) { return label.find(only) != std::string::npos; };
+    if (wanted("figure")) {
+      const Project figure = loadProject(test::sourceDir() / "examples/01_figure_wave/figure_wave.posemls");
+      runScene({"figure", loadProjectMesh(figure, test::sourceDir() / "examples/01_figure_wave/figure_wave.posemls"),
+                figure.rig, figure.clip()},
+               updates);
+    }
+    if (wanted("armadillo")) runScene(armadilloScene("armadillo", "armadillo.obj", 0), updates);
+    if (wanted("armadillo x2 subdivided")) runScene(armadilloScene("armadillo x2 subdivided", "armadillo.obj", 2), updates);
+    if (wanted("armadillo x3 subdivided"))
+      runScene(armadilloScene("armadillo x3 subdivided", "armadillo.obj", 3), std::max(3, updates / 3));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "posemls_bench_pipeline: %s\n", e.what());
     return 1;

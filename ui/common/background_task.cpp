@@ -28,7 +28,7 @@ void BackgroundTask::launch(Work work, Done done) {
   auto run = std::make_shared<Run>();
   run_ = run;
   done_ = std::move(done);
-  QThread* thread = QThread::create([this, run, work = std::move(work)] {
+  QThread* thread = QThread::create([this, run, work = std::move(work)]() mutable {
     double reported = -1.0;
     const ProgressCallback progress = [&](double fraction) {
       if (run->cancel) return false;
@@ -50,6 +50,9 @@ void BackgroundTask::launch(Work work, Done done) {
     } catch (...) {
       error = tr("unexpected error");
     }
+    // What the work captured (a copy of a big mesh, say) is freed here, not on the GUI
+    // thread, which would otherwise free it with the thread object.
+    work = nullptr;
     if (run->cancel) cancelled = true;
     QMetaObject::invokeMethod(this, [this, run, error, cancelled] { finish(run, error, cancelled); },
                               Qt::QueuedConnection);

@@ -35,7 +35,7 @@ Document::Document(QObject* parent)
     : QObject(parent),
       proxy_(new DisplayProxy(this)),
       project_(emptyProject()),
-      weightsJob_(new WeightsJob([this](std::shared_ptr<Deformer> deformer) { acceptDeformer(std::move(deformer)); },
+      weightsJob_(new WeightsJob([this](BuiltDeformer built) { acceptDeformer(std::move(built)); },
                                  [this](const QString& message, bool cancelled) { weightsFailed(message, cancelled); },
                                  this)) {
   connect(weightsJob_, &WeightsJob::progress, this, &Document::weightsProgress);
@@ -220,7 +220,7 @@ void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positio
   }
   positions_ = positions;
   fullStale_ = showingProxy_ = false;
-  normalIndex_.compute(positions_, normals_);
+  normalIndex_->compute(positions_, normals_);
   emit positionsChanged();
 }
 

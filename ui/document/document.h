@@ -34,6 +34,8 @@
 namespace posemls::ui {
 
 class WeightsJob;
+struct BuiltDeformer;
+struct FirstFrameRequest;
 class DisplayProxy;
 struct LoadedScene;
 struct DisplayBuffers;
@@ -306,7 +308,11 @@ class Document : public QObject {
   void ensureFullPositions() const;  ///< deforms the full mesh if the proxy was shown instead
   void matchPoseToRig(const Rig& oldRig);
   void requestWeights();  ///< rebuild the deformer if the rig or weight options changed
-  void acceptDeformer(std::shared_ptr<Deformer> deformer);
+  void acceptDeformer(BuiltDeformer built);
+  /// Shows the first frame the weights' worker deformed; false if the pose or mode changed
+  /// since (or the proxy is shown), and the caller deforms anew.
+  bool showPrecomputedFrame(BuiltDeformer& built);
+  FirstFrameRequest firstFrameRequest() const;  ///< the pose shown now, for the weights' worker
   void weightsFailed(const QString& message, bool cancelled);
   std::string weightsKey() const;
   void refreshDeformerCurrent();
@@ -316,7 +322,8 @@ class Document : public QObject {
   mutable std::vector<Eigen::Vector3f> positions_;  // mutable: deformed on first use after the proxy was shown
   mutable std::vector<Eigen::Vector3f> normals_;
   mutable bool fullStale_ = false;  ///< positions_ lag the pose (the proxy was shown)
-  VertexNormals normalIndex_;       ///< rest_'s vertex-to-triangle index, for parallel normals
+  /// rest_'s vertex-to-triangle index, for parallel normals (shared with the weights' worker)
+  std::shared_ptr<const VertexNormals> normalIndex_ = std::make_shared<const VertexNormals>();
   DisplayProxy* proxy_;
   int interactions_ = 0;
   bool showingProxy_ = false;

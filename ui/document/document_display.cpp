@@ -16,7 +16,7 @@ void Document::meshReplaced(DisplayBuffers display) {
   const std::size_t vertices = rest_.vertexCount();
   const bool proxyWanted = DisplayProxy::targetFor(proxy_->targetSetting(), vertices) > 0;
   if (!display.fit(vertices)) display = prepareDisplay(rest_, proxyWanted);  // no copy for a proxy never built
-  normalIndex_ = std::move(display.normalIndex);
+  normalIndex_ = std::make_shared<const VertexNormals>(std::move(display.normalIndex));
   positions_ = std::move(display.positions);
   normals_ = std::move(display.normals);
   proxy_->rebuild(std::move(display.proxySource));
@@ -85,7 +85,7 @@ void Document::ensureFullPositions() const {
       positions_ = rest_.positions;  // as updateDisplay leaves them after a failed deform
     }
   }
-  normalIndex_.compute(positions_, normals_);
+  normalIndex_->compute(positions_, normals_);
 }
 
 const std::vector<Eigen::Vector3f>& Document::positions() const {

@@ -6,6 +6,7 @@
 #include <exception>
 #include <utility>
 
+#include "common/release_on_worker.h"
 #include "document/document.h"
 #include "document/snapshot_command.h"
 #include "document/weights_job.h"
@@ -22,6 +23,12 @@ using OptionsCommand = SnapshotCommand<DeformOptions, kOptionsCommand>;
 }  // namespace commands
 
 namespace {
+
+bool samePosedHandles(const std::vector<PosedHandle>& a, const std::vector<PosedHandle>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const PosedHandle& x, const PosedHandle& y) {
+    return x.head == y.head && x.tail == y.tail && x.linear == y.linear && x.rotation == y.rotation;
+  });
+}
 
 bool sameTransform(const LocalTransform& a, const LocalTransform& b) {
   return a.translation == b.translation && a.rotation.coeffs() == b.rotation.coeffs() && a.scale == b.scale;
@@ -231,10 +238,14 @@ void Document::updateDisplay() {
   if (updateProxy()) return;
   fullStale_ = false;
   timings_ = {0.0, 0.0, rest_.vertexCount()};
+  // Normals only for positions that changed: at a million vertices they cost 10-35 ms, and
+  // the rest mesh's (shown on opening) came from the reader's thread.
+  bool moved = true;
   try {
     if (editingRig_ || r.handles.empty() || pose_.locals.size() != r.handles.size()) {
       globals_.assign(r.handles.size(), Eigen::Affine3f::Identity());
-      positions_ = rest_.positions;
+      moved = positions_ != rest_.positions || normals_.size() != rest_.positions.size();
+      if (moved) positions_ = rest_.positions;
     } else {
       const Pose solved = solvedPose();
       globals_ = globalTransforms(r, solved);
@@ -245,18 +256,23 @@ void Document::updateDisplay() {
         d->deform(poseRig(r, solved), positions_);
         timings_.deformMs = double(timer.nsecsElapsed()) * 1e-6;
         emit deformed(timings_.deformMs);
+      } else {
+        moved = false;  // the last positions stay until the weights arrive
       }
     }
   } catch (const std::exception& e) {
     // A failed deformation (a non-finite result names its handle) shows the rest mesh and
     // the message, never NaN positions that draw nothing.
     positions_ = rest_.positions;
+    moved = true;
     emit errorOccurred(QString::fromStdString(e.what()));
   }
-  QElapsedTimer normalsTimer;
-  normalsTimer.start();
-  normalIndex_.compute(positions_, normals_);
-  timings_.normalsMs = double(normalsTimer.nsecsElapsed()) * 1e-6;
+  if (moved) {
+    QElapsedTimer normalsTimer;
+    normalsTimer.start();
+    normalIndex_->compute(positions_, normals_);
+    timings_.normalsMs = double(normalsTimer.nsecsElapsed()) * 1e-6;
+  }
   emit positionsChanged();
 }
 
@@ -289,17 +305,50 @@ void Document::requestWeights() {
   deformerCurrent_ = false;
   if (weightsJob_->running() && key == requestedKey_) return;
   requestedKey_ = key;
-  weightsJob_->start(rest_, rig(), options());
+  weightsJob_->start(rest_, rig(), options(), firstFrameRequest());
   emit weightsStarted();
 }
 
-void Document::acceptDeformer(std::shared_ptr<Deformer> deformer) {
-  deformer->setMode(options().mode);
-  deformer_ = std::move(deformer);
+void Document::acceptDeformer(BuiltDeformer built) {
+  // The replaced deformer (its weights: hundreds of MB at a million vertices) is freed on
+  // a worker, not in the middle of the event loop.
+  releaseOnWorker(std::exchange(deformer_, nullptr));
+  deformer_ = std::move(built.deformer);
+  const bool sameMode = deformer_->options().mode == options().mode;
+  deformer_->setMode(options().mode);
   deformerKey_ = std::exchange(requestedKey_, std::string());
   refreshDeformerCurrent();
-  updateDisplay();
+  if (!sameMode || !showPrecomputedFrame(built)) updateDisplay();
   emit weightsFinished(true, {});
+}
+
+FirstFrameRequest Document::firstFrameRequest() const {
+  if (editingRig_ || rig().handles.empty() || pose_.locals.size() != rig().handles.size()) return {};
+  try {
+    return {poseRig(rig(), solvedPose()), normalIndex_};
+  } catch (const std::exception&) {
+    return {};  // the arrival deforms on the GUI thread and reports the problem
+  }
+}
+
+bool Document::showPrecomputedFrame(BuiltDeformer& built) {
+  if (built.posed.empty() || built.positions.size() != rest_.positions.size() || !deformer() || editingRig_ ||
+      interacting() || pose_.locals.size() != rig().handles.size())
+    return false;
+  try {
+    const Pose solved = solvedPose();
+    if (!samePosedHandles(poseRig(rig(), solved), built.posed)) return false;
+    globals_ = globalTransforms(rig(), solved);
+  } catch (const std::exception&) {
+    return false;  // updateDisplay reports it
+  }
+  fullStale_ = showingProxy_ = false;
+  positions_ = std::move(built.positions);
+  normals_ = std::move(built.normals);
+  timings_ = {built.deformMs, built.normalsMs, rest_.vertexCount()};
+  emit deformed(timings_.deformMs);
+  emit positionsChanged();
+  return true;
 }
 
 void Document::weightsFailed(const QString& message, bool cancelled) {

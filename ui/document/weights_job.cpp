@@ -1,5 +1,7 @@
 #include "document/weights_job.h"
 
+#include <QElapsedTimer>
+#include <exception>
 #include <utility>
 
 #include "common/background_task.h"
@@ -14,14 +16,35 @@ WeightsJob::WeightsJob(ReadyHandler ready, FailedHandler failed, QObject* parent
   connect(task_, &BackgroundTask::progressed, this, &WeightsJob::progress);
 }
 
-void WeightsJob::start(Mesh rest, Rig rig, DeformOptions options) {
-  auto built = std::make_shared<std::shared_ptr<Deformer>>();
+namespace {
+
+double millisecondsSince(const QElapsedTimer& timer) { return double(timer.nsecsElapsed()) * 1e-6; }
+
+}  // namespace
+
+void WeightsJob::start(Mesh rest, Rig rig, DeformOptions options, FirstFrameRequest first) {
+  auto built = std::make_shared<BuiltDeformer>();
   task_->restart(
-      [built, rest = std::move(rest), rig = std::move(rig), options](const ProgressCallback& progress) {
-        *built = std::make_shared<Deformer>(rest, rig, options, progress);
+      [built, rest = std::move(rest), rig = std::move(rig), options, first = std::move(first)](
+          const ProgressCallback& progress) {
+        built->deformer = std::make_shared<Deformer>(rest, rig, options, progress);
+        if (first.posed.empty() || !first.normalIndex) return;
+        try {
+          QElapsedTimer timer;
+          timer.start();
+          built->positions.resize(rest.positions.size());
+          built->deformer->deform(first.posed, built->positions);
+          built->deformMs = millisecondsSince(timer);
+          timer.restart();
+          first.normalIndex->compute(built->positions, built->normals);
+          built->normalsMs = millisecondsSince(timer);
+          built->posed = first.posed;
+        } catch (const std::exception&) {
+          built->positions.clear();  // the GUI thread deforms again and shows the message
+        }
       },
       [this, built](const QString& error, bool cancelled) {
-        if (*built && !cancelled) {
+        if (built->deformer && !cancelled) {
           if (ready_) ready_(std::move(*built));
         } else if (failed_) {
           failed_(cancelled ? tr("cancelled") : error, cancelled);

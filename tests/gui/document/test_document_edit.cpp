@@ -6,12 +6,14 @@
 
 #include <QSignalSpy>
 #include <QTest>
+#include <algorithm>
 #include <fstream>
 
 #include "common/eigen_qt.h"
 #include "document/document.h"
 #include "gui_test_support.h"
 #include "posemls/base/errors.h"
+#include "posemls/mesh/mesh.h"
 #include "posemls/rig/rig_ops.h"
 
 namespace posemls::ui {
@@ -197,6 +199,46 @@ TEST_F(DocumentEdit, OnlyTheLatestWeightsAreKeptAndCancelStops) {
   EXPECT_FALSE(finished.last().at(0).toBool());
   QTest::qWait(50);
   EXPECT_EQ(document.deformer(), nullptr) << "cancelled: no deformer for this rig";
+}
+
+// The weights' worker deforms the pose shown when the build began, so that the arrival
+// costs the GUI thread nothing at a million vertices; a pose or mode changed meanwhile
+// must not leave that stale frame on screen.
+TEST_F(DocumentEdit, ArrivingWeightsShowTheCurrentPoseAndModeWithTheirNormals) {
+  const auto expectShows = [&](const Pose& pose, const char* what) {
+    const Deformer reference(document.restMesh(), document.rig(), document.options());
+    std::vector<Eigen::Vector3f> expected(document.restMesh().positions.size()), normals;
+    reference.deform(poseRig(document.rig(), pose), expected);
+    computeVertexNormals(expected, document.restMesh().triangles, normals);
+    ASSERT_EQ(document.positions().size(), expected.size()) << what;
+    float worstPosition = 0, worstNormal = 0;
+    for (std::size_t v = 0; v < expected.size(); ++v) {
+      worstPosition = std::max(worstPosition, (document.positions()[v] - expected[v]).norm());
+      worstNormal = std::max(worstNormal, (document.normals()[v] - normals[v]).norm());
+    }
+    EXPECT_LT(worstPosition, 1e-5f) << what;
+    EXPECT_LT(worstNormal, 1e-4f) << what;
+  };
+  const Pose first = bent();
+  document.setPose(first, "bend");
+  Rig rig = document.rig();
+  rig.handles[1].radius = 0.3f;
+  document.setRig(rig, "radius");
+  ASSERT_TRUE(QTest::qWaitFor([&] { return document.deformer() != nullptr; }, 30000));
+  expectShows(first, "the pose of the request");
+
+  // Changed before the result is delivered (delivery needs the event loop).
+  rig.handles[1].radius = 0.25f;
+  document.setRig(rig, "radius");
+  Pose second = first;
+  second.locals[0].rotation = Eigen::Quaternionf(Eigen::AngleAxisf(-0.5f, Eigen::Vector3f::UnitX()));
+  document.previewPose(second);
+  DeformOptions options = document.options();
+  options.mode = TransformMode::Affine;
+  document.setOptions(options, "mode");
+  ASSERT_TRUE(QTest::qWaitFor([&] { return document.deformer() != nullptr; }, 30000));
+  EXPECT_EQ(document.deformer()->options().mode, TransformMode::Affine);
+  expectShows(second, "a pose and mode changed while the weights were computed");
 }
 
 TEST_F(DocumentEdit, ModeChangesKeepTheWeights) {
