@@ -21,7 +21,7 @@ if(POSEMLS_SANITIZE_THREAD)
   # ThreadSanitizer runs only the tests of the threaded code (the tsan preset's filter):
   # the files that hold them, not minutes of compiling the rest for nothing.
   set(core_test_sources core/export/test_gltf_export.cpp core/export/test_morph_targets.cpp
-    core/mesh/test_mesh_orientation.cpp core/mls/test_deformer.cpp core/mls/test_deformer_range.cpp
+    core/mesh/test_mesh_orientation.cpp core/mesh/test_display_proxy_mesh.cpp core/mls/test_deformer.cpp core/mls/test_deformer_range.cpp
     core/mls/test_weights.cpp core/mls/test_shortest_paths.cpp core/robustness/test_data_loss.cpp
     core/robustness/test_soak.cpp)
 endif()

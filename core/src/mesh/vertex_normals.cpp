@@ -12,7 +12,7 @@ namespace posemls {
 
 VertexNormals::VertexNormals(const std::vector<Triangle>& triangles, std::span<const Eigen::Vector3f> restPositions)
     : order_(mesh_detail::spatialOrder(restPositions)), offsets_(restPositions.size() + 1, 0), faces_(3 * triangles.size()),
-      triangles_(triangles.size()), faceNormals_(triangles.size()) {
+      triangles_(triangles.size()) {
   const std::size_t vertexCount = restPositions.size();
   // Each vertex's triangles in original (increasing) order, by original vertex.
   std::vector<std::uint32_t> firstFace(vertexCount + 1, 0);
@@ -59,18 +59,26 @@ void VertexNormals::compute(std::span<const Eigen::Vector3f> positions, std::vec
   }
   if (normals.size() != n) normals.resize(n);
   const std::ptrdiff_t faceCount = std::ptrdiff_t(triangles_.size());
+  // The face normals' scratch belongs to the calling thread (shared by its OpenMP team):
+  // one index serves the GUI thread and a worker at once (the weights' first frame), and
+  // a fresh #F array per call would fault its pages in every frame.
+  // (A reference: inside the parallel region the name of a thread_local would mean each
+  // team thread's own.)
+  thread_local std::vector<Eigen::Vector3f> callerScratch;
+  std::vector<Eigen::Vector3f>& faceNormals = callerScratch;
+  faceNormals.resize(triangles_.size());
 #pragma omp parallel
   {
     // The cross product's length is twice the area: summing it weights by area.
 #pragma omp for schedule(static)
     for (std::ptrdiff_t f = 0; f < faceCount; ++f) {
       const Triangle& t = triangles_[std::size_t(f)];
-      faceNormals_[std::size_t(f)] = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+      faceNormals[std::size_t(f)] = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
     }
 #pragma omp for schedule(static)
     for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-      for (std::uint32_t i = offsets_[std::size_t(k)]; i < offsets_[std::size_t(k) + 1]; ++i) sum += faceNormals_[faces_[i]];
+      for (std::uint32_t i = offsets_[std::size_t(k)]; i < offsets_[std::size_t(k) + 1]; ++i) sum += faceNormals[faces_[i]];
       const float length = sum.norm();
       normals[order_[std::size_t(k)]] = length > 0.0f ? Eigen::Vector3f(sum / length) : Eigen::Vector3f::UnitZ();
     }

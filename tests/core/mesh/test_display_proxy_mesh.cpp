@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <set>
 #include <span>
+#include <thread>
 
 #include "posemls/mesh/decimate.h"
 #include "posemls/mesh/mesh_io.h"
@@ -41,6 +43,34 @@ TEST(VertexNormals, MatchTheSerialNormalsOnAPosedMesh) {
   float worst = 0.0f;
   for (std::size_t v = 0; v < serial.size(); ++v) worst = std::max(worst, (parallel[v] - serial[v]).norm());
   EXPECT_LT(worst, 1e-5f);
+}
+
+// One index serves the GUI thread and the weights' worker at once: their calls must not
+// share scratch (TSan runs this too: "Threaded").
+TEST(VertexNormals, ThreadedCallsOnOneIndexDoNotMix) {
+  const Mesh mesh = armadillo();
+  const VertexNormals index(mesh.triangles, mesh.positions);
+  std::vector<std::vector<Eigen::Vector3f>> poses(2, mesh.positions), expected(2);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    poses[0][v] += 0.02f * Eigen::Vector3f(std::sin(float(v)), 0, 0);
+    poses[1][v] += 0.02f * Eigen::Vector3f(0, std::cos(float(v)), 0);
+  }
+  for (int p = 0; p < 2; ++p) index.compute(poses[p], expected[p]);
+  ASSERT_NE(expected[0], expected[1]);
+  std::array<int, 2> mismatches{};
+  std::vector<std::thread> threads;
+  for (int p = 0; p < 2; ++p) {
+    threads.emplace_back([&, p] {
+      std::vector<Eigen::Vector3f> normals;
+      for (int round = 0; round < 20; ++round) {
+        index.compute(poses[std::size_t(p)], normals);
+        if (normals != expected[std::size_t(p)]) ++mismatches[std::size_t(p)];
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(mismatches[0], 0);
+  EXPECT_EQ(mismatches[1], 0);
 }
 
 TEST(VertexNormals, AnUnusedVertexGetsUnitZAndBadInputIsAnError) {

@@ -29,7 +29,8 @@ class VertexNormals {
   std::size_t vertexCount() const { return order_.size(); }
   /// Area-weighted unit normals of `positions` (#V, as computeVertexNormals) over the
   /// triangles this index was built from, into `normals` (resized only when its size
-  /// differs). Runs on all cores. Throws posemls::Error if the count differs.
+  /// differs). Runs on all cores; safe to call from several threads at once. Throws
+  /// posemls::Error if the count differs.
   void compute(std::span<const Eigen::Vector3f> positions, std::vector<Eigen::Vector3f>& normals) const;
 
  private:
@@ -37,7 +38,6 @@ class VertexNormals {
   std::vector<std::uint32_t> offsets_;      ///< the k-th visited vertex's triangles: faces_[offsets_[k] .. offsets_[k+1])
   std::vector<std::uint32_t> faces_;        ///< renumbered triangle indices, in increasing original order per vertex
   std::vector<Triangle> triangles_;         ///< the triangles, renumbered
-  mutable std::vector<Eigen::Vector3f> faceNormals_;  ///< scratch, #F, renumbered
 };
 
 }  // namespace posemls
