@@ -132,8 +132,12 @@ inline void rotationVectorMean(Block& b, const detail::HandleFrame* frames, int 
     const float rx = b.rv[0][k] * inv, ry = b.rv[1][k] * inv, rz = b.rv[2][k] * inv;
     // Rodrigues: R = I + sin(t)/t [r]x + (1 - cos(t))/t^2 [r]x^2.
     const float t2 = rx * rx + ry * ry + rz * rz, t = std::sqrt(t2);
+    // |r| <= pi up to rounding (a weighted mean of angles in [0, pi]), so one conditional
+    // subtraction keeps sinCos in [0, 2 pi); std::fmod, a library call, kept the loop
+    // from vectorising (rigid-fast 43 -> ms at 3M x 5).
+    constexpr float twoPi = 6.28318530718f;
     float sine, cosine;
-    fastmath::sinCos(std::fmod(t, 6.28318530718f), sine, cosine);
+    fastmath::sinCos(t >= twoPi ? t - twoPi : t, sine, cosine);
     const float s = t > 1e-8f ? sine / t : 1.0f;
     const float c = t > 1e-8f ? (1.0f - cosine) / t2 : 0.5f;
     b.M[0][k] = 1 - c * (ry * ry + rz * rz); b.M[1][k] = -s * rz + c * rx * ry; b.M[2][k] = s * ry + c * rx * rz;
