@@ -41,6 +41,11 @@ void deformBlocks(const std::vector<detail::HandleFrame>& frames, const std::vec
       std::copy_n(xs + begin, count, b.x);
       std::copy_n(ys + begin, count, b.y);
       std::copy_n(zs + begin, count, b.z);
+      if (count < kBlock) {  // the last block: the lane groups read whole registers
+        std::fill(b.x + count, b.x + kBlock, 0.0f);
+        std::fill(b.y + count, b.y + kBlock, 0.0f);
+        std::fill(b.z + count, b.z + kBlock, 0.0f);
+      }
       constexpr bool affine = Mode == TransformMode::Affine;
       constexpr bool similarity = Mode == TransformMode::Similarity || affine;
       accumulate<affine, similarity, Mode != TransformMode::RigidFast>(b, frames.data(), handleCount, begin, count);

@@ -6,7 +6,9 @@
 // Coordinates are taken relative to each rest vertex v (p_i - v, q_i - v), so nothing
 // depends on the mesh's distance from the origin.
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "mls/fast_math.h"
@@ -30,68 +32,107 @@ struct Block {
   alignas(64) float rv[4][kBlock];   // rigid-fast: weighted rotation vector sum and weight sum
 };
 
-// One handle's terms for the block, by West's weighted update: the running means move
-// toward the handle's point and the covariance gains w W / W' (q - q*)(p - p*)^T with the
-// means before the update. Every product is of differences at the scale of the handles'
+// A group of vertices in one SIMD register (GCC/clang vector extensions): the sums over
+// the handles stay in registers while the handles are walked, and reach the block's
+// arrays once per group rather than once per handle (the loads and stores of those
+// arrays, not the arithmetic, bounded the one-handle-at-a-time loop).
+// One register wide: wider groups would spill (AVX2 has 16 registers) or, without AVX,
+// change how vectors are passed.
+#if defined(__AVX512F__)
+constexpr int kLanes = 16;
+#elif defined(__AVX__)
+constexpr int kLanes = 8;
+#else
+constexpr int kLanes = 4;
+#endif
+static_assert(kBlock % kLanes == 0);
+using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+
+inline Lanes loadLanes(const float* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+/// The first `count` (< kLanes) floats at `p`, zeros after: nothing past an array's end is read.
+inline Lanes loadLanes(const float* p, int count) {
+  Lanes v = {};
+  std::memcpy(&v, p, sizeof(float) * std::size_t(count));
+  return v;
+}
+inline void storeLanes(float* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+
+/// One lane group's running sums over the handles.
+struct LaneSums {
+  Lanes W = {}, P[3] = {}, Q[3] = {}, C[9] = {}, L = {}, pp = {}, PP[6] = {};
+};
+
+// One handle's terms, by West's weighted update: the running means move toward the
+// handle's point and the covariance gains w W / W' (q - q*)(p - p*)^T with the means
+// before the update. Every product is of differences at the scale of the handles'
 // spread, so float32 keeps C accurate even where one handle holds nearly all the weight
 // (the textbook sum w q p^T - q* p*^T loses it there). A point handle has no lambda and
 // no frame term. Without `Covariance` (rigid-fast, which needs only the means) C and the
-// frame terms are skipped.
-template <bool Ellipsoid, bool Affine, bool Similarity, bool Covariance = true>
-inline void accumulateHandle(Block& b, const detail::HandleFrame& f, std::size_t begin, int count) {
-  const float* __restrict w = f.weights + begin;
-  const float* __restrict lam = Ellipsoid ? f.lambdas + begin : nullptr;
-  for (int k = 0; k < count; ++k) {
-    const float l = Ellipsoid ? lam[k] : 0.0f;
-    const float wk = w[k];
-    const float before = b.W[k], after = before + wk;
-    b.W[k] = after;
-    const float share = after > 0.0f ? wk / after : 0.0f;  // how far the means move
-    const float gain = before * share;                     // w W / W'
-    const float dpx = f.head[0] - b.x[k] + l * f.axis[0] - b.P[0][k];
-    const float dpy = f.head[1] - b.y[k] + l * f.axis[1] - b.P[1][k];
-    const float dpz = f.head[2] - b.z[k] + l * f.axis[2] - b.P[2][k];
-    const float dqx = f.posedHead[0] - b.x[k] + l * f.posedAxis[0] - b.Q[0][k];
-    const float dqy = f.posedHead[1] - b.y[k] + l * f.posedAxis[1] - b.Q[1][k];
-    const float dqz = f.posedHead[2] - b.z[k] + l * f.posedAxis[2] - b.Q[2][k];
-    b.P[0][k] += share * dpx; b.P[1][k] += share * dpy; b.P[2][k] += share * dpz;
-    b.Q[0][k] += share * dqx; b.Q[1][k] += share * dqy; b.Q[2][k] += share * dqz;
-    if constexpr (!Covariance) continue;
-    const float gx = gain * dqx, gy = gain * dqy, gz = gain * dqz;
-    b.C[0][k] += gx * dpx; b.C[1][k] += gx * dpy; b.C[2][k] += gx * dpz;
-    b.C[3][k] += gy * dpx; b.C[4][k] += gy * dpy; b.C[5][k] += gy * dpz;
-    b.C[6][k] += gz * dpx; b.C[7][k] += gz * dpy; b.C[8][k] += gz * dpz;
-    if constexpr (Ellipsoid) {
-      for (int e = 0; e < 9; ++e) b.C[e][k] += wk * f.frame[e];
-      b.L[k] += wk * f.frameScale;
-    }
-    if constexpr (Similarity) b.pp[k] += gain * (dpx * dpx + dpy * dpy + dpz * dpz);
-    if constexpr (Affine) {
-      const float gpx = gain * dpx, gpy = gain * dpy;
-      b.PP[0][k] += gpx * dpx; b.PP[1][k] += gpx * dpy; b.PP[2][k] += gpx * dpz;
-      b.PP[3][k] += gpy * dpy; b.PP[4][k] += gpy * dpz; b.PP[5][k] += gain * dpz * dpz;
-    }
+// frame terms are skipped. x, y, z are the rest positions.
+template <bool Ellipsoid, bool Affine, bool Similarity, bool Covariance>
+inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes y, Lanes z, Lanes w, Lanes l) {
+  const Lanes zero = {}, one = zero + 1.0f;
+  const Lanes before = s.W, after = before + w;
+  s.W = after;
+  const Lanes share = after > zero ? w / (after > zero ? after : one) : zero;  // how far the means move
+  const Lanes gain = before * share;                                         // w W / W'
+  const Lanes dpx = f.head[0] - x + l * f.axis[0] - s.P[0];
+  const Lanes dpy = f.head[1] - y + l * f.axis[1] - s.P[1];
+  const Lanes dpz = f.head[2] - z + l * f.axis[2] - s.P[2];
+  const Lanes dqx = f.posedHead[0] - x + l * f.posedAxis[0] - s.Q[0];
+  const Lanes dqy = f.posedHead[1] - y + l * f.posedAxis[1] - s.Q[1];
+  const Lanes dqz = f.posedHead[2] - z + l * f.posedAxis[2] - s.Q[2];
+  s.P[0] += share * dpx; s.P[1] += share * dpy; s.P[2] += share * dpz;
+  s.Q[0] += share * dqx; s.Q[1] += share * dqy; s.Q[2] += share * dqz;
+  if constexpr (!Covariance) return;
+  const Lanes gx = gain * dqx, gy = gain * dqy, gz = gain * dqz;
+  s.C[0] += gx * dpx; s.C[1] += gx * dpy; s.C[2] += gx * dpz;
+  s.C[3] += gy * dpx; s.C[4] += gy * dpy; s.C[5] += gy * dpz;
+  s.C[6] += gz * dpx; s.C[7] += gz * dpy; s.C[8] += gz * dpz;
+  if constexpr (Ellipsoid) {
+    for (int e = 0; e < 9; ++e) s.C[e] += w * f.frame[e];
+    s.L += w * f.frameScale;
+  }
+  if constexpr (Similarity) s.pp += gain * (dpx * dpx + dpy * dpy + dpz * dpz);
+  if constexpr (Affine) {
+    const Lanes gpx = gain * dpx, gpy = gain * dpy;
+    s.PP[0] += gpx * dpx; s.PP[1] += gpx * dpy; s.PP[2] += gpx * dpz;
+    s.PP[3] += gpy * dpy; s.PP[4] += gpy * dpz; s.PP[5] += gain * dpz * dpz;
   }
 }
 
 /// Weighted means p* - v, q* - v and (with `Covariance`) the centred sums of the block
-/// (weights sum to one).
+/// (weights sum to one). Lanes past `count` hold zero weights and are not written out.
 template <bool Affine, bool Similarity, bool Covariance = true>
 inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCount, std::size_t begin, int count) {
-  for (int e = 0; e < 3; ++e)
-    for (int k = 0; k < count; ++k) b.P[e][k] = b.Q[e][k] = 0.0f;
-  if constexpr (Covariance)
-    for (int e = 0; e < 9; ++e)
-      for (int k = 0; k < count; ++k) b.C[e][k] = 0.0f;
-  for (int k = 0; k < count; ++k) b.pp[k] = b.L[k] = b.W[k] = 0.0f;
-  if constexpr (Affine)
-    for (int e = 0; e < 6; ++e)
-      for (int k = 0; k < count; ++k) b.PP[e][k] = 0.0f;
-  for (int h = 0; h < handleCount; ++h) {
-    if (frames[h].lambdas)
-      accumulateHandle<true, Affine, Similarity, Covariance>(b, frames[h], begin, count);
-    else
-      accumulateHandle<false, Affine, Similarity, Covariance>(b, frames[h], begin, count);
+  for (int first = 0; first < count; first += kLanes) {
+    const int lanes = std::min(kLanes, count - first);
+    const Lanes x = loadLanes(b.x + first), y = loadLanes(b.y + first), z = loadLanes(b.z + first);
+    LaneSums s;
+    for (int h = 0; h < handleCount; ++h) {
+      const detail::HandleFrame& f = frames[h];
+      const std::size_t at = begin + std::size_t(first);
+      const Lanes w = lanes == kLanes ? loadLanes(f.weights + at) : loadLanes(f.weights + at, lanes);
+      if (f.lambdas) {
+        const Lanes l = lanes == kLanes ? loadLanes(f.lambdas + at) : loadLanes(f.lambdas + at, lanes);
+        addHandle<true, Affine, Similarity, Covariance>(s, f, x, y, z, w, l);
+      } else {
+        addHandle<false, Affine, Similarity, Covariance>(s, f, x, y, z, w, Lanes{});
+      }
+    }
+    storeLanes(b.W + first, s.W);
+    for (int e = 0; e < 3; ++e) storeLanes(b.P[e] + first, s.P[e]), storeLanes(b.Q[e] + first, s.Q[e]);
+    if constexpr (Covariance) {
+      for (int e = 0; e < 9; ++e) storeLanes(b.C[e] + first, s.C[e]);
+      storeLanes(b.L + first, s.L);
+    }
+    if constexpr (Similarity) storeLanes(b.pp + first, s.pp);
+    if constexpr (Affine)
+      for (int e = 0; e < 6; ++e) storeLanes(b.PP[e] + first, s.PP[e]);
   }
 }
 
@@ -134,7 +175,7 @@ inline void rotationVectorMean(Block& b, const detail::HandleFrame* frames, int 
     const float t2 = rx * rx + ry * ry + rz * rz, t = std::sqrt(t2);
     // |r| <= pi up to rounding (a weighted mean of angles in [0, pi]), so one conditional
     // subtraction keeps sinCos in [0, 2 pi); std::fmod, a library call, kept the loop
-    // from vectorising (rigid-fast 43 -> ms at 3M x 5).
+    // from vectorising (rigid-fast at 3M x 5: 45-47 -> 19-24 ms).
     constexpr float twoPi = 6.28318530718f;
     float sine, cosine;
     fastmath::sinCos(t >= twoPi ? t - twoPi : t, sine, cosine);
