@@ -22,16 +22,18 @@ constexpr NamedMode kModes[] = {{TransformMode::Rigid, "rigid"},
 
 void copy3(const Eigen::Vector3f& v, float out[3]) { out[0] = v.x(), out[1] = v.y(), out[2] = v.z(); }
 
+/// Deforms every vertex into `out`; returns the first vertex that came out non-finite, or n.
 template <TransformMode Mode>
-void deformBlocks(const std::vector<detail::HandleFrame>& frames, const std::vector<float>& rest, std::size_t n,
-                  float* out, int threads) {
+std::size_t deformBlocks(const std::vector<detail::HandleFrame>& frames, const std::vector<float>& rest, std::size_t n,
+                         float* out, int threads) {
   using namespace kernels;
   const auto blocks = static_cast<std::ptrdiff_t>((n + kBlock - 1) / kBlock);
   const int handleCount = static_cast<int>(frames.size());
   const float* xs = rest.data();
   const float* ys = xs + n;
   const float* zs = ys + n;
-#pragma omp parallel num_threads(threads)
+  std::size_t firstBad = n;
+#pragma omp parallel num_threads(threads) reduction(min : firstBad)
   {
     Block b;
 #pragma omp for schedule(static)
@@ -57,18 +59,18 @@ void deformBlocks(const std::vector<detail::HandleFrame>& frames, const std::vec
         if constexpr (affine) affineFits(b, count);
       }
       writePositions(b, out + 3 * begin, count);
+      const int bad = firstNonFinite(out + 3 * begin, count);
+      if (bad < count) firstBad = std::min(firstBad, begin + std::size_t(bad));
     }
   }
+  return firstBad;
 }
 
-void checkFinite(std::span<const Eigen::Vector3f> out, const Rig& rig, const HandleWeights& weights, TransformMode mode) {
+/// Throws for vertex `bad` < #V, the first that came out non-finite.
+void reportNonFinite(std::size_t bad, const Rig& rig, const HandleWeights& weights, TransformMode mode) {
   // A rig or pose beyond what float arithmetic holds (sizes near 1e38, scales multiplying
   // to overflow) must fail here rather than be written or drawn as NaN.
-  std::size_t bad = out.size();
-#pragma omp parallel for reduction(min : bad)
-  for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(out.size()); ++v)
-    if (!out[std::size_t(v)].allFinite()) bad = std::min(bad, std::size_t(v));
-  if (bad == out.size()) return;
+  if (bad >= weights.vertexCount) return;
   std::size_t strongest = 0;
   for (std::size_t i = 1; i < rig.handles.size(); ++i)
     if (weights.weightsOf(i)[bad] > weights.weightsOf(strongest)[bad]) strongest = i;
@@ -177,13 +179,14 @@ void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Ve
 
   const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
   float* target = out.data()->data();
+  std::size_t bad = n;
   switch (options_.mode) {
-    case TransformMode::Rigid: deformBlocks<TransformMode::Rigid>(frame_, restSoA_, n, target, threads); break;
-    case TransformMode::RigidFast: deformBlocks<TransformMode::RigidFast>(frame_, restSoA_, n, target, threads); break;
-    case TransformMode::Similarity: deformBlocks<TransformMode::Similarity>(frame_, restSoA_, n, target, threads); break;
-    case TransformMode::Affine: deformBlocks<TransformMode::Affine>(frame_, restSoA_, n, target, threads); break;
+    case TransformMode::Rigid: bad = deformBlocks<TransformMode::Rigid>(frame_, restSoA_, n, target, threads); break;
+    case TransformMode::RigidFast: bad = deformBlocks<TransformMode::RigidFast>(frame_, restSoA_, n, target, threads); break;
+    case TransformMode::Similarity: bad = deformBlocks<TransformMode::Similarity>(frame_, restSoA_, n, target, threads); break;
+    case TransformMode::Affine: bad = deformBlocks<TransformMode::Affine>(frame_, restSoA_, n, target, threads); break;
   }
-  checkFinite(out, rig_, weights_, options_.mode);
+  reportNonFinite(bad, rig_, weights_, options_.mode);
 }
 
 

@@ -8,7 +8,9 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <limits>
 
+#include "mls/mls_kernels.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/rig/pose.h"
@@ -74,6 +76,28 @@ TEST(DeformerRange, HugeRadiusOrPoseScaleThrowsInsteadOfNaN) {
     const std::string scaledMessage = test::errorOf<SolveError>([&] { out = deformMesh(sphere, pair, scaled, options); });
     if (scaledMessage == "(no error)") EXPECT_EQ(nonFinite(out), 0u) << modeName(mode);
     else EXPECT_NE(scaledMessage.find("handle '"), std::string::npos) << scaledMessage;
+  }
+}
+
+// The deformer checks each block's output as it writes it: the first bad vertex of a
+// block is found whatever the coordinate and kind (NaN, +Inf, -Inf), and a finite block
+// (huge values included) passes.
+TEST(DeformerRange, BlockCheckFindsTheFirstNonFiniteVertex) {
+  constexpr int kCount = 64;
+  std::vector<float> xyz(3 * kCount);
+  for (int k = 0; k < 3 * kCount; ++k) xyz[std::size_t(k)] = float(k) * 1e36f - 1e38f;  // large, finite
+  EXPECT_EQ(kernels::firstNonFinite(xyz.data(), kCount), kCount);
+  EXPECT_EQ(kernels::firstNonFinite(xyz.data(), 0), 0);
+  const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                       -std::numeric_limits<float>::infinity()};
+  for (const float value : bad) {
+    for (const int coordinate : {0, 1, 2}) {
+      std::vector<float> block = xyz;
+      block[3 * 41 + std::size_t(coordinate)] = value;
+      block[3 * 57] = value;
+      EXPECT_EQ(kernels::firstNonFinite(block.data(), kCount), 41) << value << " in coordinate " << coordinate;
+      EXPECT_EQ(kernels::firstNonFinite(block.data(), 41), 41);  // past the count is not read
+    }
   }
 }
 
