@@ -50,7 +50,7 @@ std::size_t deformBlocks(const std::vector<detail::HandleFrame>& frames, const s
       }
       constexpr bool affine = Mode == TransformMode::Affine;
       constexpr bool similarity = Mode == TransformMode::Similarity || affine;
-      accumulate<affine, similarity, Mode != TransformMode::RigidFast>(b, frames.data(), handleCount, begin, count);
+      accumulate<affine, similarity, Mode != TransformMode::RigidFast>(b, frames.data(), handleCount, begin, count, n);
       if constexpr (Mode == TransformMode::RigidFast) {
         rotationVectorMean(b, frames.data(), handleCount, begin, count);
       } else {

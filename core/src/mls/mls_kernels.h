@@ -108,7 +108,18 @@ inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes 
 /// Weighted means p* - v, q* - v and (with `Covariance`) the centred sums of the block
 /// (weights sum to one). Lanes past `count` hold zero weights and are not written out.
 template <bool Affine, bool Similarity, bool Covariance = true>
-inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCount, std::size_t begin, int count) {
+inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCount, std::size_t begin, int count,
+                       std::size_t vertexCount) {
+  // A group reads one cache line of every handle's weights (and lambdas) in turn: with
+  // many handles that is more streams than the hardware prefetcher follows, so the next
+  // block's lines are requested here (700k vertices x 15 bones: 8.3-12.3 -> 7.9-8.3 ms).
+  constexpr int kLineFloats = 16;
+  for (std::size_t at = begin + kBlock; at < std::min(begin + 2 * kBlock, vertexCount); at += kLineFloats) {
+    for (int h = 0; h < handleCount; ++h) {
+      __builtin_prefetch(frames[h].weights + at);
+      if (frames[h].lambdas) __builtin_prefetch(frames[h].lambdas + at);
+    }
+  }
   for (int first = 0; first < count; first += kLanes) {
     const int lanes = std::min(kLanes, count - first);
     const Lanes x = loadLanes(b.x + first), y = loadLanes(b.y + first), z = loadLanes(b.z + first);
