@@ -131,8 +131,12 @@ IkChain makeIkChain(const Rig& rig, int end, const std::vector<Eigen::Affine3f>&
   const float length = (knee - root).norm() + (ankle - knee).norm();
   const Eigen::Vector3f axis = (ankle - root).normalized();
   Eigen::Vector3f bend = (knee - root) - (knee - root).dot(axis) * axis;
-  if (bend.norm() < 1e-3f * length) bend = Eigen::Vector3f::UnitZ() - axis.z() * axis;  // straight: forward (+Z)
-  if (bend.norm() < 1e-3f) bend = axis.unitOrthogonal();
+  if (bend.norm() < 1e-3f * length) {
+    bend = Eigen::Vector3f::UnitZ() - axis.z() * axis;  // straight: forward (+Z)
+    // A unit vector's part here, so an absolute bound: applied to the knee's own offset it
+    // had turned every bent leg of a mesh in millimetres-as-metres (x0.001) sideways.
+    if (bend.norm() < 1e-3f) bend = axis.unitOrthogonal();
+  }
   chain.pole = knee + 0.5f * length * bend.normalized();
   Rig trial = rig;
   trial.ikChains.push_back(chain);

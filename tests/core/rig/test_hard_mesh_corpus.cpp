@@ -1,7 +1,10 @@
 // The hard-mesh corpus (tests/support/hard_meshes.h) end to end in core: detect the up
 // axis and the orientation, fit the biped, check every chain independently, pose and
 // export. Every variant gives a rig whose placed chains are inside and in their own limbs,
-// or a report naming what failed; the closed, whole variants must fit completely.
+// or a report naming what failed; the closed, whole variants must fit completely. On
+// those, two-bone IK is tried as an animator would: a chain added to the posed left leg
+// moves nothing, then the foot lifted along the mesh's own up is reached with the bones'
+// lengths kept, the knee bending forward, and the deformed mesh finite.
 // The 500k-vertex subdivided case runs with POSEMLS_LARGE_TESTS=1.
 
 #include <gtest/gtest.h>
@@ -15,6 +18,7 @@
 #include "posemls/mesh/mesh_orientation.h"
 #include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/rig/ik.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
 #include "test_clips.h"
@@ -23,6 +27,53 @@
 using namespace posemls;
 
 namespace {
+
+Eigen::Vector3f pivotOf(const Rig& rig, const Pose& pose, int handle) {
+  return globalTransforms(rig, pose)[std::size_t(handle)] * rig.handles[std::size_t(handle)].pivot();
+}
+
+void checkLegIk(const test::HardMesh& hard, Rig rig) {
+  const int thigh = rig.find("thigh.L"), shin = rig.find("shin.L"), foot = rig.find("foot.L");
+  ASSERT_GE(thigh, 0);
+  ASSERT_GE(shin, 0);
+  ASSERT_GE(foot, 0);
+  // The leg posed first (hip forward, knee bent about the mesh's own side axis), as a
+  // user would before reaching for IK.
+  const Eigen::Vector3f side = (rig.handles[std::size_t(rig.find("thigh.R"))].head - rig.handles[std::size_t(thigh)].head).normalized();
+  Pose pose = Pose::rest(rig.handles.size());
+  pose.locals[std::size_t(thigh)].rotation = Eigen::AngleAxisf(0.4f, side);
+  pose.locals[std::size_t(shin)].rotation = Eigen::AngleAxisf(-0.6f, side);
+  const Eigen::Vector3f shownFoot = pivotOf(rig, pose, foot), shownKnee = pivotOf(rig, pose, shin);
+  rig.ikChains.push_back(makeIkChain(rig, foot, globalTransforms(rig, pose)));
+  validateRig(rig, hard.name);
+  const float legLength = (rig.handles[std::size_t(shin)].pivot() - rig.handles[std::size_t(thigh)].pivot()).norm() +
+                          (rig.handles[std::size_t(foot)].pivot() - rig.handles[std::size_t(shin)].pivot()).norm();
+  Pose kept = pose;
+  solveIk(rig, restIkControls(rig), kept);
+  EXPECT_LT((pivotOf(rig, kept, foot) - shownFoot).norm(), 1e-4f * legLength) << "adding the chain moved the foot";
+  EXPECT_LT((pivotOf(rig, kept, shin) - shownKnee).norm(), 1e-3f * legLength) << "adding the chain moved the knee";
+
+  // Lift the foot by a fifth of the leg along the mesh's up (Z or X for the turned variants).
+  std::vector<IkControls> controls = restIkControls(rig);
+  const Eigen::Vector3f target = shownFoot + 0.2f * legLength * hard.up;
+  const IkChain& chain = rig.ikChains[0];
+  const int space = chain.targetParent.empty() ? -1 : rig.find(chain.targetParent);
+  controls[0].targetOffset = ikOffsetFor(space, chain.target, globalTransforms(rig, pose), target);
+  Pose lifted = pose;
+  solveIk(rig, controls, lifted);
+  const Eigen::Vector3f hip = pivotOf(rig, lifted, thigh), knee = pivotOf(rig, lifted, shin), ankle = pivotOf(rig, lifted, foot);
+  EXPECT_LT((ankle - target).norm(), 1e-3f * legLength) << "the foot did not reach its target";
+  EXPECT_NEAR((knee - hip).norm(), (shownKnee - pivotOf(rig, pose, thigh)).norm(), 1e-3f * legLength);
+  EXPECT_NEAR((ankle - knee).norm(), (shownFoot - shownKnee).norm(), 1e-3f * legLength);
+  // The knee stays on the side it was bent to (toward the pole), not flipped behind the leg.
+  const Eigen::Vector3f line = (ankle - hip).normalized();
+  const Eigen::Vector3f bend = (knee - hip) - (knee - hip).dot(line) * line;
+  const Eigen::Vector3f shownLine = (shownFoot - pivotOf(rig, pose, thigh)).normalized();
+  const Eigen::Vector3f shownBend = (shownKnee - pivotOf(rig, pose, thigh)) - (shownKnee - pivotOf(rig, pose, thigh)).dot(shownLine) * shownLine;
+  EXPECT_GT(bend.dot(shownBend), 0.0f) << "the knee flipped";
+  const auto posed = deformMesh(hard.mesh, rig, lifted);
+  for (const Eigen::Vector3f& p : posed) ASSERT_TRUE(p.allFinite());
+}
 
 void runCorpusCase(const test::HardMesh& hard, const Rig& templ, const std::filesystem::path& dir, bool exportIt) {
   SCOPED_TRACE(hard.name);
@@ -64,6 +115,7 @@ void runCorpusCase(const test::HardMesh& hard, const Rig& templ, const std::file
     moved = std::max(moved, (posed[v] - hard.mesh.positions[v]).norm());
   }
   EXPECT_GT(moved, 0.01f * boundingBox(hard.mesh.positions).diagonal());
+  if (hard.closed) checkLegIk(hard, fit.rig);
   if (exportIt) {
     const Deformer deformer(hard.mesh, fit.rig);
     const auto path = dir / "corpus.glb";
