@@ -27,7 +27,6 @@ struct Block {
   alignas(64) float PP[6][kBlock];   // sum w p^ p^^T: xx xy xz yy yz zz (affine)
   alignas(64) float pp[kBlock];      // sum w |p^|^2 (similarity)
   alignas(64) float L[kBlock];       // sum w frameWeight l^2
-  alignas(64) float W[kBlock];       // running sum of weights
   alignas(64) float M[9][kBlock];    // the fitted linear map
   alignas(64) float rv[4][kBlock];   // rigid-fast: weighted rotation vector sum and weight sum
 };
@@ -112,7 +111,7 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
                        std::size_t vertexCount) {
   // A group reads one cache line of every handle's weights (and lambdas) in turn: with
   // many handles that is more streams than the hardware prefetcher follows, so the next
-  // block's lines are requested here (700k vertices x 15 bones: 8.3-12.3 -> 7.9-8.3 ms).
+  // block's lines are requested here (700k vertices x 15 bones: 10.6-12.1 -> 6.7-7.0 ms).
   constexpr int kLineFloats = 16;
   for (std::size_t at = begin + kBlock; at < std::min(begin + 2 * kBlock, vertexCount); at += kLineFloats) {
     for (int h = 0; h < handleCount; ++h) {
@@ -135,7 +134,6 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
         addHandle<false, Affine, Similarity, Covariance>(s, f, x, y, z, w, Lanes{});
       }
     }
-    storeLanes(b.W + first, s.W);
     for (int e = 0; e < 3; ++e) storeLanes(b.P[e] + first, s.P[e]), storeLanes(b.Q[e] + first, s.Q[e]);
     if constexpr (Covariance) {
       for (int e = 0; e < 9; ++e) storeLanes(b.C[e] + first, s.C[e]);
