@@ -134,6 +134,7 @@ void runScene(Scene scene, int updates) {
   document.installScene(std::move(loaded));
   std::filesystem::remove(file);
   const double meshStall = stalls.longestMs();
+  const double openedPeak = peakResidentMiB();
   document.setRig(scene.rig, "rig");
   document.replaceClip(scene.clip, "clip");
   stalls.reset();
@@ -143,9 +144,11 @@ void runScene(Scene scene, int updates) {
   }
   const double posableMs = double(open.elapsed());
   const double weightsStall = stalls.longestMs();
+  const double posablePeak = peakResidentMiB();
   (void)viewport.grabFramebuffer();
   waitFor([&] { return !document.displayProxy().building(); }, 600);
   const double proxyMs = double(open.elapsed());
+  const double proxyPeak = peakResidentMiB();
   const std::size_t proxyVertices = document.displayProxy().ready() ? document.displayProxy().mesh().mesh.vertexCount() : 0;
 
   // A drag: the left upper arm (or the first handle) turns 2 degrees per update about x.
@@ -184,9 +187,10 @@ void runScene(Scene scene, int updates) {
   const Update f = medianOf(full);
   std::printf("|   %s: %zu vertices, proxy %zu; posable after %.0f ms, proxy after %.0f ms; longest stall: "
               "opening %.0f ms, weights %.0f ms, a proxy drag update %.0f ms; full-resolution CPU side "
-              "(deform + normals + upload) %.2fx deform; resident %.0f MiB (peak %.0f MiB) |\n",
+              "(deform + normals + upload) %.2fx deform; resident %.0f MiB (peak %.0f MiB: %.0f once opened, %.0f once "
+              "posable, %.0f once the proxy is built) |\n",
               scene.label.c_str(), vertices, proxyVertices, posableMs, proxyMs, meshStall, weightsStall, dragStall,
-              f.deform > 0 ? (f.deform + f.normals + f.upload) / f.deform : 0.0, residentMiB(), peakResidentMiB());
+              f.deform > 0 ? (f.deform + f.normals + f.upload) / f.deform : 0.0, residentMiB(), peakResidentMiB(), openedPeak, posablePeak, proxyPeak);
   std::fflush(stdout);
 }
 

@@ -53,32 +53,46 @@ void MeshRenderer::initialize() {
   wireProgram_ = buildGlProgram("wireframe mesh", shaders::kMeshVertex, shaders::kMeshGeometry, shaders::kMeshFragment);
   groundProgram_ = buildGlProgram("ground", shaders::kGroundVertex, nullptr, shaders::kGroundFragment);
 
-  if (!meshVao_.create() || !emptyVao_.create()) throw Error("OpenGL: cannot create a vertex array object");
-  positionBuffer_.create();
-  positionBuffer_.setUsagePattern(QOpenGLBuffer::DynamicDraw);
-  normalBuffer_.create();
-  normalBuffer_.setUsagePattern(QOpenGLBuffer::DynamicDraw);
-  indexBuffer_.create();
-  indexBuffer_.setUsagePattern(QOpenGLBuffer::StaticDraw);
-  influenceBuffer_.create();
-  influenceBuffer_.setUsagePattern(QOpenGLBuffer::DynamicDraw);
-
-  meshVao_.bind();
-  positionBuffer_.bind();
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  normalBuffer_.bind();
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  influenceBuffer_.bind();
-  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 0, nullptr);  // enabled only while an influence is shown
-  indexBuffer_.bind();  // recorded in the VAO; not released while it is bound
-  meshVao_.release();
-  normalBuffer_.release();
+  if (!emptyVao_.create()) throw Error("OpenGL: cannot create a vertex array object");
+  for (MeshBuffers& mesh : slots_) createBuffers(mesh);
 
   ghosts_.initialize();
-  vertexCount_ = indexCount_ = influenceCount_ = 0;
   initialized_ = true;
+}
+
+void MeshRenderer::createBuffers(MeshBuffers& mesh) {
+  if (!mesh.vao.create()) throw Error("OpenGL: cannot create a vertex array object");
+  mesh.positions.create();
+  mesh.positions.setUsagePattern(QOpenGLBuffer::DynamicDraw);
+  mesh.normals.create();
+  mesh.normals.setUsagePattern(QOpenGLBuffer::DynamicDraw);
+  mesh.indices.create();
+  mesh.indices.setUsagePattern(QOpenGLBuffer::StaticDraw);
+  mesh.influence.create();
+  mesh.influence.setUsagePattern(QOpenGLBuffer::DynamicDraw);
+
+  mesh.vao.bind();
+  mesh.positions.bind();
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  mesh.normals.bind();
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  mesh.influence.bind();
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 0, nullptr);  // enabled only while an influence is shown
+  mesh.indices.bind();  // recorded in the VAO; not released while it is bound
+  mesh.vao.release();
+  mesh.influence.release();
+  mesh.vertexCount = mesh.indexCount = mesh.influenceCount = 0;
+}
+
+void MeshRenderer::destroyBuffers(MeshBuffers& mesh) {
+  mesh.vao.destroy();
+  mesh.positions.destroy();
+  mesh.normals.destroy();
+  mesh.indices.destroy();
+  mesh.influence.destroy();
+  mesh.vertexCount = mesh.indexCount = mesh.influenceCount = 0;
 }
 
 void MeshRenderer::release() {
@@ -86,14 +100,9 @@ void MeshRenderer::release() {
   meshProgram_.reset();
   wireProgram_.reset();
   groundProgram_.reset();
-  meshVao_.destroy();
   emptyVao_.destroy();
-  positionBuffer_.destroy();
-  normalBuffer_.destroy();
-  indexBuffer_.destroy();
-  influenceBuffer_.destroy();
+  for (MeshBuffers& mesh : slots_) destroyBuffers(mesh);
   ghosts_.release();
-  vertexCount_ = indexCount_ = influenceCount_ = 0;
   initialized_ = false;
 }
 
@@ -105,18 +114,19 @@ void MeshRenderer::setMesh(const std::vector<Eigen::Vector3f>& positions, const 
                 " positions");
   }
   const auto bytes = [](const auto& v) { return int(v.size() * sizeof(v[0])); };
-  positionBuffer_.bind();
-  positionBuffer_.allocate(positions.data(), bytes(positions));
-  normalBuffer_.bind();
-  normalBuffer_.allocate(normals.data(), bytes(normals));
-  normalBuffer_.release();
-  meshVao_.bind();  // the index buffer is VAO state
-  indexBuffer_.bind();
-  indexBuffer_.allocate(triangles.data(), bytes(triangles));
-  meshVao_.release();
-  vertexCount_ = positions.size();
-  indexCount_ = 3 * triangles.size();
-  influenceCount_ = 0;
+  MeshBuffers& mesh = current();
+  mesh.positions.bind();
+  mesh.positions.allocate(positions.data(), bytes(positions));
+  mesh.normals.bind();
+  mesh.normals.allocate(normals.data(), bytes(normals));
+  mesh.normals.release();
+  mesh.vao.bind();  // the index buffer is VAO state
+  mesh.indices.bind();
+  mesh.indices.allocate(triangles.data(), bytes(triangles));
+  mesh.vao.release();
+  mesh.vertexCount = positions.size();
+  mesh.indexCount = 3 * triangles.size();
+  mesh.influenceCount = 0;
   if (!placeGround) return;
 
   // The ground: under the lowest point, round the centre, sized to the mesh.
@@ -145,30 +155,32 @@ void MeshRenderer::setMesh(const std::vector<Eigen::Vector3f>& positions, const 
 
 void MeshRenderer::setPositions(const std::vector<Eigen::Vector3f>& positions,
                                 const std::vector<Eigen::Vector3f>& normals) {
-  if (positions.size() != vertexCount_ || normals.size() != vertexCount_) {
+  MeshBuffers& mesh = current();
+  if (positions.size() != mesh.vertexCount || normals.size() != mesh.vertexCount) {
     throw Error("renderer: " + std::to_string(positions.size()) + " positions and " + std::to_string(normals.size()) +
-                " normals streamed, the mesh has " + std::to_string(vertexCount_) + " vertices");
+                " normals streamed, the mesh has " + std::to_string(mesh.vertexCount) + " vertices");
   }
-  if (vertexCount_ == 0) return;
-  const int bytes = int(vertexCount_ * sizeof(Eigen::Vector3f));
-  positionBuffer_.bind();
-  positionBuffer_.write(0, positions.data(), bytes);  // glBufferSubData
-  normalBuffer_.bind();
-  normalBuffer_.write(0, normals.data(), bytes);
-  normalBuffer_.release();
+  if (mesh.vertexCount == 0) return;
+  const int bytes = int(mesh.vertexCount * sizeof(Eigen::Vector3f));
+  mesh.positions.bind();
+  mesh.positions.write(0, positions.data(), bytes);  // glBufferSubData
+  mesh.normals.bind();
+  mesh.normals.write(0, normals.data(), bytes);
+  mesh.normals.release();
 }
 
 void MeshRenderer::setInfluence(const std::vector<float>& values) {
   if (!initialized_) throw Error("OpenGL: setInfluence before the renderer was initialised");
-  if (!values.empty() && values.size() != vertexCount_) {
-    throw Error("renderer: " + std::to_string(values.size()) + " influence values for " + std::to_string(vertexCount_) +
+  MeshBuffers& mesh = current();
+  if (!values.empty() && values.size() != mesh.vertexCount) {
+    throw Error("renderer: " + std::to_string(values.size()) + " influence values for " + std::to_string(mesh.vertexCount) +
                 " vertices");
   }
-  influenceCount_ = values.size();
+  mesh.influenceCount = values.size();
   if (values.empty()) return;
-  influenceBuffer_.bind();
-  influenceBuffer_.allocate(values.data(), int(values.size() * sizeof(float)));
-  influenceBuffer_.release();
+  mesh.influence.bind();
+  mesh.influence.allocate(values.data(), int(values.size() * sizeof(float)));
+  mesh.influence.release();
 }
 
 void MeshRenderer::render(const OrbitCamera& camera, QSize pixelSize, const RenderOptions& options) {
@@ -182,7 +194,7 @@ void MeshRenderer::render(const OrbitCamera& camera, QSize pixelSize, const Rend
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   drawBackground();
-  if (indexCount_ > 0) {
+  if (current().indexCount > 0) {
     drawMesh(camera, pixelSize, options);
     ghosts_.draw(camera, pixelSize);
     if (options.ground) drawGround(camera, pixelSize);
@@ -216,17 +228,18 @@ void MeshRenderer::drawMesh(const OrbitCamera& camera, QSize pixelSize, const Re
   program.setUniformValue("uAlbedo", toQt(srgb(0.74f, 0.70f, 0.65f)));
   program.setUniformValue("uWireframe", options.wireframe);
   program.setUniformValue("uWireColor", toQt(srgb(0.16f, 0.17f, 0.20f)));
-  const bool influence = options.influence && influenceCount_ == vertexCount_ && vertexCount_ > 0;
+  MeshBuffers& mesh = current();
+  const bool influence = options.influence && mesh.influenceCount == mesh.vertexCount && mesh.vertexCount > 0;
   program.setUniformValue("uInfluence", influence);
-  meshVao_.bind();
+  mesh.vao.bind();
   if (influence) {
     glEnableVertexAttribArray(2);
   } else {
     glDisableVertexAttribArray(2);
     glVertexAttrib1f(2, 0.0f);
   }
-  glDrawElements(GL_TRIANGLES, GLsizei(indexCount_), GL_UNSIGNED_INT, nullptr);
-  meshVao_.release();
+  glDrawElements(GL_TRIANGLES, GLsizei(mesh.indexCount), GL_UNSIGNED_INT, nullptr);
+  mesh.vao.release();
   program.release();
 }
 

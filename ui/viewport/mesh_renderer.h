@@ -7,6 +7,9 @@
 //
 // Positions and normals live in separate vertex buffers: setPositions() streams a
 // deformed frame with glBufferSubData and leaves the topology (index buffer) alone.
+// The full mesh and its display proxy each keep their own buffers (MeshSlot), so that
+// switching between them at the start and end of a drag uploads no topology: at 2.8M
+// vertices re-uploading the full mesh's 133 MB took 180-330 ms on llvmpipe.
 // Every call needs the owner's OpenGL context current.
 
 #include <Eigen/Core>
@@ -33,6 +36,9 @@ struct RenderOptions {
   bool influence = false;  ///< colour the mesh by setInfluence()'s values (a heat map)
 };
 
+/// Which of the renderer's two meshes an upload fills and render() draws.
+enum class MeshSlot { Full, Proxy };
+
 class MeshRenderer : protected QOpenGLExtraFunctions {
  public:
   MeshRenderer();
@@ -56,7 +62,12 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   /// call twice. initialize() may be called again afterwards (e.g. a new context).
   void release();
 
-  /// Uploads a new mesh: #V positions and normals, #F triangles. Places the ground and
+  /// Chooses the mesh that setMesh(), setPositions() and setInfluence() fill and render()
+  /// draws (Full until told otherwise). The other keeps its buffers.
+  void selectSlot(MeshSlot slot) { slot_ = slot; }
+  MeshSlot slot() const { return slot_; }
+
+  /// Uploads a new mesh into the selected slot: #V positions and normals, #F triangles. Places the ground and
   /// its contact shadow under these positions. An empty mesh draws only the background.
   /// `placeGround` false keeps the ground where it is (the display proxy of the same mesh).
   void setMesh(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals,
@@ -78,7 +89,7 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   /// The context's GL_VERSION and GL_RENDERER strings, e.g. for the About box.
   QString glVersion() const { return glVersion_; }
   QString glRenderer() const { return glRenderer_; }
-  std::size_t vertexCount() const { return vertexCount_; }
+  std::size_t vertexCount() const { return current().vertexCount; }
   /// The onion-skin ghosts, drawn after the mesh (none until given some).
   GhostRenderer& ghosts() { return ghosts_; }
 
@@ -96,17 +107,26 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   std::unique_ptr<QOpenGLShaderProgram> meshProgram_;  ///< solid: no geometry stage
   std::unique_ptr<QOpenGLShaderProgram> wireProgram_;  ///< a geometry stage for the edge distances
   std::unique_ptr<QOpenGLShaderProgram> groundProgram_;
-  QOpenGLVertexArrayObject meshVao_;
   QOpenGLVertexArrayObject emptyVao_;  // core profile draws need a bound VAO
-  QOpenGLBuffer positionBuffer_{QOpenGLBuffer::VertexBuffer};
-  QOpenGLBuffer normalBuffer_{QOpenGLBuffer::VertexBuffer};
-  QOpenGLBuffer indexBuffer_{QOpenGLBuffer::IndexBuffer};
-  QOpenGLBuffer influenceBuffer_{QOpenGLBuffer::VertexBuffer};
+
+  struct MeshBuffers {
+    QOpenGLVertexArrayObject vao;
+    QOpenGLBuffer positions{QOpenGLBuffer::VertexBuffer};
+    QOpenGLBuffer normals{QOpenGLBuffer::VertexBuffer};
+    QOpenGLBuffer indices{QOpenGLBuffer::IndexBuffer};
+    QOpenGLBuffer influence{QOpenGLBuffer::VertexBuffer};
+    std::size_t vertexCount = 0;
+    std::size_t indexCount = 0;
+    std::size_t influenceCount = 0;
+  };
+  void createBuffers(MeshBuffers& mesh);
+  void destroyBuffers(MeshBuffers& mesh);
+  MeshBuffers& current() { return slots_[slot_ == MeshSlot::Proxy]; }
+  const MeshBuffers& current() const { return slots_[slot_ == MeshSlot::Proxy]; }
+  MeshBuffers slots_[2];
+  MeshSlot slot_ = MeshSlot::Full;
 
   GhostRenderer ghosts_;
-  std::size_t vertexCount_ = 0;
-  std::size_t indexCount_ = 0;
-  std::size_t influenceCount_ = 0;
 
   // Where the ground goes, from setMesh()'s positions.
   Eigen::Vector3f groundCenter_ = Eigen::Vector3f::Zero();  ///< on the ground, under the mesh's centre

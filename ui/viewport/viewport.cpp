@@ -178,14 +178,18 @@ void Viewport::setHandlesVisible(bool on) {
 void Viewport::setInfluenceVisible(bool on) {
   if (on == options_.influence) return;
   options_.influence = on;
-  influenceDirty_ = true;
+  markInfluenceStale();
   emit influenceVisibleChanged(on);
   refresh();
 }
 
 void Viewport::markInfluenceChanged() {
-  influenceDirty_ = true;
+  markInfluenceStale();
   refresh();
+}
+
+void Viewport::markInfluenceStale() {
+  for (UploadedMesh& slot : uploaded_) slot.influenceStale = true;
 }
 
 void Viewport::showView(ViewPreset preset) {
@@ -202,12 +206,12 @@ void Viewport::setWireframe(bool on) {
 
 void Viewport::markMeshChanged() {
   meshDirty_ = true;
-  uploadedProxy_ = kNothingUploaded;  // a new mesh: place the ground anew
+  groundPlaced_ = false;  // a new mesh: place the ground anew
   frameAll();
 }
 
 void Viewport::markPositionsChanged() {
-  positionsDirty_ = true;
+  for (UploadedMesh& slot : uploaded_) slot.positionsStale = true;
   refresh();
 }
 
@@ -237,23 +241,29 @@ void Viewport::drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize 
 }
 
 void Viewport::uploadScene(MeshRenderer& renderer) {
-  // The full mesh, or the display proxy while the document shows it (its own topology).
+  // The full mesh, or the display proxy while the document shows it (its own topology,
+  // in its own slot: the full mesh stays on the GPU while a drag draws the proxy).
   const bool proxy = document_.showingProxy();
   const int generation = proxy ? document_.displayProxy().generation() : -1;
-  if (generation != uploadedProxy_) meshDirty_ = true;
+  if (meshDirty_) {
+    for (UploadedMesh& slot : uploaded_) slot = UploadedMesh{};
+    meshDirty_ = false;
+  }
+  renderer.selectSlot(proxy ? MeshSlot::Proxy : MeshSlot::Full);
+  UploadedMesh& uploaded = uploaded_[proxy ? 1 : 0];
   const auto& positions = proxy ? document_.displayProxy().positions() : document_.positions();
   const auto& normals = proxy ? document_.displayProxy().normals() : document_.normals();
-  if (meshDirty_) {
+  if (uploaded.generation != generation) {
     const auto& triangles = proxy ? document_.displayProxy().mesh().mesh.triangles : document_.restMesh().triangles;
-    renderer.setMesh(positions, normals, triangles, uploadedProxy_ == kNothingUploaded);
-    uploadedProxy_ = generation;
-    meshDirty_ = positionsDirty_ = false;
-    influenceDirty_ = ghostUploadDirty_ = true;  // a new mesh upload (or renderer) has no ghosts yet
-  } else if (positionsDirty_) {
+    renderer.setMesh(positions, normals, triangles, !groundPlaced_);
+    groundPlaced_ = true;
+    uploaded = UploadedMesh{generation, false, true};
+    ghostUploadDirty_ = true;  // a new mesh upload (or renderer) has no ghosts yet
+  } else if (uploaded.positionsStale) {
     renderer.setPositions(positions, normals);
-    positionsDirty_ = false;
+    uploaded.positionsStale = false;
   }
-  if (influenceDirty_) {
+  if (uploaded.influenceStale) {
     std::vector<float> influence;
     if (options_.influence) influence = document_.influence(document_.activeHandle());
     if (proxy && !influence.empty()) {
@@ -263,7 +273,7 @@ void Viewport::uploadScene(MeshRenderer& renderer) {
       influence = std::move(subset);
     }
     renderer.setInfluence(influence);
-    influenceDirty_ = false;
+    uploaded.influenceStale = false;
   }
 }
 

@@ -169,12 +169,18 @@ class Viewport : public QWidget {
   std::unique_ptr<RigTool> rigTool_;
 
   static constexpr int kNothingUploaded = -2;
-  bool meshDirty_ = true;        // upload the whole mesh at the next frame
-  int uploadedProxy_ = kNothingUploaded;  // the proxy generation on the GPU; -1 the full mesh
+  // What each of the renderer's meshes holds ([0] MeshSlot::Full, [1] MeshSlot::Proxy).
+  struct UploadedMesh {
+    int generation = kNothingUploaded;  // the proxy generation uploaded; -1 the full mesh
+    bool positionsStale = false;        // stream positions and normals before it is drawn
+    bool influenceStale = true;         // upload the influence values before it is drawn
+  };
+  UploadedMesh uploaded_[2];
+  bool meshDirty_ = true;        // a new mesh or renderer: both slots start over
+  bool groundPlaced_ = false;    // the ground sits under the current mesh
   FrameTimings timings_;
   bool finishFrames_ = false;
-  bool positionsDirty_ = false;  // stream positions and normals at the next frame
-  bool influenceDirty_ = true;   // upload the influence values at the next frame
+  void markInfluenceStale();
   struct Onion {
     bool on = false;
     int frames = 2, step = 1;

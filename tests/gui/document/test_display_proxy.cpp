@@ -7,6 +7,7 @@
 
 #include <QApplication>
 #include <QTest>
+#include <QUndoStack>
 #include <cmath>
 
 #include "cli/cli_runner.h"
@@ -46,12 +47,26 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
   const QPoint offset = from - centre;
   const float r = std::hypot(float(offset.x()), float(offset.y())), a0 = std::atan2(float(offset.y()), float(offset.x()));
   const auto at = [&](float a) { return centre + QPoint(int(std::lround(r * std::cos(a))), int(std::lround(r * std::sin(a)))); };
+  // Pictures of the mesh alone: no handles, no selection (so no gizmo), both put back.
+  const auto picture = [&] {
+    const std::vector<int> selection = document().selection();
+    document().setSelection({});
+    viewport().setHandlesVisible(false);
+    const QImage image = viewport().grabFramebuffer();
+    viewport().setHandlesVisible(true);
+    document().setSelection(selection);
+    return image;
+  };
+  const QImage before = picture();
+  const int beforeDrag = document().undoStack()->index();
+  const std::vector<Eigen::Vector3f> shapeBefore = document().positions();
   QTest::mouseMove(&viewport(), from);
   QTest::mousePress(&viewport(), Qt::LeftButton, Qt::NoModifier, from);
   for (int i = 1; i <= 5; ++i) QTest::mouseMove(&viewport(), at(a0 - 0.1f * float(i)));
   ASSERT_TRUE(document().showingProxy()) << "the drag shows the proxy";
   EXPECT_EQ(document().lastUpdateTimings().vertices, proxy.mesh().mesh.vertexCount());
-  EXPECT_FALSE(viewport().grabFramebuffer().isNull());
+  const QImage duringDrag = viewport().grabFramebuffer();
+  EXPECT_FALSE(duringDrag.isNull());
 
   // The proxy's points lie on the full result.
   const auto shape = fullShape();
@@ -71,6 +86,19 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
   EXPECT_FALSE(document().showingProxy()) << "the drag ended: the full mesh again";
   EXPECT_EQ(document().lastUpdateTimings().vertices, full);
   EXPECT_LT(maxMove(document().positions(), fullShape()), 1e-6f * diagonal());
+
+  // The full mesh stayed on the GPU through the drag (its own buffers beside the
+  // proxy's) and is streamed the new pose: the picture shows the posed arm, not the
+  // pose it held when the drag began nor the proxy; undone, the first picture again.
+  const QImage afterDrag = picture();
+  EXPECT_NE(afterDrag, before) << "the full mesh's buffers kept the pose from before the drag";
+  EXPECT_NE(afterDrag, duringDrag);
+  const int afterDragIndex = document().undoStack()->index();
+  document().undoStack()->setIndex(beforeDrag);
+  EXPECT_LT(maxMove(document().positions(), shapeBefore), 1e-6f * diagonal()) << "undone: the pose from before";
+  EXPECT_EQ(picture(), before) << "the first pose streamed back into the full mesh's buffers";
+  document().undoStack()->setIndex(afterDragIndex);
+  EXPECT_EQ(picture(), afterDrag);
 
   // After the drag (auto key at the current frame): the export equals the CLI's sample
   // of the saved project at that frame.
