@@ -8,12 +8,13 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <set>
+#include <map>
 #include <span>
 #include <thread>
 
 #include "posemls/mesh/decimate.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/mesh/mesh_queries.h"
 #include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
 #include "test_meshes.h"
@@ -91,11 +92,11 @@ TEST(VertexNormals, AnUnusedVertexGetsUnitZAndBadInputIsAnError) {
   EXPECT_EQ(again, normals);
 }
 
-TEST(Decimate, KeepsASubsetOfTheRestVerticesNearTheTarget) {
-  const Mesh mesh = armadillo();
-  const DecimatedMesh proxy = decimateMesh(mesh, 2000);
-  EXPECT_LE(proxy.mesh.vertexCount(), 2000u);
-  EXPECT_GE(proxy.mesh.vertexCount(), 1900u);
+/// `proxy` is a closed genus-0 simplification of the closed genus-0 `mesh` near `target`
+/// vertices: a subset of its rest vertices, every edge between two triangles, its box kept.
+void expectClosedProxyOf(const Mesh& mesh, const DecimatedMesh& proxy, std::size_t target) {
+  EXPECT_LE(proxy.mesh.vertexCount(), target);
+  EXPECT_GE(proxy.mesh.vertexCount(), target - target / 20);
   ASSERT_EQ(proxy.sourceVertex.size(), proxy.mesh.vertexCount());
   for (std::size_t i = 0; i < proxy.sourceVertex.size(); ++i) {
     ASSERT_LT(proxy.sourceVertex[i], mesh.vertexCount());
@@ -104,19 +105,57 @@ TEST(Decimate, KeepsASubsetOfTheRestVerticesNearTheTarget) {
     }
     EXPECT_EQ(proxy.mesh.positions[i], mesh.positions[proxy.sourceVertex[i]]);  // collapses move no vertex
   }
-  // A closed genus-0 surface stays one: V - E + F = 2 with E = 3F/2.
-  std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+  // A closed genus-0 surface stays one: every edge between two triangles (no crack
+  // where pieces meet), V - E + F = 2.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
   for (const Triangle& t : proxy.mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
       ASSERT_LT(t[std::size_t(k)], proxy.mesh.vertexCount());
       const std::uint32_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-      edges.insert({std::min(a, b), std::max(a, b)});
+      ++edges[{std::min(a, b), std::max(a, b)}];
     }
   }
+  std::size_t unshared = 0;
+  for (const auto& [edge, uses] : edges) unshared += uses != 2;
+  EXPECT_EQ(unshared, 0u);
   EXPECT_EQ(long(proxy.mesh.vertexCount()) - long(edges.size()) + long(proxy.mesh.triangles.size()), 2);
   // Its shape is the mesh's: the same bounding box to a few percent of the diagonal.
   const BoundingBox a = boundingBox(mesh.positions), b = boundingBox(proxy.mesh.positions);
   EXPECT_LT((a.min - b.min).norm() + (a.max - b.max).norm(), 0.05f * a.diagonal());
+}
+
+TEST(Decimate, KeepsASubsetOfTheRestVerticesNearTheTarget) {
+  const Mesh mesh = armadillo();
+  expectClosedProxyOf(mesh, decimateMesh(mesh, 2000), 2000);
+}
+
+// A big mesh is simplified a piece at a time (bounded memory): forced here on the turned
+// and mirrored armadillo in five pieces, the result must be as whole as the one-piece
+// proxy, with one progress over all the pieces.
+TEST(Decimate, InPiecesTheSeamsCloseAndTheShapeIsKept) {
+  const Mesh mesh = armadillo();
+  const std::size_t pieceVertices = mesh.vertexCount() / 5 + 1;
+  const DecimatedMesh pieced = decimateMesh(mesh, 2000, {}, pieceVertices);
+  expectClosedProxyOf(mesh, pieced, 2000);
+  // About as close to the mesh as the proxy made in one piece: the rest vertices' mean
+  // distance to it (every 25th vertex).
+  const auto meanDistance = [&](const Mesh& proxy) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t v = 0; v < mesh.vertexCount(); v += 25, ++n) sum += distanceToMesh(proxy, mesh.positions[v].cast<double>());
+    return sum / double(n);
+  };
+  const double single = meanDistance(decimateMesh(mesh, 2000).mesh), inPieces = meanDistance(pieced.mesh);
+  EXPECT_LT(inPieces, 1.25 * single + 1e-6);
+  EXPECT_LT(inPieces, 2e-3 * boundingBox(mesh.positions).diagonal());
+
+  std::vector<double> reported;
+  const DecimatedMesh small = decimateMesh(mesh, 300, [&](double f) { reported.push_back(f); return true; }, pieceVertices);
+  expectClosedProxyOf(mesh, small, 300);
+  ASSERT_FALSE(reported.empty());
+  EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end())) << "one progress over all the pieces";
+  EXPECT_EQ(reported.back(), 1.0);
+  EXPECT_THROW(decimateMesh(mesh, 300, [](double f) { return f < 0.5; }, pieceVertices), Cancelled);
 }
 
 TEST(Decimate, BadInputAndCancelling) {

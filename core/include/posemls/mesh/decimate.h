@@ -17,9 +17,16 @@ struct DecimatedMesh {
   std::vector<std::uint32_t> sourceVertex;  ///< proxy vertex i is rest vertex sourceVertex[i] (increasing)
 };
 
+/// Meshes above this many vertices are simplified a piece at a time (see decimateMesh).
+inline constexpr std::size_t kDecimatePieceVertices = 500000;
+
 /// Simplifies `rest` to about `targetVertices` vertices (never more than it has; vertices
-/// no triangle uses are dropped). Throws posemls::Error for an empty mesh or a target
-/// below 4, Cancelled if `progress` returns false.
-DecimatedMesh decimateMesh(const Mesh& rest, std::size_t targetVertices, const ProgressCallback& progress = {});
+/// no triangle uses are dropped). A mesh of more than `pieceVertices` used vertices is
+/// simplified in pieces of about that size (runs of nearby triangles, their shared
+/// vertices kept until a last pass over the union), which bounds the memory OpenMesh
+/// needs to one piece's. Throws posemls::Error for an empty mesh, a triangle naming a
+/// vertex past the end or a target below 4, Cancelled if `progress` returns false.
+DecimatedMesh decimateMesh(const Mesh& rest, std::size_t targetVertices, const ProgressCallback& progress = {},
+                           std::size_t pieceVertices = kDecimatePieceVertices);
 
 }  // namespace posemls
