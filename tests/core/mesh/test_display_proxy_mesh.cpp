@@ -17,6 +17,7 @@
 #include "posemls/mesh/mesh_queries.h"
 #include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
+#include "hard_meshes.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -156,6 +157,40 @@ TEST(Decimate, InPiecesTheSeamsCloseAndTheShapeIsKept) {
   EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end())) << "one progress over all the pieces";
   EXPECT_EQ(reported.back(), 1.0);
   EXPECT_THROW(decimateMesh(mesh, 300, [](double f) { return f < 0.5; }, pieceVertices), Cancelled);
+}
+
+/// The summed length of the edges only one triangle uses; fails on an edge of three or more.
+double boundaryLength(const Mesh& mesh) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[std::size_t(k)], t[std::size_t((k + 1) % 3)])];
+  double length = 0.0;
+  for (const auto& [edge, uses] : edges) {
+    EXPECT_LE(uses, 2) << "a non-manifold edge";
+    if (uses == 1) length += double((mesh.positions[edge.first] - mesh.positions[edge.second]).norm());
+  }
+  return length;
+}
+
+// Open and in two components (holes cut, the body split at the waist, the cut's
+// vertices doubled), in five pieces: the holes' and the cut's borders stay borders, no
+// crack opens where the pieces meet (the borders' length stays the mesh's), no edge is
+// shared by three triangles.
+TEST(Decimate, InPiecesAnOpenSplitMeshKeepsItsBordersAndNoMore) {
+  const Mesh closed = armadillo();
+  const BoundingBox box = boundingBox(closed.positions);
+  const Eigen::Vector3f centre = box.center();
+  Mesh mesh = test::withHoles(closed, {closed.positions[100], closed.positions[5000], closed.positions[9000]}, 0.04f * box.diagonal());
+  mesh = test::splitByPlane(mesh, Eigen::Vector3f(0.3f, 1.0f, 0.2f).normalized(), Eigen::Vector3f(0.3f, 1.0f, 0.2f).normalized().dot(centre));
+  const double borders = boundaryLength(mesh);
+  ASSERT_GT(borders, 0.1 * double(box.diagonal()));
+  const DecimatedMesh pieced = decimateMesh(mesh, 2000, {}, mesh.vertexCount() / 5 + 1);
+  EXPECT_LE(pieced.mesh.vertexCount(), 2000u);
+  EXPECT_GE(pieced.mesh.vertexCount(), 1800u);
+  for (std::size_t i = 0; i < pieced.sourceVertex.size(); ++i) ASSERT_EQ(pieced.mesh.positions[i], mesh.positions[pieced.sourceVertex[i]]);
+  const double kept = boundaryLength(pieced.mesh);
+  EXPECT_GT(kept, 0.8 * borders) << "a border was closed or lost";
+  EXPECT_LT(kept, 1.1 * borders) << "a crack opened where pieces meet";
 }
 
 TEST(Decimate, BadInputAndCancelling) {
