@@ -7,6 +7,7 @@
 #include <OpenMesh/Tools/Decimater/Observer.hh>
 #include <algorithm>
 #include <limits>
+#include <numeric>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -85,13 +86,12 @@ std::vector<Triangle> simplify(const Mesh& rest, std::span<const Triangle> trian
   // Sized up front: growing the arrays while adding would hold up to twice their size.
   mesh.reserve(vertexCount, 3 * triangles.size() / 2 + 16, triangles.size());
   std::vector<OpenMesh::VertexHandle> handles(vertexCount);
-  for (std::uint32_t& slot : local) {
-    if (slot == kAbsent) continue;
-    const std::uint32_t v = std::uint32_t(&slot - local.data());
+  for (std::size_t v = 0; v < local.size(); ++v) {
+    if (local[v] == kAbsent) continue;
     const Eigen::Vector3f& p = rest.positions[v];
-    OpenMesh::VertexHandle& handle = handles[slot];
+    OpenMesh::VertexHandle& handle = handles[local[v]];
     handle = mesh.add_vertex(ProxyMesh::Point(p.x(), p.y(), p.z()));
-    mesh.property(source, handle) = v;
+    mesh.property(source, handle) = std::uint32_t(v);
   }
   // A face the half-edge structure cannot take (a non-manifold edge) is left out of the
   // proxy: it only draws while interacting. OpenMesh says so on its error stream.
@@ -216,9 +216,12 @@ DecimatedMesh decimateMesh(const Mesh& rest, std::size_t targetVertices, const P
       else if (owner[v] != piece) seam[v] = 1;
     }
   }
+  // A vertex only one piece uses is that piece's interior.
+  std::vector<std::size_t> interiorOf(pieces, 0);
+  for (std::size_t v = 0; v < owner.size(); ++v)
+    if (owner[v] != kNone && !seam[v]) ++interiorOf[owner[v]];
   std::vector<std::uint32_t>().swap(owner);
-  const std::size_t seamCount = std::size_t(std::count(seam.begin(), seam.end(), char(1)));
-  const std::size_t interiorCount = usedCount - seamCount;
+  const std::size_t interiorCount = std::accumulate(interiorOf.begin(), interiorOf.end(), std::size_t(0));
   // Each piece keeps its seam and twice its share of the target, so the last pass has
   // room to choose where the seams' vertices go. (The plan is an estimate: the pieces
   // also keep the seams' neighbours.)
@@ -231,18 +234,7 @@ DecimatedMesh decimateMesh(const Mesh& rest, std::size_t targetVertices, const P
     std::size_t end = begin;
     piece.clear();
     for (; end < order.size() && pieceOf(end) == id; ++end) piece.push_back(rest.triangles[order[end]]);
-    std::size_t pieceInterior = 0;
-    {
-      std::vector<char> seen(rest.positions.size(), 0);
-      for (const Triangle& t : piece) {
-        for (std::uint32_t v : t) {
-          if (seen[v]) continue;
-          seen[v] = 1;
-          pieceInterior += !seam[v];
-        }
-      }
-    }
-    const std::size_t share = interiorCount ? 2 * targetVertices * pieceInterior / interiorCount : 0;
+    const std::size_t share = interiorCount ? 2 * targetVertices * interiorOf[id] / interiorCount : 0;
     const std::vector<Triangle> kept = simplify(rest, piece, seam, std::max<std::size_t>(share, 4), count);
     joined.insert(joined.end(), kept.begin(), kept.end());
     begin = end;
