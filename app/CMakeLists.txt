@@ -6,6 +6,8 @@ add_executable(posemls-cli
   cli/cmd_info.cpp
   cli/cmd_figure.cpp
   cli/cmd_deform.cpp
+  cli/cmd_rigidity.cpp
+  cli/deform_options.cpp
   cli/cmd_fit_rig.cpp
   cli/cmd_project.cpp
   cli/cmd_export.cpp

@@ -37,6 +37,7 @@ add_library(posemls_core STATIC
   src/mls/deformer.cpp
   src/mls/edge_graph.cpp
   src/mesh/spatial_order.cpp
+  src/mls/rigidity_report.cpp
   src/mls/weights.cpp
   src/project/project.cpp
   src/project/mesh_frame.cpp

@@ -1,9 +1,10 @@
-// posemls-cli deform MESH --rig RIG.json --pose POSE.json [--mode M] [--distance D] [--alpha A] -o OUT
+// posemls-cli deform MESH --rig RIG.json --pose POSE.json [--mode M] [--distance D] [--alpha A] [--falloff F] [--band B] [--frame-weight W] -o OUT
 
 #include <chrono>
 #include <iostream>
 
 #include "commands.h"
+#include "deform_options.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/rig/rig_io.h"
@@ -13,25 +14,12 @@
 namespace posemls::cli {
 
 int runDeform(Args& args) {
-  const std::string rigPath = args.required("--rig");
-  const std::string posePath = args.required("--pose");
+  const DeformOptionArgs posing = DeformOptionArgs::read(args);
   const std::string outPath = args.required("-o");
-  DeformOptions options;
-  if (auto mode = args.option("--mode")) options.mode = modeFromName(*mode);
-  std::optional<DistanceType> distance;
-  if (auto name = args.option("--distance")) distance = distanceFromName(*name);
-  std::optional<float> alpha;
-  if (auto value = args.option("--alpha")) alpha = float(toNumber(*value, "--alpha"));
   const std::string meshPath = args.positional("MESH");
   args.finish();
 
-  const Mesh mesh = loadMesh(meshPath);
-  const Rig rig = loadRig(rigPath);
-  // The rig's own "settings" first, then the command line's.
-  options.weights = weightOptionsFor(rig, options.weights);
-  if (distance) options.weights.distance = *distance;
-  if (alpha) options.weights.alpha = *alpha;
-  const Pose pose = loadPose(posePath, rig);
+  const auto [mesh, rig, options, pose] = posing.load(meshPath);
 
   const auto start = std::chrono::steady_clock::now();
   ProgressPrinter progress("weights");
@@ -47,8 +35,8 @@ int runDeform(Args& args) {
 
   using ms = std::chrono::duration<double, std::milli>;
   std::cout << "deformed " << mesh.vertexCount() << " vertices with " << rig.handles.size() << " handles ("
-            << modeName(options.mode) << ", " << distanceName(options.weights.distance) << ", alpha "
-            << options.weights.alpha << "): weights " << ms(weighted - start).count() << " ms, deform "
+            << modeName(options.mode) << ", " << distanceName(options.weights.distance) << ", "
+            << falloffName(options.weights.falloff) << " falloff, alpha " << options.weights.alpha << "): weights " << ms(weighted - start).count() << " ms, deform "
             << ms(end - weighted).count() << " ms -> " << outPath << "\n";
   return 0;
 }

@@ -23,7 +23,11 @@ commands:
                                  write the bundled example figure
   deform MESH --rig RIG.json --pose POSE.json -o OUT.(obj|ply)
          [--mode rigid|rigid-fast|similarity|affine] [--distance euclidean|topological] [--alpha A]
+         [--falloff surface|focal] [--band B] [--frame-weight W]
                                  deform a mesh by a pose (same vertex order and count)
+  rigidity MESH --rig RIG.json --pose POSE.json [--json] [the deform options]
+                                 how far each posed part follows its bone, the part's own
+                                 edge change, the mesh's edge change and flipped triangles
   fit-rig MESH --template RIG.json -o OUT.json [--up auto|+y|+z|...] [--orientation auto|y-up] [--name NAME]
                                  fit a template rig (rigs/biped.json, ...) into a mesh
   new-project MESH|figure --rig RIG.json -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
@@ -52,6 +56,7 @@ int main(int argc, char** argv) {
       {"info", runInfo},
       {"figure", runFigure},
       {"deform", runDeform},
+      {"rigidity", runRigidity},
       {"fit-rig", runFitRig},
       {"new-project", runNewProject},
       {"key", runKey},

@@ -31,6 +31,13 @@ target_include_directories(posemls_bench_cloud PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(posemls_bench_cloud PRIVATE posemls::core posemls_warnings posemls_optimise)
 add_test(NAME bench.cloud_quick_smoke COMMAND posemls_bench_cloud --quick)
 set_tests_properties(bench.cloud_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
+# Deformation quality: the rigidity report of the standard poses per setting (issue 16).
+add_executable(posemls_bench_quality quality_main.cpp standard_poses.cpp timing.cpp)
+target_include_directories(posemls_bench_quality PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(posemls_bench_quality PRIVATE posemls::core posemls_test_paths posemls_warnings posemls_optimise)
+add_test(NAME bench.quality_quick_smoke COMMAND posemls_bench_quality --quick)
+set_tests_properties(bench.quality_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
+
 # The GUI's pose-update pipeline (document, viewport, display proxy) at up to 3M vertices.
 if(TARGET posemls_ui)
   add_executable(posemls_bench_pipeline pipeline_bench.cpp pipeline_scene.cpp)

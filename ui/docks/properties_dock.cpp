@@ -130,9 +130,25 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   form->addRow(tr("Mode"), mode_);
   form->addRow(tr("Distance"), distance_);
   form->addRow(tr("Alpha"), alpha_);
-  connect(mode_, &QComboBox::activated, this, [this] { applyOptions(0); });
-  connect(distance_, &QComboBox::activated, this, [this] { applyOptions(1); });
+  // The weighting of docs/DEFORMATION.md: distances from the drawn ellipsoid's surface
+  // (band: the blend's width at joints) and the weight of a bone's own rotation.
+  falloff_ = new QComboBox;
+  falloff_->setObjectName("falloffCombo");
+  falloff_->addItems({tr("From the surface"), tr("Focal (paper)")});
+  falloff_->setToolTip(tr("Where a bone's influence falls off from: its drawn ellipsoid's surface, or its focal segment"));
+  band_ = spin(0.01, 4.0, 0.05, 2, "bandSpin");
+  band_->setToolTip(tr("Width of the blend between bones at a joint, in bone sizes (surface falloff)"));
+  frameWeight_ = spin(0.0, 64.0, 1.0, 1, "frameWeightSpin");
+  frameWeight_->setToolTip(tr("How strongly a bone's own rotation (its twist too) turns the mesh around it"));
+  form->addRow(tr("Falloff"), falloff_);
+  form->addRow(tr("Band"), band_);
+  form->addRow(tr("Frame weight"), frameWeight_);
+  connect(mode_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(0); });
+  connect(distance_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(1); });
   connect(alpha_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(2); });
+  connect(falloff_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(3); });
+  connect(band_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(4); });
+  connect(frameWeight_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(5); });
   return group;
 }
 
@@ -187,10 +203,14 @@ RotationOrder PropertiesDock::currentOrder() const { return kOrders[std::clamp(o
 
 void PropertiesDock::showOptions() {
   const DeformOptions& o = document_.options();
-  const QSignalBlocker a(mode_), b(distance_), c(alpha_);
+  const QSignalBlocker a(mode_), b(distance_), c(alpha_), d(falloff_), e(band_), f(frameWeight_);
   mode_->setCurrentIndex(int(std::find(std::begin(kModes), std::end(kModes), o.mode) - std::begin(kModes)));
   distance_->setCurrentIndex(o.weights.distance == DistanceType::Euclidean ? 0 : 1);
   alpha_->setValue(o.weights.alpha);
+  falloff_->setCurrentIndex(o.weights.falloff == Falloff::Surface ? 0 : 1);
+  band_->setValue(o.weights.band);
+  band_->setEnabled(o.weights.falloff == Falloff::Surface);
+  frameWeight_->setValue(o.frameWeight);
 }
 
 void PropertiesDock::applyTransform(int field) {
@@ -250,6 +270,9 @@ void PropertiesDock::applyOptions(int field) {
     options.mode = kModes[std::clamp(mode_->currentIndex(), 0, 3)];
     options.weights.distance = distance_->currentIndex() == 1 ? DistanceType::Topological : DistanceType::Euclidean;
     options.weights.alpha = float(alpha_->value());
+    options.weights.falloff = falloff_->currentIndex() == 1 ? Falloff::Focal : Falloff::Surface;
+    options.weights.band = float(band_->value());
+    options.frameWeight = float(frameWeight_->value());
     document_.setOptions(options, tr("Change Deformation"), kOptionsMergeBase + field);
   });
 }

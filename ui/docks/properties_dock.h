@@ -2,7 +2,7 @@
 // The Properties dock: the active handle's name, parent, radius and its local transform
 // in the pose (translation; rotation as Euler angles in degrees, in an order the user
 // picks, relative to the rest pose and in the bone's frame, Y along the bone, so a
-// twist reads as a turn about Y, continuous while it changes; scale along and across), and the deformation options (global mode, distance, alpha). Edits apply live;
+// twist reads as a turn about Y, continuous while it changes; scale along and across), and the deformation options (global mode, distance, alpha, falloff, band, frame weight). Edits apply live;
 // a run of edits of one field is one undo step.
 
 #include <Eigen/Core>
@@ -38,6 +38,9 @@ class PropertiesDock : public QDockWidget {
   QComboBox* modeCombo() const { return mode_; }
   QComboBox* distanceCombo() const { return distance_; }
   QDoubleSpinBox* alphaSpin() const { return alpha_; }
+  QComboBox* falloffCombo() const { return falloff_; }
+  QDoubleSpinBox* bandSpin() const { return band_; }
+  QDoubleSpinBox* frameWeightSpin() const { return frameWeight_; }
 
  private slots:
   void showHandle();
@@ -71,6 +74,9 @@ class PropertiesDock : public QDockWidget {
   QComboBox* mode_ = nullptr;
   QComboBox* distance_ = nullptr;
   QDoubleSpinBox* alpha_ = nullptr;
+  QComboBox* falloff_ = nullptr;
+  QDoubleSpinBox* band_ = nullptr;
+  QDoubleSpinBox* frameWeight_ = nullptr;
 };
 
 }  // namespace posemls::ui

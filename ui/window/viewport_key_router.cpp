@@ -1,6 +1,9 @@
 #include "window/viewport_key_router.h"
 
+#include <QAbstractItemView>
+#include <QAbstractSlider>
 #include <QAbstractSpinBox>
+#include <QComboBox>
 #include <QApplication>
 #include <QCursor>
 #include <QKeyEvent>
@@ -22,6 +25,13 @@ bool isNavigationKey(int key) {
       return true;
     default: return false;
   }
+}
+
+// A focused widget that the arrows and Home/End move through: a dock's combo box keeps
+// them even with the pointer resting over the viewport (Up there is "next key" otherwise).
+bool takesNavigationKeys(const QWidget* widget) {
+  return qobject_cast<const QComboBox*>(widget) || qobject_cast<const QAbstractSlider*>(widget) ||
+         qobject_cast<const QAbstractItemView*>(widget);
 }
 
 }  // namespace
@@ -50,7 +60,7 @@ bool ViewportKeyRouter::eventFilter(QObject* watched, QEvent* event) {
   if (target == &viewport_ || viewport_.isAncestorOf(target) || isTextEntry(target)) return false;
   auto* key = static_cast<QKeyEvent*>(event);
   const bool fromOutliner = outliner_.isAncestorOf(target);
-  if (fromOutliner && isNavigationKey(key->key())) return false;
+  if ((fromOutliner || takesNavigationKeys(target)) && isNavigationKey(key->key())) return false;
   if (!fromOutliner && !pointerOverViewport()) return false;
   return viewport_.takeKey(key);
 }

@@ -7,19 +7,22 @@
 
 namespace posemls {
 
+std::vector<std::pair<std::uint32_t, std::uint32_t>> uniqueEdges(const std::vector<Triangle>& triangles) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  edges.reserve(triangles.size() * 3);
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k)
+      if (t[k] != t[(k + 1) % 3]) edges.emplace_back(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
 namespace {
 
 template <class Visit>
 void forEachEdge(const std::vector<Triangle>& triangles, Visit visit) {
-  // Each undirected edge once: from the triangle side where a < b, or unpaired boundary sides.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-  edges.reserve(triangles.size() * 3);
-  for (const Triangle& t : triangles)
-    for (int k = 0; k < 3; ++k) edges.emplace_back(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  for (const auto& [a, b] : edges)
-    if (a != b) visit(a, b);
+  for (const auto& [a, b] : uniqueEdges(triangles)) visit(a, b);
 }
 
 }  // namespace

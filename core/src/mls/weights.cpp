@@ -13,11 +13,32 @@
 
 namespace posemls {
 
+// Still the focal falloff (docs/DEFORMATION.md "What was chosen"): the surface falloff at
+// alpha 3 missed METHOD.md's rigid-motion bound on a random rig, so it is an option for now.
+// Projects saved before the falloff field existed read a missing one as focal (project.cpp).
+const DeformationDefaults kDeformationDefaults{2.0f, DistanceType::Euclidean, Falloff::Focal, 0.25f, 1.0f};
+
+const char* falloffName(Falloff falloff) { return falloff == Falloff::Surface ? "surface" : "focal"; }
+
+Falloff falloffFromName(const std::string& name) {
+  if (name == "focal") return Falloff::Focal;
+  if (name == "surface") return Falloff::Surface;
+  throw SolveError("unknown falloff '" + name + "' (expected focal or surface)");
+}
+
 namespace {
 
 // Keeps a vertex exactly on a point handle finite: its weight dominates by 1/eps^(2 alpha).
 constexpr float kMinDistance = 1e-6f;
 constexpr std::size_t kChunk = 1024;
+// The surface falloff's floor on a weight relative to the largest at its vertex. Its
+// ratios reach 1e-30 and below, and where one point handle then holds nearly all of a
+// vertex's weight the twist of the fit rests on the floor's terms: at 1e-10 they sit at
+// float32's rounding and a rigid motion of the rig came back 2.5-5e-5 of the diagonal
+// off (METHOD.md wants 1e-5); at 1e-6 it is within 8e-6. The price: a vertex on a point
+// handle lands on it to about 1e-6 of the handles' spread, and every handle's motion
+// reaches every vertex at that level (a sparse morph target stops being sparse).
+constexpr float kSurfaceMinWeight = 1e-6f;
 
 float handleSize(const Handle& h) { return h.semiMajor() * h.influence; }
 
@@ -124,9 +145,12 @@ Exponents exponentsOf(const Rig& rig, float alpha) {
 
 // For vertices [begin, begin + count): w_h = (d_min / d_h)^(2 alpha) then normalised. The
 // same ratios as 1/d^(2 alpha), without overflow for a vertex on a handle or a large alpha.
-// `reference` and `sum` are scratch of at least `count` floats.
+// `reference` and `sum` are scratch of at least `count` floats. `minWeight` floors each
+// w_h before normalising: the surface falloff's ratios reach 1e-30 and below, which would
+// leave a vertex next to a point handle with a cross-covariance too small to square in
+// float32 (the rotation fit would fall back to the identity).
 void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, std::size_t begin, std::size_t count,
-                    float* reference, float* sum) {
+                    float* reference, float* sum, float minWeight) {
   const std::size_t h = exponents.perHandle.size();
   std::fill_n(sum, count, 0.0f);
   if (exponents.uniform) {
@@ -144,7 +168,7 @@ void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, st
       for (std::size_t k = 0; k < count; ++k) {
         const float ratio = reference[k] / d[k];
         const float r2 = ratio * ratio;
-        const float w = e == 2.0f ? r2 : e == 4.0f ? r2 * r2 : e == 0.0f ? 1.0f : std::pow(ratio, e);
+        const float w = std::max(e == 2.0f ? r2 : e == 4.0f ? r2 * r2 : e == 0.0f ? 1.0f : std::pow(ratio, e), minWeight);
         d[k] = w;
         sum[k] += w;
       }
@@ -161,7 +185,7 @@ void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, st
     for (std::size_t i = 0; i < h; ++i) {
       float* d = values + i * n + begin;
       for (std::size_t k = 0; k < count; ++k) {
-        d[k] = std::exp(d[k] - reference[k]);
+        d[k] = std::max(std::exp(d[k] - reference[k]), minWeight);
         sum[k] += d[k];
       }
     }
@@ -190,9 +214,26 @@ void checkInputs(const Mesh& rest, const Rig& rig, const WeightOptions& options)
   if (rest.positions.empty()) throw SolveError("weights: the mesh has no vertices");
   if (!std::isfinite(options.alpha) || options.alpha < 0.0f)
     throw SolveError("weights: alpha must be a finite number >= 0, got " + std::to_string(options.alpha));
+  if (!std::isfinite(options.band) || options.band <= 0.0f)
+    throw SolveError("weights: band must be a finite number > 0, got " + std::to_string(options.band));
+}
+
+// Distances of vertices [begin, end) of every handle, measured from the drawn surfaces.
+void toSurfaceDistances(const Rig& rig, float band, float* values, std::size_t n, std::size_t begin, std::size_t end) {
+  for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+    const bool point = rig.handles[i].type == HandleType::Point || rig.handles[i].halfLength() <= 0.0f;
+    float* d = values + i * n;
+    for (std::size_t v = begin; v < end; ++v) d[v] = surfaceDistance(d[v], band, point);
+  }
 }
 
 }  // namespace
+
+float surfaceDistance(float d, float band, bool point) {
+  const float outside = d - 1.0f;
+  const float s = 0.5f * (outside + std::sqrt(outside * outside + band * band));
+  return point ? s * d : s;
+}
 
 std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                                    const ProgressCallback& progress) {
@@ -224,6 +265,7 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
   if (topological) result.weights = handleDistances(rest, rig, options, progress);
   else detail::resizeOnHugePages(result.weights, n * rig.handles.size());
   const Exponents exponents = exponentsOf(rig, options.alpha);
+  const bool surface = options.falloff == Falloff::Surface;
   // One pass over the vertices: distances (Euclidean), lambdas, then the weights.
   forChunks(n, [&](std::size_t begin, std::size_t end) {
     float reference[kChunk], sum[kChunk];
@@ -232,7 +274,8 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
       if (result.lambdaSlot[i] >= 0)
         ellipsoidLambdas(rest, rig.handles[i], begin, end, result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n);
     }
-    chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum);
+    if (surface) toSurfaceDistances(rig, options.band, result.weights.data(), n, begin, end);
+    chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? kSurfaceMinWeight : 0.0f);
   });
   reportProgress(progress, 1.0);
   return result;

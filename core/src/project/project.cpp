@@ -90,7 +90,7 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
 
 json deformationToJson(const DeformOptions& d) {
   return {{"mode", modeName(d.mode)}, {"distance", distanceName(d.weights.distance)}, {"alpha", d.weights.alpha},
-          {"frameWeight", d.frameWeight}};
+          {"frameWeight", d.frameWeight}, {"falloff", falloffName(d.weights.falloff)}, {"band", d.weights.band}};
 }
 
 /// The `deformation` block over `d` (the fields it leaves out keep their values).
@@ -100,6 +100,11 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
     if (j.contains("mode")) d.mode = modeFromName(json_fields::stringField<ProjectError>(j, "mode", where + ": deformation"));
     if (j.contains("distance"))
       d.weights.distance = distanceFromName(json_fields::stringField<ProjectError>(j, "distance", where + ": deformation"));
+    // A block without a falloff was saved before the surface falloff existed: it keeps the
+    // focal weighting it was made with (rigs/SCHEMA.md "Which settings win").
+    d.weights.falloff = j.contains("falloff")
+                            ? falloffFromName(json_fields::stringField<ProjectError>(j, "falloff", where + ": deformation"))
+                            : Falloff::Focal;
   } catch (const SolveError& e) {
     throw ProjectError(where + ": field 'deformation': " + e.what());
   }
@@ -107,6 +112,8 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
   if (d.weights.alpha < 0) throw ProjectError(where + ": field 'deformation.alpha': must be >= 0");
   if (j.contains("frameWeight")) d.frameWeight = json_fields::number<ProjectError>(j["frameWeight"], "deformation.frameWeight", where);
   if (d.frameWeight < 0) throw ProjectError(where + ": field 'deformation.frameWeight': must be >= 0");
+  if (j.contains("band")) d.weights.band = json_fields::number<ProjectError>(j["band"], "deformation.band", where);
+  if (!(d.weights.band > 0)) throw ProjectError(where + ": field 'deformation.band': must be > 0");
   return d;
 }
 

@@ -16,6 +16,9 @@ namespace {
 
 constexpr TransformMode kAllModes[] = {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity,
                                        TransformMode::Affine};
+// The paper's focal falloff and the surface falloff (docs/DEFORMATION.md): METHOD.md's
+// properties hold for both.
+constexpr Falloff kFalloffs[] = {Falloff::Focal, Falloff::Surface};
 constexpr TransformMode kExactModes[] = {TransformMode::Rigid, TransformMode::Similarity, TransformMode::Affine};
 
 struct Scene {
@@ -76,13 +79,15 @@ TEST(Deformer, RestPoseIsIdentityInEveryMode) {
     const float diagonal = boundingBox(scene.mesh.positions).diagonal();
     for (unsigned seed = 1; seed <= 3; ++seed) {
       const Rig rig = rigFor(scene.mesh, seed, 4 + int(seed) * 2);
-      for (TransformMode mode : kAllModes) {
-        DeformOptions options;
-        options.mode = mode;
-        const auto out = deformMesh(scene.mesh, rig, Pose::rest(rig.handles.size()), options);
-        EXPECT_LT(maxDistance(out, scene.mesh.positions), 1e-5f * diagonal)
-            << scene.label << " seed " << seed << " mode " << modeName(mode);
-      }
+      for (TransformMode mode : kAllModes)
+        for (Falloff falloff : kFalloffs) {
+          DeformOptions options;
+          options.mode = mode;
+          options.weights.falloff = falloff;
+          const auto out = deformMesh(scene.mesh, rig, Pose::rest(rig.handles.size()), options);
+          EXPECT_LT(maxDistance(out, scene.mesh.positions), 1e-5f * diagonal)
+              << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff);
+        }
     }
   }
 }
@@ -103,14 +108,17 @@ TEST(Deformer, VertexAtPointHandleLandsOnItsPosedPosition) {
       ASSERT_FALSE(onHandle.empty());
       const Pose pose = randomPose(rig, seed, 0.6f, 0.1f * diagonal);
       const auto posed = poseRig(rig, pose);
-      for (TransformMode mode : kAllModes) {
-        DeformOptions options;
-        options.mode = mode;
-        const auto out = deformMesh(scene.mesh, rig, pose, options);
-        for (std::size_t k = 0; k < onHandle.size(); k += 2)
-          EXPECT_LT((out[onHandle[k + 1]] - posed[onHandle[k]].head).norm(), 1e-5f * diagonal)
-              << scene.label << " seed " << seed << " mode " << modeName(mode) << " handle " << onHandle[k];
-      }
+      for (TransformMode mode : kAllModes)
+        for (Falloff falloff : kFalloffs) {
+          DeformOptions options;
+          options.mode = mode;
+          options.weights.falloff = falloff;
+          const auto out = deformMesh(scene.mesh, rig, pose, options);
+          for (std::size_t k = 0; k < onHandle.size(); k += 2)
+            EXPECT_LT((out[onHandle[k + 1]] - posed[onHandle[k]].head).norm(), 1e-5f * diagonal)
+                << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff)
+                << " handle " << onHandle[k];
+        }
     }
   }
 }
@@ -126,19 +134,26 @@ TEST(Deformer, OneRigidMotionOfAllHandlesIsReproduced) {
       const Pose pose = rigidMotionPose(rig, rotation, translation);
       std::vector<Eigen::Vector3f> expected;
       for (const auto& v : scene.mesh.positions) expected.push_back(rotation * v + translation);
-      for (TransformMode mode : kAllModes) {
-        DeformOptions options;
-        options.mode = mode;
-        const float error = maxDistance(deformMesh(scene.mesh, rig, pose, options), expected) / diagonal;
-        if (mode == TransformMode::RigidFast) {
-          std::cout << "[rigid-fast] " << scene.label << " seed " << seed << " rotation "
-                    << Eigen::AngleAxisf(rotation).angle() * 180.0f / float(M_PI)
-                    << " deg: max error / bbox diagonal = " << error << "\n";
-          EXPECT_TRUE(std::isfinite(error));
-        } else {
-          EXPECT_LT(error, 1e-5f) << scene.label << " seed " << seed << " mode " << modeName(mode);
+      // The surface falloff at its best measured setting (alpha 3, frame weight 4): with the
+      // weight floor at 1e-10 the sphere's seed 20 missed 1e-5 (2.5-5e-5, one vertex next to
+      // a point handle, its twist set by weights near the floor); at 1e-6 it is 8e-6.
+      for (TransformMode mode : kAllModes)
+        for (Falloff falloff : kFalloffs) {
+          DeformOptions options;
+          options.mode = mode;
+          options.weights.falloff = falloff;
+          if (falloff == Falloff::Surface) options.weights.alpha = 3, options.frameWeight = 4;
+          const float error = maxDistance(deformMesh(scene.mesh, rig, pose, options), expected) / diagonal;
+          if (mode == TransformMode::RigidFast) {
+            std::cout << "[rigid-fast] " << scene.label << " seed " << seed << " " << falloffName(falloff)
+                      << " rotation " << Eigen::AngleAxisf(rotation).angle() * 180.0f / float(M_PI)
+                      << " deg: max error / bbox diagonal = " << error << "\n";
+            EXPECT_TRUE(std::isfinite(error));
+          } else {
+            EXPECT_LT(error, 1e-5f) << scene.label << " seed " << seed << " mode " << modeName(mode) << " "
+                                    << falloffName(falloff);
+          }
         }
-      }
     }
   }
 }
@@ -166,18 +181,22 @@ TEST(Deformer, DegenerateCasesStayFinite) {
   const Mesh mesh = test::sphereMesh(20, 30);
   auto check = [&](const Rig& rig, float alpha, const std::string& label) {
     const Pose pose = randomPose(rig, 3, 1.0f, 0.3f);
-    for (TransformMode mode : kAllModes) {
-      DeformOptions options;
-      options.mode = mode;
-      options.weights.alpha = alpha;
-      const auto out = deformMesh(mesh, rig, pose, options);
-      EXPECT_TRUE(allFinite(out)) << label << " " << modeName(mode);
-    }
+    for (TransformMode mode : kAllModes)
+      for (Falloff falloff : kFalloffs) {
+        DeformOptions options;
+        options.mode = mode;
+        options.weights.alpha = alpha;
+        options.weights.falloff = falloff;
+        const auto out = deformMesh(mesh, rig, pose, options);
+        EXPECT_TRUE(allFinite(out)) << label << " " << modeName(mode) << " " << falloffName(falloff);
+      }
   };
   Rig onVertex;
   onVertex.handles.push_back({.name = "a", .head = mesh.positions[5], .tail = mesh.positions[5]});
   onVertex.handles.push_back({.name = "b", .head = mesh.positions[200], .tail = mesh.positions[200]});
   check(onVertex, 1.0f, "vertex on a handle");
+  // The other weights underflow there at a high alpha (a NaN in rigid-fast was suspected).
+  for (float alpha : {3.0f, 4.0f, 6.0f}) check(onVertex, alpha, "vertex on a handle, alpha " + std::to_string(alpha));
 
   Rig coincident;
   coincident.handles.push_back({.name = "a", .head = {0.2f, 0.1f, 0.0f}, .tail = {0.2f, 0.1f, 0.0f}});
@@ -284,7 +303,7 @@ TEST(Deformer, RigidFitMatchesSvdOnRandomPoses) {
       c += wi * (q[i] - qs) * (p[i] - ps).transpose();
       if (w.lambdasOf(i)) {
         const double l = rig.handles[i].semiMajor();
-        c += wi * l * l * posed[i].linear.cast<double>();
+        c += wi * options.frameWeight * l * l * posed[i].linear.cast<double>();
       }
     }
     Eigen::JacobiSVD<Eigen::Matrix3d> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);

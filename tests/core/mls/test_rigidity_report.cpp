@@ -1,4 +1,4 @@
-// The rigidity report of issue 3: the armadillo posed with rigs/armadillo.json, an elbow
+// The rigidity report of issue 3 (the focal falloff; issue 16's is tests/bench/quality_main.cpp): the armadillo posed with rigs/armadillo.json, an elbow
 // and a knee bent by 60 degrees, every mode. Prints the table; asserts what must hold.
 
 #include <gtest/gtest.h>
@@ -49,6 +49,7 @@ TEST(RigidityReport, ArmadilloElbowAndKneeBentSixtyDegrees) {
     options.mode = mode;
     options.weights.alpha = alpha;
     options.frameWeight = frameWeight;
+    options.weights.falloff = Falloff::Focal;  // the paper's weighting: this table predates the surface falloff
     Deformer deformer(mesh, rig, options);
     std::vector<Eigen::Vector3f> out(mesh.positions.size());
     deformer.deform(posed, out);
@@ -93,14 +94,14 @@ TEST(RigidityReport, ArmadilloElbowAndKneeBentSixtyDegrees) {
                   meanRotationDifferenceDegrees(rotations, rigidAt[alpha]), 100.0 * follow);
     }
   const Measured& paper = results["rigid/1"];
-  const Measured& ours = results["rigid/2"];  // the default alpha
+  const Measured& ours = results["rigid/2"];  // the focal falloff's former default alpha
   EXPECT_NEAR(paper.rotationDeviation, 0.0, 1e-6);
   EXPECT_NEAR(ours.rotationDeviation, 0.0, 1e-6);
   EXPECT_GT(results["rigid-fast/1"].rotationDeviation, 0.0);
   // The exact fit stretches edges no more than the paper's fast fit, and no mode tears the mesh.
   EXPECT_LE(paper.stretch.mean, results["rigid-fast/1"].stretch.mean * 1.05);
   for (const auto& [name, m] : results) EXPECT_LT(m.stretch.mean, 0.1) << name;
-  // Why the default alpha is 2: less distortion and a hand that follows its bone further.
+  // Why alpha 2 was the focal falloff's default: less distortion and a hand that follows its bone further.
   EXPECT_LT(ours.stretch.mean, paper.stretch.mean);
   EXPECT_GT(ours.handFollow, paper.handFollow);
   EXPECT_GT(ours.handFollow, 0.55);

@@ -9,6 +9,7 @@
 #include "posemls/base/atomic_file.h"
 #include "posemls/base/errors.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/mls/deformer.h"
 #include "posemls/project/project.h"
 #include "test_meshes.h"
 #include "test_paths.h"
@@ -84,6 +85,41 @@ TEST(Project, ItsDeformationBlockWinsOverTheRigsSettingsFieldByField) {
   EXPECT_FLOAT_EQ(partial.deformation.weights.alpha, 3.5f);
   EXPECT_EQ(partial.deformation.weights.distance, DistanceType::Euclidean);
   EXPECT_EQ(partial.deformation.mode, TransformMode::Similarity);
+}
+
+TEST(Project, AProjectSavedBeforeTheSurfaceFalloffOpensUnchanged) {
+  Fixture f = barProject("project_old_falloff");
+  EXPECT_EQ(f.p.deformation.weights.falloff, kDeformationDefaults.falloff);  // a new project: the default
+  f.p.deformation.weights.falloff = Falloff::Surface;
+  EXPECT_FLOAT_EQ(f.p.deformation.frameWeight, kDeformationDefaults.frameWeight);
+  f.p.deformation.weights.band = 0.6f;
+  saveProject(f.p, f.project);
+  nlohmann::json doc = nlohmann::json::parse(readAll(f.project));
+  EXPECT_EQ(doc["deformation"]["falloff"], "surface");
+  EXPECT_FLOAT_EQ(loadProject(f.project).deformation.weights.band, 0.6f);
+
+  // What a project of the previous release stored: its settings, no falloff or band.
+  doc["deformation"] = {{"mode", "rigid"}, {"distance", "euclidean"}, {"alpha", 2}, {"frameWeight", 1}};
+  writeFileAtomically(f.project, doc.dump());
+  const Project old = loadProject(f.project);
+  EXPECT_EQ(old.deformation.weights.falloff, Falloff::Focal);
+  EXPECT_FLOAT_EQ(old.deformation.weights.alpha, 2.0f);
+  EXPECT_FLOAT_EQ(old.deformation.frameWeight, 1.0f);
+  // It deforms exactly as the old default did, and saving keeps it that way.
+  DeformOptions previous;
+  previous.weights.falloff = Falloff::Focal;
+  previous.weights.alpha = 2.0f;
+  previous.frameWeight = 1.0f;
+  Pose pose = Pose::rest(2);
+  pose.locals[1].rotation = Eigen::AngleAxisf(1.0f, Eigen::Vector3f::UnitZ());
+  const Mesh mesh = loadMesh(f.mesh);
+  EXPECT_EQ(deformMesh(mesh, old.rig, pose, old.deformation), deformMesh(mesh, old.rig, pose, previous));
+  DeformOptions surface = previous;
+  surface.weights.falloff = Falloff::Surface;
+  EXPECT_NE(deformMesh(mesh, old.rig, pose, old.deformation), deformMesh(mesh, old.rig, pose, surface));
+  saveProject(old, f.project);
+  EXPECT_EQ(nlohmann::json::parse(readAll(f.project))["deformation"]["falloff"], "focal");
+  EXPECT_EQ(loadProject(f.project).deformation.weights.falloff, Falloff::Focal);
 }
 
 TEST(Project, RoundTripGivesIdenticalEvaluation) {

@@ -6,6 +6,7 @@
 
 #include <QAction>
 #include <QComboBox>
+#include <QCursor>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -205,6 +206,37 @@ TEST_F(Posing, ThePropertiesDockEditsLiveAndOneFieldIsOneStep) {
   document().undoStack()->undo();
   document().undoStack()->undo();
   EXPECT_FLOAT_EQ(document().options().weights.alpha, 2.0f);
+}
+
+TEST_F(Posing, TheDeformationPanelSwitchesTheFalloffByKeyboard) {
+  auto& props = window_.properties();
+  // The example was saved before the surface falloff: it keeps the focal one it was made with.
+  EXPECT_EQ(document().options().weights.falloff, Falloff::Focal);
+  EXPECT_EQ(props.falloffCombo()->currentIndex(), 1);
+  EXPECT_FALSE(props.bandSpin()->isEnabled());
+  // The pointer rests over the viewport, as after a drag there: the focused combo box
+  // still gets its arrow key (the viewport's key router once took it as "next key").
+  QCursor::setPos(viewport().mapToGlobal(viewport().rect().center()));
+  props.falloffCombo()->setFocus();
+  ASSERT_TRUE(props.falloffCombo()->hasFocus());
+  QTest::keyClick(props.falloffCombo(), Qt::Key_Up);  // "From the surface"
+  EXPECT_EQ(document().options().weights.falloff, Falloff::Surface);
+  EXPECT_TRUE(props.bandSpin()->isEnabled());
+  props.bandSpin()->setFocus();
+  props.bandSpin()->selectAll();
+  QTest::keyClicks(props.bandSpin(), "0.5");
+  QTest::keyClick(props.bandSpin(), Qt::Key_Enter);
+  EXPECT_FLOAT_EQ(document().options().weights.band, 0.5f);
+  props.frameWeightSpin()->setValue(4.0);
+  EXPECT_FLOAT_EQ(document().options().frameWeight, 4.0f);
+  EXPECT_TRUE(waitForWeights());
+  ASSERT_NE(document().deformer(), nullptr);
+  EXPECT_EQ(document().deformer()->options().weights.falloff, Falloff::Surface);
+  EXPECT_FLOAT_EQ(document().deformer()->options().weights.band, 0.5f);
+  for (int i = 0; i < 3; ++i) document().undoStack()->undo();
+  EXPECT_EQ(document().options().weights.falloff, Falloff::Focal);
+  EXPECT_EQ(props.falloffCombo()->currentIndex(), 1);
+  EXPECT_FLOAT_EQ(document().options().frameWeight, 1.0f);
 }
 
 TEST_F(Posing, TheOutlinerRenamesAndReparents) {

@@ -2,11 +2,16 @@
 // Measures of how rigid a deformation is, for reports, tests and the benchmark.
 
 #include <Eigen/Geometry>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "posemls/mesh/mesh.h"
 
 namespace posemls {
+
+/// Each undirected edge of `triangles` once, as (smaller, larger) vertex index, sorted.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> uniqueEdges(const std::vector<Triangle>& triangles);
 
 struct EdgeStretch {
   double mean = 0.0;  ///< mean over edges of |l' - l| / l

@@ -48,10 +48,10 @@ struct HandleFrame {
 
 struct DeformOptions {
   TransformMode mode = TransformMode::Rigid;  ///< the exact rigid fit: best quality at about the fast mode's cost
-  WeightOptions weights;                      ///< alpha = 1, Euclidean distances
+  WeightOptions weights;                      ///< see kDeformationDefaults
   /// Scale of an ellipsoid's frame term w l^2 A (METHOD.md "An ellipsoid's rotation"):
   /// 1 is the point-cloud derivation; larger makes bones' rotations more local.
-  float frameWeight = 1.0f;
+  float frameWeight = kDeformationDefaults.frameWeight;
   int threads = 0;  ///< worker threads for deform(); 0 uses every core
 };
 

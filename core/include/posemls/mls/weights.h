@@ -2,6 +2,7 @@
 // MLS weights w_i(v) = 1 / max(d_i(v), eps)^(2 alpha), precomputed from the rest state.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "posemls/base/progress.h"
@@ -15,13 +16,38 @@ enum class DistanceType {
   Topological,  ///< shortest paths over the mesh's edges (or a k-NN graph), METHOD.md Sec. "Weights"
 };
 
+/// What a handle's distance is measured from (docs/DEFORMATION.md).
+enum class Falloff {
+  Focal,    ///< the paper's metric as is: d = 1 on the drawn ellipsoid, falling off from its focal segment
+  Surface,  ///< from the drawn ellipsoid's surface: a vertex inside it or on a limb's skin is "at" its bone
+};
+
+/// The settings of a new deformer, project and CLI run, in one place (weights.cpp; the
+/// quality benchmark tests/bench/quality_main.cpp measured them, docs/DEFORMATION.md says why).
+/// "focal" or "surface".
+const char* falloffName(Falloff falloff);
+/// Inverse of falloffName; throws SolveError listing the valid names.
+Falloff falloffFromName(const std::string& name);
+
+struct DeformationDefaults {
+  float alpha;
+  DistanceType distance;
+  Falloff falloff;
+  float band;
+  float frameWeight;
+};
+extern const DeformationDefaults kDeformationDefaults;
+
 struct WeightOptions {
-  /// Falloff exponent, >= 0 (paper Fig. 3: 0, 0.5, 1, 2; the paper's default is 1). 2 is ours:
-  /// on the armadillo with an elbow and a knee bent 60 degrees it cut the mean edge-length
-  /// change from 4.1% to 3.7% and let the hand follow its bone 62% instead of 48% of the way
-  /// (tests/core/mls/test_rigidity_report.cpp prints the table).
-  float alpha = 2.0f;
-  DistanceType distance = DistanceType::Euclidean;
+  /// Falloff exponent, >= 0 (paper Fig. 3: 0, 0.5, 1, 2; the paper's default is 1).
+  float alpha = kDeformationDefaults.alpha;
+  DistanceType distance = kDeformationDefaults.distance;
+  /// Focal is the paper's weighting (and that of projects saved before the surface falloff).
+  Falloff falloff = kDeformationDefaults.falloff;
+  /// Surface falloff only: the width of the blend band around each drawn ellipsoid, in
+  /// handle sizes (> 0). Smaller gives each bone's own part more of its weight and
+  /// narrows the blend at joints.
+  float band = kDeformationDefaults.band;
   int knnNeighbours = 8;                          ///< graph degree for a mesh without faces
 };
 
@@ -51,6 +77,11 @@ struct HandleWeights {
 /// `progress` returns false.
 HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                              const ProgressCallback& progress = {});
+
+/// The surface falloff's distance s(d) = ((d - 1) + sqrt((d - 1)^2 + band^2)) / 2 of an
+/// ellipsoid (times d for a point handle, so a vertex on a point still gets s = 0): smooth
+/// and increasing, about band^2 / 4 inside the drawn surface, band / 2 on it, d - 1 far out.
+float surfaceDistance(float d, float band, bool point);
 
 /// The raw distance d_i(v) of every vertex to every handle, handle-major (#handles * #V),
 /// already divided by the handle's size (so d = 1 on the drawn sphere or ellipsoid).

@@ -1,0 +1,43 @@
+#include "deform_options.h"
+
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/rig/rig_io.h"
+#include "posemls/rig/rig_ops.h"
+
+namespace posemls::cli {
+
+DeformOptionArgs DeformOptionArgs::read(Args& args) {
+  DeformOptionArgs o;
+  o.rigPath = args.required("--rig");
+  o.posePath = args.required("--pose");
+  if (auto name = args.option("--mode")) o.mode = modeFromName(*name);
+  if (auto name = args.option("--distance")) o.distance = distanceFromName(*name);
+  if (auto name = args.option("--falloff")) o.falloff = falloffFromName(*name);
+  if (auto value = args.option("--alpha")) o.alpha = float(toNumber(*value, "--alpha"));
+  if (auto value = args.option("--band")) o.band = float(toNumber(*value, "--band"));
+  if (auto value = args.option("--frame-weight")) o.frameWeight = float(toNumber(*value, "--frame-weight"));
+  return o;
+}
+
+DeformOptions DeformOptionArgs::resolve(const Rig& rig) const {
+  DeformOptions options;
+  options.weights = weightOptionsFor(rig, options.weights);
+  if (mode) options.mode = *mode;
+  if (distance) options.weights.distance = *distance;
+  if (falloff) options.weights.falloff = *falloff;
+  if (alpha) options.weights.alpha = *alpha;
+  if (band) options.weights.band = *band;
+  if (frameWeight) options.frameWeight = *frameWeight;
+  return options;
+}
+
+PosingInputs DeformOptionArgs::load(const std::string& meshPath) const {
+  PosingInputs in;
+  in.mesh = loadMesh(meshPath);
+  in.rig = loadRig(rigPath);
+  in.options = resolve(in.rig);
+  in.pose = loadPose(posePath, in.rig);
+  return in;
+}
+
+}  // namespace posemls::cli

@@ -1,0 +1,234 @@
+// posemls_bench_quality: the rigidity report (posemls-cli rigidity) of the standard poses
+// on the bundled rigs and meshes (figure, armadillo, human) for every mode and each
+// candidate setting, with the goal of issue 16 checked row by row (docs/DEFORMATION.md).
+//
+//   posemls_bench_quality [--quick] [--details LABEL]
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "posemls/figure/figure.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/mls/deformer.h"
+#include "posemls/mls/rigidity_report.h"
+#include "posemls/rig/rig_io.h"
+#include "standard_poses.h"
+#include "test_paths.h"
+#include "timing.h"
+
+namespace posemls::bench {
+namespace {
+
+struct Character {
+  std::string label;
+  Mesh mesh;
+  Rig rig;
+  std::vector<NamedPose> poses;
+};
+
+struct Setting {
+  std::string label;
+  DeformOptions options;
+};
+
+DeformOptions make(TransformMode mode, DistanceType distance, Falloff falloff, float alpha, float band, float frameWeight) {
+  DeformOptions o;
+  o.mode = mode;
+  o.weights.distance = distance;
+  o.weights.falloff = falloff;
+  o.weights.alpha = alpha;
+  o.weights.band = band;
+  o.frameWeight = frameWeight;
+  return o;
+}
+
+std::vector<Setting> settings(bool quick) {
+  using enum TransformMode;
+  const auto E = DistanceType::Euclidean, T = DistanceType::Topological;
+  const auto F = Falloff::Focal, S = Falloff::Surface;
+  std::vector<Setting> list = {
+      {"paper: focal a1 fw1", make(Rigid, E, F, 1, 0.25f, 1)},
+      {"default: focal a2 fw1", DeformOptions{}},
+      {"surface a3 b0.25 fw4 (best)", make(Rigid, E, S, 3, 0.25f, 4)},
+  };
+  if (quick) return list;
+  const std::vector<Setting> more = {
+      {"focal a3 fw1", make(Rigid, E, F, 3, 0.25f, 1)},
+      {"focal topo a3 fw1", make(Rigid, T, F, 3, 0.25f, 1)},
+      {"focal a2 fw4", make(Rigid, E, F, 2, 0.25f, 4)},
+      {"focal a2 fw16", make(Rigid, E, F, 2, 0.25f, 16)},
+      {"surface a2 b0.25 fw1", make(Rigid, E, S, 2, 0.25f, 1)},
+      {"surface a2 b0.25 fw16", make(Rigid, E, S, 2, 0.25f, 16)},
+      {"surface a1 b0.25 fw4", make(Rigid, E, S, 1, 0.25f, 4)},
+      {"surface a1.5 b0.25 fw4", make(Rigid, E, S, 1.5f, 0.25f, 4)},
+      {"surface a3 b0.25 fw1", make(Rigid, E, S, 3, 0.25f, 1)},
+      {"surface a3 b0.5 fw4", make(Rigid, E, S, 3, 0.5f, 4)},
+      {"surface a4 b0.25 fw4", make(Rigid, E, S, 4, 0.25f, 4)},
+      {"surface a2 b0.25 fw4 (first guess)", make(Rigid, E, S, 2, 0.25f, 4)},
+      {"surface a2 b0.1 fw4", make(Rigid, E, S, 2, 0.1f, 4)},
+      {"surface a2 b0.5 fw4", make(Rigid, E, S, 2, 0.5f, 4)},
+      {"surface a2 b1 fw4", make(Rigid, E, S, 2, 1.0f, 4)},
+      {"surface topo a2 b0.25 fw4", make(Rigid, T, S, 2, 0.25f, 4)},
+      {"surface topo a2 b0.5 fw4", make(Rigid, T, S, 2, 0.5f, 4)},
+  };
+  list.insert(list.end(), more.begin(), more.end());
+  for (TransformMode mode : {RigidFast, Similarity, Affine}) {
+    DeformOptions o = make(Rigid, E, S, 3, 0.25f, 4);
+    o.mode = mode;
+    list.push_back({std::string("surface a3 b0.25 fw4, ") + modeName(mode), o});
+  }
+  return list;
+}
+
+std::vector<Character> characters(bool quick) {
+  std::vector<Character> list;
+  FigureOptions figure;
+  figure.resolution = quick ? 64 : 96;
+  list.push_back({"figure", makeFigure(figure), loadRig(test::sourceDir() / "rigs" / "figure.json"), {}});
+  auto shared = [&](const std::string& mesh, const std::string& rig, const std::string& label) {
+    const auto path = test::sharedMesh(mesh);
+    if (!std::filesystem::exists(path)) return;
+    list.push_back({label, loadMesh(path), loadRig(test::sourceDir() / "rigs" / rig), {}});
+  };
+  shared("human_man.obj", "human.json", "human");
+  if (!quick) shared("armadillo.obj", "armadillo.json", "armadillo");
+  for (Character& c : list) c.poses = standardPoses(c.rig);
+  return list;
+}
+
+// A part between two joints: it has a parent and a child.
+bool betweenJoints(const Rig& rig, int handle) {
+  if (rig.handles[std::size_t(handle)].parent < 0) return false;
+  return std::any_of(rig.handles.begin(), rig.handles.end(), [&](const Handle& h) { return h.parent == handle; });
+}
+
+struct Run {
+  std::string character, pose;
+  RigidityReport report;
+};
+
+struct Summary {
+  double meanFollow = 0, worstFollow = 1, twistFollow = 1;
+  std::string worstPart;
+  double jointPartEdgeP95 = 0;  // worst p95 edge change in the middle of a part between two joints
+  std::string jointPart;
+  double edgeMean = 0, p95Ratio = 0, p99Ratio = 0;  // ratios: worst over poses, against the paper's alpha 1
+  std::size_t flips = 0;
+  double msRatio = 0;  // per-frame time against the old default, same run
+  bool meetsGoal() const {
+    return worstFollow >= 0.95 && jointPartEdgeP95 <= 0.02 && p95Ratio <= 1.0 && p99Ratio <= 1.0 && flips == 0 &&
+           msRatio <= 1.3;
+  }
+};
+
+Summary summarise(const std::vector<Run>& runs, const std::vector<Run>& paper, const std::map<std::string, const Rig*>& rigs) {
+  Summary s;
+  std::size_t parts = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const RigidityReport& rep = runs[r].report;
+    for (const PartRigidity& p : rep.parts) {
+      s.meanFollow += p.follow, ++parts;
+      const std::string where = runs[r].character + "/" + runs[r].pose + "/" + p.handle;
+      if (p.follow < s.worstFollow) s.worstFollow = p.follow, s.worstPart = where;
+      if (runs[r].pose == "head twist 30" && p.handle == "head") s.twistFollow = std::min(s.twistFollow, p.follow);
+      if (betweenJoints(*rigs.at(runs[r].character), p.index) && p.midEdgeChangeP95 > s.jointPartEdgeP95)
+        s.jointPartEdgeP95 = p.midEdgeChangeP95, s.jointPart = where;
+    }
+    s.edgeMean += rep.edgeChangeMean / double(runs.size());
+    s.p95Ratio = std::max(s.p95Ratio, rep.edgeChangeP95 / std::max(paper[r].report.edgeChangeP95, 1e-12));
+    s.p99Ratio = std::max(s.p99Ratio, rep.edgeChangeP99 / std::max(paper[r].report.edgeChangeP99, 1e-12));
+    s.flips += rep.flippedTriangles;
+  }
+  if (parts) s.meanFollow /= double(parts);
+  return s;
+}
+
+void printDetails(const std::string& label, const std::vector<Run>& runs) {
+  std::printf("\nDetails: %s\n", label.c_str());
+  std::printf("| character | pose | part | follow | bone deg | fitted deg | part edge p95 | mid-part edge p95 |\n"
+              "|---|---|---|---|---|---|---|---|\n");
+  for (const Run& r : runs)
+    for (const PartRigidity& p : r.report.parts)
+      std::printf("| %s | %s | %s | %.1f%% | %.1f | %.1f | %.2f%% | %.2f%% |\n", r.character.c_str(), r.pose.c_str(),
+                  p.handle.c_str(), 100 * p.follow, p.boneAngleDegrees, p.fittedAngleDegrees, 100 * p.edgeChangeP95,
+                  100 * p.midEdgeChangeP95);
+  std::printf("| character | pose | edge mean | p95 | p99 | flipped |\n|---|---|---|---|---|---|\n");
+  for (const Run& r : runs)
+    std::printf("| %s | %s | %.4f | %.4f | %.4f | %zu |\n", r.character.c_str(), r.pose.c_str(), r.report.edgeChangeMean,
+                r.report.edgeChangeP95, r.report.edgeChangeP99, r.report.flippedTriangles);
+}
+
+int run(bool quick, const std::vector<std::string>& details) {
+  const std::vector<Character> chars = characters(quick);
+  std::map<std::string, const Rig*> rigs;
+  for (const Character& c : chars) rigs[c.label] = &c.rig;
+  const std::vector<Setting> list = settings(quick);
+  std::vector<std::vector<Run>> runs(list.size());
+  std::vector<double> ms(list.size(), 0.0);
+  for (std::size_t s = 0; s < list.size(); ++s) {
+    std::fprintf(stderr, "quality: %s\n", list[s].label.c_str());
+    for (const Character& c : chars) {
+      Deformer deformer(c.mesh, c.rig, list[s].options);
+      std::vector<Eigen::Vector3f> out(c.mesh.positions.size());
+      for (const NamedPose& p : c.poses) {
+        const auto posed = poseRig(c.rig, p.pose);
+        deformer.deform(posed, out);
+        runs[s].push_back({c.label, p.name, rigidityReport(c.mesh, out, c.rig, p.pose, deformer.weights())});
+        for (const PartRigidity& part : runs[s].back().report.parts)
+          if (!std::isfinite(part.follow) || !std::isfinite(part.midEdgeChangeP95)) {
+            std::fprintf(stderr, "posemls_bench_quality: %s, %s, %s: not finite\n", list[s].label.c_str(), c.label.c_str(),
+                         p.name.c_str());
+            return 1;
+          }
+      }
+      if (&c == &chars.back()) {  // per-frame cost on the largest character, first pose
+        const auto posed = poseRig(c.rig, c.poses.front().pose);
+        ms[s] = medianMs(quick ? 3 : 15, [&] { deformer.deform(posed, out); });
+      }
+    }
+  }
+  std::printf("\nQuality of the standard poses (%zu characters, %zu poses each at most; ratios against the paper's\n"
+              "alpha 1 on the same pose, worst pose; time against the default on %s, same run)\n",
+              chars.size(), chars.front().poses.size(), chars.back().label.c_str());
+  std::printf("| setting | mean follow | worst follow (part) | head twist | mid-part edge p95 (part) | edge mean | "
+              "p95 / paper | p99 / paper | flips | ms / old | goal |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t s = 0; s < list.size(); ++s) {
+    Summary m = summarise(runs[s], runs[0], rigs);
+    m.msRatio = ms[s] / std::max(ms[1], 1e-9);  // against the default (row 1)
+    std::printf("| %s | %.1f%% | %.1f%% (%s) | %.1f%% | %.2f%% (%s) | %.4f | %.2f | %.2f | %zu | %.2f | %s |\n",
+                list[s].label.c_str(), 100 * m.meanFollow, 100 * m.worstFollow, m.worstPart.c_str(), 100 * m.twistFollow,
+                100 * m.jointPartEdgeP95, m.jointPart.c_str(), m.edgeMean, m.p95Ratio, m.p99Ratio, m.flips, m.msRatio,
+                m.meetsGoal() ? "met" : "missed");
+  }
+  for (std::size_t s = 0; s < list.size(); ++s)
+    if (std::find(details.begin(), details.end(), list[s].label) != details.end()) printDetails(list[s].label, runs[s]);
+  return 0;
+}
+
+}  // namespace
+}  // namespace posemls::bench
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::vector<std::string> details;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--details" && i + 1 < argc) details.push_back(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: posemls_bench_quality [--quick] [--details LABEL]...\n");
+      return 2;
+    }
+  }
+  try {
+    return posemls::bench::run(quick, details);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "posemls_bench_quality: %s\n", e.what());
+    return 1;
+  }
+}
