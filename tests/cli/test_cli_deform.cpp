@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "bent_bar.h"
 #include "cli_runner.h"
 #include "posemls/mesh/mesh_io.h"
 #include "test_meshes.h"
@@ -11,15 +12,9 @@
 namespace posemls {
 namespace {
 
-void write(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
-
-const char* kBarRig = R"({"format": "posemls-rig", "version": 1, "name": "bar", "handles": [
-  {"name": "left", "type": "ellipsoid", "head": [0,0,0], "tail": [2,0,0], "radius": 0.2, "parent": null},
-  {"name": "right", "type": "ellipsoid", "head": [2,0,0], "tail": [4,0,0], "radius": 0.2, "parent": "left"}]})";
-
-// Bend the right half by 90 degrees about z at its head.
-const char* kBend = R"({"format": "posemls-pose", "version": 1, "handles": {
-  "right": {"rotation": [0, 0, 0.7071068, 0.7071068]}}})";
+using test::kBarRig;
+using test::kBend;
+const auto write = test::writeText;
 
 struct Files {
   std::filesystem::path dir, mesh, rig, pose;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bent_bar.h"
 #include "cli_runner.h"
 #include "posemls/mesh/mesh_io.h"
 #include "test_meshes.h"
@@ -13,17 +14,11 @@
 namespace posemls {
 namespace {
 
-void write(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+using test::kBarRig;
+using test::kBend;
+const auto write = test::writeText;
 
-const char* kBarRig = R"({"format": "posemls-rig", "version": 1, "name": "bar", "handles": [
-  {"name": "left", "type": "ellipsoid", "head": [0,0,0], "tail": [2,0,0], "radius": 0.2, "parent": null},
-  {"name": "right", "type": "ellipsoid", "head": [2,0,0], "tail": [4,0,0], "radius": 0.2, "parent": "left"}]})";
-
-// The right half bent by 90 degrees about z at its head.
-const char* kBend = R"({"format": "posemls-pose", "version": 1, "handles": {
-  "right": {"rotation": [0, 0, 0.7071068, 0.7071068]}}})";
-
-// The surface falloff as docs/DEFORMATION.md measured it (not the default yet).
+// The surface falloff at its best measured setting (docs/DEFORMATION.md; not the default).
 const char* kSurface = " --falloff surface --alpha 3 --frame-weight 4";
 
 struct Files {
