@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """docs/deformation_falloff.svg: the weight of the lower of two bones along a limb's skin,
-focal against surface falloff (the formulas of core/src/mls/weights.cpp, docs/DEFORMATION.md).
+focal against surface (capsule) falloff (the formulas of core/src/mls/weights.cpp, docs/DEFORMATION.md).
 
 Two bones along x, 0..2 and 2..4, radius 0.2; the skin at distance 0.25 from the axis."""
 import math
@@ -11,21 +11,26 @@ def elliptic(x, y, a, b, radius):
     size = math.sqrt(c * c + radius * radius)
     return (math.hypot(x - a, y) + math.hypot(x - b, y)) / (2 * size)
 
-def surface(d, band):
-    o = d - 1
-    return 0.5 * (o + math.sqrt(o * o + band * band))
+def capsule(x, y, a, b, radius):
+    t = min(max(x, a), b)
+    return math.hypot(x - t, y) - radius
+
+def surface(outside, band):
+    return 0.5 * (outside + math.sqrt(outside * outside + band * band))
 
 def weight(x, alpha, band=None):
-    d = [elliptic(x, 0.25, 0, 2, 0.2), elliptic(x, 0.25, 2, 4, 0.2)]
-    if band is not None:
-        d = [surface(v, band) for v in d]
+    if band is None:
+        d = [elliptic(x, 0.25, 0, 2, 0.2), elliptic(x, 0.25, 2, 4, 0.2)]
+    else:  # lengths over the rig's median handle size, here both bones' sqrt(1 + 0.04)
+        scale = math.sqrt(1.04)
+        d = [surface(capsule(x, 0.25, a, a + 2, 0.2) / scale, band) for a in (0, 2)]
     w = [max(v, 1e-6) ** (-2 * alpha) for v in d]
     return w[1] / sum(w)
 
 curves = [("focal, alpha 1 (paper)", "#999999", lambda x: weight(x, 1)),
           ("focal, alpha 2 (old default)", "#4477aa", lambda x: weight(x, 2)),
-          ("surface, alpha 2, band 0.25 (default)", "#cc3311", lambda x: weight(x, 2, 0.25)),
-          ("surface, alpha 2, band 1", "#ee9944", lambda x: weight(x, 2, 1.0))]
+          ("surface, alpha 4, band 1 (default)", "#cc3311", lambda x: weight(x, 4, 1.0)),
+          ("surface, alpha 4, band 0.25", "#ee9944", lambda x: weight(x, 4, 0.25))]
 W, H, L, B = 640, 320, 50, 40
 def px(x): return L + (x + 0.5) / 5.0 * (W - L - 10)
 def py(w): return H - B - w * (H - B - 20)

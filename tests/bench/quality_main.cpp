@@ -52,35 +52,32 @@ std::vector<Setting> settings(bool quick) {
   const auto E = DistanceType::Euclidean, T = DistanceType::Topological;
   const auto F = Falloff::Focal, S = Falloff::Surface;
   std::vector<Setting> list = {
-      {"paper: focal a1 fw1", make(Rigid, E, F, 1, 0.25f, 1)},
-      {"default: focal a2 fw1", DeformOptions{}},
-      {"surface a3 b0.25 fw4 (best)", make(Rigid, E, S, 3, 0.25f, 4)},
+      {"paper: focal a1 fw1", make(Rigid, E, F, 1, 1, 1)},
+      {"old default: focal a2 fw1", make(Rigid, E, F, 2, 1, 1)},
+      {"default: surface a4 b1 fw4", DeformOptions{}},
   };
   if (quick) return list;
   const std::vector<Setting> more = {
-      {"focal a3 fw1", make(Rigid, E, F, 3, 0.25f, 1)},
-      {"focal topo a3 fw1", make(Rigid, T, F, 3, 0.25f, 1)},
-      {"focal a2 fw4", make(Rigid, E, F, 2, 0.25f, 4)},
-      {"focal a2 fw16", make(Rigid, E, F, 2, 0.25f, 16)},
-      {"surface a2 b0.25 fw1", make(Rigid, E, S, 2, 0.25f, 1)},
-      {"surface a2 b0.25 fw16", make(Rigid, E, S, 2, 0.25f, 16)},
-      {"surface a1 b0.25 fw4", make(Rigid, E, S, 1, 0.25f, 4)},
-      {"surface a1.5 b0.25 fw4", make(Rigid, E, S, 1.5f, 0.25f, 4)},
-      {"surface a3 b0.25 fw1", make(Rigid, E, S, 3, 0.25f, 1)},
-      {"surface a3 b0.5 fw4", make(Rigid, E, S, 3, 0.5f, 4)},
+      {"focal a3 fw1", make(Rigid, E, F, 3, 1, 1)},
+      {"focal topo a3 fw1", make(Rigid, T, F, 3, 1, 1)},
+      {"focal a2 fw4", make(Rigid, E, F, 2, 1, 4)},
+      {"surface a4 b1 fw1", make(Rigid, E, S, 4, 1.0f, 1)},
+      {"surface a4 b1 fw16", make(Rigid, E, S, 4, 1.0f, 16)},
       {"surface a4 b0.25 fw4", make(Rigid, E, S, 4, 0.25f, 4)},
-      {"surface a2 b0.25 fw4 (first guess)", make(Rigid, E, S, 2, 0.25f, 4)},
-      {"surface a2 b0.1 fw4", make(Rigid, E, S, 2, 0.1f, 4)},
-      {"surface a2 b0.5 fw4", make(Rigid, E, S, 2, 0.5f, 4)},
+      {"surface a4 b0.5 fw4", make(Rigid, E, S, 4, 0.5f, 4)},
+      {"surface a4 b2 fw4", make(Rigid, E, S, 4, 2.0f, 4)},
       {"surface a2 b1 fw4", make(Rigid, E, S, 2, 1.0f, 4)},
-      {"surface topo a2 b0.25 fw4", make(Rigid, T, S, 2, 0.25f, 4)},
-      {"surface topo a2 b0.5 fw4", make(Rigid, T, S, 2, 0.5f, 4)},
+      {"surface a3 b1 fw4", make(Rigid, E, S, 3, 1.0f, 4)},
+      {"surface a3 b0.25 fw4", make(Rigid, E, S, 3, 0.25f, 4)},
+      {"surface a5 b1.5 fw4", make(Rigid, E, S, 5, 1.5f, 4)},
+      {"surface a6 b0.5 fw4", make(Rigid, E, S, 6, 0.5f, 4)},
+      {"surface topo a4 b1 fw4", make(Rigid, T, S, 4, 1.0f, 4)},
   };
   list.insert(list.end(), more.begin(), more.end());
   for (TransformMode mode : {RigidFast, Similarity, Affine}) {
-    DeformOptions o = make(Rigid, E, S, 3, 0.25f, 4);
+    DeformOptions o;
     o.mode = mode;
-    list.push_back({std::string("surface a3 b0.25 fw4, ") + modeName(mode), o});
+    list.push_back({std::string("default, ") + modeName(mode), o});
   }
   return list;
 }

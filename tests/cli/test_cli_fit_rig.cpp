@@ -108,10 +108,11 @@ TEST(CliRigSettings, DeformTakesTheRigsSettingsUnlessTheCommandLineSaysOtherwise
   const std::string base = "deform " + quoted(mesh) + " --rig " + quoted(rig) + " --pose " + quoted(pose) + " -o " + quoted(dir / "o.obj");
   auto r = test::runCli(base);
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_NE(r.output.find("topological, focal falloff, alpha 1)"), std::string::npos) << r.output;
+  // The rig sets alpha and distance; the falloff it leaves to the default (the surface one).
+  EXPECT_NE(r.output.find("topological, surface falloff, alpha 1)"), std::string::npos) << r.output;
   r = test::runCli(base + " --alpha 3 --distance euclidean");
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_NE(r.output.find("euclidean, focal falloff, alpha 3)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("euclidean, surface falloff, alpha 3)"), std::string::npos) << r.output;
 }
 
 }  // namespace

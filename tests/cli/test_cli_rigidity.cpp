@@ -18,8 +18,9 @@ using test::kBarRig;
 using test::kBend;
 const auto write = test::writeText;
 
-// The surface falloff at its best measured setting (docs/DEFORMATION.md; not the default).
-const char* kSurface = " --falloff surface --alpha 3 --frame-weight 4";
+// The default's surface falloff with a narrow band: the middle of a bent bone stays rigid
+// (at the default band 1 it stretches 5%, the old focal default 8%; docs/DEFORMATION.md).
+const char* kSurface = " --band 0.5";
 
 struct Files {
   std::filesystem::path dir, mesh, rig, pose;
@@ -51,7 +52,8 @@ TEST(CliRigidity, JsonReportOfABentBar) {
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto report = nlohmann::json::parse(r.output);
   EXPECT_EQ(report["settings"]["mode"], "rigid");
-  EXPECT_EQ(report["settings"]["falloff"], "surface");
+  EXPECT_EQ(report["settings"]["falloff"], "surface");  // the default since issue 16
+  EXPECT_EQ(report["settings"]["alpha"], 4.0);
   ASSERT_EQ(report["parts"].size(), 1u) << r.output;  // the pose moves only the right half
   const auto right = partNamed(report, "right");
   ASSERT_FALSE(right.is_null());
@@ -81,7 +83,7 @@ TEST(CliRigidity, JsonReportOfABentBar) {
 
 TEST(CliRigidity, TextReportNamesThePartsAndTheMesh) {
   const Files f = barFiles("cli_rigidity_text");
-  const auto r = test::runCli(f.command() + " --mode similarity --distance topological --band 0.5");
+  const auto r = test::runCli(f.command(false) + " --mode similarity --distance topological --band 0.5");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("rigidity (similarity, topological, surface falloff"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("band 0.5"), std::string::npos) << r.output;
@@ -118,10 +120,10 @@ TEST(CliRigidity, ErrorsNameTheProblem) {
   auto r = test::runCli(f.command(false) + " --falloff wobbly");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("unknown falloff 'wobbly' (expected focal or surface)"), std::string::npos) << r.output;
-  r = test::runCli(f.command() + " --band 0");
+  r = test::runCli(f.command(false) + " --band 0");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("weights: band must be a finite number > 0"), std::string::npos) << r.output;
-  r = test::runCli(f.command() + " --band x");
+  r = test::runCli(f.command(false) + " --band x");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.output.find("--band: 'x' is not a finite number"), std::string::npos) << r.output;
   r = test::runCli("rigidity '" + f.mesh.string() + "' --rig '" + f.rig.string() + "'");

@@ -135,9 +135,9 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   falloff_ = new QComboBox;
   falloff_->setObjectName("falloffCombo");
   falloff_->addItems({tr("From the surface"), tr("Focal (paper)")});
-  falloff_->setToolTip(tr("Where a bone's influence falls off from: its drawn ellipsoid's surface, or its focal segment"));
+  falloff_->setToolTip(tr("Where a bone's influence falls off from: its drawn capsule's surface, or its focal segment (the paper's)"));
   band_ = spin(0.01, 4.0, 0.05, 2, "bandSpin");
-  band_->setToolTip(tr("Width of the blend between bones at a joint, in bone sizes (surface falloff)"));
+  band_->setToolTip(tr("Width of the blend between bones at a joint, in the rig's median bone size (surface falloff)"));
   frameWeight_ = spin(0.0, 64.0, 1.0, 1, "frameWeightSpin");
   frameWeight_->setToolTip(tr("How strongly a bone's own rotation (its twist too) turns the mesh around it"));
   form->addRow(tr("Falloff"), falloff_);

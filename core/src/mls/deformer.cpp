@@ -81,6 +81,16 @@ void reportNonFinite(std::size_t bad, const Rig& rig, const HandleWeights& weigh
 
 }  // namespace
 
+DeformOptions deformOptionsWith(const DeformationDefaults& defaults) {
+  DeformOptions o;
+  o.weights.alpha = defaults.alpha;
+  o.weights.distance = defaults.distance;
+  o.weights.falloff = defaults.falloff;
+  o.weights.band = defaults.band;
+  o.frameWeight = defaults.frameWeight;
+  return o;
+}
+
 const char* modeName(TransformMode mode) {
   for (const auto& m : kModes)
     if (m.mode == mode) return m.name;

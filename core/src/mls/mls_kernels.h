@@ -223,8 +223,10 @@ inline void affineFits(Block& b, int count) {
     const float i00 = d * f - e * e, i01 = c * e - bb * f, i02 = bb * e - c * d;
     const float i11 = a * f - c * c, i12 = bb * c - a * e, i22 = a * d - bb * bb;
     const float det = a * i00 + bb * i01 + c * i02;
-    // Ill-conditioned (handles nearly coplanar as seen from v): keep the similarity.
-    if (!(det > 1e-6f)) continue;
+    // Ill-conditioned (handles nearly coplanar as seen from v): keep the similarity. Below
+    // 1e-4 float32 rounding in the cofactors shows: with the surface falloff's sharp weights
+    // a rest pose came back 3.5-8e-5 of the diagonal off at 1e-6 (METHOD.md wants 1e-5).
+    if (!(det > 1e-4f)) continue;
     const float inv = unit / det;
     const float m[9] = {i00 * inv, i01 * inv, i02 * inv, i01 * inv, i11 * inv, i12 * inv, i02 * inv, i12 * inv, i22 * inv};
     for (int r = 0; r < 3; ++r) {

@@ -13,10 +13,11 @@
 
 namespace posemls {
 
-// Still the focal falloff (docs/DEFORMATION.md "What was chosen"): the surface falloff at
-// alpha 3 missed METHOD.md's rigid-motion bound on a random rig, so it is an option for now.
-// Projects saved before the falloff field existed read a missing one as focal (project.cpp).
-const DeformationDefaults kDeformationDefaults{2.0f, DistanceType::Euclidean, Falloff::Focal, 0.25f, 1.0f};
+// The surface falloff since issue 16 (docs/DEFORMATION.md "What was chosen": of the
+// settings posemls_bench_quality measured, the one that follows the bones best without
+// folding the joints more than the paper's alpha 1). Projects saved before it keep theirs.
+const DeformationDefaults kDeformationDefaults{4.0f, DistanceType::Euclidean, Falloff::Surface, 1.0f, 4.0f};
+const DeformationDefaults kDeformationDefaultsBeforeSurface{2.0f, DistanceType::Euclidean, Falloff::Focal, 1.0f, 1.0f};
 
 const char* falloffName(Falloff falloff) { return falloff == Falloff::Surface ? "surface" : "focal"; }
 
@@ -218,22 +219,54 @@ void checkInputs(const Mesh& rest, const Rig& rig, const WeightOptions& options)
     throw SolveError("weights: band must be a finite number > 0, got " + std::to_string(options.band));
 }
 
-// Distances of vertices [begin, end) of every handle, measured from the drawn surfaces.
-void toSurfaceDistances(const Rig& rig, float band, float* values, std::size_t n, std::size_t begin, std::size_t end) {
+// The surface falloff measures in one length for the whole rig, its median handle size:
+// a bone's distance in its own size let a large bone (a chest) outweigh a small one (a
+// head) on the small one's own skin (docs/DEFORMATION.md).
+float surfaceScale(const Rig& rig) {
+  std::vector<float> sizes;
+  for (const Handle& h : rig.handles) sizes.push_back(handleSize(h));
+  std::nth_element(sizes.begin(), sizes.begin() + std::ptrdiff_t(sizes.size() / 2), sizes.end());
+  return std::max(sizes[sizes.size() / 2], std::numeric_limits<float>::min());
+}
+
+bool isPoint(const Handle& h) { return h.type == HandleType::Point || h.halfLength() <= 0.0f; }
+
+// s of one handle from a vertex's distance to its focal segment (or point) in mesh units.
+float surfaceDistanceOf(const Handle& h, float distance, float scale, float band) {
+  const float radius = h.radius;
+  const float s = surfaceDistance((distance - radius) / (scale * h.influence), band);
+  // A point handle's falls to 0 at the point itself, so a vertex there gets all the weight.
+  return isPoint(h) ? s * distance / std::sqrt(distance * distance + radius * radius) : s;
+}
+
+// Euclidean: the distance outside each handle's drawn capsule (its focal segment widened
+// by its radius), for vertices [begin, end).
+void surfaceDistances(const Mesh& rest, const Handle& h, float scale, float band, std::size_t begin, std::size_t end,
+                      float* out) {
+  const Eigen::Vector3f a = h.head, ab = h.tail - h.head;
+  const float length2 = ab.squaredNorm();
+  for (std::size_t v = begin; v < end; ++v) {
+    const Eigen::Vector3f x = rest.positions[v] - a;
+    const float t = length2 > 0.0f ? std::clamp(x.dot(ab) / length2, 0.0f, 1.0f) : 0.0f;
+    out[v] = surfaceDistanceOf(h, (x - t * ab).norm(), scale, band);
+  }
+}
+
+// Topological: shortest paths (in handle sizes, 1 at the drawn surface) made lengths.
+void topologicalToSurface(const Rig& rig, float scale, float band, float* values, std::size_t n, std::size_t begin,
+                          std::size_t end) {
   for (std::size_t i = 0; i < rig.handles.size(); ++i) {
-    const bool point = rig.handles[i].type == HandleType::Point || rig.handles[i].halfLength() <= 0.0f;
+    const Handle& h = rig.handles[i];
+    const float size = handleSize(h), radius = h.radius;
     float* d = values + i * n;
-    for (std::size_t v = begin; v < end; ++v) d[v] = surfaceDistance(d[v], band, point);
+    // A path's length past the drawn surface, added to the radius: the capsule's measure.
+    for (std::size_t v = begin; v < end; ++v) d[v] = surfaceDistanceOf(h, radius + (d[v] - 1.0f) * size, scale, band);
   }
 }
 
 }  // namespace
 
-float surfaceDistance(float d, float band, bool point) {
-  const float outside = d - 1.0f;
-  const float s = 0.5f * (outside + std::sqrt(outside * outside + band * band));
-  return point ? s * d : s;
-}
+float surfaceDistance(float outside, float band) { return 0.5f * (outside + std::sqrt(outside * outside + band * band)); }
 
 std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                                    const ProgressCallback& progress) {
@@ -266,15 +299,18 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
   else detail::resizeOnHugePages(result.weights, n * rig.handles.size());
   const Exponents exponents = exponentsOf(rig, options.alpha);
   const bool surface = options.falloff == Falloff::Surface;
+  const float scale = surface ? surfaceScale(rig) : 0.0f;
   // One pass over the vertices: distances (Euclidean), lambdas, then the weights.
   forChunks(n, [&](std::size_t begin, std::size_t end) {
     float reference[kChunk], sum[kChunk];
     for (std::size_t i = 0; i < rig.handles.size(); ++i) {
-      if (!topological) euclideanDistances(rest, rig.handles[i], begin, end, result.weights.data() + i * n);
+      float* out = result.weights.data() + i * n;
+      if (!topological && surface) surfaceDistances(rest, rig.handles[i], scale, options.band, begin, end, out);
+      else if (!topological) euclideanDistances(rest, rig.handles[i], begin, end, out);
       if (result.lambdaSlot[i] >= 0)
         ellipsoidLambdas(rest, rig.handles[i], begin, end, result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n);
     }
-    if (surface) toSurfaceDistances(rig, options.band, result.weights.data(), n, begin, end);
+    if (surface && topological) topologicalToSurface(rig, scale, options.band, result.weights.data(), n, begin, end);
     chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? kSurfaceMinWeight : 0.0f);
   });
   reportProgress(progress, 1.0);

@@ -200,6 +200,10 @@ Project loadProject(const std::filesystem::path& path) {
   } catch (const RigError& e) {
     throw ProjectError(e.what());
   }
+  // A project saved before the surface falloff (no `falloff` in its block, or no block)
+  // opens with the settings of its time, not today's defaults.
+  if (!doc.contains("deformation") || !doc["deformation"].is_object() || !doc["deformation"].contains("falloff"))
+    p.deformation = deformOptionsBeforeSurfaceFalloff();
   // The project's block wins; a project without one starts from the rig's settings.
   p.deformation.weights = weightOptionsFor(p.rig, p.deformation.weights);
   if (doc.contains("deformation")) p.deformation = deformationFromJson(doc["deformation"], p.deformation, where);

@@ -186,7 +186,9 @@ TwoBars twoBars(int segments = 40) {
 
 TEST(GltfExport, TargetsThatMoveFewVerticesAreSparse) {
   const TwoBars scene = twoBars();
-  const Deformer deformer(scene.mesh, scene.rig);
+  // The focal falloff: the surface falloff's weight floor moves every vertex a little
+  // with every handle (docs/DEFORMATION.md), so its targets are dense.
+  const Deformer deformer(scene.mesh, scene.rig, deformOptionsBeforeSurfaceFalloff());
   GltfExportOptions options;
   options.targets = TargetEncoding::PerFrame;
   options.normals = false;

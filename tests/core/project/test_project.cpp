@@ -120,6 +120,23 @@ TEST(Project, AProjectSavedBeforeTheSurfaceFalloffOpensUnchanged) {
   saveProject(old, f.project);
   EXPECT_EQ(nlohmann::json::parse(readAll(f.project))["deformation"]["falloff"], "focal");
   EXPECT_EQ(loadProject(f.project).deformation.weights.falloff, Falloff::Focal);
+
+  // One that stored only its mode, or no block: the rest are the defaults of its time
+  // (focal, alpha 2, frame weight 1), not today's (surface, alpha 4, frame weight 4).
+  doc["deformation"] = {{"mode", "similarity"}};
+  writeFileAtomically(f.project, doc.dump());
+  const Project modeOnly = loadProject(f.project);
+  EXPECT_EQ(modeOnly.deformation.mode, TransformMode::Similarity);
+  EXPECT_EQ(modeOnly.deformation.weights.falloff, Falloff::Focal);
+  EXPECT_FLOAT_EQ(modeOnly.deformation.weights.alpha, 2.0f);
+  EXPECT_FLOAT_EQ(modeOnly.deformation.frameWeight, 1.0f);
+  doc.erase("deformation");
+  writeFileAtomically(f.project, doc.dump());
+  const Project noBlock = loadProject(f.project);
+  EXPECT_EQ(noBlock.deformation.weights.falloff, Falloff::Focal);
+  EXPECT_FLOAT_EQ(noBlock.deformation.weights.alpha, 2.0f);
+  EXPECT_FLOAT_EQ(noBlock.deformation.frameWeight, 1.0f);
+  EXPECT_NE(kDeformationDefaults.falloff, Falloff::Focal);  // so the test tells them apart
 }
 
 TEST(Project, RoundTripGivesIdenticalEvaluation) {

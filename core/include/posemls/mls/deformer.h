@@ -55,6 +55,11 @@ struct DeformOptions {
   int threads = 0;  ///< worker threads for deform(); 0 uses every core
 };
 
+/// Options with the given defaults (rigid mode, every core).
+DeformOptions deformOptionsWith(const DeformationDefaults& defaults);
+/// What a project saved before the surface falloff opens with (kDeformationDefaultsBeforeSurface).
+inline DeformOptions deformOptionsBeforeSurfaceFalloff() { return deformOptionsWith(kDeformationDefaultsBeforeSurface); }
+
 /// A deformer for one rest mesh and rig. Construction computes the weights (the paper's
 /// Step 2); deform() evaluates one pose (Step 3) on all cores without allocating.
 /// deform() may not be called concurrently on one object.

@@ -19,7 +19,7 @@ enum class DistanceType {
 /// What a handle's distance is measured from (docs/DEFORMATION.md).
 enum class Falloff {
   Focal,    ///< the paper's metric as is: d = 1 on the drawn ellipsoid, falling off from its focal segment
-  Surface,  ///< from the drawn ellipsoid's surface: a vertex inside it or on a limb's skin is "at" its bone
+  Surface,  ///< from the drawn capsule (focal segment widened by the radius) in mesh units: a vertex on a limb's skin is "at" its bone
 };
 
 /// The settings of a new deformer, project and CLI run, in one place (weights.cpp; the
@@ -37,6 +37,9 @@ struct DeformationDefaults {
   float frameWeight;
 };
 extern const DeformationDefaults kDeformationDefaults;
+/// The defaults before the surface falloff (focal, alpha 2, frame weight 1): what a project
+/// saved without a `falloff` opened with, and still does.
+extern const DeformationDefaults kDeformationDefaultsBeforeSurface;
 
 struct WeightOptions {
   /// Falloff exponent, >= 0 (paper Fig. 3: 0, 0.5, 1, 2; the paper's default is 1).
@@ -44,8 +47,8 @@ struct WeightOptions {
   DistanceType distance = kDeformationDefaults.distance;
   /// Focal is the paper's weighting (and that of projects saved before the surface falloff).
   Falloff falloff = kDeformationDefaults.falloff;
-  /// Surface falloff only: the width of the blend band around each drawn ellipsoid, in
-  /// handle sizes (> 0). Smaller gives each bone's own part more of its weight and
+  /// Surface falloff only: the width of the blend band at the joints, in the rig's median
+  /// handle size (> 0). Smaller gives each bone's own part more of its weight and
   /// narrows the blend at joints.
   float band = kDeformationDefaults.band;
   int knnNeighbours = 8;                          ///< graph degree for a mesh without faces
@@ -78,10 +81,10 @@ struct HandleWeights {
 HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                              const ProgressCallback& progress = {});
 
-/// The surface falloff's distance s(d) = ((d - 1) + sqrt((d - 1)^2 + band^2)) / 2 of an
-/// ellipsoid (times d for a point handle, so a vertex on a point still gets s = 0): smooth
-/// and increasing, about band^2 / 4 inside the drawn surface, band / 2 on it, d - 1 far out.
-float surfaceDistance(float d, float band, bool point);
+/// The surface falloff's distance s = (x + sqrt(x^2 + band^2)) / 2 of a vertex a length x
+/// (in the rig's median handle size) outside a handle's drawn capsule: smooth and
+/// increasing, about band^2 / (4 |x|) deep inside, band / 2 on the surface, x far out.
+float surfaceDistance(float outside, float band);
 
 /// The raw distance d_i(v) of every vertex to every handle, handle-major (#handles * #V),
 /// already divided by the handle's size (so d = 1 on the drawn sphere or ellipsoid).
