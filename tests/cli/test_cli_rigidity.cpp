@@ -101,7 +101,7 @@ TEST(CliRigidity, HumanElbowOnASharedMesh) {
   write(dir / "elbow.json", R"({"format": "posemls-pose", "version": 1, "handles": {
     "forearm.L": {"rotation": [0, -0.5, 0, 0.8660254]}}})");
   const auto r = test::runCli("rigidity '" + mesh.string() + "' --rig '" + (test::sourceDir() / "rigs" / "human.json").string() +
-                              "' --pose '" + (dir / "elbow.json").string() + "' --json" + kSurface);
+                              "' --pose '" + (dir / "elbow.json").string() + "' --json");  // the defaults
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto report = nlohmann::json::parse(r.output);
   const auto forearm = partNamed(report, "forearm.L"), hand = partNamed(report, "hand.L");

@@ -34,12 +34,17 @@ constexpr float kMinDistance = 1e-6f;
 constexpr std::size_t kChunk = 1024;
 // The surface falloff's floor on a weight relative to the largest at its vertex. Its
 // ratios reach 1e-30 and below, and where one point handle then holds nearly all of a
-// vertex's weight the twist of the fit rests on the floor's terms: at 1e-10 they sit at
-// float32's rounding and a rigid motion of the rig came back 2.5-5e-5 of the diagonal
-// off (METHOD.md wants 1e-5); at 1e-6 it is within 8e-6. The price: a vertex on a point
-// handle lands on it to about 1e-6 of the handles' spread, and every handle's motion
-// reaches every vertex at that level (a sparse morph target stops being sparse).
-constexpr float kSurfaceMinWeight = 1e-6f;
+// vertex's weight the fit's C is nearly singular: at 1e-10 a rigid motion of the rig came
+// back 2.5-5e-5 of the diagonal off (METHOD.md wants 1e-5), and up to 1e-6 so many
+// vertices took the rotation fit's 4x4 eigensolver fallback that a frame cost 1.5-4 times
+// the focal falloff's (posemls_bench, random rigs); at 1e-4 both are gone and the quality
+// benchmark barely moves (1e-3 lowers the parts' follow by 2 points). The price: a
+// vertex on a point handle lands on it to about 1e-4 of the handles' spread, and every
+// handle's motion reaches every vertex at that level times its lever arm (less than the
+// focal falloff's own weights at alpha 2 five handle-distances away, but a per-frame
+// glTF's sparse morph target is no longer sparse). It fades out toward a point handle's
+// centre (surfaceFloors), so a vertex there still lands on the handle.
+constexpr float kSurfaceMinWeight = 1e-4f;
 
 float handleSize(const Handle& h) { return h.semiMajor() * h.influence; }
 
@@ -146,12 +151,10 @@ Exponents exponentsOf(const Rig& rig, float alpha) {
 
 // For vertices [begin, begin + count): w_h = (d_min / d_h)^(2 alpha) then normalised. The
 // same ratios as 1/d^(2 alpha), without overflow for a vertex on a handle or a large alpha.
-// `reference` and `sum` are scratch of at least `count` floats. `minWeight` floors each
-// w_h before normalising: the surface falloff's ratios reach 1e-30 and below, which would
-// leave a vertex next to a point handle with a cross-covariance too small to square in
-// float32 (the rotation fit would fall back to the identity).
+// `reference` and `sum` are scratch of at least `count` floats. `floors` (or nullptr)
+// floors each vertex's w_h before normalising (the surface falloff's, kSurfaceMinWeight).
 void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, std::size_t begin, std::size_t count,
-                    float* reference, float* sum, float minWeight) {
+                    float* reference, float* sum, const float* floors) {
   const std::size_t h = exponents.perHandle.size();
   std::fill_n(sum, count, 0.0f);
   if (exponents.uniform) {
@@ -169,7 +172,9 @@ void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, st
       for (std::size_t k = 0; k < count; ++k) {
         const float ratio = reference[k] / d[k];
         const float r2 = ratio * ratio;
-        const float w = std::max(e == 2.0f ? r2 : e == 4.0f ? r2 * r2 : e == 0.0f ? 1.0f : std::pow(ratio, e), minWeight);
+        const float r4 = r2 * r2;  // alpha 1, 2 (and the surface default 4) without pow
+        const float w = std::max(e == 2.0f ? r2 : e == 4.0f ? r4 : e == 8.0f ? r4 * r4 : e == 0.0f ? 1.0f : std::pow(ratio, e),
+                                 floors ? floors[k] : 0.0f);
         d[k] = w;
         sum[k] += w;
       }
@@ -186,7 +191,7 @@ void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, st
     for (std::size_t i = 0; i < h; ++i) {
       float* d = values + i * n + begin;
       for (std::size_t k = 0; k < count; ++k) {
-        d[k] = std::max(std::exp(d[k] - reference[k]), minWeight);
+        d[k] = std::max(std::exp(d[k] - reference[k]), floors ? floors[k] : 0.0f);
         sum[k] += d[k];
       }
     }
@@ -244,11 +249,23 @@ float surfaceDistanceOf(const Handle& h, float distance, float scale, float band
 void surfaceDistances(const Mesh& rest, const Handle& h, float scale, float band, std::size_t begin, std::size_t end,
                       float* out) {
   const Eigen::Vector3f a = h.head, ab = h.tail - h.head;
-  const float length2 = ab.squaredNorm();
-  for (std::size_t v = begin; v < end; ++v) {
+  const float length2 = ab.squaredNorm(), inverseLength2 = length2 > 0.0f ? 1.0f / length2 : 0.0f;
+  const float inverseUnit = 1.0f / (scale * h.influence), radius = h.radius, band2 = band * band;
+  // The same as surfaceDistanceOf, with the handle's constants and its type out of the loop.
+  auto capsule = [&](std::size_t v) {
     const Eigen::Vector3f x = rest.positions[v] - a;
-    const float t = length2 > 0.0f ? std::clamp(x.dot(ab) / length2, 0.0f, 1.0f) : 0.0f;
-    out[v] = surfaceDistanceOf(h, (x - t * ab).norm(), scale, band);
+    const float t = std::clamp(x.dot(ab) * inverseLength2, 0.0f, 1.0f);
+    const float distance = (x - t * ab).norm();
+    const float outside = (distance - radius) * inverseUnit;
+    return std::pair{distance, 0.5f * (outside + std::sqrt(outside * outside + band2))};
+  };
+  if (isPoint(h)) {
+    for (std::size_t v = begin; v < end; ++v) {
+      const auto [distance, s] = capsule(v);
+      out[v] = s * distance / std::sqrt(distance * distance + radius * radius);
+    }
+  } else {
+    for (std::size_t v = begin; v < end; ++v) out[v] = capsule(v).second;
   }
 }
 
@@ -261,6 +278,21 @@ void topologicalToSurface(const Rig& rig, float scale, float band, float* values
     float* d = values + i * n;
     // A path's length past the drawn surface, added to the radius: the capsule's measure.
     for (std::size_t v = begin; v < end; ++v) d[v] = surfaceDistanceOf(h, radius + (d[v] - 1.0f) * size, scale, band);
+  }
+}
+
+// The floor of each vertex of [begin, end): kSurfaceMinWeight where its nearest handle is
+// at least half a band away (its drawn surface), fading to 0 toward a point handle's
+// centre, where that handle must hold all the weight (METHOD.md property 2).
+void surfaceFloors(const float* distances, std::size_t handles, std::size_t n, float band, std::size_t begin,
+                   std::size_t end, float* floors) {
+  for (std::size_t v = begin; v < end; ++v) floors[v - begin] = std::numeric_limits<float>::max();
+  for (std::size_t i = 0; i < handles; ++i)
+    for (std::size_t v = begin; v < end; ++v) floors[v - begin] = std::min(floors[v - begin], distances[i * n + v]);
+  const float fade = 2.0f / band;
+  for (std::size_t v = begin; v < end; ++v) {
+    const float near = std::min(1.0f, floors[v - begin] * fade);
+    floors[v - begin] = kSurfaceMinWeight * near * near;
   }
 }
 
@@ -311,7 +343,9 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
         ellipsoidLambdas(rest, rig.handles[i], begin, end, result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n);
     }
     if (surface && topological) topologicalToSurface(rig, scale, options.band, result.weights.data(), n, begin, end);
-    chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? kSurfaceMinWeight : 0.0f);
+    float floors[kChunk];
+    if (surface) surfaceFloors(result.weights.data(), rig.handles.size(), n, options.band, begin, end, floors);
+    chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? floors : nullptr);
   });
   reportProgress(progress, 1.0);
   return result;
