@@ -69,6 +69,31 @@ TEST(Weights, PerHandleAlphaAndSize) {
   EXPECT_NE(mixed, base);
 }
 
+// The surface falloff's reason to be (docs/DEFORMATION.md): in mesh units the nearer
+// capsule owns the skin, where the focal metric in each handle's own size lets a large
+// bone out-weigh a small one on the small one's skin (the figure's chest and head).
+TEST(Weights, TheSurfaceFalloffGivesTheSkinToTheNearerCapsule) {
+  Mesh mesh;
+  // The figure's chest (semi-major 0.15) and head (0.105) bones; skin points beside the
+  // lower head, 0.03-0.07 outside the head's capsule and 0.1-0.13 outside the chest's.
+  mesh.positions = {{0.08f, 1.5f, 0.0f}, {0.1f, 1.5f, 0.0f}, {0.12f, 1.52f, 0.0f}};
+  Rig rig;
+  rig.handles.push_back({.name = "chest", .type = HandleType::Ellipsoid, .head = {0, 1.12f, 0}, .tail = {0, 1.35f, 0}, .radius = 0.096f});
+  rig.handles.push_back({.name = "head", .type = HandleType::Ellipsoid, .head = {0, 1.49f, 0}, .tail = {0, 1.67f, 0}, .radius = 0.054f});
+  WeightOptions surface;  // the default
+  ASSERT_EQ(surface.falloff, Falloff::Surface);
+  const WeightOptions focal = deformOptionsBeforeSurfaceFalloff().weights;
+  const HandleWeights ws = computeWeights(mesh, rig, surface), wf = computeWeights(mesh, rig, focal);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    EXPECT_GT(ws.weightsOf(1)[v], 0.85f) << "vertex " << v;  // focal: 0.77-0.82
+    EXPECT_GT(ws.weightsOf(1)[v], wf.weightsOf(1)[v] + 0.07f) << "vertex " << v;
+  }
+  // Deep in the chest the chest owns it in both, and no weight falls below the floor.
+  mesh.positions = {{0.0f, 1.15f, 0.0f}};
+  EXPECT_GT(computeWeights(mesh, rig, surface).weightsOf(0)[0], 0.99f);
+  EXPECT_GE(computeWeights(mesh, rig, surface).weightsOf(1)[0], 0.0f);
+}
+
 TEST(Weights, LambdaRunsFromHeadToTail) {
   const Mesh bar = test::barMesh(4.0f, 0.25f, 40);
   Rig rig;
