@@ -236,6 +236,11 @@ float surfaceScale(const Rig& rig) {
 
 bool isPoint(const Handle& h) { return h.type == HandleType::Point || h.halfLength() <= 0.0f; }
 
+// The surface falloff's distance s = (x + sqrt(x^2 + band^2)) / 2 of a vertex a length x
+// (in the rig's median handle size) outside a handle's drawn capsule: smooth and
+// increasing, about band^2 / (4 |x|) deep inside, band / 2 on the surface, x far out.
+float surfaceDistance(float outside, float band) { return 0.5f * (outside + std::sqrt(outside * outside + band * band)); }
+
 // s of one handle from a vertex's distance to its focal segment (or point) in mesh units.
 float surfaceDistanceOf(const Handle& h, float distance, float scale, float band) {
   const float radius = h.radius;
@@ -297,8 +302,6 @@ void surfaceFloors(const float* distances, std::size_t handles, std::size_t n, f
 }
 
 }  // namespace
-
-float surfaceDistance(float outside, float band) { return 0.5f * (outside + std::sqrt(outside * outside + band * band)); }
 
 std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                                    const ProgressCallback& progress) {

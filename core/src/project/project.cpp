@@ -100,11 +100,9 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
     if (j.contains("mode")) d.mode = modeFromName(json_fields::stringField<ProjectError>(j, "mode", where + ": deformation"));
     if (j.contains("distance"))
       d.weights.distance = distanceFromName(json_fields::stringField<ProjectError>(j, "distance", where + ": deformation"));
-    // A block without a falloff was saved before the surface falloff existed: it keeps the
-    // focal weighting it was made with (rigs/SCHEMA.md "Which settings win").
-    d.weights.falloff = j.contains("falloff")
-                            ? falloffFromName(json_fields::stringField<ProjectError>(j, "falloff", where + ": deformation"))
-                            : Falloff::Focal;
+    // A block without one starts from the old defaults (loadProject, rigs/SCHEMA.md).
+    if (j.contains("falloff"))
+      d.weights.falloff = falloffFromName(json_fields::stringField<ProjectError>(j, "falloff", where + ": deformation"));
   } catch (const SolveError& e) {
     throw ProjectError(where + ": field 'deformation': " + e.what());
   }

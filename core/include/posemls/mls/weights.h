@@ -81,11 +81,6 @@ struct HandleWeights {
 HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptions& options,
                              const ProgressCallback& progress = {});
 
-/// The surface falloff's distance s = (x + sqrt(x^2 + band^2)) / 2 of a vertex a length x
-/// (in the rig's median handle size) outside a handle's drawn capsule: smooth and
-/// increasing, about band^2 / (4 |x|) deep inside, band / 2 on the surface, x far out.
-float surfaceDistance(float outside, float band);
-
 /// The raw distance d_i(v) of every vertex to every handle, handle-major (#handles * #V),
 /// already divided by the handle's size (so d = 1 on the drawn sphere or ellipsoid).
 std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
