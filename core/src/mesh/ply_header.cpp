@@ -2,6 +2,7 @@
 
 #include "mesh/ply_header.h"
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -85,11 +86,13 @@ PlyHeader parsePlyHeader(const std::filesystem::path& path, std::string_view byt
     }
     if (keyword == "format") {
       // OpenMesh reads the three words after "ply" as the format, wherever they are, and
-      // loops forever in the header when the version is not a number.
+      // loops forever in the header when the version is not a number its float can hold.
       double version = 0.0;
       if (i != 1) fail(path, where() + "the format line must come right after 'ply'");
       if (tokens.size() != 3 || parseReal(tokens[2], version) != Number::Ok)
         fail(path, where() + "malformed format line (expected 'format ascii 1.0' or a binary format)");
+      if (!(std::abs(version) < std::numeric_limits<float>::max()))
+        fail(path, where() + "PLY version " + quoted(tokens[2]) + " is out of range (expected 1.0)");
       if (tokens[1] == "ascii") header.format = PlyFormat::Ascii;
       else if (tokens[1] == "binary_little_endian") header.format = PlyFormat::BinaryLittleEndian;
       else if (tokens[1] == "binary_big_endian") header.format = PlyFormat::BinaryBigEndian;

@@ -158,6 +158,10 @@ TEST(MeshIoErrors, PlyHeadersOpenMeshWouldMisread) {
   std::string version = readBytes(meshData("cube_quads.ply"));
   version.replace(version.find("ascii 1.0"), 9, "ascii E.0");
   expectLoadError("ply_version", "version.ply", version, {"header line 2", "malformed format line"});
+  // Nor when it is a number beyond a float (the fuzzer's "1" and 40 zeros).
+  std::string hugeVersion = readBytes(meshData("cube_quads.ply"));
+  hugeVersion.replace(hugeVersion.find("ascii 1.0"), 9, "ascii 1" + std::string(40, '0') + ".0");
+  expectLoadError("ply_huge_version", "huge_version.ply", hugeVersion, {"header line 2", "PLY version", "out of range"});
   expectLoadError("ply_format_late", "format_late.ply",
                   "ply\ncomment first\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                   "property float z\nend_header\n0 0 0\n",
