@@ -13,6 +13,8 @@ add_library(posemls_core STATIC
   src/export/gltf_writer.cpp
   src/export/handle_nodes.cpp
   src/export/morph_targets.cpp
+  src/export/skin_fit.cpp
+  src/export/skinned_gltf.cpp
   src/figure/figure.cpp
   src/figure/marching_cubes.cpp
   src/mesh/first_bytes_check.cpp

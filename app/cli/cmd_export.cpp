@@ -1,7 +1,9 @@
 // posemls-cli export PROJECT -o OUT.(glb|gltf) [--targets per-frame|compressed] [--max-error E]
 //                    [--frame-step N] [--no-normals] [--handles] [--max-targets N]
+//                    [--skin [--influences 4|8] [--correctives none|compressed]]
 //
-// Bakes every clip of the project and writes them as glTF 2.0 morph-target animation.
+// Bakes every clip of the project and writes them as glTF 2.0 morph-target animation,
+// or with --skin as a skinned mesh (the handles as joints, fitted weights, correctives).
 
 #include <chrono>
 #include <cstdio>
@@ -17,6 +19,25 @@
 namespace posemls::cli {
 
 namespace {
+
+void readSkinOptions(Args& args, SkinExportOptions& skin) {
+  skin.enabled = args.flag("--skin");
+  const auto influences = args.option("--influences");
+  const auto correctives = args.option("--correctives");
+  if (!skin.enabled && (influences || correctives))
+    throw UsageError(std::string("option ") + (influences ? "--influences" : "--correctives") + ": only with --skin");
+  if (influences) {
+    skin.influences = int(toInteger(*influences, "--influences"));
+    if (skin.influences != 4 && skin.influences != 8) throw UsageError("option --influences: expected 4 or 8");
+  }
+  if (correctives) {
+    try {
+      skin.correctives = correctivesFromName(*correctives);
+    } catch (const ExportError& e) {
+      throw UsageError(std::string("option --correctives: ") + e.what());
+    }
+  }
+}
 
 GltfExportOptions readExportOptions(Args& args) {
   GltfExportOptions options;
@@ -38,7 +59,16 @@ GltfExportOptions readExportOptions(Args& args) {
   if (const auto limit = args.option("--max-targets")) options.maxTargets = std::size_t(toInteger(*limit, "--max-targets"));
   options.normals = !args.flag("--no-normals");
   options.handles = args.flag("--handles");
+  readSkinOptions(args, options.skin);
   return options;
+}
+
+void printSkinReport(const ExportReport& report) {
+  std::printf("  joints   %zu, %d influences per vertex, animated by %s\n", report.joints, report.influences,
+              report.jointTransforms.c_str());
+  std::printf("  rms      %.3g (%.3g of the diagonal)\n", report.rmsError,
+              report.diagonal > 0.0 ? report.rmsError / report.diagonal : 0.0);
+  std::printf("  fit      %.2f s\n", report.fitSeconds);
 }
 
 }  // namespace
@@ -66,9 +96,12 @@ int runExport(Args& args) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   for (const auto& warning : report.warnings) std::cerr << "posemls-cli export: warning: " << warning << "\n";
+  const std::string encoding = options.skin.enabled ? std::string("skin, correctives ") + correctivesName(options.skin.correctives)
+                                                   : targetEncodingName(options.targets);
   std::printf("exported %zu clip%s as %zu animation%s (%s) -> %s\n", clips.size(), clips.size() == 1 ? "" : "s",
-              report.animations, report.animations == 1 ? "" : "s", targetEncodingName(options.targets), outPath.c_str());
+              report.animations, report.animations == 1 ? "" : "s", encoding.c_str(), outPath.c_str());
   std::printf("  frames   %zu (every %d)\n", report.frames, report.frameStep);
+  if (options.skin.enabled) printSkinReport(report);
   std::printf("  targets  %zu (%zu sparse accessors)\n", report.targets, report.sparseAccessors);
   std::printf("  error    %.3g (%.3g of the diagonal; bound %.3g)\n", report.maxError,
               report.diagonal > 0.0 ? report.maxError / report.diagonal : 0.0, report.errorBound);

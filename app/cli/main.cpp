@@ -46,6 +46,9 @@ commands:
                                  bake every clip as a glTF 2.0 morph-target animation;
                                  E is a fraction of the bounding-box diagonal (default 1e-3),
                                  N targets at most (default 256; 0: no limit)
+         [--skin [--influences 4|8] [--correctives none|compressed]]
+                                 --skin: the handles as a glTF skin's joints, weights fitted
+                                 to the frames, corrective targets within E for the rest
 )";
 
 }  // namespace

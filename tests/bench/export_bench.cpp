@@ -5,7 +5,10 @@
 //
 // Prints: encoding, frames, targets K, the largest vertex error (fraction of the
 // bounding-box diagonal), bytes, and the seconds of bake + encode + write (the weights
-// are precomputed once before, and timed on their own line).
+// are precomputed once before, and timed on their own line). Then the skinned exports
+// (4 and 8 influences, without and with correctives): RMS and largest error, bytes, fit
+// seconds and the size against the compressed morph file; and (not --quick) the same
+// on the bundled example figure_wave, the anchor.
 
 #include <chrono>
 #include <cstdio>
@@ -16,6 +19,7 @@
 #include "timing.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/project/project.h"
 #include "posemls/rig/rig_io.h"
 #include "test_clips.h"
 #include "test_paths.h"
@@ -25,6 +29,30 @@ namespace {
 using namespace posemls;
 
 using bench::secondsOf;
+
+/// The skinned exports of `clips` (4 and 8 influences, without and with correctives), one
+/// row each; returns the number of broken ones (correctives above their bound).
+int skinnedRows(const Mesh& mesh, const Deformer& deformer, const std::vector<const Clip*>& clips,
+                const std::filesystem::path& stem, std::size_t compressedBytes) {
+  std::printf("%-22s %7s %6s %10s %10s %12s %8s %8s %9s\n", "skin", "frames", "K", "rms/diag", "max/diag", "bytes",
+              "fit s", "total s", "vs compr");
+  int failures = 0;
+  for (int influences : {4, 8})
+    for (Correctives correctives : {Correctives::None, Correctives::Compressed}) {
+      GltfExportOptions options;
+      options.skin = {true, influences, correctives};
+      const std::string name = std::to_string(influences) + " infl, " + correctivesName(correctives);
+      ExportReport report;
+      const auto file = stem.string() + "_skin" + std::to_string(influences) + "_" + correctivesName(correctives) + ".glb";
+      const double total = secondsOf([&] { report = exportGltf(mesh, deformer, clips, file, options); });
+      std::printf("%-22s %7zu %6zu %10.2e %10.2e %12zu %8.3f %8.3f %9.3f\n", name.c_str(), report.frames, report.targets,
+                  report.rmsError / report.diagonal, report.maxError / report.diagonal, report.bytes, report.fitSeconds,
+                  total, compressedBytes ? double(report.bytes) / double(compressedBytes) : 0.0);
+      for (const auto& warning : report.warnings) std::printf("  warning: %s\n", warning.c_str());
+      if (correctives == Correctives::Compressed && !(report.maxError <= report.errorBound * 1.0001)) ++failures;
+    }
+  return failures;
+}
 
 }  // namespace
 
@@ -59,7 +87,7 @@ int main(int argc, char** argv) {
   std::printf("%-11s %7s %6s %10s %12s %8s %8s %8s %8s %9s\n", "encoding", "frames", "K", "error/diag", "bytes",
               "bake s", "encode s", "write s", "total s", "vs p-f");
 
-  std::size_t perFrameBytes = 0;
+  std::size_t perFrameBytes = 0, compressedBytes = 0;
   int failures = 0;
   for (TargetEncoding encoding : {TargetEncoding::PerFrame, TargetEncoding::Compressed}) {
     GltfExportOptions options;
@@ -68,12 +96,28 @@ int main(int argc, char** argv) {
     ExportReport report;
     const double total = secondsOf([&] { report = exportGltf(mesh, *deformer, clip, file, options); });
     if (encoding == TargetEncoding::PerFrame) perFrameBytes = report.bytes;
+    else compressedBytes = report.bytes;
     const double ratio = perFrameBytes ? double(report.bytes) / double(perFrameBytes) : 0.0;
     std::printf("%-11s %7zu %6zu %10.2e %12zu %8.3f %8.3f %8.3f %8.3f %9.3f\n", targetEncodingName(encoding),
                 report.frames, report.targets, report.maxError / report.diagonal, report.bytes, report.bakeSeconds,
                 report.encodeSeconds, report.writeSeconds, total, ratio);
     for (const auto& warning : report.warnings) std::printf("  warning: %s\n", warning.c_str());
     if (report.targets == 0 || !(report.maxError <= report.errorBound * 1.0001)) ++failures;  // broken, not slow
+  }
+
+  std::printf("\nskinned (same clip; vs compressed: bytes of the compressed morph file; goal with correctives <= 0.2)\n");
+  failures += skinnedRows(mesh, *deformer, {&clip}, out / "armadillo", compressedBytes);
+  const auto wave = test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls";
+  if (!quick) {  // the anchor: figure_wave, goal RMSE <= 1e-3 with 4 influences, fit under 2 s
+    const Project project = loadProject(wave);
+    const Mesh waveMesh = loadProjectMesh(project, wave);
+    const Deformer waveDeformer(waveMesh, project.rig, project.deformation);
+    GltfExportOptions compressed;
+    const ExportReport morph = exportGltf(waveMesh, waveDeformer, project.clip(), out / "figure_wave_compressed.glb", compressed);
+    std::printf("\nfigure_wave: %zu vertices, %zu handles, %zu frames; compressed morph %zu bytes, %zu targets, %.2e\n",
+                waveMesh.vertexCount(), project.rig.handles.size(), morph.frames, morph.bytes, morph.targets,
+                morph.maxError / morph.diagonal);
+    failures += skinnedRows(waveMesh, waveDeformer, {&project.clip()}, out / "figure_wave", morph.bytes);
   }
   return failures == 0 ? 0 : 1;
 }

@@ -32,6 +32,8 @@ const QString kFrameStepKey = QStringLiteral("export/frameStep");
 const QString kMaxTargetsKey = QStringLiteral("export/maxTargets");
 const QString kNormalsKey = QStringLiteral("export/normals");
 const QString kHandlesKey = QStringLiteral("export/handles");
+const QString kSkinKey = QStringLiteral("export/skinInfluences");  // 0: no skin
+const QString kCorrectivesKey = QStringLiteral("export/correctives");
 
 QString bytesText(double bytes) { return QLocale().formattedDataSize(qint64(bytes)); }
 
@@ -85,6 +87,17 @@ void ExportDialog::buildControls() {
   normals_ = new QCheckBox(tr("Normals in the targets"), this);
   normals_->setChecked(true);
   handles_ = new QCheckBox(tr("Handles as animated empty nodes"), this);
+  skin_ = new QComboBox(this);
+  skin_->setObjectName(QStringLiteral("exportSkin"));
+  skin_->addItem(tr("None (morph targets)"), 0);
+  skin_->addItem(tr("4 influences (three.js, game engines)"), 4);
+  skin_->addItem(tr("8 influences (Blender)"), 8);
+  skin_->setToolTip(tr("The rig as a glTF skeleton, with skinning weights fitted to the animation"));
+  correctives_ = new QComboBox(this);
+  correctives_->setObjectName(QStringLiteral("exportCorrectives"));
+  correctives_->addItem(tr("None"), int(Correctives::None));
+  correctives_->addItem(tr("Compressed targets (within max error)"), int(Correctives::Compressed));
+  correctives_->setToolTip(tr("Morph targets for what skinning misses, so that every frame is within the max error"));
   estimate_ = new QLabel(this);
   estimate_->setObjectName(QStringLiteral("exportEstimate"));
   result_ = new QLabel(this);
@@ -102,6 +115,8 @@ void ExportDialog::buildControls() {
   form->addRow(tr("Max targets:"), maxTargets_);
   form->addRow(QString(), normals_);
   form->addRow(QString(), handles_);
+  form->addRow(tr("Skin:"), skin_);
+  form->addRow(tr("Correctives:"), correctives_);
   form->addRow(tr("Estimated size:"), estimate_);
 
   exportButton_ = new QPushButton(tr("Export"), this);
@@ -128,6 +143,21 @@ void ExportDialog::buildControls() {
   connect(frameStep_, &QSpinBox::valueChanged, this, changed);
   connect(maxTargets_, &QSpinBox::valueChanged, this, changed);
   connect(normals_, &QCheckBox::toggled, this, changed);
+  connect(correctives_, &QComboBox::currentIndexChanged, this, changed);
+  connect(skin_, &QComboBox::currentIndexChanged, this, [this] {
+    updateEnabled();
+    updateEstimate();
+  });
+}
+
+void ExportDialog::updateEnabled() {
+  const bool running = task_->running(), skinned = skin_->currentData().toInt() > 0;
+  for (QWidget* w : std::initializer_list<QWidget*>{pathEdit_, maxError_, frameStep_, maxTargets_, normals_, skin_})
+    w->setEnabled(!running);
+  // A skin replaces the whole-mesh targets, and its handles are the joints.
+  encoding_->setEnabled(!running && !skinned);
+  handles_->setEnabled(!running && !skinned);
+  correctives_->setEnabled(!running && skinned);
 }
 
 QString ExportDialog::path() const { return pathEdit_->text(); }
@@ -141,6 +171,9 @@ GltfExportOptions ExportDialog::options() const {
   options.maxTargets = std::size_t(maxTargets_->value());
   options.normals = normals_->isChecked();
   options.handles = handles_->isChecked();
+  options.skin.enabled = skin_->currentData().toInt() > 0;
+  if (options.skin.enabled) options.skin.influences = skin_->currentData().toInt();
+  options.skin.correctives = Correctives(correctives_->currentData().toInt());
   options.meshName = QFileInfo(path()).completeBaseName().toStdString();
   return options;
 }
@@ -152,6 +185,9 @@ void ExportDialog::setOptions(const GltfExportOptions& options) {
   maxTargets_->setValue(int(options.maxTargets));
   normals_->setChecked(options.normals);
   handles_->setChecked(options.handles);
+  skin_->setCurrentIndex(std::max(0, skin_->findData(options.skin.enabled ? options.skin.influences : 0)));
+  correctives_->setCurrentIndex(correctives_->findData(int(options.skin.correctives)));
+  updateEnabled();
   updateEstimate();
 }
 
@@ -170,7 +206,17 @@ void ExportDialog::updateEstimate() {
   } catch (const std::exception&) {
   }
   const std::size_t limit = std::size_t(maxTargets_->value());
-  if (TargetEncoding(encoding_->currentData().toInt()) == TargetEncoding::PerFrame) {
+  if (const int influences = skin_->currentData().toInt(); influences > 0) {
+    // A skin: 20 bytes a vertex per 4 influences (byte joints, float weights); correctives
+    // are position-only targets.
+    const double skin = base + vertices * 20.0 * double(influences / 4);
+    estimate_->setText(Correctives(correctives_->currentData().toInt()) == Correctives::None
+                           ? tr("%1 (%2 frames of joint animation)").arg(bytesText(skin)).arg(frames)
+                           : tr("%1 + %2 per corrective target (%3 frames; the number of targets is found when fitting)")
+                                 .arg(bytesText(skin))
+                                 .arg(bytesText(vertices * 12.0))
+                                 .arg(frames));
+  } else if (TargetEncoding(encoding_->currentData().toInt()) == TargetEncoding::PerFrame) {
     const std::size_t targets = limit ? std::min(frames, limit) : frames;
     estimate_->setText(tr("%1 (%2 frames, %3 targets%4)")
                            .arg(bytesText(base + perTarget * double(targets)))
@@ -197,8 +243,7 @@ void ExportDialog::setRunning(bool running) {
   exportButton_->setEnabled(!running);
   cancelButton_->setEnabled(running);
   closeButton_->setEnabled(!running);
-  for (QWidget* w : std::initializer_list<QWidget*>{pathEdit_, encoding_, maxError_, frameStep_, maxTargets_, normals_, handles_})
-    w->setEnabled(!running);
+  updateEnabled();
   if (running) progress_->setValue(0);
 }
 
@@ -245,10 +290,20 @@ void ExportDialog::finishExport(const QString& error, bool cancelled) {
                      .arg(r.diagonal > 0 ? r.maxError / r.diagonal : 0.0, 0, 'g', 3)
                      .arg(bytesText(double(r.bytes)))
                      .arg(r.bakeSeconds + r.encodeSeconds + r.writeSeconds, 0, 'f', 2);
+  if (r.joints > 0) text += QLatin1Char('\n') + skinResultText(r);
   for (const auto& warning : r.warnings) text += QLatin1Char('\n') + tr("Note: ") + QString::fromStdString(warning);
   result_->setText(text);
   progress_->setValue(1000);
   emit exported(r);
+}
+
+QString ExportDialog::skinResultText(const ExportReport& r) const {
+  return tr("Skin: %1 joints, %2 influences, fitted in %3 s; RMS error %4 (%5 of the size).")
+      .arg(r.joints)
+      .arg(r.influences)
+      .arg(r.fitSeconds, 0, 'f', 2)
+      .arg(r.rmsError, 0, 'g', 3)
+      .arg(r.diagonal > 0 ? r.rmsError / r.diagonal : 0.0, 0, 'g', 3);
 }
 
 void ExportDialog::reject() {
@@ -273,6 +328,11 @@ void ExportDialog::readSettings() {
   o.maxTargets = std::size_t(settings.value(kMaxTargetsKey, qulonglong(o.maxTargets)).toULongLong());
   o.normals = settings.value(kNormalsKey, o.normals).toBool();
   o.handles = settings.value(kHandlesKey, o.handles).toBool();
+  const int influences = settings.value(kSkinKey, 0).toInt();
+  o.skin.enabled = influences == 4 || influences == 8;
+  if (o.skin.enabled) o.skin.influences = influences;
+  o.skin.correctives = settings.value(kCorrectivesKey, 0).toInt() == int(Correctives::Compressed) ? Correctives::Compressed
+                                                                                                   : Correctives::None;
   setOptions(o);
 }
 
@@ -286,6 +346,8 @@ void ExportDialog::writeSettings() const {
   settings.setValue(kMaxTargetsKey, qulonglong(o.maxTargets));
   settings.setValue(kNormalsKey, o.normals);
   settings.setValue(kHandlesKey, o.handles);
+  settings.setValue(kSkinKey, o.skin.enabled ? o.skin.influences : 0);
+  settings.setValue(kCorrectivesKey, int(o.skin.correctives));
 }
 
 }  // namespace posemls::ui

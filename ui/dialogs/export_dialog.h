@@ -1,5 +1,5 @@
 #pragma once
-// File > Export glTF: the options of `posemls-cli export`, an estimate of the file's size,
+// File > Export glTF: the options of `posemls-cli export` (a skin among them), an estimate of the file's size,
 // and the bake and write on a worker thread with a progress bar and a cancel button. The
 // result (frames, targets, error, size) is shown at the end; the choices are remembered
 // (QSettings "export/...").
@@ -75,6 +75,8 @@ class ExportDialog : public QDialog {
   void buildControls();
   void chooseFile();
   void updateEstimate();
+  void updateEnabled();
+  QString skinResultText(const ExportReport& report) const;
   void setRunning(bool running);
   void finishExport(const QString& error, bool cancelled);
   void readSettings();
@@ -95,6 +97,8 @@ class ExportDialog : public QDialog {
   QSpinBox* maxTargets_ = nullptr;
   QCheckBox* normals_ = nullptr;
   QCheckBox* handles_ = nullptr;
+  QComboBox* skin_ = nullptr;         // 0: morph targets; 4 or 8: a skin with that many influences
+  QComboBox* correctives_ = nullptr;  // Correctives, with a skin
   QLabel* estimate_ = nullptr;
   QLabel* result_ = nullptr;
   QProgressBar* progress_ = nullptr;

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "export/gltf_writer.h"
+#include "export/skin_encoding.h"
 #include "posemls/animation/bake.h"
 #include "posemls/base/errors.h"
 
@@ -59,6 +60,13 @@ void dropNegligibleDeltas(MorphTargets& targets, TargetEncoding encoding, double
   dropTinyDeltas(targets, float(threshold));
 }
 
+/// Why a skinned export is above its bound, and what to do.
+std::string skinWarning(std::size_t maxTargets, const ExportReport& report) {
+  return "skin: the limit of " + std::to_string(maxTargets) + " corrective targets reaches an error of " +
+         std::to_string(report.maxError) + " (" + std::to_string(report.maxError / report.diagonal) +
+         " of the diagonal), above the bound " + std::to_string(report.errorBound) + "; raise --max-targets or --max-error";
+}
+
 }  // namespace
 
 ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& clip, const std::filesystem::path& path,
@@ -100,11 +108,16 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
     }
   }
   const bool animated = !clips.empty();
+  const bool skinned = options.skin.enabled;
+  if (skinned) {
+    detail::checkSkinnable(deformer.rig(), options.skin, context);
+    if (!animated) throw ExportError(context + ": a skin is fitted to the clips' frames, and no clip has keys");
+  }
   if (!animated && allClips.size() > 1)
     report.warnings.push_back("no clip has keys: the file holds the rest pose, without morph targets or animation");
 
   report.frameStep = options.frameStep;
-  if (animated && options.targets == TargetEncoding::PerFrame) {
+  if (animated && !skinned && options.targets == TargetEncoding::PerFrame) {
     report.frameStep = stepWithin(clips, options.frameStep, options.maxTargets);
     if (report.frameStep != options.frameStep) {
       report.warnings.push_back("per-frame: " + std::to_string(framesAt(clips, options.frameStep)) +
@@ -120,7 +133,8 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
   auto start = Clock::now();
   BakedAnimation baked;
   if (animated) {
-    baked = bakeClips(deformer, rest.triangles, clips, {report.frameStep, normals}, progressStage(progress, 0.0, 0.5));
+    baked = bakeClips(deformer, rest.triangles, clips, {report.frameStep, normals && !skinned},
+                      progressStage(progress, 0.0, 0.5));
   } else {
     baked.vertexCount = rest.vertexCount();
   }
@@ -133,22 +147,43 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
   if (!rest.triangles.empty()) computeVertexNormals(rest.positions, rest.triangles, restNormals);
   MorphTargets targets;
   targets.vertexCount = rest.vertexCount();
-  if (animated && options.targets == TargetEncoding::PerFrame) {
+  detail::SkinEncoding skin;
+  if (skinned) {
+    detail::encodeSkin(skin, rest, deformer, clips, baked, options.skin, report.errorBound, options.maxTargets,
+                       progressStage(progress, 0.5, 0.85));
+    targets = std::move(skin.correctives);
+  } else if (animated && options.targets == TargetEncoding::PerFrame) {
     targets = perFrameTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{});
   } else if (animated) {
     targets = compressedTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{},
                                 {float(report.errorBound), options.maxTargets}, progressStage(progress, 0.5, 0.85));
   }
-  dropNegligibleDeltas(targets, options.targets, report.diagonal, report.errorBound);
+  dropNegligibleDeltas(targets, skinned ? TargetEncoding::Compressed : options.targets, report.diagonal,
+                       skinned ? skin.correctiveBound : report.errorBound);
   report.targets = targets.targetCount;
-  report.maxError = animated ? reconstructionError(baked, rest.positions, targets) : 0.0;
+  if (skinned) {
+    quantizeDeltasToShorts(targets);  // half the bytes; the error below is the quantized targets'
+    skin.correctives = std::move(targets);
+    const SkinError error = detail::skinnedError(skin, baked, rest);
+    report.maxError = error.largest;
+    report.rmsError = error.rms;
+    report.fitSeconds = skin.fitSeconds;
+    report.joints = deformer.rig().handles.size();
+    report.influences = options.skin.influences;
+    report.jointTransforms = skin.refined ? "rigid transforms refined by the fit" : "the handles' posed transforms";
+    if (options.skin.correctives != Correctives::None && report.maxError > report.errorBound)
+      report.warnings.push_back(skinWarning(options.maxTargets, report));
+  } else {
+    report.maxError = animated ? reconstructionError(baked, rest.positions, targets) : 0.0;
+  }
   if (!std::isfinite(report.maxError)) {
     // Finite positions far beyond the mesh (a scale of 1e30, say) overflow the targets'
     // arithmetic: no file whose error nobody can bound.
     throw ExportError("export: the baked animation overflows float arithmetic (its encoding error is not finite); "
                       "check the pose's scales and the handles' positions");
   }
-  if (options.targets == TargetEncoding::Compressed && report.maxError > report.errorBound) {
+  const MorphTargets& written = skinned ? skin.correctives : targets;
+  if (!skinned && options.targets == TargetEncoding::Compressed && report.maxError > report.errorBound) {
     report.warnings.push_back("compressed: the limit of " + std::to_string(options.maxTargets) +
                               " targets reaches an error of " + std::to_string(report.maxError) + ", above the bound " +
                               std::to_string(report.errorBound) + "; raise --max-targets or --max-error");
@@ -158,9 +193,15 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
   scene.meshName = options.meshName.empty() ? "character" : options.meshName;
   scene.rest = &rest;
   scene.restNormals = &restNormals;  // empty for points
-  scene.targets = &targets;
+  scene.targets = &written;
+  scene.quantized = skinned;
   const Clip& first = animated ? *clips.front() : *allClips.front();
-  if (options.handles) scene.handleRest = detail::bakeHandleNodes(deformer.rig(), first, {first.startFrame});
+  if (skinned) {
+    scene.skin = &skin.skin;
+    scene.handleRest = detail::jointNodes(deformer.rig(), std::vector<Eigen::Affine3f>(report.joints, Eigen::Affine3f::Identity()));
+  } else if (options.handles) {
+    scene.handleRest = detail::bakeHandleNodes(deformer.rig(), first, {first.startFrame});
+  }
   for (std::size_t c = 0; c < clips.size(); ++c) {
     detail::GltfAnimation animation;
     animation.name = clips[c]->name.empty() ? "clip " + std::to_string(c) : clips[c]->name;
@@ -168,7 +209,10 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
     const std::vector<double> frames(baked.frames.begin() + std::ptrdiff_t(baked.clipStarts[c]),
                                      baked.frames.begin() + std::ptrdiff_t(baked.clipStarts[c + 1]));
     for (std::size_t f = baked.clipStarts[c]; f < baked.clipStarts[c + 1]; ++f) animation.times.push_back(float(baked.times[f]));
-    if (options.handles) animation.handles = detail::bakeHandleNodes(deformer.rig(), *clips[c], frames);
+    if (skinned)
+      animation.handles = detail::jointNodes(deformer.rig(), std::span(skin.transforms).subspan(baked.clipStarts[c] * report.joints,
+                                                                                          frames.size() * report.joints));
+    else if (options.handles) animation.handles = detail::bakeHandleNodes(deformer.rig(), *clips[c], frames);
     scene.animations.push_back(std::move(animation));
   }
   report.animations = scene.animations.size();

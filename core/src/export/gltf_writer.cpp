@@ -2,6 +2,9 @@
 
 #include <tiny_gltf.h>
 
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -40,6 +43,11 @@ class GltfBuilder {
     return int(model_.bufferViews.size() - 1);
   }
 
+  /// Sets the target of `accessor`'s buffer view (vertex attributes want ARRAY_BUFFER).
+  void setTarget(int accessor, int target) {
+    model_.bufferViews[std::size_t(model_.accessors[std::size_t(accessor)].bufferView)].target = target;
+  }
+
   int addAccessor(tinygltf::Accessor accessor) {
     model_.accessors.push_back(std::move(accessor));
     return int(model_.accessors.size() - 1);
@@ -70,16 +78,68 @@ class GltfBuilder {
       ++sparse_;
       accessor.sparse.isSparse = true;
       accessor.sparse.count = int(moved.size());
-      if (shortIndices) {
-        const std::vector<std::uint16_t> indices(moved.begin(), moved.end());
-        accessor.sparse.indices.bufferView = addView(indices.data(), indices.size() * 2, 0);
-        accessor.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-      } else {
-        accessor.sparse.indices.bufferView = addView(moved.data(), moved.size() * 4, 0);
-        accessor.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-      }
-      accessor.sparse.indices.byteOffset = 0;
+      addSparseIndices(accessor, moved, shortIndices);
       accessor.sparse.values.bufferView = addView(values.data(), values.size() * 12, 0);
+      accessor.sparse.values.byteOffset = 0;
+    }
+    return addAccessor(std::move(accessor));
+  }
+
+  /// Unit normals as normalized bytes (KHR_mesh_quantization), 4 bytes apart.
+  int addByteNormals(std::span<const Eigen::Vector3f> normals) {
+    std::vector<std::int8_t> values;
+    values.reserve(normals.size() * 4);
+    for (const Eigen::Vector3f& n : normals) {
+      const Eigen::Vector3f scaled = (n * 127.0f).array().round();
+      values.insert(values.end(), {std::int8_t(scaled.x()), std::int8_t(scaled.y()), std::int8_t(scaled.z()), 0});
+    }
+    tinygltf::Accessor accessor;
+    accessor.componentType = TINYGLTF_COMPONENT_TYPE_BYTE;
+    accessor.normalized = true;
+    accessor.type = TINYGLTF_TYPE_VEC3;
+    accessor.count = normals.size();
+    accessor.bufferView = addView(values.data(), values.size(), kArrayBuffer);
+    model_.bufferViews.back().byteStride = 4;
+    return addAccessor(std::move(accessor));
+  }
+
+  /// Morph-target deltas on the SHORT grid (quantizeDeltasToShorts) as SHORT normalized
+  /// (KHR_mesh_quantization): all zero without data, sparse when that is smaller, else
+  /// dense with a stride of 8 (each element 4-byte aligned).
+  int addShortDeltas(std::span<const Eigen::Vector3f> deltas) {
+    std::vector<std::uint32_t> moved;
+    for (std::size_t i = 0; i < deltas.size(); ++i)
+      if (!deltas[i].isZero(0.0f)) moved.push_back(std::uint32_t(i));
+    const auto toShorts = [](const Eigen::Vector3f& d) {
+      const Eigen::Vector3f scaled = (d * kShortDeltaSteps).array().round();
+      return std::array<std::int16_t, 3>{std::int16_t(scaled.x()), std::int16_t(scaled.y()), std::int16_t(scaled.z())};
+    };
+    tinygltf::Accessor accessor;
+    accessor.componentType = TINYGLTF_COMPONENT_TYPE_SHORT;
+    accessor.normalized = true;
+    accessor.type = TINYGLTF_TYPE_VEC3;
+    accessor.count = deltas.size();
+    std::array<int, 3> low{0, 0, 0}, high{0, 0, 0};  // the raw values' bounds, zeros included
+    std::vector<std::int16_t> values;
+    const bool shortIndices = deltas.size() <= 65536;
+    const bool sparse = moved.size() * ((shortIndices ? 2 : 4) + 6) < deltas.size() * 8;
+    for (std::size_t i = 0; i < (sparse ? moved.size() : deltas.size()); ++i) {
+      const auto d = toShorts(deltas[sparse ? moved[i] : i]);
+      for (int c = 0; c < 3; ++c) low[c] = std::min(low[c], int(d[c])), high[c] = std::max(high[c], int(d[c]));
+      values.insert(values.end(), d.begin(), d.end());
+      if (!sparse) values.push_back(0);  // padding to 8 bytes
+    }
+    accessor.minValues = {double(low[0]), double(low[1]), double(low[2])};
+    accessor.maxValues = {double(high[0]), double(high[1]), double(high[2])};
+    if (!sparse) {
+      accessor.bufferView = addView(values.data(), values.size() * 2, kArrayBuffer);
+      model_.bufferViews.back().byteStride = 8;
+    } else if (!moved.empty()) {
+      ++sparse_;
+      accessor.sparse.isSparse = true;
+      accessor.sparse.count = int(moved.size());
+      addSparseIndices(accessor, moved, shortIndices);
+      accessor.sparse.values.bufferView = addView(values.data(), values.size() * 2, 0);
       accessor.sparse.values.byteOffset = 0;
     }
     return addAccessor(std::move(accessor));
@@ -123,6 +183,19 @@ class GltfBuilder {
   }
 
  private:
+  /// A sparse accessor's indices, as unsigned shorts or ints.
+  void addSparseIndices(tinygltf::Accessor& accessor, const std::vector<std::uint32_t>& moved, bool shortIndices) {
+    if (shortIndices) {
+      const std::vector<std::uint16_t> indices(moved.begin(), moved.end());
+      accessor.sparse.indices.bufferView = addView(indices.data(), indices.size() * 2, 0);
+      accessor.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    } else {
+      accessor.sparse.indices.bufferView = addView(moved.data(), moved.size() * 4, 0);
+      accessor.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    }
+    accessor.sparse.indices.byteOffset = 0;
+  }
+
   static tinygltf::Accessor vec3Accessor(std::size_t count) {
     tinygltf::Accessor accessor;
     accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
@@ -194,8 +267,11 @@ int addHandleNodes(tinygltf::Model& model, const std::vector<HandleNodeTrack>& h
     const auto& q = handle.rotation[0];
     node.rotation = {q.x(), q.y(), q.z(), q.w()};
     node.scale = {handle.scale[0].x(), handle.scale[0].y(), handle.scale[0].z()};
-    model.nodes[std::size_t(rigIndex)].children.push_back(int(model.nodes.size()));
     model.nodes.push_back(node);
+  }
+  for (std::size_t i = 0; i < handles.size(); ++i) {  // a joint under its parent joint, the rest under "rig"
+    const int parent = handles[i].parent < 0 ? rigIndex : rigIndex + 1 + handles[i].parent;
+    model.nodes[std::size_t(parent)].children.push_back(rigIndex + 1 + int(i));
   }
   return rigIndex + 1;
 }
@@ -216,13 +292,60 @@ void addHandleChannels(GltfBuilder& builder, const std::vector<HandleNodeTrack>&
   }
 }
 
+/// JOINTS_n (unsigned byte for up to 256 joints, else unsigned short) and WEIGHTS_n
+/// (unsigned short normalized: the fit's weights are multiples of 1/65535), four
+/// influences per set.
+void addSkinAttributes(GltfBuilder& builder, const SkinWeights& skin, tinygltf::Primitive& primitive) {
+  const auto k = std::size_t(skin.influences);
+  const bool bytes = skin.jointCount <= 256;
+  for (std::size_t set = 0; set * 4 < k; ++set) {
+    std::vector<std::uint8_t> joints8;
+    std::vector<std::uint16_t> joints16, weights;
+    for (std::size_t v = 0; v < skin.vertexCount; ++v)
+      for (std::size_t s = 4 * set; s < 4 * set + 4; ++s) {
+        const std::uint16_t joint = s < k ? skin.joints[v * k + s] : 0;
+        bytes ? joints8.push_back(std::uint8_t(joint)) : joints16.push_back(joint);
+        weights.push_back(s < k ? std::uint16_t(std::lround(skin.weights[v * k + s] * kSkinWeightSteps)) : 0);
+      }
+    tinygltf::Accessor joints;
+    joints.type = TINYGLTF_TYPE_VEC4;
+    joints.count = skin.vertexCount;
+    joints.componentType = bytes ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE : TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    joints.bufferView = bytes ? builder.addView(joints8.data(), joints8.size(), kArrayBuffer)
+                              : builder.addView(joints16.data(), joints16.size() * 2, kArrayBuffer);
+    primitive.attributes["JOINTS_" + std::to_string(set)] = builder.addAccessor(std::move(joints));
+    tinygltf::Accessor weightAccessor;
+    weightAccessor.type = TINYGLTF_TYPE_VEC4;
+    weightAccessor.count = skin.vertexCount;
+    weightAccessor.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    weightAccessor.normalized = true;
+    weightAccessor.bufferView = builder.addView(weights.data(), weights.size() * 2, kArrayBuffer);
+    primitive.attributes["WEIGHTS_" + std::to_string(set)] = builder.addAccessor(std::move(weightAccessor));
+  }
+}
+
+/// The skin: the handle nodes as joints, "rig" as the skeleton root, inverse binds.
+void addSkin(tinygltf::Model& model, GltfBuilder& builder, const GltfSkin& skin, int firstJointNode) {
+  std::vector<float> matrices;
+  for (const auto& bind : skin.inverseBinds)
+    matrices.insert(matrices.end(), bind.matrix().data(), bind.matrix().data() + 16);  // column-major, as glTF
+  tinygltf::Skin gltfSkin;
+  gltfSkin.name = "rig";
+  gltfSkin.skeleton = firstJointNode - 1;
+  gltfSkin.inverseBindMatrices = builder.addFloats(matrices, TINYGLTF_TYPE_MAT4, 16, false);
+  for (std::size_t j = 0; j < skin.inverseBinds.size(); ++j) gltfSkin.joints.push_back(firstJointNode + int(j));
+  model.skins.push_back(std::move(gltfSkin));
+  model.nodes[0].skin = 0;
+}
+
 /// The primitive: rest attributes, indices (triangles) or points, and the targets.
 tinygltf::Primitive buildPrimitive(GltfBuilder& builder, const GltfScene& scene) {
   const Mesh& rest = *scene.rest;
   tinygltf::Primitive primitive;
   primitive.attributes["POSITION"] = builder.addVec3(rest.positions, kArrayBuffer);
   if (scene.restNormals && !scene.restNormals->empty() && !rest.triangles.empty())
-    primitive.attributes["NORMAL"] = builder.addVec3(*scene.restNormals, kArrayBuffer);
+    primitive.attributes["NORMAL"] =
+        scene.quantized ? builder.addByteNormals(*scene.restNormals) : builder.addVec3(*scene.restNormals, kArrayBuffer);
   if (rest.triangles.empty()) {
     primitive.mode = TINYGLTF_MODE_POINTS;
   } else {
@@ -230,9 +353,11 @@ tinygltf::Primitive buildPrimitive(GltfBuilder& builder, const GltfScene& scene)
     primitive.indices = builder.addIndices(rest.triangles, rest.positions.size());
   }
   primitive.material = 0;
+  if (scene.skin) addSkinAttributes(builder, *scene.skin->weights, primitive);
   const MorphTargets& targets = *scene.targets;
   for (std::size_t k = 0; k < targets.targetCount; ++k) {
-    std::map<std::string, int> target{{"POSITION", builder.addDeltas(targets.positionsOf(k))}};
+    std::map<std::string, int> target{
+        {"POSITION", scene.quantized ? builder.addShortDeltas(targets.positionsOf(k)) : builder.addDeltas(targets.positionsOf(k))}};
     if (primitive.attributes.count("NORMAL") && !targets.normalDeltas.empty()) target["NORMAL"] = builder.addDeltas(targets.normalsOf(k));
     primitive.targets.push_back(std::move(target));
   }
@@ -249,6 +374,10 @@ EncodedGltf encodeGlb(const GltfScene& scene) {
   model.defaultScene = 0;
   model.materials.push_back(clayMaterial());
   GltfBuilder builder(model);
+  if (scene.quantized) {
+    model.extensionsUsed.push_back("KHR_mesh_quantization");
+    model.extensionsRequired.push_back("KHR_mesh_quantization");
+  }
 
   const MorphTargets& targets = *scene.targets;
   tinygltf::Mesh mesh;
@@ -268,6 +397,7 @@ EncodedGltf encodeGlb(const GltfScene& scene) {
 
   // One animation per clip: the mesh's weights, and the handle nodes when asked.
   const int firstHandleNode = scene.handleRest.empty() ? -1 : addHandleNodes(model, scene.handleRest);
+  if (scene.skin && firstHandleNode >= 0) addSkin(model, builder, *scene.skin, firstHandleNode);
   for (const GltfAnimation& clip : scene.animations) {
     if (clip.times.empty()) continue;
     tinygltf::Animation animation;

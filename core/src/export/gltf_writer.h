@@ -4,17 +4,21 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "posemls/export/morph_targets.h"
+#include "posemls/export/skin_fit.h"
 #include "posemls/mesh/mesh.h"
 
 namespace posemls::detail {
 
-/// One handle as an animated empty node: its world transform at each baked frame.
+/// One handle as an animated node: its transform at each baked frame, in world space
+/// (an empty node under "rig") or relative to its parent joint (a skin's joint).
 struct HandleNodeTrack {
   std::string name;
+  int parent = -1;  ///< the parent's index among the handle nodes; -1: a child of the "rig" node
   std::vector<Eigen::Vector3f> translation;
   std::vector<Eigen::Quaternionf> rotation;  ///< unit
   std::vector<Eigen::Vector3f> scale;
@@ -29,6 +33,12 @@ struct GltfAnimation {
   std::vector<HandleNodeTrack> handles;  ///< one per handle node (each one sample per time); empty: none
 };
 
+/// A skin on the mesh: the handle nodes are its joints (in the same order).
+struct GltfSkin {
+  const SkinWeights* weights = nullptr;        ///< JOINTS_n / WEIGHTS_n, 4 influences per set
+  std::vector<Eigen::Affine3f> inverseBinds;   ///< one per joint
+};
+
 /// Everything one export file holds.
 struct GltfScene {
   std::string meshName;
@@ -37,6 +47,10 @@ struct GltfScene {
   const MorphTargets* targets = nullptr;                      ///< may hold no target
   std::vector<HandleNodeTrack> handleRest;   ///< the handle nodes (one sample each: their initial transform); empty: none
   std::vector<GltfAnimation> animations;     ///< one per clip; empty: a still scene
+  const GltfSkin* skin = nullptr;            ///< nullptr: no skin
+  /// KHR_mesh_quantization: normals as normalized bytes, the targets' deltas (on the SHORT
+  /// grid: quantizeDeltasToShorts) as normalized shorts.
+  bool quantized = false;
 };
 
 struct EncodedGltf {
@@ -61,5 +75,15 @@ std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const 
 /// stretch along the node's axes.
 std::vector<HandleNodeTrack> bakeHandleNodes(const struct Rig& rig, const struct Clip& clip,
                                              const std::vector<double>& frames);
+
+/// Each handle's joint in its bind (rest) pose, in world space: at the rest head, local
+/// +Y along head -> tail. A skin's inverse bind matrices are their inverses.
+std::vector<Eigen::Affine3f> jointBindTransforms(const struct Rig& rig);
+
+/// `rig`'s handles as a skin's joints: each one's transform relative to its parent's
+/// joint (parent set), one sample per frame of `transforms` (frames x handles: the
+/// skinning transforms, identity for the rest pose). Joint j's skinning matrix, its
+/// world matrix times its inverse bind, is then the frame's transform j.
+std::vector<HandleNodeTrack> jointNodes(const struct Rig& rig, std::span<const Eigen::Affine3f> transforms);
 
 }  // namespace posemls::detail

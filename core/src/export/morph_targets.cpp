@@ -233,4 +233,17 @@ std::size_t dropTinyDeltas(MorphTargets& targets, float threshold) {
   return dropped;
 }
 
+void quantizeDeltasToShorts(MorphTargets& targets) {
+  if (!targets.normalDeltas.empty()) throw ExportError("short deltas: targets with normal deltas are not supported");
+  for (std::size_t k = 0; k < targets.targetCount; ++k) {
+    Eigen::Vector3f* deltas = targets.positionDeltas.data() + k * targets.vertexCount;
+    float largest = 0.0f;
+    for (std::size_t v = 0; v < targets.vertexCount; ++v) largest = std::max(largest, deltas[v].cwiseAbs().maxCoeff());
+    if (!(largest > 0.0f)) continue;  // an all-zero target stays one
+    for (std::size_t v = 0; v < targets.vertexCount; ++v)
+      deltas[v] = (deltas[v] / largest * kShortDeltaSteps).array().round() / kShortDeltaSteps;
+    for (std::size_t f = 0; f < targets.frameCount; ++f) targets.weights[f * targets.targetCount + k] *= largest;
+  }
+}
+
 }  // namespace posemls

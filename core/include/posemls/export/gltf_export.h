@@ -12,6 +12,8 @@
 #include "posemls/animation/animation.h"
 #include "posemls/base/progress.h"
 #include "posemls/export/morph_targets.h"
+#include "posemls/export/skin_fit.h"
+#include "posemls/export/skinned_gltf.h"
 #include "posemls/mesh/mesh.h"
 #include "posemls/mls/deformer.h"
 
@@ -25,6 +27,9 @@ struct GltfExportOptions {
   bool handles = false;         ///< also write the handles as animated empty nodes
   std::size_t maxTargets = 256; ///< three.js and mobile GPUs fail beyond 256; 0: no limit
   std::string meshName = "character";  ///< the mesh's node and mesh name
+  /// A skin instead of whole-mesh targets (`targets` is then unused; maxError bounds the
+  /// correctives, or only warns without them; the handles are the joints).
+  SkinExportOptions skin;
 };
 
 /// What an export wrote, for the user.
@@ -40,6 +45,12 @@ struct ExportReport {
   double diagonal = 0.0;        ///< the rest mesh's bounding-box diagonal
   std::size_t bytes = 0;        ///< total size of the files written
   double bakeSeconds = 0.0, encodeSeconds = 0.0, writeSeconds = 0.0;
+  // A skinned export (options.skin.enabled) also reports:
+  std::size_t joints = 0;       ///< joints of the skin (the rig's handles); 0: no skin
+  int influences = 0;           ///< joints per vertex
+  double rmsError = 0.0;        ///< root mean square vertex error at the baked frames, mesh units
+  double fitSeconds = 0.0;      ///< fitting the weights (and the correctives), part of encodeSeconds
+  std::string jointTransforms;  ///< where the joints' animation comes from
   std::vector<std::string> warnings;  ///< limits hit, parts left out; each a sentence
 };
 
@@ -50,7 +61,11 @@ struct ExportReport {
 /// (with a warning); if no clip has keys the file holds the rest mesh without targets or
 /// animation. A mesh without triangles is written as points without normals. Throws
 /// ExportError naming the file (bad extension or options, no clip, a write failure),
-/// Cancelled when `progress` returns false.
+/// Cancelled when `progress` returns false. With options.skin: the rig's handles as a
+/// joint hierarchy with one TRS animation per clip (their posed transforms), weights
+/// fitted to the frames of all clips (fitSkinWeights) and, with correctives, rest-space
+/// morph targets for the residual; throws ExportError when no clip has keys or the rig
+/// cannot be a skin (fewer than 2 handles, more than kMaxSkinJoints).
 ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& clips,
                         const std::filesystem::path& path, const GltfExportOptions& options = {},
                         const ProgressCallback& progress = {});

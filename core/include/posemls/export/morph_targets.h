@@ -76,4 +76,14 @@ double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen:
 /// Returns the number of deltas zeroed.
 std::size_t dropTinyDeltas(MorphTargets& targets, float threshold);
 
+/// The steps of a SHORT normalized delta (KHR_mesh_quantization): a multiple of 1/32767.
+inline constexpr float kShortDeltaSteps = 32767.0f;
+
+/// Rescales each target so that its largest position delta component is 1 (its weights
+/// take the scale: the same animation) and rounds the deltas to multiples of
+/// 1/kShortDeltaSteps, which a SHORT normalized accessor holds exactly; half the bytes
+/// of floats for an error of at most 1/65534 of a target's largest delta per component.
+/// Position deltas only: throws ExportError if the targets have normal deltas.
+void quantizeDeltasToShorts(MorphTargets& targets);
+
 }  // namespace posemls

@@ -1,0 +1,394 @@
+#include "posemls/export/skin_fit.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+
+#include "posemls/animation/animation.h"
+#include "posemls/animation/pose_evaluation.h"
+#include "export/skin_encoding.h"
+#include "posemls/base/errors.h"
+#include "posemls/mls/edge_graph.h"
+#include "posemls/rig/pose.h"
+#include "posemls/rig/rig.h"
+
+namespace posemls {
+
+namespace {
+
+/// Vertices per block between progress reports (and cancellation checks).
+constexpr std::size_t kBlock = 2048;
+
+/// min 1/2 w^T H w - g^T w subject to w >= 0, sum w = 1 (H positive definite), by a
+/// primal active-set method; starts from the best single corner.
+Eigen::VectorXd solveSimplexQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& g) {
+  const Eigen::Index n = g.size();
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  Eigen::Index best = 0;
+  for (Eigen::Index i = 1; i < n; ++i)
+    if (0.5 * h(i, i) - g[i] < 0.5 * h(best, best) - g[best]) best = i;
+  w[best] = 1.0;
+  std::vector<Eigen::Index> active{best};  // the free (positive) weights
+  const double tolerance = 1e-12 * (h.diagonal().cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff() + 1e-300);
+  for (int iteration = 0; iteration < 4 * int(n) + 8; ++iteration) {
+    // The equality-constrained optimum on the active set: x = H^-1 (g - nu 1), 1^T x = 1.
+    const auto m = Eigen::Index(active.size());
+    Eigen::MatrixXd hp(m, m);
+    Eigen::VectorXd gp(m);
+    for (Eigen::Index a = 0; a < m; ++a) {
+      gp[a] = g[active[std::size_t(a)]];
+      for (Eigen::Index b = 0; b < m; ++b) hp(a, b) = h(active[std::size_t(a)], active[std::size_t(b)]);
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(hp);
+    const Eigen::VectorXd hg = ldlt.solve(gp), h1 = ldlt.solve(Eigen::VectorXd::Ones(m));
+    const double nu = (hg.sum() - 1.0) / h1.sum();
+    const Eigen::VectorXd x = hg - nu * h1;
+    if (x.minCoeff() > 0.0) {
+      for (Eigen::Index a = 0; a < m; ++a) w[active[std::size_t(a)]] = x[a];
+      // KKT: the multiplier of w_j >= 0 is (H w - g)_j + nu; a negative one joins the set.
+      const Eigen::VectorXd gradient = h * w - g;
+      Eigen::Index entering = -1;
+      double most = -tolerance;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (std::find(active.begin(), active.end(), j) != active.end()) continue;
+        if (gradient[j] + nu < most) most = gradient[j] + nu, entering = j;
+      }
+      if (entering < 0) break;
+      active.push_back(entering);
+      continue;
+    }
+    // Step from w towards x until the first weight reaches zero; it leaves the set.
+    double step = 1.0;
+    std::size_t leaving = 0;
+    for (std::size_t a = 0; a < active.size(); ++a) {
+      const double wa = w[active[a]], xa = x[Eigen::Index(a)];
+      if (xa <= 0.0 && wa - xa > 0.0 && wa / (wa - xa) < step) step = wa / (wa - xa), leaving = a;
+    }
+    for (std::size_t a = 0; a < active.size(); ++a) w[active[a]] += step * (x[Eigen::Index(a)] - w[active[a]]);
+    w[active[leaving]] = 0.0;
+    active.erase(active.begin() + std::ptrdiff_t(leaving));
+    for (Eigen::Index& j : active) w[j] = std::max(w[j], 0.0);
+  }
+  return w / w.sum();
+}
+
+/// One vertex's least-squares system over the candidate joints: H = A^T A + beta I,
+/// g = A^T b + beta prior, where A's column c stacks M_c(f) p over the frames.
+struct VertexSystem {
+  Eigen::MatrixXd h;
+  Eigen::VectorXd g;
+};
+
+VertexSystem vertexSystem(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms,
+                          std::size_t jointCount, std::size_t v, const Eigen::Vector3f& p,
+                          const std::vector<std::uint16_t>& candidates, const Eigen::VectorXd& prior, double beta) {
+  const auto n = Eigen::Index(candidates.size());
+  const auto frames = Eigen::Index(baked.frameCount());
+  Eigen::MatrixXd a(3 * frames, n);
+  Eigen::VectorXd b(3 * frames);
+  for (Eigen::Index f = 0; f < frames; ++f) {
+    const Eigen::Affine3f* frame = transforms.data() + std::size_t(f) * jointCount;
+    for (Eigen::Index c = 0; c < n; ++c) a.block<3, 1>(3 * f, c) = (frame[candidates[std::size_t(c)]] * p).cast<double>();
+    b.segment<3>(3 * f) = baked.positionsAt(std::size_t(f))[v].cast<double>();
+  }
+  VertexSystem system;
+  system.h = a.transpose() * a;
+  system.h.diagonal().array() += beta;
+  system.g = a.transpose() * b + beta * prior;
+  return system;
+}
+
+/// The weights of one vertex: the QP over `candidates`, then again over its `influences`
+/// largest weights; written into the vertex's slots, largest first, summing to 1 in float.
+void fitVertex(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms, std::size_t jointCount,
+               std::size_t v, const Eigen::Vector3f& p, std::vector<std::uint16_t> candidates, const Eigen::VectorXd& prior,
+               double beta, SkinWeights& skin) {
+  VertexSystem system = vertexSystem(baked, transforms, jointCount, v, p, candidates, prior, beta);
+  Eigen::VectorXd w = solveSimplexQp(system.h, system.g);
+  const auto k = std::size_t(skin.influences);
+  if (candidates.size() > k) {
+    std::vector<Eigen::Index> order(candidates.size());
+    std::iota(order.begin(), order.end(), Eigen::Index(0));
+    std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(k), order.end(),
+                      [&](Eigen::Index x, Eigen::Index y) { return w[x] > w[y]; });
+    order.resize(k);
+    const auto kk = Eigen::Index(k);
+    Eigen::MatrixXd h(kk, kk);
+    Eigen::VectorXd g(kk);
+    std::vector<std::uint16_t> kept(k);
+    for (std::size_t a = 0; a < k; ++a) {
+      kept[a] = candidates[std::size_t(order[a])];
+      g[Eigen::Index(a)] = system.g[order[a]];
+      for (std::size_t b = 0; b < k; ++b) h(Eigen::Index(a), Eigen::Index(b)) = system.h(order[a], order[b]);
+    }
+    w = solveSimplexQp(h, g);
+    candidates = std::move(kept);
+  }
+  // In steps of 1/kSkinWeightSteps (what an UNSIGNED_SHORT normalized WEIGHTS_n holds),
+  // the largest taking up the rounding so that the steps sum to exactly kSkinWeightSteps.
+  std::vector<std::pair<long, std::uint16_t>> slots;
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    if (w[Eigen::Index(c)] > 0.0) slots.emplace_back(std::lround(w[Eigen::Index(c)] * kSkinWeightSteps), candidates[c]);
+  std::sort(slots.begin(), slots.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  long others = 0;
+  for (std::size_t s = 1; s < slots.size(); ++s) others += slots[s].first;
+  slots[0].first = long(kSkinWeightSteps) - others;
+  std::sort(slots.begin(), slots.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  while (!slots.empty() && slots.back().first == 0) slots.pop_back();  // an unused slot is joint 0, weight 0
+  for (std::size_t s = 0; s < k; ++s) {
+    skin.joints[v * k + s] = s < slots.size() ? slots[s].second : 0;
+    skin.weights[v * k + s] = s < slots.size() ? float(slots[s].first) / kSkinWeightSteps : 0.0f;
+  }
+}
+
+/// Indices of the `count` largest of `values` (or all of them), largest first.
+std::vector<std::uint16_t> largest(const Eigen::VectorXd& values, std::size_t count) {
+  std::vector<std::uint16_t> order(std::size_t(values.size()));
+  std::iota(order.begin(), order.end(), std::uint16_t(0));
+  count = std::min(count, order.size());
+  std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(count), order.end(),
+                    [&](std::uint16_t a, std::uint16_t b) { return values[a] > values[b]; });
+  order.resize(count);
+  return order;
+}
+
+/// Runs work(v) for every vertex on all cores, reporting progress in [from, to] per block.
+template <class Work>
+void forEachVertex(std::size_t vertexCount, const ProgressCallback& progress, double from, double to, Work&& work) {
+  for (std::size_t start = 0; start < vertexCount; start += kBlock) {
+    const auto end = std::int64_t(std::min(vertexCount, start + kBlock));
+#pragma omp parallel for schedule(dynamic, 32)
+    for (std::int64_t v = std::int64_t(start); v < end; ++v) work(std::size_t(v));
+    if (progress && !progress(from + (to - from) * double(end) / double(vertexCount))) throw Cancelled();
+  }
+}
+
+/// The rigid transform M minimising sum_i a_i |M p_i - t_i|^2 (Kabsch), given the
+/// weighted sums of the points, targets and their products.
+Eigen::Affine3f procrustes(double weight, const Eigen::Vector3d& sumP, const Eigen::Vector3d& sumT,
+                           const Eigen::Matrix3d& sumPT) {
+  const Eigen::Vector3d p = sumP / weight, t = sumT / weight;
+  const Eigen::Matrix3d covariance = sumPT - weight * p * t.transpose();  // sum a (p - p̄)(t - t̄)^T
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+  Eigen::Affine3f m = Eigen::Affine3f::Identity();
+  m.linear() = r.cast<float>();
+  m.translation() = (t - r * p).cast<float>();
+  return m;
+}
+
+/// The nearest rigid transform, keeping where `m` takes `anchor`.
+Eigen::Affine3f nearestRigid(const Eigen::Affine3f& m, const Eigen::Vector3f& anchor) {
+  Eigen::Affine3f r = Eigen::Affine3f::Identity();
+  r.linear() = nearestRotation(m.linear());
+  r.translation() = m * anchor - r.linear() * anchor;
+  return r;
+}
+
+/// One Gauss-Seidel sweep over the joints of every frame: each joint's transform the
+/// rigid one that best fits the baked positions given the weights and the other joints.
+void refineTransforms(const BakedAnimation& baked, const Mesh& rest, const SkinWeights& skin,
+                      std::vector<Eigen::Affine3f>& transforms) {
+  const std::size_t vertexCount = rest.vertexCount(), jointCount = skin.jointCount;
+  const auto k = std::size_t(skin.influences);
+  // The vertices (and slots) each joint influences noticeably.
+  std::vector<std::vector<std::pair<std::uint32_t, float>>> influenced(jointCount);
+  for (std::size_t v = 0; v < vertexCount; ++v)
+    for (std::size_t s = 0; s < k; ++s)
+      if (skin.weights[v * k + s] > 1e-3f) influenced[skin.joints[v * k + s]].emplace_back(std::uint32_t(v), skin.weights[v * k + s]);
+  const auto frames = std::int64_t(baked.frameCount());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t f = 0; f < frames; ++f) {
+    Eigen::Affine3f* frame = transforms.data() + std::size_t(f) * jointCount;
+    const auto positions = baked.positionsAt(std::size_t(f));
+    std::vector<Eigen::Vector3f> predicted(vertexCount);
+    for (std::size_t v = 0; v < vertexCount; ++v) predicted[v] = skinPoint(skin, transforms, std::size_t(f), v, rest.positions[v]);
+    for (std::size_t j = 0; j < jointCount; ++j) {
+      if (influenced[j].size() < 4) continue;  // too few vertices to fix a rotation: the handle's stays
+      // Target of joint j at v: what the others leave, divided by w (weight w^2).
+      double weight = 0.0;
+      Eigen::Vector3d sumP = Eigen::Vector3d::Zero(), sumT = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d sumPT = Eigen::Matrix3d::Zero();
+      for (const auto& [v, w] : influenced[j]) {
+        const Eigen::Vector3d p = rest.positions[v].cast<double>();
+        const Eigen::Vector3d r = (positions[v] - predicted[v] + w * (frame[j] * rest.positions[v])).cast<double>();
+        const double a = double(w) * double(w);
+        const Eigen::Vector3d t = r / double(w);
+        weight += a;
+        sumP += a * p;
+        sumT += a * t;
+        sumPT += a * p * t.transpose();
+      }
+      const Eigen::Affine3f updated = procrustes(weight, sumP, sumT, sumPT);
+      for (const auto& [v, w] : influenced[j])
+        predicted[v] += w * (updated * rest.positions[v] - frame[j] * rest.positions[v]);
+      frame[j] = updated;
+    }
+  }
+}
+
+}  // namespace
+
+SkinFit fitSkin(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
+                const HandleWeights& prior, const SkinFitOptions& options, const ProgressCallback& progress) {
+  const int rounds = std::max(0, options.refinements);
+  const double share = 1.0 / double(rounds + 1);
+  SkinFit posed;
+  posed.transforms = transforms;
+  posed.weights = fitSkinWeights(baked, rest, transforms, prior, options, progressStage(progress, 0.0, share));
+  if (rounds == 0) return posed;
+  SkinFit refined;
+  refined.refined = true;
+  refined.weights = posed.weights;
+  refined.transforms = transforms;
+  // Rigid throughout, so that every joint's local transform in the hierarchy stays TRS.
+  const BoundingBox box = boundingBox(rest.positions);
+  for (auto& t : refined.transforms)
+    if (!t.linear().isApprox(nearestRotation(t.linear()), 1e-5f)) t = nearestRigid(t, 0.5f * (box.min + box.max));
+  for (int round = 0; round < rounds; ++round) {
+    refineTransforms(baked, rest, refined.weights, refined.transforms);
+    refined.weights = fitSkinWeights(baked, rest, refined.transforms, prior, options,
+                                     progressStage(progress, share * (round + 1), share * (round + 2)));
+  }
+  const double before = skinError(baked, rest.positions, posed.weights, posed.transforms).rms;
+  const double after = skinError(baked, rest.positions, refined.weights, refined.transforms).rms;
+  return after < before ? refined : posed;
+}
+
+std::vector<Eigen::Affine3f> skinningTransforms(const Rig& rig, const std::vector<const Clip*>& clips,
+                                                const BakedAnimation& baked) {
+  std::vector<Eigen::Affine3f> transforms;
+  transforms.reserve(baked.frameCount() * rig.handles.size());
+  for (std::size_t c = 0; c < clips.size() && c + 1 < baked.clipStarts.size(); ++c)
+    for (std::size_t f = baked.clipStarts[c]; f < baked.clipStarts[c + 1]; ++f)
+      for (const auto& global : globalTransforms(rig, evaluatePose(*clips[c], rig, baked.frames[f])))
+        transforms.push_back(global);
+  return transforms;
+}
+
+SkinWeights fitSkinWeights(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
+                           const HandleWeights& prior, const SkinFitOptions& options, const ProgressCallback& progress) {
+  const std::size_t vertexCount = rest.vertexCount(), jointCount = prior.handleCount;
+  if (options.influences < 1 || options.influences > 8)
+    throw ExportError("skin: influences must be 1 to 8, got " + std::to_string(options.influences));
+  if (jointCount == 0 || jointCount > 65536) throw ExportError("skin: " + std::to_string(jointCount) + " joints (1 to 65536)");
+  if (baked.vertexCount != vertexCount || prior.vertexCount != vertexCount || baked.frameCount() == 0 ||
+      transforms.size() != baked.frameCount() * jointCount)
+    throw ExportError("skin: the bake, the weights and the transforms do not match the mesh");
+  if (!(options.priorWeight > 0.0) || !(options.smoothing >= 0.0))
+    throw ExportError("skin: the prior weight must be positive and the smoothing not negative");
+
+  SkinWeights skin;
+  skin.vertexCount = vertexCount;
+  skin.jointCount = jointCount;
+  skin.influences = options.influences;
+  const auto k = std::size_t(options.influences);
+  skin.joints.assign(vertexCount * k, 0);
+  skin.weights.assign(vertexCount * k, 0.0f);
+  const BoundingBox box = boundingBox(rest.positions);
+  const double unit = double(baked.frameCount()) * std::max(double((box.max - box.min).squaredNorm()), 1e-30);
+  // Candidates per vertex: the joints the MLS weights favour, and those that alone follow it best.
+  const std::size_t candidateCount = std::min(jointCount, std::max<std::size_t>(2 * k, 10));
+  const bool smooth = options.smoothing > 0.0;
+
+  forEachVertex(vertexCount, progress, 0.0, smooth ? 0.5 : 1.0, [&](std::size_t v) {
+    const Eigen::Vector3f& p = rest.positions[v];
+    const auto joints = Eigen::Index(jointCount);
+    Eigen::VectorXd mls(joints), fit(joints);
+    for (std::size_t j = 0; j < jointCount; ++j) {
+      mls[Eigen::Index(j)] = prior.weightsOf(j)[v];
+      double residual = 0.0;
+      for (std::size_t f = 0; f < baked.frameCount(); ++f)
+        residual += (transforms[f * jointCount + j] * p - baked.positionsAt(f)[v]).squaredNorm();
+      fit[Eigen::Index(j)] = -residual;
+    }
+    std::vector<std::uint16_t> candidates = largest(mls, candidateCount);
+    for (std::uint16_t j : largest(fit, k))
+      if (std::find(candidates.begin(), candidates.end(), j) == candidates.end()) candidates.push_back(j);
+    Eigen::VectorXd target(Eigen::Index(candidates.size()));
+    for (std::size_t c = 0; c < candidates.size(); ++c) target[Eigen::Index(c)] = mls[candidates[c]];
+    fitVertex(baked, transforms, jointCount, v, p, std::move(candidates), target, options.priorWeight * unit, skin);
+  });
+  if (!smooth) return skin;
+
+  // Smoothing passes: each vertex pulled towards its neighbours' mean of the pass before.
+  const EdgeGraph graph = buildEdgeGraph(rest);
+  const int passes = std::max(1, options.smoothingPasses);
+  for (int pass = 0; pass < passes; ++pass) {
+    const SkinWeights first = skin;
+    const double from = 0.5 + 0.5 * pass / passes, to = 0.5 + 0.5 * (pass + 1) / passes;
+    forEachVertex(vertexCount, progress, from, to, [&](std::size_t v) {
+      std::vector<std::pair<std::uint16_t, double>> mean;  // joint, summed weight
+      const auto add = [&](std::size_t u, double scale) {
+        for (std::size_t s = 0; s < k; ++s) {
+          const float w = first.weights[u * k + s];
+          if (w <= 0.0f) continue;
+          const std::uint16_t j = first.joints[u * k + s];
+          auto it = std::find_if(mean.begin(), mean.end(), [&](const auto& e) { return e.first == j; });
+          if (it == mean.end()) mean.emplace_back(j, scale * w);
+          else it->second += scale * w;
+        }
+      };
+      const std::uint32_t begin = graph.offsets[v], end = graph.offsets[v + 1];
+      if (begin == end) return;  // isolated: keeps the first pass
+      for (std::uint32_t e = begin; e < end; ++e) add(graph.neighbours[e], 1.0 / double(end - begin));
+      std::sort(mean.begin(), mean.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+      if (mean.size() > candidateCount) mean.resize(candidateCount);
+      std::vector<std::uint16_t> candidates;
+      for (const auto& [j, w] : mean) candidates.push_back(j);
+      for (std::size_t s = 0; s < k; ++s)  // its own joints stay candidates
+        if (first.weights[v * k + s] > 0.0f &&
+            std::find(candidates.begin(), candidates.end(), first.joints[v * k + s]) == candidates.end())
+          candidates.push_back(first.joints[v * k + s]);
+      Eigen::VectorXd target = Eigen::VectorXd::Zero(Eigen::Index(candidates.size()));
+      for (std::size_t c = 0; c < mean.size(); ++c) target[Eigen::Index(c)] = mean[c].second;
+      fitVertex(baked, transforms, jointCount, v, rest.positions[v], std::move(candidates), target,
+                options.smoothing * unit, skin);
+    });
+  }
+  return skin;
+}
+
+Eigen::Affine3f blendedTransform(const SkinWeights& skin, const std::vector<Eigen::Affine3f>& transforms,
+                                 std::size_t frame, std::size_t v) {
+  const auto k = std::size_t(skin.influences);
+  Eigen::Affine3f blended;
+  blended.matrix().setZero();
+  for (std::size_t s = 0; s < k; ++s) {
+    const float w = skin.weights[v * k + s];
+    if (w != 0.0f) blended.matrix() += w * transforms[frame * skin.jointCount + skin.joints[v * k + s]].matrix();
+  }
+  blended.matrix().row(3) << 0.0f, 0.0f, 0.0f, 1.0f;
+  return blended;
+}
+
+Eigen::Vector3f skinPoint(const SkinWeights& skin, const std::vector<Eigen::Affine3f>& transforms, std::size_t frame,
+                          std::size_t v, const Eigen::Vector3f& point) {
+  return blendedTransform(skin, transforms, frame, v) * point;
+}
+
+SkinError skinError(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest, const SkinWeights& skin,
+                    const std::vector<Eigen::Affine3f>& transforms, const std::vector<Eigen::Vector3f>& restOffsets) {
+  double squares = 0.0, largestSquare = 0.0;
+  const auto frames = std::int64_t(baked.frameCount());
+#pragma omp parallel for reduction(+ : squares) reduction(max : largestSquare) schedule(dynamic, 1)
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const auto frame = std::size_t(f);
+    for (std::size_t v = 0; v < rest.size(); ++v) {
+      Eigen::Vector3f p = rest[v];
+      if (!restOffsets.empty()) p += restOffsets[frame * rest.size() + v];
+      const double e = double((skinPoint(skin, transforms, frame, v, p) - baked.positionsAt(frame)[v]).squaredNorm());
+      squares += e;
+      largestSquare = std::max(largestSquare, e);
+    }
+  }
+  const double count = double(baked.frameCount() * rest.size());
+  return {count > 0.0 ? std::sqrt(squares / count) : 0.0, std::sqrt(largestSquare)};
+}
+
+}  // namespace posemls

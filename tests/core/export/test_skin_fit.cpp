@@ -1,0 +1,105 @@
+// Skin fitting: LBS weights fitted to baked MLS frames (non-negative, summing to one, at
+// most N influences, smooth), measured on the bundled example figure_wave.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "posemls/base/errors.h"
+#include "posemls/export/skin_fit.h"
+#include "posemls/project/project.h"
+#include "test_paths.h"
+
+namespace posemls {
+namespace {
+
+struct WaveScene {
+  Project project;
+  Mesh mesh;
+  std::unique_ptr<Deformer> deformer;
+  BakedAnimation baked;
+  std::vector<Eigen::Affine3f> transforms;
+  double diagonal = 0.0;
+};
+
+/// figure_wave baked at every 2nd frame, as the anchor (built once).
+const WaveScene& waveScene() {
+  static const WaveScene scene = [] {
+    WaveScene s;
+    const auto path = test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls";
+    s.project = loadProject(path);
+    s.mesh = loadProjectMesh(s.project, path);
+    s.deformer = std::make_unique<Deformer>(s.mesh, s.project.rig, s.project.deformation);
+    s.baked = bakeClips(*s.deformer, s.mesh.triangles, {&s.project.clip()}, {2, false});
+    s.transforms = skinningTransforms(s.project.rig, {&s.project.clip()}, s.baked);
+    const auto box = boundingBox(s.mesh.positions);
+    s.diagonal = double((box.max - box.min).norm());
+    return s;
+  }();
+  return scene;
+}
+
+/// The mean, over the mesh's edges, of the summed absolute weight difference of their ends.
+double meanEdgeJump(const SkinWeights& skin, const Mesh& mesh) {
+  const auto k = std::size_t(skin.influences);
+  const auto dense = [&](std::size_t v) {
+    std::vector<double> w(skin.jointCount, 0.0);
+    for (std::size_t s = 0; s < k; ++s) w[skin.joints[v * k + s]] += skin.weights[v * k + s];
+    return w;
+  };
+  double sum = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const auto a = dense(t[0]), b = dense(t[1]);
+    for (std::size_t j = 0; j < a.size(); ++j) sum += std::abs(a[j] - b[j]);
+  }
+  return sum / double(mesh.triangles.size());
+}
+
+TEST(SkinFit, FigureWaveWithFourInfluencesMeetsTheRmsGoal) {
+  const WaveScene& s = waveScene();
+  const SkinFit fit = fitSkin(s.baked, s.mesh, s.transforms, s.deformer->weights());
+  const SkinError error = skinError(s.baked, s.mesh.positions, fit.weights, fit.transforms);
+  std::printf("rms %.3g, largest %.3g of the diagonal, refined %d\n", error.rms / s.diagonal, error.largest / s.diagonal,
+              int(fit.refined));
+  EXPECT_LE(error.rms, 1e-3 * s.diagonal);
+  // The fit never does worse than the handles' own transforms with fitted weights.
+  const SkinWeights posed = fitSkinWeights(s.baked, s.mesh, s.transforms, s.deformer->weights());
+  EXPECT_LE(error.rms, skinError(s.baked, s.mesh.positions, posed, s.transforms).rms);
+}
+
+TEST(SkinFit, WeightsAreNonNegativeSumToOneAndAreSmooth) {
+  const WaveScene& s = waveScene();
+  SkinFitOptions options;
+  options.refinements = 0;
+  const SkinWeights smooth = fitSkinWeights(s.baked, s.mesh, s.transforms, s.deformer->weights(), options);
+  ASSERT_EQ(smooth.weights.size(), s.mesh.vertexCount() * 4);
+  for (std::size_t v = 0; v < smooth.vertexCount; ++v) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      ASSERT_GE(smooth.weights[v * 4 + k], 0.0f);
+      ASSERT_LT(smooth.joints[v * 4 + k], s.project.rig.handles.size());
+      if (k > 0) {
+        ASSERT_LE(smooth.weights[v * 4 + k], smooth.weights[v * 4 + k - 1]);  // largest first
+      }
+      sum += smooth.weights[v * 4 + k];
+    }
+    ASSERT_NEAR(sum, 1.0, 1e-6) << "vertex " << v;
+  }
+  options.smoothing = 0.0;
+  const SkinWeights rough = fitSkinWeights(s.baked, s.mesh, s.transforms, s.deformer->weights(), options);
+  EXPECT_LT(meanEdgeJump(smooth, s.mesh), meanEdgeJump(rough, s.mesh));
+}
+
+TEST(SkinFit, BadOptionsAreClearErrorsAndCancellingStops) {
+  const WaveScene& s = waveScene();
+  SkinFitOptions options;
+  options.influences = 9;
+  EXPECT_THROW(fitSkinWeights(s.baked, s.mesh, s.transforms, s.deformer->weights(), options), ExportError);
+  const std::vector<Eigen::Affine3f> tooFew(3, Eigen::Affine3f::Identity());
+  EXPECT_THROW(fitSkinWeights(s.baked, s.mesh, tooFew, s.deformer->weights()), ExportError);
+  EXPECT_THROW(fitSkin(s.baked, s.mesh, s.transforms, s.deformer->weights(), {}, [](double f) { return f < 0.1; }), Cancelled);
+}
+
+}  // namespace
+}  // namespace posemls
