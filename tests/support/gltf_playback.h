@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -15,23 +16,44 @@
 
 namespace posemls::test {
 
-/// The elements of accessor `index` as floats (count x components), with sparse
-/// substitution and the zeros of an accessor without a buffer view.
+/// Component `i` at `bytes` of a float or normalized integer accessor, as the float it
+/// stands for (glTF's dequantization: c / 127, 255, 32767 or 65535, at least -1).
+inline float componentAt(const unsigned char* bytes, int componentType, bool normalized, std::size_t i) {
+  const auto read = [&](auto value) {
+    std::memcpy(&value, bytes + i * sizeof(value), sizeof(value));
+    return value;
+  };
+  if (componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return read(float());
+  if (!normalized) throw std::runtime_error("an integer accessor that is not normalized");
+  switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return std::max(float(read(std::int8_t())) / 127.0f, -1.0f);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return float(read(std::uint8_t())) / 255.0f;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: return std::max(float(read(std::int16_t())) / 32767.0f, -1.0f);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return float(read(std::uint16_t())) / 65535.0f;
+    default: throw std::runtime_error("unsupported accessor component type");
+  }
+}
+
+/// The elements of accessor `index` as floats (count x components): float or normalized
+/// integers (KHR_mesh_quantization), with sparse substitution and the zeros of an
+/// accessor without a buffer view.
 inline std::vector<float> readFloats(const tinygltf::Model& model, int index) {
   const auto& accessor = model.accessors.at(std::size_t(index));
-  if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) throw std::runtime_error("accessor is not float");
-  const int components = tinygltf::GetNumComponentsInType(std::uint32_t(accessor.type));
-  std::vector<float> values(accessor.count * std::size_t(components), 0.0f);
+  const auto components = std::size_t(tinygltf::GetNumComponentsInType(std::uint32_t(accessor.type)));
+  const auto componentBytes = std::size_t(tinygltf::GetComponentSizeInBytes(std::uint32_t(accessor.componentType)));
+  std::vector<float> values(accessor.count * components, 0.0f);
   const auto bytesOf = [&](int viewIndex, std::size_t offset) {
     const auto& view = model.bufferViews.at(std::size_t(viewIndex));
     return model.buffers.at(std::size_t(view.buffer)).data.data() + view.byteOffset + offset;
   };
+  const auto decode = [&](const unsigned char* element, float* out) {
+    for (std::size_t c = 0; c < components; ++c) out[c] = componentAt(element, accessor.componentType, accessor.normalized, c);
+  };
   if (accessor.bufferView >= 0) {
     const auto& view = model.bufferViews[std::size_t(accessor.bufferView)];
-    const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * 4;
+    const std::size_t stride = view.byteStride ? view.byteStride : components * componentBytes;
     for (std::size_t i = 0; i < accessor.count; ++i)
-      std::memcpy(&values[i * std::size_t(components)], bytesOf(accessor.bufferView, accessor.byteOffset + i * stride),
-                  std::size_t(components) * 4);
+      decode(bytesOf(accessor.bufferView, accessor.byteOffset + i * stride), &values[i * components]);
   }
   if (accessor.sparse.isSparse) {
     const auto* indexBytes = bytesOf(accessor.sparse.indices.bufferView, std::size_t(accessor.sparse.indices.byteOffset));
@@ -45,8 +67,7 @@ inline std::vector<float> readFloats(const tinygltf::Model& model, int index) {
       } else {
         std::memcpy(&at, indexBytes + 4 * s, 4);
       }
-      std::memcpy(&values.at(at * std::size_t(components)), valueBytes + std::size_t(s) * std::size_t(components) * 4,
-                  std::size_t(components) * 4);
+      decode(valueBytes + std::size_t(s) * components * componentBytes, &values.at(at * components));
     }
   }
   return values;

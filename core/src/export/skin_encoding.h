@@ -19,8 +19,9 @@ struct SkinEncoding {
   bool refined = false;                     ///< the joints' transforms were refined by the fit
 };
 
-/// Throws ExportError (starting with `context`) if `rig` cannot be a skin: fewer than 2
-/// handles or more than a vertex can reference.
+/// Throws ExportError (starting with `context`) if `rig` cannot be a skin (fewer than 2
+/// handles) or the influences are not 4 or 8. (No valid rig has more handles than a
+/// vertex can reference: kMaxRigHandles <= kMaxSkinJoints.)
 void checkSkinnable(const Rig& rig, const SkinExportOptions& options, const std::string& context);
 
 /// Fits the weights of `rest` to `baked` (the bake of `clips` with `deformer`), and with

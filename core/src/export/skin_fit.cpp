@@ -234,69 +234,51 @@ void refineTransforms(const BakedAnimation& baked, const Mesh& rest, const SkinW
 
 }  // namespace
 
-SkinFit fitSkin(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
-                const HandleWeights& prior, const SkinFitOptions& options, const ProgressCallback& progress) {
-  const int rounds = std::max(0, options.refinements);
-  const double share = 1.0 / double(rounds + 1);
-  SkinFit posed;
-  posed.transforms = transforms;
-  posed.weights = fitSkinWeights(baked, rest, transforms, prior, options, progressStage(progress, 0.0, share));
-  if (rounds == 0) return posed;
-  SkinFit refined;
-  refined.refined = true;
-  refined.weights = posed.weights;
-  refined.transforms = transforms;
-  // Rigid throughout, so that every joint's local transform in the hierarchy stays TRS.
-  const BoundingBox box = boundingBox(rest.positions);
-  for (auto& t : refined.transforms)
-    if (!t.linear().isApprox(nearestRotation(t.linear()), 1e-5f)) t = nearestRigid(t, 0.5f * (box.min + box.max));
-  for (int round = 0; round < rounds; ++round) {
-    refineTransforms(baked, rest, refined.weights, refined.transforms);
-    refined.weights = fitSkinWeights(baked, rest, refined.transforms, prior, options,
-                                     progressStage(progress, share * (round + 1), share * (round + 2)));
-  }
-  const double before = skinError(baked, rest.positions, posed.weights, posed.transforms).rms;
-  const double after = skinError(baked, rest.positions, refined.weights, refined.transforms).rms;
-  return after < before ? refined : posed;
-}
+namespace {
 
-std::vector<Eigen::Affine3f> skinningTransforms(const Rig& rig, const std::vector<const Clip*>& clips,
-                                                const BakedAnimation& baked) {
-  std::vector<Eigen::Affine3f> transforms;
-  transforms.reserve(baked.frameCount() * rig.handles.size());
-  for (std::size_t c = 0; c < clips.size() && c + 1 < baked.clipStarts.size(); ++c)
-    for (std::size_t f = baked.clipStarts[c]; f < baked.clipStarts[c + 1]; ++f)
-      for (const auto& global : globalTransforms(rig, evaluatePose(*clips[c], rig, baked.frames[f])))
-        transforms.push_back(global);
-  return transforms;
-}
+/// What every weight fit needs: the candidates per vertex, the prior's scale.
+struct FitSetup {
+  std::size_t vertexCount = 0, jointCount = 0, k = 0;
+  std::size_t candidateCount = 0;  ///< joints tried per vertex
+  double unit = 0.0;               ///< frames x the diagonal squared: the betas' unit
+};
 
-SkinWeights fitSkinWeights(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
-                           const HandleWeights& prior, const SkinFitOptions& options, const ProgressCallback& progress) {
-  const std::size_t vertexCount = rest.vertexCount(), jointCount = prior.handleCount;
+FitSetup checkedSetup(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
+                      const HandleWeights& prior, const SkinFitOptions& options) {
+  FitSetup setup;
+  setup.vertexCount = rest.vertexCount();
+  setup.jointCount = prior.handleCount;
   if (options.influences < 1 || options.influences > 8)
     throw ExportError("skin: influences must be 1 to 8, got " + std::to_string(options.influences));
-  if (jointCount == 0 || jointCount > 65536) throw ExportError("skin: " + std::to_string(jointCount) + " joints (1 to 65536)");
-  if (baked.vertexCount != vertexCount || prior.vertexCount != vertexCount || baked.frameCount() == 0 ||
-      transforms.size() != baked.frameCount() * jointCount)
+  if (setup.jointCount == 0 || setup.jointCount > 65536)
+    throw ExportError("skin: " + std::to_string(setup.jointCount) + " joints (1 to 65536)");
+  if (baked.vertexCount != setup.vertexCount || prior.vertexCount != setup.vertexCount || baked.frameCount() == 0 ||
+      transforms.size() != baked.frameCount() * setup.jointCount)
     throw ExportError("skin: the bake, the weights and the transforms do not match the mesh");
-  if (!(options.priorWeight > 0.0) || !(options.smoothing >= 0.0))
-    throw ExportError("skin: the prior weight must be positive and the smoothing not negative");
+  if (!(options.priorWeight > 0.0) || !(options.smoothing >= 0.0) || options.smoothingPasses < 0)
+    throw ExportError("skin: the prior weight must be positive, the smoothing and its passes not negative");
+  setup.k = std::size_t(options.influences);
+  const BoundingBox box = boundingBox(rest.positions);
+  setup.unit = double(baked.frameCount()) * std::max(double((box.max - box.min).squaredNorm()), 1e-30);
+  // Candidates per vertex: the joints the MLS weights favour, and those that alone follow it best.
+  setup.candidateCount = std::min(setup.jointCount, std::max<std::size_t>(2 * setup.k, 10));
+  return setup;
+}
 
+/// The first pass: each vertex's weights pulled (weakly) towards the MLS weights.
+SkinWeights firstPass(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
+                      const HandleWeights& prior, const SkinFitOptions& options, const FitSetup& setup,
+                      const ProgressCallback& progress) {
+  const std::size_t vertexCount = setup.vertexCount, jointCount = setup.jointCount, k = setup.k;
+  const std::size_t candidateCount = setup.candidateCount;
+  const double unit = setup.unit;
   SkinWeights skin;
   skin.vertexCount = vertexCount;
   skin.jointCount = jointCount;
   skin.influences = options.influences;
-  const auto k = std::size_t(options.influences);
   skin.joints.assign(vertexCount * k, 0);
   skin.weights.assign(vertexCount * k, 0.0f);
-  const BoundingBox box = boundingBox(rest.positions);
-  const double unit = double(baked.frameCount()) * std::max(double((box.max - box.min).squaredNorm()), 1e-30);
-  // Candidates per vertex: the joints the MLS weights favour, and those that alone follow it best.
-  const std::size_t candidateCount = std::min(jointCount, std::max<std::size_t>(2 * k, 10));
-  const bool smooth = options.smoothing > 0.0;
-
-  forEachVertex(vertexCount, progress, 0.0, smooth ? 0.5 : 1.0, [&](std::size_t v) {
+  forEachVertex(vertexCount, progress, 0.0, 1.0, [&](std::size_t v) {
     const Eigen::Vector3f& p = rest.positions[v];
     const auto joints = Eigen::Index(jointCount);
     Eigen::VectorXd mls(joints), fit(joints);
@@ -314,14 +296,23 @@ SkinWeights fitSkinWeights(const BakedAnimation& baked, const Mesh& rest, const 
     for (std::size_t c = 0; c < candidates.size(); ++c) target[Eigen::Index(c)] = mls[candidates[c]];
     fitVertex(baked, transforms, jointCount, v, p, std::move(candidates), target, options.priorWeight * unit, skin);
   });
-  if (!smooth) return skin;
+  return skin;
+}
 
-  // Smoothing passes: each vertex pulled towards its neighbours' mean of the pass before.
+/// options.smoothingPasses passes, each vertex pulled towards its neighbours' mean of the
+/// pass before, so that neighbouring vertices do not jump.
+void smoothWeights(SkinWeights& skin, const BakedAnimation& baked, const Mesh& rest,
+                   const std::vector<Eigen::Affine3f>& transforms, const SkinFitOptions& options, const FitSetup& setup,
+                   const ProgressCallback& progress) {
+  const std::size_t vertexCount = setup.vertexCount, jointCount = setup.jointCount, k = setup.k;
+  const std::size_t candidateCount = setup.candidateCount;
+  const double unit = setup.unit;
+  if (!(options.smoothing > 0.0) || options.smoothingPasses == 0) return;
   const EdgeGraph graph = buildEdgeGraph(rest);
-  const int passes = std::max(1, options.smoothingPasses);
+  const int passes = options.smoothingPasses;
   for (int pass = 0; pass < passes; ++pass) {
     const SkinWeights first = skin;
-    const double from = 0.5 + 0.5 * pass / passes, to = 0.5 + 0.5 * (pass + 1) / passes;
+    const double from = double(pass) / passes, to = double(pass + 1) / passes;
     forEachVertex(vertexCount, progress, from, to, [&](std::size_t v) {
       std::vector<std::pair<std::uint16_t, double>> mean;  // joint, summed weight
       const auto add = [&](std::size_t u, double scale) {
@@ -351,7 +342,61 @@ SkinWeights fitSkinWeights(const BakedAnimation& baked, const Mesh& rest, const 
                 options.smoothing * unit, skin);
     });
   }
+}
+
+}  // namespace
+
+SkinWeights fitSkinWeights(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
+                           const HandleWeights& prior, const SkinFitOptions& options, const ProgressCallback& progress) {
+  const FitSetup setup = checkedSetup(baked, rest, transforms, prior, options);
+  const bool smooth = options.smoothing > 0.0 && options.smoothingPasses > 0;
+  SkinWeights skin = firstPass(baked, rest, transforms, prior, options, setup, progressStage(progress, 0.0, smooth ? 0.5 : 1.0));
+  smoothWeights(skin, baked, rest, transforms, options, setup, progressStage(progress, 0.5, 1.0));
   return skin;
+}
+
+SkinFit fitSkin(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
+                const HandleWeights& prior, const SkinFitOptions& options, const ProgressCallback& progress) {
+  const FitSetup setup = checkedSetup(baked, rest, transforms, prior, options);
+  const int rounds = std::max(0, options.refinements);
+  // Steps: the first pass, one per round, and the smoothing passes of the weights kept.
+  const double step = 1.0 / double(rounds + 1 + std::max(1, options.smoothingPasses));
+  SkinFit posed;
+  posed.transforms = transforms;
+  posed.weights = firstPass(baked, rest, transforms, prior, options, setup, progressStage(progress, 0.0, step));
+  SkinFit best = posed;
+  if (rounds > 0) {
+    SkinFit refined;
+    refined.refined = true;
+    refined.weights = posed.weights;
+    refined.transforms = transforms;
+    // Rigid throughout, so that every joint's local transform in the hierarchy stays TRS.
+    const BoundingBox box = boundingBox(rest.positions);
+    for (auto& t : refined.transforms)
+      if (!t.linear().isApprox(nearestRotation(t.linear()), 1e-5f)) t = nearestRigid(t, 0.5f * (box.min + box.max));
+    for (int round = 0; round < rounds; ++round) {
+      refineTransforms(baked, rest, refined.weights, refined.transforms);
+      refined.weights = firstPass(baked, rest, refined.transforms, prior, options, setup,
+                                  progressStage(progress, step * (round + 1), step * (round + 2)));
+    }
+    const double before = skinError(baked, rest.positions, posed.weights, posed.transforms).rms;
+    const double after = skinError(baked, rest.positions, refined.weights, refined.transforms).rms;
+    if (after < before) best = std::move(refined);
+  }
+  // Smoothed once, at the end: the rounds' weights only steer the transforms.
+  smoothWeights(best.weights, baked, rest, best.transforms, options, setup, progressStage(progress, step * (rounds + 1), 1.0));
+  return best;
+}
+
+std::vector<Eigen::Affine3f> skinningTransforms(const Rig& rig, const std::vector<const Clip*>& clips,
+                                                const BakedAnimation& baked) {
+  std::vector<Eigen::Affine3f> transforms;
+  transforms.reserve(baked.frameCount() * rig.handles.size());
+  for (std::size_t c = 0; c < clips.size() && c + 1 < baked.clipStarts.size(); ++c)
+    for (std::size_t f = baked.clipStarts[c]; f < baked.clipStarts[c + 1]; ++f)
+      for (const auto& global : globalTransforms(rig, evaluatePose(*clips[c], rig, baked.frames[f])))
+        transforms.push_back(global);
+  return transforms;
 }
 
 Eigen::Affine3f blendedTransform(const SkinWeights& skin, const std::vector<Eigen::Affine3f>& transforms,

@@ -10,6 +10,7 @@
 #include "export/skin_encoding.h"
 #include "posemls/base/errors.h"
 #include "posemls/rig/rig.h"
+#include "posemls/rig/rig_limits.h"
 
 namespace posemls {
 
@@ -70,16 +71,15 @@ BakedAnimation unskinned(const BakedAnimation& baked, const Mesh& rest, const Sk
 
 }  // namespace
 
+// Every rig validateRig accepts fits in a vertex's joint indices: no count to check here.
+static_assert(std::size_t(kMaxRigHandles) <= kMaxSkinJoints);
+
 void checkSkinnable(const Rig& rig, const SkinExportOptions& options, const std::string& context) {
   if (options.influences != 4 && options.influences != 8)
     throw ExportError(context + ": a skin has 4 or 8 influences per vertex, got " + std::to_string(options.influences));
   if (rig.handles.size() < 2)
     throw ExportError(context + ": a skin needs a rig of at least 2 handles, this one has " +
                       std::to_string(rig.handles.size()) + " (export it as morph targets instead)");
-  if (rig.handles.size() > kMaxSkinJoints)
-    throw ExportError(context + ": the rig has " + std::to_string(rig.handles.size()) +
-                      " handles, more than the " + std::to_string(kMaxSkinJoints) +
-                      " joints a glTF vertex can reference (JOINTS_n are unsigned shorts)");
 }
 
 void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& clips,

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "posemls/base/errors.h"
@@ -70,25 +71,35 @@ TEST(SkinFit, FigureWaveWithFourInfluencesMeetsTheRmsGoal) {
 
 TEST(SkinFit, WeightsAreNonNegativeSumToOneAndAreSmooth) {
   const WaveScene& s = waveScene();
-  SkinFitOptions options;
-  options.refinements = 0;
-  const SkinWeights smooth = fitSkinWeights(s.baked, s.mesh, s.transforms, s.deformer->weights(), options);
-  ASSERT_EQ(smooth.weights.size(), s.mesh.vertexCount() * 4);
-  for (std::size_t v = 0; v < smooth.vertexCount; ++v) {
-    double sum = 0.0;
+  const SkinFit smooth = fitSkin(s.baked, s.mesh, s.transforms, s.deformer->weights());
+  const SkinWeights& w = smooth.weights;
+  ASSERT_EQ(w.weights.size(), s.mesh.vertexCount() * 4);
+  for (std::size_t v = 0; v < w.vertexCount; ++v) {
+    long steps = 0;
     for (std::size_t k = 0; k < 4; ++k) {
-      ASSERT_GE(smooth.weights[v * 4 + k], 0.0f);
-      ASSERT_LT(smooth.joints[v * 4 + k], s.project.rig.handles.size());
+      const float weight = w.weights[v * 4 + k];
+      ASSERT_GE(weight, 0.0f);
+      ASSERT_LT(w.joints[v * 4 + k], s.project.rig.handles.size());
       if (k > 0) {
-        ASSERT_LE(smooth.weights[v * 4 + k], smooth.weights[v * 4 + k - 1]);  // largest first
+        ASSERT_LE(weight, w.weights[v * 4 + k - 1]);  // largest first
       }
-      sum += smooth.weights[v * 4 + k];
+      if (weight == 0.0f) {
+        ASSERT_EQ(w.joints[v * 4 + k], 0) << "an unused slot is joint 0";
+      }
+      // Whole steps of 1/65535 (what UNSIGNED_SHORT normalized holds) summing to 65535.
+      const float scaled = weight * kSkinWeightSteps;
+      ASSERT_EQ(scaled, std::round(scaled)) << "vertex " << v;
+      steps += std::lround(scaled);
     }
-    ASSERT_NEAR(sum, 1.0, 1e-6) << "vertex " << v;
+    ASSERT_EQ(steps, 65535) << "vertex " << v;
   }
-  options.smoothing = 0.0;
-  const SkinWeights rough = fitSkinWeights(s.baked, s.mesh, s.transforms, s.deformer->weights(), options);
-  EXPECT_LT(meanEdgeJump(smooth, s.mesh), meanEdgeJump(rough, s.mesh));
+  // The smoothing passes take at least a tenth off the mean jump along an edge.
+  SkinFitOptions rough;
+  rough.smoothing = 0.0;
+  const SkinFit jumpy = fitSkin(s.baked, s.mesh, s.transforms, s.deformer->weights(), rough);
+  const double smoothJump = meanEdgeJump(w, s.mesh), roughJump = meanEdgeJump(jumpy.weights, s.mesh);
+  std::printf("mean edge jump: smoothed %.4f, unsmoothed %.4f\n", smoothJump, roughJump);
+  EXPECT_LT(smoothJump, 0.9 * roughJump);
 }
 
 TEST(SkinFit, BadOptionsAreClearErrorsAndCancellingStops) {

@@ -8,6 +8,7 @@
 #include "figure_scene.h"
 #include "gltf_skin_playback.h"
 #include "gltf_validator.h"
+#include "posemls/rig/rig_limits.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/project/project.h"
@@ -171,20 +172,18 @@ TEST(SkinnedExport, BadInputIsAClearError) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.glb"));
 }
 
-TEST(SkinnedExport, MoreHandlesThanAVertexCanReferenceIsAClearError) {
+TEST(SkinnedExport, MoreHandlesThanAVertexCanReferenceNeverReachTheExport) {
+  // JOINTS_n are unsigned shorts; a rig of more handles is refused where every rig is
+  // checked, with the limit named, so no export meets one.
   Mesh tri;
   tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   tri.triangles = {{0, 1, 2}};
   Rig crowd;
   for (std::size_t i = 0; i <= kMaxSkinJoints; ++i)
     crowd.handles.push_back(test::point("p" + std::to_string(i), {float(i % 97), float(i / 97), 1.0f}, -1));
-  const Deformer deformer(tri, crowd);
-  GltfExportOptions options;
-  options.skin.enabled = true;
-  const auto file = test::scratchDir("skin_crowd") / "x.glb";
-  const std::string message = test::errorOf([&] { exportGltf(tri, deformer, test::swingClip(crowd, 2, 1), file, options); });
-  EXPECT_NE(message.find("65537 handles, more than the 65536 joints"), std::string::npos) << message;
-  EXPECT_FALSE(std::filesystem::exists(file));
+  const std::string message = test::errorOf([&] { const Deformer deformer(tri, crowd); });
+  EXPECT_NE(message.find("65537 handles, more than the limit of " + std::to_string(kMaxRigHandles)), std::string::npos)
+      << message;
 }
 
 }  // namespace

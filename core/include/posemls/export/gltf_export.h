@@ -62,10 +62,11 @@ struct ExportReport {
 /// animation. A mesh without triangles is written as points without normals. Throws
 /// ExportError naming the file (bad extension or options, no clip, a write failure),
 /// Cancelled when `progress` returns false. With options.skin: the rig's handles as a
-/// joint hierarchy with one TRS animation per clip (their posed transforms), weights
-/// fitted to the frames of all clips (fitSkinWeights) and, with correctives, rest-space
-/// morph targets for the residual; throws ExportError when no clip has keys or the rig
-/// cannot be a skin (fewer than 2 handles, more than kMaxSkinJoints).
+/// joint hierarchy with one TRS animation per clip (their posed transforms, or rigid ones
+/// refined by the fit: fitSkin), weights fitted to the frames of all clips and, with
+/// correctives, rest-space morph targets for the residual (KHR_mesh_quantization: see
+/// rigs/SCHEMA.md); throws ExportError when no clip has keys or the rig cannot be a skin
+/// (fewer than 2 handles).
 ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& clips,
                         const std::filesystem::path& path, const GltfExportOptions& options = {},
                         const ProgressCallback& progress = {});

@@ -6,8 +6,8 @@
 // where M_j(f) is joint j's skinning transform (rest space to posed space: the handle's
 // global transform), p_v the rest position and q_v(f) the MLS result. The prior is the
 // deformer's own MLS weights on the first pass (it decides between joints that move
-// alike, e.g. ones that never move in the clip) and the neighbours' mean of the first
-// pass's weights on the smoothing pass, so that neighbouring vertices do not jump.
+// alike, e.g. ones that never move in the clip) and, on the smoothing passes, the
+// neighbours' mean of the pass before, so that neighbouring vertices do not jump.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -27,9 +27,12 @@ struct Clip;
 struct SkinFitOptions {
   int influences = 4;         ///< joints per vertex, 1..8 (glTF: 4 per JOINTS_n/WEIGHTS_n set)
   double priorWeight = 1e-7;  ///< beta of the first pass, per frame, in units of the diagonal squared
-  double smoothing = 1e-6;    ///< beta of the smoothing passes (0: none), the same units
-  int smoothingPasses = 1;    ///< passes, each towards the neighbours' mean of the one before
-  int refinements = 3;        ///< fitSkin: rounds of rigid joint transforms fitted to the weights (0: none)
+  /// beta of the smoothing passes, the same units (0: none). 1e-3 and 3 passes take a
+  /// quarter off the weights' mean jump along an edge on figure_wave for 8% more RMS
+  /// error (rigs/SCHEMA.md, "Skinned export").
+  double smoothing = 1e-3;
+  int smoothingPasses = 3;  ///< each towards the neighbours' mean of the pass before
+  int refinements = 3;      ///< fitSkin: rounds of rigid joint transforms fitted to the weights (0: none)
 };
 
 /// The steps of a skin weight: what an UNSIGNED_SHORT normalized WEIGHTS_n holds exactly.
@@ -67,11 +70,12 @@ struct SkinFit {
   bool refined = false;  ///< the transforms were refined (rigid, fitted), not the handles' posed ones
 };
 
-/// Weights fitted to `transforms` (the handles' posed ones, fitSkinWeights), then
-/// options.refinements rounds of Dem Bones' alternation: per frame, each joint's
-/// transform the rigid one (weighted Procrustes) that best fits the baked positions
-/// given the other joints, then the weights again. Keeps whichever of the two lowers
-/// the RMS error over the frames. Progress and errors as fitSkinWeights.
+/// Weights fitted to `transforms` (the handles' posed ones), then options.refinements
+/// rounds of Dem Bones' alternation: per frame, each joint's transform the rigid one
+/// (weighted Procrustes) that best fits the baked positions given the other joints, then
+/// the weights again. Keeps whichever of the two lowers the RMS error over the frames,
+/// and smooths only its weights (the rounds' weights only steer the transforms).
+/// Progress and errors as fitSkinWeights.
 SkinFit fitSkin(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
                 const HandleWeights& prior, const SkinFitOptions& options = {}, const ProgressCallback& progress = {});
 
