@@ -41,9 +41,9 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
-# The Khronos glTF validator (npm), kept inside the repository's tools/ folder.
+# The Khronos glTF validator and three.js (npm), kept inside the repository's tools/ folder.
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-if [ ! -f "$here/tools/node_modules/gltf-validator/package.json" ]; then
-  echo "setup: installing the Khronos glTF validator into tools/" >&2
+if [ ! -f "$here/tools/node_modules/gltf-validator/package.json" ] || [ ! -f "$here/tools/node_modules/three/package.json" ]; then
+  echo "setup: installing the Khronos glTF validator and three.js into tools/" >&2
   (cd "$here/tools" && npm install --no-audit --no-fund --silent >&2)
 fi
