@@ -162,9 +162,9 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
                        skinned ? skin.correctiveBound : report.errorBound);
   report.targets = targets.targetCount;
   if (skinned) {
-    quantizeDeltasToShorts(targets);  // half the bytes; the error below is the quantized targets'
     skin.correctives = std::move(targets);
-    const SkinError error = detail::skinnedError(skin, baked, rest);
+    detail::finishCorrectives(skin, rest);  // the error below is the file's, quantization included
+    const SkinError error = detail::skinnedError(skin, baked);
     report.maxError = error.largest;
     report.rmsError = error.rms;
     report.fitSeconds = skin.fitSeconds;
@@ -191,7 +191,7 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
 
   detail::GltfScene scene;
   scene.meshName = options.meshName.empty() ? "character" : options.meshName;
-  scene.rest = &rest;
+  scene.rest = skinned ? &skin.base : &rest;
   scene.restNormals = &restNormals;  // empty for points
   scene.targets = &written;
   scene.quantized = skinned;

@@ -103,7 +103,7 @@ class GltfBuilder {
     return addAccessor(std::move(accessor));
   }
 
-  /// Morph-target deltas on the SHORT grid (quantizeDeltasToShorts) as SHORT normalized
+  /// Morph-target deltas on the SHORT grid (roundDeltasToShorts) as SHORT normalized
   /// (KHR_mesh_quantization): all zero without data, sparse when that is smaller, else
   /// dense with a stride of 8 (each element 4-byte aligned).
   int addShortDeltas(std::span<const Eigen::Vector3f> deltas) {
@@ -357,7 +357,8 @@ tinygltf::Primitive buildPrimitive(GltfBuilder& builder, const GltfScene& scene)
   const MorphTargets& targets = *scene.targets;
   for (std::size_t k = 0; k < targets.targetCount; ++k) {
     std::map<std::string, int> target{
-        {"POSITION", scene.quantized ? builder.addShortDeltas(targets.positionsOf(k)) : builder.addDeltas(targets.positionsOf(k))}};
+        {"POSITION", scene.quantized && onShortGrid(targets.positionsOf(k)) ? builder.addShortDeltas(targets.positionsOf(k))
+                                                                              : builder.addDeltas(targets.positionsOf(k))}};
     if (primitive.attributes.count("NORMAL") && !targets.normalDeltas.empty()) target["NORMAL"] = builder.addDeltas(targets.normalsOf(k));
     primitive.targets.push_back(std::move(target));
   }
@@ -384,7 +385,10 @@ EncodedGltf encodeGlb(const GltfScene& scene) {
   mesh.name = scene.meshName;
   mesh.primitives.push_back(buildPrimitive(builder, scene));
   if (targets.targetCount > 0) {
-    mesh.weights.assign(targets.weights.begin(), targets.weights.begin() + std::ptrdiff_t(targets.targetCount));
+    if (!targets.defaultWeights.empty())
+      mesh.weights.assign(targets.defaultWeights.begin(), targets.defaultWeights.end());
+    else
+      mesh.weights.assign(targets.weights.begin(), targets.weights.begin() + std::ptrdiff_t(targets.targetCount));
     mesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", stringArray(targets.names)}});
   }
   model.meshes.push_back(std::move(mesh));

@@ -48,8 +48,8 @@ struct GltfScene {
   std::vector<HandleNodeTrack> handleRest;   ///< the handle nodes (one sample each: their initial transform); empty: none
   std::vector<GltfAnimation> animations;     ///< one per clip; empty: a still scene
   const GltfSkin* skin = nullptr;            ///< nullptr: no skin
-  /// KHR_mesh_quantization: normals as normalized bytes, the targets' deltas (on the SHORT
-  /// grid: quantizeDeltasToShorts) as normalized shorts.
+  /// KHR_mesh_quantization: normals as normalized bytes, and the targets whose deltas are
+  /// on the SHORT grid (roundDeltasToShorts) as normalized shorts.
   bool quantized = false;
 };
 

@@ -233,17 +233,52 @@ std::size_t dropTinyDeltas(MorphTargets& targets, float threshold) {
   return dropped;
 }
 
-void quantizeDeltasToShorts(MorphTargets& targets) {
+std::vector<Eigen::Vector3f> weightsIntoUnitRange(MorphTargets& targets) {
+  if (!targets.normalDeltas.empty()) throw ExportError("weights into [0, 1]: targets with normal deltas are not supported");
+  const std::size_t frames = targets.frameCount, count = targets.targetCount;
+  std::vector<Eigen::Vector3f> offset(targets.vertexCount, Eigen::Vector3f::Zero());
+  targets.defaultWeights.assign(count, 0.0f);
+  for (std::size_t k = 0; k < count; ++k) {
+    float lo = 0.0f, hi = 0.0f;
+    for (std::size_t f = 0; f < frames; ++f) {
+      lo = std::min(lo, targets.weights[f * count + k]);
+      hi = std::max(hi, targets.weights[f * count + k]);
+    }
+    if (lo == 0.0f && hi <= 1.0f) continue;  // already in [0, 1], from 0: as it is
+    const float range = hi - lo;
+    Eigen::Vector3f* deltas = targets.positionDeltas.data() + k * targets.vertexCount;
+    for (std::size_t v = 0; v < targets.vertexCount; ++v) {
+      offset[v] += lo * deltas[v];
+      deltas[v] *= range;
+    }
+    for (std::size_t f = 0; f < frames; ++f) targets.weights[f * count + k] = (targets.weights[f * count + k] - lo) / range;
+    targets.defaultWeights[k] = -lo / range;
+  }
+  return offset;
+}
+
+std::size_t roundDeltasToShorts(MorphTargets& targets) {
   if (!targets.normalDeltas.empty()) throw ExportError("short deltas: targets with normal deltas are not supported");
+  std::size_t rounded = 0;
   for (std::size_t k = 0; k < targets.targetCount; ++k) {
     Eigen::Vector3f* deltas = targets.positionDeltas.data() + k * targets.vertexCount;
     float largest = 0.0f;
     for (std::size_t v = 0; v < targets.vertexCount; ++v) largest = std::max(largest, deltas[v].cwiseAbs().maxCoeff());
-    if (!(largest > 0.0f)) continue;  // an all-zero target stays one
+    if (!(largest <= 1.0f)) continue;  // beyond a normalized short: stays float
     for (std::size_t v = 0; v < targets.vertexCount; ++v)
-      deltas[v] = (deltas[v] / largest * kShortDeltaSteps).array().round() / kShortDeltaSteps;
-    for (std::size_t f = 0; f < targets.frameCount; ++f) targets.weights[f * targets.targetCount + k] *= largest;
+      deltas[v] = (deltas[v] * kShortDeltaSteps).array().round() / kShortDeltaSteps;
+    ++rounded;
   }
+  return rounded;
+}
+
+bool onShortGrid(std::span<const Eigen::Vector3f> deltas) {
+  for (const Eigen::Vector3f& d : deltas)
+    for (int c = 0; c < 3; ++c) {
+      const float steps = d[c] * kShortDeltaSteps;
+      if (!(std::abs(d[c]) <= 1.0f) || std::abs(steps - std::round(steps)) > 1e-3f) return false;
+    }
+  return true;
 }
 
 }  // namespace posemls

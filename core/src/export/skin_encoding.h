@@ -14,6 +14,7 @@ struct SkinEncoding {
   std::vector<Eigen::Affine3f> transforms;  ///< frames x joints: the skinning matrices of the baked frames
   GltfSkin skin;                            ///< points at `weights`: keep this object where it is
   MorphTargets correctives;                 ///< rest-space targets; none without correctives
+  Mesh base;  ///< the skinned mesh as written: the rest mesh plus what finishCorrectives moved out of the targets
   double correctiveBound = 0.0;             ///< the rest-space bound the correctives were fitted to
   double fitSeconds = 0.0;
   bool refined = false;                     ///< the joints' transforms were refined by the fit
@@ -31,7 +32,12 @@ void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, c
                 const BakedAnimation& baked, const SkinExportOptions& options, double bound, std::size_t maxTargets,
                 const ProgressCallback& progress);
 
-/// The skinned error over the baked frames with the correctives as written.
-SkinError skinnedError(const SkinEncoding& encoding, const BakedAnimation& baked, const Mesh& rest);
+/// The correctives as written (after dropping negligible deltas): their weights in
+/// [0, 1] (weightsIntoUnitRange; `base` takes the offset) and their deltas on the SHORT
+/// grid where they fit. Sets `base` (the rest mesh without correctives).
+void finishCorrectives(SkinEncoding& encoding, const Mesh& rest);
+
+/// The skinned error over the baked frames: `base` with the correctives, as written.
+SkinError skinnedError(const SkinEncoding& encoding, const BakedAnimation& baked);
 
 }  // namespace posemls::detail

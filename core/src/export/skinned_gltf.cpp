@@ -109,11 +109,19 @@ void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, c
   out.fitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-SkinError skinnedError(const SkinEncoding& encoding, const BakedAnimation& baked, const Mesh& rest) {
+void finishCorrectives(SkinEncoding& encoding, const Mesh& rest) {
+  encoding.base = rest;
+  if (encoding.correctives.targetCount == 0) return;
+  const std::vector<Eigen::Vector3f> offset = weightsIntoUnitRange(encoding.correctives);
+  for (std::size_t v = 0; v < offset.size(); ++v) encoding.base.positions[v] += offset[v];
+  roundDeltasToShorts(encoding.correctives);
+}
+
+SkinError skinnedError(const SkinEncoding& encoding, const BakedAnimation& baked) {
   const MorphTargets& targets = encoding.correctives;
+  const std::size_t vertices = encoding.base.vertexCount();
   std::vector<Eigen::Vector3f> offsets;
   if (targets.targetCount > 0) {
-    const std::size_t vertices = rest.vertexCount();
     offsets.assign(baked.frameCount() * vertices, Eigen::Vector3f::Zero());
     for (std::size_t f = 0; f < baked.frameCount(); ++f)
       for (std::size_t k = 0; k < targets.targetCount; ++k) {
@@ -122,7 +130,7 @@ SkinError skinnedError(const SkinEncoding& encoding, const BakedAnimation& baked
         for (std::size_t v = 0; v < vertices; ++v) offsets[f * vertices + v] += w * deltas[v];
       }
   }
-  return skinError(baked, rest.positions, encoding.weights, encoding.transforms, offsets);
+  return skinError(baked, encoding.base.positions, encoding.weights, encoding.transforms, offsets);
 }
 
 }  // namespace detail

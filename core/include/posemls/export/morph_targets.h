@@ -12,6 +12,7 @@
 //   weights (the projections of each frame on the basis).
 
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct MorphTargets {
   std::vector<Eigen::Vector3f> positionDeltas;  ///< targetCount x #V, target-major
   std::vector<Eigen::Vector3f> normalDeltas;    ///< the same shape, or empty
   std::vector<float> weights;                   ///< frameCount x targetCount, frame-major
+  std::vector<float> defaultWeights;            ///< with no animation playing (glTF mesh.weights); empty: frame 0's
   std::vector<std::string> names;               ///< one per target
 
   /// Target k's position deltas (#V).
@@ -76,14 +78,25 @@ double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen:
 /// Returns the number of deltas zeroed.
 std::size_t dropTinyDeltas(MorphTargets& targets, float threshold);
 
+/// Maps each target's weights into [0, 1], for viewers that clamp them there (Blender's
+/// glTF importer keeps a shape key's value in [0, 1], widened only by the first frame's
+/// and the default weight): with [lo, hi] the target's weight range and 0,
+///   w' = (w - lo) / (hi - lo),  target' = (hi - lo) target,
+/// and the rest, sum_k lo_k target_k, returned per vertex: add it to the base mesh.
+/// defaultWeights become -lo / (hi - lo), which show the base as it was. The same
+/// animation (in real arithmetic). Position targets only: throws ExportError with normals.
+std::vector<Eigen::Vector3f> weightsIntoUnitRange(MorphTargets& targets);
+
 /// The steps of a SHORT normalized delta (KHR_mesh_quantization): a multiple of 1/32767.
 inline constexpr float kShortDeltaSteps = 32767.0f;
 
-/// Rescales each target so that its largest position delta component is 1 (its weights
-/// take the scale: the same animation) and rounds the deltas to multiples of
-/// 1/kShortDeltaSteps, which a SHORT normalized accessor holds exactly; half the bytes
-/// of floats for an error of at most 1/65534 of a target's largest delta per component.
-/// Position deltas only: throws ExportError if the targets have normal deltas.
-void quantizeDeltasToShorts(MorphTargets& targets);
+/// Rounds the deltas of every target that lies within [-1, 1] (per component) to
+/// multiples of 1/kShortDeltaSteps, which a SHORT normalized accessor holds exactly: half
+/// the bytes of floats for an error of at most 1/65534 per component and unit weight.
+/// Other targets stay floats. Returns how many were rounded. Position targets only.
+std::size_t roundDeltasToShorts(MorphTargets& targets);
+
+/// True if every delta of `deltas` is within [-1, 1] and on the 1/kShortDeltaSteps grid.
+bool onShortGrid(std::span<const Eigen::Vector3f> deltas);
 
 }  // namespace posemls
