@@ -60,6 +60,10 @@ void dropNegligibleDeltas(MorphTargets& targets, TargetEncoding encoding, double
   dropTinyDeltas(targets, float(threshold));
 }
 
+/// The compressed basis's cap: one below the file's, for the offset target that
+/// weightsIntoUnitRange may need (0: no cap).
+std::size_t compressedCap(std::size_t maxTargets) { return maxTargets > 1 ? maxTargets - 1 : maxTargets; }
+
 /// Why a skinned export is above its bound, and what to do.
 std::string skinWarning(std::size_t maxTargets, const ExportReport& report) {
   return "skin: the limit of " + std::to_string(maxTargets) + " corrective targets reaches an error of " +
@@ -156,7 +160,8 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
     targets = perFrameTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{});
   } else if (animated) {
     targets = compressedTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{},
-                                {float(report.errorBound), options.maxTargets}, progressStage(progress, 0.5, 0.85));
+                                {float(report.errorBound), compressedCap(options.maxTargets)},
+                                progressStage(progress, 0.5, 0.85));
   }
   dropNegligibleDeltas(targets, skinned ? TargetEncoding::Compressed : options.targets, report.diagonal,
                        skinned ? skin.correctiveBound : report.errorBound);
@@ -174,6 +179,10 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
     if (options.skin.correctives != Correctives::None && report.maxError > report.errorBound)
       report.warnings.push_back(skinWarning(options.maxTargets, report));
   } else {
+    // Weights in [0, 1] for every viewer (Blender's importer clamps shape keys there);
+    // what that moves out of the targets is one more, at weight 1.
+    appendOffsetTarget(targets, weightsIntoUnitRange(targets));
+    report.targets = targets.targetCount;
     report.maxError = animated ? reconstructionError(baked, rest.positions, targets) : 0.0;
   }
   if (!std::isfinite(report.maxError)) {

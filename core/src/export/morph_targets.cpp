@@ -233,11 +233,21 @@ std::size_t dropTinyDeltas(MorphTargets& targets, float threshold) {
   return dropped;
 }
 
-std::vector<Eigen::Vector3f> weightsIntoUnitRange(MorphTargets& targets) {
-  if (!targets.normalDeltas.empty()) throw ExportError("weights into [0, 1]: targets with normal deltas are not supported");
-  const std::size_t frames = targets.frameCount, count = targets.targetCount;
-  std::vector<Eigen::Vector3f> offset(targets.vertexCount, Eigen::Vector3f::Zero());
-  targets.defaultWeights.assign(count, 0.0f);
+bool TargetOffset::isZero() const {
+  const auto zero = [](const std::vector<Eigen::Vector3f>& values) {
+    return std::all_of(values.begin(), values.end(), [](const Eigen::Vector3f& v) { return v.isZero(0.0f); });
+  };
+  return zero(positions) && zero(normals);
+}
+
+TargetOffset weightsIntoUnitRange(MorphTargets& targets) {
+  const std::size_t frames = targets.frameCount, count = targets.targetCount, vertices = targets.vertexCount;
+  const bool normals = !targets.normalDeltas.empty();
+  TargetOffset offset;
+  offset.positions.assign(vertices, Eigen::Vector3f::Zero());
+  if (normals) offset.normals.assign(vertices, Eigen::Vector3f::Zero());
+  if (targets.defaultWeights.size() != count)
+    targets.defaultWeights.assign(targets.weights.begin(), targets.weights.begin() + std::ptrdiff_t(frames > 0 ? count : 0));
   for (std::size_t k = 0; k < count; ++k) {
     float lo = 0.0f, hi = 0.0f;
     for (std::size_t f = 0; f < frames; ++f) {
@@ -246,15 +256,38 @@ std::vector<Eigen::Vector3f> weightsIntoUnitRange(MorphTargets& targets) {
     }
     if (lo == 0.0f && hi <= 1.0f) continue;  // already in [0, 1], from 0: as it is
     const float range = hi - lo;
-    Eigen::Vector3f* deltas = targets.positionDeltas.data() + k * targets.vertexCount;
-    for (std::size_t v = 0; v < targets.vertexCount; ++v) {
-      offset[v] += lo * deltas[v];
-      deltas[v] *= range;
-    }
+    const auto shift = [&](std::vector<Eigen::Vector3f>& deltas, std::vector<Eigen::Vector3f>& left) {
+      Eigen::Vector3f* target = deltas.data() + k * vertices;
+      for (std::size_t v = 0; v < vertices; ++v) {
+        left[v] += lo * target[v];
+        target[v] *= range;
+      }
+    };
+    shift(targets.positionDeltas, offset.positions);
+    if (normals) shift(targets.normalDeltas, offset.normals);
     for (std::size_t f = 0; f < frames; ++f) targets.weights[f * count + k] = (targets.weights[f * count + k] - lo) / range;
-    targets.defaultWeights[k] = -lo / range;
+    targets.defaultWeights[k] = (targets.defaultWeights[k] - lo) / range;
   }
   return offset;
+}
+
+void appendOffsetTarget(MorphTargets& targets, const TargetOffset& offset) {
+  if (offset.isZero()) return;
+  const std::size_t count = targets.targetCount;
+  std::vector<float> weights;
+  weights.reserve(targets.frameCount * (count + 1));
+  for (std::size_t f = 0; f < targets.frameCount; ++f) {
+    weights.insert(weights.end(), targets.weights.begin() + std::ptrdiff_t(f * count),
+                   targets.weights.begin() + std::ptrdiff_t((f + 1) * count));
+    weights.push_back(1.0f);
+  }
+  targets.weights = std::move(weights);
+  targets.positionDeltas.insert(targets.positionDeltas.end(), offset.positions.begin(), offset.positions.end());
+  if (!targets.normalDeltas.empty())
+    targets.normalDeltas.insert(targets.normalDeltas.end(), offset.normals.begin(), offset.normals.end());
+  targets.defaultWeights.push_back(1.0f);
+  targets.names.push_back("offset");
+  ++targets.targetCount;
 }
 
 std::size_t roundDeltasToShorts(MorphTargets& targets) {

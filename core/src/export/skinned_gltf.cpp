@@ -112,8 +112,8 @@ void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, c
 void finishCorrectives(SkinEncoding& encoding, const Mesh& rest) {
   encoding.base = rest;
   if (encoding.correctives.targetCount == 0) return;
-  const std::vector<Eigen::Vector3f> offset = weightsIntoUnitRange(encoding.correctives);
-  for (std::size_t v = 0; v < offset.size(); ++v) encoding.base.positions[v] += offset[v];
+  const TargetOffset offset = weightsIntoUnitRange(encoding.correctives);
+  for (std::size_t v = 0; v < offset.positions.size(); ++v) encoding.base.positions[v] += offset.positions[v];
   roundDeltasToShorts(encoding.correctives);
 }
 

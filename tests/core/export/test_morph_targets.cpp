@@ -85,6 +85,78 @@ TEST(MorphTargets, DroppingTinyDeltasZeroesOnlyThem) {
   EXPECT_EQ(targets.positionDeltas[1].x(), 0.5f);
 }
 
+/// rest + offset + sum_k w_k(f) target_k at every frame f (f = frameCount: the defaults).
+std::vector<std::vector<Eigen::Vector3f>> played(const MorphTargets& t, const std::vector<Eigen::Vector3f>& rest,
+                                                 const std::vector<Eigen::Vector3f>& offset) {
+  std::vector<std::vector<Eigen::Vector3f>> frames;
+  for (std::size_t f = 0; f <= t.frameCount; ++f) {
+    std::vector<Eigen::Vector3f> p = rest;
+    for (std::size_t v = 0; v < p.size(); ++v) {
+      if (!offset.empty()) p[v] += offset[v];
+      for (std::size_t k = 0; k < t.targetCount; ++k) {
+        const float w = f < t.frameCount ? t.weights[f * t.targetCount + k]
+                                         : (t.defaultWeights.empty() ? t.weights[k] : t.defaultWeights[k]);
+        p[v] += w * t.positionsOf(k)[v];
+      }
+    }
+    frames.push_back(std::move(p));
+  }
+  return frames;
+}
+
+TEST(MorphTargets, WeightsIntoTheUnitRangePlayTheSameAnimation) {
+  std::vector<Eigen::Vector3f> rest;
+  const BakedAnimation baked = lowRankBake(300, 40, 4, rest);  // weights of both signs, beyond 1
+  MorphTargets targets = compressedTargets(baked, rest, {}, {1e-4f, 0});
+  ASSERT_GT(targets.targetCount, 0u);
+  const auto before = played(targets, rest, {});
+  const TargetOffset offset = weightsIntoUnitRange(targets);
+  EXPECT_FALSE(offset.isZero());
+  for (float w : targets.weights) {
+    EXPECT_GE(w, 0.0f);
+    EXPECT_LE(w, 1.0f);
+  }
+  ASSERT_EQ(targets.defaultWeights.size(), targets.targetCount);
+  for (float w : targets.defaultWeights) {
+    EXPECT_GE(w, 0.0f);
+    EXPECT_LE(w, 1.0f);
+  }
+  // The offset in the base, or as one more target at weight 1: the same positions.
+  const auto shifted = played(targets, rest, offset.positions);
+  MorphTargets appended = targets;
+  appendOffsetTarget(appended, offset);
+  ASSERT_EQ(appended.targetCount, targets.targetCount + 1);
+  const auto withTarget = played(appended, rest, {});
+  for (std::size_t f = 0; f < before.size(); ++f)
+    for (std::size_t v = 0; v < rest.size(); ++v) {
+      ASSERT_LT((shifted[f][v] - before[f][v]).norm(), 1e-5f) << "frame " << f << " vertex " << v;
+      ASSERT_LT((withTarget[f][v] - before[f][v]).norm(), 1e-5f) << "frame " << f << " vertex " << v;
+    }
+  // One-hot per-frame weights are already in [0, 1]: nothing moves.
+  MorphTargets perFrame = perFrameTargets(baked, rest);
+  const auto deltas = perFrame.positionDeltas;
+  EXPECT_TRUE(weightsIntoUnitRange(perFrame).isZero());
+  EXPECT_EQ(perFrame.positionDeltas, deltas);
+}
+
+TEST(MorphTargets, DeltasWithinOneRoundToTheShortGridAndOthersStayFloat) {
+  MorphTargets targets;
+  targets.vertexCount = 3;
+  targets.frameCount = 1;
+  targets.targetCount = 2;
+  targets.positionDeltas = {{0.1234567f, -0.5f, 1.0f}, {0, 0, 0}, {-0.3333333f, 0.25f, 0},  // within [-1, 1]
+                            {1.5f, 0, 0}, {0.1f, 0, 0}, {0, 0, 0}};                           // beyond
+  targets.weights = {1.0f, 1.0f};
+  const auto original = targets.positionDeltas;
+  EXPECT_EQ(roundDeltasToShorts(targets), 1u);
+  EXPECT_TRUE(onShortGrid(targets.positionsOf(0)));
+  EXPECT_FALSE(onShortGrid(targets.positionsOf(1)));
+  for (std::size_t v = 0; v < 3; ++v) {
+    EXPECT_LE((targets.positionsOf(0)[v] - original[v]).cwiseAbs().maxCoeff(), 0.5f / kShortDeltaSteps + 1e-7f);
+    EXPECT_EQ(targets.positionsOf(1)[v], original[3 + v]);
+  }
+}
+
 TEST(MorphTargets, EncodingNamesRoundTrip) {
   for (auto e : {TargetEncoding::PerFrame, TargetEncoding::Compressed})
     EXPECT_EQ(targetEncodingFromName(targetEncodingName(e)), e);

@@ -78,14 +78,25 @@ double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen:
 /// Returns the number of deltas zeroed.
 std::size_t dropTinyDeltas(MorphTargets& targets, float threshold);
 
+/// What weightsIntoUnitRange moves out of the targets, per vertex (normals empty when
+/// the targets have none).
+struct TargetOffset {
+  std::vector<Eigen::Vector3f> positions, normals;
+  bool isZero() const;
+};
+
 /// Maps each target's weights into [0, 1], for viewers that clamp them there (Blender's
 /// glTF importer keeps a shape key's value in [0, 1], widened only by the first frame's
 /// and the default weight): with [lo, hi] the target's weight range and 0,
 ///   w' = (w - lo) / (hi - lo),  target' = (hi - lo) target,
-/// and the rest, sum_k lo_k target_k, returned per vertex: add it to the base mesh.
-/// defaultWeights become -lo / (hi - lo), which show the base as it was. The same
-/// animation (in real arithmetic). Position targets only: throws ExportError with normals.
-std::vector<Eigen::Vector3f> weightsIntoUnitRange(MorphTargets& targets);
+/// and the rest, sum_k lo_k target_k, returned: the caller adds it to the base mesh, or
+/// appends it as a target (appendOffsetTarget). defaultWeights become -lo / (hi - lo),
+/// which show the base as it was. The same animation, in real arithmetic.
+TargetOffset weightsIntoUnitRange(MorphTargets& targets);
+
+/// Appends `offset` as one more target ("offset"), at weight 1 in every frame and by
+/// default: where the base must keep its positions and unit normals. Nothing if zero.
+void appendOffsetTarget(MorphTargets& targets, const TargetOffset& offset);
 
 /// The steps of a SHORT normalized delta (KHR_mesh_quantization): a multiple of 1/32767.
 inline constexpr float kShortDeltaSteps = 32767.0f;
