@@ -5,6 +5,8 @@
 #   scripts/run-sanitized-tests.sh   core + CLI tests under ASan/UBSan, threaded ones under TSan
 #   scripts/run-fuzz.sh 30           every loader's libFuzzer target for 30 s (the same clang
 #                                    build as the ASan tests: only the fuzz mains compile)
+#   scripts/check-blender.sh         Blender imports and plays the skinned and morph exports
+#                                    (installs Debian's blender; at most 10 minutes)
 # Each step says what it does and how long it took; the first failure stops the run.
 #
 #   bash scripts/run-tests.sh            everything (about 41 minutes on 2 cores)
@@ -45,5 +47,6 @@ timed "run the release test suite" ctest --preset release -j "$(nproc)"
 if ((!quick)); then
   timed "sanitizers (ASan + UBSan, TSan)" env POSEMLS_SANITIZE_SKIP_SETUP=1 bash scripts/run-sanitized-tests.sh
   timed "fuzzing" env POSEMLS_FUZZ_SKIP_SETUP=1 bash scripts/run-fuzz.sh "${POSEMLS_FUZZ_SECONDS:-30}"
+  timed "Blender plays the exports" timeout 600 bash scripts/check-blender.sh
 fi
 step "all passed in $(($(date +%s) - begin)) s"

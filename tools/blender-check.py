@@ -1,6 +1,6 @@
 # Imports a glTF with Blender's own importer (blender -b --python tools/blender-check.py --
 # FILE.glb OUT.json FRAME...) and writes what Blender made of it as JSON: the armatures
-# and their bones, the first mesh's vertex groups, shape keys and armature modifier, the
+# and their bones (each with its parent's name), the first mesh's vertex groups, shape keys and armature modifier, the
 # actions, and the mesh as Blender evaluates it (modifiers and shape keys applied) at
 # each FRAME, in glTF's axes (Y up) so that it compares with PoseMLS's own positions.
 import json
@@ -25,7 +25,8 @@ except Exception as error:  # the importer's own message
     result["error"] = str(error)
 armatures = [o for o in bpy.data.objects if o.type == "ARMATURE"]
 meshes = [o for o in bpy.data.objects if o.type == "MESH"]
-result["armatures"] = [{"name": a.name, "bones": [b.name for b in a.data.bones]} for a in armatures]
+result["armatures"] = [{"name": a.name, "bones": {b.name: b.parent.name if b.parent else "" for b in a.data.bones}}
+                       for a in armatures]
 result["actions"] = [{"name": a.name, "range": list(a.frame_range)} for a in bpy.data.actions]
 result["frames"] = []
 if meshes:

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Blender as a real client: Debian 12's Blender (3.4, its own glTF importer) imports the
+# bundled example figure_wave exported as a skin with correctives and as compressed morph
+# targets, and plays them: tools/blender-check.py writes what Blender made of each file
+# and its evaluated mesh at five frames, tools/blender-compare.py checks it against
+# posemls-cli sample (within the export's bound; the rig's bones, a vertex group per
+# joint, the shape keys). Installs blender and python3-numpy when missing. Needs the
+# release build (scripts/run-tests.sh builds it first).
+#
+#   bash scripts/check-blender.sh
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$here"
+step() { echo "== check-blender: $*"; }
+
+if ! command -v blender >/dev/null 2>&1 || ! python3 -c "import numpy" 2>/dev/null; then
+  step "installing blender and python3-numpy"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends blender python3-numpy >&2
+fi
+cli=build/release/app/posemls-cli
+[ -x "$cli" ] || { echo "check-blender: $cli is missing: build the release preset first" >&2; exit 2; }
+
+project=examples/01_figure_wave/figure_wave.posemls
+work=build/release/check-blender
+rm -rf "$work" && mkdir -p "$work"
+frames=(0 15 30 45 60)
+objs=()
+for frame in "${frames[@]}"; do
+  "$cli" sample "$project" --frame "$frame" -o "$work/frame$frame.obj" >/dev/null
+  objs+=("$work/frame$frame.obj")
+done
+# The project's own rig: the names the skin's joints must keep.
+bones=$(python3 -c "
+import json, sys
+handles = json.load(open(sys.argv[1]))['rig']['handles']
+print(','.join(h['name'] + '=' + (h['parent'] or '') for h in handles))" "$project")
+
+status=0
+# One export: its file, the bound it reports (mesh units) and its target count.
+check_file() {
+  local name=$1 shape_keys bound targets
+  shift
+  step "$name: export"
+  "$cli" export "$project" -o "$work/$name.glb" "$@" | tee "$work/$name.txt"
+  bound=$(sed -n 's/.*bound \([0-9.e+-]*\)).*/\1/p' "$work/$name.txt")
+  targets=$(sed -n 's/^ *targets *\([0-9]*\).*/\1/p' "$work/$name.txt")
+  shape_keys=$((targets > 0 ? targets + 1 : 0))
+  step "$name: Blender imports and plays it"
+  blender -b --factory-startup --python tools/blender-check.py -- "$work/$name.glb" "$work/$name.json" "${frames[@]}" \
+    >"$work/$name.blender.log" 2>&1 || { tail -20 "$work/$name.blender.log" >&2; status=1; return; }
+  # 1% over the bound for float rounding in Blender's own evaluation
+  python3 tools/blender-compare.py "$work/$name.json" --bound "$(python3 -c "print($bound * 1.01)")" \
+    --shape-keys "$shape_keys" ${bones_arg:+--bones "$bones_arg"} "${objs[@]}" || status=1
+}
+bones_arg=$bones check_file skin --skin --correctives compressed
+bones_arg="" check_file morph --targets compressed
+if ((status)); then step "FAILED (files and logs in $work)"; else step "passed"; fi
+exit $status
