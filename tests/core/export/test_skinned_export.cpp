@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "figure_scene.h"
 #include "gltf_skin_playback.h"
 #include "gltf_validator.h"
+#include "hard_meshes.h"
 #include "posemls/rig/rig_limits.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/gltf_export.h"
@@ -145,6 +148,37 @@ TEST(SkinnedExport, AnUnmeetableBoundWritesWhatItReachedWithAWarning) {
   ASSERT_EQ(report.warnings.size(), 1u);
   EXPECT_NE(report.warnings[0].find("corrective targets reaches an error of"), std::string::npos) << report.warnings[0];
   EXPECT_VALID_GLTF(file);
+}
+
+TEST(SkinnedExport, AFigureInMillimetresAndZUpMeetsTheSameRelativeBound) {
+  // Not our units or axes: the figure x 1000 (millimetres), turned Z up, its rig with it.
+  // Its correctives move more than one unit, beyond a normalized short: float deltas.
+  const auto& s = figureScene();
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf(float(std::numbers::pi / 2), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  const auto toMillimetresZUp = [&](const Eigen::Vector3f& p) -> Eigen::Vector3f { return 1000.0f * (turn * p); };
+  const Mesh mesh = test::transformed(s.mesh, toMillimetresZUp);
+  Rig rig = s.rig;
+  for (Handle& h : rig.handles) {
+    h.head = toMillimetresZUp(h.head);
+    h.tail = toMillimetresZUp(h.tail);
+    h.radius *= 1000.0f;
+  }
+  const Deformer deformer(mesh, rig);
+  const Clip clip = test::swingClip(rig, 21, 5, 25.0f);
+  GltfExportOptions options;
+  options.skin = {true, 4, Correctives::Compressed};
+  const auto file = test::scratchDir("skin_millimetres") / "figure_mm.glb";
+  const ExportReport report = exportGltf(mesh, deformer, clip, file, options);
+  EXPECT_NEAR(report.diagonal, 1000.0 * s.diagonal, 1e-3 * report.diagonal);
+  EXPECT_GT(report.targets, 0u);
+  EXPECT_LE(report.maxError, report.errorBound);
+  EXPECT_VALID_GLTF(file);
+  EXPECT_NEAR(playbackError(file, deformer, clip, 1), report.maxError, 1e-4 * report.diagonal);
+  const auto model = test::loadGltfModel(file);
+  bool floatDeltas = false;
+  for (const auto& target : model.meshes[0].primitives[0].targets)
+    floatDeltas |= model.accessors.at(std::size_t(target.at("POSITION"))).componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+  EXPECT_TRUE(floatDeltas) << "correctives of millimetres fit no normalized short";
 }
 
 TEST(SkinnedExport, BadInputIsAClearError) {
