@@ -14,6 +14,7 @@ add_library(posemls_core STATIC
   src/export/handle_nodes.cpp
   src/export/morph_targets.cpp
   src/export/skin_fit.cpp
+  src/export/skin_terms.cpp
   src/export/skinned_gltf.cpp
   src/figure/figure.cpp
   src/figure/marching_cubes.cpp

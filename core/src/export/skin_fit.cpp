@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <numeric>
@@ -10,6 +11,7 @@
 #include "posemls/animation/animation.h"
 #include "posemls/animation/pose_evaluation.h"
 #include "export/skin_encoding.h"
+#include "export/skin_terms.h"
 #include "posemls/base/errors.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/rig/pose.h"
@@ -23,91 +25,75 @@ namespace {
 constexpr std::size_t kBlock = 2048;
 
 /// min 1/2 w^T H w - g^T w subject to w >= 0, sum w = 1 (H positive definite), by a
-/// primal active-set method; starts from the best single corner.
-Eigen::VectorXd solveSimplexQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& g) {
+/// primal active-set method; starts from the best single corner. Nothing on the heap.
+detail::CandidateVector solveSimplexQp(const detail::CandidateMatrix& h, const detail::CandidateVector& g) {
+  using detail::CandidateMatrix;
+  using detail::CandidateVector;
   const Eigen::Index n = g.size();
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  CandidateVector w = CandidateVector::Zero(n);
   Eigen::Index best = 0;
   for (Eigen::Index i = 1; i < n; ++i)
     if (0.5 * h(i, i) - g[i] < 0.5 * h(best, best) - g[best]) best = i;
   w[best] = 1.0;
-  std::vector<Eigen::Index> active{best};  // the free (positive) weights
+  std::array<Eigen::Index, detail::kMaxCandidates> active{best};  // the free (positive) weights
+  Eigen::Index m = 1;
+  const auto isActive = [&](Eigen::Index j) { return std::find(active.begin(), active.begin() + m, j) != active.begin() + m; };
   const double tolerance = 1e-12 * (h.diagonal().cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff() + 1e-300);
   for (int iteration = 0; iteration < 4 * int(n) + 8; ++iteration) {
     // The equality-constrained optimum on the active set: x = H^-1 (g - nu 1), 1^T x = 1.
-    const auto m = Eigen::Index(active.size());
-    Eigen::MatrixXd hp(m, m);
-    Eigen::VectorXd gp(m);
+    CandidateMatrix hp(m, m);
+    CandidateVector gp(m);
     for (Eigen::Index a = 0; a < m; ++a) {
       gp[a] = g[active[std::size_t(a)]];
       for (Eigen::Index b = 0; b < m; ++b) hp(a, b) = h(active[std::size_t(a)], active[std::size_t(b)]);
     }
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(hp);
-    const Eigen::VectorXd hg = ldlt.solve(gp), h1 = ldlt.solve(Eigen::VectorXd::Ones(m));
+    const Eigen::LDLT<CandidateMatrix> ldlt(hp);
+    const CandidateVector hg = ldlt.solve(gp), h1 = ldlt.solve(CandidateVector::Ones(m));
     const double nu = (hg.sum() - 1.0) / h1.sum();
-    const Eigen::VectorXd x = hg - nu * h1;
+    const CandidateVector x = hg - nu * h1;
     if (x.minCoeff() > 0.0) {
       for (Eigen::Index a = 0; a < m; ++a) w[active[std::size_t(a)]] = x[a];
       // KKT: the multiplier of w_j >= 0 is (H w - g)_j + nu; a negative one joins the set.
-      const Eigen::VectorXd gradient = h * w - g;
+      const CandidateVector gradient = h * w - g;
       Eigen::Index entering = -1;
       double most = -tolerance;
       for (Eigen::Index j = 0; j < n; ++j) {
-        if (std::find(active.begin(), active.end(), j) != active.end()) continue;
+        if (isActive(j)) continue;
         if (gradient[j] + nu < most) most = gradient[j] + nu, entering = j;
       }
       if (entering < 0) break;
-      active.push_back(entering);
+      active[std::size_t(m++)] = entering;
       continue;
     }
     // Step from w towards x until the first weight reaches zero; it leaves the set.
     double step = 1.0;
-    std::size_t leaving = 0;
-    for (std::size_t a = 0; a < active.size(); ++a) {
-      const double wa = w[active[a]], xa = x[Eigen::Index(a)];
+    Eigen::Index leaving = 0;
+    for (Eigen::Index a = 0; a < m; ++a) {
+      const double wa = w[active[std::size_t(a)]], xa = x[a];
       if (xa <= 0.0 && wa - xa > 0.0 && wa / (wa - xa) < step) step = wa / (wa - xa), leaving = a;
     }
-    for (std::size_t a = 0; a < active.size(); ++a) w[active[a]] += step * (x[Eigen::Index(a)] - w[active[a]]);
-    w[active[leaving]] = 0.0;
-    active.erase(active.begin() + std::ptrdiff_t(leaving));
-    for (Eigen::Index& j : active) w[j] = std::max(w[j], 0.0);
+    for (Eigen::Index a = 0; a < m; ++a) w[active[std::size_t(a)]] += step * (x[a] - w[active[std::size_t(a)]]);
+    w[active[std::size_t(leaving)]] = 0.0;
+    std::copy(active.begin() + leaving + 1, active.begin() + m, active.begin() + leaving);
+    --m;
+    for (Eigen::Index a = 0; a < m; ++a) w[active[std::size_t(a)]] = std::max(w[active[std::size_t(a)]], 0.0);
   }
   return w / w.sum();
 }
 
-/// One vertex's least-squares system over the candidate joints: H = A^T A + beta I,
-/// g = A^T b + beta prior, where A's column c stacks M_c(f) p over the frames.
-struct VertexSystem {
-  Eigen::MatrixXd h;
-  Eigen::VectorXd g;
-};
-
-VertexSystem vertexSystem(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms,
-                          std::size_t jointCount, std::size_t v, const Eigen::Vector3f& p,
-                          const std::vector<std::uint16_t>& candidates, const Eigen::VectorXd& prior, double beta) {
-  const auto n = Eigen::Index(candidates.size());
-  const auto frames = Eigen::Index(baked.frameCount());
-  Eigen::MatrixXd a(3 * frames, n);
-  Eigen::VectorXd b(3 * frames);
-  for (Eigen::Index f = 0; f < frames; ++f) {
-    const Eigen::Affine3f* frame = transforms.data() + std::size_t(f) * jointCount;
-    for (Eigen::Index c = 0; c < n; ++c) a.block<3, 1>(3 * f, c) = (frame[candidates[std::size_t(c)]] * p).cast<double>();
-    b.segment<3>(3 * f) = baked.positionsAt(std::size_t(f))[v].cast<double>();
-  }
-  VertexSystem system;
-  system.h = a.transpose() * a;
-  system.h.diagonal().array() += beta;
-  system.g = a.transpose() * b + beta * prior;
-  return system;
-}
-
 /// The weights of one vertex: the QP over `candidates`, then again over its `influences`
 /// largest weights; written into the vertex's slots, largest first, summing to 1 in float.
-void fitVertex(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms, std::size_t jointCount,
-               std::size_t v, const Eigen::Vector3f& p, std::vector<std::uint16_t> candidates, const Eigen::VectorXd& prior,
-               double beta, SkinWeights& skin) {
-  VertexSystem system = vertexSystem(baked, transforms, jointCount, v, p, candidates, prior, beta);
-  Eigen::VectorXd w = solveSimplexQp(system.h, system.g);
+/// The QP's system is H + beta I and g + beta prior (skin_terms.h: H, g).
+void fitVertex(const detail::SkinTerms& terms, std::size_t v, const Eigen::Vector3f& p,
+               std::vector<std::uint16_t> candidates, const detail::CandidateVector& prior, double beta, SkinWeights& skin) {
+  struct {
+    detail::CandidateMatrix h;
+    detail::CandidateVector g;
+  } system;
+  terms.system(v, p, candidates, system.h, system.g);
+  system.h.diagonal().array() += beta;
+  system.g += beta * prior;
+  detail::CandidateVector w = solveSimplexQp(system.h, system.g);
   const auto k = std::size_t(skin.influences);
   if (candidates.size() > k) {
     std::vector<Eigen::Index> order(candidates.size());
@@ -116,8 +102,8 @@ void fitVertex(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& 
                       [&](Eigen::Index x, Eigen::Index y) { return w[x] > w[y]; });
     order.resize(k);
     const auto kk = Eigen::Index(k);
-    Eigen::MatrixXd h(kk, kk);
-    Eigen::VectorXd g(kk);
+    detail::CandidateMatrix h(kk, kk);
+    detail::CandidateVector g(kk);
     std::vector<std::uint16_t> kept(k);
     for (std::size_t a = 0; a < k; ++a) {
       kept[a] = candidates[std::size_t(order[a])];
@@ -155,11 +141,14 @@ std::vector<std::uint16_t> largest(const Eigen::VectorXd& values, std::size_t co
   return order;
 }
 
-/// Runs work(v) for every vertex on all cores, reporting progress in [from, to] per block.
+/// Runs work(v) for every vertex on all cores, block by block (`terms` prepared for each),
+/// reporting progress in [from, to] per block.
 template <class Work>
-void forEachVertex(std::size_t vertexCount, const ProgressCallback& progress, double from, double to, Work&& work) {
+void forEachVertex(std::size_t vertexCount, detail::SkinTerms& terms, const ProgressCallback& progress, double from,
+                   double to, Work&& work) {
   for (std::size_t start = 0; start < vertexCount; start += kBlock) {
     const auto end = std::int64_t(std::min(vertexCount, start + kBlock));
+    terms.prepare(start, std::size_t(end));
 #pragma omp parallel for schedule(dynamic, 32)
     for (std::int64_t v = std::int64_t(start); v < end; ++v) work(std::size_t(v));
     if (progress && !progress(from + (to - from) * double(end) / double(vertexCount))) throw Cancelled();
@@ -278,23 +267,21 @@ SkinWeights firstPass(const BakedAnimation& baked, const Mesh& rest, const std::
   skin.influences = options.influences;
   skin.joints.assign(vertexCount * k, 0);
   skin.weights.assign(vertexCount * k, 0.0f);
-  forEachVertex(vertexCount, progress, 0.0, 1.0, [&](std::size_t v) {
+  detail::SkinTerms terms(baked, transforms, jointCount);
+  forEachVertex(vertexCount, terms, progress, 0.0, 1.0, [&](std::size_t v) {
     const Eigen::Vector3f& p = rest.positions[v];
     const auto joints = Eigen::Index(jointCount);
     Eigen::VectorXd mls(joints), fit(joints);
     for (std::size_t j = 0; j < jointCount; ++j) {
       mls[Eigen::Index(j)] = prior.weightsOf(j)[v];
-      double residual = 0.0;
-      for (std::size_t f = 0; f < baked.frameCount(); ++f)
-        residual += (transforms[f * jointCount + j] * p - baked.positionsAt(f)[v]).squaredNorm();
-      fit[Eigen::Index(j)] = -residual;
+      fit[Eigen::Index(j)] = -terms.residual(v, p, j);
     }
     std::vector<std::uint16_t> candidates = largest(mls, candidateCount);
     for (std::uint16_t j : largest(fit, k))
       if (std::find(candidates.begin(), candidates.end(), j) == candidates.end()) candidates.push_back(j);
-    Eigen::VectorXd target(Eigen::Index(candidates.size()));
+    detail::CandidateVector target(Eigen::Index(candidates.size()));
     for (std::size_t c = 0; c < candidates.size(); ++c) target[Eigen::Index(c)] = mls[candidates[c]];
-    fitVertex(baked, transforms, jointCount, v, p, std::move(candidates), target, options.priorWeight * unit, skin);
+    fitVertex(terms, v, p, std::move(candidates), target, options.priorWeight * unit, skin);
   });
   return skin;
 }
@@ -309,11 +296,12 @@ void smoothWeights(SkinWeights& skin, const BakedAnimation& baked, const Mesh& r
   const double unit = setup.unit;
   if (!(options.smoothing > 0.0) || options.smoothingPasses == 0) return;
   const EdgeGraph graph = buildEdgeGraph(rest);
+  detail::SkinTerms terms(baked, transforms, jointCount);
   const int passes = options.smoothingPasses;
   for (int pass = 0; pass < passes; ++pass) {
     const SkinWeights first = skin;
     const double from = double(pass) / passes, to = double(pass + 1) / passes;
-    forEachVertex(vertexCount, progress, from, to, [&](std::size_t v) {
+    forEachVertex(vertexCount, terms, progress, from, to, [&](std::size_t v) {
       std::vector<std::pair<std::uint16_t, double>> mean;  // joint, summed weight
       const auto add = [&](std::size_t u, double scale) {
         for (std::size_t s = 0; s < k; ++s) {
@@ -336,10 +324,9 @@ void smoothWeights(SkinWeights& skin, const BakedAnimation& baked, const Mesh& r
         if (first.weights[v * k + s] > 0.0f &&
             std::find(candidates.begin(), candidates.end(), first.joints[v * k + s]) == candidates.end())
           candidates.push_back(first.joints[v * k + s]);
-      Eigen::VectorXd target = Eigen::VectorXd::Zero(Eigen::Index(candidates.size()));
+      detail::CandidateVector target = detail::CandidateVector::Zero(Eigen::Index(candidates.size()));
       for (std::size_t c = 0; c < mean.size(); ++c) target[Eigen::Index(c)] = mean[c].second;
-      fitVertex(baked, transforms, jointCount, v, rest.positions[v], std::move(candidates), target,
-                options.smoothing * unit, skin);
+      fitVertex(terms, v, rest.positions[v], std::move(candidates), target, options.smoothing * unit, skin);
     });
   }
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "export/skin_terms.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/skin_fit.h"
 #include "posemls/project/project.h"
@@ -100,6 +101,33 @@ TEST(SkinFit, WeightsAreNonNegativeSumToOneAndAreSmooth) {
   const double smoothJump = meanEdgeJump(w, s.mesh), roughJump = meanEdgeJump(jumpy.weights, s.mesh);
   std::printf("mean edge jump: smoothed %.4f, unsmoothed %.4f\n", smoothJump, roughJump);
   EXPECT_LT(smoothJump, 0.9 * roughJump);
+}
+
+TEST(SkinFit, TheJointProductsGiveTheSumsOverTheFrames) {
+  // SkinTerms sums the frames once per fit (the joints' pairwise products) for rigs of up
+  // to 256 joints, and per vertex beyond: both must give the same systems.
+  const WaveScene& s = waveScene();
+  const std::size_t joints = s.project.rig.handles.size();
+  detail::SkinTerms paired(s.baked, s.transforms, joints), direct(s.baked, s.transforms, joints, false);
+  const std::size_t start = 1000, end = 1200;
+  paired.prepare(start, end);
+  direct.prepare(start, end);
+  const std::vector<std::uint16_t> candidates{0, 3, 5, 7, 11, 21};
+  double worst = 0.0;
+  for (std::size_t v = start; v < end; ++v) {
+    const Eigen::Vector3f& p = s.mesh.positions[v];
+    for (std::size_t j = 0; j < joints; ++j) {
+      const double expected = direct.residual(v, p, j);
+      worst = std::max(worst, std::abs(paired.residual(v, p, j) - expected) / std::max(expected, 1e-3));
+    }
+    detail::CandidateMatrix hp, hd;
+    detail::CandidateVector gp, gd;
+    paired.system(v, p, candidates, hp, gp);
+    direct.system(v, p, candidates, hd, gd);
+    ASSERT_LT((hp - hd).norm(), 1e-6 * hd.norm()) << "vertex " << v;
+    ASSERT_LT((gp - gd).norm(), 1e-6 * gd.norm()) << "vertex " << v;
+  }
+  EXPECT_LT(worst, 1e-6);
 }
 
 TEST(SkinFit, BadOptionsAreClearErrorsAndCancellingStops) {
