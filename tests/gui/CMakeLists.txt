@@ -29,7 +29,7 @@ set(gui_test_sanitizer_options "ASAN_OPTIONS=detect_leaks=0")
 
 # One ctest entry per suite on the offscreen platform (where the viewport draws through
 # its offscreen fallback) ...
-foreach(suite Camera Document MainWindow RealMeshes DiskChanges ViewportTest Screenshot Gizmo DocumentEdit Posing IkPosing RigBuilding ProjectFiles Timeline DockedTimeline Playback ExportDialog Recovery Shortcuts AnimationController Animate AnimateRecovery AnimateMissingMesh DisplayProxyTest ResponsiveWork GlCapabilities RoughEdges GraphCurves GraphEditor GraphEditorWindow OnionSkin OnionSkinFrames)
+foreach(suite Camera Document MainWindow RealMeshes DiskChanges ViewportTest Screenshot Gizmo DocumentEdit Posing IkPosing RigBuilding ProjectFiles Timeline DockedTimeline Playback ExportDialog ExportDialogSkin Recovery Shortcuts AnimationController Animate AnimateRecovery AnimateMissingMesh DisplayProxyTest ResponsiveWork GlCapabilities RoughEdges GraphCurves GraphEditor GraphEditorWindow OnionSkin OnionSkinFrames)
   add_test(NAME gui.${suite}
     COMMAND ${gui_test_launcher} $<TARGET_FILE:posemls_gui_tests> --gtest_filter=${suite}.*)
   set_tests_properties(gui.${suite} PROPERTIES

@@ -90,7 +90,9 @@ class GltfBuilder {
     std::vector<std::int8_t> values;
     values.reserve(normals.size() * 4);
     for (const Eigen::Vector3f& n : normals) {
-      const Eigen::Vector3f scaled = (n * 127.0f).array().round();
+      // Unit normals land in [-127, 127]; anything else (a degenerate vertex's) is zero.
+      const bool unit = n.allFinite() && n.cwiseAbs().maxCoeff() <= 1.0f;
+      const Eigen::Vector3f scaled = unit ? Eigen::Vector3f((n * 127.0f).array().round()) : Eigen::Vector3f::Zero();
       values.insert(values.end(), {std::int8_t(scaled.x()), std::int8_t(scaled.y()), std::int8_t(scaled.z()), 0});
     }
     tinygltf::Accessor accessor;
