@@ -39,9 +39,10 @@ for s in "${steps[@]}"; do
       step "run the core and CLI tests under ASan + UBSan"
       # The asan test preset: halt_on_error, so any report fails its test; leaks too.
       # Left to the release suite: fitting templates into whole real meshes and their hard
-      # variants, and the rigidity report's bends (minutes of the same loops under ASan;
-      # their loaders, fits and exports are exercised here by the smaller tests).
-      ctest --preset asan -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.' -j "$jobs"
+      # variants, the rigidity report's bends, and the skin fits of the 25,958-vertex
+      # figure_wave (minutes of the same loops under ASan; their loaders, fits and exports
+      # are exercised here by the smaller tests: SkinnedExport's small figure).
+      ctest --preset asan -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|FigureWave|^SkinnedExport\.EightInfluences' -j "$jobs"
       ;;
     tsan)
       step "configure the tsan preset (clang, ThreadSanitizer, build/tsan)"

@@ -70,7 +70,7 @@ TEST(SkinFit, FigureWaveWithFourInfluencesMeetsTheRmsGoal) {
   EXPECT_LE(error.rms, skinError(s.baked, s.mesh.positions, posed, s.transforms).rms);
 }
 
-TEST(SkinFit, WeightsAreNonNegativeSumToOneAndAreSmooth) {
+TEST(SkinFit, FigureWaveWeightsAreNonNegativeSumToOneAndAreSmooth) {
   const WaveScene& s = waveScene();
   const SkinFit smooth = fitSkin(s.baked, s.mesh, s.transforms, s.deformer->weights());
   const SkinWeights& w = smooth.weights;
