@@ -74,14 +74,7 @@ class GltfBuilder {
     std::vector<Eigen::Vector3f> values;
     for (std::uint32_t i : moved) values.push_back(deltas[i]);
     setBounds(accessor, values, deltas.size());
-    if (!moved.empty()) {
-      ++sparse_;
-      accessor.sparse.isSparse = true;
-      accessor.sparse.count = int(moved.size());
-      addSparseIndices(accessor, moved, shortIndices);
-      accessor.sparse.values.bufferView = addView(values.data(), values.size() * 12, 0);
-      accessor.sparse.values.byteOffset = 0;
-    }
+    if (!moved.empty()) makeSparse(accessor, moved, shortIndices, values.data(), values.size() * 12);
     return addAccessor(std::move(accessor));
   }
 
@@ -137,12 +130,7 @@ class GltfBuilder {
       accessor.bufferView = addView(values.data(), values.size() * 2, kArrayBuffer);
       model_.bufferViews.back().byteStride = 8;
     } else if (!moved.empty()) {
-      ++sparse_;
-      accessor.sparse.isSparse = true;
-      accessor.sparse.count = int(moved.size());
-      addSparseIndices(accessor, moved, shortIndices);
-      accessor.sparse.values.bufferView = addView(values.data(), values.size() * 2, 0);
-      accessor.sparse.values.byteOffset = 0;
+      makeSparse(accessor, moved, shortIndices, values.data(), values.size() * 2);
     }
     return addAccessor(std::move(accessor));
   }
@@ -185,6 +173,18 @@ class GltfBuilder {
   }
 
  private:
+  /// Makes `accessor` sparse: the vertices `moved` (indices as unsigned shorts or ints)
+  /// take `values` (`bytes` long, in the accessor's component type); the rest are zero.
+  void makeSparse(tinygltf::Accessor& accessor, const std::vector<std::uint32_t>& moved, bool shortIndices,
+                  const void* values, std::size_t bytes) {
+    ++sparse_;
+    accessor.sparse.isSparse = true;
+    accessor.sparse.count = int(moved.size());
+    addSparseIndices(accessor, moved, shortIndices);
+    accessor.sparse.values.bufferView = addView(values, bytes, 0);
+    accessor.sparse.values.byteOffset = 0;
+  }
+
   /// A sparse accessor's indices, as unsigned shorts or ints.
   void addSparseIndices(tinygltf::Accessor& accessor, const std::vector<std::uint32_t>& moved, bool shortIndices) {
     if (shortIndices) {

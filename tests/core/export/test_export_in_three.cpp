@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "figure_wave_project.h"
 #include "gltf_skin_playback.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/project/project.h"
@@ -14,28 +15,6 @@
 
 namespace posemls {
 namespace {
-
-struct WaveProject {
-  Project project;
-  Mesh mesh;
-  std::unique_ptr<Deformer> deformer;
-  double diagonal = 0.0;
-};
-
-/// The bundled example figure_wave, as the GUI opens it (built once).
-const WaveProject& waveProject() {
-  static const WaveProject wave = [] {
-    WaveProject w;
-    const auto path = test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls";
-    w.project = loadProject(path);
-    w.mesh = loadProjectMesh(w.project, path);
-    w.deformer = std::make_unique<Deformer>(w.mesh, w.project.rig, w.project.deformation);
-    const auto box = boundingBox(w.mesh.positions);
-    w.diagonal = double((box.max - box.min).norm());
-    return w;
-  }();
-  return wave;
-}
 
 /// A node name as three.js keeps it (PropertyBinding.sanitizeNodeName): white space
 /// becomes '_', and [ ] . : / are dropped, since its animation paths reserve them.
@@ -69,7 +48,7 @@ SampleTimes sampleTimes(const Clip& clip, int step) {
 }
 
 TEST(ExportInThree, TheSkinnedFigureWaveIsASkinnedMeshWithinTheBound) {
-  const WaveProject& w = waveProject();
+  const test::FigureWaveProject& w = test::figureWaveProject();
   const Clip& clip = w.project.clip();
   GltfExportOptions options;
   options.skin = {true, 4, Correctives::Compressed};
@@ -122,7 +101,7 @@ TEST(ExportInThree, TheSkinnedFigureWaveIsASkinnedMeshWithinTheBound) {
 }
 
 TEST(ExportInThree, TheCompressedMorphFigureWaveIsWithinTheBound) {
-  const WaveProject& w = waveProject();
+  const test::FigureWaveProject& w = test::figureWaveProject();
   const Clip& clip = w.project.clip();
   const auto file = test::scratchDir("three_morph") / "figure_wave.glb";
   const ExportReport report = exportGltf(w.mesh, *w.deformer, clip, file, {});

@@ -11,32 +11,29 @@
 #include "posemls/base/errors.h"
 #include "posemls/export/skin_fit.h"
 #include "posemls/project/project.h"
+#include "figure_wave_project.h"
 #include "test_paths.h"
 
 namespace posemls {
 namespace {
 
+/// figure_wave baked at every 2nd frame, as the anchor, with the handles' skinning
+/// transforms (built once).
 struct WaveScene {
-  Project project;
-  Mesh mesh;
-  std::unique_ptr<Deformer> deformer;
+  const Project& project;
+  const Mesh& mesh;
+  const Deformer* deformer;
   BakedAnimation baked;
   std::vector<Eigen::Affine3f> transforms;
   double diagonal = 0.0;
 };
 
-/// figure_wave baked at every 2nd frame, as the anchor (built once).
 const WaveScene& waveScene() {
   static const WaveScene scene = [] {
-    WaveScene s;
-    const auto path = test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls";
-    s.project = loadProject(path);
-    s.mesh = loadProjectMesh(s.project, path);
-    s.deformer = std::make_unique<Deformer>(s.mesh, s.project.rig, s.project.deformation);
-    s.baked = bakeClips(*s.deformer, s.mesh.triangles, {&s.project.clip()}, {2, false});
-    s.transforms = skinningTransforms(s.project.rig, {&s.project.clip()}, s.baked);
-    const auto box = boundingBox(s.mesh.positions);
-    s.diagonal = double((box.max - box.min).norm());
+    const test::FigureWaveProject& w = test::figureWaveProject();
+    WaveScene s{w.project, w.mesh, w.deformer.get(), {}, {}, w.diagonal};
+    s.baked = bakeClips(*w.deformer, w.mesh.triangles, {&w.project.clip()}, {2, false});
+    s.transforms = skinningTransforms(w.project.rig, {&w.project.clip()}, s.baked);
     return s;
   }();
   return scene;
