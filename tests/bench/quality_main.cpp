@@ -2,7 +2,7 @@
 // on the bundled rigs and meshes (figure, armadillo, human) for every mode and each
 // candidate setting, with the goal of issue 16 checked row by row (docs/DEFORMATION.md).
 //
-//   posemls_bench_quality [--quick] [--details LABEL]
+//   posemls_bench_quality [--quick] [--details LABEL]... [--flips LABEL]...
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +17,7 @@
 #include "posemls/mls/deformer.h"
 #include "posemls/mls/rigidity_report.h"
 #include "posemls/rig/rig_io.h"
+#include "flip_analysis.h"
 #include "standard_poses.h"
 #include "test_paths.h"
 #include "timing.h"
@@ -107,6 +108,7 @@ bool betweenJoints(const Rig& rig, int handle) {
 struct Run {
   std::string character, pose;
   RigidityReport report;
+  FlipAnalysis flips;  // only for the settings --flips names
 };
 
 struct Summary {
@@ -145,6 +147,21 @@ Summary summarise(const std::vector<Run>& runs, const std::vector<Run>& paper, c
   return s;
 }
 
+void printFlips(const std::string& label, const std::vector<Run>& runs) {
+  std::printf("\nFlipped triangles: %s (own rotation: the triangle's rest frame to its posed one)\n", label.c_str());
+  std::printf("| character | pose | flipped | against neighbours | across owners | own rotation <45 / 45-90 / 90-135 / >=135 deg "
+              "| median area ratio | owners | against the owner bone |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const Run& r : runs) {
+    const FlipAnalysis& f = r.flips;
+    if (f.flipped == 0 && f.againstOwner == 0) continue;
+    std::string owners;
+    for (const auto& [name, count] : f.byOwner) owners += (owners.empty() ? "" : ", ") + name + " " + std::to_string(count);
+    std::printf("| %s | %s | %zu | %zu | %zu | %zu / %zu / %zu / %zu | %.2f | %s | %zu |\n", r.character.c_str(), r.pose.c_str(),
+                f.flipped, f.againstNeighbours, f.acrossOwners, f.turned[0], f.turned[1], f.turned[2], f.turned[3],
+                f.medianAreaRatio, owners.c_str(), f.againstOwner);
+  }
+}
+
 void printDetails(const std::string& label, const std::vector<Run>& runs) {
   std::printf("\nDetails: %s\n", label.c_str());
   std::printf("| character | pose | part | follow | bone deg | fitted deg | part edge p95 | mid-part edge p95 |\n"
@@ -160,7 +177,11 @@ void printDetails(const std::string& label, const std::vector<Run>& runs) {
                 r.report.edgeChangeP95, r.report.edgeChangeP99, r.report.flippedTriangles);
 }
 
-int run(bool quick, const std::vector<std::string>& details) {
+bool named(const std::vector<std::string>& labels, const std::string& label) {
+  return std::find(labels.begin(), labels.end(), label) != labels.end();
+}
+
+int run(bool quick, const std::vector<std::string>& details, const std::vector<std::string>& flips) {
   const std::vector<Character> chars = characters(quick);
   std::map<std::string, const Rig*> rigs;
   for (const Character& c : chars) rigs[c.label] = &c.rig;
@@ -175,7 +196,8 @@ int run(bool quick, const std::vector<std::string>& details) {
       for (const NamedPose& p : c.poses) {
         const auto posed = poseRig(c.rig, p.pose);
         deformer.deform(posed, out);
-        runs[s].push_back({c.label, p.name, rigidityReport(c.mesh, out, c.rig, p.pose, deformer.weights())});
+        runs[s].push_back({c.label, p.name, rigidityReport(c.mesh, out, c.rig, p.pose, deformer.weights()), {}});
+        if (named(flips, list[s].label)) runs[s].back().flips = analyseFlips(c.mesh, out, c.rig, p.pose, deformer.weights());
         for (const PartRigidity& part : runs[s].back().report.parts)
           if (!std::isfinite(part.follow) || !std::isfinite(part.midEdgeChangeP95)) {
             std::fprintf(stderr, "posemls_bench_quality: %s, %s, %s: not finite\n", list[s].label.c_str(), c.label.c_str(),
@@ -202,8 +224,10 @@ int run(bool quick, const std::vector<std::string>& details) {
                 100 * m.jointPartEdgeP95, m.jointPart.c_str(), m.edgeMean, m.p95Ratio, m.p99Ratio, m.flips, m.msRatio,
                 m.meetsGoal() ? "met" : "missed");
   }
-  for (std::size_t s = 0; s < list.size(); ++s)
-    if (std::find(details.begin(), details.end(), list[s].label) != details.end()) printDetails(list[s].label, runs[s]);
+  for (std::size_t s = 0; s < list.size(); ++s) {
+    if (named(details, list[s].label)) printDetails(list[s].label, runs[s]);
+    if (named(flips, list[s].label)) printFlips(list[s].label, runs[s]);
+  }
   return 0;
 }
 
@@ -212,18 +236,19 @@ int run(bool quick, const std::vector<std::string>& details) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::vector<std::string> details;
+  std::vector<std::string> details, flips;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--details" && i + 1 < argc) details.push_back(argv[++i]);
+    else if (a == "--flips" && i + 1 < argc) flips.push_back(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: posemls_bench_quality [--quick] [--details LABEL]...\n");
+      std::fprintf(stderr, "usage: posemls_bench_quality [--quick] [--details LABEL]... [--flips LABEL]...\n");
       return 2;
     }
   }
   try {
-    return posemls::bench::run(quick, details);
+    return posemls::bench::run(quick, details, flips);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "posemls_bench_quality: %s\n", e.what());
     return 1;

@@ -38,6 +38,19 @@ double mean(const std::vector<double>& values) {
   return values.empty() ? 0.0 : sum / double(values.size());
 }
 
+// The rotation a triangle's weights ask for: its three vertices' weights blend their
+// handles' posed rotations (the mean matrix, made a rotation). A part that lags its bone
+// is measured by its follow; against this blend, only a triangle that turned over counts
+// as flipped (against the owner's rotation, a lagging hand counted too: docs/DEFORMATION.md).
+Eigen::Matrix3f blendedRotation(const HandleWeights& weights, const std::vector<Eigen::Matrix3f>& rotations, const Triangle& t) {
+  Eigen::Matrix3f blend = Eigen::Matrix3f::Zero();
+  for (std::size_t h = 0; h < weights.handleCount; ++h) {
+    const float* w = weights.weightsOf(h);
+    blend += (w[t[0]] + w[t[1]] + w[t[2]]) * rotations[h];
+  }
+  return nearestRotation(blend);
+}
+
 double angleOf(const Eigen::Matrix3f& rotation) { return Eigen::AngleAxisd(rotation.cast<double>()).angle() * kDegrees; }
 
 // The part of handle `h`: follow, the best rigid fit of its vertices, its own edges.
@@ -89,6 +102,21 @@ double RigidityReport::worstFollow() const {
   return worst;
 }
 
+std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
+                                          const Pose& pose, const HandleWeights& weights) {
+  std::vector<Eigen::Matrix3f> rotations;
+  for (const Eigen::Affine3f& g : globalTransforms(rig, pose)) rotations.push_back(nearestRotation(g.linear()));
+  std::vector<std::size_t> flipped;
+  for (std::size_t i = 0; i < rest.triangles.size(); ++i) {
+    const Triangle& t = rest.triangles[i];
+    const Eigen::Vector3f normal = (rest.positions[t[1]] - rest.positions[t[0]]).cross(rest.positions[t[2]] - rest.positions[t[0]]);
+    if (!(normal.squaredNorm() > 0.0f)) continue;
+    const Eigen::Vector3f posed = (deformed[t[1]] - deformed[t[0]]).cross(deformed[t[2]] - deformed[t[0]]);
+    if (!(posed.dot(blendedRotation(weights, rotations, t) * normal) > 0.0f)) flipped.push_back(i);
+  }
+  return flipped;
+}
+
 RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
                               const Pose& pose, const HandleWeights& weights) {
   const std::size_t n = rest.positions.size();
@@ -118,14 +146,10 @@ RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3
   report.edgeChangeP99 = percentile(change, 0.99);
   report.edgeChangeMax = change.empty() ? 0.0 : *std::max_element(change.begin(), change.end());
 
-  for (const Triangle& t : rest.triangles) {
-    const Eigen::Vector3f normal = (rest.positions[t[1]] - rest.positions[t[0]]).cross(rest.positions[t[2]] - rest.positions[t[0]]);
-    if (!(normal.squaredNorm() > 0.0f)) continue;
-    ++report.triangles;
-    const Eigen::Vector3f posed = (deformed[t[1]] - deformed[t[0]]).cross(deformed[t[2]] - deformed[t[0]]);
-    const Eigen::Vector3f carried = nearestRotation(globals[std::size_t(owner[t[0]])].linear()) * normal;
-    if (!(posed.dot(carried) > 0.0f)) ++report.flippedTriangles;
-  }
+  for (const Triangle& t : rest.triangles)
+    if ((rest.positions[t[1]] - rest.positions[t[0]]).cross(rest.positions[t[2]] - rest.positions[t[0]]).squaredNorm() > 0.0f)
+      ++report.triangles;
+  report.flippedTriangles = flippedTriangles(rest, deformed, rig, pose, weights).size();
 
   for (std::size_t h = 0; h < rig.handles.size(); ++h) {
     const Eigen::Affine3f& X = globals[h];

@@ -94,6 +94,33 @@ TEST(PartRigidity, StretchAndFlipsAreCounted) {
   EXPECT_THROW(rigidityReport(bar.mesh, std::vector<Eigen::Vector3f>(3), bar.rig, rest, bar.weights), SolveError);
 }
 
+// A flip is measured against the rotation the weights blend, not the owner bone's: a
+// part that lags its bone is the follow's business. Two bones at rest hold two thirds of
+// every vertex's weight, the third (the owner, by a hair) is turned 170 degrees: the
+// blend asks for about 10 degrees.
+TEST(PartRigidity, AFlipIsTurnedAgainstTheBlendedRotationNotALag) {
+  const Bar bar;
+  Rig rig = bar.rig;
+  rig.handles.push_back(test::bone("turned", {1, 0, 0}, {3, 0, 0}, -1, 0.2f));
+  HandleWeights weights = bar.weights;
+  weights.handleCount = 3;
+  weights.lambdaSlot.push_back(-1);
+  const std::size_t n = bar.mesh.positions.size();
+  weights.weights.assign(3 * n, 0.33f);
+  std::fill(weights.weights.begin() + 2 * std::ptrdiff_t(n), weights.weights.end(), 0.34f);
+  Pose pose = Pose::rest(3);
+  pose.locals[2].rotation = Eigen::AngleAxisf(170.0f / float(kDegrees), Eigen::Vector3f::UnitX());
+  // Left at rest: it lags the owner by 170 degrees, yet nothing turned over.
+  EXPECT_EQ(rigidityReport(bar.mesh, bar.mesh.positions, rig, pose, weights).flippedTriangles, 0u);
+  EXPECT_TRUE(flippedTriangles(bar.mesh, bar.mesh.positions, rig, pose, weights).empty());
+  // Turned 180 degrees about the bar: every triangle off the axis faces against the blend.
+  std::vector<Eigen::Vector3f> turned;
+  for (const auto& v : bar.mesh.positions) turned.push_back({v.x(), -v.y(), -v.z()});
+  const std::size_t flipped = rigidityReport(bar.mesh, turned, rig, pose, weights).flippedTriangles;
+  EXPECT_GT(flipped, bar.mesh.triangles.size() * 3 / 4);
+  EXPECT_EQ(flippedTriangles(bar.mesh, turned, rig, pose, weights).size(), flipped);
+}
+
 // The human of ../shared (a mesh these tests did not make) with rigs/human.json.
 struct Human {
   Mesh mesh;

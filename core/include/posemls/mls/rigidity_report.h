@@ -38,7 +38,8 @@ struct RigidityReport {
   double edgeChangeMean = 0.0, edgeChangeP95 = 0.0, edgeChangeP99 = 0.0, edgeChangeMax = 0.0;
   std::size_t triangles = 0;
   /// Triangles whose deformed normal turns more than 90 degrees from their rest normal
-  /// carried by their first vertex's owner bone, or that collapse to zero area.
+  /// carried by the rotation their weights blend (their vertices' weights times their
+  /// handles' posed rotations, made a rotation), or that collapse to zero area.
   std::size_t flippedTriangles = 0;
   double meanFollow() const;
   double worstFollow() const;  ///< 1 if no part moves
@@ -46,6 +47,11 @@ struct RigidityReport {
 
 /// The report of `deformed` (the rest mesh's vertex order) against `rest` posed by `pose`;
 /// `weights` says which handle owns each vertex. Throws SolveError if the sizes disagree.
+/// The triangles (indices into rest.triangles) the report counts as flipped; the same
+/// sizes as rigidityReport's arguments (not checked here).
+std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
+                                          const Pose& pose, const HandleWeights& weights);
+
 RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
                               const Pose& pose, const HandleWeights& weights);
 
