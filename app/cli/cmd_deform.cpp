@@ -1,4 +1,4 @@
-// posemls-cli deform MESH --rig RIG.json --pose POSE.json [--mode M] [--distance D] [--alpha A] [--falloff F] [--band B] [--frame-weight W] -o OUT
+// posemls-cli deform MESH --rig RIG.json --pose POSE.json [--mode M] [--distance D] [--alpha A] [--falloff F] [--band B] [--frame-weight W] [--reach R] -o OUT
 
 #include <chrono>
 #include <iostream>

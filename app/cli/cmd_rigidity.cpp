@@ -24,7 +24,7 @@ nlohmann::ordered_json reportJson(const RigidityReport& r, const DeformOptions& 
   return {{"settings",
            {{"mode", modeName(o.mode)}, {"distance", distanceName(o.weights.distance)},
             {"falloff", falloffName(o.weights.falloff)}, {"alpha", o.weights.alpha}, {"band", o.weights.band},
-            {"frameWeight", o.frameWeight}}},
+            {"frameWeight", o.frameWeight}, {"reach", o.weights.reach}}},
           {"parts", parts},
           {"meanFollow", r.meanFollow()},
           {"worstFollow", r.worstFollow()},
@@ -35,9 +35,9 @@ nlohmann::ordered_json reportJson(const RigidityReport& r, const DeformOptions& 
 }
 
 void printText(const RigidityReport& r, const DeformOptions& o) {
-  std::printf("rigidity (%s, %s, %s falloff, alpha %g, band %g, frame weight %g)\n", modeName(o.mode),
+  std::printf("rigidity (%s, %s, %s falloff, alpha %g, band %g, frame weight %g, reach %g)\n", modeName(o.mode),
               distanceName(o.weights.distance), falloffName(o.weights.falloff), o.weights.alpha, o.weights.band,
-              o.frameWeight);
+              o.frameWeight, o.weights.reach);
   std::printf("%-16s %9s %8s %10s %10s %10s %11s %10s %10s\n", "part", "vertices", "follow", "bone deg", "fitted deg",
               "error deg", "edge mean", "edge p95", "mid p95");
   for (const PartRigidity& p : r.parts)

@@ -16,6 +16,7 @@ DeformOptionArgs DeformOptionArgs::read(Args& args) {
   if (auto value = args.option("--alpha")) o.alpha = float(toNumber(*value, "--alpha"));
   if (auto value = args.option("--band")) o.band = float(toNumber(*value, "--band"));
   if (auto value = args.option("--frame-weight")) o.frameWeight = float(toNumber(*value, "--frame-weight"));
+  if (auto value = args.option("--reach")) o.reach = float(toNumber(*value, "--reach"));
   return o;
 }
 
@@ -28,6 +29,7 @@ DeformOptions DeformOptionArgs::resolve(const Rig& rig) const {
   if (alpha) options.weights.alpha = *alpha;
   if (band) options.weights.band = *band;
   if (frameWeight) options.frameWeight = *frameWeight;
+  if (reach) options.weights.reach = *reach;
   return options;
 }
 

@@ -55,6 +55,11 @@ void runCase(const Case& c, int repeats, std::vector<Row>& rows) {
   // The default before the surface falloff (focal, alpha 2): issue 16 keeps the per-frame
   // cost within 1.3 times its rigid mode's (same kernel, other weights).
   Deformer focal(c.mesh, c.rig, deformOptionsBeforeSurfaceFalloff());
+  // The point pairs' reach (an option, docs/DEFORMATION.md): one more stream and the
+  // offsets carried by each bone.
+  DeformOptions reachOptions;
+  reachOptions.weights.reach = 2.0f;
+  Deformer reach(c.mesh, c.rig, reachOptions);
   const auto posed = poseRig(c.rig, c.pose);
   const auto globals = globalTransforms(c.rig, c.pose);
   const auto soa = restSoA(c.mesh);
@@ -81,6 +86,8 @@ void runCase(const Case& c, int repeats, std::vector<Row>& rows) {
     }
     focal.setThreads(threads);
     add("rigid-focal", medianMs(repeats, [&] { focal.deform(posed, out); }));
+    reach.setThreads(threads);
+    add("rigid-reach", medianMs(repeats, [&] { reach.deform(posed, out); }));
     add("lbs", lbs);
     add("naive-svd", svd);
   }

@@ -37,7 +37,8 @@ struct Setting {
   DeformOptions options;
 };
 
-DeformOptions make(TransformMode mode, DistanceType distance, Falloff falloff, float alpha, float band, float frameWeight) {
+DeformOptions make(TransformMode mode, DistanceType distance, Falloff falloff, float alpha, float band, float frameWeight,
+                   float reach = 0.0f) {
   DeformOptions o;
   o.mode = mode;
   o.weights.distance = distance;
@@ -45,6 +46,7 @@ DeformOptions make(TransformMode mode, DistanceType distance, Falloff falloff, f
   o.weights.alpha = alpha;
   o.weights.band = band;
   o.frameWeight = frameWeight;
+  o.weights.reach = reach;
   return o;
 }
 
@@ -73,6 +75,29 @@ std::vector<Setting> settings(bool quick) {
       {"surface a5 b1.5 fw4", make(Rigid, E, S, 5, 1.5f, 4)},
       {"surface a6 b0.5 fw4", make(Rigid, E, S, 6, 0.5f, 4)},
       {"surface topo a4 b1 fw4", make(Rigid, T, S, 4, 1.0f, 4)},
+      {"surface a4 b1 fw4 r1", make(Rigid, E, S, 4, 1.0f, 4, 1)},
+      {"surface a4 b1 fw4 r2", make(Rigid, E, S, 4, 1.0f, 4, 2)},
+      {"surface a4 b1 fw4 r4", make(Rigid, E, S, 4, 1.0f, 4, 4)},
+      {"surface a4 b2 fw4 r2", make(Rigid, E, S, 4, 2.0f, 4, 2)},
+      {"surface a4 b1.5 fw4 r2", make(Rigid, E, S, 4, 1.5f, 4, 2)},
+      {"surface a5 b1.5 fw4 r2", make(Rigid, E, S, 5, 1.5f, 4, 2)},
+      {"surface a6 b2 fw4 r2", make(Rigid, E, S, 6, 2.0f, 4, 2)},
+      {"surface a4 b0.5 fw4 r2", make(Rigid, E, S, 4, 0.5f, 4, 2)},
+      {"surface a4 b1 fw1 r2", make(Rigid, E, S, 4, 1.0f, 1, 2)},
+      {"surface a4 b1 fw16 r2", make(Rigid, E, S, 4, 1.0f, 16, 2)},
+      {"surface a5 b1.5 fw4 r3", make(Rigid, E, S, 5, 1.5f, 4, 3)},
+      {"surface a5 b1.5 fw4 r1.5", make(Rigid, E, S, 5, 1.5f, 4, 1.5f)},
+      {"surface a6 b1.5 fw4 r2", make(Rigid, E, S, 6, 1.5f, 4, 2)},
+      {"surface a5 b1.25 fw4 r2", make(Rigid, E, S, 5, 1.25f, 4, 2)},
+      {"surface a4 b1.25 fw4 r2", make(Rigid, E, S, 4, 1.25f, 4, 2)},
+      {"surface a5 b1.5 fw2 r2", make(Rigid, E, S, 5, 1.5f, 2, 2)},
+      {"surface a4 b1 fw0 r2", make(Rigid, E, S, 4, 1.0f, 0, 2)},
+      {"surface a4 b1 fw0 r4", make(Rigid, E, S, 4, 1.0f, 0, 4)},
+      {"surface a4 b2 fw0 r4", make(Rigid, E, S, 4, 2.0f, 0, 4)},
+      {"surface a4 b1 fw0 r1", make(Rigid, E, S, 4, 1.0f, 0, 1)},
+      {"focal a2 fw1 r2", make(Rigid, E, F, 2, 1.0f, 1, 2)},
+      {"focal a3 fw1 r2", make(Rigid, E, F, 3, 1.0f, 1, 2)},
+      {"surface topo a4 b1 fw4 r2", make(Rigid, T, S, 4, 1.0f, 4, 2)},
   };
   list.insert(list.end(), more.begin(), more.end());
   for (TransformMode mode : {RigidFast, Similarity, Affine}) {
@@ -207,13 +232,17 @@ int run(bool quick, const std::vector<std::string>& details, const std::vector<s
       }
       if (&c == &chars.back()) {  // per-frame cost on the largest character, first pose
         const auto posed = poseRig(c.rig, c.poses.front().pose);
-        ms[s] = medianMs(quick ? 3 : 15, [&] { deformer.deform(posed, out); });
+        // One thread: with both, a 43k-vertex frame is short enough for the fork and join
+        // to blur the ratio.
+        deformer.setThreads(1);
+        ms[s] = medianMs(quick ? 3 : 31, [&] { deformer.deform(posed, out); });
       }
     }
   }
   std::printf("\nQuality of the standard poses (%zu characters, %zu poses each at most; ratios against the paper's\n"
-              "alpha 1 on the same pose, worst pose; time against the default on %s, same run)\n",
-              chars.size(), chars.front().poses.size(), chars.back().label.c_str());
+              "alpha 1 on the same pose, worst pose; time against the old default on %s, one thread, same run:\n"
+              "%.3f ms a frame)\n",
+              chars.size(), chars.front().poses.size(), chars.back().label.c_str(), ms[1]);
   std::printf("| setting | mean follow | worst follow (part) | head twist | mid-part edge p95 (part) | edge mean | "
               "p95 / paper | p99 / paper | flips | ms / old | goal |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t s = 0; s < list.size(); ++s) {

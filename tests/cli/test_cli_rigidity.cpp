@@ -78,15 +78,17 @@ TEST(CliRigidity, JsonReportOfABentBar) {
   const auto old = nlohmann::json::parse(paper.output);
   EXPECT_EQ(old["settings"]["falloff"], "focal");
   EXPECT_EQ(old["settings"]["alpha"], 1.0);
+  EXPECT_EQ(old["settings"]["reach"], 0.0);
   EXPECT_LT(partNamed(old, "right")["follow"].get<double>(), right["follow"].get<double>() - 0.02);
 }
 
 TEST(CliRigidity, TextReportNamesThePartsAndTheMesh) {
   const Files f = barFiles("cli_rigidity_text");
-  const auto r = test::runCli(f.command(false) + " --mode similarity --distance topological --band 0.5");
+  const auto r = test::runCli(f.command(false) + " --mode similarity --distance topological --band 0.5 --reach 1.5");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("rigidity (similarity, topological, surface falloff"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("band 0.5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reach 1.5)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\nright "), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("\nleft "), std::string::npos) << r.output;  // not moved: not a part
   EXPECT_NE(r.output.find("flipped triangles: "), std::string::npos) << r.output;
@@ -123,6 +125,9 @@ TEST(CliRigidity, ErrorsNameTheProblem) {
   r = test::runCli(f.command(false) + " --band 0");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("weights: band must be a finite number > 0"), std::string::npos) << r.output;
+  r = test::runCli(f.command(false) + " --reach -1");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find("weights: reach must be a finite number >= 0"), std::string::npos) << r.output;
   r = test::runCli(f.command(false) + " --band x");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.output.find("--band: 'x' is not a finite number"), std::string::npos) << r.output;

@@ -142,13 +142,18 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   frameWeight_->setToolTip(tr("How strongly a bone's own rotation (its twist too) turns the mesh around it"));
   form->addRow(tr("Falloff"), falloff_);
   form->addRow(tr("Band"), band_);
+  reach_ = spin(0.0, 16.0, 0.5, 2, "reachSpin");
+  reach_->setToolTip(tr("How far out from a bone's axis, in its radius, the point that carries the mesh sits: "
+                        "0 on the axis (the paper's), larger toward the skin, so the skin turns with its bone"));
   form->addRow(tr("Frame weight"), frameWeight_);
+  form->addRow(tr("Reach"), reach_);
   connect(mode_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(0); });
   connect(distance_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(1); });
   connect(alpha_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(2); });
   connect(falloff_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(3); });
   connect(band_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(4); });
   connect(frameWeight_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(5); });
+  connect(reach_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(6); });
   return group;
 }
 
@@ -203,7 +208,7 @@ RotationOrder PropertiesDock::currentOrder() const { return kOrders[std::clamp(o
 
 void PropertiesDock::showOptions() {
   const DeformOptions& o = document_.options();
-  const QSignalBlocker a(mode_), b(distance_), c(alpha_), d(falloff_), e(band_), f(frameWeight_);
+  const QSignalBlocker a(mode_), b(distance_), c(alpha_), d(falloff_), e(band_), f(frameWeight_), g(reach_);
   mode_->setCurrentIndex(int(std::find(std::begin(kModes), std::end(kModes), o.mode) - std::begin(kModes)));
   distance_->setCurrentIndex(o.weights.distance == DistanceType::Euclidean ? 0 : 1);
   alpha_->setValue(o.weights.alpha);
@@ -211,6 +216,7 @@ void PropertiesDock::showOptions() {
   band_->setValue(o.weights.band);
   band_->setEnabled(o.weights.falloff == Falloff::Surface);
   frameWeight_->setValue(o.frameWeight);
+  reach_->setValue(o.weights.reach);
 }
 
 void PropertiesDock::applyTransform(int field) {
@@ -273,6 +279,7 @@ void PropertiesDock::applyOptions(int field) {
     options.weights.falloff = falloff_->currentIndex() == 1 ? Falloff::Focal : Falloff::Surface;
     options.weights.band = float(band_->value());
     options.frameWeight = float(frameWeight_->value());
+    options.weights.reach = float(reach_->value());
     document_.setOptions(options, tr("Change Deformation"), kOptionsMergeBase + field);
   });
 }

@@ -41,6 +41,7 @@ class PropertiesDock : public QDockWidget {
   QComboBox* falloffCombo() const { return falloff_; }
   QDoubleSpinBox* bandSpin() const { return band_; }
   QDoubleSpinBox* frameWeightSpin() const { return frameWeight_; }
+  QDoubleSpinBox* reachSpin() const { return reach_; }
 
  private slots:
   void showHandle();
@@ -77,6 +78,7 @@ class PropertiesDock : public QDockWidget {
   QComboBox* falloff_ = nullptr;
   QDoubleSpinBox* band_ = nullptr;
   QDoubleSpinBox* frameWeight_ = nullptr;
+  QDoubleSpinBox* reach_ = nullptr;
 };
 
 }  // namespace posemls::ui

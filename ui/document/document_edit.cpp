@@ -282,7 +282,7 @@ std::string Document::weightsKey() const {
   weighted.ikChains.clear();  // the chains do not change the weights
   return rigToJsonText(weighted) + "|" + std::to_string(o.weights.alpha) + "|" + std::to_string(int(o.weights.distance)) +
          "|" + std::to_string(o.weights.knnNeighbours) + "|" + std::to_string(o.frameWeight) + "|" +
-         falloffName(o.weights.falloff) + "|" + std::to_string(o.weights.band);
+         falloffName(o.weights.falloff) + "|" + std::to_string(o.weights.band) + "|" + std::to_string(o.weights.reach);
 }
 
 void Document::refreshDeformerCurrent() {

@@ -88,6 +88,7 @@ DeformOptions deformOptionsWith(const DeformationDefaults& defaults) {
   o.weights.falloff = defaults.falloff;
   o.weights.band = defaults.band;
   o.frameWeight = defaults.frameWeight;
+  o.weights.reach = defaults.reach;
   return o;
 }
 
@@ -150,6 +151,7 @@ Deformer::Deformer(const Deformer& full, std::span<const std::uint32_t> subset)
   };
   gather(full.weights_.weights, weights_.weights);
   gather(full.weights_.lambdas, weights_.lambdas);
+  gather(full.weights_.keeps, weights_.keeps);
   gather(full.restSoA_, restSoA_);
   frame_.resize(rig_.handles.size());
 }
@@ -179,6 +181,9 @@ void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Ve
     f.frameScale = f.lambdas ? options_.frameWeight * l2 : 0.0f;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) f.frame[r * 3 + c] = f.frameScale * p.linear(r, c);
+    f.keeps = weights_.keepsOf(i);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) f.linear[r * 3 + c] = p.linear(r, c);
     const Eigen::AngleAxisf log(p.rotation);
     copy3(log.axis() * log.angle(), f.logRotation);
     if (!std::isfinite(f.logRotation[0])) copy3(Eigen::Vector3f::Zero(), f.logRotation);

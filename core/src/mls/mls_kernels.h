@@ -73,18 +73,31 @@ struct LaneSums {
 // no frame term. Without `Covariance` (rigid-fast, which needs only the means) C and the
 // frame terms are skipped. x, y, z are the rest positions.
 template <bool Ellipsoid, bool Affine, bool Similarity, bool Covariance>
-inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes y, Lanes z, Lanes w, Lanes l) {
+inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes y, Lanes z, Lanes w, Lanes l,
+                      const Lanes* keep = nullptr) {
   const Lanes zero = {}, one = zero + 1.0f;
   const Lanes before = s.W, after = before + w;
   s.W = after;
   const Lanes share = after > zero ? w / (after > zero ? after : one) : zero;  // how far the means move
   const Lanes gain = before * share;                                         // w W / W'
-  const Lanes dpx = f.head[0] - x + l * f.axis[0] - s.P[0];
-  const Lanes dpy = f.head[1] - y + l * f.axis[1] - s.P[1];
-  const Lanes dpz = f.head[2] - z + l * f.axis[2] - s.P[2];
-  const Lanes dqx = f.posedHead[0] - x + l * f.posedAxis[0] - s.Q[0];
-  const Lanes dqy = f.posedHead[1] - y + l * f.posedAxis[1] - s.Q[1];
-  const Lanes dqz = f.posedHead[2] - z + l * f.posedAxis[2] - s.Q[2];
+  // The point pair relative to v: p - v and q - v.
+  Lanes px = f.head[0] - x + l * f.axis[0], py = f.head[1] - y + l * f.axis[1], pz = f.head[2] - z + l * f.axis[2];
+  Lanes qx = f.posedHead[0] - x + l * f.posedAxis[0], qy = f.posedHead[1] - y + l * f.posedAxis[1];
+  Lanes qz = f.posedHead[2] - z + l * f.posedAxis[2];
+  if constexpr (Ellipsoid) {
+    if (keep) {
+      // Off the segment toward v (WeightOptions::reach): p - v = keep (e - v), and the
+      // offset o = p - e = (keep - 1)(e - v) moves with the bone, q = e' + A o.
+      const Lanes k = *keep - 1.0f;
+      const Lanes ox = k * px, oy = k * py, oz = k * pz;
+      px *= *keep, py *= *keep, pz *= *keep;
+      qx += f.linear[0] * ox + f.linear[1] * oy + f.linear[2] * oz;
+      qy += f.linear[3] * ox + f.linear[4] * oy + f.linear[5] * oz;
+      qz += f.linear[6] * ox + f.linear[7] * oy + f.linear[8] * oz;
+    }
+  }
+  const Lanes dpx = px - s.P[0], dpy = py - s.P[1], dpz = pz - s.P[2];
+  const Lanes dqx = qx - s.Q[0], dqy = qy - s.Q[1], dqz = qz - s.Q[2];
   s.P[0] += share * dpx; s.P[1] += share * dpy; s.P[2] += share * dpz;
   s.Q[0] += share * dqx; s.Q[1] += share * dqy; s.Q[2] += share * dqz;
   if constexpr (!Covariance) return;
@@ -93,8 +106,10 @@ inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes 
   s.C[3] += gy * dpx; s.C[4] += gy * dpy; s.C[5] += gy * dpz;
   s.C[6] += gz * dpx; s.C[7] += gz * dpy; s.C[8] += gz * dpz;
   if constexpr (Ellipsoid) {
-    for (int e = 0; e < 9; ++e) s.C[e] += w * f.frame[e];
-    s.L += w * f.frameScale;
+    if (f.frameScale > 0.0f) {  // a frame weight of 0 (with the point pair's reach) skips its terms
+      for (int e = 0; e < 9; ++e) s.C[e] += w * f.frame[e];
+      if constexpr (Similarity || Affine) s.L += w * f.frameScale;  // the rigid fit needs no L
+    }
   }
   if constexpr (Similarity) s.pp += gain * (dpx * dpx + dpy * dpy + dpz * dpz);
   if constexpr (Affine) {
@@ -117,6 +132,7 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
     for (int h = 0; h < handleCount; ++h) {
       __builtin_prefetch(frames[h].weights + at);
       if (frames[h].lambdas) __builtin_prefetch(frames[h].lambdas + at);
+      if (frames[h].keeps) __builtin_prefetch(frames[h].keeps + at);
     }
   }
   for (int first = 0; first < count; first += kLanes) {
@@ -129,7 +145,12 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
       const Lanes w = lanes == kLanes ? loadLanes(f.weights + at) : loadLanes(f.weights + at, lanes);
       if (f.lambdas) {
         const Lanes l = lanes == kLanes ? loadLanes(f.lambdas + at) : loadLanes(f.lambdas + at, lanes);
-        addHandle<true, Affine, Similarity, Covariance>(s, f, x, y, z, w, l);
+        if (f.keeps) {
+          const Lanes keep = lanes == kLanes ? loadLanes(f.keeps + at) : loadLanes(f.keeps + at, lanes);
+          addHandle<true, Affine, Similarity, Covariance>(s, f, x, y, z, w, l, &keep);
+        } else {
+          addHandle<true, Affine, Similarity, Covariance>(s, f, x, y, z, w, l);
+        }
       } else {
         addHandle<false, Affine, Similarity, Covariance>(s, f, x, y, z, w, Lanes{});
       }
@@ -137,7 +158,7 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
     for (int e = 0; e < 3; ++e) storeLanes(b.P[e] + first, s.P[e]), storeLanes(b.Q[e] + first, s.Q[e]);
     if constexpr (Covariance) {
       for (int e = 0; e < 9; ++e) storeLanes(b.C[e] + first, s.C[e]);
-      storeLanes(b.L + first, s.L);
+      if constexpr (Similarity || Affine) storeLanes(b.L + first, s.L);
     }
     if constexpr (Similarity) storeLanes(b.pp + first, s.pp);
     if constexpr (Affine)

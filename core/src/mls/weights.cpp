@@ -16,8 +16,8 @@ namespace posemls {
 // The surface falloff since issue 16 (docs/DEFORMATION.md "What was chosen": of the
 // settings posemls_bench_quality measured, the one that follows the bones best without
 // folding the joints more than the paper's alpha 1). Projects saved before it keep theirs.
-const DeformationDefaults kDeformationDefaults{4.0f, DistanceType::Euclidean, Falloff::Surface, 1.0f, 4.0f};
-const DeformationDefaults kDeformationDefaultsBeforeSurface{2.0f, DistanceType::Euclidean, Falloff::Focal, 1.0f, 1.0f};
+const DeformationDefaults kDeformationDefaults{4.0f, DistanceType::Euclidean, Falloff::Surface, 1.0f, 4.0f, 0.0f};
+const DeformationDefaults kDeformationDefaultsBeforeSurface{2.0f, DistanceType::Euclidean, Falloff::Focal, 1.0f, 1.0f, 0.0f};
 
 const char* falloffName(Falloff falloff) { return falloff == Falloff::Surface ? "surface" : "focal"; }
 
@@ -65,6 +65,18 @@ void ellipsoidLambdas(const Mesh& rest, const Handle& h, std::size_t begin, std:
     const Eigen::Vector3f& x = rest.positions[v];
     // lambda = |e(v) - a| / 2c with |e - a| = c + (|x - a| - |x - b|) / 2 (METHOD.md Eq. 10-11).
     out[v] = std::clamp(0.5f + ((x - h.head).norm() - (x - h.tail).norm()) * scale, 0.0f, 1.0f);
+  }
+}
+
+// The reach's factor keep = 1 - min(1, reach / |v - e(v)|) for vertices [begin, end), from
+// their lambdas (WeightOptions::reach): the point pair p = v + keep (e - v) lies `reach`
+// out from the segment toward v, or at v itself when v is nearer.
+void ellipsoidKeeps(const Mesh& rest, const Handle& h, float reach, const float* lambdas, std::size_t begin,
+                    std::size_t end, float* out) {
+  const Eigen::Vector3f ab = h.tail - h.head;
+  for (std::size_t v = begin; v < end; ++v) {
+    const float distance = (rest.positions[v] - (h.head + lambdas[v] * ab)).norm();
+    out[v] = distance > reach ? 1.0f - reach / distance : 0.0f;
   }
 }
 
@@ -222,6 +234,8 @@ void checkInputs(const Mesh& rest, const Rig& rig, const WeightOptions& options)
     throw SolveError("weights: alpha must be a finite number >= 0, got " + std::to_string(options.alpha));
   if (!std::isfinite(options.band) || options.band <= 0.0f)
     throw SolveError("weights: band must be a finite number > 0, got " + std::to_string(options.band));
+  if (!std::isfinite(options.reach) || options.reach < 0.0f)
+    throw SolveError("weights: reach must be a finite number >= 0, got " + std::to_string(options.reach));
 }
 
 // The surface falloff measures in one length for the whole rig, its median handle size:
@@ -328,6 +342,7 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
   for (std::size_t i = 0; i < rig.handles.size(); ++i)
     if (rig.handles[i].type == HandleType::Ellipsoid && rig.handles[i].halfLength() > 0.0f) result.lambdaSlot[i] = slots++;
   detail::resizeOnHugePages(result.lambdas, std::size_t(slots) * n);
+  if (options.reach > 0.0f) detail::resizeOnHugePages(result.keeps, std::size_t(slots) * n);
 
   const bool topological = options.distance == DistanceType::Topological;
   if (topological) result.weights = handleDistances(rest, rig, options, progress);
@@ -342,8 +357,13 @@ HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptio
       float* out = result.weights.data() + i * n;
       if (!topological && surface) surfaceDistances(rest, rig.handles[i], scale, options.band, begin, end, out);
       else if (!topological) euclideanDistances(rest, rig.handles[i], begin, end, out);
-      if (result.lambdaSlot[i] >= 0)
-        ellipsoidLambdas(rest, rig.handles[i], begin, end, result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n);
+      if (result.lambdaSlot[i] >= 0) {
+        float* lambdas = result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n;
+        ellipsoidLambdas(rest, rig.handles[i], begin, end, lambdas);
+        if (!result.keeps.empty())
+          ellipsoidKeeps(rest, rig.handles[i], options.reach * rig.handles[i].radius, lambdas, begin, end,
+                         result.keeps.data() + std::size_t(result.lambdaSlot[i]) * n);
+      }
     }
     if (surface && topological) topologicalToSurface(rig, scale, options.band, result.weights.data(), n, begin, end);
     float floors[kChunk];

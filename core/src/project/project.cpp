@@ -90,7 +90,8 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
 
 json deformationToJson(const DeformOptions& d) {
   return {{"mode", modeName(d.mode)}, {"distance", distanceName(d.weights.distance)}, {"alpha", d.weights.alpha},
-          {"frameWeight", d.frameWeight}, {"falloff", falloffName(d.weights.falloff)}, {"band", d.weights.band}};
+          {"frameWeight", d.frameWeight}, {"falloff", falloffName(d.weights.falloff)}, {"band", d.weights.band},
+          {"reach", d.weights.reach}};
 }
 
 /// The `deformation` block over `d` (the fields it leaves out keep their values).
@@ -112,6 +113,8 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
   if (d.frameWeight < 0) throw ProjectError(where + ": field 'deformation.frameWeight': must be >= 0");
   if (j.contains("band")) d.weights.band = json_fields::number<ProjectError>(j["band"], "deformation.band", where);
   if (!(d.weights.band > 0)) throw ProjectError(where + ": field 'deformation.band': must be > 0");
+  if (j.contains("reach")) d.weights.reach = json_fields::number<ProjectError>(j["reach"], "deformation.reach", where);
+  if (!(d.weights.reach >= 0)) throw ProjectError(where + ": field 'deformation.reach': must be >= 0");
   return d;
 }
 
@@ -202,6 +205,9 @@ Project loadProject(const std::filesystem::path& path) {
   // opens with the settings of its time, not today's defaults.
   if (!doc.contains("deformation") || !doc["deformation"].is_object() || !doc["deformation"].contains("falloff"))
     p.deformation = deformOptionsBeforeSurfaceFalloff();
+  // One saved before the point pairs' reach (none in its block) keeps the paper's pairs.
+  else if (!doc["deformation"].contains("reach"))
+    p.deformation.weights.reach = 0.0f;
   // The project's block wins; a project without one starts from the rig's settings.
   p.deformation.weights = weightOptionsFor(p.rig, p.deformation.weights);
   if (doc.contains("deformation")) p.deformation = deformationFromJson(doc["deformation"], p.deformation, where);

@@ -213,16 +213,19 @@ TEST(SubsetDeformer, EvaluatesTheSubsetExactlyAsTheFullDeformer) {
     local.translation = 0.02f * box.diagonal() * Eigen::Vector3f::Random();
   }
   const std::vector<std::uint32_t> subset = decimateMesh(mesh, 1500).sourceVertex;
-  for (TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Affine}) {
+  for (TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Affine})
+  for (float reach : {0.0f, 2.0f}) {  // the reach's factors are gathered with the weights
     DeformOptions options;
     options.mode = mode;
+    options.weights.reach = reach;
     const Deformer full(mesh, rig, options);
     const Deformer part(full, subset);
     EXPECT_EQ(part.vertexCount(), subset.size());
     std::vector<Eigen::Vector3f> all(mesh.vertexCount()), some(subset.size());
     full.deform(poseRig(rig, pose), all);
     part.deform(poseRig(rig, pose), some);
-    for (std::size_t i = 0; i < subset.size(); ++i) ASSERT_LT((some[i] - all[subset[i]]).norm(), 1e-6f) << modeName(mode);
+    for (std::size_t i = 0; i < subset.size(); ++i)
+      ASSERT_LT((some[i] - all[subset[i]]).norm(), 1e-6f) << modeName(mode) << " reach " << reach;
   }
   const Deformer full(mesh, rig);
   const std::vector<std::uint32_t> bad{0, std::uint32_t(mesh.vertexCount())};

@@ -19,6 +19,9 @@ constexpr TransformMode kAllModes[] = {TransformMode::Rigid, TransformMode::Rigi
 // The paper's focal falloff and the surface falloff (docs/DEFORMATION.md): METHOD.md's
 // properties hold for both.
 constexpr Falloff kFalloffs[] = {Falloff::Focal, Falloff::Surface};
+// Each property with the paper's point pairs (reach 0, the default) and pairs that leave
+// the segment toward the vertex.
+constexpr float kReaches[] = {0.0f, 2.0f};
 constexpr TransformMode kExactModes[] = {TransformMode::Rigid, TransformMode::Similarity, TransformMode::Affine};
 
 struct Scene {
@@ -80,13 +83,15 @@ TEST(Deformer, RestPoseIsIdentityInEveryMode) {
     for (unsigned seed = 1; seed <= 3; ++seed) {
       const Rig rig = rigFor(scene.mesh, seed, 4 + int(seed) * 2);
       for (TransformMode mode : kAllModes)
-        for (Falloff falloff : kFalloffs) {
+        for (Falloff falloff : kFalloffs)
+        for (float reach : kReaches) {
           DeformOptions options;
           options.mode = mode;
           options.weights.falloff = falloff;
+          options.weights.reach = reach;
           const auto out = deformMesh(scene.mesh, rig, Pose::rest(rig.handles.size()), options);
           EXPECT_LT(maxDistance(out, scene.mesh.positions), 1e-5f * diagonal)
-              << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff);
+              << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff) << " reach " << reach;
         }
     }
   }
@@ -109,15 +114,17 @@ TEST(Deformer, VertexAtPointHandleLandsOnItsPosedPosition) {
       const Pose pose = randomPose(rig, seed, 0.6f, 0.1f * diagonal);
       const auto posed = poseRig(rig, pose);
       for (TransformMode mode : kAllModes)
-        for (Falloff falloff : kFalloffs) {
+        for (Falloff falloff : kFalloffs)
+        for (float reach : kReaches) {
           DeformOptions options;
           options.mode = mode;
           options.weights.falloff = falloff;
+          options.weights.reach = reach;
           const auto out = deformMesh(scene.mesh, rig, pose, options);
           for (std::size_t k = 0; k < onHandle.size(); k += 2)
             EXPECT_LT((out[onHandle[k + 1]] - posed[onHandle[k]].head).norm(), 1e-5f * diagonal)
                 << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff)
-                << " handle " << onHandle[k];
+                << " reach " << reach << " handle " << onHandle[k];
         }
     }
   }
@@ -138,10 +145,12 @@ TEST(Deformer, OneRigidMotionOfAllHandlesIsReproduced) {
       // weight floor at 1e-10 the sphere's seed 20 missed 1e-5 (2.5-5e-5, one vertex next to
       // a point handle, its twist set by weights near the floor); at 1e-6 it is 8e-6.
       for (TransformMode mode : kAllModes)
-        for (Falloff falloff : kFalloffs) {
+        for (Falloff falloff : kFalloffs)
+        for (float reach : kReaches) {
           DeformOptions options;
           options.mode = mode;
           options.weights.falloff = falloff;
+          options.weights.reach = reach;
           if (falloff == Falloff::Surface) options.weights.alpha = 3, options.frameWeight = 4;
           const float error = maxDistance(deformMesh(scene.mesh, rig, pose, options), expected) / diagonal;
           if (mode == TransformMode::RigidFast) {
@@ -151,7 +160,7 @@ TEST(Deformer, OneRigidMotionOfAllHandlesIsReproduced) {
             EXPECT_TRUE(std::isfinite(error));
           } else {
             EXPECT_LT(error, 1e-5f) << scene.label << " seed " << seed << " mode " << modeName(mode) << " "
-                                    << falloffName(falloff);
+                                    << falloffName(falloff) << " reach " << reach;
           }
         }
     }
@@ -182,13 +191,15 @@ TEST(Deformer, DegenerateCasesStayFinite) {
   auto check = [&](const Rig& rig, float alpha, const std::string& label) {
     const Pose pose = randomPose(rig, 3, 1.0f, 0.3f);
     for (TransformMode mode : kAllModes)
-      for (Falloff falloff : kFalloffs) {
+      for (Falloff falloff : kFalloffs)
+      for (float reach : kReaches) {
         DeformOptions options;
         options.mode = mode;
         options.weights.alpha = alpha;
         options.weights.falloff = falloff;
+        options.weights.reach = reach;
         const auto out = deformMesh(mesh, rig, pose, options);
-        EXPECT_TRUE(allFinite(out)) << label << " " << modeName(mode) << " " << falloffName(falloff);
+        EXPECT_TRUE(allFinite(out)) << label << " " << modeName(mode) << " " << falloffName(falloff) << " reach " << reach;
       }
   };
   Rig onVertex;
@@ -272,15 +283,37 @@ TEST(Deformer, EllipsoidTwistTwistsTheBar) {
     EXPECT_GT(middle, leftEnd) << modeName(mode);
     EXPECT_GT(rightEnd, middle) << modeName(mode);
   }
+  // Point pairs with a reach twist too, but where the two bones blend their posed points
+  // blend as skinning's do, and the joint thins (docs/DEFORMATION.md, the reach's price):
+  // 0.25 -> about 0.18 at reach 2, where the paper's pairs keep it.
+  DeformOptions reach;
+  reach.weights.reach = 2.0f;
+  const auto out = deformMesh(bar, rig, pose, reach), paper = deformMesh(bar, rig, pose, DeformOptions{});
+  float thinnest = 1.0f, thinnestPaper = 1.0f, rightEnd = 0.0f;
+  int nr = 0;
+  for (std::size_t v = 0; v < bar.positions.size(); ++v) {
+    const Eigen::Vector3f& p = bar.positions[v];
+    if (p.x() > 3.8f) rightEnd += turned(p, out[v]), ++nr;
+    if (std::fabs(p.x() - 2.0f) > 0.3f || p.tail<2>().norm() < 0.2f) continue;  // the skin by the joint
+    thinnest = std::min(thinnest, out[v].tail<2>().norm());
+    thinnestPaper = std::min(thinnestPaper, paper[v].tail<2>().norm());
+  }
+  EXPECT_GT(rightEnd / float(nr), 0.9f * twist);
+  EXPECT_GT(thinnestPaper, 0.245f);
+  EXPECT_LT(thinnest, 0.2f);
+  EXPECT_GT(thinnest, 0.15f);
 }
 
 TEST(Deformer, RigidFitMatchesSvdOnRandomPoses) {
   // The exact rigid mode against a double-precision SVD of each vertex's covariance,
-  // compared through the resulting positions.
+  // compared through the resulting positions; with the paper's point pairs (reach 0) and
+  // pairs that leave the segment toward v by up to `reach` radii.
   const Mesh mesh = test::sphereMesh(25, 35);
   const Rig rig = rigFor(mesh, 31, 7);
   const Pose pose = randomPose(rig, 31, 1.2f, 0.3f);
+  for (float reach : {0.0f, 2.0f, 6.0f}) {
   DeformOptions options;
+  options.weights.reach = reach;
   Deformer deformer(mesh, rig, options);
   std::vector<Eigen::Vector3f> out(mesh.positions.size());
   const auto posed = poseRig(rig, pose);
@@ -292,8 +325,14 @@ TEST(Deformer, RigidFitMatchesSvdOnRandomPoses) {
     for (std::size_t i = 0; i < rig.handles.size(); ++i) {
       const Handle& h = rig.handles[i];
       const double lambda = w.lambdasOf(i) ? w.lambdasOf(i)[v] : 0.0;
-      p.push_back(h.head.cast<double>() + lambda * (h.tail - h.head).cast<double>());
-      q.push_back(posed[i].head.cast<double>() + lambda * (posed[i].tail - posed[i].head).cast<double>());
+      const Eigen::Vector3d e = h.head.cast<double>() + lambda * (h.tail - h.head).cast<double>();
+      const Eigen::Vector3d ePosed = posed[i].head.cast<double>() + lambda * (posed[i].tail - posed[i].head).cast<double>();
+      // Toward v by min(|v - e|, reach * radius); the offset moves with the bone.
+      const Eigen::Vector3d toVertex = mesh.positions[v].cast<double>() - e;
+      const double out = w.lambdasOf(i) ? std::min(toVertex.norm(), double(reach) * h.radius) : 0.0;
+      const Eigen::Vector3d offset = out > 0.0 ? Eigen::Vector3d(out * toVertex.normalized()) : Eigen::Vector3d::Zero();
+      p.push_back(e + offset);
+      q.push_back(ePosed + posed[i].linear.cast<double>() * offset);
       ps += w.weightsOf(i)[v] * p.back();
       qs += w.weightsOf(i)[v] * q.back();
     }
@@ -311,7 +350,9 @@ TEST(Deformer, RigidFitMatchesSvdOnRandomPoses) {
     d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
     const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
     const Eigen::Vector3d expected = r * (mesh.positions[v].cast<double>() - ps) + qs;
-    EXPECT_LT((expected - out[v].cast<double>()).norm(), 2e-5) << "vertex " << v;
+    EXPECT_LT((expected - out[v].cast<double>()).norm(), 2e-5) << "vertex " << v << " reach " << reach;
+  }
+  EXPECT_EQ(w.keeps.empty(), reach == 0.0f);
   }
 }
 

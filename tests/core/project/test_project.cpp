@@ -87,6 +87,17 @@ TEST(Project, ItsDeformationBlockWinsOverTheRigsSettingsFieldByField) {
   EXPECT_EQ(partial.deformation.mode, TransformMode::Similarity);
 }
 
+// The bar's second bone turned 1 radian about `axis`: the opened project deforms exactly
+// as `same` and not as `other`.
+void expectDeformsAsAndNotAs(const Mesh& mesh, const Project& opened, const Eigen::Vector3f& axis, const DeformOptions& same,
+                             const DeformOptions& other) {
+  Pose pose = Pose::rest(2);
+  pose.locals[1].rotation = Eigen::AngleAxisf(1.0f, axis);
+  const auto deformed = deformMesh(mesh, opened.rig, pose, opened.deformation);
+  EXPECT_EQ(deformed, deformMesh(mesh, opened.rig, pose, same));
+  EXPECT_NE(deformed, deformMesh(mesh, opened.rig, pose, other));
+}
+
 TEST(Project, AProjectSavedBeforeTheSurfaceFalloffOpensUnchanged) {
   Fixture f = barProject("project_old_falloff");
   EXPECT_EQ(f.p.deformation.weights.falloff, kDeformationDefaults.falloff);  // a new project: the default
@@ -110,13 +121,10 @@ TEST(Project, AProjectSavedBeforeTheSurfaceFalloffOpensUnchanged) {
   previous.weights.falloff = Falloff::Focal;
   previous.weights.alpha = 2.0f;
   previous.frameWeight = 1.0f;
-  Pose pose = Pose::rest(2);
-  pose.locals[1].rotation = Eigen::AngleAxisf(1.0f, Eigen::Vector3f::UnitZ());
-  const Mesh mesh = loadMesh(f.mesh);
-  EXPECT_EQ(deformMesh(mesh, old.rig, pose, old.deformation), deformMesh(mesh, old.rig, pose, previous));
+  previous.weights.reach = 0.0f;
   DeformOptions surface = previous;
   surface.weights.falloff = Falloff::Surface;
-  EXPECT_NE(deformMesh(mesh, old.rig, pose, old.deformation), deformMesh(mesh, old.rig, pose, surface));
+  expectDeformsAsAndNotAs(loadMesh(f.mesh), old, Eigen::Vector3f::UnitZ(), previous, surface);
   saveProject(old, f.project);
   EXPECT_EQ(nlohmann::json::parse(readAll(f.project))["deformation"]["falloff"], "focal");
   EXPECT_EQ(loadProject(f.project).deformation.weights.falloff, Falloff::Focal);
@@ -137,6 +145,40 @@ TEST(Project, AProjectSavedBeforeTheSurfaceFalloffOpensUnchanged) {
   EXPECT_FLOAT_EQ(noBlock.deformation.weights.alpha, 2.0f);
   EXPECT_FLOAT_EQ(noBlock.deformation.frameWeight, 1.0f);
   EXPECT_NE(kDeformationDefaults.falloff, Falloff::Focal);  // so the test tells them apart
+}
+
+TEST(Project, TheReachRoundTripsAndAProjectWithoutOneOpensWithThePapersPointPairs) {
+  Fixture f = barProject("project_old_reach");
+  EXPECT_FLOAT_EQ(f.p.deformation.weights.reach, kDeformationDefaults.reach);  // a new project: the default
+  f.p.deformation.weights.reach = 3.5f;
+  saveProject(f.p, f.project);
+  nlohmann::json doc = nlohmann::json::parse(readAll(f.project));
+  EXPECT_FLOAT_EQ(doc["deformation"]["reach"].get<float>(), 3.5f);
+  EXPECT_FLOAT_EQ(loadProject(f.project).deformation.weights.reach, 3.5f);
+
+  // The surface falloff's first release stored its block without a reach: it opens with 0,
+  // whatever today's default, deforms as it did, and keeps 0 when saved again.
+  doc["deformation"].erase("reach");
+  writeFileAtomically(f.project, doc.dump());
+  const Project old = loadProject(f.project);
+  EXPECT_EQ(old.deformation.weights.falloff, Falloff::Surface);
+  EXPECT_FLOAT_EQ(old.deformation.weights.reach, 0.0f);
+  DeformOptions before = old.deformation;
+  before.weights.reach = 0.0f;
+  DeformOptions today = before;
+  today.weights.reach = 3.5f;
+  expectDeformsAsAndNotAs(loadMesh(f.mesh), old, Eigen::Vector3f::UnitX(), before, today);
+  saveProject(old, f.project);
+  EXPECT_FLOAT_EQ(nlohmann::json::parse(readAll(f.project))["deformation"]["reach"].get<float>(), 0.0f);
+
+  doc["deformation"]["reach"] = -1;
+  writeFileAtomically(f.project, doc.dump());
+  try {
+    loadProject(f.project);
+    FAIL() << "a negative reach loaded";
+  } catch (const ProjectError& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'deformation.reach': must be >= 0"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Project, RoundTripGivesIdenticalEvaluation) {

@@ -229,14 +229,25 @@ TEST_F(Posing, TheDeformationPanelSwitchesTheFalloffByKeyboard) {
   EXPECT_FLOAT_EQ(document().options().weights.band, 0.5f);
   props.frameWeightSpin()->setValue(4.0);
   EXPECT_FLOAT_EQ(document().options().frameWeight, 4.0f);
+  // The example predates the point pairs' reach: 0, the paper's pairs; typed in, it counts.
+  EXPECT_FLOAT_EQ(props.reachSpin()->value(), 0.0);
+  props.reachSpin()->setFocus();
+  props.reachSpin()->selectAll();
+  QTest::keyClicks(props.reachSpin(), "2");
+  QTest::keyClick(props.reachSpin(), Qt::Key_Enter);
+  EXPECT_FLOAT_EQ(document().options().weights.reach, 2.0f);
   EXPECT_TRUE(waitForWeights());
   ASSERT_NE(document().deformer(), nullptr);
   EXPECT_EQ(document().deformer()->options().weights.falloff, Falloff::Surface);
   EXPECT_FLOAT_EQ(document().deformer()->options().weights.band, 0.5f);
-  for (int i = 0; i < 3; ++i) document().undoStack()->undo();
+  EXPECT_FLOAT_EQ(document().deformer()->options().weights.reach, 2.0f);
+  EXPECT_FALSE(document().deformer()->weights().keeps.empty());
+  for (int i = 0; i < 4; ++i) document().undoStack()->undo();
   EXPECT_EQ(document().options().weights.falloff, Falloff::Focal);
   EXPECT_EQ(props.falloffCombo()->currentIndex(), 1);
   EXPECT_FLOAT_EQ(document().options().frameWeight, 1.0f);
+  EXPECT_FLOAT_EQ(document().options().weights.reach, 0.0f);
+  EXPECT_FLOAT_EQ(props.reachSpin()->value(), 0.0);
 }
 
 TEST_F(Posing, TheOutlinerRenamesAndReparents) {

@@ -41,6 +41,8 @@ struct HandleFrame {
   float frame[9];       ///< frameWeight * l^2 * A, row-major (zero for a point)
   float frameScale;     ///< frameWeight * l^2 (zero for a point)
   float logRotation[3]; ///< axis * angle of the handle's rotation (rigid-fast)
+  const float* keeps;   ///< #V factors (1 - reach share) of the point pair's offset, or nullptr (HandleWeights::keeps)
+  float linear[9];      ///< A, row-major: carries the point pair's offset from the segment
   const float* weights; ///< #V weights of this handle
   const float* lambdas; ///< #V lambdas, or nullptr for a point
 };

@@ -35,6 +35,7 @@ struct DeformationDefaults {
   Falloff falloff;
   float band;
   float frameWeight;
+  float reach;  ///< WeightOptions::reach
 };
 extern const DeformationDefaults kDeformationDefaults;
 /// The defaults before the surface falloff (focal, alpha 2, frame weight 1): what a project
@@ -51,6 +52,11 @@ struct WeightOptions {
   /// handle size (> 0). Smaller gives each bone's own part more of its weight and
   /// narrows the blend at joints.
   float band = kDeformationDefaults.band;
+  /// How far an ellipsoid's point pair leaves its focal segment toward the vertex, in the
+  /// bone's radius (>= 0; docs/DEFORMATION.md "Point pairs toward the skin"): 0 is the
+  /// paper's point e(v) on the segment; r moves it up to r radii toward v (all the way for
+  /// a vertex that near), and its posed point moves with the bone, so a twist turns it.
+  float reach = kDeformationDefaults.reach;
   int knnNeighbours = 8;                          ///< graph degree for a mesh without faces
 };
 
@@ -67,12 +73,20 @@ struct HandleWeights {
   std::vector<float> lambdas;
   /// Per handle: its slot in `lambdas`, or -1 for a point handle (or a zero-length ellipsoid).
   std::vector<int> lambdaSlot;
+  /// With a reach > 0, per ellipsoid slot as `lambdas`: keeps[s * vertexCount + v] =
+  /// 1 - min(1, reach * radius / |v - e(v)|), so that the point pair is
+  /// p = v + keep (e(v) - v). Empty with no reach.
+  std::vector<float> keeps;
 
   const float* weightsOf(std::size_t handle) const { return weights.data() + handle * vertexCount; }
   const float* lambdasOf(std::size_t handle) const {
     return lambdaSlot[handle] < 0 ? nullptr : lambdas.data() + std::size_t(lambdaSlot[handle]) * vertexCount;
   }
-  std::size_t bytes() const { return (weights.size() + lambdas.size()) * sizeof(float); }
+  /// nullptr for a point handle or without a reach.
+  const float* keepsOf(std::size_t handle) const {
+    return lambdaSlot[handle] < 0 || keeps.empty() ? nullptr : keeps.data() + std::size_t(lambdaSlot[handle]) * vertexCount;
+  }
+  std::size_t bytes() const { return (weights.size() + lambdas.size() + keeps.size()) * sizeof(float); }
 };
 
 /// Computes normalised weights for every vertex of `rest` (unused vertices included).
