@@ -32,6 +32,7 @@ std::size_t deformBlocks(const std::vector<detail::HandleFrame>& frames, const s
   const float* xs = rest.data();
   const float* ys = xs + n;
   const float* zs = ys + n;
+  const bool reach = std::any_of(frames.begin(), frames.end(), [](const detail::HandleFrame& f) { return f.keeps != nullptr; });
   std::size_t firstBad = n;
 #pragma omp parallel num_threads(threads) reduction(min : firstBad)
   {
@@ -50,7 +51,9 @@ std::size_t deformBlocks(const std::vector<detail::HandleFrame>& frames, const s
       }
       constexpr bool affine = Mode == TransformMode::Affine;
       constexpr bool similarity = Mode == TransformMode::Similarity || affine;
-      accumulate<affine, similarity, Mode != TransformMode::RigidFast>(b, frames.data(), handleCount, begin, count, n);
+      constexpr bool covariance = Mode != TransformMode::RigidFast;
+      if (reach) accumulate<affine, similarity, covariance, true>(b, frames.data(), handleCount, begin, count, n);
+      else accumulate<affine, similarity, covariance, false>(b, frames.data(), handleCount, begin, count, n);
       if constexpr (Mode == TransformMode::RigidFast) {
         rotationVectorMean(b, frames.data(), handleCount, begin, count);
       } else {

@@ -106,10 +106,8 @@ inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes 
   s.C[3] += gy * dpx; s.C[4] += gy * dpy; s.C[5] += gy * dpz;
   s.C[6] += gz * dpx; s.C[7] += gz * dpy; s.C[8] += gz * dpz;
   if constexpr (Ellipsoid) {
-    if (f.frameScale > 0.0f) {  // a frame weight of 0 (with the point pair's reach) skips its terms
-      for (int e = 0; e < 9; ++e) s.C[e] += w * f.frame[e];
-      if constexpr (Similarity || Affine) s.L += w * f.frameScale;  // the rigid fit needs no L
-    }
+    for (int e = 0; e < 9; ++e) s.C[e] += w * f.frame[e];
+    if constexpr (Similarity || Affine) s.L += w * f.frameScale;  // the rigid fit needs no L
   }
   if constexpr (Similarity) s.pp += gain * (dpx * dpx + dpy * dpy + dpz * dpz);
   if constexpr (Affine) {
@@ -121,7 +119,9 @@ inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes 
 
 /// Weighted means p* - v, q* - v and (with `Covariance`) the centred sums of the block
 /// (weights sum to one). Lanes past `count` hold zero weights and are not written out.
-template <bool Affine, bool Similarity, bool Covariance = true>
+/// `Reach`: some handle has point pairs off its segment (HandleFrame::keeps); without,
+/// the loop is the one before the reach (a test per handle cost 4-6% a frame).
+template <bool Affine, bool Similarity, bool Covariance = true, bool Reach = false>
 inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCount, std::size_t begin, int count,
                        std::size_t vertexCount) {
   // A group reads one cache line of every handle's weights (and lambdas) in turn: with
@@ -132,7 +132,7 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
     for (int h = 0; h < handleCount; ++h) {
       __builtin_prefetch(frames[h].weights + at);
       if (frames[h].lambdas) __builtin_prefetch(frames[h].lambdas + at);
-      if (frames[h].keeps) __builtin_prefetch(frames[h].keeps + at);
+      if (Reach && frames[h].keeps) __builtin_prefetch(frames[h].keeps + at);
     }
   }
   for (int first = 0; first < count; first += kLanes) {
@@ -145,7 +145,7 @@ inline void accumulate(Block& b, const detail::HandleFrame* frames, int handleCo
       const Lanes w = lanes == kLanes ? loadLanes(f.weights + at) : loadLanes(f.weights + at, lanes);
       if (f.lambdas) {
         const Lanes l = lanes == kLanes ? loadLanes(f.lambdas + at) : loadLanes(f.lambdas + at, lanes);
-        if (f.keeps) {
+        if (Reach && f.keeps) {
           const Lanes keep = lanes == kLanes ? loadLanes(f.keeps + at) : loadLanes(f.keeps + at, lanes);
           addHandle<true, Affine, Similarity, Covariance>(s, f, x, y, z, w, l, &keep);
         } else {
