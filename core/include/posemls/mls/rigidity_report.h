@@ -45,13 +45,13 @@ struct RigidityReport {
   double worstFollow() const;  ///< 1 if no part moves
 };
 
-/// The report of `deformed` (the rest mesh's vertex order) against `rest` posed by `pose`;
-/// `weights` says which handle owns each vertex. Throws SolveError if the sizes disagree.
 /// The triangles (indices into rest.triangles) the report counts as flipped; the same
 /// sizes as rigidityReport's arguments (not checked here).
 std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
                                           const Pose& pose, const HandleWeights& weights);
 
+/// The report of `deformed` (the rest mesh's vertex order) against `rest` posed by `pose`;
+/// `weights` says which handle owns each vertex. Throws SolveError if the sizes disagree.
 RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
                               const Pose& pose, const HandleWeights& weights);
 
