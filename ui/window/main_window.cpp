@@ -465,9 +465,14 @@ void MainWindow::updateTitle() {
 
 void MainWindow::updateMeshStatus() {
   const auto& mesh = document_->restMesh();
-  // The open-file checks: one line here, the details in View > Mesh Report.
-  const QString summary = meshReportSummary(document_->restMeshReport(), document_->displayName());
+  // The open-file checks: one line here, the details in View > Mesh Report. A window
+  // before its first mesh has nothing to report (its empty mesh read "no faces"), and a
+  // clean mesh takes the previous mesh's warning away.
+  const QString summary =
+      mesh.vertexCount() == 0 ? QString() : meshReportSummary(document_->restMeshReport(), document_->displayName());
   if (!summary.isEmpty()) statusBar()->showMessage(summary, 15000);
+  else if (!meshWarning_.isEmpty() && statusBar()->currentMessage() == meshWarning_) statusBar()->clearMessage();
+  meshWarning_ = summary;
   const QLocale locale;
   meshLabel_->setText(tr("%1 vertices, %2 triangles, %3 up")
                           .arg(locale.toString(qulonglong(mesh.vertexCount())), locale.toString(qulonglong(mesh.faceCount())),

@@ -166,6 +166,7 @@ class MainWindow : public QMainWindow {
   QMenu* viewMenu_ = nullptr;
   QToolBar* toolBar_ = nullptr;
   QLabel* meshLabel_ = nullptr;
+  QString meshWarning_;  ///< the status line's open-file warning, while it may still show
   QLabel* deformLabel_ = nullptr;
 };
 

@@ -138,6 +138,19 @@ TEST_F(RealMeshes, ShiftBPlacesJointsInsideAnInsideOutMeshAndHangsNewChainsFromA
   EXPECT_EQ(document().rig().handles[4].parent, -1) << "Ctrl+click starts a root";
 }
 
+// The status line's open-file warning: none before the first mesh (an empty window once
+// read "no faces ... a point cloud?" for 15 s over the project it then opened), one for
+// an open mesh, gone when a clean mesh replaces it.
+TEST_F(RealMeshes, TheStatusLineWarnsOnlyAboutTheOpenMesh) {
+  EXPECT_FALSE(window_.statusBar()->currentMessage().contains("no faces")) << window_.statusBar()->currentMessage().toStdString();
+  Mesh open = test::uvSphere(16, 24, 0.5f, Eigen::Vector3f(0, 0.5f, 0));
+  open.triangles.resize(open.triangles.size() - 4);  // a hole
+  document().setMesh(open, {}, "holed");
+  EXPECT_TRUE(window_.statusBar()->currentMessage().startsWith("holed: ")) << window_.statusBar()->currentMessage().toStdString();
+  document().setMesh(test::uvSphere(16, 24, 0.5f, Eigen::Vector3f(0, 0.5f, 0)), {}, "ball");
+  EXPECT_TRUE(window_.statusBar()->currentMessage().isEmpty()) << window_.statusBar()->currentMessage().toStdString();
+}
+
 TEST_F(RealMeshes, FittingIntoABallReportsFailedChainsAndSelectsThem) {
   document().setMesh(test::uvSphere(24, 32, 0.5f, Eigen::Vector3f(0, 0.5f, 0)), {}, "ball");
   ASSERT_TRUE(window_.rigActions().loadTemplate(QStringLiteral(POSEMLS_RIGS_DIR) + "/biped.json"));
