@@ -2,6 +2,7 @@
 # (docs/ARCHITECTURE.md says what lives where).
 add_library(posemls_core STATIC
   src/animation/animation.cpp
+  src/animation/auto_key.cpp
   src/animation/animation_editing.cpp
   src/animation/animation_json.cpp
   src/animation/animation_sampling.cpp
@@ -19,6 +20,7 @@ add_library(posemls_core STATIC
   src/figure/figure.cpp
   src/figure/marching_cubes.cpp
   src/mesh/first_bytes_check.cpp
+  src/mesh/geometry.cpp
   src/mesh/mesh.cpp
   src/mesh/mesh_io.cpp
   src/mesh/mesh_io_gltf.cpp
@@ -36,10 +38,11 @@ add_library(posemls_core STATIC
   src/mesh/stl_check.cpp
   src/mesh/vertex_normals.cpp
   src/mesh/decimate.cpp
+  src/mesh/spatial_order.cpp
   src/mls/deformation_metrics.cpp
   src/mls/deformer.cpp
   src/mls/edge_graph.cpp
-  src/mesh/spatial_order.cpp
+  src/mls/handle.cpp
   src/mls/rigidity_report.cpp
   src/mls/weights.cpp
   src/project/project.cpp

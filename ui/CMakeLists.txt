@@ -1,5 +1,6 @@
 # The Qt Widgets application library over core: the document, the window and the viewport.
 add_library(posemls_ui STATIC
+  actions/export_actions.cpp
   actions/ik_actions.cpp
   actions/onion_skin_actions.cpp
   actions/pose_actions.cpp
@@ -20,12 +21,13 @@ add_library(posemls_ui STATIC
   document/disk_watch.cpp
   docks/undo_history_dock.cpp
   document/document.cpp
-  document/document_display.cpp
+  document/display_state.cpp
   document/document_edit.cpp
   document/display_proxy.cpp
   document/scene_loading.cpp
   document/document_ik.cpp
   document/weights_job.cpp
+  document/weights_service.cpp
   timeline/animation_controller.cpp
   timeline/clip_editor.cpp
   timeline/graph_editor_curves.cpp
@@ -35,7 +37,6 @@ add_library(posemls_ui STATIC
   timeline/graph_editor_widget_paint.cpp
   timeline/playback_controller.cpp
   timeline/timeline_dock.cpp
-  timeline/timeline_keying.cpp
   timeline/timeline_layout.cpp
   timeline/timeline_widget.cpp
   timeline/timeline_widget_input.cpp
@@ -66,6 +67,7 @@ add_library(posemls_ui STATIC
   window/antialiasing_menu.cpp
   window/main_window.cpp
   window/proxy_menu.cpp
+  window/session_recovery.cpp
   window/viewport_key_router.cpp
   window/weights_status.cpp
 )

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "deform_options.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/rig/rig_io.h"
 #include "posemls/rig/rig_ops.h"
@@ -23,11 +24,11 @@ int runDeform(Args& args) {
 
   const auto start = std::chrono::steady_clock::now();
   ProgressPrinter progress("weights");
-  Deformer deformer(mesh, rig, options, progress.callback());
+  const Deformer deformer(mesh, rig.deformationHandles(), options, progress.callback());
   progress.done();
   const auto weighted = std::chrono::steady_clock::now();
   Mesh deformed = mesh;
-  deformer.deform(poseRig(rig, pose), deformed.positions);
+  deformPose(deformer, rig, pose, deformed.positions);
   const auto end = std::chrono::steady_clock::now();
   std::vector<Eigen::Vector3f> normals;
   computeVertexNormals(deformed.positions, deformed.triangles, normals);

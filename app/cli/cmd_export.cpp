@@ -85,13 +85,13 @@ int runExport(Args& args) {
   const Mesh mesh = loadProjectMesh(project, projectPath);
   options.meshName = project.mesh.builtinFigure ? "figure" : std::filesystem::path(project.mesh.path).stem().string();
   ProgressPrinter weightsProgress("weights");
-  const Deformer deformer(mesh, project.rig, project.deformation, weightsProgress.callback());
+  const Deformer deformer(mesh, project.rig.deformationHandles(), project.deformation, weightsProgress.callback());
   weightsProgress.done();
   ProgressPrinter exportProgress("export");
   std::vector<const Clip*> clips;  // every clip becomes an animation
   for (const Clip& clip : project.clips) clips.push_back(&clip);
   checkExportSize(clips, mesh.vertexCount(), options);  // before the work, not at bad_alloc
-  const ExportReport report = exportGltf(mesh, deformer, clips, outPath, options, exportProgress.callback());
+  const ExportReport report = exportGltf(mesh, deformer, project.rig, clips, outPath, options, exportProgress.callback());
   exportProgress.done();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

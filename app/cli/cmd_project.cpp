@@ -227,10 +227,10 @@ int runSample(Args& args) {
   refuseProjectInput(outPath, project, projectPath);
   Mesh mesh = loadProjectMesh(project, projectPath);
   ProgressPrinter progress("weights");
-  const Deformer deformer(mesh, project.rig, project.deformation, progress.callback());
+  const Deformer deformer(mesh, project.rig.deformationHandles(), project.deformation, progress.callback());
   progress.done();
   std::vector<Eigen::Vector3f> posed(mesh.vertexCount());
-  evaluateFrame(deformer, clip, frame, posed);
+  evaluateFrame(deformer, project.rig, clip, frame, posed);
   mesh.positions = std::move(posed);
   std::vector<Eigen::Vector3f> normals;
   computeVertexNormals(mesh.positions, mesh.triangles, normals);

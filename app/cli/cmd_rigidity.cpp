@@ -7,7 +7,9 @@
 
 #include "commands.h"
 #include "deform_options.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mls/rigidity_report.h"
+#include "posemls/rig/pose.h"
 #include "progress_printer.h"
 
 namespace posemls::cli {
@@ -60,11 +62,11 @@ int runRigidity(Args& args) {
 
   const auto [mesh, rig, options, pose] = posing.load(meshPath);
   ProgressPrinter progress("weights");
-  Deformer deformer(mesh, rig, options, progress.callback());
+  const Deformer deformer(mesh, rig.deformationHandles(), options, progress.callback());
   progress.done();
   std::vector<Eigen::Vector3f> deformed(mesh.positions.size());
-  deformer.deform(poseRig(rig, pose), deformed);
-  const RigidityReport report = rigidityReport(mesh, deformed, rig, pose, deformer.weights());
+  deformPose(deformer, rig, pose, deformed);
+  const RigidityReport report = rigidityReport(mesh, deformed, deformer.handles(), globalTransforms(rig, pose), deformer.weights());
   if (json) std::cout << reportJson(report, options).dump(2) << "\n";
   else printText(report, options);
   return 0;

@@ -95,9 +95,9 @@ Update measure(ui::Document& document, ui::Viewport& viewport, const std::functi
   (void)viewport.grabFramebuffer();
   Update u;
   u.total = double(clock.nsecsElapsed()) * 1e-6;
-  u.deform = document.lastUpdateTimings().deformMs;
-  u.normals = document.lastUpdateTimings().normalsMs;
-  u.vertices = document.lastUpdateTimings().vertices;
+  u.deform = document.display().lastUpdateTimings().deformMs;
+  u.normals = document.display().lastUpdateTimings().normalsMs;
+  u.vertices = document.display().lastUpdateTimings().vertices;
   u.upload = viewport.lastFrameTimings().uploadMs;
   u.draw = viewport.lastFrameTimings().drawMs;
   return u;
@@ -117,7 +117,7 @@ void runScene(Scene scene, int updates) {
   ui::Viewport viewport(document);
   viewport.resize(960, 720);
   viewport.setFinishFrames(true);
-  document.setProxySetting(scene.proxySetting);
+  document.display().setProxySetting(scene.proxySetting);
 
   // Opened from a file as the window opens one: read on a worker, installed on the GUI thread.
   const auto file = std::filesystem::temp_directory_path() / "posemls_bench_pipeline.ply";
@@ -146,10 +146,10 @@ void runScene(Scene scene, int updates) {
   const double weightsStall = stalls.longestMs();
   const double posablePeak = peakResidentMiB();
   (void)viewport.grabFramebuffer();
-  waitFor([&] { return !document.displayProxy().building(); }, 600);
+  waitFor([&] { return !document.display().displayProxy().building(); }, 600);
   const double proxyMs = double(open.elapsed());
   const double proxyPeak = peakResidentMiB();
-  const std::size_t proxyVertices = document.displayProxy().ready() ? document.displayProxy().mesh().mesh.vertexCount() : 0;
+  const std::size_t proxyVertices = document.display().displayProxy().ready() ? document.display().displayProxy().mesh().mesh.vertexCount() : 0;
 
   // A drag: the left upper arm (or the first handle) turns 2 degrees per update about x.
   int handle = std::max(0, document.rig().find("upper_arm.L"));
@@ -163,22 +163,22 @@ void runScene(Scene scene, int updates) {
   };
   for (int i = 0; i < updates; ++i) {  // alternating, so the load hits both alike
     full.push_back(measure(document, viewport, [&] { turn(2 * i); }));
-    document.beginInteraction();
+    document.display().beginInteraction();
     stalls.reset();
     proxy.push_back(measure(document, viewport, [&] { turn(2 * i + 1); }));
     QApplication::processEvents();
     dragStall = std::max(dragStall, stalls.longestMs());
-    document.endInteraction();
+    document.display().endInteraction();
   }
   const double span = std::max(1.0, scene.clip.endFrame - scene.clip.startFrame);
   for (int i = 0; i < updates; ++i) {
     const double frame = scene.clip.startFrame + std::fmod(double(i) * 1.37, span);
     playFull.push_back(measure(document, viewport, [&] { document.setCurrentFrame(frame); }));
-    document.beginInteraction();
+    document.display().beginInteraction();
     playProxy.push_back(measure(document, viewport, [&] { document.setCurrentFrame(frame + 0.5); }));
-    document.endInteraction();
+    document.display().endInteraction();
   }
-  (void)document.positions();
+  (void)document.display().positions();
   for (const Row& row : {Row{scene.label, "drag, full", vertices, medianOf(full)},
                          Row{scene.label, "drag, proxy", vertices, medianOf(proxy)},
                          Row{scene.label, "playback, full", vertices, medianOf(playFull)},

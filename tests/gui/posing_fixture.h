@@ -106,7 +106,7 @@ class WindowFixture : public testing::Test {
   }
   /// Waits for the background weights to be ready.
   bool waitForWeights(int ms = 60000) {
-    return QTest::qWaitFor([&] { return !document().computingWeights(); }, ms) && document().deformer() != nullptr;
+    return QTest::qWaitFor([&] { return !document().weights().computing(); }, ms) && document().deformer() != nullptr;
   }
   /// Largest distance between two position sets.
   static float maxMove(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b) {

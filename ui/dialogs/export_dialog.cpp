@@ -39,11 +39,12 @@ QString bytesText(double bytes) { return QLocale().formattedDataSize(qint64(byte
 
 }  // namespace
 
-ExportDialog::ExportDialog(const Mesh& rest, const Deformer& deformer, std::vector<Clip> clips,
+ExportDialog::ExportDialog(const Mesh& rest, const Deformer& deformer, Rig rig, std::vector<Clip> clips,
                            const QString& suggestedPath, QWidget* parent)
     : QDialog(parent),
       rest_(rest),
       deformer_(std::make_shared<const Deformer>(deformer)),
+      rig_(std::move(rig)),
       clips_(std::move(clips)),
       task_(new BackgroundTask(this)) {
   setObjectName(QStringLiteral("exportDialog"));
@@ -260,10 +261,11 @@ void ExportDialog::startExport() {
   setRunning(true);
   // The worker holds its own copies: the dialog may close, the window may pose meanwhile.
   task_->start(
-      [rest = rest_, deformer = deformer_, clips = clips_, file = toPath(target), chosen, report](const ProgressCallback& progress) {
+      [rest = rest_, deformer = deformer_, rig = rig_, clips = clips_, file = toPath(target), chosen,
+       report](const ProgressCallback& progress) {
         std::vector<const Clip*> pointers;
         for (const Clip& clip : clips) pointers.push_back(&clip);
-        *report = exportGltf(rest, *deformer, pointers, file, chosen, progress);
+        *report = exportGltf(rest, *deformer, rig, pointers, file, chosen, progress);
       },
       [this](const QString& error, bool cancelled) { finishExport(error, cancelled); });
 }

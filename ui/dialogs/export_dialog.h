@@ -12,6 +12,7 @@
 #include "posemls/export/gltf_export.h"
 #include "posemls/mesh/mesh.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/rig/rig.h"
 
 class QCheckBox;
 class QComboBox;
@@ -31,11 +32,11 @@ class ExportDialog : public QDialog {
   Q_OBJECT
 
  public:
-  /// Exports `clips` (one animation each) of the scene `rest` deformed by `deformer`
-  /// (all copied: the window keeps posing while the export runs). `suggestedPath` is used
-  /// when no earlier choice is remembered.
-  ExportDialog(const Mesh& rest, const Deformer& deformer, std::vector<Clip> clips, const QString& suggestedPath,
-               QWidget* parent = nullptr);
+  /// Exports `clips` (one animation each) of the scene `rest` posing `rig` (its IK chains
+  /// included) deformed by `deformer` (all copied: the window keeps posing and editing
+  /// while the export runs). `suggestedPath` is used when no earlier choice is remembered.
+  ExportDialog(const Mesh& rest, const Deformer& deformer, Rig rig, std::vector<Clip> clips,
+               const QString& suggestedPath, QWidget* parent = nullptr);
   ~ExportDialog() override;
 
   /// The output file and the options as the controls show them.
@@ -84,6 +85,7 @@ class ExportDialog : public QDialog {
 
   Mesh rest_;
   std::shared_ptr<const Deformer> deformer_;
+  Rig rig_;
   std::vector<Clip> clips_;
   BackgroundTask* task_;
   std::shared_ptr<ExportReport> running_;  // filled by the worker

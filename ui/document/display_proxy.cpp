@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "common/background_task.h"
+#include "posemls/animation/pose_evaluation.h"
 
 namespace posemls::ui {
 
@@ -62,14 +63,14 @@ const Deformer& DisplayProxy::deformerFor(const std::shared_ptr<Deformer>& full)
     deformer_ = std::make_unique<Deformer>(*full, proxy_->sourceVertex);
     deformerSource_ = full;
   }
-  deformer_->setMode(full->options().mode);
+  deformer_->setFrameOptions(full->options());
   return *deformer_;
 }
 
-double DisplayProxy::deform(const std::shared_ptr<Deformer>& full, const std::vector<PosedHandle>& posed) {
+double DisplayProxy::deform(const std::shared_ptr<Deformer>& full, const Rig& rig, const Pose& solved) {
   const Deformer& d = deformerFor(full);
   positions_.resize(proxy_->mesh.vertexCount());
-  d.deform(posed, positions_);
+  deformPose(d, rig, solved, positions_);
   QElapsedTimer timer;
   timer.start();
   normalIndex_.compute(positions_, normals_);

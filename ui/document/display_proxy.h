@@ -14,6 +14,7 @@
 #include "posemls/mesh/decimate.h"
 #include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/rig/pose.h"
 
 namespace posemls::ui {
 
@@ -46,11 +47,12 @@ class DisplayProxy : public QObject {
   bool ready() const { return proxy_ != nullptr; }
   bool building() const;
   const DecimatedMesh& mesh() const { return *proxy_; }
-  /// The proxy's deformer from `full` (its vertices' weights, gathered once per deformer).
+  /// The proxy's deformer from `full` (its vertices' weights, gathered once per deformer;
+  /// full's per-frame settings).
   const Deformer& deformerFor(const std::shared_ptr<Deformer>& full);
-  /// Deforms the proxy by `posed` through `full`, then its normals; returns the normals'
-  /// share of the time in milliseconds.
-  double deform(const std::shared_ptr<Deformer>& full, const std::vector<PosedHandle>& posed);
+  /// Deforms the proxy by the solved pose of `rig` through `full` (core's deformPose), then
+  /// its normals; returns the normals' share of the time in milliseconds.
+  double deform(const std::shared_ptr<Deformer>& full, const Rig& rig, const Pose& solved);
   /// At rest (no deformer, or while the rig is edited).
   void showRest();
   const std::vector<Eigen::Vector3f>& positions() const { return positions_; }

@@ -9,9 +9,9 @@
 #include <utility>
 
 #include "common/eigen_qt.h"
-#include "document/display_proxy.h"
+#include "document/display_state.h"
 #include "document/scene_loading.h"
-#include "document/weights_job.h"
+#include "document/weights_service.h"
 #include "posemls/base/errors.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
@@ -32,16 +32,9 @@ QString meshExtensionList(const QString& prefix, const QString& separator) {
 }  // namespace
 
 Document::Document(QObject* parent)
-    : QObject(parent),
-      proxy_(new DisplayProxy(this)),
-      project_(emptyProject()),
-      weightsJob_(new WeightsJob([this](BuiltDeformer built) { acceptDeformer(std::move(built)); },
-                                 [this](const QString& message, bool cancelled) { weightsFailed(message, cancelled); },
-                                 this)) {
-  connect(weightsJob_, &WeightsJob::progress, this, &Document::weightsProgress);
-  connect(proxy_, &DisplayProxy::changed, this, [this] {
-    if (interacting()) updateDisplay();  // a proxy ready mid-drag takes over at once
-  });
+    : QObject(parent), project_(emptyProject()), weights_(new WeightsService(this)), display_(new DisplayState(this)) {
+  connect(weights_, &WeightsService::ready, this, &Document::weightsReady);
+  connect(display_, &DisplayState::failed, this, &Document::errorOccurred);
 }
 
 Document::~Document() = default;
@@ -102,16 +95,13 @@ void Document::setMesh(Mesh mesh, const QString& meshPath, const QString& displa
 }
 
 void Document::installScene(LoadedScene scene) {
-  weightsJob_->cancel();
   rest_ = std::move(scene.mesh);
   grid_.reset();
   report_ = std::move(scene.report);
   project_ = std::move(scene.project);
-  deformer_ = std::move(scene.deformer);
-  deformerCurrent_ = deformer_ != nullptr;
-  deformerKey_ = deformer_ ? weightsKey() : std::string();
-  requestedKey_.clear();
-  pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
+  weights_->install(std::move(scene.deformer), project_->rig, project_->deformation);
+  clipPreview_.reset();
+  resamplePose();
   selection_.clear();
   editingRig_ = false;
   meshPath_ = scene.meshPath;
@@ -120,8 +110,8 @@ void Document::installScene(LoadedScene scene) {
   undoStack_.setClean();
   const bool pathChanged = scene.filePath != filePath_;
   filePath_ = scene.filePath;
-  meshReplaced(std::move(scene.display));
-  updateDisplay();
+  display_->setRestMesh(rest_, std::move(scene.display));
+  showScene();
   if (scene.modified) undoStack_.resetClean();
   emit meshChanged();
   emit rigChanged();
@@ -152,14 +142,11 @@ void Document::importScene(LoadedScene scene) {
 void Document::restMeshReplaced(DisplayBuffers display) {
   grid_.reset();
   report_.reset();
-  deformer_.reset();
-  deformerCurrent_ = false;
-  deformerKey_.clear();
-  requestedKey_.clear();
+  weights_->clear();
   undoStack_.clear();
   undoStack_.resetClean();  // modified until saved
-  meshReplaced(std::move(display));
-  updateDisplay();
+  display_->setRestMesh(rest_, std::move(display));
+  showScene();
 }
 
 MeshFrame Document::meshFrame() const { return {project_->mesh.upAxis, project_->mesh.flipWinding}; }
@@ -167,9 +154,10 @@ MeshFrame Document::meshFrame() const { return {project_->mesh.upAxis, project_-
 void Document::setMeshFrame(const MeshFrame& frame) {
   const MeshFrame now = meshFrame();
   if (frame.upAxis == now.upAxis && frame.flipWinding == now.flipWinding) return;
-  weightsJob_->cancel();
+  weights_->clear();
   reframeProject(*project_, rest_, frame);
-  pose_ = sampleClip(project_->clip(), project_->rig, project_->currentFrame);
+  clipPreview_.reset();
+  resamplePose();
   restMeshReplaced({});
   emit meshChanged();
   emit rigChanged();
@@ -212,17 +200,6 @@ void Document::writeProject(const QString& path) {
 }
 
 void Document::setViewSettings(const ViewSettings& view) { project_->view = view; }
-
-void Document::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions) {
-  if (positions.size() != rest_.positions.size()) {
-    throw Error("displayed positions: " + std::to_string(positions.size()) + " given, expected " +
-                std::to_string(rest_.positions.size()) + " (the rest mesh's vertex count)");
-  }
-  positions_ = positions;
-  fullStale_ = showingProxy_ = false;
-  normalIndex_->compute(positions_, normals_);
-  emit positionsChanged();
-}
 
 const TriangleGrid& Document::restGrid() const {
   if (!grid_) grid_ = std::make_unique<TriangleGrid>(rest_);

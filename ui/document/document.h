@@ -1,18 +1,20 @@
 #pragma once
-// The open document: the scene the widgets show and edit, and its undo history.
-// Widgets talk to this object, never to core directly. Once anything is open there is a
-// project (a bare mesh gets a new one with an empty rig and one empty clip, and no file
-// until it is saved). Every change of the rig, the pose, the deformation options or the
-// clip is a QUndoCommand (ui/commands/) pushed on undoStack(); drags show live previews
-// (no undo step) and commit once at the end.
+// The open document: the scene the widgets show and edit, and its undo history. Widgets
+// read and edit the scene here, never the undo stack or core's pose path directly. Once
+// anything is open there is a project (a bare mesh gets a new one with an empty rig and
+// one empty clip, and no file until it is saved). Every change of the rig, the pose, the
+// deformation options or the clip is a SnapshotCommand pushed on undoStack() by this
+// object; drags show live previews (no undo step) and commit once at the end.
 //
-// The pose is sampled from the active clip at the current frame. With auto keying on (the
-// default, as in Blender with the record button down) a committed pose change keys the
-// edited handles at the current frame, so the clip, the saved file and the view agree.
+// The pose shown is the active clip's at the current frame (its FK pose plus any unkeyed
+// edit, its IK chains solved: core's solvePose). With auto keying on (the default, as in
+// Blender with the record button down) a committed pose change keys the edited handles at
+// the current frame (core's autoKey), so the clip, the saved file and the view agree.
 //
-// Deformation runs synchronously whenever the pose changes (about a millisecond on the
-// figure). A change of the rig or of the weight options rebuilds the Deformer (its
-// weights) on a worker thread; until it is ready the mesh keeps its last shape.
+// Two parts of the document have their own objects: weights() (the deformer, rebuilt on a
+// worker when an edit changes what the weights depend on) and display() (the posed
+// positions, the globals as drawn, the display proxy while interacting). The document
+// tells the display what to show after every change (showScene()).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -26,17 +28,16 @@
 #include "posemls/mesh/mesh.h"
 #include "posemls/mesh/mesh_queries.h"
 #include "posemls/mesh/mesh_report.h"
-#include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/project/project.h"
 #include "posemls/rig/ik.h"
 
 namespace posemls::ui {
 
-class WeightsJob;
+class DisplayState;
+class WeightsService;
 struct BuiltDeformer;
 struct FirstFrameRequest;
-class DisplayProxy;
 struct LoadedScene;
 struct DisplayBuffers;
 
@@ -118,26 +119,25 @@ class Document : public QObject {
 
   /// The rest (undeformed) mesh.
   const Mesh& restMesh() const { return rest_; }
-  /// The posed positions of every rest vertex and their unit normals, #V by 3 each:
-  /// always the full mesh (while the view draws the display proxy they are deformed on
-  /// first use), so nothing saved or exported ever sees the proxy.
-  const std::vector<Eigen::Vector3f>& positions() const;
-  const std::vector<Eigen::Vector3f>& normals() const;
-  /// Replaces the displayed positions (same count as the rest mesh), recomputes the
-  /// normals and emits positionsChanged(). Throws posemls::Error if the count differs.
-  void setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions);
   /// A ray-cast grid over the rest mesh (built on first use, kept until the mesh changes).
   const TriangleGrid& restGrid() const;
   /// The rest mesh's validation report with its orientation (made on first use, kept until
   /// the mesh changes: the status bar, the flip question and the Mesh Report share it).
   const MeshReport& restMeshReport() const;
 
+  /// What the view shows: the posed positions (always the full mesh), the globals as
+  /// drawn, interactions and the display proxy.
+  DisplayState& display() { return *display_; }
+  const DisplayState& display() const { return *display_; }
+  /// The weights: progress, cancel, influence.
+  WeightsService& weights() { return *weights_; }
+  const WeightsService& weights() const { return *weights_; }
+  /// The deformer whose weights hold for the current rig and options, or nullptr (an
+  /// empty rig, or weights still being computed).
+  const Deformer* deformer() const;
+
   /// The open project (rig, clips, settings); never null once something is open.
   const Project* project() const { return project_.get(); }
-  /// The deformer matching the current rig and options, or nullptr (an empty rig, or
-  /// weights still being computed).
-  const Deformer* deformer() const { return deformerCurrent_ ? deformer_.get() : nullptr; }
-
   /// The project file; empty until a new project is saved.
   QString filePath() const { return filePath_; }
   /// The mesh file of the project (absolute); empty for the figure or a mesh made in code.
@@ -156,8 +156,9 @@ class Document : public QObject {
   const DeformOptions& options() const { return project_->deformation; }
   const Clip& clip() const { return project_->clip(); }
   double currentFrame() const { return project_->currentFrame; }
-  /// Global transforms of the handles as drawn: the pose's, or identities while editing the rig.
-  const std::vector<Eigen::Affine3f>& globals() const { return globals_; }
+  /// Global transforms of the handles as drawn: the pose's, or identities while editing
+  /// the rig (display().globals()).
+  const std::vector<Eigen::Affine3f>& globals() const;
 
   /// Selected handle indices, the active (last clicked) one last.
   const std::vector<int>& selection() const { return selection_; }
@@ -186,6 +187,8 @@ class Document : public QObject {
   /// previewRig + commitRig in one.
   void setRig(const Rig& rig, const QString& text, int mergeKey = -1);
   RigState rigState() const { return {project_->rig, pose_, project_->clips}; }
+  /// Puts back the rig a preview replaced (a cancelled joint drag), no undo step.
+  void cancelRigPreview(const RigState& before) { restoreRigState(before); }
   /// Renames handle `index` (its tracks in every clip follow). Throws RigError.
   void renameHandle(int index, const QString& name);
 
@@ -193,10 +196,22 @@ class Document : public QObject {
   /// options recomputes the weights, a change of mode only re-deforms.
   void setOptions(const DeformOptions& options, const QString& text, int mergeKey = -1);
 
-  /// Replaces the active clip as one undo step and re-samples the pose at the current frame.
-  /// Steps with the same `mergeKey` >= 0 in a row merge (a key drag). Throws ProjectError
-  /// (validateClip) for an invalid clip, leaving the document unchanged.
+  /// Replaces the active clip as one undo step (none when it is the same) and re-samples
+  /// the pose at the current frame; a clip preview ends. Steps with the same `mergeKey`
+  /// >= 0 in a row merge (spin-box steps). Every clip edit comes here: the timeline's, the
+  /// graph editor's, keys, IK drags. Throws ProjectError (validateClip) for an invalid
+  /// clip, leaving the document unchanged.
   void replaceClip(const Clip& clip, const QString& text, int mergeKey = -1);
+  /// Shows the pose of `preview` at the current frame (FK and IK from it) without an undo
+  /// step and without changing the clip: a key drag in the timeline or graph editor.
+  void previewClip(const Clip& preview);
+  /// Ends a clip preview: the active clip's pose is shown again.
+  void endClipPreview();
+  /// The clip being previewed, or nullptr.
+  const Clip* clipPreview() const { return clipPreview_ ? &*clipPreview_ : nullptr; }
+  /// Insert Key (I): keys the named handles (all when empty) at the current frame with the
+  /// pose shown, one undo step. Throws RigError for a name the rig lacks.
+  void insertKeys(const std::vector<std::string>& handles);
   /// Moves to `frame`: the pose is re-sampled from the active clip (dropping unkeyed
   /// changes) and the mesh deformed. Not an undo step. currentFrameChanged() is emitted
   /// only when the frame differs, poseChanged() always.
@@ -210,19 +225,12 @@ class Document : public QObject {
   bool editingRig() const { return editingRig_; }
   void setEditingRig(bool on);
 
-  /// Whether weights are being computed on the worker thread.
-  bool computingWeights() const;
-  /// Stops the weight computation; the mesh keeps its shape until the next rig change.
-  void cancelWeights();
-  /// Handle `handle`'s normalised weight per vertex (#V, in [0, 1]), or empty without
-  /// current weights.
-  std::vector<float> influence(int handle) const;
-
   // ---- IK chains (document_ik.cpp) -------------------------------------------------------
-  /// Each chain's controls at the current frame (sampled from the active clip).
+  /// Each chain's controls at the current frame (sampled from the clip shown).
   std::vector<IkControls> ikControls() const;
-  /// The pose shown: the FK pose with every chain solved on it (as evaluatePose does for
-  /// bake, sample and export), what the view deforms and draws, proxy or full.
+  /// The pose shown: the FK pose with every chain solved on it by the clip shown (core's
+  /// solvePose, as evaluatePose does for bake, sample and export), what the view deforms
+  /// and draws, proxy or full.
   Pose solvedPose() const;
   /// Adds a two-bone chain ending at handle `end` (makeIkChain) as one rig undo step.
   /// Throws RigError (no grandparent, already in a chain, ...).
@@ -233,47 +241,11 @@ class Document : public QObject {
   /// Bakes the IK of every chain into FK keys over the active clip (bakeIkToFk), one step.
   void bakeIkToFk();
 
-  // ---- Interaction and the display proxy (document_display.cpp) ------------------------
-
-  /// A drag, a modal transform or playback starts (calls nest); until the matching
-  /// endInteraction() the view may draw the display proxy instead of the full mesh.
-  void beginInteraction();
-  /// The interaction ended: the full mesh is deformed and shown again.
-  void endInteraction();
-  bool interacting() const { return interactions_ > 0; }
-  /// True while the view should draw displayProxy() rather than the full mesh: interacting,
-  /// the proxy built and the weights current.
-  bool showingProxy() const { return showingProxy_; }
-  const DisplayProxy& displayProxy() const { return *proxy_; }
-  /// The vertices of the display proxy (`proxy`, when it is built) or of the full mesh
-  /// posed by `pose` (IK already solved), for the onion skin's ghosts; the rest positions
-  /// without a deformer.
-  std::vector<Eigen::Vector3f> posedForDisplay(const Pose& pose, bool proxy) const;
-  /// The proxy size (DisplayProxy::setTargetSetting: -1 automatic, 0 off); rebuilds it.
-  void setProxySetting(int vertices);
-  int proxySetting() const;
-
-  /// What the last display update cost (for the status bar and the pipeline benchmark).
-  struct UpdateTimings {
-    double deformMs = 0.0;   ///< the MLS deformation (0 at rest)
-    double normalsMs = 0.0;  ///< the vertex normals
-    std::size_t vertices = 0;  ///< how many vertices were updated (the proxy's, or all)
-  };
-  const UpdateTimings& lastUpdateTimings() const { return timings_; }
-
-  // ---- For the undo commands (ui/commands/) ---------------------------------------------
-  void restorePoseState(const PoseState& state);
-  void restoreRigState(const RigState& state);
-  void restoreOptions(const DeformOptions& options);
-  void restoreClip(const Clip& clip);
-
  signals:
   /// A new rest mesh replaced the old one (new topology): everything derived is stale.
   void meshChanged();
   /// A mesh file was opened or imported (not a project): the window may offer to flip it.
   void meshFileOpened();
-  /// The displayed positions moved; the topology is the same.
-  void positionsChanged();
   /// The document now stands for another project file (empty: none).
   void filePathChanged(const QString& path);
   void selectionChanged();
@@ -285,12 +257,6 @@ class Document : public QObject {
   void clipChanged();
   void currentFrameChanged(double frame);
   void editingRigChanged(bool on);
-  /// The mesh was deformed, taking `milliseconds`.
-  void deformed(double milliseconds);
-  /// Weights: started, progress in [0, 1], and finished (`ok` false: failed or cancelled).
-  void weightsStarted();
-  void weightsProgress(double fraction);
-  void weightsFinished(bool ok, const QString& message);
   /// Something failed outside a caller's reach (deforming after an undo, say): core's message.
   void errorOccurred(const QString& message);
 
@@ -298,52 +264,42 @@ class Document : public QObject {
   void openMesh(const QString& path);
   void openProject(const QString& path);
   void writeProject(const QString& path);
-  void updateDisplay();  ///< globals and displayed positions from the pose
   /// The rest mesh was replaced or turned under the same project: drops what was derived
-  /// from it (grid, report, deformer, undo history) and marks the document modified.
+  /// from it (grid, report, weights, undo history) and marks the document modified.
   /// `display` holds rest_'s buffers when made already (by the reader), else made here.
   void restMeshReplaced(DisplayBuffers display);
-  bool updateProxy();    ///< deforms the proxy instead when it should be shown; false if not
-  void meshReplaced(DisplayBuffers display);  ///< the rest mesh changed: normals index and proxy anew
-  void ensureFullPositions() const;  ///< deforms the full mesh if the proxy was shown instead
+  /// The clip the pose is shown from: the preview while there is one, else the active clip.
+  const Clip& shownClip() const;
+  /// The active clip's FK pose at the current frame (sampleClip: its one call in ui/).
+  void resamplePose();
   void matchPoseToRig(const Rig& oldRig);
-  void requestWeights();  ///< rebuild the deformer if the rig or weight options changed
-  void acceptDeformer(BuiltDeformer built);
-  /// Shows the first frame the weights' worker deformed; false if the pose or mode changed
-  /// since (or the proxy is shown), and the caller deforms anew.
-  bool showPrecomputedFrame(BuiltDeformer& built);
+  /// Tells the display what to show: the rig at rest, or posed by solvedPose().
+  void showScene();
+  /// Asks the weights service for the current rig's and options' weights.
+  void requestWeights();
   FirstFrameRequest firstFrameRequest() const;  ///< the pose shown now, for the weights' worker
-  void weightsFailed(const QString& message, bool cancelled);
-  std::string weightsKey() const;
-  void refreshDeformerCurrent();
+  void weightsReady(BuiltDeformer& built);
   void remapSelection(const Rig& oldRig);  ///< keeps the selected handles that are still there, by name
 
+  // What the undo commands put back.
+  void restorePoseState(const PoseState& state);
+  void restoreRigState(const RigState& state);
+  void restoreOptions(const DeformOptions& options);
+  void restoreClip(const Clip& clip);
+
   Mesh rest_;
-  mutable std::vector<Eigen::Vector3f> positions_;  // mutable: deformed on first use after the proxy was shown
-  mutable std::vector<Eigen::Vector3f> normals_;
-  mutable bool fullStale_ = false;  ///< positions_ lag the pose (the proxy was shown)
-  /// rest_'s vertex-to-triangle index, for parallel normals (shared with the weights' worker)
-  std::shared_ptr<const VertexNormals> normalIndex_ = std::make_shared<const VertexNormals>();
-  DisplayProxy* proxy_;
-  int interactions_ = 0;
-  bool showingProxy_ = false;
-  UpdateTimings timings_;
-  std::vector<Eigen::Affine3f> globals_;
   QString filePath_;
   QString meshPath_;
   QString displayName_;
   QUndoStack undoStack_;
   std::unique_ptr<Project> project_;
   Pose pose_;
+  std::optional<Clip> clipPreview_;
   std::vector<int> selection_;
   bool autoKey_ = true;
   bool editingRig_ = false;
-
-  std::shared_ptr<Deformer> deformer_;
-  bool deformerCurrent_ = false;  ///< deformer_ was built for the current rig and weight options
-  std::string deformerKey_;       ///< weightsKey() deformer_ was built for
-  std::string requestedKey_;      ///< weightsKey() of the running build (empty: none)
-  WeightsJob* weightsJob_;
+  WeightsService* weights_;
+  DisplayState* display_;
   mutable std::unique_ptr<TriangleGrid> grid_;
   mutable std::optional<MeshReport> report_;
 };

@@ -1,17 +1,18 @@
 // The document's scene editing: selection, pose, rig, options, clip and frame, the undo
-// commands' restores, and keeping the deformer (weights) in step with the rig.
+// commands' restores, and telling the display and the weights what the scene now is.
 
 #include <QElapsedTimer>
 #include <algorithm>
 #include <exception>
 #include <utility>
 
-#include "common/release_on_worker.h"
+#include "document/display_state.h"
 #include "document/document.h"
 #include "document/snapshot_command.h"
-#include "document/weights_job.h"
+#include "document/weights_service.h"
+#include "posemls/animation/auto_key.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/errors.h"
-#include "posemls/rig/rig_io.h"
 #include "posemls/rig/rig_ops.h"
 
 namespace posemls::ui {
@@ -21,20 +22,6 @@ using PoseCommand = SnapshotCommand<PoseState, kPoseCommand>;
 using RigCommand = SnapshotCommand<RigState, kRigCommand>;
 using OptionsCommand = SnapshotCommand<DeformOptions, kOptionsCommand>;
 }  // namespace commands
-
-namespace {
-
-bool samePosedHandles(const std::vector<PosedHandle>& a, const std::vector<PosedHandle>& b) {
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const PosedHandle& x, const PosedHandle& y) {
-    return x.head == y.head && x.tail == y.tail && x.linear == y.linear && x.rotation == y.rotation;
-  });
-}
-
-bool sameTransform(const LocalTransform& a, const LocalTransform& b) {
-  return a.translation == b.translation && a.rotation.coeffs() == b.rotation.coeffs() && a.scale == b.scale;
-}
-
-}  // namespace
 
 // ---- Selection ---------------------------------------------------------------------------
 
@@ -81,21 +68,14 @@ void Document::previewPose(const Pose& pose) {
                      std::to_string(rig().handles.size()) + " handles");
   }
   pose_ = pose;
-  updateDisplay();
+  showScene();
   emit poseChanged();
 }
 
 void Document::commitPose(const PoseState& before, const QString& text, int mergeKey) {
-  if (autoKey_) {
-    std::vector<std::string> changed;
-    for (std::size_t i = 0; i < pose_.locals.size() && i < before.pose.locals.size(); ++i) {
-      if (!sameTransform(pose_.locals[i], before.pose.locals[i])) changed.push_back(rig().handles[i].name);
-    }
-    if (!changed.empty()) {
-      insertPoseKeys(project_->clip(), rig(), pose_, project_->currentFrame, changed);
-      emit clipChanged();
-    }
-  }
+  if (autoKey_ && before.pose.locals.size() == pose_.locals.size() &&
+      !autoKey(project_->clip(), rig(), before.pose, pose_, project_->currentFrame).empty())
+    emit clipChanged();
   undoStack_.push(new commands::PoseCommand(
       before, poseState(), [this](const PoseState& s) { restorePoseState(s); }, text, mergeKey));
 }
@@ -109,7 +89,7 @@ void Document::setPose(const Pose& pose, const QString& text, int mergeKey) {
 void Document::restorePoseState(const PoseState& state) {
   pose_ = state.pose;
   project_->clip() = state.clip;
-  updateDisplay();
+  showScene();
   emit clipChanged();
   emit poseChanged();
 }
@@ -129,8 +109,8 @@ void Document::previewRig(const Rig& rig) {
   validateRig(rig, "rig '" + rig.name + "'");
   const Rig old = std::exchange(project_->rig, rig);
   matchPoseToRig(old);
-  refreshDeformerCurrent();
-  updateDisplay();
+  weights_->refresh(project_->rig, options());  // no new weights until the edit is committed
+  showScene();
   remapSelection(old);
   emit rigChanged();
   emit poseChanged();
@@ -162,7 +142,8 @@ void Document::renameHandle(int index, const QString& name) {
     }
   }
   project_->rig = std::move(next);  // same handles in the same order: the pose stays as it is
-  refreshDeformerCurrent();
+  weights_->refresh(rig(), options());  // renamed handles keep their weights
+  showScene();
   emit rigChanged();
   emit clipChanged();
   commitRig(before, tr("Rename '%1'").arg(name));
@@ -172,9 +153,9 @@ void Document::restoreRigState(const RigState& state) {
   const Rig old = std::exchange(project_->rig, state.rig);
   pose_ = state.pose;
   project_->clips = state.clips;
-  refreshDeformerCurrent();
+  clipPreview_.reset();
   requestWeights();
-  updateDisplay();
+  showScene();
   remapSelection(old);
   emit rigChanged();
   emit clipChanged();
@@ -192,16 +173,18 @@ void Document::setOptions(const DeformOptions& options, const QString& text, int
 
 void Document::restoreOptions(const DeformOptions& options) {
   project_->deformation = options;
-  if (deformer_) deformer_->setMode(options.mode);
-  refreshDeformerCurrent();
-  requestWeights();
-  updateDisplay();
+  requestWeights();  // a change of mode or frame weight keeps the weights
+  showScene();
   emit optionsChanged();
 }
 
 void Document::replaceClip(const Clip& clip, const QString& text, int mergeKey) {
   validateClip(clip, "clip '" + clip.name + "'");
   const Clip before = project_->clip();
+  if (clipsEqual(before, clip)) {
+    endClipPreview();
+    return;
+  }
   restoreClip(clip);
   undoStack_.push(new commands::ClipCommand(before, clip, [this](const Clip& c) { restoreClip(c); },
                                             text, mergeKey));
@@ -209,17 +192,43 @@ void Document::replaceClip(const Clip& clip, const QString& text, int mergeKey) 
 
 void Document::restoreClip(const Clip& clip) {
   project_->clip() = clip;
-  pose_ = sampleClip(project_->clip(), rig(), project_->currentFrame);
-  updateDisplay();
+  clipPreview_.reset();
+  resamplePose();
+  showScene();
   emit clipChanged();
   emit poseChanged();
 }
 
+void Document::previewClip(const Clip& preview) {
+  clipPreview_ = preview;
+  resamplePose();
+  showScene();
+  emit poseChanged();
+}
+
+void Document::endClipPreview() {
+  if (!clipPreview_) return;
+  clipPreview_.reset();
+  resamplePose();
+  showScene();
+  emit poseChanged();
+}
+
+void Document::insertKeys(const std::vector<std::string>& handles) {
+  Clip clip = project_->clip();
+  insertPoseKeys(clip, rig(), pose_, project_->currentFrame, handles);  // throws RigError for a missing name
+  replaceClip(clip, tr("Insert key"));
+}
+
+const Clip& Document::shownClip() const { return clipPreview_ ? *clipPreview_ : project_->clip(); }
+
+void Document::resamplePose() { pose_ = sampleClip(shownClip(), rig(), project_->currentFrame); }
+
 void Document::setCurrentFrame(double frame) {
   const bool moved = frame != project_->currentFrame;
   project_->currentFrame = frame;
-  pose_ = sampleClip(project_->clip(), rig(), frame);
-  updateDisplay();
+  resamplePose();
+  showScene();
   if (moved) emit currentFrameChanged(frame);  // only on a change: receivers may set it back
   emit poseChanged();
 }
@@ -227,145 +236,59 @@ void Document::setCurrentFrame(double frame) {
 void Document::setEditingRig(bool on) {
   if (on == editingRig_) return;
   editingRig_ = on;
-  updateDisplay();
+  showScene();
   emit editingRigChanged(on);
 }
 
 // ---- Display and weights ------------------------------------------------------------------
 
-void Document::updateDisplay() {
+void Document::showScene() {
   const Rig& r = rig();
-  if (updateProxy()) return;
-  fullStale_ = false;
-  timings_ = {0.0, 0.0, rest_.vertexCount()};
-  // Normals only for positions that changed: at a million vertices they cost 10-35 ms, and
-  // the rest mesh's (shown on opening) came from the reader's thread.
-  bool moved = true;
+  if (editingRig_ || r.handles.empty() || pose_.locals.size() != r.handles.size()) {
+    display_->showRest(r);
+    return;
+  }
+  Pose solved;
   try {
-    if (editingRig_ || r.handles.empty() || pose_.locals.size() != r.handles.size()) {
-      globals_.assign(r.handles.size(), Eigen::Affine3f::Identity());
-      moved = positions_ != rest_.positions || normals_.size() != rest_.positions.size();
-      if (moved) positions_ = rest_.positions;
-    } else {
-      const Pose solved = solvedPose();
-      globals_ = globalTransforms(r, solved);
-      if (const Deformer* d = deformer()) {
-        QElapsedTimer timer;
-        timer.start();
-        positions_.resize(rest_.positions.size());
-        d->deform(poseRig(r, solved), positions_);
-        timings_.deformMs = double(timer.nsecsElapsed()) * 1e-6;
-        emit deformed(timings_.deformMs);
-      } else {
-        moved = false;  // the last positions stay until the weights arrive
-      }
-    }
+    solved = solvedPose();
   } catch (const std::exception& e) {
-    // A failed deformation (a non-finite result names its handle) shows the rest mesh and
-    // the message, never NaN positions that draw nothing.
-    positions_ = rest_.positions;
-    moved = true;
+    display_->showRest(r);
     emit errorOccurred(QString::fromStdString(e.what()));
-  }
-  if (moved) {
-    QElapsedTimer normalsTimer;
-    normalsTimer.start();
-    normalIndex_->compute(positions_, normals_);
-    timings_.normalsMs = double(normalsTimer.nsecsElapsed()) * 1e-6;
-  }
-  emit positionsChanged();
-}
-
-std::string Document::weightsKey() const {
-  const DeformOptions& o = options();
-  Rig weighted = rig();
-  weighted.ikChains.clear();  // the chains do not change the weights
-  return rigToJsonText(weighted) + "|" + std::to_string(o.weights.alpha) + "|" + std::to_string(int(o.weights.distance)) +
-         "|" + std::to_string(o.weights.knnNeighbours) + "|" + std::to_string(o.frameWeight) + "|" +
-         falloffName(o.weights.falloff) + "|" + std::to_string(o.weights.band) + "|" + std::to_string(o.weights.reach);
-}
-
-void Document::refreshDeformerCurrent() {
-  deformerCurrent_ = deformer_ && !rig().handles.empty() && deformerKey_ == weightsKey();
-}
-
-void Document::requestWeights() {
-  if (rig().handles.empty()) {
-    if (weightsJob_->running()) weightsJob_->cancel();
-    requestedKey_.clear();
-    deformerCurrent_ = false;
     return;
   }
-  const std::string key = weightsKey();
-  if (deformer_ && key == deformerKey_) {  // back to what the deformer has (an undo, say)
-    if (weightsJob_->running()) weightsJob_->cancel();
-    requestedKey_.clear();
-    deformerCurrent_ = true;
-    return;
-  }
-  deformerCurrent_ = false;
-  if (weightsJob_->running() && key == requestedKey_) return;
-  requestedKey_ = key;
-  weightsJob_->start(rest_, rig(), options(), firstFrameRequest());
-  emit weightsStarted();
+  display_->showPose(r, solved, weights_->current() ? weights_->shared() : nullptr);
 }
 
-void Document::acceptDeformer(BuiltDeformer built) {
-  // The replaced deformer (its weights: hundreds of MB at a million vertices) is freed on
-  // a worker, not in the middle of the event loop.
-  releaseOnWorker(std::exchange(deformer_, nullptr));
-  deformer_ = std::move(built.deformer);
-  const bool sameMode = deformer_->options().mode == options().mode;
-  deformer_->setMode(options().mode);
-  deformerKey_ = std::exchange(requestedKey_, std::string());
-  refreshDeformerCurrent();
-  if (!sameMode || !showPrecomputedFrame(built)) updateDisplay();
-  emit weightsFinished(true, {});
-}
+const Deformer* Document::deformer() const { return weights_->current(); }
+
+const std::vector<Eigen::Affine3f>& Document::globals() const { return display_->globals(); }
+
+void Document::requestWeights() { weights_->update(rest_, rig(), options(), firstFrameRequest()); }
 
 FirstFrameRequest Document::firstFrameRequest() const {
-  if (editingRig_ || rig().handles.empty() || pose_.locals.size() != rig().handles.size()) return {};
+  if (editingRig_ || rig().handles.empty() || pose_.locals.size() != rig().handles.size() || weights_->holdsFor(rig(), options()))
+    return {};
   try {
-    return {poseRig(rig(), solvedPose()), normalIndex_};
+    FirstFrameRequest request;
+    request.solved = solvedPose();
+    request.globals = globalTransforms(rig(), request.solved);
+    request.rig = rig();
+    request.normalIndex = display_->normalIndex();
+    return request;
   } catch (const std::exception&) {
     return {};  // the arrival deforms on the GUI thread and reports the problem
   }
 }
 
-bool Document::showPrecomputedFrame(BuiltDeformer& built) {
-  if (built.posed.empty() || built.positions.size() != rest_.positions.size() || !deformer() || editingRig_ ||
-      interacting() || pose_.locals.size() != rig().handles.size())
-    return false;
-  try {
-    const Pose solved = solvedPose();
-    if (!samePosedHandles(poseRig(rig(), solved), built.posed)) return false;
-    globals_ = globalTransforms(rig(), solved);
-  } catch (const std::exception&) {
-    return false;  // updateDisplay reports it
+void Document::weightsReady(BuiltDeformer& built) {
+  if (!editingRig_ && pose_.locals.size() == rig().handles.size() && deformer()) {
+    try {
+      if (display_->showPrecomputed(rig(), solvedPose(), weights_->shared(), built)) return;
+    } catch (const std::exception&) {
+      // showScene reports it
+    }
   }
-  fullStale_ = showingProxy_ = false;
-  positions_ = std::move(built.positions);
-  normals_ = std::move(built.normals);
-  timings_ = {built.deformMs, built.normalsMs, rest_.vertexCount()};
-  emit deformed(timings_.deformMs);
-  emit positionsChanged();
-  return true;
-}
-
-void Document::weightsFailed(const QString& message, bool cancelled) {
-  requestedKey_.clear();
-  emit weightsFinished(false, cancelled ? tr("cancelled") : message);
-}
-
-bool Document::computingWeights() const { return weightsJob_->running(); }
-
-void Document::cancelWeights() { weightsJob_->cancel(); }
-
-std::vector<float> Document::influence(int handle) const {
-  const Deformer* d = deformer();
-  if (!d || handle < 0 || std::size_t(handle) >= d->weights().handleCount) return {};
-  const float* w = d->weights().weightsOf(std::size_t(handle));
-  return std::vector<float>(w, w + d->weights().vertexCount);
+  showScene();
 }
 
 }  // namespace posemls::ui

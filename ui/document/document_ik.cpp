@@ -8,19 +8,16 @@
 namespace posemls::ui {
 
 std::vector<IkControls> Document::ikControls() const {
-  return sampleIkControls(project_->clip(), project_->rig, project_->currentFrame);
+  return sampleIkControls(shownClip(), project_->rig, project_->currentFrame);
 }
 
-Pose Document::solvedPose() const {
-  Pose solved = pose_;
-  if (!rig().ikChains.empty()) solveIk(rig(), ikControls(), solved);
-  return solved;
-}
+Pose Document::solvedPose() const { return solvePose(shownClip(), project_->rig, project_->currentFrame, pose_); }
 
 void Document::addIkChain(int end) {
   Rig changed = rig();
   // Placed on the joints as shown, so that adding the chain at a posed frame moves nothing.
-  const IkChain chain = makeIkChain(changed, end, globals_.size() == changed.handles.size() ? globals_ : std::vector<Eigen::Affine3f>{});
+  const IkChain chain =
+      makeIkChain(changed, end, globals().size() == changed.handles.size() ? globals() : std::vector<Eigen::Affine3f>{});
   changed.ikChains.push_back(chain);
   setRig(changed, tr("Add IK Chain %1").arg(QString::fromStdString(chain.name)));
 }
@@ -32,7 +29,7 @@ void Document::moveIkControl(int chain, bool pole, const Eigen::Vector3f& world,
   if (pole && !c.poleHandle.empty()) return;  // a pole handle is posed as a handle
   // The control's space is a handle outside the chain, so the shown globals place it.
   const std::vector<Eigen::Affine3f> globals =
-      globals_.size() == r.handles.size() ? globals_ : globalTransforms(r, pose_);
+      this->globals().size() == r.handles.size() ? this->globals() : globalTransforms(r, pose_);
   const int parent = r.find(pole ? c.poleParent : c.targetParent);
   const Eigen::Vector3f offset = ikOffsetFor(parent, pole ? c.pole : c.target, globals, world);
   Clip clip = project_->clip();

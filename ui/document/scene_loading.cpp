@@ -52,7 +52,8 @@ LoadedScene readProjectScene(Project project, const QString& path, bool acceptCh
   reportProgress(progress, 0.3);
   const Project& p = *scene.project;
   if (!p.rig.handles.empty())
-    scene.deformer = std::make_shared<Deformer>(scene.mesh, p.rig, p.deformation, progressStage(progress, 0.3, 0.9));
+    scene.deformer =
+        std::make_shared<Deformer>(scene.mesh, p.rig.deformationHandles(), p.deformation, progressStage(progress, 0.3, 0.9));
   scene.report = reportMesh(scene.mesh);
   scene.display = prepareDisplay(scene.mesh);
   reportProgress(progress, 1.0);

@@ -26,10 +26,6 @@ inline bool sameSnapshot<Clip>(const Clip& a, const Clip& b) {
   return clipsEqual(a, b);
 }
 
-/// Whether the change is on screen when the command is pushed (the document's edits: the
-/// first redo() does nothing) or is made by the first redo() (the timeline's edits).
-enum class Pushed { AlreadyApplied, ApplyOnPush };
-
 template <class State, CommandId Kind>
 class SnapshotCommand : public QUndoCommand {
  public:
@@ -37,17 +33,16 @@ class SnapshotCommand : public QUndoCommand {
   /// is thrown is logged with qWarning.
   using Apply = std::function<void(const State&)>;
 
-  /// A change from `before` to `after`, shown in the undo history as `text`. Commands of
-  /// one kind with the same `mergeKey` (>= 0) and text in a row merge into one step from
-  /// the first `before` to the last `after`.
-  SnapshotCommand(State before, State after, Apply apply, const QString& text, int mergeKey = kNoMerge,
-                  Pushed pushed = Pushed::AlreadyApplied)
+  /// A change from `before` to `after`, already on screen (the document made it: the
+  /// first redo() does nothing), shown in the undo history as `text`. Commands of one kind
+  /// with the same `mergeKey` (>= 0) and text in a row merge into one step from the first
+  /// `before` to the last `after`.
+  SnapshotCommand(State before, State after, Apply apply, const QString& text, int mergeKey = kNoMerge)
       : QUndoCommand(text),
         before_(std::move(before)),
         after_(std::move(after)),
         apply_(std::move(apply)),
-        mergeKey_(mergeKey),
-        skipRedo_(pushed == Pushed::AlreadyApplied) {}
+        mergeKey_(mergeKey) {}
 
   void undo() override { apply(before_); }
   void redo() override {
@@ -83,10 +78,10 @@ class SnapshotCommand : public QUndoCommand {
   State after_;
   Apply apply_;
   int mergeKey_;
-  bool skipRedo_;
+  bool skipRedo_ = true;
 };
 
-/// A clip edit: the document's (replaceClip) and the timeline's (UndoStackClipEditor).
+/// A clip edit (Document::replaceClip: the timeline's and graph editor's edits too).
 using ClipCommand = SnapshotCommand<Clip, kClipCommand>;
 
 }  // namespace posemls::ui::commands

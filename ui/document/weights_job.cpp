@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "common/background_task.h"
+#include "posemls/animation/pose_evaluation.h"
 
 namespace posemls::ui {
 
@@ -22,23 +23,23 @@ double millisecondsSince(const QElapsedTimer& timer) { return double(timer.nsecs
 
 }  // namespace
 
-void WeightsJob::start(Mesh rest, Rig rig, DeformOptions options, FirstFrameRequest first) {
+void WeightsJob::start(Mesh rest, std::vector<Handle> handles, DeformOptions options, FirstFrameRequest first) {
   auto built = std::make_shared<BuiltDeformer>();
   task_->restart(
-      [built, rest = std::move(rest), rig = std::move(rig), options, first = std::move(first)](
+      [built, rest = std::move(rest), handles = std::move(handles), options, first = std::move(first)](
           const ProgressCallback& progress) {
-        built->deformer = std::make_shared<Deformer>(rest, rig, options, progress);
-        if (first.posed.empty() || !first.normalIndex) return;
+        built->deformer = std::make_shared<Deformer>(rest, handles, options, progress);
+        if (!first.rig || !first.normalIndex) return;
         try {
           QElapsedTimer timer;
           timer.start();
           built->positions.resize(rest.positions.size());
-          built->deformer->deform(first.posed, built->positions);
+          deformPose(*built->deformer, *first.rig, first.solved, built->positions);
           built->deformMs = millisecondsSince(timer);
           timer.restart();
           first.normalIndex->compute(built->positions, built->normals);
           built->normalsMs = millisecondsSince(timer);
-          built->posed = first.posed;
+          built->globals = first.globals;
         } catch (const std::exception&) {
           built->positions.clear();  // the GUI thread deforms again and shows the message
         }

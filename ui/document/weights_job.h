@@ -10,25 +10,31 @@
 #include <QString>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/rig/pose.h"
+#include "posemls/rig/rig.h"
 
 namespace posemls::ui {
 
 class BackgroundTask;
 
-/// The pose to deform as soon as the weights are built, and the normals' index to use.
+/// The pose to deform as soon as the weights are built (through the pose path:
+/// deformPose), and the normals' index to use.
 struct FirstFrameRequest {
-  std::vector<PosedHandle> posed;                    ///< empty: nothing to deform
+  std::optional<Rig> rig;   ///< nullopt: nothing to deform
+  Pose solved;              ///< a solved pose of `rig`
+  std::vector<Eigen::Affine3f> globals;  ///< globalTransforms(rig, solved): what the frame shows
   std::shared_ptr<const VertexNormals> normalIndex;  ///< the rest mesh's
 };
 
 /// A finished build: the deformer and, if requested, the first frame it deformed.
 struct BuiltDeformer {
   std::shared_ptr<Deformer> deformer;
-  std::vector<PosedHandle> posed;  ///< the pose `positions` show (empty: none deformed)
+  std::vector<Eigen::Affine3f> globals;  ///< the handles' transforms `positions` show (empty: none deformed)
   std::vector<Eigen::Vector3f> positions, normals;
   double deformMs = 0, normalsMs = 0;
 };
@@ -46,7 +52,7 @@ class WeightsJob : public QObject {
 
   /// Starts building a Deformer over copies of the inputs, then deforming `first`; a
   /// running build is abandoned and its result dropped.
-  void start(Mesh rest, Rig rig, DeformOptions options, FirstFrameRequest first = {});
+  void start(Mesh rest, std::vector<Handle> handles, DeformOptions options, FirstFrameRequest first = {});
   /// Cancels the running build (the failed handler hears "cancelled" at once).
   void cancel();
   /// Whether a build whose result is still wanted is running.

@@ -1,14 +1,15 @@
 #pragma once
-// How the timeline asks for clip edits without owning the clip: an interface the
-// integrator implements (or UndoStackClipEditor, which pushes ClipCommands).
+// How the timeline and the graph editor ask for clip edits without owning the clip: an
+// interface, implemented over the document by DocumentClipEditor, so that every clip
+// edit is one of the document's undo steps (validated, auto key and IK included).
 
 #include <QString>
-#include <QUndoStack>
-#include <functional>
 
 #include "posemls/animation/animation.h"
 
 namespace posemls::ui {
+
+class Document;
 
 /// Receives the timeline's clip edits. The timeline computes every edit with core
 /// (moveKeys, deleteKeys, setInterpolation, pasteKeys, ...) and hands over the whole
@@ -17,37 +18,30 @@ class ClipEditor {
  public:
   virtual ~ClipEditor() = default;
 
-  /// Makes `after` the clip, as one undo step shown as `undoText`. `mergeable` edits of
-  /// the same text in a row may merge into one step (spin-box steps).
+  /// Makes `after` the clip, as one undo step shown as `undoText` (none when nothing
+  /// changes). `mergeable` edits of the same text in a row may merge into one step
+  /// (spin-box steps). Throws posemls::Error for a clip that is not valid.
   virtual void applyClipEdit(const Clip& after, const QString& undoText, bool mergeable) = 0;
-  /// A drag in progress would make `preview` the clip: show it (e.g. re-evaluate the
-  /// pose at the current frame from it) without an undo step, and without changing the
-  /// clip the timeline shows (a refresh() during a drag cancels it). Default: nothing.
-  virtual void previewClipEdit(const Clip& preview) {}
+  /// A drag in progress would make `preview` the clip: show it (the pose at the current
+  /// frame from it) without an undo step, and without changing the clip the timeline
+  /// shows (a refresh() during a drag cancels it).
+  virtual void previewClipEdit(const Clip& preview) = 0;
   /// The drag ended without an edit (or before applyClipEdit): show the clip again.
-  /// Default: nothing.
-  virtual void cancelClipEdit() {}
+  virtual void cancelClipEdit() = 0;
 };
 
-/// A ClipEditor over a QUndoStack: applyClipEdit pushes a commands::ClipCommand from the
-/// current clip to `after` (nothing when they are equal) whose redo/undo call `apply`.
-class UndoStackClipEditor final : public ClipEditor {
+/// The ClipEditor of the window: each call goes to the document's active clip
+/// (Document::replaceClip, previewClip, endClipPreview). `document` must outlive it.
+class DocumentClipEditor final : public ClipEditor {
  public:
-  /// `current` returns the clip as it is now (nullptr: none, edits are ignored); `apply`
-  /// puts a clip in place; `preview`, when given, receives drag previews, and nullptr
-  /// when a preview ends (with an edit, just before it is applied, or without). `stack` must outlive this editor.
-  UndoStackClipEditor(QUndoStack* stack, std::function<const Clip*()> current, std::function<void(const Clip&)> apply,
-                      std::function<void(const Clip*)> preview = {});
+  explicit DocumentClipEditor(Document& document) : document_(document) {}
 
   void applyClipEdit(const Clip& after, const QString& undoText, bool mergeable) override;
   void previewClipEdit(const Clip& preview) override;
   void cancelClipEdit() override;
 
  private:
-  QUndoStack* stack_;
-  std::function<const Clip*()> current_;
-  std::function<void(const Clip&)> apply_;
-  std::function<void(const Clip*)> preview_;
+  Document& document_;
 };
 
 }  // namespace posemls::ui

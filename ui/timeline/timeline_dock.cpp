@@ -12,7 +12,6 @@
 
 #include "timeline/clip_editor.h"
 #include "timeline/playback_controller.h"
-#include "timeline/timeline_keying.h"
 #include "timeline/timeline_widget.h"
 
 namespace posemls::ui {
@@ -172,11 +171,6 @@ void TimelineDock::refresh() {
   frameBox_->setValue(playback_->currentFrame());
 }
 
-void TimelineDock::applyEdit(const Clip& after, const QString& undoText) {
-  editor_->applyClipEdit(after, undoText, false);
-  refresh();
-}
-
 void TimelineDock::editClip(const QString& undoText, bool mergeable, const std::function<void(Clip&)>& change) {
   if (clip_ && editor_) {
     try {
@@ -189,30 +183,6 @@ void TimelineDock::editClip(const QString& undoText, bool mergeable, const std::
     }
   }
   refresh();  // also puts a refused value back in its box
-}
-
-bool TimelineDock::insertPoseKeys(const Rig& rig, const Pose& pose, const QStringList& handles) {
-  if (!clip_ || !editor_) return false;
-  try {
-    applyEdit(clipWithPoseKeys(*clip_, rig, pose, playback_->currentFrame(), handles), tr("Insert key"));
-    return true;
-  } catch (const std::exception& e) {
-    emit editFailed(tr("Insert key: %1").arg(QString::fromUtf8(e.what())));
-  }
-  return false;
-}
-
-bool TimelineDock::autoKeyPose(const Rig& rig, const Pose& before, const Pose& after) {
-  if (!clip_ || !editor_ || !autoKeyAction_->isChecked()) return false;
-  try {
-    const auto keyed = autoKeyedClip(*clip_, rig, before, after, playback_->currentFrame());
-    if (!keyed) return false;
-    applyEdit(*keyed, tr("Auto key"));
-    return true;
-  } catch (const std::exception& e) {
-    emit editFailed(tr("Auto key: %1").arg(QString::fromUtf8(e.what())));
-  }
-  return false;
 }
 
 }  // namespace posemls::ui

@@ -8,8 +8,6 @@
 #include <QStringList>
 
 #include "posemls/animation/animation.h"
-#include "posemls/rig/pose.h"
-#include "posemls/rig/rig.h"
 
 class QAction;
 class QDoubleSpinBox;
@@ -40,22 +38,13 @@ class TimelineDock : public QDockWidget {
   /// The handles whose keys are shown and jumped between (the selected ones); empty: all.
   void setHandleFilter(const QStringList& handles);
 
-  /// Insert key (I): triggers only; connect it to call insertPoseKeys() with the pose.
+  /// Insert key (I): triggers only; the window keys the pose (Document::insertKeys).
   QAction* insertKeyAction() const { return insertKeyAction_; }
-  /// Auto key (checkable): when checked, the integrator calls autoKeyPose() on every
-  /// pose change.
+  /// Auto key (checkable): the window ties it to Document::setAutoKey.
   QAction* autoKeyAction() const { return autoKeyAction_; }
   /// The playback actions then insert key and auto key, for the main window's menus
   /// (their shortcuts work once the window holds them).
   QList<QAction*> shortcutActions() const;
-
-  /// Keys `handles` (empty: every handle) of `pose` (a Pose of `rig`) at the current
-  /// frame, as one edit "Insert key". Returns false (and emits editFailed() when core
-  /// refused) if nothing was keyed.
-  bool insertPoseKeys(const Rig& rig, const Pose& pose, const QStringList& handles);
-  /// When auto key is on: keys, at the current frame, the handles that changed from
-  /// `before` to `after`, as one edit "Auto key". Returns whether it keyed anything.
-  bool autoKeyPose(const Rig& rig, const Pose& before, const Pose& after);
 
   /// The range controls, for tests.
   QDoubleSpinBox* startFrameBox() const { return startBox_; }
@@ -74,7 +63,6 @@ class TimelineDock : public QDockWidget {
 
  private:
   void editClip(const QString& undoText, bool mergeable, const std::function<void(Clip&)>& change);
-  void applyEdit(const Clip& after, const QString& undoText);
 
   const Clip* clip_ = nullptr;
   ClipEditor* editor_ = nullptr;

@@ -18,38 +18,6 @@ float reach(const TriangleGrid& grid, const Ray& ray) {
 
 }  // namespace
 
-std::optional<LimbCrossing> firstCrossing(const TriangleGrid& grid, const Ray& ray) {
-  // By parity, not by which side of a face the ray meets: an inside-out or mixed mesh
-  // gives the same crossing. Hits at (about) the same t are one crossing through a shared edge.
-  const auto hits = grid.hits(ray.origin, ray.direction, reach(grid, ray));
-  const float merge = 1e-6f * (grid.bounds().diagonal() + 1e-30f);
-  std::vector<float> crossings;
-  for (const RayHit& hit : hits)
-    if (crossings.empty() || hit.t > crossings.back() + merge) crossings.push_back(hit.t);
-  if (crossings.empty()) return std::nullopt;
-  if (grid.contains(ray.origin)) return LimbCrossing{ray.origin, ray.at(crossings.front())};
-  if (crossings.size() < 2) return std::nullopt;  // grazes an open surface
-  return LimbCrossing{ray.at(crossings[0]), ray.at(crossings[1])};
-}
-
-float sectionRadius(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis, float reach,
-                    float fallback) {
-  if (!(axis.norm() > 0.0f) || !grid.contains(p)) return fallback;
-  const Eigen::Vector3f a = axis.normalized();
-  Eigen::Vector3f u = a.unitOrthogonal(), v = a.cross(u);
-  float sum = 0.0f;
-  int pairs = 0;
-  for (int k = 0; k < 4; ++k) {
-    const float angle = float(k) * float(M_PI) / 4.0f;
-    const Eigen::Vector3f d = std::cos(angle) * u + std::sin(angle) * v;
-    const auto plus = grid.firstHit(p, d, reach), minus = grid.firstHit(p, -d, reach);
-    if (!plus || !minus) continue;
-    sum += 0.5f * (plus->t + minus->t);
-    ++pairs;
-  }
-  return pairs > 0 ? sum / float(pairs) : fallback;
-}
-
 int nearestHandle(const Rig& rig, const Eigen::Vector3f& p) {
   int best = -1;
   float bestDistance = std::numeric_limits<float>::infinity();
@@ -57,9 +25,7 @@ int nearestHandle(const Rig& rig, const Eigen::Vector3f& p) {
   for (std::size_t i = 0; i < rig.handles.size(); ++i) {
     const Handle& h = rig.handles[i];
     const bool bone = h.type == HandleType::Ellipsoid;
-    const Eigen::Vector3f ab = h.tail - h.head;
-    const float t = ab.squaredNorm() > 0.0f ? std::clamp((p - h.head).dot(ab) / ab.squaredNorm(), 0.0f, 1.0f) : 0.0f;
-    const float distance = (p - (h.head + t * ab)).norm();
+    const float distance = distanceToSegment(p, h.head, h.tail);
     if ((bone && !bestIsBone) || (bone == bestIsBone && distance < bestDistance)) {
       best = int(i);
       bestDistance = distance;

@@ -63,7 +63,7 @@ void PoseTool::begin(GizmoKind kind, const Eigen::Vector2f& pixel, GizmoPart par
     keyAxes_[0] = transformAxes(rig, document_.globals(), active, TransformSpace::Parent);
     keyAxes_[1] = transformAxes(rig, document_.globals(), active, TransformSpace::Local);
     before_ = document_.poseState();
-    if (!std::exchange(interacting_, true)) document_.beginInteraction();  // the view may draw the proxy
+    if (!std::exchange(interacting_, true)) document_.display().beginInteraction();  // the view may draw the proxy
     dragPart_ = part;
     typed_.clear();
     lastPixel_ = pixel;
@@ -96,7 +96,7 @@ void PoseTool::confirm() {
   } catch (const std::exception& e) {
     viewport_.reportError(QString::fromStdString(e.what()));
   }
-  if (std::exchange(interacting_, false)) document_.endInteraction();  // the full mesh again
+  if (std::exchange(interacting_, false)) document_.display().endInteraction();  // the full mesh again
   before_.reset();
   viewport_.showStatus({});
   viewport_.refresh();
@@ -114,7 +114,7 @@ void PoseTool::cancel(bool restore) {
   } catch (const std::exception& e) {
     viewport_.reportError(QString::fromStdString(e.what()));
   }
-  if (std::exchange(interacting_, false)) document_.endInteraction();
+  if (std::exchange(interacting_, false)) document_.display().endInteraction();
   viewport_.showStatus(QObject::tr("Cancelled"));
   viewport_.refresh();
 }

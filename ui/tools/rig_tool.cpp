@@ -159,7 +159,7 @@ void RigTool::cancel(bool restore) {
   if (!dragging_) return;
   dragging_ = modal_ = false;
   try {
-    if (before_ && restore) document_.restoreRigState(*before_);
+    if (before_ && restore) document_.cancelRigPreview(*before_);
   } catch (const std::exception& e) {
     viewport_.reportError(QString::fromStdString(e.what()));
   }

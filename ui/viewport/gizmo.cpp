@@ -1,5 +1,7 @@
 #include "viewport/gizmo.h"
 
+#include "posemls/mesh/geometry.h"
+
 #include <cmath>
 #include <numbers>
 #include <algorithm>

@@ -32,7 +32,7 @@ QImage renderScreenshot(const Document& document, const ScreenshotOptions& optio
   }
   OrbitCamera camera;
   camera.setView(options.view);
-  camera.frame(boundingBox(document.positions()), float(size.width()) / float(size.height()));
+  camera.frame(boundingBox(document.display().positions()), float(size.width()) / float(size.height()));
   OverlayScene overlay;
   if (options.handles) {
     HandleHighlight highlight;
@@ -48,8 +48,8 @@ QImage renderScreenshot(const Document& document, const ScreenshotOptions& optio
   }
   OffscreenRenderer offscreen;
   return offscreen.render(size, [&](MeshRenderer& renderer, HandleRenderer& handles) {
-    renderer.setMesh(document.positions(), document.normals(), document.restMesh().triangles);
-    if (options.render.influence) renderer.setInfluence(document.influence(active));
+    renderer.setMesh(document.display().positions(), document.display().normals(), document.restMesh().triangles);
+    if (options.render.influence) renderer.setInfluence(document.weights().influence(active));
     renderer.render(camera, size, options.render);
     handles.render(camera, size, overlay);
   });

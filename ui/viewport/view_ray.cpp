@@ -32,11 +32,4 @@ float worldPerPixel(const OrbitCamera& camera, const Eigen::Vector3f& point, flo
   return 2.0f * depth * std::tan(0.5f * camera.fovY()) / std::max(viewportHeight, 1.0f);
 }
 
-float distanceToSegment(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
-  const Eigen::Vector2f ab = b - a;
-  const float length2 = ab.squaredNorm();
-  const float t = length2 > 0.0f ? std::clamp((p - a).dot(ab) / length2, 0.0f, 1.0f) : 0.0f;
-  return (a + t * ab - p).norm();
-}
-
 }  // namespace posemls::ui

@@ -27,7 +27,4 @@ std::optional<Eigen::Vector2f> projectToPixel(const OrbitCamera& camera, const E
 /// The world length one pixel covers at `point`'s depth in a view `viewportHeight` high.
 float worldPerPixel(const OrbitCamera& camera, const Eigen::Vector3f& point, float viewportHeight);
 
-/// Distance in pixels from `p` to the segment a-b.
-float distanceToSegment(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const Eigen::Vector2f& b);
-
 }  // namespace posemls::ui

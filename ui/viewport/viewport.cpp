@@ -59,12 +59,12 @@ Viewport::Viewport(Document& document, QWidget* parent)
   }
   camera_.setView(ViewPreset::ThreeQuarter);
   connect(&document_, &Document::meshChanged, this, &Viewport::markMeshChanged);
-  connect(&document_, &Document::positionsChanged, this, &Viewport::markPositionsChanged);
+  connect(&document_.display(), &DisplayState::positionsChanged, this, &Viewport::markPositionsChanged);
   for (const auto signal : {&Document::rigChanged, &Document::selectionChanged, &Document::clipChanged}) {
     connect(&document_, signal, this, &Viewport::markInfluenceChanged);
   }
   connect(&document_, &Document::editingRigChanged, this, &Viewport::markInfluenceChanged);
-  connect(&document_, &Document::weightsFinished, this, &Viewport::markInfluenceChanged);
+  connect(&document_.weights(), &WeightsService::finished, this, &Viewport::markInfluenceChanged);
   connect(&document_, &Document::editingRigChanged, this, [this] {
     poseTool_->cancel();
     rigTool_->cancel();
@@ -140,7 +140,7 @@ void Viewport::applyViewSettings(const ViewSettings& view) {
 }
 
 void Viewport::frameAll() {
-  camera_.frame(boundingBox(document_.positions()), aspect());
+  camera_.frame(boundingBox(document_.display().positions()), aspect());
   autoFramed_ = true;
   emit cameraChanged();
   refresh();
@@ -243,18 +243,18 @@ void Viewport::drawFrame(MeshRenderer& renderer, HandleRenderer& handles, QSize 
 void Viewport::uploadScene(MeshRenderer& renderer) {
   // The full mesh, or the display proxy while the document shows it (its own topology,
   // in its own slot: the full mesh stays on the GPU while a drag draws the proxy).
-  const bool proxy = document_.showingProxy();
-  const int generation = proxy ? document_.displayProxy().generation() : -1;
+  const bool proxy = document_.display().showingProxy();
+  const int generation = proxy ? document_.display().displayProxy().generation() : -1;
   if (meshDirty_) {
     for (UploadedMesh& slot : uploaded_) slot = UploadedMesh{};
     meshDirty_ = false;
   }
   renderer.selectSlot(proxy ? MeshSlot::Proxy : MeshSlot::Full);
   UploadedMesh& uploaded = uploaded_[proxy ? 1 : 0];
-  const auto& positions = proxy ? document_.displayProxy().positions() : document_.positions();
-  const auto& normals = proxy ? document_.displayProxy().normals() : document_.normals();
+  const auto& positions = proxy ? document_.display().displayProxy().positions() : document_.display().positions();
+  const auto& normals = proxy ? document_.display().displayProxy().normals() : document_.display().normals();
   if (uploaded.generation != generation) {
-    const auto& triangles = proxy ? document_.displayProxy().mesh().mesh.triangles : document_.restMesh().triangles;
+    const auto& triangles = proxy ? document_.display().displayProxy().mesh().mesh.triangles : document_.restMesh().triangles;
     renderer.setMesh(positions, normals, triangles, !groundPlaced_);
     groundPlaced_ = true;
     uploaded = UploadedMesh{generation, false, true};
@@ -265,11 +265,11 @@ void Viewport::uploadScene(MeshRenderer& renderer) {
   }
   if (uploaded.influenceStale) {
     std::vector<float> influence;
-    if (options_.influence) influence = document_.influence(document_.activeHandle());
+    if (options_.influence) influence = document_.weights().influence(document_.activeHandle());
     if (proxy && !influence.empty()) {
       std::vector<float> subset;
-      subset.reserve(document_.displayProxy().mesh().sourceVertex.size());
-      for (std::uint32_t v : document_.displayProxy().mesh().sourceVertex) subset.push_back(influence[v]);
+      subset.reserve(document_.display().displayProxy().mesh().sourceVertex.size());
+      for (std::uint32_t v : document_.display().displayProxy().mesh().sourceVertex) subset.push_back(influence[v]);
       influence = std::move(subset);
     }
     renderer.setInfluence(influence);
@@ -321,7 +321,7 @@ void Viewport::reportFailure(const QString& message) {
 void Viewport::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
   if (autoFramed_) {
-    camera_.frame(boundingBox(document_.positions()), aspect());
+    camera_.frame(boundingBox(document_.display().positions()), aspect());
     emit cameraChanged();
   }
 }

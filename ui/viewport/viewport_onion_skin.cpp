@@ -6,6 +6,8 @@
 
 #include "document/document.h"
 #include "document/display_proxy.h"
+#include "document/display_state.h"
+#include "document/weights_service.h"
 #include "posemls/animation/animation.h"
 #include "posemls/animation/pose_evaluation.h"
 #include "posemls/project/project.h"
@@ -25,12 +27,12 @@ void Viewport::connectOnionSkin() {
   for (const auto signal : {&Document::rigChanged, &Document::clipChanged, &Document::optionsChanged, &Document::meshChanged}) {
     connect(&document_, signal, this, edited);
   }
-  connect(&document_, &Document::weightsFinished, this, edited);
+  connect(&document_.weights(), &WeightsService::finished, this, edited);
   connect(&document_, &Document::editingRigChanged, this, [this] { markGhostsChanged(false); });
   connect(&document_, &Document::meshChanged, this, [this] { ghostTopologyDirty_ = true; });
   // Ghosts are drawn from the display proxy once it is built (a few ghosts of a big mesh
   // would cost as many full deformations): a new proxy is a new topology.
-  connect(&document_.displayProxy(), &DisplayProxy::changed, this, [this] {
+  connect(&document_.display().displayProxy(), &DisplayProxy::changed, this, [this] {
     ghostTopologyDirty_ = true;
     markGhostsChanged(true);
   });
@@ -73,10 +75,10 @@ void Viewport::markGhostsChanged(bool edited) {
 void Viewport::updateGhosts(MeshRenderer& renderer) {
   if (ghostTopologyDirty_) {
     // The display proxy where one is built, else the full mesh, posed by the document.
-    const bool proxy = document_.displayProxy().ready();
+    const bool proxy = document_.display().displayProxy().ready();
     GhostSource source;
-    source.triangles = proxy ? document_.displayProxy().mesh().mesh.triangles : document_.restMesh().triangles;
-    source.pose = [this, proxy](const Pose& pose) { return document_.posedForDisplay(pose, proxy); };
+    source.triangles = proxy ? document_.display().displayProxy().mesh().mesh.triangles : document_.restMesh().triangles;
+    source.pose = [this, proxy](const Pose& pose) { return document_.display().posedPositions(document_.rig(), pose, proxy); };
     onionCache_.setSource(std::move(source));
     ghostTopologyDirty_ = false;
     ghostUploadDirty_ = true;

@@ -35,6 +35,7 @@
 #include "docks/outliner_dock.h"
 #include "docks/properties_dock.h"
 #include "docks/undo_history_dock.h"
+#include "document/display_state.h"
 #include "document/document.h"
 #include "document/scene_loading.h"
 #include "window/antialiasing_menu.h"
@@ -78,6 +79,8 @@ MainWindow::MainWindow(QWidget* parent)
   createStatusBar();
   createDocks();
   animation_ = new AnimationController(*this, *document_, forwardingReporter());
+  recovery_ = new SessionRecovery(*this, *document_, forwardingReporter());
+  exports_ = new ExportActions(*this, *document_, forwardingReporter(), [this] { recovery_->autosaveNow(); });
   meshProblemQuestion_ = meshProblemDialog(this);
   recoveryQuestion_ = [this](const RecoveryCandidate& candidate) {
     const QString what = candidate.originalPath.isEmpty() ? tr("an unsaved project")
@@ -92,7 +95,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(document_, &Document::meshChanged, this, &MainWindow::updateTitle);
   connect(document_, &Document::filePathChanged, this, &MainWindow::updateTitle);
   connect(document_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
-  connect(document_, &Document::deformed, this, &MainWindow::showDeformTime);
+  connect(&document_->display(), &DisplayState::deformed, this, &MainWindow::showDeformTime);
   connect(document_, &Document::errorOccurred, this, [this](const QString& message) { reportError(tr("Error"), message); });
   connect(viewport_, &Viewport::errorOccurred, this, [this](const QString& message) { reportError(tr("Cannot edit"), message); });
   connect(viewport_, &Viewport::statusMessage, this, [this](const QString& text) {
@@ -347,7 +350,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     return;
   }
   writeSettings();
-  animation_->endSession();  // a clean exit leaves no recovery file
+  recovery_->endSession();  // a clean exit leaves no recovery file
   event->accept();
 }
 
@@ -361,7 +364,7 @@ void MainWindow::reportError(const QString& title, const QString& message) {
 }
 
 void MainWindow::openStartupFile(const QString& path) {
-  if (animation_->offerRecovery(recoveryQuestion_)) return;
+  if (recovery_->offerRecovery(recoveryQuestion_)) return;
   if (!path.isEmpty() && openFile(path)) return;
   // The bundled example project when it is there (a source checkout), else the bare figure.
   const QString example = QStringLiteral(POSEMLS_EXAMPLE_PROJECT);

@@ -11,8 +11,10 @@
 #include "actions/project_actions.h"
 #include "common/error_reporter.h"
 #include "dialogs/mesh_relink.h"
+#include "actions/export_actions.h"
 #include "timeline/animation_controller.h"
 #include "window/disk_change_prompt.h"
+#include "window/session_recovery.h"
 #include "viewport/camera.h"
 
 class QAction;
@@ -64,11 +66,15 @@ class MainWindow : public QMainWindow {
   /// Replaces the question a close with unsaved changes asks (default: a modal QMessageBox
   /// with Save, Discard and Cancel).
   void setSaveQuestion(ProjectActions::SaveQuestion question);
-  /// The timeline, playback, export, autosave and recovery.
+  /// The timeline, the graph editor and playback.
   AnimationController& animation() { return *animation_; }
+  /// File > Export glTF and Export Pose as Mesh.
+  ExportActions& exports() { return *exports_; }
+  /// Autosave and recovery after a crash.
+  SessionRecovery& recovery() { return *recovery_; }
   /// Replaces the question start-up asks about a crashed session's recovery file (default:
   /// a modal QMessageBox).
-  void setRecoveryQuestion(AnimationController::RecoveryQuestion question) { recoveryQuestion_ = std::move(question); }
+  void setRecoveryQuestion(SessionRecovery::RecoveryQuestion question) { recoveryQuestion_ = std::move(question); }
   /// Replaces the question asked when a project's mesh is missing or changed (default: a
   /// message box with Locate Mesh..., Open Anyway and Cancel).
   void setMeshProblemQuestion(MeshProblemQuestion question) { meshProblemQuestion_ = std::move(question); }
@@ -130,7 +136,9 @@ class MainWindow : public QMainWindow {
   Document* document_;
   Viewport* viewport_;
   AnimationController* animation_ = nullptr;
-  AnimationController::RecoveryQuestion recoveryQuestion_;
+  ExportActions* exports_ = nullptr;
+  SessionRecovery* recovery_ = nullptr;
+  SessionRecovery::RecoveryQuestion recoveryQuestion_;
   MeshProblemQuestion meshProblemQuestion_;
   ErrorReporter reportError_;
   ProjectActions* projectActions_ = nullptr;

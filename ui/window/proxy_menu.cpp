@@ -36,11 +36,11 @@ void addDisplayProxyMenu(QMenu* view, Document& document) {
     group->addAction(action);
     QObject::connect(action, &QAction::triggered, &document, [&document, vertices = choice.vertices] {
       QSettings().setValue(kSettingKey, vertices);
-      document.setProxySetting(vertices);
+      document.display().setProxySetting(vertices);
     });
   }
   if (!group->checkedAction()) group->actions().front()->setChecked(true);
-  document.setProxySetting(group->checkedAction()->data().toInt());
+  document.display().setProxySetting(group->checkedAction()->data().toInt());
 }
 
 }  // namespace posemls::ui

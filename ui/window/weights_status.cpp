@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "document/document.h"
+#include "document/weights_service.h"
 
 namespace posemls::ui {
 
@@ -24,10 +25,10 @@ WeightsStatus::WeightsStatus(Document& document, QWidget* parent)
   layout->addWidget(label_);
   layout->addWidget(bar_);
   layout->addWidget(cancel_);
-  connect(cancel_, &QToolButton::clicked, &document_, &Document::cancelWeights);
-  connect(&document_, &Document::weightsStarted, this, &WeightsStatus::started);
-  connect(&document_, &Document::weightsProgress, this, &WeightsStatus::progressed);
-  connect(&document_, &Document::weightsFinished, this, &WeightsStatus::finished);
+  connect(cancel_, &QToolButton::clicked, this, [this] { document_.weights().cancel(); });
+  connect(&document_.weights(), &WeightsService::started, this, &WeightsStatus::started);
+  connect(&document_.weights(), &WeightsService::progress, this, &WeightsStatus::progressed);
+  connect(&document_.weights(), &WeightsService::finished, this, &WeightsStatus::finished);
   hide();
 }
 
@@ -42,7 +43,7 @@ void WeightsStatus::started() {
 void WeightsStatus::progressed(double fraction) { bar_->setValue(int(std::lround(100.0 * fraction))); }
 
 void WeightsStatus::finished(bool ok, const QString& message) {
-  if (ok || document_.computingWeights()) {
+  if (ok || document_.weights().computing()) {
     hide();
     return;
   }

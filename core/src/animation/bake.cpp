@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/errors.h"
-#include "posemls/project/project.h"
 
 namespace posemls {
 
@@ -26,12 +26,12 @@ std::vector<double> bakeFrames(const Clip& clip, int frameStep) {
   return frames;
 }
 
-BakedAnimation bakeClip(const Deformer& deformer, const std::vector<Triangle>& triangles, const Clip& clip,
-                        const BakeOptions& options, const ProgressCallback& progress) {
-  return bakeClips(deformer, triangles, {&clip}, options, progress);
+BakedAnimation bakeClip(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,
+                        const Clip& clip, const BakeOptions& options, const ProgressCallback& progress) {
+  return bakeClips(deformer, rig, triangles, {&clip}, options, progress);
 }
 
-BakedAnimation bakeClips(const Deformer& deformer, const std::vector<Triangle>& triangles,
+BakedAnimation bakeClips(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,
                          const std::vector<const Clip*>& clips, const BakeOptions& options,
                          const ProgressCallback& progress) {
   BakedAnimation baked;
@@ -53,7 +53,7 @@ BakedAnimation bakeClips(const Deformer& deformer, const std::vector<Triangle>& 
   // all frames in parallel: they are serial per frame and independent across frames.
   const double deformShare = options.normals ? 0.7 : 1.0;
   for (std::size_t f = 0; f < frameCount; ++f) {
-    evaluateFrame(deformer, *clipOfFrame[f], baked.frames[f],
+    evaluateFrame(deformer, rig, *clipOfFrame[f], baked.frames[f],
                   std::span<Eigen::Vector3f>(baked.positions.data() + f * baked.vertexCount, baked.vertexCount));
     if (progress && !progress(deformShare * double(f + 1) / double(frameCount))) throw Cancelled();
   }

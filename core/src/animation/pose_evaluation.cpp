@@ -25,10 +25,37 @@ std::vector<IkControls> sampleIkControls(const Clip& clip, const Rig& rig, doubl
   return controls;
 }
 
+Pose solvePose(const Clip& clip, const Rig& rig, double frame, Pose fk) {
+  if (!rig.ikChains.empty()) solveIk(rig, sampleIkControls(clip, rig, frame), fk);
+  return fk;
+}
+
 Pose evaluatePose(const Clip& clip, const Rig& rig, double frame) {
-  Pose pose = sampleClip(clip, rig, frame);
-  solveIk(rig, sampleIkControls(clip, rig, frame), pose);
-  return pose;
+  return solvePose(clip, rig, frame, sampleClip(clip, rig, frame));
+}
+
+void deformPose(const Deformer& deformer, const Rig& rig, const Pose& solved, std::span<Eigen::Vector3f> out) {
+  const std::vector<Handle>& weighted = deformer.handles();
+  if (weighted.size() != rig.handles.size())
+    throw SolveError("deform: the weights were computed for " + std::to_string(weighted.size()) +
+                     " handles, the rig has " + std::to_string(rig.handles.size()) + ": recompute them");
+  for (std::size_t i = 0; i < weighted.size(); ++i)
+    if (!weighted[i].sameWeightsAs(rig.handles[i]))
+      throw SolveError("deform: handle '" + rig.handles[i].name +
+                       "' changed since its weights were computed: recompute them");
+  deformer.deform(poseRig(rig, solved), out);
+}
+
+void evaluateFrame(const Deformer& deformer, const Rig& rig, const Clip& clip, double frame,
+                   std::span<Eigen::Vector3f> out) {
+  deformPose(deformer, rig, evaluatePose(clip, rig, frame), out);
+}
+
+std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose, const DeformOptions& options) {
+  const Deformer deformer(rest, rig.deformationHandles(), options);
+  std::vector<Eigen::Vector3f> out(rest.positions.size());
+  deformPose(deformer, rig, pose, out);
+  return out;
 }
 
 std::size_t bakeIkToFk(Clip& clip, const Rig& rig, int frameStep) {

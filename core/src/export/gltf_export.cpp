@@ -71,20 +71,26 @@ std::string skinWarning(std::size_t maxTargets, const ExportReport& report) {
          " of the diagonal), above the bound " + std::to_string(report.errorBound) + "; raise --max-targets or --max-error";
 }
 
-}  // namespace
+// ---- plan: every check and choice before any work --------------------------------------
 
-ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& clip, const std::filesystem::path& path,
-                        const GltfExportOptions& options, const ProgressCallback& progress) {
-  return exportGltf(rest, deformer, std::vector<const Clip*>{&clip}, path, options, progress);
-}
+/// What an export will do, decided from the options and the clips before any work.
+struct ExportPlan {
+  std::string context;              ///< "cannot export 'PATH'", the start of every error
+  std::vector<const Clip*> clips;   ///< the clips with keys, in order: one animation each
+  const Clip* stillClip = nullptr;  ///< the clip of a still file's handle nodes (the first given)
+  bool skinned = false;
+  bool normals = false;             ///< normal deltas in morph targets
+  int frameStep = 1;
+  bool animated() const { return !clips.empty(); }
+};
 
-ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& allClips,
-                        const std::filesystem::path& path, const GltfExportOptions& options,
-                        const ProgressCallback& progress) {
-  const std::string context = "cannot export '" + path.string() + "'";
+void checkOptions(const Mesh& rest, const Deformer& deformer, const Rig& rig, const std::vector<const Clip*>& clips,
+                  const std::filesystem::path& path, const GltfExportOptions& options, const std::string& context) {
   if (deformer.vertexCount() != rest.vertexCount())
     throw ExportError(context + ": the deformer was built for another mesh");
-  if (allClips.empty()) throw ExportError(context + ": no clip to export");
+  if (!deformer.weightsHoldFor(rig.deformationHandles(), deformer.options()))
+    throw ExportError(context + ": the deformer's weights were computed for another rig: recompute them");
+  if (clips.empty()) throw ExportError(context + ": no clip to export");
   if (options.frameStep < 1) throw ExportError(context + ": the frame step must be at least 1");
   if (!(options.maxError > 0.0) || !std::isfinite(options.maxError))
     throw ExportError(context + ": the error bound must be a positive number, got " + std::to_string(options.maxError));
@@ -92,145 +98,202 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::v
   for (auto& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (extension != ".glb" && extension != ".gltf")
     throw ExportError(context + ": unknown extension '" + path.extension().string() + "' (expected .glb or .gltf)");
-  for (const Clip* clip : allClips) bakeFrames(*clip, options.frameStep);  // a broken range fails before any work
+  for (const Clip* clip : clips) bakeFrames(*clip, options.frameStep);  // a broken range fails before any work
+}
 
-  ExportReport report;
-  const BoundingBox box = boundingBox(rest.positions);
-  report.diagonal = double((box.max - box.min).norm());
-  report.errorBound = options.maxError * report.diagonal;
-  const bool normals = options.normals && !rest.triangles.empty();
+ExportPlan planExport(const Mesh& rest, const Deformer& deformer, const Rig& rig, const std::vector<const Clip*>& allClips,
+                      const std::filesystem::path& path, const GltfExportOptions& options, ExportReport& report) {
+  ExportPlan plan;
+  plan.context = "cannot export '" + path.string() + "'";
+  checkOptions(rest, deformer, rig, allClips, path, options, plan.context);
+  plan.skinned = options.skin.enabled;
+  plan.normals = options.normals && !rest.triangles.empty() && !plan.skinned;
   if (options.normals && rest.triangles.empty())
     report.warnings.push_back("the mesh has no faces: it is written as points, without normals");
-  std::vector<const Clip*> clips;
   for (const Clip* clip : allClips) {
     if (hasKeys(*clip)) {
-      clips.push_back(clip);
+      plan.clips.push_back(clip);
     } else {
       report.warnings.push_back("clip '" + clip->name + "' has no keys: " +
                                 (allClips.size() == 1 ? "the file holds the rest pose, without morph targets or animation"
                                                       : "left out"));
     }
   }
-  const bool animated = !clips.empty();
-  const bool skinned = options.skin.enabled;
-  if (skinned) {
-    detail::checkSkinnable(deformer.rig(), options.skin, context);
-    if (!animated) throw ExportError(context + ": a skin is fitted to the clips' frames, and no clip has keys");
+  plan.stillClip = allClips.front();
+  if (plan.skinned) {
+    detail::checkSkinnable(rig, options.skin, plan.context);
+    if (!plan.animated()) throw ExportError(plan.context + ": a skin is fitted to the clips' frames, and no clip has keys");
   }
-  if (!animated && allClips.size() > 1)
+  if (!plan.animated() && allClips.size() > 1)
     report.warnings.push_back("no clip has keys: the file holds the rest pose, without morph targets or animation");
 
-  report.frameStep = options.frameStep;
-  if (animated && !skinned && options.targets == TargetEncoding::PerFrame) {
-    report.frameStep = stepWithin(clips, options.frameStep, options.maxTargets);
-    if (report.frameStep != options.frameStep) {
-      report.warnings.push_back("per-frame: " + std::to_string(framesAt(clips, options.frameStep)) +
+  plan.frameStep = options.frameStep;
+  if (plan.animated() && !plan.skinned && options.targets == TargetEncoding::PerFrame) {
+    plan.frameStep = stepWithin(plan.clips, options.frameStep, options.maxTargets);
+    if (plan.frameStep != options.frameStep) {
+      report.warnings.push_back("per-frame: " + std::to_string(framesAt(plan.clips, options.frameStep)) +
                                 " frames need as many morph targets, more than the limit of " +
                                 std::to_string(options.maxTargets) +
                                 " (three.js and many mobile GPUs fail beyond it); exported every " +
-                                ordinal(report.frameStep) +
+                                ordinal(plan.frameStep) +
                                 " frame instead. Use --targets compressed, a larger --frame-step, or --max-targets N to lift the limit");
     }
   }
+  report.frameStep = plan.frameStep;
+  return plan;
+}
 
-  // Bake.
-  auto start = Clock::now();
-  BakedAnimation baked;
-  if (animated) {
-    baked = bakeClips(deformer, rest.triangles, clips, {report.frameStep, normals && !skinned},
-                      progressStage(progress, 0.0, 0.5));
-  } else {
-    baked.vertexCount = rest.vertexCount();
-  }
-  report.frames = baked.frameCount();
-  report.bakeSeconds = secondsSince(start);
+// ---- bake -------------------------------------------------------------------------------
 
-  // Encode.
-  start = Clock::now();
-  std::vector<Eigen::Vector3f> restNormals;
-  if (!rest.triangles.empty()) computeVertexNormals(rest.positions, rest.triangles, restNormals);
-  MorphTargets targets;
-  targets.vertexCount = rest.vertexCount();
-  detail::SkinEncoding skin;
-  if (skinned) {
-    detail::encodeSkin(skin, rest, deformer, clips, baked, options.skin, report.errorBound, options.maxTargets,
-                       progressStage(progress, 0.5, 0.85));
-    targets = std::move(skin.correctives);
-  } else if (animated && options.targets == TargetEncoding::PerFrame) {
-    targets = perFrameTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{});
-  } else if (animated) {
-    targets = compressedTargets(baked, rest.positions, normals ? restNormals : std::vector<Eigen::Vector3f>{},
-                                {float(report.errorBound), compressedCap(options.maxTargets)},
-                                progressStage(progress, 0.5, 0.85));
+BakedAnimation bakeForExport(const ExportPlan& plan, const Mesh& rest, const Deformer& deformer, const Rig& rig,
+                             const ProgressCallback& progress) {
+  if (!plan.animated()) {
+    BakedAnimation still;
+    still.vertexCount = rest.vertexCount();
+    return still;
   }
-  dropNegligibleDeltas(targets, skinned ? TargetEncoding::Compressed : options.targets, report.diagonal,
-                       skinned ? skin.correctiveBound : report.errorBound);
-  report.targets = targets.targetCount;
-  if (skinned) {
-    skin.correctives = std::move(targets);
-    detail::finishCorrectives(skin, rest);  // the error below is the file's, quantization included
-    const SkinError error = detail::skinnedError(skin, baked);
-    report.maxError = error.largest;
-    report.rmsError = error.rms;
-    report.fitSeconds = skin.fitSeconds;
-    report.joints = deformer.rig().handles.size();
-    report.influences = options.skin.influences;
-    report.jointTransforms = skin.refined ? "rigid transforms refined by the fit" : "the handles' posed transforms";
-    if (options.skin.correctives != Correctives::None && report.maxError > report.errorBound)
-      report.warnings.push_back(skinWarning(options.maxTargets, report));
-  } else {
-    // Weights in [0, 1] for every viewer (Blender's importer clamps shape keys there);
-    // what that moves out of the targets is one more, at weight 1.
-    appendOffsetTarget(targets, weightsIntoUnitRange(targets));
-    report.targets = targets.targetCount;
-    report.maxError = animated ? reconstructionError(baked, rest.positions, targets) : 0.0;
-  }
-  if (!std::isfinite(report.maxError)) {
-    // Finite positions far beyond the mesh (a scale of 1e30, say) overflow the targets'
-    // arithmetic: no file whose error nobody can bound.
+  return bakeClips(deformer, rig, rest.triangles, plan.clips, {plan.frameStep, plan.normals}, progress);
+}
+
+// ---- encode: morph targets, or a skin with correctives ------------------------------------
+
+/// Overflowing positions (a scale of 1e30, say) make the encoding's error non-finite: no
+/// file whose error nobody can bound.
+void checkFiniteError(double error) {
+  if (!std::isfinite(error)) {
     throw ExportError("export: the baked animation overflows float arithmetic (its encoding error is not finite); "
                       "check the pose's scales and the handles' positions");
   }
-  const MorphTargets& written = skinned ? skin.correctives : targets;
-  if (!skinned && options.targets == TargetEncoding::Compressed && report.maxError > report.errorBound) {
+}
+
+MorphTargets encodeMorphTargets(const ExportPlan& plan, const BakedAnimation& baked, const Mesh& rest,
+                                const std::vector<Eigen::Vector3f>& restNormals, const GltfExportOptions& options,
+                                ExportReport& report, const ProgressCallback& progress) {
+  MorphTargets targets;
+  targets.vertexCount = rest.vertexCount();
+  const std::vector<Eigen::Vector3f> normalsOrNone = plan.normals ? restNormals : std::vector<Eigen::Vector3f>{};
+  if (plan.animated() && options.targets == TargetEncoding::PerFrame) {
+    targets = perFrameTargets(baked, rest.positions, normalsOrNone);
+  } else if (plan.animated()) {
+    targets = compressedTargets(baked, rest.positions, normalsOrNone,
+                                {float(report.errorBound), compressedCap(options.maxTargets)}, progress);
+  }
+  dropNegligibleDeltas(targets, options.targets, report.diagonal, report.errorBound);
+  // Weights in [0, 1] for every viewer (Blender's importer clamps shape keys there);
+  // what that moves out of the targets is one more, at weight 1.
+  appendOffsetTarget(targets, weightsIntoUnitRange(targets));
+  report.targets = targets.targetCount;
+  report.maxError = plan.animated() ? reconstructionError(baked, rest.positions, targets) : 0.0;
+  checkFiniteError(report.maxError);
+  if (options.targets == TargetEncoding::Compressed && report.maxError > report.errorBound) {
     report.warnings.push_back("compressed: the limit of " + std::to_string(options.maxTargets) +
                               " targets reaches an error of " + std::to_string(report.maxError) + ", above the bound " +
                               std::to_string(report.errorBound) + "; raise --max-targets or --max-error");
   }
+  return targets;
+}
 
+void encodeSkinned(detail::SkinEncoding& skin, const ExportPlan& plan, const BakedAnimation& baked, const Mesh& rest,
+                   const Deformer& deformer, const Rig& rig, const GltfExportOptions& options, ExportReport& report,
+                   const ProgressCallback& progress) {
+  detail::encodeSkin(skin, rest, deformer, rig, plan.clips, baked, options.skin, report.errorBound, options.maxTargets,
+                     progress);
+  dropNegligibleDeltas(skin.correctives, TargetEncoding::Compressed, report.diagonal, skin.correctiveBound);
+  detail::finishCorrectives(skin, rest);  // the error below is the file's, quantization included
+  const SkinError error = detail::skinnedError(skin, baked);
+  report.targets = skin.correctives.targetCount;
+  report.maxError = error.largest;
+  report.rmsError = error.rms;
+  checkFiniteError(report.maxError);
+  report.fitSeconds = skin.fitSeconds;
+  report.joints = rig.handles.size();
+  report.influences = options.skin.influences;
+  report.jointTransforms = skin.refined ? "rigid transforms refined by the fit" : "the handles' posed transforms";
+  if (options.skin.correctives != Correctives::None && report.maxError > report.errorBound)
+    report.warnings.push_back(skinWarning(options.maxTargets, report));
+}
+
+// ---- scene: the mesh, its targets or skin, the handle nodes, one animation per clip --------
+
+/// The handle nodes of clip `c`'s frames: the skin's joints, or the handles as empties
+/// when asked for, or none.
+std::vector<detail::HandleNodeTrack> animatedHandleNodes(const ExportPlan& plan, const BakedAnimation& baked,
+                                                         const Rig& rig, const detail::SkinEncoding* skin,
+                                                         const GltfExportOptions& options, std::size_t c) {
+  const std::size_t first = baked.clipStarts[c], count = baked.clipStarts[c + 1] - first;
+  if (skin) return detail::jointNodes(rig, std::span(skin->transforms).subspan(first * rig.handles.size(), count * rig.handles.size()));
+  if (!options.handles) return {};
+  const std::vector<double> frames(baked.frames.begin() + std::ptrdiff_t(first),
+                                   baked.frames.begin() + std::ptrdiff_t(first + count));
+  return detail::bakeHandleNodes(rig, *plan.clips[c], frames);
+}
+
+detail::GltfScene buildScene(const ExportPlan& plan, const BakedAnimation& baked, const Mesh& rest,
+                             const std::vector<Eigen::Vector3f>& restNormals, const Rig& rig,
+                             const MorphTargets& targets, const detail::SkinEncoding* skin,
+                             const GltfExportOptions& options) {
   detail::GltfScene scene;
   scene.meshName = options.meshName.empty() ? "character" : options.meshName;
-  scene.rest = skinned ? &skin.base : &rest;
+  scene.rest = skin ? &skin->base : &rest;
   scene.restNormals = &restNormals;  // empty for points
-  scene.targets = &written;
-  scene.quantized = skinned;
-  const Clip& first = animated ? *clips.front() : *allClips.front();
-  if (skinned) {
-    scene.skin = &skin.skin;
-    scene.handleRest = detail::jointNodes(deformer.rig(), std::vector<Eigen::Affine3f>(report.joints, Eigen::Affine3f::Identity()));
+  scene.targets = &targets;
+  scene.quantized = skin != nullptr;
+  scene.skin = skin ? &skin->skin : nullptr;
+  if (skin) {
+    scene.handleRest = detail::jointNodes(rig, std::vector<Eigen::Affine3f>(rig.handles.size(), Eigen::Affine3f::Identity()));
   } else if (options.handles) {
-    scene.handleRest = detail::bakeHandleNodes(deformer.rig(), first, {first.startFrame});
+    const Clip& first = plan.animated() ? *plan.clips.front() : *plan.stillClip;
+    scene.handleRest = detail::bakeHandleNodes(rig, first, {first.startFrame});
   }
-  for (std::size_t c = 0; c < clips.size(); ++c) {
+  for (std::size_t c = 0; c < plan.clips.size(); ++c) {
     detail::GltfAnimation animation;
-    animation.name = clips[c]->name.empty() ? "clip " + std::to_string(c) : clips[c]->name;
+    animation.name = plan.clips[c]->name.empty() ? "clip " + std::to_string(c) : plan.clips[c]->name;
     animation.firstFrame = baked.clipStarts[c];
-    const std::vector<double> frames(baked.frames.begin() + std::ptrdiff_t(baked.clipStarts[c]),
-                                     baked.frames.begin() + std::ptrdiff_t(baked.clipStarts[c + 1]));
     for (std::size_t f = baked.clipStarts[c]; f < baked.clipStarts[c + 1]; ++f) animation.times.push_back(float(baked.times[f]));
-    if (skinned)
-      animation.handles = detail::jointNodes(deformer.rig(), std::span(skin.transforms).subspan(baked.clipStarts[c] * report.joints,
-                                                                                          frames.size() * report.joints));
-    else if (options.handles) animation.handles = detail::bakeHandleNodes(deformer.rig(), *clips[c], frames);
+    animation.handles = animatedHandleNodes(plan, baked, rig, skin, options, c);
     scene.animations.push_back(std::move(animation));
   }
+  return scene;
+}
+
+}  // namespace
+
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig, const Clip& clip,
+                        const std::filesystem::path& path, const GltfExportOptions& options,
+                        const ProgressCallback& progress) {
+  return exportGltf(rest, deformer, rig, std::vector<const Clip*>{&clip}, path, options, progress);
+}
+
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig,
+                        const std::vector<const Clip*>& clips, const std::filesystem::path& path,
+                        const GltfExportOptions& options, const ProgressCallback& progress) {
+  ExportReport report;
+  const BoundingBox box = boundingBox(rest.positions);
+  report.diagonal = double((box.max - box.min).norm());
+  report.errorBound = options.maxError * report.diagonal;
+  const ExportPlan plan = planExport(rest, deformer, rig, clips, path, options, report);
+
+  auto start = Clock::now();
+  const BakedAnimation baked = bakeForExport(plan, rest, deformer, rig, progressStage(progress, 0.0, 0.5));
+  report.frames = baked.frameCount();
+  report.bakeSeconds = secondsSince(start);
+
+  start = Clock::now();
+  std::vector<Eigen::Vector3f> restNormals;
+  if (!rest.triangles.empty()) computeVertexNormals(rest.positions, rest.triangles, restNormals);
+  const ProgressCallback encodeProgress = progressStage(progress, 0.5, 0.85);
+  detail::SkinEncoding skin;
+  MorphTargets targets;
+  if (plan.skinned) encodeSkinned(skin, plan, baked, rest, deformer, rig, options, report, encodeProgress);
+  else targets = encodeMorphTargets(plan, baked, rest, restNormals, options, report, encodeProgress);
+  const detail::GltfScene scene = buildScene(plan, baked, rest, restNormals, rig, plan.skinned ? skin.correctives : targets,
+                                             plan.skinned ? &skin : nullptr, options);
   report.animations = scene.animations.size();
   const detail::EncodedGltf encoded = detail::encodeGlb(scene);
   report.sparseAccessors = encoded.sparseAccessors;
   report.encodeSeconds = secondsSince(start);
   reportProgress(progress, 0.9);
 
-  // Write.
   start = Clock::now();
   report.files = detail::writeGltfFiles(encoded.glb, path);
   for (const auto& file : report.files) report.bytes += std::filesystem::file_size(file);

@@ -25,10 +25,11 @@ struct SkinEncoding {
 /// vertex can reference: kMaxRigHandles <= kMaxSkinJoints.)
 void checkSkinnable(const Rig& rig, const SkinExportOptions& options, const std::string& context);
 
-/// Fits the weights of `rest` to `baked` (the bake of `clips` with `deformer`), and with
+/// Fits the weights of `rest` to `baked` (the bake of `clips` posing `rig` with `deformer`), and with
 /// correctives the compressed rest-space targets whose skinned result is within `bound`
 /// (capped at `maxTargets`). Progress in [0, 1]; throws Cancelled.
-void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& clips,
+void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, const Rig& rig,
+                const std::vector<const Clip*>& clips,
                 const BakedAnimation& baked, const SkinExportOptions& options, double bound, std::size_t maxTargets,
                 const ProgressCallback& progress);
 

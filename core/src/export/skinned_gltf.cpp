@@ -82,11 +82,11 @@ void checkSkinnable(const Rig& rig, const SkinExportOptions& options, const std:
                       std::to_string(rig.handles.size()) + " (export it as morph targets instead)");
 }
 
-void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& clips,
+void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, const Rig& rig,
+                const std::vector<const Clip*>& clips,
                 const BakedAnimation& baked, const SkinExportOptions& options, double bound, std::size_t maxTargets,
                 const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
-  const Rig& rig = deformer.rig();
   SkinFitOptions fitOptions;
   fitOptions.influences = options.influences;
   const bool correct = options.correctives == Correctives::Compressed;

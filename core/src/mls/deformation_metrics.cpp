@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "posemls/rig/pose.h"
+#include "posemls/mesh/geometry.h"
 
 namespace posemls {
 

@@ -70,16 +70,22 @@ std::size_t deformBlocks(const std::vector<detail::HandleFrame>& frames, const s
 }
 
 /// Throws for vertex `bad` < #V, the first that came out non-finite.
-void reportNonFinite(std::size_t bad, const Rig& rig, const HandleWeights& weights, TransformMode mode) {
+void reportNonFinite(std::size_t bad, const std::vector<Handle>& handles, const HandleWeights& weights, TransformMode mode) {
   // A rig or pose beyond what float arithmetic holds (sizes near 1e38, scales multiplying
   // to overflow) must fail here rather than be written or drawn as NaN.
   if (bad >= weights.vertexCount) return;
   std::size_t strongest = 0;
-  for (std::size_t i = 1; i < rig.handles.size(); ++i)
+  for (std::size_t i = 1; i < handles.size(); ++i)
     if (weights.weightsOf(i)[bad] > weights.weightsOf(strongest)[bad]) strongest = i;
   throw SolveError("deform: vertex " + std::to_string(bad) + " came out non-finite (NaN or Inf) in mode " +
-                   modeName(mode) + "; handle '" + rig.handles[strongest].name +
+                   modeName(mode) + "; handle '" + handles[strongest].name +
                    "' weighs most there: check its position and radius, the pose's scales, and alpha");
+}
+
+void checkFrameOptions(const DeformOptions& options) {
+  if (!std::isfinite(options.frameWeight) || options.frameWeight < 0.0f)
+    throw SolveError("deformer: frame weight must be a finite number >= 0");
+  if (options.threads < 0) throw SolveError("deformer: threads must be >= 0");
 }
 
 }  // namespace
@@ -117,25 +123,30 @@ DistanceType distanceFromName(const std::string& name) {
   throw SolveError("unknown distance '" + name + "' (expected euclidean or topological)");
 }
 
-Deformer::Deformer(const Mesh& rest, const Rig& rig, const DeformOptions& options, const ProgressCallback& progress)
-    : rig_(rig), options_(options) {
-  validateRig(rig_, "rig '" + rig_.name + "'");
-  if (!std::isfinite(options.frameWeight) || options.frameWeight < 0.0f)
-    throw SolveError("deformer: frame weight must be a finite number >= 0");
-  if (options.threads < 0) throw SolveError("deformer: threads must be >= 0");
+bool sameWeightOptions(const WeightOptions& a, const WeightOptions& b) {
+  return a.alpha == b.alpha && a.distance == b.distance && a.falloff == b.falloff && a.band == b.band &&
+         a.reach == b.reach && a.knnNeighbours == b.knnNeighbours;
+}
+
+Deformer::Deformer(const Mesh& rest, std::vector<Handle> handles, const DeformOptions& options,
+                   const ProgressCallback& progress)
+    : handles_(std::move(handles)), options_(options) {
+  for (std::size_t i = 0; i < handles_.size(); ++i)
+    validateHandle(handles_[i], "deformer: handle " + std::to_string(i) + " '" + handles_[i].name + "'");
+  checkFrameOptions(options);
   for (std::size_t v = 0; v < rest.positions.size(); ++v)
     if (!rest.positions[v].allFinite()) throw SolveError("deformer: vertex " + std::to_string(v) + " is not finite");
-  weights_ = computeWeights(rest, rig_, options_.weights, progress);
+  weights_ = computeWeights(rest, handles_, options_.weights, progress);
 
   const std::size_t n = rest.positions.size();
   restSoA_.resize(3 * n);
   for (std::size_t v = 0; v < n; ++v)
     for (int a = 0; a < 3; ++a) restSoA_[a * n + v] = rest.positions[v][a];
-  frame_.resize(rig_.handles.size());
+  frame_.resize(handles_.size());
 }
 
 Deformer::Deformer(const Deformer& full, std::span<const std::uint32_t> subset)
-    : rig_(full.rig_), options_(full.options_) {
+    : handles_(full.handles_), options_(full.options_) {
   const std::size_t fullCount = full.vertexCount(), n = subset.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (subset[i] >= fullCount) {
@@ -156,21 +167,32 @@ Deformer::Deformer(const Deformer& full, std::span<const std::uint32_t> subset)
   gather(full.weights_.lambdas, weights_.lambdas);
   gather(full.weights_.keeps, weights_.keeps);
   gather(full.restSoA_, restSoA_);
-  frame_.resize(rig_.handles.size());
+  frame_.resize(handles_.size());
+}
+
+bool Deformer::weightsHoldFor(std::span<const Handle> handles, const DeformOptions& options) const {
+  return sameWeightOptions(options.weights, options_.weights) && sameWeightInputs(handles, handles_);
+}
+
+void Deformer::setFrameOptions(const DeformOptions& options) {
+  checkFrameOptions(options);
+  options_.mode = options.mode;
+  options_.frameWeight = options.frameWeight;
+  options_.threads = options.threads;
 }
 
 std::size_t Deformer::stateBytes() const { return weights_.bytes() + restSoA_.size() * sizeof(float); }
 
 void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Vector3f> out) const {
   const std::size_t n = weights_.vertexCount;
-  if (posed.size() != rig_.handles.size())
+  if (posed.size() != handles_.size())
     throw SolveError("deform: " + std::to_string(posed.size()) + " posed handles for a rig of " +
-                     std::to_string(rig_.handles.size()));
+                     std::to_string(handles_.size()));
   if (out.size() != n)
     throw SolveError("deform: output has " + std::to_string(out.size()) + " positions, the mesh " + std::to_string(n));
 
   for (std::size_t i = 0; i < posed.size(); ++i) {
-    const Handle& h = rig_.handles[i];
+    const Handle& h = handles_[i];
     const PosedHandle& p = posed[i];
     detail::HandleFrame& f = frame_[i];
     f.weights = weights_.weightsOf(i);
@@ -204,15 +226,8 @@ void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Ve
     case TransformMode::Similarity: bad = deformBlocks<TransformMode::Similarity>(frame_, restSoA_, n, target, threads); break;
     case TransformMode::Affine: bad = deformBlocks<TransformMode::Affine>(frame_, restSoA_, n, target, threads); break;
   }
-  reportNonFinite(bad, rig_, weights_, options_.mode);
+  reportNonFinite(bad, handles_, weights_, options_.mode);
 }
 
-
-std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose, const DeformOptions& options) {
-  Deformer deformer(rest, rig, options);
-  std::vector<Eigen::Vector3f> out(rest.positions.size());
-  deformer.deform(poseRig(rig, pose), out);
-  return out;
-}
 
 }  // namespace posemls

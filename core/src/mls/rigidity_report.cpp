@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "posemls/base/errors.h"
+#include "posemls/mesh/geometry.h"
 #include "posemls/mls/deformation_metrics.h"
 
 namespace posemls {
@@ -102,10 +103,10 @@ double RigidityReport::worstFollow() const {
   return worst;
 }
 
-std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
-                                          const Pose& pose, const HandleWeights& weights) {
+std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed,
+                                          const std::vector<Eigen::Affine3f>& globals, const HandleWeights& weights) {
   std::vector<Eigen::Matrix3f> rotations;
-  for (const Eigen::Affine3f& g : globalTransforms(rig, pose)) rotations.push_back(nearestRotation(g.linear()));
+  for (const Eigen::Affine3f& g : globals) rotations.push_back(nearestRotation(g.linear()));
   std::vector<std::size_t> flipped;
   for (std::size_t i = 0; i < rest.triangles.size(); ++i) {
     const Triangle& t = rest.triangles[i];
@@ -117,17 +118,18 @@ std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Ei
   return flipped;
 }
 
-RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
-                              const Pose& pose, const HandleWeights& weights) {
+RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed,
+                              std::span<const Handle> handles, const std::vector<Eigen::Affine3f>& globals,
+                              const HandleWeights& weights) {
   const std::size_t n = rest.positions.size();
-  if (deformed.size() != n || weights.vertexCount != n || weights.handleCount != rig.handles.size())
+  if (deformed.size() != n || weights.vertexCount != n || weights.handleCount != handles.size() ||
+      globals.size() != handles.size())
     throw SolveError("rigidity report: the deformed mesh, the weights and the rig do not match the rest mesh");
-  const std::vector<Eigen::Affine3f> globals = globalTransforms(rig, pose);
   const std::vector<int> owner = owners(weights);
 
   RigidityReport report;
   std::vector<double> change;
-  std::vector<std::vector<double>> ownChange(rig.handles.size()), midChange(rig.handles.size());
+  std::vector<std::vector<double>> ownChange(handles.size()), midChange(handles.size());
   auto inMiddle = [&](int h, std::uint32_t v) {
     const float* lambda = weights.lambdasOf(std::size_t(h));
     return !lambda || (lambda[v] >= 0.25f && lambda[v] <= 0.75f);
@@ -149,14 +151,14 @@ RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3
   for (const Triangle& t : rest.triangles)
     if ((rest.positions[t[1]] - rest.positions[t[0]]).cross(rest.positions[t[2]] - rest.positions[t[0]]).squaredNorm() > 0.0f)
       ++report.triangles;
-  report.flippedTriangles = flippedTriangles(rest, deformed, rig, pose, weights).size();
+  report.flippedTriangles = flippedTriangles(rest, deformed, globals, weights).size();
 
-  for (std::size_t h = 0; h < rig.handles.size(); ++h) {
+  for (std::size_t h = 0; h < handles.size(); ++h) {
     const Eigen::Affine3f& X = globals[h];
     if (X.matrix().isApprox(Eigen::Matrix4f::Identity(), 1e-6f)) continue;
     PartRigidity part = measurePart(rest, deformed, owner, X, int(h), ownChange[h], midChange[h]);
     if (part.vertices == 0) continue;
-    part.handle = rig.handles[h].name;
+    part.handle = handles[h].name;
     report.parts.push_back(std::move(part));
   }
   return report;

@@ -95,7 +95,7 @@ std::vector<Seed> topologicalSeeds(const Mesh& rest, const Handle& h, const floa
   return seeds;
 }
 
-void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+void topologicalDistances(const Mesh& rest, std::span<const Handle> handles, const WeightOptions& options,
                           std::vector<float>& distances, const ProgressCallback& progress) {
   const std::size_t n = rest.positions.size();
   // A point cloud's graph and paths run on its points renumbered along a space-filling
@@ -116,7 +116,7 @@ void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions&
   // The graph takes [0.1, 0.2) of the progress: for a large point cloud it is most of the work.
   const EdgeGraph graph =
       buildEdgeGraph(graphMesh, options.knnNeighbours, [&](double f) { return !progress || progress(0.1 + 0.1 * f); });
-  const auto handleCount = static_cast<std::ptrdiff_t>(rig.handles.size());
+  const auto handleCount = static_cast<std::ptrdiff_t>(handles.size());
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
   std::mutex progressMutex;
@@ -126,7 +126,7 @@ void topologicalDistances(const Mesh& rest, const Rig& rig, const WeightOptions&
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t i = 0; i < handleCount; ++i) {
       if (cancelled) continue;
-      const Handle& h = rig.handles[i];
+      const Handle& h = handles[i];
       float* d = distances.data() + std::size_t(i) * n;  // holds the Euclidean distance on entry
       std::vector<Seed> seeds = topologicalSeeds(rest, h, d);
       if (!order.empty())
@@ -152,9 +152,9 @@ struct Exponents {
   bool uniform = true;
 };
 
-Exponents exponentsOf(const Rig& rig, float alpha) {
+Exponents exponentsOf(std::span<const Handle> handles, float alpha) {
   Exponents e;
-  for (const Handle& h : rig.handles) {
+  for (const Handle& h : handles) {
     e.perHandle.push_back(2.0f * h.alpha.value_or(alpha));
     e.uniform = e.uniform && e.perHandle.back() == e.perHandle.front();
   }
@@ -227,8 +227,8 @@ void forChunks(std::size_t n, Work work) {
   }
 }
 
-void checkInputs(const Mesh& rest, const Rig& rig, const WeightOptions& options) {
-  if (rig.handles.empty()) throw RigError("weights: the rig has no handles");
+void checkInputs(const Mesh& rest, std::span<const Handle> handles, const WeightOptions& options) {
+  if (handles.empty()) throw RigError("weights: the rig has no handles");
   if (rest.positions.empty()) throw SolveError("weights: the mesh has no vertices");
   if (!std::isfinite(options.alpha) || options.alpha < 0.0f)
     throw SolveError("weights: alpha must be a finite number >= 0, got " + std::to_string(options.alpha));
@@ -241,9 +241,9 @@ void checkInputs(const Mesh& rest, const Rig& rig, const WeightOptions& options)
 // The surface falloff measures in one length for the whole rig, its median handle size:
 // a bone's distance in its own size let a large bone (a chest) outweigh a small one (a
 // head) on the small one's own skin (docs/DEFORMATION.md).
-float surfaceScale(const Rig& rig) {
+float surfaceScale(std::span<const Handle> handles) {
   std::vector<float> sizes;
-  for (const Handle& h : rig.handles) sizes.push_back(handleSize(h));
+  for (const Handle& h : handles) sizes.push_back(handleSize(h));
   std::nth_element(sizes.begin(), sizes.begin() + std::ptrdiff_t(sizes.size() / 2), sizes.end());
   return std::max(sizes[sizes.size() / 2], std::numeric_limits<float>::min());
 }
@@ -289,10 +289,10 @@ void surfaceDistances(const Mesh& rest, const Handle& h, float scale, float band
 }
 
 // Topological: shortest paths (in handle sizes, 1 at the drawn surface) made lengths.
-void topologicalToSurface(const Rig& rig, float scale, float band, float* values, std::size_t n, std::size_t begin,
+void topologicalToSurface(std::span<const Handle> handles, float scale, float band, float* values, std::size_t n, std::size_t begin,
                           std::size_t end) {
-  for (std::size_t i = 0; i < rig.handles.size(); ++i) {
-    const Handle& h = rig.handles[i];
+  for (std::size_t i = 0; i < handles.size(); ++i) {
+    const Handle& h = handles[i];
     const float size = handleSize(h), radius = h.radius;
     float* d = values + i * n;
     // A path's length past the drawn surface, added to the radius: the capsule's measure.
@@ -317,57 +317,57 @@ void surfaceFloors(const float* distances, std::size_t handles, std::size_t n, f
 
 }  // namespace
 
-std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+std::vector<float> handleDistances(const Mesh& rest, std::span<const Handle> handles, const WeightOptions& options,
                                    const ProgressCallback& progress) {
-  checkInputs(rest, rig, options);
+  checkInputs(rest, handles, options);
   const std::size_t n = rest.positions.size();
   std::vector<float> distances;
-  detail::resizeOnHugePages(distances, n * rig.handles.size());
+  detail::resizeOnHugePages(distances, n * handles.size());
   forChunks(n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = 0; i < rig.handles.size(); ++i) euclideanDistances(rest, rig.handles[i], begin, end, distances.data() + i * n);
+    for (std::size_t i = 0; i < handles.size(); ++i) euclideanDistances(rest, handles[i], begin, end, distances.data() + i * n);
   });
   reportProgress(progress, 0.1);
-  if (options.distance == DistanceType::Topological) topologicalDistances(rest, rig, options, distances, progress);
+  if (options.distance == DistanceType::Topological) topologicalDistances(rest, handles, options, distances, progress);
   return distances;
 }
 
-HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, const WeightOptions& options,
                              const ProgressCallback& progress) {
-  checkInputs(rest, rig, options);
+  checkInputs(rest, handles, options);
   HandleWeights result;
   const std::size_t n = result.vertexCount = rest.positions.size();
-  result.handleCount = rig.handles.size();
-  result.lambdaSlot.assign(rig.handles.size(), -1);
+  result.handleCount = handles.size();
+  result.lambdaSlot.assign(handles.size(), -1);
   int slots = 0;
-  for (std::size_t i = 0; i < rig.handles.size(); ++i)
-    if (rig.handles[i].type == HandleType::Ellipsoid && rig.handles[i].halfLength() > 0.0f) result.lambdaSlot[i] = slots++;
+  for (std::size_t i = 0; i < handles.size(); ++i)
+    if (handles[i].type == HandleType::Ellipsoid && handles[i].halfLength() > 0.0f) result.lambdaSlot[i] = slots++;
   detail::resizeOnHugePages(result.lambdas, std::size_t(slots) * n);
   if (options.reach > 0.0f) detail::resizeOnHugePages(result.keeps, std::size_t(slots) * n);
 
   const bool topological = options.distance == DistanceType::Topological;
-  if (topological) result.weights = handleDistances(rest, rig, options, progress);
-  else detail::resizeOnHugePages(result.weights, n * rig.handles.size());
-  const Exponents exponents = exponentsOf(rig, options.alpha);
+  if (topological) result.weights = handleDistances(rest, handles, options, progress);
+  else detail::resizeOnHugePages(result.weights, n * handles.size());
+  const Exponents exponents = exponentsOf(handles, options.alpha);
   const bool surface = options.falloff == Falloff::Surface;
-  const float scale = surface ? surfaceScale(rig) : 0.0f;
+  const float scale = surface ? surfaceScale(handles) : 0.0f;
   // One pass over the vertices: distances (Euclidean), lambdas, then the weights.
   forChunks(n, [&](std::size_t begin, std::size_t end) {
     float reference[kChunk], sum[kChunk];
-    for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+    for (std::size_t i = 0; i < handles.size(); ++i) {
       float* out = result.weights.data() + i * n;
-      if (!topological && surface) surfaceDistances(rest, rig.handles[i], scale, options.band, begin, end, out);
-      else if (!topological) euclideanDistances(rest, rig.handles[i], begin, end, out);
+      if (!topological && surface) surfaceDistances(rest, handles[i], scale, options.band, begin, end, out);
+      else if (!topological) euclideanDistances(rest, handles[i], begin, end, out);
       if (result.lambdaSlot[i] >= 0) {
         float* lambdas = result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n;
-        ellipsoidLambdas(rest, rig.handles[i], begin, end, lambdas);
+        ellipsoidLambdas(rest, handles[i], begin, end, lambdas);
         if (!result.keeps.empty())
-          ellipsoidKeeps(rest, rig.handles[i], options.reach * rig.handles[i].radius, lambdas, begin, end,
+          ellipsoidKeeps(rest, handles[i], options.reach * handles[i].radius, lambdas, begin, end,
                          result.keeps.data() + std::size_t(result.lambdaSlot[i]) * n);
       }
     }
-    if (surface && topological) topologicalToSurface(rig, scale, options.band, result.weights.data(), n, begin, end);
+    if (surface && topological) topologicalToSurface(handles, scale, options.band, result.weights.data(), n, begin, end);
     float floors[kChunk];
-    if (surface) surfaceFloors(result.weights.data(), rig.handles.size(), n, options.band, begin, end, floors);
+    if (surface) surfaceFloors(result.weights.data(), handles.size(), n, options.band, begin, end, floors);
     chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? floors : nullptr);
   });
   reportProgress(progress, 1.0);

@@ -276,8 +276,4 @@ Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projec
   return mesh;
 }
 
-void evaluateFrame(const Deformer& deformer, const Clip& clip, double frame, std::span<Eigen::Vector3f> out) {
-  deformer.deform(poseRig(deformer.rig(), evaluatePose(clip, deformer.rig(), frame)), out);
-}
-
 }  // namespace posemls

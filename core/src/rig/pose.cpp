@@ -1,7 +1,5 @@
 #include "posemls/rig/pose.h"
 
-#include <Eigen/SVD>
-
 #include "posemls/base/errors.h"
 
 namespace posemls {
@@ -35,14 +33,6 @@ std::vector<Eigen::Affine3f> globalTransforms(const Rig& rig, const Pose& pose) 
     globals[i] = h.parent >= 0 ? globals[h.parent] * local : local;
   }
   return globals;
-}
-
-Eigen::Matrix3f nearestRotation(const Eigen::Matrix3f& m) {
-  Eigen::JacobiSVD<Eigen::Matrix3f> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  if (!(svd.singularValues()(0) > 0.0f)) return Eigen::Matrix3f::Identity();
-  Eigen::Matrix3f d = Eigen::Matrix3f::Identity();
-  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0f ? -1.0f : 1.0f;
-  return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
 void posedHandles(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, std::vector<PosedHandle>& out) {

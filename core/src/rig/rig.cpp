@@ -76,7 +76,7 @@ std::string mirroredName(const std::string& name) {
 
 int mirrorOf(const Rig& rig, int index) {
   if (index < 0 || index >= static_cast<int>(rig.handles.size())) return -1;
-  const Handle& h = rig.handles[index];
+  const RigHandle& h = rig.handles[index];
   if (!h.mirror.empty()) return rig.find(h.mirror);
   for (std::size_t j = 0; j < rig.handles.size(); ++j)
     if (rig.handles[j].mirror == h.name && static_cast<int>(j) != index) return static_cast<int>(j);
@@ -129,19 +129,11 @@ void validateRig(const Rig& rig, const std::string& context) {
   std::unordered_set<std::string> names;
   const int count = static_cast<int>(rig.handles.size());
   for (int i = 0; i < count; ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     const std::string label = handleLabel(context, i, h.name);
     if (h.name.empty()) throw RigError(label + ": name is empty");
     if (!names.insert(h.name).second) throw RigError(label + ": duplicate name '" + h.name + "'");
-    if (!finite(h.head) || !finite(h.tail)) throw RigError(label + ": position is not finite (NaN or Inf)");
-    if (!std::isfinite(h.radius)) throw RigError(label + ": radius is not finite");
-    if (h.radius <= 0.0f) throw RigError(label + ": radius must be positive, got " + std::to_string(h.radius));
-    if (!std::isfinite(h.influence) || h.influence <= 0.0f)
-      throw RigError(label + ": weight size must be a positive number");
-    if (h.alpha && (!std::isfinite(*h.alpha) || *h.alpha < 0.0f))
-      throw RigError(label + ": weight alpha must be a number >= 0");
-    if (h.type == HandleType::Point && h.head != h.tail)
-      throw RigError(label + ": a point handle has one position");
+    validateHandle(h, label);
     if (h.parent < -1 || h.parent >= count) throw RigError(label + ": parent index out of range");
     if (h.parent == i) throw RigError(label + ": handle is its own parent");
     if (h.color && !(finite(*h.color) && h.color->minCoeff() >= 0.0f && h.color->maxCoeff() <= 1.0f))
@@ -149,7 +141,7 @@ void validateRig(const Rig& rig, const std::string& context) {
   }
   std::unordered_map<std::string, std::string> mirroredBy;  // mirror target -> the handle naming it
   for (int i = 0; i < count; ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     if (h.mirror.empty()) continue;
     const std::string label = handleLabel(context, i, h.name);
     if (h.mirror == h.name)

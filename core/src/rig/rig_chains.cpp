@@ -22,13 +22,6 @@ std::vector<std::vector<int>> childrenOf(const Rig& rig) {
   return children;
 }
 
-float distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const float len2 = ab.squaredNorm();
-  const float t = len2 > 0.0f ? std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
-  return (p - (a + t * ab)).norm();
-}
-
 bool isAncestor(const Rig& rig, int ancestor, int h) {
   for (int at = rig.handles[std::size_t(h)].parent; at >= 0; at = rig.handles[std::size_t(at)].parent)
     if (at == ancestor) return true;

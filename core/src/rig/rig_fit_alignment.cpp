@@ -28,14 +28,6 @@ std::vector<Vec3> templateSamples(const Rig& rig) {
   return out;
 }
 
-/// Distance from p to the segment a b.
-float segmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const float l2 = ab.squaredNorm();
-  const float t = l2 > 0.0f ? std::clamp((p - a).dot(ab) / l2, 0.0f, 1.0f) : 0.0f;
-  return (p - a - t * ab).norm();
-}
-
 }  // namespace
 
 Mat3 templateFrame(const Rig& rig) {
@@ -167,7 +159,7 @@ Alignment chooseAlignment(const Rig& rig, const Mesh& mesh, const TriangleGrid& 
     int covered = 0;
     for (const Vec3& v : coverSamples) {
       for (std::size_t b = 0; b < bones.size(); ++b)
-        if (segmentDistance(v, bones[b][0], bones[b][1]) <= 3.0f * radii[b]) {
+        if (distanceToSegment(v, bones[b][0], bones[b][1]) <= 3.0f * radii[b]) {
           ++covered;
           break;
         }

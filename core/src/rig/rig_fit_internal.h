@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "posemls/mesh/geometry.h"
 #include "posemls/mesh/mesh.h"
 #include "posemls/mesh/mesh_queries.h"
 #include "posemls/rig/rig.h"

@@ -3,6 +3,8 @@
 
 #include "rig/rig_fit_internal.h"
 
+#include "posemls/mesh/geometry.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -12,57 +14,9 @@
 
 namespace posemls::fit_detail {
 
-namespace {
-
-/// Two unit vectors perpendicular to `axis` and to each other.
-void perpendicularBasis(const Vec3& axis, Vec3& u, Vec3& v) {
-  const Vec3 helper = std::abs(axis.x()) < 0.8f ? Vec3::UnitX() : Vec3::UnitY();
-  u = axis.cross(helper).normalized();
-  v = axis.cross(u).normalized();
-}
-
-}  // namespace
-
 Section Snapper::section(const Vec3& p, const Vec3& axis, float reach) const {
-  Vec3 u, v;
-  perpendicularBasis(axis, u, v);
-  const int half = std::max(2, options_.raysPerSection / 2);
-  struct Pair {
-    Eigen::Vector2f d;
-    float a, b;
-  };
-  std::vector<Pair> pairs;
-  float shortest = kInf;
-  Section s;
-  for (int k = 0; k < half; ++k) {
-    const float angle = float(std::numbers::pi) * float(k) / float(half);
-    const Eigen::Vector2f d2(std::cos(angle), std::sin(angle));
-    const Vec3 d = d2.x() * u + d2.y() * v;
-    const float a = exitDistance(p, d, reach), b = exitDistance(p, -d, reach);
-    if (!std::isfinite(a) || !std::isfinite(b)) {
-      ++s.openPairs;
-      continue;
-    }
-    pairs.push_back({d2, a, b});
-    shortest = std::min(shortest, a + b);
-  }
-  if (pairs.empty()) return s;
-  Eigen::Matrix2f normal = Eigen::Matrix2f::Zero();
-  Eigen::Vector2f rhs = Eigen::Vector2f::Zero();
-  float chordSum = 0.0f;
-  for (const Pair& pair : pairs) {
-    chordSum += 0.5f * (pair.a + pair.b);
-    if (pair.a + pair.b > 2.0f * shortest) continue;
-    ++s.closedPairs;
-    normal += pair.d * pair.d.transpose();
-    rhs += 0.5f * (pair.a - pair.b) * pair.d;
-  }
-  s.meanHalfChord = chordSum / float(pairs.size());
-  // A little regularisation: with chords in one direction only, move along it alone.
-  normal += 1e-3f * float(s.closedPairs) * Eigen::Matrix2f::Identity();
-  const Eigen::Vector2f x = normal.ldlt().solve(rhs);
-  s.shift = x.x() * u + x.y() * v;
-  return s;
+  const CrossSection c = probeCrossSection(grid_, p, axis, reach, std::max(2, options_.raysPerSection / 2));
+  return {c.shift, c.closedPairs, c.openPairs, c.meanHalfChord};
 }
 
 Vec3 Snapper::centre(Vec3 p, const Vec3& axis, float reach, int iterations, float maxShift) const {

@@ -32,7 +32,7 @@ TEST_F(ProjectFiles, SaveAsAndReopenGiveTheSameScene) {
   EXPECT_FALSE(window_.isWindowModified());
   EXPECT_EQ(document().filePath(), path);
   EXPECT_TRUE(window_.recentFiles().value(0).endsWith("wave.posemls"));
-  const auto positions = document().positions();
+  const auto positions = document().display().positions();
   const Pose saved = document().pose();
 
   MainWindow other;
@@ -44,7 +44,7 @@ TEST_F(ProjectFiles, SaveAsAndReopenGiveTheSameScene) {
   for (std::size_t i = 0; i < saved.locals.size(); ++i) {
     EXPECT_TRUE(other.document().pose().locals[i].rotation.isApprox(saved.locals[i].rotation, 1e-6f)) << i;
   }
-  float moved = maxMove(positions, other.document().positions());
+  float moved = maxMove(positions, other.document().display().positions());
   EXPECT_LT(moved, 1e-5f) << "the same posed mesh";
   EXPECT_NEAR(other.viewport().camera().distance(), viewport().camera().distance(), 1e-3f) << "the view is restored";
 }
@@ -91,7 +91,7 @@ TEST_F(ProjectFiles, ImportingAMeshKeepsTheRig) {
   EXPECT_EQ(document().restMesh().vertexCount(), 3u);
   EXPECT_EQ(document().rig().handles.size(), handles);
   EXPECT_TRUE(window_.isWindowModified());
-  EXPECT_TRUE(QTest::qWaitFor([&] { return !document().computingWeights(); }, 30000));
+  EXPECT_TRUE(QTest::qWaitFor([&] { return !document().weights().computing(); }, 30000));
 }
 
 }  // namespace

@@ -24,9 +24,9 @@ class DisplayProxyTest : public test::WindowFixture {
   void SetUp() override {
     WindowFixture::SetUp();
     openExample();
-    document().setProxySetting(4000);  // the figure is below the automatic threshold
+    document().display().setProxySetting(4000);  // the figure is below the automatic threshold
     ASSERT_TRUE(waitForWeights());
-    ASSERT_TRUE(QTest::qWaitFor([&] { return document().displayProxy().ready(); }, 60000)) << "no proxy built";
+    ASSERT_TRUE(QTest::qWaitFor([&] { return document().display().displayProxy().ready(); }, 60000)) << "no proxy built";
   }
   /// The full deformation of the document's pose, computed here from scratch.
   std::vector<Eigen::Vector3f> fullShape() { return deformMesh(document().restMesh(), document().rig(), document().pose(), document().options()); }
@@ -34,10 +34,10 @@ class DisplayProxyTest : public test::WindowFixture {
 };
 
 TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
-  const DisplayProxy& proxy = document().displayProxy();
+  const DisplayProxy& proxy = document().display().displayProxy();
   const std::size_t full = document().restMesh().vertexCount();
   EXPECT_LE(proxy.mesh().mesh.vertexCount(), 4000u);
-  EXPECT_FALSE(document().showingProxy());
+  EXPECT_FALSE(document().display().showingProxy());
 
   const int upper = handle("upper_arm.R");
   click(handlePixel(upper));
@@ -59,12 +59,12 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
   };
   const QImage before = picture();
   const int beforeDrag = document().undoStack()->index();
-  const std::vector<Eigen::Vector3f> shapeBefore = document().positions();
+  const std::vector<Eigen::Vector3f> shapeBefore = document().display().positions();
   QTest::mouseMove(&viewport(), from);
   QTest::mousePress(&viewport(), Qt::LeftButton, Qt::NoModifier, from);
   for (int i = 1; i <= 5; ++i) QTest::mouseMove(&viewport(), at(a0 - 0.1f * float(i)));
-  ASSERT_TRUE(document().showingProxy()) << "the drag shows the proxy";
-  EXPECT_EQ(document().lastUpdateTimings().vertices, proxy.mesh().mesh.vertexCount());
+  ASSERT_TRUE(document().display().showingProxy()) << "the drag shows the proxy";
+  EXPECT_EQ(document().display().lastUpdateTimings().vertices, proxy.mesh().mesh.vertexCount());
   const QImage duringDrag = viewport().grabFramebuffer();
   EXPECT_FALSE(duringDrag.isNull());
 
@@ -79,13 +79,13 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
   const Mesh during = loadMesh(dir / "during.obj");
   ASSERT_EQ(during.vertexCount(), full);
   EXPECT_LT(maxMove(during.positions, shape), 1e-4f * diagonal());
-  EXPECT_TRUE(document().showingProxy()) << "exporting does not end the drag";
+  EXPECT_TRUE(document().display().showingProxy()) << "exporting does not end the drag";
 
   for (int i = 6; i <= 10; ++i) QTest::mouseMove(&viewport(), at(a0 - 0.1f * float(i)));
   QTest::mouseRelease(&viewport(), Qt::LeftButton, Qt::NoModifier, at(a0 - 1.0f));
-  EXPECT_FALSE(document().showingProxy()) << "the drag ended: the full mesh again";
-  EXPECT_EQ(document().lastUpdateTimings().vertices, full);
-  EXPECT_LT(maxMove(document().positions(), fullShape()), 1e-6f * diagonal());
+  EXPECT_FALSE(document().display().showingProxy()) << "the drag ended: the full mesh again";
+  EXPECT_EQ(document().display().lastUpdateTimings().vertices, full);
+  EXPECT_LT(maxMove(document().display().positions(), fullShape()), 1e-6f * diagonal());
 
   // The full mesh stayed on the GPU through the drag (its own buffers beside the
   // proxy's) and is streamed the new pose: the picture shows the posed arm, not the
@@ -95,7 +95,7 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
   EXPECT_NE(afterDrag, duringDrag);
   const int afterDragIndex = document().undoStack()->index();
   document().undoStack()->setIndex(beforeDrag);
-  EXPECT_LT(maxMove(document().positions(), shapeBefore), 1e-6f * diagonal()) << "undone: the pose from before";
+  EXPECT_LT(maxMove(document().display().positions(), shapeBefore), 1e-6f * diagonal()) << "undone: the pose from before";
   EXPECT_EQ(picture(), before) << "the first pose streamed back into the full mesh's buffers";
   document().undoStack()->setIndex(afterDragIndex);
   EXPECT_EQ(picture(), afterDrag);
@@ -115,19 +115,19 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
 }
 
 TEST_F(DisplayProxyTest, PlaybackShowsTheProxyUntilItStopsAndTheSettingTurnsItOff) {
-  document().beginInteraction();  // what playback's start does
+  document().display().beginInteraction();  // what playback's start does
   document().setCurrentFrame(10.0);
-  EXPECT_TRUE(document().showingProxy());
-  EXPECT_LT(maxMove(document().positions(), fullShape()), 1e-6f * diagonal()) << "the full positions are deformed on first use";
-  document().endInteraction();
-  EXPECT_FALSE(document().showingProxy());
+  EXPECT_TRUE(document().display().showingProxy());
+  EXPECT_LT(maxMove(document().display().positions(), fullShape()), 1e-6f * diagonal()) << "the full positions are deformed on first use";
+  document().display().endInteraction();
+  EXPECT_FALSE(document().display().showingProxy());
 
-  document().setProxySetting(0);
-  EXPECT_FALSE(document().displayProxy().ready());
-  document().beginInteraction();
+  document().display().setProxySetting(0);
+  EXPECT_FALSE(document().display().displayProxy().ready());
+  document().display().beginInteraction();
   document().setCurrentFrame(12.0);
-  EXPECT_FALSE(document().showingProxy()) << "the proxy is off";
-  document().endInteraction();
+  EXPECT_FALSE(document().display().showingProxy()) << "the proxy is off";
+  document().display().endInteraction();
 
   EXPECT_EQ(DisplayProxy::targetFor(-1, 100000), 0u) << "automatic: none below the threshold";
   EXPECT_EQ(DisplayProxy::targetFor(-1, 700000), std::size_t(DisplayProxy::kAutoTargetVertices));

@@ -34,8 +34,8 @@ TEST(Document, SetMeshSignalsAndClearsTheHistory) {
   EXPECT_TRUE(document.rig().handles.empty());
   EXPECT_EQ(document.project()->clips.size(), 1u);
   EXPECT_EQ(document.displayName(), "ball.obj");
-  EXPECT_EQ(document.positions().size(), document.restMesh().vertexCount());
-  EXPECT_EQ(document.normals().size(), document.restMesh().vertexCount());
+  EXPECT_EQ(document.display().positions().size(), document.restMesh().vertexCount());
+  EXPECT_EQ(document.display().normals().size(), document.restMesh().vertexCount());
   EXPECT_EQ(document.undoStack()->count(), 0);
   EXPECT_TRUE(document.undoStack()->isClean());
 }
@@ -81,18 +81,18 @@ TEST(Document, OpensAMeshFile) {
 TEST(Document, DisplayedPositionsStreamWithNormals) {
   Document document;
   document.setMesh(test::uvSphere(8, 12), {}, "ball");
-  QSignalSpy moved(&document, &Document::positionsChanged);
+  QSignalSpy moved(&document.display(), &DisplayState::positionsChanged);
   std::vector<Eigen::Vector3f> shifted = document.restMesh().positions;
   for (auto& p : shifted) p.x() *= -1.0f;  // a mirror: normals must follow
-  document.setDisplayedPositions(shifted);
+  document.display().setDisplayedPositions(shifted);
   EXPECT_EQ(moved.count(), 1);
-  EXPECT_EQ(document.positions(), shifted);
+  EXPECT_EQ(document.display().positions(), shifted);
   EXPECT_TRUE(document.restMesh().positions[1].isApprox(Eigen::Vector3f(-shifted[1].x(), shifted[1].y(), shifted[1].z())))
       << "the rest mesh is untouched";
-  for (std::size_t i = 0; i < shifted.size(); ++i) EXPECT_NEAR(document.normals()[i].norm(), 1.0f, 1e-4f);
+  for (std::size_t i = 0; i < shifted.size(); ++i) EXPECT_NEAR(document.display().normals()[i].norm(), 1.0f, 1e-4f);
 
   shifted.pop_back();
-  EXPECT_THROW(document.setDisplayedPositions(shifted), Error);
+  EXPECT_THROW(document.display().setDisplayedPositions(shifted), Error);
   EXPECT_EQ(moved.count(), 1);
 }
 

@@ -70,7 +70,7 @@ TEST_F(DocumentEdit, ABareMeshGetsAProjectWithAnEmptyRigAndOneClip) {
   EXPECT_EQ(document.project()->clips.size(), 1u);
   EXPECT_TRUE(document.filePath().isEmpty());
   EXPECT_EQ(document.deformer(), nullptr);
-  EXPECT_EQ(document.positions(), document.restMesh().positions);
+  EXPECT_EQ(document.display().positions(), document.restMesh().positions);
 }
 
 TEST_F(DocumentEdit, SelectionKeepsTheActiveHandleLast) {
@@ -87,23 +87,23 @@ TEST_F(DocumentEdit, SelectionKeepsTheActiveHandleLast) {
 }
 
 TEST_F(DocumentEdit, APoseChangeDeformsAndUndoRedoRestoreExactly) {
-  const auto restPositions = document.positions();
+  const auto restPositions = document.display().positions();
   const Pose rest = document.pose();
-  QSignalSpy deformed(&document, &Document::deformed);
+  QSignalSpy deformed(&document.display(), &DisplayState::deformed);
   document.setPose(bent(), "bend");
   EXPECT_GT(deformed.count(), 0);
   ASSERT_EQ(deformed.last().at(0).toDouble() >= 0.0, true);
-  const auto bentPositions = document.positions();
+  const auto bentPositions = document.display().positions();
   float moved = 0;
   for (std::size_t i = 0; i < bentPositions.size(); ++i) moved = std::max(moved, (bentPositions[i] - restPositions[i]).norm());
   EXPECT_GT(moved, 0.1f) << "the mesh follows the bone";
   EXPECT_EQ(document.undoStack()->count(), 1);
   document.undoStack()->undo();
   EXPECT_TRUE(samePose(document.pose(), rest));
-  EXPECT_EQ(document.positions(), restPositions);
+  EXPECT_EQ(document.display().positions(), restPositions);
   document.undoStack()->redo();
   EXPECT_TRUE(samePose(document.pose(), bent()));
-  EXPECT_EQ(document.positions(), bentPositions);
+  EXPECT_EQ(document.display().positions(), bentPositions);
 }
 
 TEST_F(DocumentEdit, PreviewsMakeNoStepAndACommitMakesOne) {
@@ -164,8 +164,8 @@ TEST_F(DocumentEdit, ReplacingTheClipIsAnUndoStepAndResamplesThePose) {
 }
 
 TEST_F(DocumentEdit, ARigChangeRecomputesTheWeightsInTheBackground) {
-  QSignalSpy started(&document, &Document::weightsStarted);
-  QSignalSpy finished(&document, &Document::weightsFinished);
+  QSignalSpy started(&document.weights(), &WeightsService::started);
+  QSignalSpy finished(&document.weights(), &WeightsService::finished);
   Rig rig = document.rig();
   rig.handles[1].radius = 0.3f;
   document.setRig(rig, "radius");
@@ -190,11 +190,11 @@ TEST_F(DocumentEdit, OnlyTheLatestWeightsAreKeptAndCancelStops) {
   }
   ASSERT_TRUE(QTest::qWaitFor([&] { return document.deformer() != nullptr; }, 30000));
   EXPECT_EQ(document.deformer()->rig().handles[0].radius, 0.35f) << "earlier results were dropped";
-  QSignalSpy finished(&document, &Document::weightsFinished);
+  QSignalSpy finished(&document.weights(), &WeightsService::finished);
   rig.handles[0].radius = 0.4f;
   document.setRig(rig, "radius");
-  document.cancelWeights();
-  EXPECT_FALSE(document.computingWeights());
+  document.weights().cancel();
+  EXPECT_FALSE(document.weights().computing());
   ASSERT_GE(finished.count(), 1);
   EXPECT_FALSE(finished.last().at(0).toBool());
   QTest::qWait(50);
@@ -210,11 +210,11 @@ TEST_F(DocumentEdit, ArrivingWeightsShowTheCurrentPoseAndModeWithTheirNormals) {
     std::vector<Eigen::Vector3f> expected(document.restMesh().positions.size()), normals;
     reference.deform(poseRig(document.rig(), pose), expected);
     computeVertexNormals(expected, document.restMesh().triangles, normals);
-    ASSERT_EQ(document.positions().size(), expected.size()) << what;
+    ASSERT_EQ(document.display().positions().size(), expected.size()) << what;
     float worstPosition = 0, worstNormal = 0;
     for (std::size_t v = 0; v < expected.size(); ++v) {
-      worstPosition = std::max(worstPosition, (document.positions()[v] - expected[v]).norm());
-      worstNormal = std::max(worstNormal, (document.normals()[v] - normals[v]).norm());
+      worstPosition = std::max(worstPosition, (document.display().positions()[v] - expected[v]).norm());
+      worstNormal = std::max(worstNormal, (document.display().normals()[v] - normals[v]).norm());
     }
     EXPECT_LT(worstPosition, 1e-5f) << what;
     EXPECT_LT(worstNormal, 1e-4f) << what;
@@ -244,7 +244,7 @@ TEST_F(DocumentEdit, ArrivingWeightsShowTheCurrentPoseAndModeWithTheirNormals) {
 TEST_F(DocumentEdit, ModeChangesKeepTheWeights) {
   DeformOptions options = document.options();
   options.mode = TransformMode::Similarity;
-  QSignalSpy started(&document, &Document::weightsStarted);
+  QSignalSpy started(&document.weights(), &WeightsService::started);
   document.setOptions(options, "mode");
   EXPECT_EQ(started.count(), 0);
   ASSERT_NE(document.deformer(), nullptr);
@@ -319,9 +319,9 @@ TEST_F(DocumentEdit, SaveAndReopenGiveTheSameScene) {
   EXPECT_DOUBLE_EQ(reopened.currentFrame(), 5.0);
   EXPECT_TRUE(samePose(reopened.pose(), document.pose()));
   EXPECT_EQ(reopened.restMesh().positions, document.restMesh().positions);
-  ASSERT_EQ(reopened.positions().size(), document.positions().size());
-  for (std::size_t i = 0; i < document.positions().size(); ++i) {
-    ASSERT_TRUE(reopened.positions()[i].isApprox(document.positions()[i], 1e-5f)) << i;
+  ASSERT_EQ(reopened.positions().size(), document.display().positions().size());
+  for (std::size_t i = 0; i < document.display().positions().size(); ++i) {
+    ASSERT_TRUE(reopened.positions()[i].isApprox(document.display().positions()[i], 1e-5f)) << i;
   }
 }
 

@@ -114,8 +114,8 @@ TEST(AnimationController, ExportsThePoseAndTheAnimation) {
   ASSERT_TRUE(w.waitForWeights());
   ASSERT_TRUE(w.controller->exportPoseAsMesh(toQString(dir / "pose.obj")));
   const Mesh pose = loadMesh(dir / "pose.obj");
-  ASSERT_EQ(pose.vertexCount(), w.document.positions().size());
-  EXPECT_LT((pose.positions[100] - w.document.positions()[100]).norm(), 1e-5f);
+  ASSERT_EQ(pose.vertexCount(), w.document.display().positions().size());
+  EXPECT_LT((pose.positions[100] - w.document.display().positions()[100]).norm(), 1e-5f);
 
   w.controller->exportGltfAction()->trigger();
   ExportDialog* dialog = w.controller->exportDialog();

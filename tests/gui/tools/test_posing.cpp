@@ -58,22 +58,22 @@ TEST_F(Posing, DraggingAGizmoRingRotatesTheHandleAndTheMeshFollows) {
   click(handlePixel(upper));
   ASSERT_EQ(document().activeHandle(), upper);
   window_.findChild<QAction*>("rotateGizmoAction")->trigger();
-  const auto before = document().positions();
+  const auto before = document().display().positions();
   const Pose poseBefore = document().pose();
   const float angleBefore = angleOf(upper);
   dragViewRing(1.0472f);  // about 60 degrees
   EXPECT_NEAR(std::abs(angleOf(upper) - angleBefore), 1.0472f, 0.08f) << "turned about 60 degrees";
-  EXPECT_GT(maxMove(before, document().positions()), 0.05f) << "the arm's vertices moved";
+  EXPECT_GT(maxMove(before, document().display().positions()), 0.05f) << "the arm's vertices moved";
   EXPECT_EQ(document().undoStack()->count(), 1) << "one drag, one undo step";
   EXPECT_TRUE(window_.isWindowModified());
 
-  const auto after = document().positions();
+  const auto after = document().display().positions();
   const Pose poseAfter = document().pose();
   document().undoStack()->undo();
-  EXPECT_EQ(document().positions(), before) << "undo restores the exact shape";
+  EXPECT_EQ(document().display().positions(), before) << "undo restores the exact shape";
   EXPECT_TRUE(document().pose().locals[std::size_t(upper)].rotation.coeffs() == poseBefore.locals[std::size_t(upper)].rotation.coeffs());
   document().undoStack()->redo();
-  EXPECT_EQ(document().positions(), after);
+  EXPECT_EQ(document().display().positions(), after);
   EXPECT_TRUE(document().pose().locals[std::size_t(upper)].rotation.coeffs() == poseAfter.locals[std::size_t(upper)].rotation.coeffs());
 }
 
@@ -186,7 +186,7 @@ TEST_F(Posing, ThePropertiesDockEditsLiveAndOneFieldIsOneStep) {
   const int forearm = handle("forearm.L");
   document().setSelection({forearm});
   auto& props = window_.properties();
-  const auto before = document().positions();
+  const auto before = document().display().positions();
   QDoubleSpinBox* rz = props.rotationSpin(2);
   rz->setFocus();
   for (int i = 0; i < 4; ++i) QTest::keyClick(rz, Qt::Key_Up);  // 4 steps of 5 degrees
@@ -195,7 +195,7 @@ TEST_F(Posing, ThePropertiesDockEditsLiveAndOneFieldIsOneStep) {
   const Eigen::Vector3d shown(props.rotationSpin(0)->value(), props.rotationSpin(1)->value(), rz->value());
   const Eigen::Matrix3d expected = bone * rotationFromAngles(shown, RotationOrder::XYZ).toRotationMatrix() * bone.transpose();
   EXPECT_TRUE(document().pose().locals[std::size_t(forearm)].rotation.cast<double>().toRotationMatrix().isApprox(expected, 1e-4));
-  EXPECT_GT(maxMove(before, document().positions()), 0.01f);
+  EXPECT_GT(maxMove(before, document().display().positions()), 0.01f);
   EXPECT_EQ(document().undoStack()->count(), 1) << "the four steps merge";
   props.alphaSpin()->setValue(1.5);
   EXPECT_FLOAT_EQ(document().options().weights.alpha, 1.5f);
@@ -301,7 +301,7 @@ TEST_F(Posing, TheStatusBarShowsTheWeightsProgressAndTheDeformTime) {
   ASSERT_NE(status, nullptr);
   EXPECT_FALSE(status->isVisible());
   window_.properties().alphaSpin()->setValue(1.0);
-  EXPECT_TRUE(status->isVisible() || !document().computingWeights()) << "shown while the weights are computed";
+  EXPECT_TRUE(status->isVisible() || !document().weights().computing()) << "shown while the weights are computed";
   ASSERT_TRUE(waitForWeights());
   EXPECT_FALSE(status->isVisible());
   auto* label = window_.findChild<QLabel*>("deformTimeLabel");

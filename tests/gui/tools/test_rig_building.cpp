@@ -80,15 +80,15 @@ TEST_F(RigBuilding, ClicksPlaceAChainOfBonesInsideTheMesh) {
 
 TEST_F(RigBuilding, TabTogglesRigEditingShowingTheRestPose) {
   openExample();
-  ASSERT_NE(document().positions(), document().restMesh().positions) << "the example is posed";
+  ASSERT_NE(document().display().positions(), document().restMesh().positions) << "the example is posed";
   viewport().setFocus();
   key(Qt::Key_Tab);
   EXPECT_TRUE(document().editingRig());
-  EXPECT_EQ(document().positions(), document().restMesh().positions) << "the rig is edited at rest";
+  EXPECT_EQ(document().display().positions(), document().restMesh().positions) << "the rig is edited at rest";
   EXPECT_TRUE(document().globals()[0].matrix().isIdentity());
   key(Qt::Key_Tab);
   EXPECT_FALSE(document().editingRig());
-  EXPECT_NE(document().positions(), document().restMesh().positions);
+  EXPECT_NE(document().display().positions(), document().restMesh().positions);
 }
 
 TEST_F(RigBuilding, PointHandlesLandOnTheSurface) {

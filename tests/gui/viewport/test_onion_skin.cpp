@@ -126,15 +126,15 @@ TEST_F(OnionSkin, GhostsComeFromTheDisplayProxyWhereOneIsBuiltAndLieOnTheFullRes
   action("onionSkinAction")->trigger();
   viewport().grabFramebuffer();
   EXPECT_EQ(viewport().onionSkinCache().source().triangles.size(), document().restMesh().triangles.size());
-  document().setProxySetting(4000);  // the figure is below the automatic threshold
-  ASSERT_TRUE(QTest::qWaitFor([&] { return document().displayProxy().ready(); }, 60000)) << "no proxy built";
+  document().display().setProxySetting(4000);  // the figure is below the automatic threshold
+  ASSERT_TRUE(QTest::qWaitFor([&] { return document().display().displayProxy().ready(); }, 60000)) << "no proxy built";
   viewport().grabFramebuffer();
-  const DecimatedMesh& proxy = document().displayProxy().mesh();
+  const DecimatedMesh& proxy = document().display().displayProxy().mesh();
   EXPECT_EQ(viewport().onionSkinCache().source().triangles.size(), proxy.mesh.triangles.size()) << "ghosts from the proxy";
   EXPECT_GT(viewport().onionSkinCache().posedCount(), 0);
   // A ghost's vertices are the full mesh's, posed the same way (IK included).
   const Pose pose = evaluatePose(document().clip(), document().rig(), 15.0);
-  const auto full = document().posedForDisplay(pose, false), ghost = document().posedForDisplay(pose, true);
+  const auto full = document().display().posedPositions(pose, false), ghost = document().display().posedPositions(pose, true);
   ASSERT_EQ(ghost.size(), proxy.sourceVertex.size());
   float worst = 0.0f;
   for (std::size_t i = 0; i < ghost.size(); ++i) worst = std::max(worst, (ghost[i] - full[proxy.sourceVertex[i]]).norm());

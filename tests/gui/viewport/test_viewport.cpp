@@ -158,7 +158,7 @@ TEST_F(ViewportTest, StreamsDeformedPositions) {
   std::vector<Eigen::Vector3f> moved = window_.document().restMesh().positions;
   const Eigen::Vector3f centreOfBox = boundingBox(moved).center();
   for (auto& p : moved) p = centreOfBox + 0.5f * (p - centreOfBox);  // shrink to half size
-  window_.document().setDisplayedPositions(moved);
+  window_.document().display().setDisplayedPositions(moved);
   const QImage posed = viewport().grabFramebuffer();
   ASSERT_EQ(rest.size(), posed.size());
   int changed = 0;

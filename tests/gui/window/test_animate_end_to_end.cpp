@@ -46,7 +46,7 @@ class Animate : public test::WindowFixture {
 
 TEST_F(Animate, KeyRotateScrubPlayExportAndUndoEverything) {
   const Clip startClip = document().clip();
-  const auto startPositions = document().positions();
+  const auto startPositions = document().display().positions();
   const double startFrame = document().currentFrame();
   dock().autoKeyAction()->setChecked(false);  // keys only where the user asks
   const int forearm = handle("forearm.R");
@@ -107,7 +107,7 @@ TEST_F(Animate, KeyRotateScrubPlayExportAndUndoEverything) {
   while (document().undoStack()->canUndo()) document().undoStack()->undo();
   EXPECT_TRUE(clipsEqual(document().clip(), startClip)) << "undo restores the clip";
   document().setCurrentFrame(startFrame);
-  EXPECT_EQ(document().positions(), startPositions) << "and the shape";
+  EXPECT_EQ(document().display().positions(), startPositions) << "and the shape";
   EXPECT_TRUE(document().undoStack()->isClean());
 }
 

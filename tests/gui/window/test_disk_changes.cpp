@@ -185,7 +185,7 @@ TEST_F(DiskChanges, ADeepRigAndAnOverflowingRigAreRefusedOrShownAtRest) {
   ASSERT_TRUE(waitForWeights());
   QApplication::processEvents();
   if (opened) {
-    for (const Eigen::Vector3f& p : document().positions()) ASSERT_TRUE(p.allFinite()) << "never a NaN on screen";
+    for (const Eigen::Vector3f& p : document().display().positions()) ASSERT_TRUE(p.allFinite()) << "never a NaN on screen";
   }
   ASSERT_FALSE(errors_.isEmpty()) << "a message, not a silent blank view";
   EXPECT_TRUE(errors_.join("\n").contains("tip") || errors_.join("\n").contains("radius")) << errors_.join("\n").toStdString();

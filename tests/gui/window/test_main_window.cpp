@@ -59,7 +59,7 @@ TEST(MainWindow, StartsOnTheExampleProjectWithItsVertexCountInTheStatusBar) {
   EXPECT_TRUE(t.window.document().filePath().endsWith("figure_wave.posemls")) << t.window.document().filePath().toStdString();
   ASSERT_NE(t.window.document().project(), nullptr);
   EXPECT_TRUE(t.window.document().project()->mesh.builtinFigure);
-  EXPECT_NE(t.window.document().positions(), t.window.document().restMesh().positions) << "posed, not at rest";
+  EXPECT_NE(t.window.document().display().positions(), t.window.document().restMesh().positions) << "posed, not at rest";
   EXPECT_TRUE(statusText(t.window, "meshStatusLabel").contains(QLocale().toString(qulonglong(vertices)) + " vertices"))
       << statusText(t.window, "meshStatusLabel").toStdString();
   EXPECT_TRUE(QRegularExpression("^deform: [0-9.]+ ms$").match(statusText(t.window, "deformTimeLabel")).hasMatch())

@@ -10,6 +10,7 @@
 #include "posemls/base/progress.h"
 #include "posemls/mesh/mesh.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/rig/rig.h"
 
 namespace posemls {
 
@@ -41,14 +42,15 @@ struct BakedAnimation {
 /// frameStep < 1 or the clip's range is not finite.
 std::vector<double> bakeFrames(const Clip& clip, int frameStep);
 
-/// Evaluates `clip` at bakeFrames(): each frame deformed on all cores, normals (when asked)
-/// from `triangles`, several frames at once. Throws ExportError on bad options,
-/// Cancelled when `progress` returns false.
-BakedAnimation bakeClip(const Deformer& deformer, const std::vector<Triangle>& triangles,
+/// Evaluates `clip` posing `rig` at bakeFrames() through the pose path (evaluateFrame:
+/// IK solved, then deformed on all cores), normals (when asked) from `triangles`, several
+/// frames at once. Throws ExportError on bad options, SolveError when the deformer's
+/// weights are not the rig's, Cancelled when `progress` returns false.
+BakedAnimation bakeClip(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,
                         const Clip& clip, const BakeOptions& options = {}, const ProgressCallback& progress = {});
 
 /// Several clips baked one after the other (see BakedAnimation::clipStarts), as bakeClip.
-BakedAnimation bakeClips(const Deformer& deformer, const std::vector<Triangle>& triangles,
+BakedAnimation bakeClips(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,
                          const std::vector<const Clip*>& clips, const BakeOptions& options = {},
                          const ProgressCallback& progress = {});
 

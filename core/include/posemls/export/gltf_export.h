@@ -16,6 +16,7 @@
 #include "posemls/export/skinned_gltf.h"
 #include "posemls/mesh/mesh.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/rig/rig.h"
 
 namespace posemls {
 
@@ -54,7 +55,8 @@ struct ExportReport {
   std::vector<std::string> warnings;  ///< limits hit, parts left out; each a sentence
 };
 
-/// Bakes `clips` with `deformer` (built on `rest`), encodes all their frames as one set of
+/// Bakes `clips` posing `rig` (IK chains included) through the pose path with `deformer`
+/// (built on `rest`, its weights `rig`'s: else ExportError), encodes all their frames as one set of
 /// morph targets (compressed: one basis for every clip; per-frame: a target per frame of
 /// each clip, the limit counting them all) and writes `path` (.glb or .gltf + .bin, by
 /// extension) atomically, with one animation per clip. A clip without keys is left out
@@ -67,12 +69,17 @@ struct ExportReport {
 /// correctives, rest-space morph targets for the residual (KHR_mesh_quantization: see
 /// rigs/SCHEMA.md); throws ExportError when no clip has keys or the rig cannot be a skin
 /// (fewer than 2 handles).
-ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const std::vector<const Clip*>& clips,
+///
+/// The steps, each a function of gltf_export.cpp: plan (every check and choice before any
+/// work) -> bake (bakeClips) -> encode (morph targets, or a skin with correctives) ->
+/// scene (mesh, targets or skin, handle nodes, animations) -> write (atomic).
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig,
+                        const std::vector<const Clip*>& clips, const std::filesystem::path& path,
+                        const GltfExportOptions& options = {}, const ProgressCallback& progress = {});
+
+/// One clip: exportGltf(rest, deformer, rig, {&clip}, path, options, progress).
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig, const Clip& clip,
                         const std::filesystem::path& path, const GltfExportOptions& options = {},
                         const ProgressCallback& progress = {});
-
-/// One clip: exportGltf(rest, deformer, {&clip}, path, options, progress).
-ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Clip& clip, const std::filesystem::path& path,
-                        const GltfExportOptions& options = {}, const ProgressCallback& progress = {});
 
 }  // namespace posemls

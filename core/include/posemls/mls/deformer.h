@@ -1,8 +1,11 @@
 #pragma once
 // Moving-least-squares deformation with point and ellipsoidal handles (METHOD.md).
 //
-//   Deformer deformer(restMesh, rig, options);        // precomputes weights (slow, once)
-//   deformer.deform(poseRig(rig, pose), positions);   // per frame (fast, no allocation)
+//   Deformer deformer(restMesh, rig.deformationHandles(), options);  // precomputes weights (slow, once)
+//   deformer.deform(posedHandles, positions);                       // per frame (fast, no allocation)
+//
+// A rig's pose reaches deform() through the pose path (animation/pose_evaluation.h:
+// evaluatePose, then deformPose), the one sequence every caller uses.
 
 #include <span>
 #include <vector>
@@ -10,8 +13,8 @@
 #include "posemls/base/progress.h"
 #include "posemls/mesh/mesh.h"
 #include "posemls/mls/weights.h"
-#include "posemls/rig/pose.h"
-#include "posemls/rig/rig.h"
+#include "posemls/mls/handle.h"
+#include "posemls/mls/posed_handle.h"
 
 namespace posemls {
 
@@ -48,6 +51,9 @@ struct HandleFrame {
 };
 }  // namespace detail
 
+/// How a deformer deforms. The weights depend only on `weights` (and the handles); the
+/// mode, the frame weight and the threads are per-frame settings a deformer changes in
+/// place (Deformer::setFrameOptions).
 struct DeformOptions {
   TransformMode mode = TransformMode::Rigid;  ///< the exact rigid fit: best quality at about the fast mode's cost
   WeightOptions weights;                      ///< see kDeformationDefaults
@@ -57,19 +63,23 @@ struct DeformOptions {
   int threads = 0;  ///< worker threads for deform(); 0 uses every core
 };
 
+/// Whether two weight options give the same weights.
+bool sameWeightOptions(const WeightOptions& a, const WeightOptions& b);
+
 /// Options with the given defaults (rigid mode, every core).
 DeformOptions deformOptionsWith(const DeformationDefaults& defaults);
 /// What a project saved before the surface falloff opens with (kDeformationDefaultsBeforeSurface).
 inline DeformOptions deformOptionsBeforeSurfaceFalloff() { return deformOptionsWith(kDeformationDefaultsBeforeSurface); }
 
-/// A deformer for one rest mesh and rig. Construction computes the weights (the paper's
-/// Step 2); deform() evaluates one pose (Step 3) on all cores without allocating.
-/// deform() may not be called concurrently on one object.
+/// A deformer for one rest mesh and list of handles (a rig's: Rig::deformationHandles()).
+/// Construction computes the weights (the paper's Step 2); deform() evaluates one pose
+/// (Step 3) on all cores without allocating. deform() may not be called concurrently on
+/// one object.
 class Deformer {
  public:
-  /// Throws RigError/SolveError on an invalid rig, empty mesh or bad option; Cancelled
-  /// if `progress` returns false.
-  Deformer(const Mesh& rest, const Rig& rig, const DeformOptions& options = {},
+  /// Throws RigError/SolveError on an invalid handle, no handles, an empty mesh or a bad
+  /// option; Cancelled if `progress` returns false.
+  Deformer(const Mesh& rest, std::vector<Handle> handles, const DeformOptions& options = {},
            const ProgressCallback& progress = {});
 
   /// A deformer of the rest vertices `subset` of `full` (indices < full.vertexCount()),
@@ -79,31 +89,36 @@ class Deformer {
   Deformer(const Deformer& full, std::span<const std::uint32_t> subset);
 
   /// Writes the deformed position of every rest vertex into `out` (#V, the rest order).
-  /// `posed` holds one PosedHandle per rig handle (see poseRig). Throws SolveError if a
+  /// `posed` holds one PosedHandle per handle (see poseRig). Throws SolveError if a
   /// size does not match.
   void deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Vector3f> out) const;
 
+  /// Whether this deformer's weights are those of `handles` with `options`: the same
+  /// handle shapes and falloffs in the same order (names aside) and the same weight
+  /// options. What decides whether cached weights still hold after an edit.
+  bool weightsHoldFor(std::span<const Handle> handles, const DeformOptions& options) const;
+
   /// Changes the transform mode; weights are kept (they do not depend on it).
   void setMode(TransformMode mode) { options_.mode = mode; }
+  /// Takes `options`' per-frame settings (mode, frame weight, threads), keeping the weights.
+  /// Throws SolveError for a bad value.
+  void setFrameOptions(const DeformOptions& options);
   /// Worker threads for deform(); 0 uses every core.
   void setThreads(int threads) { options_.threads = threads < 0 ? 0 : threads; }
   const DeformOptions& options() const { return options_; }
   const HandleWeights& weights() const { return weights_; }
-  const Rig& rig() const { return rig_; }
+  /// The handles the weights were computed for (rig order).
+  const std::vector<Handle>& handles() const { return handles_; }
   std::size_t vertexCount() const { return weights_.vertexCount; }
   /// Bytes the deformer keeps per frame: weights, lambdas and rest positions.
   std::size_t stateBytes() const;
 
  private:
-  Rig rig_;
+  std::vector<Handle> handles_;
   DeformOptions options_;
   HandleWeights weights_;
   std::vector<float> restSoA_;  ///< x of all vertices, then y, then z
   mutable std::vector<detail::HandleFrame> frame_;  ///< per-frame handle constants, sized once
 };
-
-/// One-shot: deform `rest` by `pose` (builds a Deformer; for tests and scripts).
-std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose,
-                                        const DeformOptions& options = {});
 
 }  // namespace posemls

@@ -1,16 +1,19 @@
 #pragma once
-// Handles in their rest state: point handles and ellipsoidal handles ("bones").
+// Handles in their rest state as the deformation sees them: point handles and
+// ellipsoidal handles ("bones"), their shape and falloff. What only a rig has (the
+// hierarchy, mirrors, colours) is RigHandle's (rig/rig.h), so mls needs no rig.
 
 #include <Eigen/Core>
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace posemls {
 
 enum class HandleType { Point, Ellipsoid };
 
-/// One handle of a rig, in rest coordinates.
+/// One deformation handle, in rest coordinates.
 /// A point handle sits at `head` (== `tail`) and `radius` is its drawn sphere.
 /// An ellipsoid has focal points `head` and `tail` and `radius` across the bone: the
 /// drawn ellipsoid is the confocal one with minor semi-axis `radius`.
@@ -20,18 +23,11 @@ struct Handle {
   Eigen::Vector3f head = Eigen::Vector3f::Zero();  ///< point: its position
   Eigen::Vector3f tail = Eigen::Vector3f::Zero();  ///< point: equal to head
   float radius = 0.05f;                            ///< > 0, in mesh units
-  int parent = -1;                                 ///< index into Rig::handles, -1 for a root
 
   /// Scales the distance the weights fall off over (1 = the handle's own size).
   float influence = 1.0f;
   /// This handle's own falloff exponent; unset uses the deformer's alpha.
   std::optional<float> alpha;
-
-  /// The handle's counterpart on the other side of the rig's symmetry plane, by name.
-  /// Empty: found from the name's side suffix ("hand.L" <-> "hand.R", see mirroredName()).
-  std::string mirror;
-  /// Display colour, each channel in [0, 1]; unset: the colour of its side (sideColor()).
-  std::optional<Eigen::Vector3f> color;
 
   /// Half the focal distance, c = |tail - head| / 2 (0 for a point).
   float halfLength() const { return 0.5f * (tail - head).norm(); }
@@ -42,6 +38,21 @@ struct Handle {
   }
   /// The point the handle rotates and scales about: the head (a point's position).
   const Eigen::Vector3f& pivot() const { return head; }
+
+  /// Whether the weights of `other` are this handle's: the same shape and falloff (the
+  /// name aside: renaming a handle keeps its weights).
+  bool sameWeightsAs(const Handle& other) const {
+    return type == other.type && head == other.head && tail == other.tail && radius == other.radius &&
+           influence == other.influence && alpha == other.alpha;
+  }
 };
+
+/// Whether two lists of handles have the same weights: the same length and each pair
+/// sameWeightsAs.
+bool sameWeightInputs(std::span<const Handle> a, std::span<const Handle> b);
+
+/// Checks one handle's geometry (finite, radius > 0, a point's tail equal to its head) and
+/// weight settings. Throws RigError whose message starts with `label` ("rig 'a': handle 3 'arm'").
+void validateHandle(const Handle& handle, const std::string& label);
 
 }  // namespace posemls

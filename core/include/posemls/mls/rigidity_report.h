@@ -4,13 +4,14 @@
 // over the mesh, the edge-length change and the triangles that flipped.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "posemls/mesh/mesh.h"
 #include "posemls/mls/weights.h"
-#include "posemls/rig/pose.h"
-#include "posemls/rig/rig.h"
+#include "posemls/mls/handle.h"
 
 namespace posemls {
 
@@ -47,12 +48,14 @@ struct RigidityReport {
 
 /// The triangles (indices into rest.triangles) the report counts as flipped; the same
 /// sizes as rigidityReport's arguments (not checked here).
-std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
-                                          const Pose& pose, const HandleWeights& weights);
+std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed,
+                                          const std::vector<Eigen::Affine3f>& globals, const HandleWeights& weights);
 
-/// The report of `deformed` (the rest mesh's vertex order) against `rest` posed by `pose`;
-/// `weights` says which handle owns each vertex. Throws SolveError if the sizes disagree.
-RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
-                              const Pose& pose, const HandleWeights& weights);
+/// The report of `deformed` (the rest mesh's vertex order) against `rest` moved by the
+/// handles' posed world transforms `globals` (rig/pose.h's globalTransforms, one per
+/// handle); `weights` says which handle owns each vertex. Throws SolveError if the sizes disagree.
+RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed,
+                              std::span<const Handle> handles, const std::vector<Eigen::Affine3f>& globals,
+                              const HandleWeights& weights);
 
 }  // namespace posemls

@@ -2,12 +2,13 @@
 // MLS weights w_i(v) = 1 / max(d_i(v), eps)^(2 alpha), precomputed from the rest state.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "posemls/base/progress.h"
 #include "posemls/mesh/mesh.h"
-#include "posemls/rig/rig.h"
+#include "posemls/mls/handle.h"
 
 namespace posemls {
 
@@ -89,15 +90,16 @@ struct HandleWeights {
   std::size_t bytes() const { return (weights.size() + lambdas.size() + keeps.size()) * sizeof(float); }
 };
 
-/// Computes normalised weights for every vertex of `rest` (unused vertices included).
-/// Runs on all cores. Throws RigError for an empty rig or a bad option, Cancelled if
+/// Computes normalised weights for every vertex of `rest` (unused vertices included) and
+/// each of `handles` (a rig's: Rig::deformationHandles()). Runs on all cores. Throws
+/// RigError for no handles or a bad option, Cancelled if
 /// `progress` returns false.
-HandleWeights computeWeights(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, const WeightOptions& options,
                              const ProgressCallback& progress = {});
 
 /// The raw distance d_i(v) of every vertex to every handle, handle-major (#handles * #V),
 /// already divided by the handle's size (so d = 1 on the drawn sphere or ellipsoid).
-std::vector<float> handleDistances(const Mesh& rest, const Rig& rig, const WeightOptions& options,
+std::vector<float> handleDistances(const Mesh& rest, std::span<const Handle> handles, const WeightOptions& options,
                                    const ProgressCallback& progress = {});
 
 }  // namespace posemls

@@ -92,8 +92,4 @@ Mesh loadProjectMesh(const Project& project, const std::filesystem::path& projec
 /// "fnv1a64:<hex>" of a file's bytes. Throws ProjectError if it cannot be read.
 std::string fileContentHash(const std::filesystem::path& path);
 
-/// Samples the clip at `frame`, poses the rig (forward kinematics) and deforms into `out`.
-/// Deterministic for a given project and frame.
-void evaluateFrame(const Deformer& deformer, const Clip& clip, double frame, std::span<Eigen::Vector3f> out);
-
 }  // namespace posemls

@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "posemls/mesh/geometry.h"  // nearestRotation
+#include "posemls/mls/posed_handle.h"
 #include "posemls/rig/rig.h"
 
 namespace posemls {
@@ -29,14 +31,6 @@ struct Pose {
   static Pose rest(std::size_t handleCount) { return Pose{std::vector<LocalTransform>(handleCount)}; }
 };
 
-/// A handle after posing: what the deformer needs each frame.
-struct PosedHandle {
-  Eigen::Vector3f head = Eigen::Vector3f::Zero();  ///< posed head (a point's posed position)
-  Eigen::Vector3f tail = Eigen::Vector3f::Zero();  ///< posed tail (equal to head for a point)
-  Eigen::Matrix3f linear = Eigen::Matrix3f::Identity();    ///< linear part of the global transform
-  Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();  ///< its rotation (polar decomposition)
-};
-
 /// The matrix S of a local transform: diag(along, across, across) in the bone's frame for
 /// an ellipsoid (uniform across for a zero-length one), scale.x() * I for a point.
 Eigen::Matrix3f localScaleMatrix(const Handle& handle, const Eigen::Vector2f& scale);
@@ -50,8 +44,5 @@ void posedHandles(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, s
 
 /// Forward kinematics in one call: globalTransforms then posedHandles.
 std::vector<PosedHandle> poseRig(const Rig& rig, const Pose& pose);
-
-/// The rotation of the polar decomposition of `m` (nearest rotation; identity if `m` is zero).
-Eigen::Matrix3f nearestRotation(const Eigen::Matrix3f& m);
 
 }  // namespace posemls

@@ -35,15 +35,32 @@ struct RigSettings {
   bool empty() const { return !alpha && !distance; }
 };
 
+/// A handle of a rig: its deformation handle (shape, falloff, name) and what only a rig
+/// has, its place in the hierarchy, its mirror and its colour.
+struct RigHandle : Handle {
+  int parent = -1;  ///< index into Rig::handles, -1 for a root
+  /// The handle's counterpart on the other side of the rig's symmetry plane, by name.
+  /// Empty: found from the name's side suffix ("hand.L" <-> "hand.R", see mirroredName()).
+  std::string mirror;
+  /// Display colour, each channel in [0, 1]; unset: the colour of its side (sideColor()).
+  std::optional<Eigen::Vector3f> color;
+
+  RigHandle() = default;
+  /// A root handle of the given shape (no parent, mirror or colour of its own).
+  explicit RigHandle(const Handle& shape, int parentIndex = -1) : Handle(shape), parent(parentIndex) {}
+};
+
 struct Rig {
   std::string name;
-  std::vector<Handle> handles;
+  std::vector<RigHandle> handles;
   SymmetryPlane symmetry;  ///< default x = 0
   RigSettings settings;    ///< default: none
   std::vector<IkChain> ikChains;  ///< two-bone IK chains (rig/ik.h); default: none
 
   /// Index of the handle called `name`, or -1.
   int find(const std::string& name) const;
+  /// The handles as the deformer sees them (shape, falloff and name; no hierarchy), rig order.
+  std::vector<Handle> deformationHandles() const { return {handles.begin(), handles.end()}; }
 };
 
 /// Checks names (non-empty, unique), geometry (finite, radius > 0, a point's tail equal
