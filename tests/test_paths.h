@@ -1,6 +1,7 @@
 #pragma once
 // Where the tests find their files (set by tests/CMakeLists.txt).
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -13,9 +14,11 @@ inline std::filesystem::path sharedMesh(const std::string& name) {
 }
 inline std::filesystem::path cliPath() { return POSEMLS_CLI; }
 
-/// A fresh empty folder under the build tree for one test's output files.
+/// An empty folder `name` of the build tree for one test, under POSEMLS_SCRATCH_ROOT when
+/// set (each GUI test process has its own: ctest runs them side by side).
 inline std::filesystem::path scratchDir(const std::string& name) {
-  auto dir = std::filesystem::path(POSEMLS_BINARY_DIR) / "test-output" / name;
+  const char* root = std::getenv("POSEMLS_SCRATCH_ROOT");
+  auto dir = (root ? std::filesystem::path(root) : std::filesystem::path(POSEMLS_BINARY_DIR) / "test-output") / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

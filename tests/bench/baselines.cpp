@@ -47,22 +47,22 @@ void linearBlendSkinning(const Deformer& deformer, const std::vector<Eigen::Affi
 void naiveSvdRigid(const Deformer& deformer, const std::vector<PosedHandle>& posed, const Mesh& rest,
                    std::span<Eigen::Vector3f> out, int threads) {
   const HandleWeights& w = deformer.weights();
-  const Rig& rig = deformer.rig();
+  const std::vector<Handle>& handles = deformer.handles();
   const auto n = static_cast<std::ptrdiff_t>(w.vertexCount);
-  const std::size_t h = rig.handles.size();
+  const std::size_t h = handles.size();
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::ptrdiff_t v = 0; v < n; ++v) {
     Eigen::Vector3f ps = Eigen::Vector3f::Zero(), qs = Eigen::Vector3f::Zero();
     for (std::size_t i = 0; i < h; ++i) {
       const float lambda = w.lambdasOf(i) ? w.lambdasOf(i)[v] : 0.0f;
-      const Handle& handle = rig.handles[i];
+      const Handle& handle = handles[i];
       ps += w.weightsOf(i)[v] * (handle.head + lambda * (handle.tail - handle.head));
       qs += w.weightsOf(i)[v] * (posed[i].head + lambda * (posed[i].tail - posed[i].head));
     }
     Eigen::Matrix3f c = Eigen::Matrix3f::Zero();
     for (std::size_t i = 0; i < h; ++i) {
       const float lambda = w.lambdasOf(i) ? w.lambdasOf(i)[v] : 0.0f;
-      const Handle& handle = rig.handles[i];
+      const Handle& handle = handles[i];
       const Eigen::Vector3f p = handle.head + lambda * (handle.tail - handle.head) - ps;
       const Eigen::Vector3f q = posed[i].head + lambda * (posed[i].tail - posed[i].head) - qs;
       c += w.weightsOf(i)[v] * q * p.transpose();

@@ -3,6 +3,7 @@
 // linear blend skinning (the cheapest per-vertex blend, a lower bound) and a naive
 // exact rigid MLS with Eigen's JacobiSVD per vertex.
 
+#include <Eigen/Geometry>
 #include <span>
 #include <vector>
 

@@ -43,7 +43,7 @@ Case syntheticCase(std::size_t count, int handles) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<std::size_t> pick(0, count - 1);
   for (int h = 0; h < handles; ++h) {
-    Handle handle;
+    RigHandle handle;
     handle.name = "p" + std::to_string(h);
     handle.head = handle.tail = 0.8f * c.mesh.positions[pick(rng)];
     handle.radius = 0.3f;

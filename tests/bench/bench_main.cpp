@@ -42,24 +42,24 @@ std::vector<float> restSoA(const Mesh& mesh) {
 PrecomputeRow precompute(const Case& c, int repeats) {
   PrecomputeRow row{c.label, c.mesh.positions.size(), c.rig.handles.size(), -1, -1};
   WeightOptions options;
-  row.euclideanMs = medianMs(repeats, [&] { computeWeights(c.mesh, c.rig, options); });
+  row.euclideanMs = medianMs(repeats, [&] { computeWeights(c.mesh, c.rig.deformationHandles(), options); });
   if (c.topological) {
     options.distance = DistanceType::Topological;
-    row.topologicalMs = medianMs(std::max(1, repeats / 2), [&] { computeWeights(c.mesh, c.rig, options); });
+    row.topologicalMs = medianMs(std::max(1, repeats / 2), [&] { computeWeights(c.mesh, c.rig.deformationHandles(), options); });
   }
   return row;
 }
 
 void runCase(const Case& c, int repeats, std::vector<Row>& rows) {
-  Deformer deformer(c.mesh, c.rig);  // timed in every mode: the weights do not depend on it
+  Deformer deformer(c.mesh, c.rig.deformationHandles());  // timed in every mode: the weights do not depend on it
   // The default before the surface falloff (focal, alpha 2): issue 16 keeps the per-frame
   // cost within 1.3 times its rigid mode's (same kernel, other weights).
-  Deformer focal(c.mesh, c.rig, deformOptionsBeforeSurfaceFalloff());
+  Deformer focal(c.mesh, c.rig.deformationHandles(), deformOptionsBeforeSurfaceFalloff());
   // The point pairs' reach (an option, docs/DEFORMATION.md): one more stream and the
   // offsets carried by each bone.
   DeformOptions reachOptions;
   reachOptions.weights.reach = 2.0f;
-  Deformer reach(c.mesh, c.rig, reachOptions);
+  Deformer reach(c.mesh, c.rig.deformationHandles(), reachOptions);
   const auto posed = poseRig(c.rig, c.pose);
   const auto globals = globalTransforms(c.rig, c.pose);
   const auto soa = restSoA(c.mesh);

@@ -46,7 +46,7 @@ Rig fiveHandles() {
   Rig rig;
   const Eigen::Vector3f at[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
   for (int i = 0; i < 5; ++i) {
-    Handle h;
+    RigHandle h;
     h.name = "h" + std::to_string(i);
     h.head = h.tail = at[i];
     h.radius = 0.2f;
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
       for (const std::uint32_t v : mesh_detail::spatialOrder(cloud.positions)) renumbered.positions.push_back(cloud.positions[v]);
       (void)buildEdgeGraph(renumbered, options.knnNeighbours);
     });
-    const double weights = secondsOf([&] { (void)computeWeights(cloud, rig, options); });
+    const double weights = secondsOf([&] { (void)computeWeights(cloud, rig.deformationHandles(), options); });
     const double perPoint = weights / double(n);
     if (baseline == 0) baseline = perPoint;
     std::printf("%10zu %8zu %10.2f %13.2f %12.2f %14.2f\n", n, rig.handles.size(), graph, curveGraph, weights,

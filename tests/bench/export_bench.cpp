@@ -32,7 +32,7 @@ using bench::secondsOf;
 
 /// The skinned exports of `clips` (4 and 8 influences, without and with correctives), one
 /// row each; returns the number of broken ones (correctives above their bound).
-int skinnedRows(const Mesh& mesh, const Deformer& deformer, const std::vector<const Clip*>& clips,
+int skinnedRows(const Mesh& mesh, const Deformer& deformer, const Rig& rig, const std::vector<const Clip*>& clips,
                 const std::filesystem::path& stem, std::size_t compressedBytes) {
   std::printf("%-22s %7s %6s %10s %10s %12s %8s %8s %9s\n", "skin", "frames", "K", "rms/diag", "max/diag", "bytes",
               "fit s", "total s", "vs compr");
@@ -44,7 +44,7 @@ int skinnedRows(const Mesh& mesh, const Deformer& deformer, const std::vector<co
       const std::string name = std::to_string(influences) + " infl, " + correctivesName(correctives);
       ExportReport report;
       const auto file = stem.string() + "_skin" + std::to_string(influences) + "_" + correctivesName(correctives) + ".glb";
-      const double total = secondsOf([&] { report = exportGltf(mesh, deformer, clips, file, options); });
+      const double total = secondsOf([&] { report = exportGltf(mesh, deformer, rig, clips, file, options); });
       std::printf("%-22s %7zu %6zu %10.2e %10.2e %12zu %8.3f %8.3f %9.3f\n", name.c_str(), report.frames, report.targets,
                   report.rmsError / report.diagonal, report.maxError / report.diagonal, report.bytes, report.fitSeconds,
                   total, compressedBytes ? double(report.bytes) / double(compressedBytes) : 0.0);
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   const Clip clip = test::swingClip(rig, frames, 7);
 
   std::unique_ptr<Deformer> deformer;
-  const double weightSeconds = secondsOf([&] { deformer = std::make_unique<Deformer>(mesh, rig); });
+  const double weightSeconds = secondsOf([&] { deformer = std::make_unique<Deformer>(mesh, rig.deformationHandles()); });
   std::printf("%s: %zu vertices, %zu handles, %d frames; weights %.3f s\n\n", meshPath.filename().string().c_str(),
               mesh.vertexCount(), rig.handles.size(), frames, weightSeconds);
   std::printf("%-11s %7s %6s %10s %12s %8s %8s %8s %8s %9s\n", "encoding", "frames", "K", "error/diag", "bytes",
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     options.targets = encoding;
     const auto file = out / (std::string("armadillo_") + targetEncodingName(encoding) + ".glb");
     ExportReport report;
-    const double total = secondsOf([&] { report = exportGltf(mesh, *deformer, clip, file, options); });
+    const double total = secondsOf([&] { report = exportGltf(mesh, *deformer, rig, clip, file, options); });
     if (encoding == TargetEncoding::PerFrame) perFrameBytes = report.bytes;
     else compressedBytes = report.bytes;
     const double ratio = perFrameBytes ? double(report.bytes) / double(perFrameBytes) : 0.0;
@@ -106,18 +106,18 @@ int main(int argc, char** argv) {
   }
 
   std::printf("\nskinned (same clip; vs compressed: bytes of the compressed morph file; goal with correctives <= 0.2)\n");
-  failures += skinnedRows(mesh, *deformer, {&clip}, out / "armadillo", compressedBytes);
+  failures += skinnedRows(mesh, *deformer, rig, {&clip}, out / "armadillo", compressedBytes);
   const auto wave = test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls";
   if (!quick) {  // the anchor: figure_wave, goal RMSE <= 1e-3 with 4 influences, fit under 2 s
     const Project project = loadProject(wave);
     const Mesh waveMesh = loadProjectMesh(project, wave);
-    const Deformer waveDeformer(waveMesh, project.rig, project.deformation);
+    const Deformer waveDeformer(waveMesh, project.rig.deformationHandles(), project.deformation);
     GltfExportOptions compressed;
-    const ExportReport morph = exportGltf(waveMesh, waveDeformer, project.clip(), out / "figure_wave_compressed.glb", compressed);
+    const ExportReport morph = exportGltf(waveMesh, waveDeformer, project.rig, project.clip(), out / "figure_wave_compressed.glb", compressed);
     std::printf("\nfigure_wave: %zu vertices, %zu handles, %zu frames; compressed morph %zu bytes, %zu targets, %.2e\n",
                 waveMesh.vertexCount(), project.rig.handles.size(), morph.frames, morph.bytes, morph.targets,
                 morph.maxError / morph.diagonal);
-    failures += skinnedRows(waveMesh, waveDeformer, {&project.clip()}, out / "figure_wave", morph.bytes);
+    failures += skinnedRows(waveMesh, waveDeformer, project.rig, {&project.clip()}, out / "figure_wave", morph.bytes);
   }
   return failures == 0 ? 0 : 1;
 }

@@ -54,7 +54,7 @@ FlipAnalysis analyseFlips(const Mesh& rest, const std::vector<Eigen::Vector3f>& 
         !(areaNormal(deformed, t).dot(nearestRotation(globals[std::size_t(bone)].linear()) * restNormal) > 0.0f))
       ++a.againstOwner;
   }
-  for (std::size_t i : flippedTriangles(rest, deformed, rig, pose, weights)) {
+  for (std::size_t i : flippedTriangles(rest, deformed, globals, weights)) {
     const Triangle& t = rest.triangles[i];
     const Eigen::Vector3f restNormal = areaNormal(rest.positions, t), posed = areaNormal(deformed, t);
     const int bone = owner[t[0]];

@@ -26,6 +26,7 @@
 #include "common/progress_wait.h"
 #include "document/display_proxy.h"
 #include "document/scene_loading.h"
+#include "document/display_state.h"
 #include "document/document.h"
 #include "pipeline_scene.h"
 #include "posemls/mesh/mesh_io.h"

@@ -127,7 +127,7 @@ std::vector<Character> characters(bool quick) {
 // A part between two joints: it has a parent and a child.
 bool betweenJoints(const Rig& rig, int handle) {
   if (rig.handles[std::size_t(handle)].parent < 0) return false;
-  return std::any_of(rig.handles.begin(), rig.handles.end(), [&](const Handle& h) { return h.parent == handle; });
+  return std::any_of(rig.handles.begin(), rig.handles.end(), [&](const RigHandle& h) { return h.parent == handle; });
 }
 
 struct Run {
@@ -216,12 +216,12 @@ int run(bool quick, const std::vector<std::string>& details, const std::vector<s
   for (std::size_t s = 0; s < list.size(); ++s) {
     std::fprintf(stderr, "quality: %s\n", list[s].label.c_str());
     for (const Character& c : chars) {
-      Deformer deformer(c.mesh, c.rig, list[s].options);
+      Deformer deformer(c.mesh, c.rig.deformationHandles(), list[s].options);
       std::vector<Eigen::Vector3f> out(c.mesh.positions.size());
       for (const NamedPose& p : c.poses) {
         const auto posed = poseRig(c.rig, p.pose);
         deformer.deform(posed, out);
-        runs[s].push_back({c.label, p.name, rigidityReport(c.mesh, out, c.rig, p.pose, deformer.weights()), {}});
+        runs[s].push_back({c.label, p.name, rigidityReport(c.mesh, out, deformer.handles(), globalTransforms(c.rig, p.pose), deformer.weights()), {}});
         if (named(flips, list[s].label)) runs[s].back().flips = analyseFlips(c.mesh, out, c.rig, p.pose, deformer.weights());
         for (const PartRigidity& part : runs[s].back().report.parts)
           if (!std::isfinite(part.follow) || !std::isfinite(part.midEdgeChangeP95)) {

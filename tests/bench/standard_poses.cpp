@@ -8,7 +8,7 @@ namespace {
 
 const Eigen::Vector3f kUp = Eigen::Vector3f::UnitY(), kForward = Eigen::Vector3f::UnitZ();
 
-Eigen::Vector3f direction(const Handle& h) {
+Eigen::Vector3f direction(const RigHandle& h) {
   const Eigen::Vector3f d = h.tail - h.head;
   return d.norm() > 0.0f ? Eigen::Vector3f(d.normalized()) : kUp;
 }
@@ -19,7 +19,7 @@ Eigen::Quaternionf turn(float degrees, const Eigen::Vector3f& axis) {
 
 // A hinge: about the axis across the bone and its parent, or across the bone and the
 // facing direction where the two are straight (a T-pose's arm, a straight leg).
-Eigen::Vector3f hingeAxis(const Rig& rig, const Handle& bone) {
+Eigen::Vector3f hingeAxis(const Rig& rig, const RigHandle& bone) {
   const Eigen::Vector3f d = direction(bone);
   Eigen::Vector3f axis = bone.parent >= 0 ? Eigen::Vector3f(direction(rig.handles[bone.parent]).cross(d)) : Eigen::Vector3f::Zero();
   if (axis.norm() < 0.2f) axis = d.cross(kForward);
@@ -53,7 +53,7 @@ struct PoseBuilder {
     out.push_back({name, std::move(pose)});
     return &out.back().pose;
   }
-  const Handle* handle(const std::string& name) const {
+  const RigHandle* handle(const std::string& name) const {
     const int i = rig.find(name);
     return i < 0 ? nullptr : &rig.handles[std::size_t(i)];
   }
@@ -64,16 +64,16 @@ struct PoseBuilder {
 std::vector<NamedPose> standardPoses(const Rig& rig) {
   std::vector<NamedPose> poses;
   PoseBuilder b{rig, poses};
-  if (const Handle* forearm = b.handle("forearm.L")) b.add("elbow 60", {{"forearm.L", turn(60, hingeAxis(rig, *forearm))}});
-  if (const Handle* shin = b.handle("shin.L")) b.add("knee 45", {{"shin.L", turn(-45, hingeAxis(rig, *shin))}});
-  if (const Handle* head = b.handle("head")) {
+  if (const RigHandle* forearm = b.handle("forearm.L")) b.add("elbow 60", {{"forearm.L", turn(60, hingeAxis(rig, *forearm))}});
+  if (const RigHandle* shin = b.handle("shin.L")) b.add("knee 45", {{"shin.L", turn(-45, hingeAxis(rig, *shin))}});
+  if (const RigHandle* head = b.handle("head")) {
     // About the neck's axis; a rig without a neck turns the head about its parent's axis.
-    const Handle* neck = b.handle("neck");
+    const RigHandle* neck = b.handle("neck");
     if (!neck && head->parent >= 0) neck = &rig.handles[std::size_t(head->parent)];
     b.add("head twist 30", {{"head", turn(30, direction(neck ? *neck : *head))}});
   }
-  const Handle* armL = b.handle("upper_arm.L");
-  const Handle* armR = b.handle("upper_arm.R");
+  const RigHandle* armL = b.handle("upper_arm.L");
+  const RigHandle* armR = b.handle("upper_arm.R");
   if (armL && armR)  // raised sideways: each arm's direction turns toward up
     b.add("shoulders raised 80", {{"upper_arm.L", turn(80, direction(*armL).cross(kUp))},
                                   {"upper_arm.R", turn(80, direction(*armR).cross(kUp))}});

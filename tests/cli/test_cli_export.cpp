@@ -9,6 +9,7 @@
 #include "cli_runner.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/project/project.h"
 
 namespace posemls {
@@ -21,13 +22,13 @@ std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "
 double playbackError(const std::filesystem::path& projectPath, const std::filesystem::path& file) {
   const Project project = loadProject(projectPath);
   const Mesh mesh = loadProjectMesh(project, projectPath);
-  const Deformer deformer(mesh, project.rig, project.deformation);
+  const Deformer deformer(mesh, project.rig.deformationHandles(), project.deformation);
   const auto playback = test::loadMorphPlayback(test::loadGltfModel(file));
   const Clip& clip = project.clip();
   std::vector<Eigen::Vector3f> expected(mesh.vertexCount());
   double worst = 0.0;
   for (double frame = clip.startFrame; frame <= clip.endFrame; frame += 1.0) {
-    evaluateFrame(deformer, clip, frame, expected);
+    evaluateFrame(deformer, project.rig, clip, frame, expected);
     worst = std::max(worst, test::maxDistance(playback.positionsAt((frame - clip.startFrame) / clip.fps), expected));
   }
   return worst;

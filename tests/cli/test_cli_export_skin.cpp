@@ -9,6 +9,7 @@
 #include "gltf_skin_playback.h"
 #include "gltf_validator.h"
 #include "posemls/animation/bake.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/project/project.h"
 
 namespace posemls {
@@ -30,7 +31,7 @@ struct PlaybackError {
 PlaybackError playbackError(const std::filesystem::path& file) {
   const Project project = loadProject(waveProject());
   const Mesh mesh = loadProjectMesh(project, waveProject());
-  const Deformer deformer(mesh, project.rig, project.deformation);
+  const Deformer deformer(mesh, project.rig.deformationHandles(), project.deformation);
   const auto model = test::loadGltfModel(file);
   const auto playback = test::loadSkinnedPlayback(model);
   const Clip& clip = project.clip();
@@ -39,7 +40,7 @@ PlaybackError playbackError(const std::filesystem::path& file) {
   double squares = 0.0;
   std::size_t count = 0;
   for (double frame : bakeFrames(clip, 1)) {
-    evaluateFrame(deformer, clip, frame, expected);
+    evaluateFrame(deformer, project.rig, clip, frame, expected);
     const auto played = playback.positionsAt((frame - clip.startFrame) / clip.fps);
     for (std::size_t v = 0; v < expected.size(); ++v) {
       const double d = double((played[v] - expected[v]).norm());

@@ -34,7 +34,7 @@ TEST(CliFitRig, FitsTheBipedIntoTheHuman) {
   EXPECT_EQ(rig.name, "human_rig");
   EXPECT_EQ(rig.handles.size(), loadRig(kBiped).handles.size());
   const Mesh mesh = loadMesh(human);
-  for (const Handle& h : rig.handles)
+  for (const RigHandle& h : rig.handles)
     for (const Eigen::Vector3f& p : {h.head, h.tail})
       EXPECT_GT(windingNumber(mesh, p.cast<double>()), 0.5) << h.name << " at " << p.transpose() << " is outside";
   // The rig deforms the mesh it was fitted to.

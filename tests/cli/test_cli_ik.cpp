@@ -50,9 +50,9 @@ TEST(CliIk, PlantedFootThroughKeySampleExportAndBake) {
   run("sample " + quoted(project) + " --frame 10 -o " + quoted(dir / "f10.obj"));
   run("sample " + quoted(project) + " --frame 0 -o " + quoted(dir / "f0.obj"));
   const Mesh mesh = loadProjectMesh(keyed, project);
-  const Deformer deformer(mesh, keyed.rig, keyed.deformation);
+  const Deformer deformer(mesh, keyed.rig.deformationHandles(), keyed.deformation);
   std::vector<Eigen::Vector3f> expected(mesh.vertexCount());
-  evaluateFrame(deformer, keyed.clip(), 10, expected);
+  evaluateFrame(deformer, keyed.rig, keyed.clip(), 10, expected);
   const Mesh f10 = loadMesh(dir / "f10.obj"), f0 = loadMesh(dir / "f0.obj");
   EXPECT_LT(test::maxDistance(f10.positions, expected), 1e-5);
   const Pose pose = evaluatePose(keyed.clip(), keyed.rig, 10);

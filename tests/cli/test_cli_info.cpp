@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_runner.h"
+#include "cli_runner.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;

@@ -62,7 +62,7 @@ TEST(CliUpAxis, FitRigAndNewProjectOnAZUpInsideOutScan) {
   const Rig rig = loadRig(rigPath);
   Mesh outward = loadMesh(mesh);
   orientOutward(outward);
-  for (const Handle& h : rig.handles)
+  for (const RigHandle& h : rig.handles)
     EXPECT_GT(windingNumber(outward, h.tail.cast<double>()), 0.5) << h.name;
   EXPECT_GT(rig.handles[rig.find("head")].tail.z(), rig.handles[rig.find("foot.L")].tail.z());
 

@@ -13,34 +13,34 @@ target_compile_definitions(posemls_gui_tests PRIVATE POSEMLS_GUI_APP="$<TARGET_F
 add_dependencies(posemls_gui_tests posemls posemls-cli)
 posemls_precompile_headers(posemls_gui_tests GTEST QT)
 
-# Qt's offscreen platform gets OpenGL through GLX, so it needs an X display too: the tests
-# run under xvfb-run when it is installed, one at a time (RESOURCE_LOCK) as xvfb-run -a
-# can race for a display number.
-find_program(POSEMLS_XVFB_RUN xvfb-run)
-if(POSEMLS_XVFB_RUN)
-  set(gui_test_launcher ${POSEMLS_XVFB_RUN} -a -s "-screen 0 1280x1024x24")
+# Every GUI test is its own ctest entry, found in the executable (gtest_discover_tests, as
+# core and the CLI do), so a new suite runs without being listed here. Qt's offscreen
+# platform gets OpenGL through GLX, so the tests need an X display: one Xvfb server for the
+# whole run (the ctest fixture gui.xvfb), whose display each test reads through
+# with_display.sh. Each test process keeps its own settings, data and scratch folders, so
+# tests run side by side.
+find_program(POSEMLS_XVFB Xvfb)
+set(gui_display_file ${CMAKE_CURRENT_BINARY_DIR}/xvfb-display)
+if(POSEMLS_XVFB)
+  add_test(NAME gui.xvfb.start COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb.sh start ${gui_display_file})
+  add_test(NAME gui.xvfb.stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/xvfb.sh stop ${gui_display_file})
+  set_tests_properties(gui.xvfb.start PROPERTIES FIXTURES_SETUP xvfb LABELS gui)
+  set_tests_properties(gui.xvfb.stop PROPERTIES FIXTURES_CLEANUP xvfb LABELS gui)
+  set(gui_fixture FIXTURES_REQUIRED xvfb)
 else()
-  message(STATUS "xvfb-run not found: the GUI tests that draw need an X display")
+  message(STATUS "Xvfb not found: the GUI tests that draw need an X display")
 endif()
+set_target_properties(posemls_gui_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR "${CMAKE_CURRENT_SOURCE_DIR}/with_display.sh;${gui_display_file}")
 
-# The OpenGL driver and D-Bus leak at exit, from libraries unloaded before LeakSanitizer
-# reports, so leaks are not checked in the GUI tests (ASan's other checks still run).
-set(gui_test_sanitizer_options "ASAN_OPTIONS=detect_leaks=0")
-
-# One ctest entry per suite on the offscreen platform (where the viewport draws through
-# its offscreen fallback) ...
-foreach(suite Camera Document MainWindow RealMeshes DiskChanges ViewportTest Screenshot Gizmo DocumentEdit Posing IkPosing RigBuilding ProjectFiles Timeline DockedTimeline Playback ExportDialog ExportDialogSkin Recovery Shortcuts AnimationController Animate AnimateRecovery AnimateMissingMesh DisplayProxyTest ResponsiveWork GlCapabilities RoughEdges GraphCurves GraphEditor GraphEditorWindow OnionSkin OnionSkinFrames)
-  add_test(NAME gui.${suite}
-    COMMAND ${gui_test_launcher} $<TARGET_FILE:posemls_gui_tests> --gtest_filter=${suite}.*)
-  set_tests_properties(gui.${suite} PROPERTIES
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;${gui_test_sanitizer_options}" LABELS gui RESOURCE_LOCK xvfb)
-endforeach()
-# ... and the window and viewport again on X (xcb), where the viewport is a QOpenGLWidget.
-if(POSEMLS_XVFB_RUN)
-  foreach(suite MainWindow ViewportTest Posing IkPosing RigBuilding RealMeshes Animate ResponsiveWork RoughEdges)
-    add_test(NAME gui.xcb.${suite}
-      COMMAND ${gui_test_launcher} $<TARGET_FILE:posemls_gui_tests> --gtest_filter=${suite}.*)
-    set_tests_properties(gui.xcb.${suite} PROPERTIES
-      ENVIRONMENT "QT_QPA_PLATFORM=xcb;${gui_test_sanitizer_options}" LABELS gui RESOURCE_LOCK xvfb)
-  endforeach()
+# Every test on the offscreen platform (where the viewport draws through its offscreen
+# fallback) ...
+gtest_discover_tests(posemls_gui_tests TEST_PREFIX gui. DISCOVERY_TIMEOUT 120
+  PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen LABELS gui ${gui_fixture})
+# ... and the window's and viewport's again on X (xcb), where the viewport is a QOpenGLWidget; one at
+# a time (xcb_focus): windows on one display take each other's focus.
+if(POSEMLS_XVFB)
+  gtest_discover_tests(posemls_gui_tests TEST_PREFIX gui.xcb. DISCOVERY_TIMEOUT 120
+    TEST_FILTER "MainWindow.*:ViewportTest.*:Posing.*:IkPosing.*:RigBuilding.*:RealMeshes.*:Animate.*:ResponsiveWork.*:RoughEdges.*"
+    PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=xcb LABELS gui RESOURCE_LOCK xcb_focus ${gui_fixture})
 endif()

@@ -10,6 +10,7 @@
 #include <QTest>
 
 #include "common/eigen_qt.h"
+#include "document/weights_service.h"
 #include "document/document.h"
 #include "tools/pose_tool.h"
 #include "viewport/gizmo.h"
@@ -53,7 +54,7 @@ class WindowFixture : public testing::Test {
   }
   /// Where the middle of handle `index` (posed) appears in the viewport.
   QPoint handlePixel(int index) {
-    const Handle& h = document().rig().handles[std::size_t(index)];
+    const RigHandle& h = document().rig().handles[std::size_t(index)];
     const Eigen::Vector3f middle = document().globals()[std::size_t(index)] * (0.5f * (h.head + h.tail));
     return viewport().pixelOf(middle).toPoint();
   }

@@ -26,7 +26,7 @@ inline const FigureScene& smallFigureScene() {
     options.resolution = 64;
     s.mesh = makeFigure(options);
     s.rig = loadRig(sourceDir() / "rigs" / "figure.json");
-    s.deformer = std::make_unique<Deformer>(s.mesh, s.rig);
+    s.deformer = std::make_unique<Deformer>(s.mesh, s.rig.deformationHandles());
     const auto box = boundingBox(s.mesh.positions);
     s.diagonal = double((box.max - box.min).norm());
     return s;

@@ -22,7 +22,7 @@ inline const FigureWaveProject& figureWaveProject() {
     const auto path = sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls";
     w.project = loadProject(path);
     w.mesh = loadProjectMesh(w.project, path);
-    w.deformer = std::make_unique<Deformer>(w.mesh, w.project.rig, w.project.deformation);
+    w.deformer = std::make_unique<Deformer>(w.mesh, w.project.rig.deformationHandles(), w.project.deformation);
     const auto box = boundingBox(w.mesh.positions);
     w.diagonal = double((box.max - box.min).norm());
     return w;

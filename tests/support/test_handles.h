@@ -21,9 +21,9 @@ std::string errorOf(const std::function<void()>& f) {
 }
 
 /// An ellipsoid handle from head to tail.
-inline Handle bone(const std::string& name, const Eigen::Vector3f& head, const Eigen::Vector3f& tail, int parent,
+inline RigHandle bone(const std::string& name, const Eigen::Vector3f& head, const Eigen::Vector3f& tail, int parent,
                    float radius = 0.05f) {
-  Handle h;
+  RigHandle h;
   h.name = name;
   h.type = HandleType::Ellipsoid;
   h.head = head;
@@ -34,8 +34,8 @@ inline Handle bone(const std::string& name, const Eigen::Vector3f& head, const E
 }
 
 /// A point handle.
-inline Handle point(const std::string& name, const Eigen::Vector3f& at, int parent) {
-  Handle h;
+inline RigHandle point(const std::string& name, const Eigen::Vector3f& at, int parent) {
+  RigHandle h;
   h.name = name;
   h.head = h.tail = at;
   h.parent = parent;

@@ -84,7 +84,7 @@ inline Rig randomRig(unsigned seed, int count, const Eigen::Vector3f& lo, const 
   Rig rig;
   rig.name = "random" + std::to_string(seed);
   for (int i = 0; i < count; ++i) {
-    Handle h;
+    RigHandle h;
     h.name = "h" + std::to_string(i);
     h.head = inBox();
     if (u(rng) < ellipsoidFraction) {

@@ -62,6 +62,8 @@ ExportActions::ExportActions(QMainWindow& window, Document& document, ErrorRepor
   }
 }
 
+ExportDialog* ExportActions::exportDialog() const { return exportDialog_.data(); }
+
 QString ExportActions::suggestedPath(const QString& extension) const {
   // Beside the project when it can be written there (a mesh's folder may be read-only, a
   // project's may have gone), else the user's documents; the dialogs remember the last choice.

@@ -32,7 +32,7 @@ class ExportActions : public QObject {
   QAction* exportGltfAction() const { return exportGltfAction_; }
   QAction* exportPoseAction() const { return exportPoseAction_; }
   /// The export dialog while it is open.
-  ExportDialog* exportDialog() const { return exportDialog_.data(); }
+  ExportDialog* exportDialog() const;
   /// Replaces the save-file dialog (tests choose the file without a dialog).
   void setSaveFileChooser(SaveFileChooser chooser) { chooseFile_ = std::move(chooser); }
 

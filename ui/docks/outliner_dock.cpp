@@ -71,7 +71,7 @@ void OutlinerDock::rebuild() {
   const Rig& rig = document_.rig();
   std::vector<QTreeWidgetItem*> items(rig.handles.size(), nullptr);
   for (int i : parentFirstOrder(rig)) {
-    const Handle& h = rig.handles[std::size_t(i)];
+    const RigHandle& h = rig.handles[std::size_t(i)];
     auto* item = h.parent >= 0 ? new QTreeWidgetItem(items[std::size_t(h.parent)]) : new QTreeWidgetItem(tree_);
     item->setText(0, QString::fromStdString(h.name));
     item->setData(0, Qt::UserRole, i);

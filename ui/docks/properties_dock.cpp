@@ -171,7 +171,7 @@ void PropertiesDock::showHandle() {
     updating_ = false;
     return;
   }
-  const Handle& h = rig.handles[std::size_t(active)];
+  const RigHandle& h = rig.handles[std::size_t(active)];
   type_->setText(h.type == HandleType::Point ? tr("point") : tr("bone"));
   name_->setText(QString::fromStdString(h.name));
   parent_->addItem(tr("(none)"), -1);

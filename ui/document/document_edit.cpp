@@ -74,7 +74,7 @@ void Document::previewPose(const Pose& pose) {
 
 void Document::commitPose(const PoseState& before, const QString& text, int mergeKey) {
   if (autoKey_ && before.pose.locals.size() == pose_.locals.size() &&
-      !autoKey(project_->clip(), rig(), before.pose, pose_, project_->currentFrame).empty())
+      !posemls::autoKey(project_->clip(), rig(), before.pose, pose_, project_->currentFrame).empty())
     emit clipChanged();
   undoStack_.push(new commands::PoseCommand(
       before, poseState(), [this](const PoseState& s) { restorePoseState(s); }, text, mergeKey));

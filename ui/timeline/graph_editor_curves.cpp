@@ -122,9 +122,8 @@ void addRotationCurves(std::vector<GraphCurve>& out, const std::string& handle, 
 const RotationKey* rotationKey(const Clip& clip, const KeyId& id) {
   const auto it = clip.tracks.find(id.handle);
   if (it == clip.tracks.end()) return nullptr;
-  for (const RotationKey& k : it->second.rotation)
-    if (std::abs(k.frame - id.frame) <= kFrameEpsilon) return &k;
-  return nullptr;
+  const std::ptrdiff_t at = findKey(it->second.rotation, id.frame);
+  return at >= 0 ? &it->second.rotation[std::size_t(at)] : nullptr;
 }
 
 /// The three angles of a rotation key as the curves show them.
@@ -134,7 +133,7 @@ std::optional<Eigen::Vector3d> keyAngles(const std::vector<GraphCurve>& curves, 
   for (const GraphCurve& curve : curves)
     if (curve.handle == id.handle && curve.channel == Channel::Rotation)
       for (const GraphKey& key : curve.keys)
-        if (std::abs(key.frame - id.frame) <= kFrameEpsilon) {
+        if (sameFrame(key.frame, id.frame)) {
           a[curve.component] = key.value;
           ++found;
         }
@@ -146,8 +145,7 @@ template <class F>
 void withVectorKey(Clip& clip, const KeyId& id, F&& f) {
   HandleTrack& track = clip.tracks.at(id.handle);
   const auto visit = [&](auto& keys) {
-    for (std::size_t j = 0; j < keys.size(); ++j)
-      if (std::abs(keys[j].frame - id.frame) <= kFrameEpsilon) return f(keys, j);
+    if (const std::ptrdiff_t at = findKey(keys, id.frame); at >= 0) f(keys, std::size_t(at));
   };
   if (id.channel == Channel::Translation) visit(track.translation);
   if (id.channel == Channel::Scale) visit(track.scale);
@@ -208,7 +206,7 @@ std::optional<std::pair<std::size_t, std::size_t>> findGraphKey(const std::vecto
   for (std::size_t c = 0; c < curves.size(); ++c) {
     if (!point.on(curves[c])) continue;
     for (std::size_t k = 0; k < curves[c].keys.size(); ++k)
-      if (std::abs(curves[c].keys[k].frame - point.key.frame) <= kFrameEpsilon) return std::pair(c, k);
+      if (sameFrame(curves[c].keys[k].frame, point.key.frame)) return std::pair(c, k);
   }
   return std::nullopt;
 }
@@ -297,7 +295,7 @@ std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> graphBounds(const std
     }
     for (const GraphKey& key : curve.keys)
       for (const GraphPoint& point : only)
-        if (point.on(curve) && std::abs(point.key.frame - key.frame) <= kFrameEpsilon) {
+        if (point.on(curve) && sameFrame(point.key.frame, key.frame)) {
           add(Eigen::Vector2d(key.frame, key.value));
           add(key.handlePoint(-1));
           add(key.handlePoint(+1));

@@ -22,8 +22,7 @@ std::optional<Interpolation> interpolationOf(const Clip& clip, const KeyId& id) 
   if (it == clip.tracks.end()) return std::nullopt;
   std::optional<Interpolation> out;
   const auto find = [&](const auto& keys) {
-    for (const auto& k : keys)
-      if (std::abs(k.frame - id.frame) <= kFrameEpsilon) out = k.interpolation;
+    if (const std::ptrdiff_t at = findKey(keys, id.frame); at >= 0) out = keys[std::size_t(at)].interpolation;
   };
   switch (id.channel) {
     case Channel::Translation:
@@ -37,10 +36,6 @@ std::optional<Interpolation> interpolationOf(const Clip& clip, const KeyId& id) 
       break;
   }
   return out;
-}
-
-bool sameKey(const KeyId& a, const KeyId& b) {
-  return a.channel == b.channel && a.handle == b.handle && std::abs(a.frame - b.frame) <= kFrameEpsilon;
 }
 
 /// The ids of the clipboard's keys once pasted with `offset`.

@@ -23,7 +23,7 @@ int nearestHandle(const Rig& rig, const Eigen::Vector3f& p) {
   float bestDistance = std::numeric_limits<float>::infinity();
   bool bestIsBone = false;
   for (std::size_t i = 0; i < rig.handles.size(); ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     const bool bone = h.type == HandleType::Ellipsoid;
     const float distance = distanceToSegment(p, h.head, h.tail);
     if ((bone && !bestIsBone) || (bone == bestIsBone && distance < bestDistance)) {

@@ -12,6 +12,7 @@
 #include "viewport/overlay_scene.h"
 #include "viewport/picking.h"
 #include "viewport/viewport.h"
+#include "document/display_state.h"
 
 namespace posemls::ui {
 

@@ -71,7 +71,7 @@ void RigTool::placeBoneJoint(const Eigen::Vector2f& pixel, Qt::KeyboardModifiers
   }
   if ((joint - *chainJoint_).norm() < 1e-4f * meshScale()) return;  // a double click on the same spot
   Rig rig = document_.rig();
-  Handle bone;
+  RigHandle bone;
   bone.name = "bone";
   bone.type = HandleType::Ellipsoid;
   bone.head = *chainJoint_;
@@ -101,7 +101,7 @@ void RigTool::placePoint(const Eigen::Vector2f& pixel) {
     return;
   }
   Rig rig = document_.rig();
-  Handle point;
+  RigHandle point;
   point.name = "point";
   point.type = HandleType::Point;
   point.head = point.tail = *at;
@@ -115,7 +115,7 @@ void RigTool::placePoint(const Eigen::Vector2f& pixel) {
 void RigTool::beginJointDrag(const JointRef& joint, const Eigen::Vector2f& pixel, bool modal) {
   const Rig& rig = document_.rig();
   dragJoints_ = connectedJoints(rig, joint, meshScale());
-  const Handle& h = rig.handles[std::size_t(joint.handle)];
+  const RigHandle& h = rig.handles[std::size_t(joint.handle)];
   dragStart_ = joint.tail ? h.tail : h.head;
   dragPixel_ = pixel;
   before_ = document_.rigState();
@@ -131,7 +131,7 @@ void RigTool::dragTo(const Eigen::Vector2f& pixel) {
                                                viewport_.camera().forward());
   Rig rig = before_->rig;
   for (const JointRef& j : dragJoints_) {
-    Handle& h = rig.handles[std::size_t(j.handle)];
+    RigHandle& h = rig.handles[std::size_t(j.handle)];
     if (h.type == HandleType::Point) h.head = h.tail = h.head + delta;
     else if (j.tail) h.tail += delta;
     else h.head += delta;
@@ -256,7 +256,7 @@ bool RigTool::wheel(QWheelEvent* event) {
   if (notches == 0.0f) return false;
   try {
     Rig rig = document_.rig();
-    Handle& h = rig.handles[std::size_t(hovered_)];
+    RigHandle& h = rig.handles[std::size_t(hovered_)];
     h.radius = std::max(h.radius * std::pow(1.1f, notches), 1e-5f * meshScale());
     document_.setRig(rig, QObject::tr("Change Radius"), kWheelMergeBase + wheelSerial_);
     viewport_.showStatus(QObject::tr("'%1' radius %2").arg(QString::fromStdString(h.name)).arg(double(h.radius), 0, 'g', 4));
@@ -271,7 +271,7 @@ void RigTool::decorate(OverlayScene& scene, HandleHighlight& highlight) const {
   const int count = int(document_.rig().handles.size());
   highlight.hovered = hovered_ < count ? hovered_ : -1;
   if (hoveredJoint_ && hoveredJoint_->handle < count && !dragging_) {
-    const Handle& h = document_.rig().handles[std::size_t(hoveredJoint_->handle)];
+    const RigHandle& h = document_.rig().handles[std::size_t(hoveredJoint_->handle)];
     scene.addPoint(hoveredJoint_->tail ? h.tail : h.head, Eigen::Vector4f(1.0f, 0.9f, 0.2f, 1.0f));
   }
   if (chainJoint_) scene.addPoint(*chainJoint_, Eigen::Vector4f(0.3f, 1.0f, 0.5f, 1.0f));

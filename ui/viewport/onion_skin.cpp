@@ -32,6 +32,11 @@ const GhostShape* OnionSkinCache::at(double frame, const std::function<Pose(doub
   return &cache_.emplace(frame, std::move(shape)).first->second;
 }
 
+const GhostShape* OnionSkinCache::cached(double frame) const {
+  const auto found = cache_.find(frame);
+  return found != cache_.end() ? &found->second : nullptr;
+}
+
 void OnionSkinCache::keepOnly(const std::vector<double>& frames) {
   std::erase_if(cache_, [&](const auto& entry) { return std::find(frames.begin(), frames.end(), entry.first) == frames.end(); });
 }

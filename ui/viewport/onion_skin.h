@@ -46,6 +46,8 @@ class OnionSkinCache {
   /// The ghost at `frame`: cached, or posed now from `sample(frame)` through the source.
   /// Null when the source cannot pose (no deformer yet).
   const GhostShape* at(double frame, const std::function<Pose(double)>& sample);
+  /// The ghost cached at `frame`, or nullptr (not drawn yet, or emptied by an edit).
+  const GhostShape* cached(double frame) const;
   /// Drops the ghosts of frames not in `frames` (keeps the cache small).
   void keepOnly(const std::vector<double>& frames);
 

@@ -31,7 +31,7 @@ void addHandles(OverlayScene& scene, const Rig& rig, const std::vector<Eigen::Af
   const int active = highlight.selection.empty() ? -1 : highlight.selection.back();
   const Eigen::Vector3f activeTint(1.0f, 0.62f, 0.18f), selectedTint(1.0f, 0.85f, 0.55f);
   for (std::size_t i = 0; i < rig.handles.size() && i < globals.size(); ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     const Eigen::Affine3f& X = globals[i];
     const bool selected = std::find(highlight.selection.begin(), highlight.selection.end(), int(i)) != highlight.selection.end();
     const bool hovered = int(i) == highlight.hovered;
@@ -54,7 +54,7 @@ void addHandles(OverlayScene& scene, const Rig& rig, const std::vector<Eigen::Af
     const Eigen::Vector3f head = X * h.head, tail = X * h.tail;
     if (h.type == HandleType::Ellipsoid) scene.addLine(head, tail, axisColor);
     if (h.parent >= 0 && std::size_t(h.parent) < rig.handles.size()) {
-      const Handle& parent = rig.handles[std::size_t(h.parent)];
+      const RigHandle& parent = rig.handles[std::size_t(h.parent)];
       const Eigen::Vector3f from = globals[std::size_t(h.parent)] * (parent.type == HandleType::Point ? parent.head : parent.tail);
       if ((from - head).norm() > 1e-6f) scene.addLine(from, head, Eigen::Vector4f(0.85f, 0.85f, 0.85f, 0.45f));
     }

@@ -45,7 +45,7 @@ std::optional<JointRef> pickJoint(const Rig& rig, const std::vector<Eigen::Affin
   std::optional<JointRef> best;
   float bestDistance = tolerancePixels;
   for (std::size_t i = 0; i < rig.handles.size() && i < globals.size(); ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     for (const bool tail : {false, true}) {
       if (tail && h.type == HandleType::Point) continue;
       const auto at = projectToPixel(camera, globals[i] * (tail ? h.tail : h.head), viewport);
@@ -64,7 +64,7 @@ std::vector<JointRef> connectedJoints(const Rig& rig, const JointRef& joint, flo
   std::vector<JointRef> joints{joint};
   if (joint.handle < 0 || joint.handle >= int(rig.handles.size())) return joints;
   const auto position = [&](const JointRef& j) {
-    const Handle& h = rig.handles[std::size_t(j.handle)];
+    const RigHandle& h = rig.handles[std::size_t(j.handle)];
     return j.tail ? h.tail : h.head;
   };
   const Eigen::Vector3f p = position(joint);

@@ -6,6 +6,8 @@
 #include <QSaveFile>
 #include <string>
 
+#include "document/display_state.h"
+#include "document/weights_service.h"
 #include "document/document.h"
 #include "posemls/base/errors.h"
 #include "viewport/offscreen_renderer.h"

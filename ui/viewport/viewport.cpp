@@ -16,6 +16,8 @@
 #include <numbers>
 #include <exception>
 
+#include "document/display_state.h"
+#include "document/weights_service.h"
 #include "document/document.h"
 #include "document/display_proxy.h"
 #include "posemls/base/errors.h"

@@ -6,6 +6,7 @@
 #include <QSettings>
 
 #include "document/display_proxy.h"
+#include "document/display_state.h"
 #include "document/document.h"
 
 namespace posemls::ui {

@@ -2,6 +2,7 @@
 // HandleTrack, KeyClipboard). Editing is in animation_editing.cpp, sampling in animation_sampling.cpp.
 
 #include "posemls/animation/animation.h"
+#include "posemls/base/enum_names.h"
 
 #include <algorithm>
 
@@ -14,56 +15,26 @@ using detail::withChannel;
 
 // ---- names -------------------------------------------------------------------------------
 
-const char* interpolationName(Interpolation interpolation) {
-  switch (interpolation) {
-    case Interpolation::Constant:
-      return "constant";
-    case Interpolation::Linear:
-      return "linear";
-    case Interpolation::Bezier:
-      break;
-  }
-  return "bezier";
-}
+namespace {
+constexpr EnumName<Interpolation> kInterpolationNames[] = {
+    {Interpolation::Bezier, "bezier"}, {Interpolation::Constant, "constant"}, {Interpolation::Linear, "linear"}};
+constexpr EnumName<KeyHandleType> kKeyHandleTypeNames[] = {{KeyHandleType::AutoClamped, "auto_clamped"},
+                                                           {KeyHandleType::Aligned, "aligned"},
+                                                           {KeyHandleType::Free, "free"},
+                                                           {KeyHandleType::Vector, "vector"}};
+constexpr EnumName<Channel> kChannelNames[] = {
+    {Channel::Translation, "translation"}, {Channel::Rotation, "rotation"}, {Channel::Scale, "scale"}};
+}  // namespace
 
-std::optional<Interpolation> interpolationFromName(std::string_view name) {
-  if (name == "constant") return Interpolation::Constant;
-  if (name == "linear") return Interpolation::Linear;
-  if (name == "bezier") return Interpolation::Bezier;
-  return std::nullopt;
-}
+const char* interpolationName(Interpolation interpolation) { return enumName(kInterpolationNames, interpolation); }
 
-const char* keyHandleTypeName(KeyHandleType type) {
-  switch (type) {
-    case KeyHandleType::Aligned:
-      return "aligned";
-    case KeyHandleType::Free:
-      return "free";
-    case KeyHandleType::Vector:
-      return "vector";
-    case KeyHandleType::AutoClamped:
-      break;
-  }
-  return "auto_clamped";
-}
+std::optional<Interpolation> interpolationFromName(std::string_view name) { return enumFromName(kInterpolationNames, name); }
 
-std::optional<KeyHandleType> keyHandleTypeFromName(std::string_view name) {
-  for (KeyHandleType type : {KeyHandleType::AutoClamped, KeyHandleType::Aligned, KeyHandleType::Free, KeyHandleType::Vector})
-    if (name == keyHandleTypeName(type)) return type;
-  return std::nullopt;
-}
+const char* keyHandleTypeName(KeyHandleType type) { return enumName(kKeyHandleTypeNames, type); }
 
-const char* channelName(Channel channel) {
-  switch (channel) {
-    case Channel::Translation:
-      return "translation";
-    case Channel::Rotation:
-      return "rotation";
-    case Channel::Scale:
-      break;
-  }
-  return "scale";
-}
+std::optional<KeyHandleType> keyHandleTypeFromName(std::string_view name) { return enumFromName(kKeyHandleTypeNames, name); }
+
+const char* channelName(Channel channel) { return enumName(kChannelNames, channel); }
 
 // ---- clip types --------------------------------------------------------------------------
 

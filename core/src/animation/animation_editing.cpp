@@ -31,15 +31,6 @@ std::string trackLabel(const Clip& clip, const std::string& handle) {
   return clipLabel(clip) + ": track '" + handle + "'";
 }
 
-/// Index of the key within kFrameEpsilon of `frame`, or -1.
-template <class K>
-std::ptrdiff_t findKey(const std::vector<K>& keys, double frame) {
-  const auto it = std::lower_bound(keys.begin(), keys.end(), frame - kFrameEpsilon,
-                                   [](const K& k, double f) { return k.frame < f; });
-  if (it != keys.end() && std::abs(it->frame - frame) <= kFrameEpsilon) return it - keys.begin();
-  return -1;
-}
-
 /// Inserts `key` keeping `keys` sorted, replacing a key within kFrameEpsilon.
 template <class K>
 void insertSorted(std::vector<K>& keys, const K& key) {

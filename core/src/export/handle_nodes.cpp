@@ -51,7 +51,7 @@ std::vector<HandleNodeTrack> bakeHandleNodes(const Rig& rig, const Clip& clip, c
 
 std::vector<Eigen::Affine3f> jointBindTransforms(const Rig& rig) {
   std::vector<Eigen::Affine3f> binds;
-  for (const Handle& handle : rig.handles) {
+  for (const RigHandle& handle : rig.handles) {
     Eigen::Affine3f bind = Eigen::Affine3f::Identity();
     bind.linear() = restFrame(handle);
     bind.translation() = handle.head;

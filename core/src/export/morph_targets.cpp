@@ -1,3 +1,4 @@
+#include "posemls/base/enum_names.h"
 #include "posemls/export/morph_targets.h"
 
 #include <Eigen/Eigenvalues>
@@ -100,14 +101,15 @@ double projectionError(const Displacements& d, const MatrixXfCol& basis, double 
 
 }  // namespace
 
-const char* targetEncodingName(TargetEncoding encoding) {
-  return encoding == TargetEncoding::PerFrame ? "per-frame" : "compressed";
-}
+namespace {
+constexpr EnumName<TargetEncoding> kTargetEncodingNames[] = {{TargetEncoding::PerFrame, "per-frame"},
+                                                             {TargetEncoding::Compressed, "compressed"}};
+}  // namespace
+
+const char* targetEncodingName(TargetEncoding encoding) { return enumName(kTargetEncodingNames, encoding); }
 
 TargetEncoding targetEncodingFromName(const std::string& name) {
-  if (name == "per-frame") return TargetEncoding::PerFrame;
-  if (name == "compressed") return TargetEncoding::Compressed;
-  throw ExportError("unknown target encoding '" + name + "' (expected per-frame or compressed)");
+  return requireEnumName<ExportError>(kTargetEncodingNames, name, "target encoding");
 }
 
 MorphTargets perFrameTargets(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest,

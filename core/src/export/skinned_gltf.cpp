@@ -8,20 +8,21 @@
 #include <cstdint>
 
 #include "export/skin_encoding.h"
+#include "posemls/base/enum_names.h"
 #include "posemls/base/errors.h"
 #include "posemls/rig/rig.h"
 #include "posemls/rig/rig_limits.h"
 
 namespace posemls {
 
-const char* correctivesName(Correctives correctives) {
-  return correctives == Correctives::None ? "none" : "compressed";
-}
+namespace {
+constexpr EnumName<Correctives> kCorrectivesNames[] = {{Correctives::None, "none"}, {Correctives::Compressed, "compressed"}};
+}  // namespace
+
+const char* correctivesName(Correctives correctives) { return enumName(kCorrectivesNames, correctives); }
 
 Correctives correctivesFromName(const std::string& name) {
-  if (name == "none") return Correctives::None;
-  if (name == "compressed") return Correctives::Compressed;
-  throw ExportError("unknown correctives '" + name + "' (expected none or compressed)");
+  return requireEnumName<ExportError>(kCorrectivesNames, name, "correctives");
 }
 
 namespace detail {

@@ -1,6 +1,7 @@
 // Orientation: two-face edges from per-vertex buckets, pieces by a union-find the threads
 // share, signed volumes per piece from its area centroid, and the walk that makes a piece agree.
 
+#include "posemls/base/enum_names.h"
 #include "posemls/mesh/mesh_orientation.h"
 
 #include <Eigen/Geometry>
@@ -290,15 +291,14 @@ std::vector<VolumeSums> volumes(const Mesh& mesh, const Pieces& pieces, const st
 
 }  // namespace
 
-const char* orientationName(SurfaceOrientation orientation) {
-  switch (orientation) {
-    case SurfaceOrientation::Outward: return "outward";
-    case SurfaceOrientation::InsideOut: return "inside-out";
-    case SurfaceOrientation::Mixed: return "mixed";
-    case SurfaceOrientation::Undetermined: break;
-  }
-  return "undetermined";
-}
+namespace {
+constexpr EnumName<SurfaceOrientation> kOrientationNames[] = {{SurfaceOrientation::Undetermined, "undetermined"},
+                                                               {SurfaceOrientation::Outward, "outward"},
+                                                               {SurfaceOrientation::InsideOut, "inside-out"},
+                                                               {SurfaceOrientation::Mixed, "mixed"}};
+}  // namespace
+
+const char* orientationName(SurfaceOrientation orientation) { return enumName(kOrientationNames, orientation); }
 
 OrientationReport analyzeOrientation(const Mesh& mesh) {
   OrientationReport report;

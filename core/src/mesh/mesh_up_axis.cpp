@@ -1,6 +1,7 @@
 // The up-axis guess: one pass for the bounding box of the face centroids, one for the
 // area in the bottom and top slices along each axis (both shared among the threads).
 
+#include "posemls/base/enum_names.h"
 #include "posemls/mesh/mesh_up_axis.h"
 
 #include <Eigen/Geometry>
@@ -12,18 +13,18 @@
 
 namespace posemls {
 
-const char* upAxisName(UpAxis axis) {
-  static const char* const names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-  return names[static_cast<int>(axis)];
-}
+namespace {
+constexpr EnumName<UpAxis> kUpAxisNames[] = {{UpAxis::PosX, "+x"}, {UpAxis::NegX, "-x"}, {UpAxis::PosY, "+y"},
+                                             {UpAxis::NegY, "-y"}, {UpAxis::PosZ, "+z"}, {UpAxis::NegZ, "-z"}};
+}  // namespace
+
+const char* upAxisName(UpAxis axis) { return enumName(kUpAxisNames, axis); }
 
 std::optional<UpAxis> parseUpAxis(const std::string& text) {
   std::string t;
   for (char c : text) t.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  if (t.size() == 1) t = "+" + t;
-  for (int i = 0; i < 6; ++i)
-    if (t == upAxisName(static_cast<UpAxis>(i))) return static_cast<UpAxis>(i);
-  return std::nullopt;
+  if (t.size() == 1) t = "+" + t;  // "y" is "+y"
+  return enumFromName(kUpAxisNames, t);
 }
 
 Eigen::Vector3f upVector(UpAxis axis) {

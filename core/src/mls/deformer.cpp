@@ -1,3 +1,4 @@
+#include "posemls/base/enum_names.h"
 #include "posemls/mls/deformer.h"
 
 #include <Eigen/Geometry>
@@ -11,14 +12,12 @@ namespace posemls {
 
 namespace {
 
-struct NamedMode {
-  TransformMode mode;
-  const char* name;
-};
-constexpr NamedMode kModes[] = {{TransformMode::Rigid, "rigid"},
-                                {TransformMode::RigidFast, "rigid-fast"},
-                                {TransformMode::Similarity, "similarity"},
-                                {TransformMode::Affine, "affine"}};
+constexpr EnumName<TransformMode> kModeNames[] = {{TransformMode::Rigid, "rigid"},
+                                                  {TransformMode::RigidFast, "rigid-fast"},
+                                                  {TransformMode::Similarity, "similarity"},
+                                                  {TransformMode::Affine, "affine"}};
+constexpr EnumName<DistanceType> kDistanceNames[] = {{DistanceType::Euclidean, "euclidean"},
+                                                     {DistanceType::Topological, "topological"}};
 
 void copy3(const Eigen::Vector3f& v, float out[3]) { out[0] = v.x(), out[1] = v.y(), out[2] = v.z(); }
 
@@ -101,27 +100,13 @@ DeformOptions deformOptionsWith(const DeformationDefaults& defaults) {
   return o;
 }
 
-const char* modeName(TransformMode mode) {
-  for (const auto& m : kModes)
-    if (m.mode == mode) return m.name;
-  return "rigid";
-}
+const char* modeName(TransformMode mode) { return enumName(kModeNames, mode); }
 
-TransformMode modeFromName(const std::string& name) {
-  for (const auto& m : kModes)
-    if (name == m.name) return m.mode;
-  throw SolveError("unknown transform mode '" + name + "' (expected rigid, rigid-fast, similarity or affine)");
-}
+TransformMode modeFromName(const std::string& name) { return requireEnumName<SolveError>(kModeNames, name, "transform mode"); }
 
-const char* distanceName(DistanceType distance) {
-  return distance == DistanceType::Topological ? "topological" : "euclidean";
-}
+const char* distanceName(DistanceType distance) { return enumName(kDistanceNames, distance); }
 
-DistanceType distanceFromName(const std::string& name) {
-  if (name == "euclidean") return DistanceType::Euclidean;
-  if (name == "topological") return DistanceType::Topological;
-  throw SolveError("unknown distance '" + name + "' (expected euclidean or topological)");
-}
+DistanceType distanceFromName(const std::string& name) { return requireEnumName<SolveError>(kDistanceNames, name, "distance"); }
 
 bool sameWeightOptions(const WeightOptions& a, const WeightOptions& b) {
   return a.alpha == b.alpha && a.distance == b.distance && a.falloff == b.falloff && a.band == b.band &&
@@ -131,6 +116,9 @@ bool sameWeightOptions(const WeightOptions& a, const WeightOptions& b) {
 Deformer::Deformer(const Mesh& rest, std::vector<Handle> handles, const DeformOptions& options,
                    const ProgressCallback& progress)
     : handles_(std::move(handles)), options_(options) {
+  if (handles_.size() > std::size_t(kMaxHandles))
+    throw RigError("deformer: " + std::to_string(handles_.size()) + " handles, more than the limit of " +
+                   std::to_string(kMaxHandles));
   for (std::size_t i = 0; i < handles_.size(); ++i)
     validateHandle(handles_[i], "deformer: handle " + std::to_string(i) + " '" + handles_[i].name + "'");
   checkFrameOptions(options);

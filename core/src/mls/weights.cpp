@@ -1,3 +1,4 @@
+#include "posemls/base/enum_names.h"
 #include "posemls/mls/weights.h"
 
 #include <algorithm>
@@ -19,13 +20,13 @@ namespace posemls {
 const DeformationDefaults kDeformationDefaults{4.0f, DistanceType::Euclidean, Falloff::Surface, 1.0f, 4.0f, 0.0f};
 const DeformationDefaults kDeformationDefaultsBeforeSurface{2.0f, DistanceType::Euclidean, Falloff::Focal, 1.0f, 1.0f, 0.0f};
 
-const char* falloffName(Falloff falloff) { return falloff == Falloff::Surface ? "surface" : "focal"; }
+namespace {
+constexpr EnumName<Falloff> kFalloffNames[] = {{Falloff::Focal, "focal"}, {Falloff::Surface, "surface"}};
+}  // namespace
 
-Falloff falloffFromName(const std::string& name) {
-  if (name == "focal") return Falloff::Focal;
-  if (name == "surface") return Falloff::Surface;
-  throw SolveError("unknown falloff '" + name + "' (expected focal or surface)");
-}
+const char* falloffName(Falloff falloff) { return enumName(kFalloffNames, falloff); }
+
+Falloff falloffFromName(const std::string& name) { return requireEnumName<SolveError>(kFalloffNames, name, "falloff"); }
 
 namespace {
 

@@ -104,7 +104,7 @@ std::size_t pruneIkChains(Rig& rig) {
 
 IkChain makeIkChain(const Rig& rig, int end, const std::vector<Eigen::Affine3f>& posed) {
   if (end < 0 || end >= static_cast<int>(rig.handles.size())) throw RigError("ik chain: no such handle");
-  const Handle& endHandle = rig.handles[end];
+  const RigHandle& endHandle = rig.handles[end];
   const int lower = endHandle.parent;
   const int upper = lower >= 0 ? rig.handles[lower].parent : -1;
   if (upper < 0)

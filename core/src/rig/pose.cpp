@@ -25,7 +25,7 @@ std::vector<Eigen::Affine3f> globalTransforms(const Rig& rig, const Pose& pose) 
                      std::to_string(rig.handles.size()) + " handles");
   std::vector<Eigen::Affine3f> globals(rig.handles.size(), Eigen::Affine3f::Identity());
   for (int i : parentFirstOrder(rig)) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     const LocalTransform& l = pose.locals[i];
     Eigen::Affine3f local = Eigen::Affine3f::Identity();
     local.linear() = l.rotation.normalized().toRotationMatrix() * localScaleMatrix(h, l.scale);
@@ -38,7 +38,7 @@ std::vector<Eigen::Affine3f> globalTransforms(const Rig& rig, const Pose& pose) 
 void posedHandles(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, std::vector<PosedHandle>& out) {
   out.resize(rig.handles.size());
   for (std::size_t i = 0; i < rig.handles.size(); ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     PosedHandle& p = out[i];
     p.head = globals[i] * h.head;
     p.tail = h.type == HandleType::Point ? p.head : Eigen::Vector3f(globals[i] * h.tail);

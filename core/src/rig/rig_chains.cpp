@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "posemls/base/enum_names.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_ops.h"
 #include "rig/rig_fit_internal.h"
@@ -32,7 +33,7 @@ bool isAncestor(const Rig& rig, int ancestor, int h) {
 void checkOwn(const Rig& rig, const TriangleGrid& grid, float fraction, const std::vector<std::vector<int>>& children,
               ChainReport& report) {
   for (std::size_t i = 0; i < report.handles.size(); ++i) {
-    const Handle& h = rig.handles[std::size_t(report.handles[i])];
+    const RigHandle& h = rig.handles[std::size_t(report.handles[i])];
     const bool point = h.type == HandleType::Point;
     if (i == 0 && !grid.contains(h.head)) report.failedJoints.push_back(h.name + (point ? "" : " head"));
     if (point) continue;
@@ -49,7 +50,7 @@ void checkOwn(const Rig& rig, const TriangleGrid& grid, float fraction, const st
     report.problems.insert(report.problems.begin(), "joint" + std::string(report.failedJoints.size() > 1 ? "s " : " ") +
                                                         joints + " outside the mesh");
   }
-  const Handle& last = rig.handles[std::size_t(report.handles.back())];
+  const RigHandle& last = rig.handles[std::size_t(report.handles.back())];
   if (children[std::size_t(report.handles.back())].empty() && last.type == HandleType::Ellipsoid && grid.contains(last.tail)) {
     const Vec3 d = last.tail - last.head;
     if (d.norm() > 0.0f) {
@@ -72,9 +73,9 @@ void checkInALimb(const Rig& rig, const TriangleGrid& grid, const std::vector<st
                   ChainReport& report) {
   if (!children[std::size_t(report.handles.back())].empty()) return;
   float length = 0.0f, longest = 0.0f;
-  const Handle* bone = nullptr;
+  const RigHandle* bone = nullptr;
   for (int h : report.handles) {
-    const Handle& handle = rig.handles[std::size_t(h)];
+    const RigHandle& handle = rig.handles[std::size_t(h)];
     if (handle.type != HandleType::Ellipsoid) continue;
     const float l = (handle.tail - handle.head).norm();
     length += l;
@@ -103,16 +104,16 @@ void checkInALimb(const Rig& rig, const TriangleGrid& grid, const std::vector<st
 /// Marks chains whose end joint lies in another chain's limb.
 void checkSharing(const Rig& rig, float fraction, std::vector<ChainReport>& chains) {
   for (std::size_t a = 0; a < chains.size(); ++a) {
-    const Handle& endA = rig.handles[std::size_t(chains[a].handles.back())];
+    const RigHandle& endA = rig.handles[std::size_t(chains[a].handles.back())];
     for (std::size_t b = 0; b < chains.size(); ++b) {
       if (a == b) continue;
       const int firstA = chains[a].handles.front(), firstB = chains[b].handles.front();
       if (isAncestor(rig, firstA, firstB) || isAncestor(rig, firstB, firstA)) continue;
       bool shares = false;
-      const Handle& endB = rig.handles[std::size_t(chains[b].handles.back())];
+      const RigHandle& endB = rig.handles[std::size_t(chains[b].handles.back())];
       if ((endA.tail - endB.tail).norm() < 0.5f * (endA.radius + endB.radius)) shares = true;
       for (int hb : chains[b].handles) {
-        const Handle& h = rig.handles[std::size_t(hb)];
+        const RigHandle& h = rig.handles[std::size_t(hb)];
         if (h.type == HandleType::Point) continue;
         // Inside the other bone's limb: nearer its axis than its expected cross-section radius.
         if (distanceToSegment(endA.tail, h.head, h.tail) < 0.8f * h.radius / fraction &&
@@ -144,7 +145,7 @@ void checkCounterparts(const Rig& rig, std::vector<ChainReport>& chains) {
     if (counterpart.empty() || other == chains.end() || &*other == &chain || other->handles.size() != chain.handles.size())
       continue;
     const float mine = chainLength(rig, chain), theirs = chainLength(rig, *other);
-    const Handle& end = rig.handles[std::size_t(chain.handles.back())];
+    const RigHandle& end = rig.handles[std::size_t(chain.handles.back())];
     if (mine < 0.5f * theirs) {
       chain.problems.insert(chain.problems.begin(),
                             "squeezed to " + std::to_string(int(std::lround(100.0f * mine / theirs))) + "% of the length of " +
@@ -167,14 +168,12 @@ void settle(std::vector<ChainReport>& chains) {
 
 }  // namespace
 
-const char* chainStatusName(ChainStatus status) {
-  switch (status) {
-    case ChainStatus::Placed: return "placed";
-    case ChainStatus::Warnings: return "placed with warnings";
-    case ChainStatus::Failed: break;
-  }
-  return "failed";
-}
+namespace {
+constexpr EnumName<ChainStatus> kChainStatusNames[] = {
+    {ChainStatus::Failed, "failed"}, {ChainStatus::Placed, "placed"}, {ChainStatus::Warnings, "placed with warnings"}};
+}  // namespace
+
+const char* chainStatusName(ChainStatus status) { return enumName(kChainStatusNames, status); }
 
 int FitResult::failedChains() const {
   return int(std::count_if(chains.begin(), chains.end(), [](const ChainReport& c) { return c.status == ChainStatus::Failed; }));
@@ -226,8 +225,8 @@ int mirrorFailedChains(Rig& rig, std::vector<ChainReport>& chains, const Triangl
       continue;
     Rig trial = rig;
     for (std::size_t i = 0; i < chain.handles.size(); ++i) {
-      const Handle& source = rig.handles[std::size_t(other->handles[i])];
-      Handle& target = trial.handles[std::size_t(chain.handles[i])];
+      const RigHandle& source = rig.handles[std::size_t(other->handles[i])];
+      RigHandle& target = trial.handles[std::size_t(chain.handles[i])];
       target.head = rig.symmetry.reflect(source.head);
       target.tail = rig.symmetry.reflect(source.tail);
       target.radius = source.radius;

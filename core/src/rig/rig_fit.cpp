@@ -72,7 +72,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
   // The aligned template.
   Rig aligned = templateRig;
   const auto place = [&](const Vec3& x) -> Vec3 { return alignment.scale * (alignment.rotation * x) + alignment.translation; };
-  for (Handle& h : aligned.handles) {
+  for (RigHandle& h : aligned.handles) {
     h.head = place(h.head);
     h.tail = h.type == HandleType::Point ? h.head : place(h.tail);
     h.radius *= alignment.scale;
@@ -93,7 +93,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
   std::vector<Joint> joints;
   const float glue = 1e-4f * height;
   for (int h : order) {
-    const Handle& handle = aligned.handles[h];
+    const RigHandle& handle = aligned.handles[h];
     const int parent = handle.parent;
     if (parent >= 0 && (handle.head - aligned.handles[parent].tail).norm() <= glue) {
       headJoint[h] = tailJoint[parent];
@@ -113,7 +113,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
   // The cross-section radius a bone expects around it (its radius is that fraction of it).
   const auto expectedOf = [&](int h) { return aligned.handles[h].radius / options.radiusFraction; };
   const auto alignedDir = [&](int h) -> Vec3 {
-    const Handle& handle = aligned.handles[h];
+    const RigHandle& handle = aligned.handles[h];
     const Vec3 d = handle.tail - handle.head;
     return d.norm() > 0.0f ? Vec3(d.normalized()) : up;
   };
@@ -126,7 +126,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
   // from half its length back to a third beyond, to where the bone finds its limb best:
   // a character's proportions differ from the template's (a big head, a short torso).
   const auto slideAttachment = [&](int h, const Vec3& start, const Vec3& guess) -> Vec3 {
-    const Handle& handle = aligned.handles[h];
+    const RigHandle& handle = aligned.handles[h];
     const int parent = handle.parent;
     const Vec3 along = fittedTail[parent] - fittedHead[parent];
     const float length = (handle.tail - handle.head).norm();
@@ -144,7 +144,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
     return best;
   };
   for (int h : order) {
-    const Handle& handle = aligned.handles[h];
+    const RigHandle& handle = aligned.handles[h];
     const int parent = handle.parent;
     const Motion parentMotion = parent >= 0 ? motion[parent] : Motion{Mat3::Identity(), Vec3::Zero(), Vec3::Zero()};
     const Vec3 guessDir = (parentMotion.rotation * alignedDir(h)).normalized();
@@ -207,7 +207,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
       Vec3 axis = Vec3::Zero();
       float reach = kInf;
       for (int h : joint.handles) {
-        const Handle& handle = aligned.handles[h];
+        const RigHandle& handle = aligned.handles[h];
         if (handle.type == HandleType::Point)
           axis += handle.parent >= 0 ? currentDir(handle.parent) : up;
         else
@@ -247,7 +247,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
   Rig& fitted = result.rig;
   fitted = aligned;
   for (int h = 0; h < count; ++h) {
-    Handle& handle = fitted.handles[h];
+    RigHandle& handle = fitted.handles[h];
     handle.head = joints[headJoint[h]].position;
     handle.tail = handle.type == HandleType::Point ? handle.head : joints[tailJoint[h]].position;
     const Vec3 axis = handle.type == HandleType::Point ? (handle.parent >= 0 ? currentDir(handle.parent) : up) : currentDir(h);

@@ -18,7 +18,7 @@ namespace {
 /// Points along the template's handles that should lie inside its mesh: 5 along each bone.
 std::vector<Vec3> templateSamples(const Rig& rig) {
   std::vector<Vec3> out;
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     if (h.type == HandleType::Point) {
       out.push_back(h.head);
       continue;
@@ -45,7 +45,7 @@ Mat3 templateFrame(const Rig& rig) {
 void templateExtent(const Rig& rig, const Mat3& frame, float radiusFraction, Vec3& lo, Vec3& hi) {
   lo = Vec3::Constant(kInf);
   hi = Vec3::Constant(-kInf);
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     const Vec3 centre = frame.transpose() * (0.5f * (h.head + h.tail));
     const float c = h.halfLength();
     const Vec3 axis = c > 0.0f ? Vec3(frame.transpose() * (h.tail - h.head).normalized()) : Vec3::Zero();
@@ -131,7 +131,7 @@ Alignment chooseAlignment(const Rig& rig, const Mesh& mesh, const TriangleGrid& 
   {
     float total = 0.0f;
     std::size_t next = 0;
-    for (const Handle& h : rig.handles) {
+    for (const RigHandle& h : rig.handles) {
       const int n = h.type == HandleType::Point ? 1 : 5;
       const float w = h.radius * h.radius;
       for (int i = 0; i < n; ++i, ++next) tAnchor += w * (frame.transpose() * samples[next]), total += w;
@@ -152,7 +152,7 @@ Alignment chooseAlignment(const Rig& rig, const Mesh& mesh, const TriangleGrid& 
     // within 3 radii of a bone (the surface is about 1.7 radii out for the 0.6 fraction).
     std::vector<std::array<Vec3, 2>> bones;
     std::vector<float> radii;
-    for (const Handle& h : rig.handles) {
+    for (const RigHandle& h : rig.handles) {
       bones.push_back({a.scale * (a.rotation * h.head) + a.translation, a.scale * (a.rotation * h.tail) + a.translation});
       radii.push_back(a.scale * h.radius);
     }

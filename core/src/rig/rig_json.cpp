@@ -22,8 +22,8 @@ const json& objectField(const json& object, const char* field, const std::string
   return value;
 }
 
-Handle readHandle(const json& h, const std::string& where) {
-  Handle handle;
+RigHandle readHandle(const json& h, const std::string& where) {
+  RigHandle handle;
   if (!h.is_object()) throw RigError(where + ": expected an object");
   handle.name = json_fields::stringField<RigError>(h, "name", where);
   const std::string type = json_fields::stringField<RigError>(h, "type", where);
@@ -171,7 +171,7 @@ Rig rigFromJson(const json& doc, const std::string& where) {
 
 json rigToJson(const Rig& rig) {
   json handles = json::array();
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     json out = {{"name", h.name}, {"type", h.type == HandleType::Point ? "point" : "ellipsoid"}};
     if (h.type == HandleType::Point) {
       out["position"] = json_fields::toJson(h.head);

@@ -49,7 +49,7 @@ std::string uniqueHandleName(const Rig& rig, const std::string& wanted) {
   }
 }
 
-int addHandle(Rig& rig, Handle handle) {
+int addHandle(Rig& rig, RigHandle handle) {
   handle.name = uniqueHandleName(rig, handle.name);
   Rig next = rig;
   next.handles.push_back(std::move(handle));
@@ -63,7 +63,7 @@ void removeHandle(Rig& rig, int index) {
   const int newParent = rig.handles[index].parent;
   const std::string removed = rig.handles[index].name;
   rig.handles.erase(rig.handles.begin() + index);
-  for (Handle& h : rig.handles) {
+  for (RigHandle& h : rig.handles) {
     if (h.parent == index) h.parent = newParent;
     if (h.parent > index) --h.parent;
     if (h.mirror == removed) h.mirror.clear();
@@ -79,7 +79,7 @@ void renameHandle(Rig& rig, int index, const std::string& name) {
   if (rig.find(name) >= 0)
     throw RigError(rigLabel(rig) + ": cannot rename '" + old + "' to '" + name + "': another handle has that name");
   rig.handles[index].name = name;
-  for (Handle& h : rig.handles)
+  for (RigHandle& h : rig.handles)
     if (h.mirror == old) h.mirror = name;
   for (IkChain& c : rig.ikChains)
     for (std::string* ref : {&c.upper, &c.lower, &c.end, &c.targetParent, &c.poleHandle, &c.poleParent})
@@ -113,7 +113,7 @@ std::vector<int> handleSubtree(const Rig& rig, int index) {
 
 std::string counterpartName(const Rig& rig, int index) {
   checkIndex(rig, index);
-  const Handle& h = rig.handles[index];
+  const RigHandle& h = rig.handles[index];
   if (!h.mirror.empty()) return h.mirror;
   const int other = mirrorOf(rig, index);
   return other >= 0 ? rig.handles[other].name : mirroredName(h.name);
@@ -138,8 +138,8 @@ std::vector<int> mirrorHandles(Rig& rig, int index, bool withDescendants) {
     if (existing >= 0 && existing < static_cast<int>(rig.handles.size()) && inChain[existing] &&
         handleSide(rig, source) != from)
       continue;
-    const Handle s = out.handles[source];  // a copy: push_back below may move the vector
-    Handle mirrored = existing >= 0 ? out.handles[existing] : Handle{};
+    const RigHandle s = out.handles[source];  // a copy: push_back below may move the vector
+    RigHandle mirrored = existing >= 0 ? out.handles[existing] : RigHandle{};
     mirrored.name = targetName;
     mirrored.type = s.type;
     mirrored.head = out.symmetry.reflect(s.head);
@@ -177,7 +177,7 @@ WeightOptions weightOptionsFor(const Rig& rig, WeightOptions defaults) {
 }
 
 void rotateRig(Rig& rig, const Eigen::Matrix3f& rotation) {
-  for (Handle& h : rig.handles) {
+  for (RigHandle& h : rig.handles) {
     h.head = rotation * h.head;
     h.tail = rotation * h.tail;
   }

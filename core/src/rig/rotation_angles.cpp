@@ -1,3 +1,4 @@
+#include "posemls/base/enum_names.h"
 #include "posemls/rig/rotation_angles.h"
 
 #include <array>
@@ -24,9 +25,6 @@ std::array<int, 3> axesOf(RotationOrder order) {
   return {0, 1, 2};
 }
 
-constexpr std::array<RotationOrder, 6> kOrders = {RotationOrder::XYZ, RotationOrder::XZY, RotationOrder::YXZ,
-                                                  RotationOrder::YZX, RotationOrder::ZXY, RotationOrder::ZYX};
-
 /// `angle` + 360 k for the k that brings it nearest `target` (degrees).
 double nearestTurn(double angle, double target) { return angle + 360.0 * std::round((target - angle) / 360.0); }
 
@@ -36,24 +34,15 @@ bool sameRotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 
 }  // namespace
 
-const char* rotationOrderName(RotationOrder order) {
-  switch (order) {
-    case RotationOrder::XYZ: return "XYZ";
-    case RotationOrder::XZY: return "XZY";
-    case RotationOrder::YXZ: return "YXZ";
-    case RotationOrder::YZX: return "YZX";
-    case RotationOrder::ZXY: return "ZXY";
-    case RotationOrder::ZYX: return "ZYX";
-  }
-  return "XYZ";
-}
+namespace {
+constexpr EnumName<RotationOrder> kRotationOrderNames[] = {
+    {RotationOrder::XYZ, "XYZ"}, {RotationOrder::XZY, "XZY"}, {RotationOrder::YXZ, "YXZ"},
+    {RotationOrder::YZX, "YZX"}, {RotationOrder::ZXY, "ZXY"}, {RotationOrder::ZYX, "ZYX"}};
+}  // namespace
 
-std::optional<RotationOrder> rotationOrderFromName(std::string_view name) {
-  for (RotationOrder order : kOrders) {
-    if (name == rotationOrderName(order)) return order;
-  }
-  return std::nullopt;
-}
+const char* rotationOrderName(RotationOrder order) { return enumName(kRotationOrderNames, order); }
+
+std::optional<RotationOrder> rotationOrderFromName(std::string_view name) { return enumFromName(kRotationOrderNames, name); }
 
 Eigen::Quaterniond rotationFromAngles(const Eigen::Vector3d& degrees, RotationOrder order) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();

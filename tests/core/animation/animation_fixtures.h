@@ -35,16 +35,16 @@ inline Quaternionf randomRotation(std::mt19937& rng, float maxAngle) {
 inline Rig armRig() {
   Rig rig;
   rig.name = "arm";
-  Handle upper;
+  RigHandle upper;
   upper.name = "upper";
   upper.type = HandleType::Ellipsoid;
   upper.tail = Vector3f(1, 0, 0);
-  Handle forearm = upper;
+  RigHandle forearm = upper;
   forearm.name = "forearm";
   forearm.head = Vector3f(1, 0, 0);
   forearm.tail = Vector3f(2, 0, 0);
   forearm.parent = 0;
-  Handle tip;
+  RigHandle tip;
   tip.name = "tip";
   tip.head = tip.tail = Vector3f(2.5f, 0, 0);
   tip.parent = 1;

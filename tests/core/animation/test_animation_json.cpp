@@ -46,11 +46,11 @@ std::string waveError(const std::string& from, const std::string& to) {
 
 Rig waveRig() {
   Rig rig;
-  Handle forearm;
+  RigHandle forearm;
   forearm.name = "forearm.L";
   forearm.type = HandleType::Ellipsoid;
   forearm.tail = Vector3f(1, 0, 0);
-  Handle hand;
+  RigHandle hand;
   hand.name = "hand.L";
   hand.head = hand.tail = Vector3f(1.2f, 0, 0);
   hand.parent = 0;

@@ -8,6 +8,7 @@
 
 #include "figure_wave_project.h"
 #include "gltf_skin_playback.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/project/project.h"
 #include "test_paths.h"
@@ -53,7 +54,7 @@ TEST(ExportInThree, TheSkinnedFigureWaveIsASkinnedMeshWithinTheBound) {
   GltfExportOptions options;
   options.skin = {true, 4, Correctives::Compressed};
   const auto file = test::scratchDir("three_skin") / "figure_wave.glb";
-  const ExportReport report = exportGltf(w.mesh, *w.deformer, clip, file, options);
+  const ExportReport report = exportGltf(w.mesh, *w.deformer, w.project.rig, clip, file, options);
   ASSERT_GT(report.targets, 0u);
   ASSERT_LE(report.maxError, report.errorBound);
 
@@ -73,7 +74,7 @@ TEST(ExportInThree, TheSkinnedFigureWaveIsASkinnedMeshWithinTheBound) {
   // At the baked frames: what PoseMLS evaluates, within the bound (float rounding apart).
   std::vector<Eigen::Vector3f> expected(w.mesh.vertexCount());
   for (std::size_t i = 0; i < times.onFrames.size(); ++i) {
-    evaluateFrame(*w.deformer, clip, clip.startFrame + times.onFrames[i] * clip.fps, expected);
+    evaluateFrame(*w.deformer, w.project.rig, clip, clip.startFrame + times.onFrames[i] * clip.fps, expected);
     EXPECT_LE(largestDistance(three.positions[i], expected), report.errorBound + 1e-5 * w.diagonal) << "t " << times.onFrames[i];
   }
   // At any time: the file as this project's playback reads it (joints interpolated, the
@@ -89,11 +90,11 @@ TEST(ExportInThree, TheSkinnedFigureWaveIsASkinnedMeshWithinTheBound) {
   GltfExportOptions perFrame;
   perFrame.targets = TargetEncoding::PerFrame;
   const auto reference = test::scratchDir("three_skin") / "figure_wave_per_frame.glb";
-  exportGltf(w.mesh, *w.deformer, clip, reference, perFrame);
+  exportGltf(w.mesh, *w.deformer, w.project.rig, clip, reference, perFrame);
   const test::ThreePlayback sampled = test::playInThree(reference, times.between);
   ASSERT_EQ(sampled.exitCode, 0) << sampled.output;
   for (std::size_t i = 0; i < times.between.size(); ++i) {
-    evaluateFrame(*w.deformer, clip, clip.startFrame + times.between[i] * clip.fps, expected);
+    evaluateFrame(*w.deformer, w.project.rig, clip, clip.startFrame + times.between[i] * clip.fps, expected);
     const double sampling = largestDistance(sampled.positions[i], expected);
     const double skinned = largestDistance(three.positions[times.onFrames.size() + i], expected);
     EXPECT_LE(skinned, sampling + report.errorBound) << "t " << times.between[i] << ", sampling error " << sampling;
@@ -104,7 +105,7 @@ TEST(ExportInThree, TheCompressedMorphFigureWaveIsWithinTheBound) {
   const test::FigureWaveProject& w = test::figureWaveProject();
   const Clip& clip = w.project.clip();
   const auto file = test::scratchDir("three_morph") / "figure_wave.glb";
-  const ExportReport report = exportGltf(w.mesh, *w.deformer, clip, file, {});
+  const ExportReport report = exportGltf(w.mesh, *w.deformer, w.project.rig, clip, file, {});
   const SampleTimes times = sampleTimes(clip, 1);
   const test::ThreePlayback three = test::playInThree(file, times.onFrames);
   ASSERT_EQ(three.exitCode, 0) << three.output;
@@ -112,7 +113,7 @@ TEST(ExportInThree, TheCompressedMorphFigureWaveIsWithinTheBound) {
   EXPECT_EQ(three.summary["morphTargets"], report.targets);
   std::vector<Eigen::Vector3f> expected(w.mesh.vertexCount());
   for (std::size_t i = 0; i < times.onFrames.size(); ++i) {
-    evaluateFrame(*w.deformer, clip, clip.startFrame + times.onFrames[i] * clip.fps, expected);
+    evaluateFrame(*w.deformer, w.project.rig, clip, clip.startFrame + times.onFrames[i] * clip.fps, expected);
     EXPECT_LE(largestDistance(three.positions[i], expected), report.errorBound + 1e-5 * w.diagonal) << "t " << times.onFrames[i];
   }
 }

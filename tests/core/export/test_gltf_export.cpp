@@ -10,6 +10,7 @@
 #include "figure_scene.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/atomic_file.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/gltf_export.h"
@@ -28,9 +29,9 @@ using Scene = test::FigureScene;
 const Scene& figureScene() { return test::smallFigureScene(); }
 
 /// What PoseMLS shows at `frame`.
-std::vector<Eigen::Vector3f> evaluated(const Deformer& deformer, const Clip& clip, double frame) {
+std::vector<Eigen::Vector3f> evaluated(const Deformer& deformer, const Rig& rig, const Clip& clip, double frame) {
   std::vector<Eigen::Vector3f> out(deformer.vertexCount());
-  evaluateFrame(deformer, clip, frame, out);
+  evaluateFrame(deformer, rig, clip, frame, out);
   return out;
 }
 
@@ -40,7 +41,7 @@ TEST(GltfExport, PerFrameTargetsPlayBackExactlyAtBakedFrames) {
   GltfExportOptions options;
   options.targets = TargetEncoding::PerFrame;
   const auto file = test::scratchDir("gltf_per_frame") / "figure.glb";
-  const ExportReport report = exportGltf(s.mesh, *s.deformer, clip, file, options);
+  const ExportReport report = exportGltf(s.mesh, *s.deformer, s.rig, clip, file, options);
   EXPECT_EQ(report.frames, 31u);
   EXPECT_EQ(report.targets, 31u);
   EXPECT_LE(report.maxError, 2e-6 * s.diagonal);
@@ -53,7 +54,7 @@ TEST(GltfExport, PerFrameTargetsPlayBackExactlyAtBakedFrames) {
   ASSERT_EQ(playback.times.size(), 31u);
   for (int frame = 0; frame <= 30; ++frame) {
     EXPECT_FLOAT_EQ(playback.times[std::size_t(frame)], float(frame / 30.0));
-    EXPECT_LE(test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(*s.deformer, clip, frame)), 2e-6 * s.diagonal)
+    EXPECT_LE(test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(*s.deformer, s.rig, clip, frame)), 2e-6 * s.diagonal)
         << "frame " << frame;
   }
   // The file is a proper scene: a named node with the mesh, extras naming each target.
@@ -72,7 +73,7 @@ TEST(GltfExport, CompressedTargetsStayWithinTheBoundAtEveryFrame) {
     GltfExportOptions options;
     options.maxError = bound;
     const auto file = test::scratchDir("gltf_compressed_" + std::to_string(int(-std::log10(bound)))) / "figure.glb";
-    const ExportReport report = exportGltf(s.mesh, *s.deformer, clip, file, options);
+    const ExportReport report = exportGltf(s.mesh, *s.deformer, s.rig, clip, file, options);
     EXPECT_NEAR(report.errorBound, bound * s.diagonal, 1e-9);
     EXPECT_LE(report.maxError, report.errorBound);
     EXPECT_GT(report.targets, 0u);
@@ -81,7 +82,7 @@ TEST(GltfExport, CompressedTargetsStayWithinTheBoundAtEveryFrame) {
     const auto playback = test::loadMorphPlayback(test::loadGltfModel(file));
     double worst = 0.0;
     for (int frame = 0; frame <= 60; ++frame)
-      worst = std::max(worst, test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(*s.deformer, clip, frame)));
+      worst = std::max(worst, test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(*s.deformer, s.rig, clip, frame)));
     EXPECT_LE(worst, report.errorBound * 1.001 + 1e-6 * s.diagonal) << "bound " << bound;
     EXPECT_NEAR(worst, report.maxError, 1e-5 * s.diagonal) << "the reported error is the error of the file";
   }
@@ -95,7 +96,7 @@ TEST(GltfExport, TighterBoundsNeedMoreTargets) {
   for (double bound : {1e-2, 1e-3, 1e-4}) {
     GltfExportOptions options;
     options.maxError = bound;
-    const auto report = exportGltf(s.mesh, *s.deformer, clip, dir / "figure.glb", options);
+    const auto report = exportGltf(s.mesh, *s.deformer, s.rig, clip, dir / "figure.glb", options);
     EXPECT_GE(report.targets, previous) << "bound " << bound;
     previous = report.targets;
   }
@@ -119,7 +120,7 @@ TEST(GltfExport, EveryClipIsAnAnimationOverOneSetOfTargets) {
     GltfExportOptions options;
     options.targets = encoding;
     const auto file = dir / (std::string(targetEncodingName(encoding)) + ".glb");
-    const auto report = exportGltf(s.mesh, *s.deformer, {&wave, &walk, &idle}, file, options);
+    const auto report = exportGltf(s.mesh, *s.deformer, s.rig, {&wave, &walk, &idle}, file, options);
     EXPECT_EQ(report.animations, 2u);
     EXPECT_EQ(report.frames, 21u + 31u);
     if (encoding == TargetEncoding::PerFrame) { EXPECT_EQ(report.targets, 52u); }
@@ -137,7 +138,7 @@ TEST(GltfExport, EveryClipIsAnAnimationOverOneSetOfTargets) {
     playback.weights = test::readFloats(model, sampler.output);
     EXPECT_FLOAT_EQ(playback.times.front(), 0.0f);
     std::vector<Eigen::Vector3f> expected(s.mesh.vertexCount());
-    evaluateFrame(*s.deformer, walk, 112.0, expected);
+    evaluateFrame(*s.deformer, s.rig, walk, 112.0, expected);
     EXPECT_LE(test::maxDistance(playback.positionsAt(12.0 / 30.0), expected), report.errorBound * 1.001 + 1e-6 * s.diagonal);
   }
 }
@@ -146,12 +147,12 @@ TEST(GltfExport, GltfWithBinaryBesideItMatchesTheGlb) {
   const Scene& s = figureScene();
   const Clip clip = test::swingClip(s.rig, 21, 6);
   const auto dir = test::scratchDir("gltf_text form");  // a space: the uri must be encoded
-  const auto text = exportGltf(s.mesh, *s.deformer, clip, dir / "my figure.gltf");
+  const auto text = exportGltf(s.mesh, *s.deformer, s.rig, clip, dir / "my figure.gltf");
   ASSERT_EQ(text.files.size(), 2u);
   EXPECT_EQ(text.files[1], dir / "my figure.bin");
   EXPECT_TRUE(std::filesystem::exists(dir / "my figure.bin"));
   EXPECT_VALID_GLTF(dir / "my figure.gltf");
-  exportGltf(s.mesh, *s.deformer, clip, dir / "figure.glb");
+  exportGltf(s.mesh, *s.deformer, s.rig, clip, dir / "figure.glb");
   const auto a = test::loadMorphPlayback(test::loadGltfModel(dir / "my figure.gltf"));
   const auto b = test::loadMorphPlayback(test::loadGltfModel(dir / "figure.glb"));
   for (double t : {0.0, 0.25, 0.5}) EXPECT_EQ(test::maxDistance(a.positionsAt(t), b.positionsAt(t)), 0.0);
@@ -188,12 +189,12 @@ TEST(GltfExport, TargetsThatMoveFewVerticesAreSparse) {
   const TwoBars scene = twoBars();
   // The focal falloff: the surface falloff's weight floor moves every vertex a little
   // with every handle (docs/DEFORMATION.md), so its targets are dense.
-  const Deformer deformer(scene.mesh, scene.rig, deformOptionsBeforeSurfaceFalloff());
+  const Deformer deformer(scene.mesh, scene.rig.deformationHandles(), deformOptionsBeforeSurfaceFalloff());
   GltfExportOptions options;
   options.targets = TargetEncoding::PerFrame;
   options.normals = false;
   const auto file = test::scratchDir("gltf_sparse") / "bars.glb";
-  const auto report = exportGltf(scene.mesh, deformer, scene.clip, file, options);
+  const auto report = exportGltf(scene.mesh, deformer, scene.rig, scene.clip, file, options);
   EXPECT_GE(report.sparseAccessors, 10u) << "every moving frame moves only the first bar";
   EXPECT_VALID_GLTF(file);
   const auto model = test::loadGltfModel(file);
@@ -203,7 +204,7 @@ TEST(GltfExport, TargetsThatMoveFewVerticesAreSparse) {
   EXPECT_FALSE(model.meshes[0].primitives[0].targets[5].count("NORMAL")) << "--no-normals";
   const auto playback = test::loadMorphPlayback(model);
   for (int frame = 0; frame <= 10; ++frame)
-    EXPECT_LE(test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(deformer, scene.clip, frame)), 2e-4);
+    EXPECT_LE(test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(deformer, scene.rig, scene.clip, frame)), 2e-4);
 }
 
 TEST(GltfExport, HandlesBecomeAnimatedEmptyNodes) {
@@ -212,7 +213,7 @@ TEST(GltfExport, HandlesBecomeAnimatedEmptyNodes) {
   GltfExportOptions options;
   options.handles = true;
   const auto file = test::scratchDir("gltf_handles") / "figure.glb";
-  exportGltf(s.mesh, *s.deformer, clip, file, options);
+  exportGltf(s.mesh, *s.deformer, s.rig, clip, file, options);
   EXPECT_VALID_GLTF(file);
   const auto model = test::loadGltfModel(file);
   ASSERT_EQ(model.nodes.size(), 2 + s.rig.handles.size());
@@ -237,7 +238,7 @@ TEST(GltfExport, AClipWithoutKeysWritesTheRestPose) {
   Clip empty;
   empty.name = "empty";
   const auto file = test::scratchDir("gltf_empty_clip") / "rest.glb";
-  const auto report = exportGltf(s.mesh, *s.deformer, empty, file);
+  const auto report = exportGltf(s.mesh, *s.deformer, s.rig, empty, file);
   EXPECT_EQ(report.targets, 0u);
   ASSERT_EQ(report.warnings.size(), 1u);
   EXPECT_NE(report.warnings[0].find("has no keys"), std::string::npos) << report.warnings[0];
@@ -252,20 +253,20 @@ TEST(GltfExport, ASingleFrameClipIsOneKeyframe) {
   Clip clip = test::swingClip(s.rig, 11, 9);
   clip.startFrame = clip.endFrame = 5.0;
   const auto file = test::scratchDir("gltf_single_frame") / "pose.glb";
-  const auto report = exportGltf(s.mesh, *s.deformer, clip, file);
+  const auto report = exportGltf(s.mesh, *s.deformer, s.rig, clip, file);
   EXPECT_EQ(report.frames, 1u);
   EXPECT_EQ(report.targets, 1u);
   EXPECT_VALID_GLTF(file);
   const auto playback = test::loadMorphPlayback(test::loadGltfModel(file));
-  EXPECT_LE(test::maxDistance(playback.positionsAt(0.0), evaluated(*s.deformer, clip, 5.0)), 1e-5 * s.diagonal);
+  EXPECT_LE(test::maxDistance(playback.positionsAt(0.0), evaluated(*s.deformer, s.rig, clip, 5.0)), 1e-5 * s.diagonal);
 }
 
 TEST(GltfExport, AMeshWithoutFacesIsWrittenAsPoints) {
   TwoBars scene = twoBars();
   scene.mesh.triangles.clear();
-  const Deformer deformer(scene.mesh, scene.rig);
+  const Deformer deformer(scene.mesh, scene.rig.deformationHandles());
   const auto file = test::scratchDir("gltf_points") / "cloud.glb";
-  const auto report = exportGltf(scene.mesh, deformer, scene.clip, file);
+  const auto report = exportGltf(scene.mesh, deformer, scene.rig, scene.clip, file);
   ASSERT_FALSE(report.warnings.empty());
   EXPECT_NE(report.warnings[0].find("no faces"), std::string::npos);
   EXPECT_VALID_GLTF(file);
@@ -276,7 +277,7 @@ TEST(GltfExport, AMeshWithoutFacesIsWrittenAsPoints) {
 
 TEST(GltfExport, PerFrameRespectsTheTargetLimitUnlessLifted) {
   const TwoBars scene = twoBars(4);  // 300 targets: keep the mesh tiny (the sanitizer run is slow)
-  const Deformer deformer(scene.mesh, scene.rig);
+  const Deformer deformer(scene.mesh, scene.rig.deformationHandles());
   Clip clip = scene.clip;
   clip.endFrame = 299;  // 300 frames
   insertKey(clip, "a", TranslationKey{299.0, Eigen::Vector3f(0, 1, 0)});
@@ -284,7 +285,7 @@ TEST(GltfExport, PerFrameRespectsTheTargetLimitUnlessLifted) {
   options.targets = TargetEncoding::PerFrame;
   options.normals = false;
   const auto dir = test::scratchDir("gltf_target_limit");
-  const auto limited = exportGltf(scene.mesh, deformer, clip, dir / "limited.glb", options);
+  const auto limited = exportGltf(scene.mesh, deformer, scene.rig, clip, dir / "limited.glb", options);
   EXPECT_EQ(limited.frameStep, 2);
   EXPECT_LE(limited.targets, 256u);
   ASSERT_FALSE(limited.warnings.empty());
@@ -292,7 +293,7 @@ TEST(GltfExport, PerFrameRespectsTheTargetLimitUnlessLifted) {
   EXPECT_NE(limited.warnings[0].find("compressed"), std::string::npos);
   EXPECT_VALID_GLTF(dir / "limited.glb");
   options.maxTargets = 0;
-  const auto lifted = exportGltf(scene.mesh, deformer, clip, dir / "lifted.glb", options);
+  const auto lifted = exportGltf(scene.mesh, deformer, scene.rig, clip, dir / "lifted.glb", options);
   EXPECT_EQ(lifted.targets, 300u);
   EXPECT_TRUE(lifted.warnings.empty());
 }
@@ -314,7 +315,7 @@ TEST(GltfExport, CancellingLeavesNoFileAndTheOldOneIntact) {
   const auto file = test::scratchDir("gltf_cancel") / "figure.glb";
   std::ofstream(file) << "previous";
   int calls = 0;
-  EXPECT_THROW(exportGltf(s.mesh, *s.deformer, clip, file, {}, [&](double) { return ++calls < 5; }), Cancelled);
+  EXPECT_THROW(exportGltf(s.mesh, *s.deformer, s.rig, clip, file, {}, [&](double) { return ++calls < 5; }), Cancelled);
   std::ifstream in(file);
   std::string content((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(content, "previous");
@@ -325,10 +326,10 @@ TEST(GltfExport, AFailedWriteKeepsThePreviousFile) {
   const Scene& s = figureScene();
   const Clip clip = test::swingClip(s.rig, 11, 11);
   const auto file = test::scratchDir("gltf_write_fault") / "figure.glb";
-  exportGltf(s.mesh, *s.deformer, clip, file);
+  exportGltf(s.mesh, *s.deformer, s.rig, clip, file);
   const auto before = std::filesystem::file_size(file);
   setWriteFaultForTesting(1000);
-  const std::string message = test::errorOf([&] { exportGltf(s.mesh, *s.deformer, test::swingClip(s.rig, 21, 12), file); });
+  const std::string message = test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, test::swingClip(s.rig, 21, 12), file); });
   setWriteFaultForTesting(std::nullopt);
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_EQ(std::filesystem::file_size(file), before);
@@ -339,15 +340,15 @@ TEST(GltfExport, BadOptionsAreClearErrors) {
   const Scene& s = figureScene();
   const Clip clip = test::swingClip(s.rig, 11, 13);
   const auto dir = test::scratchDir("gltf_bad_options");
-  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, clip, dir / "x.fbx"); }).find("expected .glb or .gltf"),
+  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, clip, dir / "x.fbx"); }).find("expected .glb or .gltf"),
             std::string::npos);
   GltfExportOptions options;
   options.frameStep = 0;
-  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, clip, dir / "x.glb", options); }).find("frame step"),
+  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, clip, dir / "x.glb", options); }).find("frame step"),
             std::string::npos);
   options = {};
   options.maxError = -1;
-  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, clip, dir / "x.glb", options); }).find("error bound"),
+  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, clip, dir / "x.glb", options); }).find("error bound"),
             std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "x.glb"));
 }

@@ -32,7 +32,7 @@ const WaveScene& waveScene() {
   static const WaveScene scene = [] {
     const test::FigureWaveProject& w = test::figureWaveProject();
     WaveScene s{w.project, w.mesh, w.deformer.get(), {}, {}, w.diagonal};
-    s.baked = bakeClips(*w.deformer, w.mesh.triangles, {&w.project.clip()}, {2, false});
+    s.baked = bakeClips(*w.deformer, w.project.rig, w.mesh.triangles, {&w.project.clip()}, {2, false});
     s.transforms = skinningTransforms(w.project.rig, {&w.project.clip()}, s.baked);
     return s;
   }();

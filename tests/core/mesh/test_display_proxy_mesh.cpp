@@ -17,6 +17,7 @@
 #include "posemls/mesh/mesh_queries.h"
 #include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/rig/pose.h"
 #include "hard_meshes.h"
 #include "test_meshes.h"
 #include "test_paths.h"
@@ -218,7 +219,7 @@ TEST(SubsetDeformer, EvaluatesTheSubsetExactlyAsTheFullDeformer) {
     DeformOptions options;
     options.mode = mode;
     options.weights.reach = reach;
-    const Deformer full(mesh, rig, options);
+    const Deformer full(mesh, rig.deformationHandles(), options);
     const Deformer part(full, subset);
     EXPECT_EQ(part.vertexCount(), subset.size());
     std::vector<Eigen::Vector3f> all(mesh.vertexCount()), some(subset.size());
@@ -227,7 +228,7 @@ TEST(SubsetDeformer, EvaluatesTheSubsetExactlyAsTheFullDeformer) {
     for (std::size_t i = 0; i < subset.size(); ++i)
       ASSERT_LT((some[i] - all[subset[i]]).norm(), 1e-6f) << modeName(mode) << " reach " << reach;
   }
-  const Deformer full(mesh, rig);
+  const Deformer full(mesh, rig.deformationHandles());
   const std::vector<std::uint32_t> bad{0, std::uint32_t(mesh.vertexCount())};
   EXPECT_THROW(Deformer(full, bad), SolveError);
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mls/deformer.h"
 #include "test_meshes.h"
@@ -174,7 +175,7 @@ TEST(Deformer, SmallHandleChangeGivesSmallChange) {
   for (TransformMode mode : kAllModes) {
     DeformOptions options;
     options.mode = mode;
-    Deformer deformer(mesh, rig, options);
+    Deformer deformer(mesh, rig.deformationHandles(), options);
     std::vector<Eigen::Vector3f> a(mesh.positions.size()), b(mesh.positions.size());
     auto posed = poseRig(rig, pose);
     deformer.deform(posed, a);
@@ -203,30 +204,30 @@ TEST(Deformer, DegenerateCasesStayFinite) {
       }
   };
   Rig onVertex;
-  onVertex.handles.push_back({.name = "a", .head = mesh.positions[5], .tail = mesh.positions[5]});
-  onVertex.handles.push_back({.name = "b", .head = mesh.positions[200], .tail = mesh.positions[200]});
+  onVertex.handles.push_back(RigHandle{{.name = "a", .head = mesh.positions[5], .tail = mesh.positions[5]}});
+  onVertex.handles.push_back(RigHandle{{.name = "b", .head = mesh.positions[200], .tail = mesh.positions[200]}});
   check(onVertex, 1.0f, "vertex on a handle");
   // The other weights underflow there at a high alpha (a NaN in rigid-fast was suspected).
   for (float alpha : {3.0f, 4.0f, 6.0f}) check(onVertex, alpha, "vertex on a handle, alpha " + std::to_string(alpha));
 
   Rig coincident;
-  coincident.handles.push_back({.name = "a", .head = {0.2f, 0.1f, 0.0f}, .tail = {0.2f, 0.1f, 0.0f}});
-  coincident.handles.push_back({.name = "b", .head = {0.2f, 0.1f, 0.0f}, .tail = {0.2f, 0.1f, 0.0f}});
+  coincident.handles.push_back(RigHandle{{.name = "a", .head = {0.2f, 0.1f, 0.0f}, .tail = {0.2f, 0.1f, 0.0f}}});
+  coincident.handles.push_back(RigHandle{{.name = "b", .head = {0.2f, 0.1f, 0.0f}, .tail = {0.2f, 0.1f, 0.0f}}});
   check(coincident, 1.0f, "coincident handles");
 
   Rig zeroLength;
-  zeroLength.handles.push_back({.name = "bone", .type = HandleType::Ellipsoid, .head = {0, 0.5f, 0}, .tail = {0, 0.5f, 0}});
-  zeroLength.handles.push_back({.name = "p", .head = {0, -0.5f, 0}, .tail = {0, -0.5f, 0}});
+  zeroLength.handles.push_back(RigHandle{{.name = "bone", .type = HandleType::Ellipsoid, .head = {0, 0.5f, 0}, .tail = {0, 0.5f, 0}}});
+  zeroLength.handles.push_back(RigHandle{{.name = "p", .head = {0, -0.5f, 0}, .tail = {0, -0.5f, 0}}});
   check(zeroLength, 1.0f, "zero-length ellipsoid");
 
   check(rigFor(mesh, 8, 5), 0.0f, "alpha = 0");
   check(rigFor(mesh, 9, 5), 4.0f, "alpha = 4");
 
   Rig single;
-  single.handles.push_back({.name = "only", .head = {0, 0, 0}, .tail = {0, 0, 0}});
+  single.handles.push_back(RigHandle{{.name = "only", .head = {0, 0, 0}, .tail = {0, 0, 0}}});
   check(single, 1.0f, "one point handle");
   Rig singleBone;
-  singleBone.handles.push_back({.name = "only", .type = HandleType::Ellipsoid, .head = {0, -0.5f, 0}, .tail = {0, 0.5f, 0}});
+  singleBone.handles.push_back(RigHandle{{.name = "only", .type = HandleType::Ellipsoid, .head = {0, -0.5f, 0}, .tail = {0, 0.5f, 0}}});
   check(singleBone, 1.0f, "one ellipsoid");
 }
 
@@ -235,8 +236,8 @@ TEST(Deformer, ZeroLengthEllipsoidActsAsPointHandle) {
   Rig asPoints, asBones;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3f at(0.3f * float(i) - 0.3f, 0.2f * float(i), 0.1f);
-    asPoints.handles.push_back({.name = "h" + std::to_string(i), .head = at, .tail = at, .radius = 0.1f});
-    asBones.handles.push_back({.name = "h" + std::to_string(i), .type = HandleType::Ellipsoid, .head = at, .tail = at, .radius = 0.1f});
+    asPoints.handles.push_back(RigHandle{{.name = "h" + std::to_string(i), .head = at, .tail = at, .radius = 0.1f}});
+    asBones.handles.push_back(RigHandle{{.name = "h" + std::to_string(i), .type = HandleType::Ellipsoid, .head = at, .tail = at, .radius = 0.1f}});
   }
   const Pose pose = randomPose(asPoints, 4, 0.5f, 0.2f);
   for (TransformMode mode : kAllModes) {
@@ -251,8 +252,8 @@ TEST(Deformer, ZeroLengthEllipsoidActsAsPointHandle) {
 TEST(Deformer, EllipsoidTwistTwistsTheBar) {
   const Mesh bar = test::barMesh(4.0f, 0.25f, 80);
   Rig rig;
-  rig.handles.push_back({.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f});
-  rig.handles.push_back({.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f, .parent = 0});
+  rig.handles.push_back(RigHandle{{.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f}});
+  rig.handles.push_back(RigHandle{{.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f}, 0});
   Pose pose = Pose::rest(2);
   const float twist = float(M_PI) / 2.0f;
   pose.locals[1].rotation = Eigen::AngleAxisf(twist, Eigen::Vector3f::UnitX());
@@ -314,7 +315,7 @@ TEST(Deformer, RigidFitMatchesSvdOnRandomPoses) {
   for (float reach : {0.0f, 2.0f, 6.0f}) {
   DeformOptions options;
   options.weights.reach = reach;
-  Deformer deformer(mesh, rig, options);
+  Deformer deformer(mesh, rig.deformationHandles(), options);
   std::vector<Eigen::Vector3f> out(mesh.positions.size());
   const auto posed = poseRig(rig, pose);
   deformer.deform(posed, out);
@@ -359,7 +360,7 @@ TEST(Deformer, RigidFitMatchesSvdOnRandomPoses) {
 TEST(Deformer, RejectsMismatchedSizes) {
   const Mesh mesh = test::sphereMesh(10, 10);
   const Rig rig = rigFor(mesh, 2, 3);
-  Deformer deformer(mesh, rig);
+  Deformer deformer(mesh, rig.deformationHandles());
   std::vector<Eigen::Vector3f> out(mesh.positions.size() - 1);
   EXPECT_THROW(deformer.deform(poseRig(rig, Pose::rest(3)), out), SolveError);
   std::vector<Eigen::Vector3f> right(mesh.positions.size());

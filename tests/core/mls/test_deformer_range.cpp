@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "mls/mls_kernels.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/rig/pose.h"

@@ -21,8 +21,8 @@ namespace {
 void bend(const Rig& rig, Pose& pose, const std::string& name, float degrees) {
   const int i = rig.find(name);
   ASSERT_GE(i, 0) << name;
-  const Handle& bone = rig.handles[i];
-  const Handle& parent = rig.handles[bone.parent];
+  const RigHandle& bone = rig.handles[i];
+  const RigHandle& parent = rig.handles[bone.parent];
   Eigen::Vector3f axis = (parent.tail - parent.head).cross(bone.tail - bone.head);
   if (axis.norm() < 1e-6f) axis = Eigen::Vector3f::UnitX();
   pose.locals[i].rotation = Eigen::AngleAxisf(degrees * float(M_PI) / 180.0f, axis.normalized());
@@ -50,7 +50,7 @@ TEST(RigidityReport, ArmadilloElbowAndKneeBentSixtyDegrees) {
     options.weights.alpha = alpha;
     options.frameWeight = frameWeight;
     options.weights.falloff = Falloff::Focal;  // the paper's weighting: this table predates the surface falloff
-    Deformer deformer(mesh, rig, options);
+    Deformer deformer(mesh, rig.deformationHandles(), options);
     std::vector<Eigen::Vector3f> out(mesh.positions.size());
     deformer.deform(posed, out);
     for (const auto& p : out) EXPECT_TRUE(p.allFinite());

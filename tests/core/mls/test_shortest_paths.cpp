@@ -84,14 +84,14 @@ TEST(ShortestPaths, ACloudsTopologicalDistancesDoNotDependOnItsPointOrder) {
   Mesh shuffled;
   for (const std::uint32_t v : shuffle) shuffled.positions.push_back(cloud.positions[v]);
   Rig rig;
-  rig.handles.push_back({.name = "top", .head = {0, 1, 0}, .tail = {0, 1, 0}, .radius = 0.2f});
-  rig.handles.push_back({.name = "side", .head = {-0.2f, 0, 0.9f}, .tail = {0.2f, 0, 0.9f}, .radius = 0.3f});
+  rig.handles.push_back(RigHandle{{.name = "top", .head = {0, 1, 0}, .tail = {0, 1, 0}, .radius = 0.2f}});
+  rig.handles.push_back(RigHandle{{.name = "side", .head = {-0.2f, 0, 0.9f}, .tail = {0.2f, 0, 0.9f}, .radius = 0.3f}});
   WeightOptions options;
   options.distance = DistanceType::Topological;
-  const std::vector<float> d = handleDistances(cloud, rig, options), e = handleDistances(shuffled, rig, options);
+  const std::vector<float> d = handleDistances(cloud, rig.deformationHandles(), options), e = handleDistances(shuffled, rig.deformationHandles(), options);
   const std::size_t n = cloud.positions.size();
   ASSERT_EQ(d.size(), 2 * n);
-  const std::vector<float> euclidean = handleDistances(cloud, rig, {});
+  const std::vector<float> euclidean = handleDistances(cloud, rig.deformationHandles(), {});
   std::size_t longer = 0;
   for (std::size_t h = 0; h < 2; ++h)
     for (std::size_t i = 0; i < n; ++i) {

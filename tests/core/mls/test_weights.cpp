@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/mls/weights.h"
@@ -12,8 +13,8 @@ namespace {
 
 Rig twoPoints(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius = 0.1f) {
   Rig rig;
-  rig.handles.push_back({.name = "a", .head = a, .tail = a, .radius = radius});
-  rig.handles.push_back({.name = "b", .head = b, .tail = b, .radius = radius});
+  rig.handles.push_back(RigHandle{{.name = "a", .head = a, .tail = a, .radius = radius}});
+  rig.handles.push_back(RigHandle{{.name = "b", .head = b, .tail = b, .radius = radius}});
   return rig;
 }
 
@@ -23,7 +24,7 @@ TEST(Weights, SumToOneAndFavourTheNearerHandle) {
     const Rig rig = test::randomRig(3, 6, {-1, -1, -1}, {1, 1, 1});
     WeightOptions options;
     options.distance = distance;
-    const HandleWeights w = computeWeights(mesh, rig, options);
+    const HandleWeights w = computeWeights(mesh, rig.deformationHandles(), options);
     ASSERT_EQ(w.weights.size(), mesh.positions.size() * rig.handles.size());
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
       float sum = 0.0f;
@@ -35,7 +36,7 @@ TEST(Weights, SumToOneAndFavourTheNearerHandle) {
     }
   }
   const Rig rig = twoPoints({0, 1, 0}, {0, -1, 0});
-  const HandleWeights w = computeWeights(mesh, rig, {});
+  const HandleWeights w = computeWeights(mesh, rig.deformationHandles(), {});
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     const float y = mesh.positions[v].y();
     if (std::fabs(y) > 0.05f) { EXPECT_EQ(w.weightsOf(0)[v] > w.weightsOf(1)[v], y > 0.0f); }
@@ -48,7 +49,7 @@ TEST(Weights, AlphaSharpensTheFalloff) {
   auto weightNearA = [&](float alpha) {
     WeightOptions options;
     options.alpha = alpha;
-    const HandleWeights w = computeWeights(mesh, rig, options);
+    const HandleWeights w = computeWeights(mesh, rig.deformationHandles(), options);
     return w.weightsOf(0)[35];  // a vertex on the upper half (ring 1)
   };
   EXPECT_NEAR(weightNearA(0.0f), 0.5f, 1e-6f);  // alpha = 0: all handles weigh the same
@@ -59,12 +60,12 @@ TEST(Weights, AlphaSharpensTheFalloff) {
 TEST(Weights, PerHandleAlphaAndSize) {
   const Mesh mesh = test::sphereMesh(20, 30);
   Rig rig = twoPoints({0, 1, 0}, {0, -1, 0});
-  const float base = computeWeights(mesh, rig, {}).weightsOf(0)[300];
+  const float base = computeWeights(mesh, rig.deformationHandles(), {}).weightsOf(0)[300];
   rig.handles[0].influence = 2.0f;  // a larger handle reaches further
-  EXPECT_GT(computeWeights(mesh, rig, {}).weightsOf(0)[300], base);
+  EXPECT_GT(computeWeights(mesh, rig.deformationHandles(), {}).weightsOf(0)[300], base);
   rig.handles[0].influence = 1.0f;
   rig.handles[1].alpha = 3.0f;
-  const float mixed = computeWeights(mesh, rig, {}).weightsOf(0)[300];
+  const float mixed = computeWeights(mesh, rig.deformationHandles(), {}).weightsOf(0)[300];
   EXPECT_TRUE(std::isfinite(mixed));
   EXPECT_NE(mixed, base);
 }
@@ -78,27 +79,27 @@ TEST(Weights, TheSurfaceFalloffGivesTheSkinToTheNearerCapsule) {
   // lower head, 0.03-0.07 outside the head's capsule and 0.1-0.13 outside the chest's.
   mesh.positions = {{0.08f, 1.5f, 0.0f}, {0.1f, 1.5f, 0.0f}, {0.12f, 1.52f, 0.0f}};
   Rig rig;
-  rig.handles.push_back({.name = "chest", .type = HandleType::Ellipsoid, .head = {0, 1.12f, 0}, .tail = {0, 1.35f, 0}, .radius = 0.096f});
-  rig.handles.push_back({.name = "head", .type = HandleType::Ellipsoid, .head = {0, 1.49f, 0}, .tail = {0, 1.67f, 0}, .radius = 0.054f});
+  rig.handles.push_back(RigHandle{{.name = "chest", .type = HandleType::Ellipsoid, .head = {0, 1.12f, 0}, .tail = {0, 1.35f, 0}, .radius = 0.096f}});
+  rig.handles.push_back(RigHandle{{.name = "head", .type = HandleType::Ellipsoid, .head = {0, 1.49f, 0}, .tail = {0, 1.67f, 0}, .radius = 0.054f}});
   WeightOptions surface;  // the default
   ASSERT_EQ(surface.falloff, Falloff::Surface);
   const WeightOptions focal = deformOptionsBeforeSurfaceFalloff().weights;
-  const HandleWeights ws = computeWeights(mesh, rig, surface), wf = computeWeights(mesh, rig, focal);
+  const HandleWeights ws = computeWeights(mesh, rig.deformationHandles(), surface), wf = computeWeights(mesh, rig.deformationHandles(), focal);
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     EXPECT_GT(ws.weightsOf(1)[v], 0.85f) << "vertex " << v;  // focal: 0.77-0.82
     EXPECT_GT(ws.weightsOf(1)[v], wf.weightsOf(1)[v] + 0.07f) << "vertex " << v;
   }
   // Deep in the chest the chest owns it in both, and no weight falls below the floor.
   mesh.positions = {{0.0f, 1.15f, 0.0f}};
-  EXPECT_GT(computeWeights(mesh, rig, surface).weightsOf(0)[0], 0.99f);
-  EXPECT_GE(computeWeights(mesh, rig, surface).weightsOf(1)[0], 0.0f);
+  EXPECT_GT(computeWeights(mesh, rig.deformationHandles(), surface).weightsOf(0)[0], 0.99f);
+  EXPECT_GE(computeWeights(mesh, rig.deformationHandles(), surface).weightsOf(1)[0], 0.0f);
 }
 
 TEST(Weights, LambdaRunsFromHeadToTail) {
   const Mesh bar = test::barMesh(4.0f, 0.25f, 40);
   Rig rig;
-  rig.handles.push_back({.name = "bone", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {3, 0, 0}, .radius = 0.2f});
-  const HandleWeights w = computeWeights(bar, rig, {});
+  rig.handles.push_back(RigHandle{{.name = "bone", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {3, 0, 0}, .radius = 0.2f}});
+  const HandleWeights w = computeWeights(bar, rig.deformationHandles(), {});
   const float* lambda = w.lambdasOf(0);
   ASSERT_NE(lambda, nullptr);
   for (std::size_t v = 0; v < bar.positions.size(); ++v) {
@@ -133,7 +134,7 @@ TEST(EdgeGraph, NearestNeighboursForAPointCloud) {
   Rig rig = twoPoints({0, 1, 0}, {0, -1, 0});
   WeightOptions options;
   options.distance = DistanceType::Topological;
-  const HandleWeights w = computeWeights(cloud, rig, options);
+  const HandleWeights w = computeWeights(cloud, rig.deformationHandles(), options);
   for (float x : w.weights) EXPECT_TRUE(std::isfinite(x));
 }
 
@@ -146,8 +147,8 @@ TEST(Weights, TopologicalFallsBackToEuclideanOnUntouchedComponents) {
   const Rig rig = twoPoints({0, 1, 0}, {0, -1, 0});
   WeightOptions topological;
   topological.distance = DistanceType::Topological;
-  const auto dt = handleDistances(mesh, rig, topological);
-  const auto de = handleDistances(mesh, rig, {});
+  const auto dt = handleDistances(mesh, rig.deformationHandles(), topological);
+  const auto de = handleDistances(mesh, rig.deformationHandles(), {});
   for (std::size_t v = first; v < mesh.positions.size(); ++v) EXPECT_FLOAT_EQ(dt[v], de[v]);
   for (float d : dt) EXPECT_TRUE(std::isfinite(d));
 }
@@ -158,9 +159,9 @@ TEST(Weights, TopologicalDistanceKeepsTouchingLegsApart) {
   const float gap = 0.02f;
   const Mesh legs = test::hairpinMesh(gap);
   Rig rig;
-  rig.handles.push_back({.name = "footA", .head = {-gap / 2, -2, 0}, .tail = {-gap / 2, -2, 0}, .radius = 0.2f});
-  rig.handles.push_back({.name = "footB", .head = {gap / 2, -2, 0}, .tail = {gap / 2, -2, 0}, .radius = 0.2f});
-  rig.handles.push_back({.name = "hip", .head = {0, 0.0f, 0}, .tail = {0, 0.0f, 0}, .radius = 0.2f});
+  rig.handles.push_back(RigHandle{{.name = "footA", .head = {-gap / 2, -2, 0}, .tail = {-gap / 2, -2, 0}, .radius = 0.2f}});
+  rig.handles.push_back(RigHandle{{.name = "footB", .head = {gap / 2, -2, 0}, .tail = {gap / 2, -2, 0}, .radius = 0.2f}});
+  rig.handles.push_back(RigHandle{{.name = "hip", .head = {0, 0.0f, 0}, .tail = {0, 0.0f, 0}, .radius = 0.2f}});
   Pose pose = Pose::rest(3);
   pose.locals[0].translation = {-0.5f, 0.3f, 0.0f};  // kick leg A out
   auto legBMotion = [&](DistanceType distance) {
@@ -183,11 +184,11 @@ TEST(Weights, TopologicalDistanceKeepsTouchingLegsApart) {
 
 TEST(Weights, RejectsBadInput) {
   const Mesh mesh = test::sphereMesh(5, 5);
-  EXPECT_THROW(computeWeights(mesh, Rig{}, {}), RigError);
+  EXPECT_THROW(computeWeights(mesh, Rig{}.deformationHandles(), {}), RigError);
   WeightOptions negative;
   negative.alpha = -1.0f;
-  EXPECT_THROW(computeWeights(mesh, twoPoints({0, 0, 0}, {1, 0, 0}), negative), SolveError);
-  EXPECT_THROW(computeWeights(Mesh{}, twoPoints({0, 0, 0}, {1, 0, 0}), {}), SolveError);
+  EXPECT_THROW(computeWeights(mesh, twoPoints({0, 0, 0}, {1, 0, 0}).deformationHandles(), negative), SolveError);
+  EXPECT_THROW(computeWeights(Mesh{}, twoPoints({0, 0, 0}, {1, 0, 0}).deformationHandles(), {}), SolveError);
 }
 
 TEST(Weights, ProgressCanCancel) {
@@ -195,7 +196,7 @@ TEST(Weights, ProgressCanCancel) {
   WeightOptions options;
   options.distance = DistanceType::Topological;
   int calls = 0;
-  EXPECT_THROW(computeWeights(mesh, test::randomRig(1, 4, {-1, -1, -1}, {1, 1, 1}), options,
+  EXPECT_THROW(computeWeights(mesh, test::randomRig(1, 4, {-1, -1, -1}, {1, 1, 1}).deformationHandles(), options,
                               [&](double) { return ++calls < 2; }),
                Cancelled);
   EXPECT_GE(calls, 2);

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "hard_meshes.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/errors.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mesh/mesh_orientation.h"
@@ -60,7 +61,7 @@ TEST(MeshFrame, NewProjectDetectsUpAndFlipAndOpensYUpOutward) {
   EXPECT_EQ(analyzeOrientation(working).orientation, SurfaceOrientation::Outward);
   // The rig came in the file's frame and lives in the working frame: still inside the mesh.
   const TriangleGrid grid(working);
-  for (const Handle& h : reopened.rig.handles) {
+  for (const RigHandle& h : reopened.rig.handles) {
     EXPECT_TRUE(grid.contains(h.head)) << h.name;
     EXPECT_TRUE(grid.contains(h.tail)) << h.name;
   }
@@ -127,7 +128,7 @@ TEST(MeshFrame, ReframingTurnsTheRigAndKeysWithTheMesh) {
   project.clips.front() = test::swingClip(project.rig, 20, 7);
   project.view.target = {0.1f, 0.2f, 0.3f};
   std::vector<Eigen::Vector3f> before(working.vertexCount()), after(working.vertexCount());
-  evaluateFrame(Deformer(working, project.rig, project.deformation), project.clip(), 13.0, before);
+  evaluateFrame(Deformer(working, project.rig.deformationHandles(), project.deformation), project.rig, project.clip(), 13.0, before);
 
   const Eigen::Matrix3f turn = reframeProject(project, working, MeshFrame{UpAxis::NegX, false});
   EXPECT_EQ(project.mesh.upAxis, UpAxis::NegX);
@@ -141,7 +142,7 @@ TEST(MeshFrame, ReframingTurnsTheRigAndKeysWithTheMesh) {
     ASSERT_LT((reopened.positions[v] - working.positions[v]).norm(), 1e-5f) << v;
   Mesh outward = working;
   flipWinding(outward);  // the deformer does not care about winding; the comparison does not either
-  evaluateFrame(Deformer(outward, project.rig, project.deformation), project.clip(), 13.0, after);
+  evaluateFrame(Deformer(outward, project.rig.deformationHandles(), project.deformation), project.rig, project.clip(), 13.0, after);
   const float diagonal = boundingBox(working.positions).diagonal();
   float worst = 0.0f;
   for (std::size_t v = 0; v < before.size(); ++v) worst = std::max(worst, (turn * before[v] - after[v]).norm());

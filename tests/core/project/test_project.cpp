@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/atomic_file.h"
 #include "posemls/base/errors.h"
 #include "posemls/mesh/mesh_io.h"
@@ -35,8 +36,8 @@ Fixture barProject(const std::string& name) {
   saveMesh(test::barMesh(4.0f, 0.25f, 30), f.mesh);
   Rig rig;
   rig.name = "bar";
-  rig.handles.push_back({.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f});
-  rig.handles.push_back({.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f, .parent = 0});
+  rig.handles.push_back(RigHandle{{.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f}});
+  rig.handles.push_back(RigHandle{{.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f}, 0});
   f.p = newProject(f.mesh, rig, f.project);
   f.p.deformation.mode = TransformMode::Similarity;
   f.p.deformation.weights.alpha = 1.5f;
@@ -195,11 +196,11 @@ TEST(Project, RoundTripGivesIdenticalEvaluation) {
   ASSERT_EQ(again.rig.handles.size(), 2u);
 
   const Mesh mesh = loadProjectMesh(again, f.project);
-  const Deformer a(mesh, f.p.rig, f.p.deformation), b(mesh, again.rig, again.deformation);
+  const Deformer a(mesh, f.p.rig.deformationHandles(), f.p.deformation), b(mesh, again.rig.deformationHandles(), again.deformation);
   std::vector<Eigen::Vector3f> pa(mesh.vertexCount()), pb(mesh.vertexCount());
   for (double frame : {0.0, 7.0, 10.0, 15.5, 30.0, 75.0}) {
-    evaluateFrame(a, f.p.clip(), frame, pa);
-    evaluateFrame(b, again.clip(), frame, pb);
+    evaluateFrame(a, f.p.rig, f.p.clip(), frame, pa);
+    evaluateFrame(b, again.rig, again.clip(), frame, pb);
     EXPECT_EQ(pa, pb) << "frame " << frame;
   }
   // Saving what was loaded gives the same bytes: nothing is lost or reordered.

@@ -12,6 +12,7 @@
 #include <cstdlib>
 
 #include "hard_meshes.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
@@ -117,9 +118,9 @@ void runCorpusCase(const test::HardMesh& hard, const Rig& templ, const std::file
   EXPECT_GT(moved, 0.01f * boundingBox(hard.mesh.positions).diagonal());
   if (hard.closed) checkLegIk(hard, fit.rig);
   if (exportIt) {
-    const Deformer deformer(hard.mesh, fit.rig);
+    const Deformer deformer(hard.mesh, fit.rig.deformationHandles());
     const auto path = dir / "corpus.glb";
-    exportGltf(hard.mesh, deformer, test::swingClip(fit.rig, 6, 3), path);
+    exportGltf(hard.mesh, deformer, fit.rig, test::swingClip(fit.rig, 6, 3), path);
     EXPECT_GT(std::filesystem::file_size(path), 1000u);
   }
 }

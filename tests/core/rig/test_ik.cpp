@@ -180,8 +180,8 @@ TEST(Ik, BlendGoesFromFkToIk) {
 TEST(Ik, TargetsInAParentsSpaceAndPoleHandles) {
   // An arm reaching for a target carried by the chest, its elbow aimed at a pole handle.
   Rig rig = loadRig(test::sourceDir() / "rigs" / "figure.json");
-  Handle pole{.name = "elbow_pole.L", .head = {0.5f, 1.25f, -0.5f}, .tail = {0.5f, 1.25f, -0.5f}, .radius = 0.02f,
-              .parent = rig.find("chest")};
+  RigHandle pole{{.name = "elbow_pole.L", .head = {0.5f, 1.25f, -0.5f}, .tail = {0.5f, 1.25f, -0.5f}, .radius = 0.02f},
+                 rig.find("chest")};
   addHandle(rig, pole);
   IkChain chain = makeIkChain(rig, rig.find("hand.L"));
   chain.targetParent = "chest";

@@ -10,9 +10,9 @@ namespace {
 
 Rig armRig() {
   Rig rig;
-  rig.handles.push_back({.name = "upper", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {1, 0, 0}, .radius = 0.1f});
-  rig.handles.push_back({.name = "fore", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {2, 0, 0}, .radius = 0.1f, .parent = 0});
-  rig.handles.push_back({.name = "tip", .head = {2.5f, 0, 0}, .tail = {2.5f, 0, 0}, .radius = 0.05f, .parent = 1});
+  rig.handles.push_back(RigHandle{{.name = "upper", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {1, 0, 0}, .radius = 0.1f}});
+  rig.handles.push_back(RigHandle{{.name = "fore", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {2, 0, 0}, .radius = 0.1f}, 0});
+  rig.handles.push_back(RigHandle{{.name = "tip", .head = {2.5f, 0, 0}, .tail = {2.5f, 0, 0}, .radius = 0.05f}, 1});
   return rig;
 }
 

@@ -36,7 +36,7 @@ const ChainReport& chainOf(const std::vector<ChainReport>& chains, int handle) {
 void expectEveryJointInside(const Rig& rig, const Mesh& mesh, const std::string& what) {
   Mesh outward = mesh;
   orientOutward(outward);
-  for (const Handle& h : rig.handles)
+  for (const RigHandle& h : rig.handles)
     for (const Eigen::Vector3f& p : {h.head, h.tail})
       EXPECT_GT(windingNumber(outward, p.cast<double>()), 0.5) << what << ": " << h.name << " outside";
 }

@@ -48,7 +48,7 @@ TEST(RigOps, UniqueNamesCountOnLikeBlender) {
 
 TEST(RigOps, AddRefusesAnInvalidHandleAndLeavesTheRig) {
   Rig rig = armRig();
-  Handle bad = bone("bad", {0, 0, 0}, {1, 0, 0}, 0);
+  RigHandle bad = bone("bad", {0, 0, 0}, {1, 0, 0}, 0);
   bad.radius = -1.0f;
   EXPECT_EQ(errorOf([&] { addHandle(rig, bad); }), "rig 'arm': handle 4 'bad': radius must be positive, got -1.000000");
   bad.radius = 0.1f;
@@ -82,9 +82,9 @@ TEST(RigOps, RenameKeepsParentsAndUpdatesMirrors) {
   Rig rig = armRig();
   mirrorHandles(rig, 1, true);
   rig.handles[0].mirror.clear();
-  Handle ear = point("ear_front", {0, 1.6f, 0.1f}, 0);
+  RigHandle ear = point("ear_front", {0, 1.6f, 0.1f}, 0);
   ear.mirror = "ear_back";
-  Handle back = point("ear_back", {0, 1.6f, -0.1f}, 0);
+  RigHandle back = point("ear_back", {0, 1.6f, -0.1f}, 0);
   rig.handles.push_back(back);
   addHandle(rig, ear);
   renameHandle(rig, rig.find("ear_back"), "ear_rear");
@@ -122,9 +122,9 @@ TEST(RigOps, MirrorAChainAndBackGivesTheOriginal) {
   const std::vector<int> made = mirrorHandles(rig, 1, true);
   ASSERT_EQ(made.size(), 3u);
   ASSERT_EQ(rig.handles.size(), 7u);
-  const Handle& upper = rig.handles[rig.find("upper_arm.R")];
-  const Handle& fore = rig.handles[rig.find("forearm.R")];
-  const Handle& hand = rig.handles[rig.find("hand.R")];
+  const RigHandle& upper = rig.handles[rig.find("upper_arm.R")];
+  const RigHandle& fore = rig.handles[rig.find("forearm.R")];
+  const RigHandle& hand = rig.handles[rig.find("hand.R")];
   EXPECT_EQ(upper.parent, 0) << "the centre spine is its own mirror";
   EXPECT_EQ(fore.parent, rig.find("upper_arm.R")) << "mirrored parents where they exist";
   EXPECT_EQ(hand.parent, rig.find("forearm.R"));
@@ -157,7 +157,7 @@ TEST(RigOps, MirrorAcrossAnotherPlaneAndFromTheCentre) {
   rig.symmetry.normal = Eigen::Vector3f(1, 0, 0);
   rig.symmetry.offset = 0.05f;  // the plane x = 0.05
   mirrorHandles(rig, 2, false);  // one handle: forearm.R appears, its parent is upper_arm.L's mirror... missing: the same parent
-  const Handle& fore = rig.handles[rig.find("forearm.R")];
+  const RigHandle& fore = rig.handles[rig.find("forearm.R")];
   EXPECT_TRUE(fore.head.isApprox(Eigen::Vector3f(-0.3f, 1.3f, -0.05f)));
   EXPECT_EQ(fore.parent, 1) << "no upper_arm.R yet: the same parent";
   // From the centre handle with descendants: the left side is copied; the centre stays.
@@ -170,9 +170,9 @@ TEST(RigOps, MirrorAcrossAnotherPlaneAndFromTheCentre) {
   EXPECT_TRUE(both.handles[both.find("hand.R")].head.isApprox(Eigen::Vector3f(-0.72f, 1.17f, 0.03f)));
   // An explicitly paired handle mirrors onto its named counterpart and keeps its colour.
   Rig ears = armRig();
-  Handle front = point("ear_front", {0.2f, 1.6f, 0.1f}, 0);
+  RigHandle front = point("ear_front", {0.2f, 1.6f, 0.1f}, 0);
   front.mirror = "ear_back";
-  Handle rear = point("ear_back", {0.0f, 0.0f, 0.0f}, 0);
+  RigHandle rear = point("ear_back", {0.0f, 0.0f, 0.0f}, 0);
   rear.mirror = "ear_front";
   rear.color = Eigen::Vector3f(0, 1, 0);
   ears.handles.push_back(front);
@@ -206,7 +206,7 @@ TEST(RigOps, SidesNamesAndColours) {
   rig.handles[0].color = Eigen::Vector3f(0.1f, 0.2f, 0.3f);
   EXPECT_EQ(handleColor(rig, 0), Eigen::Vector3f(0.1f, 0.2f, 0.3f));
   // An explicit pair without suffixes takes its side from the plane.
-  Handle a = point("ear_front", {0.2f, 1.6f, 0.1f}, 0), b = point("ear_back", {-0.2f, 1.6f, 0.1f}, 0);
+  RigHandle a = point("ear_front", {0.2f, 1.6f, 0.1f}, 0), b = point("ear_back", {-0.2f, 1.6f, 0.1f}, 0);
   a.mirror = "ear_back";
   rig.handles.push_back(a);
   rig.handles.push_back(b);

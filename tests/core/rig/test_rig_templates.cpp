@@ -136,7 +136,7 @@ TEST_P(RigTemplate, HasTheDocumentedHandleCounts) {
   const Template& t = GetParam();
   const Rig rig = loadTemplateRig(t);
   std::size_t ellipsoids = 0, points = 0, roots = 0;
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     (h.type == HandleType::Ellipsoid ? ellipsoids : points) += 1;
     if (h.parent < 0) ++roots;
   }
@@ -145,7 +145,7 @@ TEST_P(RigTemplate, HasTheDocumentedHandleCounts) {
   EXPECT_EQ(roots, 1u) << "one root bone";
   // Left and right come in pairs, .L on the positive side of the symmetry plane.
   for (int i = 0; i < int(rig.handles.size()); ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     if (sideOfName(h.name) == HandleSide::Centre) continue;
     EXPECT_GE(mirrorOf(rig, i), 0) << h.name << " has no mirror";
     EXPECT_EQ(rig.symmetry.signedDistance(h.head) > 0.0f, sideOfName(h.name) == HandleSide::Left) << h.name;
@@ -158,7 +158,7 @@ TEST_P(RigTemplate, JointsLieInsideTheSurfaceAndClearOfIt) {
   const Rig rig = loadTemplateRig(t);
   const Mesh& mesh = meshFor(t.meshFile);
   ASSERT_GT(mesh.faceCount(), 0u);
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     std::vector<std::pair<const char*, Vec>> joints;
     if (h.type == HandleType::Ellipsoid) {
       joints = {{"head", toD(h.head)}, {"tail", toD(h.tail)}};
@@ -181,17 +181,17 @@ TEST_P(RigTemplate, BonesFormAConnectedSkeleton) {
   // parent-radius of the parent's drawn ellipsoid (inside it counts as 0): a thigh may
   // hang from the bottom of the spine, an arm from its side, but nothing floats free.
   const Rig rig = loadTemplateRig(GetParam());
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     if (h.parent < 0 || h.type != HandleType::Ellipsoid) continue;
-    const Handle& parent = rig.handles[h.parent];
+    const RigHandle& parent = rig.handles[h.parent];
     const Vec head = toD(h.head);
     const double gap = std::min((head - toD(parent.tail)).norm(), distanceToDrawnShape(parent, head));
     EXPECT_LE(gap, parent.radius) << h.name << "'s head is " << gap << " from its parent " << parent.name;
   }
   // Point handles (feet, ...) hang close to their parent bone too: within twice its radius.
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     if (h.parent < 0 || h.type != HandleType::Point) continue;
-    const Handle& parent = rig.handles[h.parent];
+    const RigHandle& parent = rig.handles[h.parent];
     const double gap = distanceToDrawnShape(parent, toD(h.head));
     EXPECT_LE(gap, 2.0 * parent.radius) << h.name << " is " << gap << " from its parent " << parent.name;
   }
@@ -199,7 +199,7 @@ TEST_P(RigTemplate, BonesFormAConnectedSkeleton) {
 
 TEST(RigTemplateGeometry, DistanceToTheDrawnShape) {
   // Checks the helper the skeleton test relies on (mesh queries are tested in test_mesh_queries).
-  Handle bone;
+  RigHandle bone;
   bone.type = HandleType::Ellipsoid;
   bone.head = Eigen::Vector3f(-4.0f, 0.0f, 0.0f);
   bone.tail = Eigen::Vector3f(4.0f, 0.0f, 0.0f);
@@ -228,7 +228,7 @@ TEST(RigTemplateFiles, FigureJsonIsTheFiguresSkeleton) {
   const std::vector<FigureBone> bones = figureSkeleton();
   ASSERT_EQ(rig.handles.size(), bones.size());
   for (std::size_t i = 0; i < bones.size(); ++i) {
-    const Handle& h = rig.handles[i];
+    const RigHandle& h = rig.handles[i];
     const FigureBone& b = bones[i];
     EXPECT_EQ(h.name, b.name);
     EXPECT_EQ(h.parent < 0 ? std::string() : rig.handles[h.parent].name, b.parent) << b.name;
@@ -242,13 +242,13 @@ TEST(RigTemplateFiles, GenericTemplatesAreMirrorSymmetric) {
   for (const char* file : {"biped.json", "quadruped.json", "figure.json"}) {
     const Rig rig = templateRig(file);
     for (int i = 0; i < int(rig.handles.size()); ++i) {
-      const Handle& h = rig.handles[i];
+      const RigHandle& h = rig.handles[i];
       const int m = mirrorOf(rig, i);
       if (m < 0) {
         EXPECT_NEAR(rig.symmetry.signedDistance(h.head), 0.0f, 1e-6f) << file << ": " << h.name << " is off the plane";
         continue;
       }
-      const Handle& other = rig.handles[m];
+      const RigHandle& other = rig.handles[m];
       EXPECT_LE((rig.symmetry.reflect(h.head) - other.head).norm(), 1e-3f) << file << ": " << h.name;
       EXPECT_LE((rig.symmetry.reflect(h.tail) - other.tail).norm(), 1e-3f) << file << ": " << h.name;
       EXPECT_FLOAT_EQ(h.radius, other.radius) << file << ": " << h.name;
@@ -263,7 +263,7 @@ void expectInside(const FitResult& fit, const Mesh& mesh, const std::string& wha
   EXPECT_TRUE(fit.outside.empty()) << what << ": " << fit.outside.size() << " joints left outside, first "
                                    << (fit.outside.empty() ? "" : fit.outside.front());
   int inside = 0, joints = 0;
-  for (const Handle& h : fit.rig.handles)
+  for (const RigHandle& h : fit.rig.handles)
     for (const Eigen::Vector3f& p : {h.head, h.tail}) {
       const double w = windingNumber(mesh, toD(p));
       ++joints;

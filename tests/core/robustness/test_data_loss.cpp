@@ -173,7 +173,7 @@ TEST(DataLoss, InterruptedExportsKeepThePreviousExport) {
   const Scene scene;
   DeformOptions options;
   options.threads = 2;
-  const Deformer deformer(scene.mesh, scene.rig, options);
+  const Deformer deformer(scene.mesh, scene.rig.deformationHandles(), options);
   const Clip oldClip = test::swingClip(scene.rig, 6, 5), newClip = test::swingClip(scene.rig, 9, 6);
   GltfExportOptions exportOptions;
   exportOptions.targets = TargetEncoding::PerFrame;
@@ -182,8 +182,8 @@ TEST(DataLoss, InterruptedExportsKeepThePreviousExport) {
     // was written, so a failure in between left the old JSON over the new buffer.
     sweepFaults<ExportError>(
         std::string("export_") + (std::string(file).substr(5)),
-        [&](const fs::path& f) { exportGltf(scene.mesh, deformer, oldClip, f / file, exportOptions); },
-        [&](const fs::path& f) { exportGltf(scene.mesh, deformer, newClip, f / file, exportOptions); },
+        [&](const fs::path& f) { exportGltf(scene.mesh, deformer, scene.rig, oldClip, f / file, exportOptions); },
+        [&](const fs::path& f) { exportGltf(scene.mesh, deformer, scene.rig, newClip, f / file, exportOptions); },
         [&](const fs::path& f) {
           EXPECT_EQ(loadMesh(f / file).vertexCount(), scene.mesh.vertexCount());
           EXPECT_EQ(snapshot(f).size(), std::string(file).ends_with(".gltf") ? 2u : 1u) << names(snapshot(f));
@@ -195,10 +195,10 @@ TEST(DataLoss, InterruptedExportsKeepThePreviousExport) {
 /// Alternate exports to one .gltf: each leaves exactly the .gltf and the buffer it uses.
 TEST(DataLoss, RepeatedGltfExportsLeaveOneBufferBesideTheJson) {
   const Scene scene;
-  const Deformer deformer(scene.mesh, scene.rig);
+  const Deformer deformer(scene.mesh, scene.rig.deformationHandles());
   const fs::path folder = test::scratchDir("data_loss_gltf_repeat");
   for (int k = 0; k < 4; ++k) {
-    const ExportReport report = exportGltf(scene.mesh, deformer, test::swingClip(scene.rig, 5 + k, unsigned(k)), folder / "a.gltf");
+    const ExportReport report = exportGltf(scene.mesh, deformer, scene.rig, test::swingClip(scene.rig, 5 + k, unsigned(k)), folder / "a.gltf");
     ASSERT_EQ(report.files.size(), 2u);
     const Snapshot files = snapshot(folder);
     EXPECT_EQ(files.size(), 2u) << names(files);
@@ -262,7 +262,7 @@ TEST(DataLossTmpfsChild, SavesOnAFullTmpfs) {
   if (mount("tmpfs", folder.c_str(), "tmpfs", 0, "size=256k") != 0)
     GTEST_SKIP() << "cannot mount a tmpfs (" << std::strerror(errno) << ")";
   const Scene scene;
-  const Deformer deformer(scene.mesh, scene.rig);
+  const Deformer deformer(scene.mesh, scene.rig.deformationHandles());
   const Mesh big = test::sphereMesh(60, 60);
   Project large = scene.project(1);
   large.clips.push_back(test::swingClip(scene.rig, 400, 3, 35.0f, 1));
@@ -279,11 +279,11 @@ TEST(DataLossTmpfsChild, SavesOnAFullTmpfs) {
          for (int k = 0; k < 300; ++k) many.handles.push_back(test::point("p" + std::to_string(k), {0, float(k), 0}, 0));
          saveRig(many, folder / "rig.json");
        }},
-      {"a.gltf", [&] { exportGltf(scene.mesh, deformer, test::swingClip(scene.rig, 4, 1), folder / "a.gltf"); },
+      {"a.gltf", [&] { exportGltf(scene.mesh, deformer, scene.rig, test::swingClip(scene.rig, 4, 1), folder / "a.gltf"); },
        [&] {
          GltfExportOptions o;
          o.targets = TargetEncoding::PerFrame;
-         exportGltf(big, Deformer(big, scene.rig), test::swingClip(scene.rig, 30, 2), folder / "a.gltf", o);
+         exportGltf(big, Deformer(big, scene.rig.deformationHandles()), scene.rig, test::swingClip(scene.rig, 30, 2), folder / "a.gltf", o);
        }},
   };
   std::mt19937 random(13);
@@ -317,12 +317,12 @@ TEST(DataLossTmpfsChild, SavesOnAFullTmpfs) {
     for (const auto& entry : fs::directory_iterator(folder)) fs::remove_all(entry.path());
     GltfExportOptions o;
     o.targets = TargetEncoding::PerFrame;
-    exportGltf(scene.mesh, deformer, test::swingClip(scene.rig, 4, 1), folder / "a.gltf", o);
+    exportGltf(scene.mesh, deformer, scene.rig, test::swingClip(scene.rig, 4, 1), folder / "a.gltf", o);
     const Snapshot before = snapshot(folder);
     const fs::path probe = "/dev/shm/posemls-data-loss-probe";
     fs::create_directories(probe);
     const Clip clip = test::swingClip(scene.rig, 12, 2);
-    exportGltf(scene.mesh, deformer, clip, probe / "a.gltf", o);
+    exportGltf(scene.mesh, deformer, scene.rig, clip, probe / "a.gltf", o);
     const std::size_t binBytes = fs::file_size(probe / "a.bin"), jsonBytes = fs::file_size(probe / "a.gltf");
     fs::remove_all(probe);
     ASSERT_GT(jsonBytes, 4096u) << "the JSON must need more than the page left over";
@@ -332,7 +332,7 @@ TEST(DataLossTmpfsChild, SavesOnAFullTmpfs) {
     { std::ofstream(folder / "filler", std::ios::binary) << std::string(space.available - room, 'x'); }
     std::string message;
     try {
-      exportGltf(scene.mesh, deformer, clip, folder / "a.gltf", o);
+      exportGltf(scene.mesh, deformer, scene.rig, clip, folder / "a.gltf", o);
     } catch (const Error& e) {
       message = e.what();
     }

@@ -371,7 +371,7 @@ ChildOutcome largeMeshRun(int side, const fs::path& folder) {
     rig.handles = {test::bone("a", {0.1f, 0.1f, 0}, {0.5f, 0.1f, 0}, -1), test::bone("b", {0.5f, 0.1f, 0}, {0.9f, 0.5f, 0}, 0),
                    test::bone("c", {0.5f, 0.5f, 0}, {0.5f, 0.9f, 0}, 0), test::point("d", {0.9f, 0.9f, 0}, 2),
                    test::point("e", {0.1f, 0.9f, 0}, 0)};
-    Deformer deformer(mesh, rig);
+    Deformer deformer(mesh, rig.deformationHandles());
     Pose pose = Pose::rest(rig.handles.size());
     pose.locals[1].rotation = Eigen::Quaternionf(Eigen::AngleAxisf(0.5f, Eigen::Vector3f::UnitZ()));
     std::vector<Eigen::Vector3f> out(mesh.vertexCount());

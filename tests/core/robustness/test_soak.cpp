@@ -23,6 +23,7 @@
 
 #include "posemls/animation/animation.h"
 #include "posemls/animation/bake.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/figure/figure.h"
@@ -115,7 +116,7 @@ SoakCase makeCase(unsigned seed, int k) {
   const int handles = integer(1, 12);
   std::string kinds;
   for (int i = 0; i < handles; ++i) {
-    Handle h;
+    RigHandle h;
     h.name = "h" + std::to_string(i);
     h.type = chance(0.5) ? HandleType::Ellipsoid : HandleType::Point;
     const double where = uniform(0, 1);
@@ -144,9 +145,9 @@ SoakCase makeCase(unsigned seed, int k) {
   std::shuffle(order.begin(), order.end(), random);
   std::vector<int> where(static_cast<std::size_t>(handles));
   for (int i = 0; i < handles; ++i) where[std::size_t(order[std::size_t(i)])] = i;
-  std::vector<Handle> shuffled;
+  std::vector<RigHandle> shuffled;
   for (int i = 0; i < handles; ++i) {
-    Handle h = c.rig.handles[std::size_t(order[std::size_t(i)])];
+    RigHandle h = c.rig.handles[std::size_t(order[std::size_t(i)])];
     if (h.parent >= 0) h.parent = where[std::size_t(h.parent)];
     shuffled.push_back(h);
   }
@@ -161,7 +162,7 @@ SoakCase makeCase(unsigned seed, int k) {
   c.clip.loop = chance(0.3);
   const auto interpolation = [&] { return Interpolation(integer(0, 2)); };
   const auto frame = [&] { return double(uniform(float(c.clip.startFrame) - 2, float(c.clip.endFrame) + 2)); };
-  for (const Handle& h : c.rig.handles) {
+  for (const RigHandle& h : c.rig.handles) {
     if (chance(0.2)) continue;  // not animated
     for (int n = integer(0, 4); n > 0; --n) {
       const Eigen::Vector3f axis = direction();
@@ -209,7 +210,7 @@ bool allFinite(std::span<const Eigen::Vector3f> points) {
 /// Runs one case; returns "" or what went wrong. The export is left in `folder`.
 std::string runCase(const SoakCase& c, const fs::path& folder, std::mt19937& random) {
   try {
-    const Deformer deformer(c.mesh, c.rig, c.options);
+    const Deformer deformer(c.mesh, c.rig.deformationHandles(), c.options);
     for (float w : deformer.weights().weights)
       if (!std::isfinite(w)) return "a weight is not finite";
     std::vector<Eigen::Vector3f> out(c.mesh.vertexCount());
@@ -223,10 +224,10 @@ std::string runCase(const SoakCase& c, const fs::path& folder, std::mt19937& ran
     }
     BakeOptions bake;
     bake.frameStep = c.exportOptions.frameStep;
-    const BakedAnimation baked = bakeClip(deformer, c.mesh.triangles, c.clip, bake);
+    const BakedAnimation baked = bakeClip(deformer, c.rig, c.mesh.triangles, c.clip, bake);
     if (!allFinite(baked.positions)) return "bake: a position is not finite";
     if (!allFinite(baked.normals)) return "bake: a normal is not finite";
-    const ExportReport report = exportGltf(c.mesh, deformer, c.clip, folder / c.exportFile, c.exportOptions);
+    const ExportReport report = exportGltf(c.mesh, deformer, c.rig, c.clip, folder / c.exportFile, c.exportOptions);
     if (!std::isfinite(report.maxError)) return "export: the error reached is not finite";
     if (!allFinite(loadMesh(folder / c.exportFile).positions)) return "export: the file reads back non-finite";
   } catch (const std::exception& e) {
@@ -336,7 +337,7 @@ TEST(Threaded, EvaluationOnAllCoresMatchesOneThread) {
     DeformOptions one, all;
     one.threads = 1;
     one.weights.distance = all.weights.distance = distance;
-    const Deformer single(mesh, rig, one), parallel(mesh, rig, all);
+    const Deformer single(mesh, rig.deformationHandles(), one), parallel(mesh, rig.deformationHandles(), all);
     EXPECT_EQ(single.weights().weights, parallel.weights().weights);
     EXPECT_EQ(single.weights().lambdas, parallel.weights().lambdas);
     for (const TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
@@ -344,21 +345,21 @@ TEST(Threaded, EvaluationOnAllCoresMatchesOneThread) {
       a.setMode(mode);
       b.setMode(mode);
       std::vector<Eigen::Vector3f> outA(mesh.vertexCount()), outB(mesh.vertexCount());
-      evaluateFrame(a, clip, 3.5, outA);
-      evaluateFrame(b, clip, 3.5, outB);
+      evaluateFrame(a, rig, clip, 3.5, outA);
+      evaluateFrame(b, rig, clip, 3.5, outB);
       EXPECT_EQ(outA, outB) << modeName(mode);
     }
-    const BakedAnimation baked = bakeClip(parallel, mesh.triangles, clip);
+    const BakedAnimation baked = bakeClip(parallel, rig, mesh.triangles, clip);
     for (std::size_t f = 0; f < baked.frameCount(); ++f) {
       std::vector<Eigen::Vector3f> expected(mesh.vertexCount());
-      evaluateFrame(single, clip, baked.frames[f], expected);
+      evaluateFrame(single, rig, clip, baked.frames[f], expected);
       const auto at = baked.positionsAt(f);
       EXPECT_TRUE(std::equal(at.begin(), at.end(), expected.begin())) << "frame " << baked.frames[f];
     }
     const fs::path folder = test::scratchDir(std::string("threaded_") + distanceName(distance));
     GltfExportOptions options;
     options.targets = TargetEncoding::Compressed;
-    const ExportReport report = exportGltf(mesh, parallel, clip, folder / "a.glb", options);
+    const ExportReport report = exportGltf(mesh, parallel, rig, clip, folder / "a.glb", options);
     EXPECT_LE(report.maxError, report.errorBound * 1.0001);
   }
   // Loads from several threads at once (OpenMesh's readers are serialised inside).

@@ -9,6 +9,8 @@
 #include "common/eigen_qt.h"
 #include "gui_test_support.h"
 #include "posing_fixture.h"
+#include "document/display_state.h"
+#include "document/weights_service.h"
 
 namespace posemls::ui {
 namespace {

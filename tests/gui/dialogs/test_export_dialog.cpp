@@ -15,6 +15,7 @@
 #include "figure_scene.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/figure/figure.h"
 #include "posemls/project/project.h"
 #include "posemls/rig/rig_io.h"
@@ -62,7 +63,7 @@ TEST(ExportDialog, ExportsAValidFileThatPlaysBackTheClip) {
   const test::FigureScene& s = scene();
   const Clip clip = test::swingClip(s.rig, 31, 21);
   const auto file = test::scratchDir("gui_export_dialog") / "figure.glb";
-  ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(file));
+  ExportDialog dialog(s.mesh, *s.deformer, s.rig, {clip}, toQString(file));
   dialog.setPath(toQString(file));
   GltfExportOptions options;
   options.handles = true;
@@ -82,7 +83,7 @@ TEST(ExportDialog, ExportsAValidFileThatPlaysBackTheClip) {
   EXPECT_VALID_GLTF(file);
   const auto playback = test::loadMorphPlayback(test::loadGltfModel(file));
   std::vector<Eigen::Vector3f> expected(s.mesh.vertexCount());
-  evaluateFrame(*s.deformer, clip, 12.0, expected);
+  evaluateFrame(*s.deformer, s.rig, clip, 12.0, expected);
   const auto box = boundingBox(s.mesh.positions);
   EXPECT_LE(test::maxDistance(playback.positionsAt(12.0 / 30.0), expected), 1.001e-3 * (box.max - box.min).norm());
 }
@@ -91,7 +92,7 @@ TEST(ExportDialog, CancelStopsALongBakeAndWritesNothing) {
   const test::FigureScene& s = scene();
   const Clip clip = test::swingClip(s.rig, 3000, 22);  // long enough to still run when cancelled
   const auto file = test::scratchDir("gui_export_cancel") / "long.glb";
-  ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(file));
+  ExportDialog dialog(s.mesh, *s.deformer, s.rig, {clip}, toQString(file));
   dialog.setPath(toQString(file));
   QSignalSpy failed(&dialog, &ExportDialog::exportFailed);
   QSignalSpy progressed(dialog.progressBar(), &QProgressBar::valueChanged);
@@ -115,7 +116,7 @@ TEST(ExportDialog, FailuresAreReportedWithCoresMessage) {
   const test::FigureScene& s = scene();
   const Clip clip = test::swingClip(s.rig, 5, 23);
   const auto dir = test::scratchDir("gui_export_failure");
-  ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(dir / "x.fbx"));
+  ExportDialog dialog(s.mesh, *s.deformer, s.rig, {clip}, toQString(dir / "x.fbx"));
   dialog.setPath(toQString(dir / "x.fbx"));
   dialog.startExport();
   waitForExport(dialog);
@@ -127,7 +128,7 @@ TEST(ExportDialog, RemembersTheLastChoices) {
   const Clip clip = test::swingClip(s.rig, 9, 24);
   const auto dir = test::scratchDir("gui_export_settings");
   {
-    ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(dir / "first.gltf"));
+    ExportDialog dialog(s.mesh, *s.deformer, s.rig, {clip}, toQString(dir / "first.gltf"));
     dialog.setPath(toQString(dir / "first.gltf"));
     GltfExportOptions options;
     options.targets = TargetEncoding::PerFrame;
@@ -140,7 +141,7 @@ TEST(ExportDialog, RemembersTheLastChoices) {
     waitForExport(dialog);
     ASSERT_TRUE(dialog.lastReport()) << dialog.lastError().toStdString();
   }
-  ExportDialog again(s.mesh, *s.deformer, {clip}, toQString(dir / "second.glb"));
+  ExportDialog again(s.mesh, *s.deformer, s.rig, {clip}, toQString(dir / "second.glb"));
   const GltfExportOptions remembered = again.options();
   EXPECT_EQ(remembered.targets, TargetEncoding::PerFrame);
   EXPECT_EQ(remembered.frameStep, 2);

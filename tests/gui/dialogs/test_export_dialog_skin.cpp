@@ -15,6 +15,7 @@
 #include "figure_scene.h"
 #include "gltf_skin_playback.h"
 #include "gltf_validator.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/project/project.h"
 #include "test_clips.h"
 #include "test_paths.h"
@@ -27,7 +28,7 @@ TEST(ExportDialogSkin, ASkinChosenWithTheKeyboardIsExportedAndRemembered) {
   const Clip clip = test::swingClip(s.rig, 11, 31, 25.0f);
   const auto file = test::scratchDir("gui_export_skin") / "figure.glb";
   {
-    ExportDialog dialog(s.mesh, *s.deformer, {clip}, toQString(file));
+    ExportDialog dialog(s.mesh, *s.deformer, s.rig, {clip}, toQString(file));
     dialog.setPath(toQString(file));
     dialog.setOptions({});
     auto* skin = dialog.findChild<QComboBox*>(QStringLiteral("exportSkin"));
@@ -54,10 +55,10 @@ TEST(ExportDialogSkin, ASkinChosenWithTheKeyboardIsExportedAndRemembered) {
     const auto model = test::loadGltfModel(file);
     const auto playback = test::loadSkinnedPlayback(model);
     std::vector<Eigen::Vector3f> expected(s.mesh.vertexCount());
-    evaluateFrame(*s.deformer, clip, 6.0, expected);
+    evaluateFrame(*s.deformer, s.rig, clip, 6.0, expected);
     EXPECT_LE(test::maxDistance(playback.positionsAt(6.0 / 30.0), expected), report.errorBound * 1.01);
   }
-  ExportDialog again(s.mesh, *s.deformer, {clip}, toQString(file));
+  ExportDialog again(s.mesh, *s.deformer, s.rig, {clip}, toQString(file));
   EXPECT_TRUE(again.options().skin.enabled);
   EXPECT_EQ(again.options().skin.correctives, Correctives::Compressed);
   QSettings().remove(QStringLiteral("export/skinInfluences"));  // the other dialog tests expect morph targets

@@ -10,11 +10,13 @@
 #include <QUndoStack>
 #include <cmath>
 
-#include "cli/cli_runner.h"
+#include "cli_runner.h"
 #include "document/display_proxy.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posing_fixture.h"
 #include "test_paths.h"
+#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {
@@ -75,7 +77,7 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
 
   // Mid-drag, an exported pose is the full mesh of the pose shown.
   const auto dir = test::scratchDir("gui_display_proxy");
-  ASSERT_TRUE(window_.animation().exportPoseAsMesh(toQString(dir / "during.obj")));
+  ASSERT_TRUE(window_.exports().exportPoseAsMesh(toQString(dir / "during.obj")));
   const Mesh during = loadMesh(dir / "during.obj");
   ASSERT_EQ(during.vertexCount(), full);
   EXPECT_LT(maxMove(during.positions, shape), 1e-4f * diagonal());
@@ -103,7 +105,7 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
   // After the drag (auto key at the current frame): the export equals the CLI's sample
   // of the saved project at that frame.
   window_.document().saveAs(toQString(dir / "shot.posemls"));
-  ASSERT_TRUE(window_.animation().exportPoseAsMesh(toQString(dir / "after.obj")));
+  ASSERT_TRUE(window_.exports().exportPoseAsMesh(toQString(dir / "after.obj")));
   const auto cli = test::runCli("sample '" + (dir / "shot.posemls").string() + "' --frame " +
                                 std::to_string(document().currentFrame()) +
                                 " -o '" + (dir / "cli.obj").string() + "'");

@@ -5,6 +5,7 @@
 
 #include <QSignalSpy>
 
+#include "document/display_state.h"
 #include "document/document.h"
 #include "gui_test_support.h"
 #include "posemls/base/errors.h"

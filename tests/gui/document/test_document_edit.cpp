@@ -10,6 +10,8 @@
 #include <fstream>
 
 #include "common/eigen_qt.h"
+#include "document/display_state.h"
+#include "document/weights_service.h"
 #include "document/document.h"
 #include "gui_test_support.h"
 #include "posemls/base/errors.h"
@@ -23,13 +25,13 @@ namespace {
 Rig twoBones() {
   Rig rig;
   rig.name = "ball";
-  Handle a;
+  RigHandle a;
   a.name = "lower";
   a.type = HandleType::Ellipsoid;
   a.head = {0, -0.6f, 0};
   a.tail = {0, 0, 0};
   a.radius = 0.2f;
-  Handle b = a;
+  RigHandle b = a;
   b.name = "upper";
   b.head = {0, 0, 0};
   b.tail = {0, 0.6f, 0};
@@ -172,14 +174,14 @@ TEST_F(DocumentEdit, ARigChangeRecomputesTheWeightsInTheBackground) {
   EXPECT_EQ(started.count(), 1);
   EXPECT_EQ(document.deformer(), nullptr) << "stale weights are not used";
   ASSERT_TRUE(QTest::qWaitFor([&] { return document.deformer() != nullptr; }, 30000));
-  EXPECT_EQ(document.deformer()->rig().handles[1].radius, 0.3f);
+  EXPECT_EQ(document.deformer()->handles()[1].radius, 0.3f);
   ASSERT_GE(finished.count(), 1);
   EXPECT_TRUE(finished.last().at(0).toBool());
   // Undo goes back to a rig whose weights are computed again.
   document.undoStack()->undo();
   EXPECT_EQ(document.rig().handles[1].radius, 0.2f);
   ASSERT_TRUE(QTest::qWaitFor([&] { return document.deformer() != nullptr; }, 30000));
-  EXPECT_EQ(document.deformer()->rig().handles[1].radius, 0.2f);
+  EXPECT_EQ(document.deformer()->handles()[1].radius, 0.2f);
 }
 
 TEST_F(DocumentEdit, OnlyTheLatestWeightsAreKeptAndCancelStops) {
@@ -189,7 +191,7 @@ TEST_F(DocumentEdit, OnlyTheLatestWeightsAreKeptAndCancelStops) {
     document.setRig(rig, "radius");
   }
   ASSERT_TRUE(QTest::qWaitFor([&] { return document.deformer() != nullptr; }, 30000));
-  EXPECT_EQ(document.deformer()->rig().handles[0].radius, 0.35f) << "earlier results were dropped";
+  EXPECT_EQ(document.deformer()->handles()[0].radius, 0.35f) << "earlier results were dropped";
   QSignalSpy finished(&document.weights(), &WeightsService::finished);
   rig.handles[0].radius = 0.4f;
   document.setRig(rig, "radius");
@@ -206,7 +208,7 @@ TEST_F(DocumentEdit, OnlyTheLatestWeightsAreKeptAndCancelStops) {
 // must not leave that stale frame on screen.
 TEST_F(DocumentEdit, ArrivingWeightsShowTheCurrentPoseAndModeWithTheirNormals) {
   const auto expectShows = [&](const Pose& pose, const char* what) {
-    const Deformer reference(document.restMesh(), document.rig(), document.options());
+    const Deformer reference(document.restMesh(), document.rig().deformationHandles(), document.options());
     std::vector<Eigen::Vector3f> expected(document.restMesh().positions.size()), normals;
     reference.deform(poseRig(document.rig(), pose), expected);
     computeVertexNormals(expected, document.restMesh().triangles, normals);
@@ -273,7 +275,7 @@ TEST_F(DocumentEdit, AddingAHandleKeepsThePoseOfTheOthers) {
   document.setPose(bent(), "bend");
   document.selectHandle(1);
   Rig rig = document.rig();
-  Handle point;
+  RigHandle point;
   point.name = "tip";
   point.head = point.tail = {0, 0.8f, 0};
   point.radius = 0.05f;
@@ -319,9 +321,9 @@ TEST_F(DocumentEdit, SaveAndReopenGiveTheSameScene) {
   EXPECT_DOUBLE_EQ(reopened.currentFrame(), 5.0);
   EXPECT_TRUE(samePose(reopened.pose(), document.pose()));
   EXPECT_EQ(reopened.restMesh().positions, document.restMesh().positions);
-  ASSERT_EQ(reopened.positions().size(), document.display().positions().size());
+  ASSERT_EQ(reopened.display().positions().size(), document.display().positions().size());
   for (std::size_t i = 0; i < document.display().positions().size(); ++i) {
-    ASSERT_TRUE(reopened.positions()[i].isApprox(document.display().positions()[i], 1e-5f)) << i;
+    ASSERT_TRUE(reopened.display().positions()[i].isApprox(document.display().positions()[i], 1e-5f)) << i;
   }
 }
 

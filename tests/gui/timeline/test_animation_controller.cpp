@@ -12,8 +12,10 @@
 #include <QTest>
 #include <QUndoStack>
 
+#include "actions/export_actions.h"
 #include "common/eigen_qt.h"
 #include "dialogs/export_dialog.h"
+#include "document/display_state.h"
 #include "document/document.h"
 #include "gltf_validator.h"
 #include "posemls/mesh/mesh_io.h"
@@ -21,6 +23,7 @@
 #include "timeline/animation_controller.h"
 #include "timeline/playback_controller.h"
 #include "timeline/timeline_dock.h"
+#include "window/session_recovery.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,14 +37,18 @@ struct Window {
   Document document;
   QStringList errors;
   std::unique_ptr<AnimationController> controller;
+  std::unique_ptr<SessionRecovery> session;
+  std::unique_ptr<ExportActions> exports;
 
   /// Autosaves into a fresh scratch folder `scratch`, or into `folder` when given.
   explicit Window(const std::string& scratch, qint64 pid = 0, const QString& folder = {}) {
     window.menuBar()->addMenu("&File")->addAction("&Quit")->setShortcut(QKeySequence::Quit);
     window.menuBar()->addMenu("&Help");
-    controller = std::make_unique<AnimationController>(
-        window, document, [this](const QString& title, const QString& message) { errors << title + ": " + message; },
-        RecoveryStore(folder.isEmpty() ? toQString(test::scratchDir(scratch)) : folder, pid));
+    const ErrorReporter report = [this](const QString& title, const QString& message) { errors << title + ": " + message; };
+    controller = std::make_unique<AnimationController>(window, document, report);
+    session = std::make_unique<SessionRecovery>(
+        window, document, report, RecoveryStore(folder.isEmpty() ? toQString(test::scratchDir(scratch)) : folder, pid));
+    exports = std::make_unique<ExportActions>(window, document, report, [this] { session->autosaveNow(); });
     window.show();
   }
   bool waitForWeights() {
@@ -112,20 +119,20 @@ TEST(AnimationController, ExportsThePoseAndTheAnimation) {
   const auto dir = test::scratchDir("anim_exports_out");
   w.document.open(kExample);
   ASSERT_TRUE(w.waitForWeights());
-  ASSERT_TRUE(w.controller->exportPoseAsMesh(toQString(dir / "pose.obj")));
+  ASSERT_TRUE(w.exports->exportPoseAsMesh(toQString(dir / "pose.obj")));
   const Mesh pose = loadMesh(dir / "pose.obj");
   ASSERT_EQ(pose.vertexCount(), w.document.display().positions().size());
   EXPECT_LT((pose.positions[100] - w.document.display().positions()[100]).norm(), 1e-5f);
 
-  w.controller->exportGltfAction()->trigger();
-  ExportDialog* dialog = w.controller->exportDialog();
+  w.exports->exportGltfAction()->trigger();
+  ExportDialog* dialog = w.exports->exportDialog();
   ASSERT_NE(dialog, nullptr) << w.errors.join("\n").toStdString();
   dialog->setPath(toQString(dir / "wave.glb"));
   dialog->startExport();
   ASSERT_TRUE(QTest::qWaitFor([&] { return !dialog->exporting(); }, 60000));
   ASSERT_TRUE(dialog->lastReport()) << dialog->lastError().toStdString();
   EXPECT_VALID_GLTF(dir / "wave.glb");
-  EXPECT_TRUE(QFileInfo::exists(w.controller->recovery().recoveryPath())) << "an export autosaves";
+  EXPECT_TRUE(QFileInfo::exists(w.session->recovery().recoveryPath())) << "an export autosaves";
   dialog->close();
 }
 
@@ -143,12 +150,12 @@ TEST(AnimationController, ACrashedSessionsAutosaveIsRecovered) {
     before.controller->timelineDock()->endFrameBox()->setValue(90);  // an unsaved edit
     edited = before.document.clip();
     ASSERT_EQ(edited.endFrame, 90);
-    before.controller->autosaveNow();
+    before.session->autosaveNow();
   }  // gone without endSession(): its recovery file stays
 
   Window after("", 0, folder);
   int asked = 0;
-  ASSERT_TRUE(after.controller->offerRecovery([&](const RecoveryCandidate& c) {
+  ASSERT_TRUE(after.session->offerRecovery([&](const RecoveryCandidate& c) {
     ++asked;
     EXPECT_EQ(c.originalPath, toQString(projectDir / "shot.posemls"));
     return true;
@@ -157,9 +164,9 @@ TEST(AnimationController, ACrashedSessionsAutosaveIsRecovered) {
   EXPECT_EQ(after.document.filePath(), toQString(projectDir / "shot (recovered).posemls"));
   EXPECT_TRUE(clipsEqual(after.document.clip(), edited));
   EXPECT_GT(after.document.restMesh().vertexCount(), 1000u) << "the figure is back";
-  EXPECT_TRUE(after.controller->recovery().orphans().empty()) << "offered once";
-  after.controller->endSession();
-  EXPECT_FALSE(QFileInfo::exists(after.controller->recovery().recoveryPath()));
+  EXPECT_TRUE(after.session->recovery().orphans().empty()) << "offered once";
+  after.session->endSession();
+  EXPECT_FALSE(QFileInfo::exists(after.session->recovery().recoveryPath()));
 }
 
 }  // namespace

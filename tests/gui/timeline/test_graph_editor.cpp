@@ -157,8 +157,9 @@ class GraphEditor : public test::Timeline {
  protected:
   void SetUp() override {
     Timeline::SetUp();
-    graph_.setClip(&clip_);
-    graph_.setClipEditor(editor_.get());
+    graph_.setClip(&clip());
+    QObject::connect(&doc_.document, &ui::Document::clipChanged, &graph_, [this] { graph_.refresh(); });
+    graph_.setClipEditor(&doc_.editor);
     graph_.setHandleFilter({"leg"});
     graph_.setChannels({true, false, false});
     graph_.resize(600, 300);
@@ -180,23 +181,23 @@ TEST_F(GraphEditor, DragAKeyUndoAndTheDopeSheetFollows) {
   const GraphPoint key{{"leg", Channel::Translation, 15.0}, 1, 0};  // location Y, value 15
   QTest::mouseClick(&graph_, Qt::LeftButton, Qt::NoModifier, pixel(key));
   ASSERT_EQ(graph_.selection(), std::vector<GraphPoint>{key});
-  EXPECT_EQ(stack_.count(), 0) << "a click selects, it does not edit";
+  EXPECT_EQ(stack().count(), 0) << "a click selects, it does not edit";
 
   const QPoint from = pixel(key);
   const QPoint to(int(std::lround(graph_.view().xForFrame(18.0))), int(std::lround(graph_.view().yForValue(12.0))));
   dragOn(graph_, from, to);
-  ASSERT_EQ(stack_.count(), 1) << "one drag, one undo step";
-  EXPECT_EQ(test::framesOf(clip_, "leg", Channel::Translation), (std::vector<double>{5.0, 18.0}));
-  EXPECT_NEAR(clip_.tracks.at("leg").translation[1].value.y(), 12.0, 0.1);
-  EXPECT_FLOAT_EQ(clip_.tracks.at("leg").translation[1].value.x(), 0.0f) << "only the dragged curve's value";
-  EXPECT_TRUE(std::any_of(previews_.begin(), previews_.end(), [](const auto& p) { return p.has_value(); }))
+  ASSERT_EQ(stack().count(), 1) << "one drag, one undo step";
+  EXPECT_EQ(test::framesOf(clip(), "leg", Channel::Translation), (std::vector<double>{5.0, 18.0}));
+  EXPECT_NEAR(clip().tracks.at("leg").translation[1].value.y(), 12.0, 0.1);
+  EXPECT_FLOAT_EQ(clip().tracks.at("leg").translation[1].value.x(), 0.0f) << "only the dragged curve's value";
+  EXPECT_TRUE(std::any_of(doc_.previews.begin(), doc_.previews.end(), [](const auto& p) { return p.has_value(); }))
       << "the drag previewed the pose";
   EXPECT_TRUE(widget_.markerPosition("leg", 18.0)) << "the dope sheet shows the moved key";
   EXPECT_FALSE(widget_.markerPosition("leg", 15.0));
   EXPECT_EQ(graph_.selection().front().key.frame, 18.0) << "the moved key stays selected";
 
-  stack_.undo();
-  EXPECT_TRUE(clipsEqual(clip_, original_));
+  stack().undo();
+  EXPECT_TRUE(clipsEqual(clip(), original_));
   EXPECT_TRUE(widget_.markerPosition("leg", 15.0));
   graph_.refresh();  // as the window does on the document's clipChanged
   EXPECT_TRUE(graph_.pixelOf(key)) << "the graph shows the key back at 15";
@@ -211,21 +212,21 @@ TEST_F(GraphEditor, DragAHandleThenSetTypesFromTheDopeSheetsClip) {
   const double span = (15.0 - 5.0) / 3.0;
   const QPoint to(from.x(), int(std::lround(graph_.view().yForValue(5.0 + 2.0 * span))));
   dragOn(graph_, from, to);
-  ASSERT_EQ(stack_.count(), 1);
-  const TranslationKey& k = clip_.tracks.at("leg").translation[0];
+  ASSERT_EQ(stack().count(), 1);
+  const TranslationKey& k = clip().tracks.at("leg").translation[0];
   EXPECT_EQ(k.handles, KeyHandleType::Aligned);
   EXPECT_NEAR(k.slopeOut.y(), 2.0, 0.05);
 
   graph_.setSelectedHandleType(KeyHandleType::Vector);
-  ASSERT_EQ(stack_.count(), 2);
-  EXPECT_EQ(clip_.tracks.at("leg").translation[0].handles, KeyHandleType::Vector);
+  ASSERT_EQ(stack().count(), 2);
+  EXPECT_EQ(clip().tracks.at("leg").translation[0].handles, KeyHandleType::Vector);
   graph_.setSelectedInterpolation(Interpolation::Linear);
-  EXPECT_EQ(clip_.tracks.at("leg").translation[0].interpolation, Interpolation::Linear);
+  EXPECT_EQ(clip().tracks.at("leg").translation[0].interpolation, Interpolation::Linear);
   // The dope sheet's interpolation edit and the graph's are the same keys.
-  stack_.undo();
-  stack_.undo();
-  stack_.undo();
-  EXPECT_TRUE(clipsEqual(clip_, original_));
+  stack().undo();
+  stack().undo();
+  stack().undo();
+  EXPECT_TRUE(clipsEqual(clip(), original_));
 }
 
 TEST_F(GraphEditor, KeysFrameTheView) {

@@ -1,5 +1,6 @@
-// The timeline dock: its range, frame-rate and loop controls as undoable edits, scrubbing
-// into the playback controller, insert key and auto key at the current frame, its shortcuts.
+// The timeline dock: its range, frame-rate and loop controls as undoable edits of the
+// document, scrubbing into the playback controller, insert key and auto key at the current
+// frame through the document, its shortcuts.
 
 #include <gtest/gtest.h>
 
@@ -13,7 +14,9 @@
 #include <memory>
 #include <vector>
 
+#include "document/document.h"
 #include "posemls/animation/animation.h"
+#include "posemls/base/errors.h"
 #include "posemls/rig/pose.h"
 #include "posemls/rig/rig.h"
 #include "timeline/clip_editor.h"
@@ -34,22 +37,19 @@ using test::testRig;
 class DockedTimeline : public testing::Test {
  protected:
   void SetUp() override {
-    clip_ = testClip();
-    editor_ = std::make_unique<UndoStackClipEditor>(&stack_, [this] { return &clip_; }, [this](const Clip& clip) {
-      clip_ = clip;
-      dock_.refresh();
-    });
-    dock_.setClip(&clip_);
-    dock_.setClipEditor(editor_.get());
+    dock_.setClip(&doc_.clip());
+    dock_.setClipEditor(&doc_.editor);
+    QObject::connect(&doc_.document, &Document::clipChanged, &dock_, [this] { dock_.refresh(); });
+    QObject::connect(dock_.playback(), &PlaybackController::frameChanged, &doc_.document, &Document::setCurrentFrame);
     dock_.resize(1000, 220);
     dock_.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&dock_));
   }
 
-  Clip clip_;
+  test::ClipDocument doc_;
+  const Clip& clip_ = doc_.clip();
   const Clip original_ = testClip();
-  QUndoStack stack_;
-  std::unique_ptr<UndoStackClipEditor> editor_;
+  QUndoStack& stack_ = doc_.stack();
   TimelineDock dock_;
 };
 
@@ -88,32 +88,31 @@ TEST_F(DockedTimeline, ScrubbingMovesThePlaybackFrame) {
   EXPECT_EQ(timeline->currentFrame(), 4.0);
 }
 
-TEST_F(DockedTimeline, InsertKeyAndAutoKeyAtTheCurrentFrame) {
-  const Rig rig = testRig();
-  Pose pose = Pose::rest(rig.handles.size());
-  pose.locals[0].translation = Vector3f(4, 5, 6);
+TEST_F(DockedTimeline, InsertKeyAndAutoKeyGoThroughTheDocument) {
+  Document& document = doc_.document;
   dock_.playback()->setCurrentFrame(12);
-  ASSERT_TRUE(dock_.insertPoseKeys(rig, pose, {"arm"}));
+  ASSERT_EQ(document.currentFrame(), 12.0);
+  Pose pose = document.pose();
+  pose.locals[0].translation = Vector3f(4, 5, 6);
+  document.setAutoKey(false);
+  document.setPose(pose, "Move");
+  EXPECT_EQ(framesOf(clip_, "arm", Channel::Rotation), (std::vector<double>{0, 10, 20})) << "auto key is off";
+  document.insertKeys({"arm"});
   EXPECT_EQ(framesOf(clip_, "arm", Channel::Rotation), (std::vector<double>{0, 10, 12, 20}));
   EXPECT_EQ(clip_.tracks.at("arm").translation[2].value, Vector3f(4, 5, 6));
-  EXPECT_FALSE(clip_.tracks.at("leg").translation.size() != 2) << "only the named handle";
+  EXPECT_EQ(clip_.tracks.at("leg").translation.size(), 2u) << "only the named handle";
   EXPECT_EQ(stack_.undoText(), "Insert key");
-  EXPECT_TRUE(dock_.timeline()->markerPosition("arm", 12).has_value());
+  EXPECT_TRUE(dock_.timeline()->markerPosition("arm", 12).has_value()) << "the dock shows the document's clip";
+  const int steps = stack_.count();
+  EXPECT_THROW(document.insertKeys({"elbow"}), RigError);
+  EXPECT_EQ(stack_.count(), steps);
 
-  QSignalSpy failed(&dock_, &TimelineDock::editFailed);
-  EXPECT_FALSE(dock_.insertPoseKeys(rig, pose, {"elbow"}));
-  ASSERT_EQ(failed.count(), 1);
-  EXPECT_TRUE(failed.last().at(0).toString().contains("elbow")) << failed.last().at(0).toString().toStdString();
-  EXPECT_EQ(stack_.count(), 1);
-
-  Pose moved = pose;
+  document.setAutoKey(true);
+  Pose moved = document.pose();
   moved.locals[1].scale = Vector2f(2, 2);
-  EXPECT_FALSE(dock_.autoKeyPose(rig, pose, moved)) << "auto key is off";
-  dock_.autoKeyAction()->setChecked(true);
-  ASSERT_TRUE(dock_.autoKeyPose(rig, pose, moved));
+  document.setPose(moved, "Scale");
   EXPECT_EQ(framesOf(clip_, "leg", Channel::Scale), (std::vector<double>{12}));
   EXPECT_EQ(framesOf(clip_, "arm", Channel::Scale), (std::vector<double>{0, 10, 12, 20})) << "arm did not change";
-  EXPECT_EQ(stack_.undoText(), "Auto key");
   while (stack_.canUndo()) stack_.undo();
   EXPECT_TRUE(clipsEqual(clip_, original_));
 }

@@ -35,7 +35,7 @@ TEST_F(Timeline, ScrubbingTheRulerShowsWholeFramesAndFractionalWithCtrl) {
   QTest::mouseClick(&widget_, Qt::LeftButton, Qt::ControlModifier, fractional);
   EXPECT_DOUBLE_EQ(scrubbed.last().at(0).toDouble(), widget_.frameAtX(fractional.x()));
   EXPECT_NE(widget_.currentFrame(), std::round(widget_.currentFrame()));
-  EXPECT_EQ(stack_.count(), 0) << "scrubbing is not an edit";
+  EXPECT_EQ(stack().count(), 0) << "scrubbing is not an edit";
 }
 
 TEST_F(Timeline, ClickingAMarkerSelectsItsKeys) {
@@ -88,23 +88,23 @@ TEST_F(Timeline, DraggingAKeyMovesItByWholeFramesWithAPreviewAndOneUndoStep) {
   moveTo(at(12, from.y()));
   moveTo(at(13.4, from.y()));
   // Live: the preview has the key on frame 13, the clip is untouched, no undo step yet.
-  ASSERT_FALSE(previews_.empty());
-  ASSERT_TRUE(previews_.back().has_value());
-  EXPECT_EQ(framesOf(*previews_.back(), "arm", Channel::Rotation), (std::vector<double>{0, 13, 20}));
-  EXPECT_TRUE(clipsEqual(clip_, original_));
-  EXPECT_EQ(stack_.count(), 0);
+  ASSERT_FALSE(doc_.previews.empty());
+  ASSERT_TRUE(doc_.previews.back().has_value());
+  EXPECT_EQ(framesOf(*doc_.previews.back(), "arm", Channel::Rotation), (std::vector<double>{0, 13, 20}));
+  EXPECT_TRUE(clipsEqual(clip(), original_));
+  EXPECT_EQ(stack().count(), 0);
   EXPECT_TRUE(widget_.markerPosition("arm", 13).has_value()) << "the timeline draws the preview";
   QTest::mouseRelease(&widget_, Qt::LeftButton, Qt::NoModifier, at(13.4, from.y()));
 
   for (Channel c : {Channel::Translation, Channel::Rotation, Channel::Scale})
-    EXPECT_EQ(framesOf(clip_, "arm", c), (std::vector<double>{0, 13, 20})) << channelName(c);
-  EXPECT_EQ(clip_.tracks.at("arm").translation[1].value, original_.tracks.at("arm").translation[1].value);
-  EXPECT_EQ(framesOf(clip_, "leg", Channel::Translation), (std::vector<double>{5, 15})) << "not selected";
+    EXPECT_EQ(framesOf(clip(), "arm", c), (std::vector<double>{0, 13, 20})) << channelName(c);
+  EXPECT_EQ(clip().tracks.at("arm").translation[1].value, original_.tracks.at("arm").translation[1].value);
+  EXPECT_EQ(framesOf(clip(), "leg", Channel::Translation), (std::vector<double>{5, 15})) << "not selected";
   EXPECT_EQ(selectedCount("arm", 13), 3u) << "the moved keys stay selected";
-  EXPECT_EQ(stack_.count(), 1);
-  EXPECT_EQ(stack_.undoText(), "Move keys");
-  EXPECT_FALSE(previews_.back().has_value()) << "the preview ended";
-  expectUndoRedo(Clip(clip_));
+  EXPECT_EQ(stack().count(), 1);
+  EXPECT_EQ(stack().undoText(), "Move keys");
+  EXPECT_FALSE(doc_.previews.back().has_value()) << "the preview ended";
+  expectUndoRedo(Clip(clip()));
 }
 
 TEST_F(Timeline, CtrlDragMovesByFractionalFrames) {
@@ -113,21 +113,21 @@ TEST_F(Timeline, CtrlDragMovesByFractionalFrames) {
   const double expected = 5 + widget_.frameAtX(to.x()) - widget_.frameAtX(from.x());
   ASSERT_GT(std::abs(expected - std::round(expected)), 1e-3) << "pick another target frame";
   drag(from, to, Qt::ControlModifier);
-  const auto frames = framesOf(clip_, "leg", Channel::Translation);
+  const auto frames = framesOf(clip(), "leg", Channel::Translation);
   ASSERT_EQ(frames.size(), 2u);
   EXPECT_NEAR(frames[0], expected, 1e-9);
   EXPECT_EQ(frames[1], 15.0);
-  expectUndoRedo(Clip(clip_));
+  expectUndoRedo(Clip(clip()));
 }
 
 TEST_F(Timeline, DraggingASelectionMovesItTogether) {
   click(marker("arm", 10));
   click(marker("leg", 15), Qt::ShiftModifier);
   drag(marker("arm", 10), at(12, marker("arm", 10).y()));
-  EXPECT_EQ(framesOf(clip_, "arm", Channel::Scale), (std::vector<double>{0, 12, 20}));
-  EXPECT_EQ(framesOf(clip_, "leg", Channel::Translation), (std::vector<double>{5, 17}));
+  EXPECT_EQ(framesOf(clip(), "arm", Channel::Scale), (std::vector<double>{0, 12, 20}));
+  EXPECT_EQ(framesOf(clip(), "leg", Channel::Translation), (std::vector<double>{5, 17}));
   EXPECT_EQ(widget_.selectedKeys().size(), 4u);
-  expectUndoRedo(Clip(clip_));
+  expectUndoRedo(Clip(clip()));
   // A click (no drag) on one marker of a selection selects only it.
   click(marker("leg", 17));
   EXPECT_EQ(widget_.selectedKeys().size(), 1u);
@@ -140,10 +140,10 @@ TEST_F(Timeline, EscapeCancelsADrag) {
   ASSERT_TRUE(widget_.markerPosition("arm", 14).has_value());
   QTest::keyClick(&widget_, Qt::Key_Escape);
   QTest::mouseRelease(&widget_, Qt::LeftButton, Qt::NoModifier, at(14, from.y()));
-  EXPECT_TRUE(clipsEqual(clip_, original_));
-  EXPECT_EQ(stack_.count(), 0);
-  ASSERT_FALSE(previews_.empty());
-  EXPECT_FALSE(previews_.back().has_value()) << "the editor was told the preview ended";
+  EXPECT_TRUE(clipsEqual(clip(), original_));
+  EXPECT_EQ(stack().count(), 0);
+  ASSERT_FALSE(doc_.previews.empty());
+  EXPECT_FALSE(doc_.previews.back().has_value()) << "the editor was told the preview ended";
   EXPECT_TRUE(widget_.markerPosition("arm", 10).has_value());
   EXPECT_EQ(selectedCount("arm", 10), 3u);
 }
@@ -152,15 +152,15 @@ TEST_F(Timeline, DeleteRemovesTheSelectedKeys) {
   click(marker("arm", 10));
   click(marker("leg", 5), Qt::ShiftModifier);
   QTest::keyClick(&widget_, Qt::Key_Delete);
-  EXPECT_EQ(framesOf(clip_, "arm", Channel::Rotation), (std::vector<double>{0, 20}));
-  EXPECT_EQ(framesOf(clip_, "leg", Channel::Translation), (std::vector<double>{15}));
+  EXPECT_EQ(framesOf(clip(), "arm", Channel::Rotation), (std::vector<double>{0, 20}));
+  EXPECT_EQ(framesOf(clip(), "leg", Channel::Translation), (std::vector<double>{15}));
   EXPECT_TRUE(widget_.selectedKeys().empty());
-  EXPECT_EQ(stack_.undoText(), "Delete keys");
-  expectUndoRedo(Clip(clip_));
+  EXPECT_EQ(stack().undoText(), "Delete keys");
+  expectUndoRedo(Clip(clip()));
   // Deleting a track's last key removes its row.
   widget_.setSelectedKeys({{"leg", Channel::Translation, 15}});
   QTest::keyClick(&widget_, Qt::Key_Delete);
-  EXPECT_FALSE(clip_.tracks.contains("leg"));
+  EXPECT_FALSE(clip().tracks.contains("leg"));
   EXPECT_EQ(widget_.rowCount(), 1);
 }
 
@@ -175,32 +175,32 @@ TEST_F(Timeline, ContextMenuSetsTheInterpolation) {
   QTest::mouseClick(menu, Qt::LeftButton, Qt::NoModifier, menu->actionGeometry(constant).center());
   EXPECT_TRUE(QTest::qWaitFor([&] { return !menu->isVisible(); }, 2000));
 
-  const HandleTrack& arm = clip_.tracks.at("arm");
+  const HandleTrack& arm = clip().tracks.at("arm");
   EXPECT_EQ(arm.translation[1].interpolation, Interpolation::Constant);
   EXPECT_EQ(arm.rotation[1].interpolation, Interpolation::Constant);
   EXPECT_EQ(arm.scale[1].interpolation, Interpolation::Constant);
   EXPECT_EQ(arm.translation[0].interpolation, Interpolation::Bezier) << "only the selected keys";
-  EXPECT_EQ(stack_.undoText(), "Set interpolation");
-  expectUndoRedo(Clip(clip_));
+  EXPECT_EQ(stack().undoText(), "Set interpolation");
+  expectUndoRedo(Clip(clip()));
   // And the sampled motion follows: constant holds the key at 10 until 20.
-  EXPECT_EQ(sampleTrack(clip_.tracks.at("arm"), 15).translation, arm.translation[1].value);
+  EXPECT_EQ(sampleTrack(clip().tracks.at("arm"), 15).translation, arm.translation[1].value);
 }
 
 TEST_F(Timeline, CopyAndPasteKeysAtTheCurrentFrame) {
   click(marker("arm", 10));
   click(marker("leg", 15), Qt::ShiftModifier);
   QTest::keyClick(&widget_, Qt::Key_C, Qt::ControlModifier);
-  EXPECT_EQ(stack_.count(), 0) << "copying is not an edit";
+  EXPECT_EQ(stack().count(), 0) << "copying is not an edit";
   widget_.setCurrentFrame(25);
   QTest::keyClick(&widget_, Qt::Key_V, Qt::ControlModifier);
   // The earliest copied key lands on the current frame; the others keep their offsets.
-  EXPECT_EQ(framesOf(clip_, "arm", Channel::Translation), (std::vector<double>{0, 10, 20, 25}));
-  EXPECT_EQ(framesOf(clip_, "leg", Channel::Translation), (std::vector<double>{5, 15, 30}));
-  EXPECT_EQ(clip_.tracks.at("arm").rotation[3].value.coeffs(), clip_.tracks.at("arm").rotation[1].value.coeffs());
+  EXPECT_EQ(framesOf(clip(), "arm", Channel::Translation), (std::vector<double>{0, 10, 20, 25}));
+  EXPECT_EQ(framesOf(clip(), "leg", Channel::Translation), (std::vector<double>{5, 15, 30}));
+  EXPECT_EQ(clip().tracks.at("arm").rotation[3].value.coeffs(), clip().tracks.at("arm").rotation[1].value.coeffs());
   EXPECT_EQ(selectedCount("arm", 25), 3u) << "the pasted keys are selected";
   EXPECT_EQ(selectedCount("leg", 30), 1u);
-  EXPECT_EQ(stack_.undoText(), "Paste keys");
-  expectUndoRedo(Clip(clip_));
+  EXPECT_EQ(stack().undoText(), "Paste keys");
+  expectUndoRedo(Clip(clip()));
 }
 
 TEST_F(Timeline, HandleFilterShowsOnlyTheGivenHandles) {
@@ -221,7 +221,7 @@ TEST_F(Timeline, UndoOfAnEditMadeElsewhereDropsSelectedKeysThatWentAway) {
   click(marker("arm", 10));
   drag(marker("arm", 10), at(11, marker("arm", 10).y()));
   ASSERT_EQ(selectedCount("arm", 11), 3u);
-  stack_.undo();  // the keys at 11 are gone
+  stack().undo();  // the keys at 11 are gone
   EXPECT_TRUE(widget_.selectedKeys().empty());
 }
 
@@ -230,7 +230,7 @@ TEST_F(Timeline, WithoutAnEditorTheTimelineOnlySelects) {
   click(marker("arm", 10));
   drag(marker("arm", 10), at(14, marker("arm", 10).y()));
   QTest::keyClick(&widget_, Qt::Key_Delete);
-  EXPECT_TRUE(clipsEqual(clip_, original_));
+  EXPECT_TRUE(clipsEqual(clip(), original_));
   EXPECT_EQ(selectedCount("arm", 10), 3u);
 }
 

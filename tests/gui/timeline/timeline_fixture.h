@@ -1,6 +1,7 @@
 #pragma once
-// The timeline tests' shared clip and rig, and the Timeline fixture: a shown timeline
-// widget editing that clip through a QUndoStack, with helpers to click and drag on it.
+// The timeline tests' shared clip and rig, the document that holds them (every edit goes
+// through it, as in the window), and the Timeline fixture: a shown timeline widget editing
+// that clip, with helpers to click and drag on it.
 
 #include <gtest/gtest.h>
 
@@ -15,8 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "document/document.h"
+#include "document/scene_loading.h"
 #include "posemls/animation/animation.h"
 #include "posemls/rig/rig.h"
+#include "test_meshes.h"
 #include "timeline/clip_editor.h"
 #include "timeline/timeline_widget.h"
 
@@ -43,9 +47,9 @@ inline Clip testClip() {
 inline Rig testRig() {
   Rig rig;
   rig.name = "test";
-  Handle arm;
+  RigHandle arm;
   arm.name = "arm";
-  Handle leg = arm;
+  RigHandle leg = arm;
   leg.name = "leg";
   leg.head = leg.tail = Eigen::Vector3f(1, 0, 0);
   rig.handles = {arm, leg};
@@ -60,20 +64,38 @@ inline std::vector<double> framesOf(const Clip& clip, const std::string& handle,
   return out;
 }
 
-/// The timeline on a clip it edits through a QUndoStack, as the document will.
+/// A document on a tetrahedron with testRig() and testClip(), edited through its
+/// DocumentClipEditor as the window's timeline edits it. `previews` records, after every
+/// pose change, the clip the pose was shown from: the preview clip, or nullopt for the clip.
+struct ClipDocument {
+  ui::Document document;
+  ui::DocumentClipEditor editor{document};
+  std::vector<std::optional<Clip>> previews;
+
+  ClipDocument() {
+    ui::LoadedScene scene;
+    scene.mesh = tetrahedron();
+    scene.project = ui::emptyProject();
+    scene.project->rig = testRig();
+    scene.project->clips = {testClip()};
+    scene.displayName = "test";
+    document.installScene(std::move(scene));
+    QObject::connect(&document, &ui::Document::poseChanged, [this] {
+      const Clip* preview = document.clipPreview();
+      previews.push_back(preview ? std::optional<Clip>(*preview) : std::nullopt);
+    });
+  }
+  const Clip& clip() const { return document.clip(); }
+  QUndoStack& stack() { return *document.undoStack(); }
+};
+
+/// The timeline on the document's clip.
 class Timeline : public testing::Test {
  protected:
   void SetUp() override {
-    clip_ = testClip();
-    editor_ = std::make_unique<ui::UndoStackClipEditor>(
-        &stack_, [this] { return &clip_; },
-        [this](const Clip& clip) {
-          clip_ = clip;
-          widget_.refresh();
-        },
-        [this](const Clip* preview) { previews_.push_back(preview ? std::optional<Clip>(*preview) : std::nullopt); });
-    widget_.setClip(&clip_);
-    widget_.setClipEditor(editor_.get());
+    widget_.setClip(&doc_.clip());
+    widget_.setClipEditor(&doc_.editor);
+    QObject::connect(&doc_.document, &ui::Document::clipChanged, &widget_, [this] { widget_.refresh(); });
     widget_.resize(800, 160);
     widget_.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&widget_));
@@ -109,12 +131,15 @@ class Timeline : public testing::Test {
 
   /// Undo then redo of the one step on the stack restore `original_` then `after`.
   void expectUndoRedo(const Clip& after) {
-    ASSERT_EQ(stack_.count(), 1);
-    stack_.undo();
-    EXPECT_TRUE(clipsEqual(clip_, original_)) << "undo restores the clip";
-    stack_.redo();
-    EXPECT_TRUE(clipsEqual(clip_, after)) << "redo restores the edit";
+    ASSERT_EQ(stack().count(), 1);
+    stack().undo();
+    EXPECT_TRUE(clipsEqual(clip(), original_)) << "undo restores the clip";
+    stack().redo();
+    EXPECT_TRUE(clipsEqual(clip(), after)) << "redo restores the edit";
   }
+
+  const Clip& clip() const { return doc_.clip(); }
+  QUndoStack& stack() { return doc_.stack(); }
 
   std::size_t selectedCount(const std::string& handle, double frame) const {
     return static_cast<std::size_t>(
@@ -123,11 +148,8 @@ class Timeline : public testing::Test {
         }));
   }
 
-  Clip clip_;
+  ClipDocument doc_;
   const Clip original_ = testClip();
-  QUndoStack stack_;
-  std::vector<std::optional<Clip>> previews_;
-  std::unique_ptr<ui::UndoStackClipEditor> editor_;
   ui::TimelineWidget widget_;
 };
 

@@ -23,6 +23,8 @@
 #include "viewport/gizmo.h"
 #include "viewport/handle_geometry.h"
 #include "posemls/rig/rotation_angles.h"
+#include "document/display_state.h"
+#include "document/weights_service.h"
 
 namespace posemls::ui {
 namespace {
@@ -83,7 +85,7 @@ TEST_F(Posing, TheTwistRingTurnsTheBoneAboutItsOwnAxis) {
   ASSERT_EQ(document().activeHandle(), shin);
   window_.findChild<QAction*>("rotateGizmoAction")->trigger();
   window_.findChild<QAction*>("localSpaceAction")->trigger();
-  const Handle& h = document().rig().handles[std::size_t(shin)];
+  const RigHandle& h = document().rig().handles[std::size_t(shin)];
   const Eigen::Vector3f tailBefore = document().globals()[std::size_t(shin)] * h.tail;
   const QPoint from = gizmoPoint(GizmoPart::RingY);  // Y along the bone, as in Blender
   drag(from, from + QPoint(25, 18));

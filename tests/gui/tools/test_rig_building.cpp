@@ -13,6 +13,7 @@
 #include "posemls/mesh/mesh_queries.h"
 #include "posing_fixture.h"
 #include "tools/rig_tool.h"
+#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {
@@ -58,7 +59,7 @@ TEST_F(RigBuilding, ClicksPlaceAChainOfBonesInsideTheMesh) {
     // Midway between where the ray enters and leaves a sphere: the foot of the perpendicular from its centre.
     EXPECT_NEAR((joints[i] - centre).dot(rays[std::size_t(i)].direction), 0.0f, 0.01f) << joints[i].transpose();
   }
-  for (const Handle& h : rig.handles) {
+  for (const RigHandle& h : rig.handles) {
     EXPECT_EQ(h.type, HandleType::Ellipsoid);
     EXPECT_GT(h.radius, 0.05f);
     EXPECT_LT(h.radius, 0.6f);
@@ -95,7 +96,7 @@ TEST_F(RigBuilding, PointHandlesLandOnTheSurface) {
   window_.findChild<QAction*>("addPointAction")->trigger();
   click(pixelOf({0.1f, 0.7f, 0.6f}));
   ASSERT_EQ(document().rig().handles.size(), 1u);
-  const Handle& point = document().rig().handles[0];
+  const RigHandle& point = document().rig().handles[0];
   EXPECT_EQ(point.type, HandleType::Point);
   EXPECT_NEAR((point.head - Eigen::Vector3f(0, 0.6f, 0)).norm(), 0.6f, 0.01f) << "on the sphere";
   EXPECT_GT(point.head.z(), 0.4f) << "the side facing the camera";
@@ -127,13 +128,13 @@ TEST_F(RigBuilding, JointsDragWithWhatIsGluedToThemAndCtrlWheelSetsTheRadius) {
 
 TEST_F(RigBuilding, DeleteAndMirrorAChain) {
   Rig rig;
-  Handle a;
+  RigHandle a;
   a.name = "arm.L";
   a.type = HandleType::Ellipsoid;
   a.head = {0.1f, 0.6f, 0};
   a.tail = {0.4f, 0.6f, 0};
   a.radius = 0.08f;
-  Handle b = a;
+  RigHandle b = a;
   b.name = "hand.L";
   b.head = a.tail;
   b.tail = {0.5f, 0.6f, 0};
@@ -160,7 +161,7 @@ TEST_F(RigBuilding, ATemplateIsFittedIntoTheMesh) {
   const Rig& rig = document().rig();
   EXPECT_GT(rig.handles.size(), 10u);
   int inside = 0;
-  for (const Handle& h : rig.handles) inside += windingNumber(document().restMesh(), h.head.cast<double>()) > 0.5;
+  for (const RigHandle& h : rig.handles) inside += windingNumber(document().restMesh(), h.head.cast<double>()) > 0.5;
   EXPECT_GT(inside, int(rig.handles.size()) * 8 / 10) << "the joints are fitted into the body";
   EXPECT_EQ(document().undoStack()->count(), 1);
   EXPECT_TRUE(waitForWeights());

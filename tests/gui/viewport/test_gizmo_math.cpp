@@ -34,13 +34,13 @@ OrbitCamera frontCamera() {
 Rig arm() {
   Rig rig;
   rig.name = "arm";
-  Handle upper;
+  RigHandle upper;
   upper.name = "upper";
   upper.type = HandleType::Ellipsoid;
   upper.head = {0, 1, 0};
   upper.tail = {1, 1, 0};
   upper.radius = 0.1f;
-  Handle lower = upper;
+  RigHandle lower = upper;
   lower.name = "lower";
   lower.head = {1, 1, 0};
   lower.tail = {2, 1, 0};

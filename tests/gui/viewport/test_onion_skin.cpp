@@ -15,6 +15,7 @@
 #include "document/display_proxy.h"
 #include "posemls/animation/pose_evaluation.h"
 #include "viewport/onion_skin.h"
+#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {
@@ -106,10 +107,11 @@ TEST_F(OnionSkin, GhostsAreTintedTranslucentAndCachedUntilAnEdit) {
   EXPECT_EQ(viewport().onionSkinCache().posedCount(), 6) << "only frames 20 and 35 are new";
   EXPECT_EQ(viewport().onionSkinCache().size(), 4u) << "the cache keeps only what is shown";
 
-  // An edit of the clip (a key moved) empties the cache: every ghost is posed again.
+  // An edit of the clip empties the cache: every ghost is posed again.
   Clip clip = document().clip();
   ASSERT_FALSE(clip.tracks.empty());
-  document().replaceClip(clip, "same clip");
+  clip.loop = !clip.loop;
+  document().replaceClip(clip, "Loop playback");
   viewport().grabFramebuffer();
   EXPECT_EQ(viewport().onionSkinCache().posedCount(), 10);
 
@@ -134,7 +136,8 @@ TEST_F(OnionSkin, GhostsComeFromTheDisplayProxyWhereOneIsBuiltAndLieOnTheFullRes
   EXPECT_GT(viewport().onionSkinCache().posedCount(), 0);
   // A ghost's vertices are the full mesh's, posed the same way (IK included).
   const Pose pose = evaluatePose(document().clip(), document().rig(), 15.0);
-  const auto full = document().display().posedPositions(pose, false), ghost = document().display().posedPositions(pose, true);
+  const auto full = document().display().posedPositions(document().rig(), pose, false),
+             ghost = document().display().posedPositions(document().rig(), pose, true);
   ASSERT_EQ(ghost.size(), proxy.sourceVertex.size());
   float worst = 0.0f;
   for (std::size_t i = 0; i < ghost.size(); ++i) worst = std::max(worst, (ghost[i] - full[proxy.sourceVertex[i]]).norm());

@@ -8,6 +8,7 @@
 #include <QWheelEvent>
 #include <QWindow>
 
+#include "document/display_state.h"
 #include "document/document.h"
 #include "gui_test_support.h"
 #include "viewport/viewport.h"

@@ -13,6 +13,7 @@
 #include "dialogs/export_dialog.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posing_fixture.h"
 #include "test_paths.h"
@@ -20,6 +21,7 @@
 #include "timeline/playback_controller.h"
 #include "timeline/timeline_dock.h"
 #include "timeline/timeline_widget.h"
+#include "document/display_state.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -85,8 +87,8 @@ TEST_F(Animate, KeyRotateScrubPlayExportAndUndoEverything) {
   EXPECT_GT(document().currentFrame(), 15.0) << "playback advanced the frames";
 
   const auto file = test::scratchDir("gui_e2e_export") / "wave.glb";
-  window_.animation().exportGltfAction()->trigger();
-  ExportDialog* dialog = window_.animation().exportDialog();
+  window_.exports().exportGltfAction()->trigger();
+  ExportDialog* dialog = window_.exports().exportDialog();
   ASSERT_NE(dialog, nullptr);
   dialog->setPath(toQString(file));
   QTest::mouseClick(dialog->exportButton(), Qt::LeftButton);
@@ -97,7 +99,7 @@ TEST_F(Animate, KeyRotateScrubPlayExportAndUndoEverything) {
   std::vector<Eigen::Vector3f> expected(document().restMesh().vertexCount());
   const auto box = boundingBox(document().restMesh().positions);
   for (double frame : {0.0, 15.0, 30.0, 47.0}) {
-    evaluateFrame(*document().deformer(), document().clip(), frame, expected);
+    evaluateFrame(*document().deformer(), document().rig(), document().clip(), frame, expected);
     EXPECT_LE(test::maxDistance(playback.positionsAt(frame / document().clip().fps), expected),
               1.001e-3 * (box.max - box.min).norm())
         << "frame " << frame;
@@ -158,7 +160,7 @@ TEST(AnimateRecovery, AStartAfterACrashOffersTheAutosaveBack) {
   EXPECT_EQ(window.document().filePath(), toQString(projectDir / "wave (recovered).posemls"));
   EXPECT_EQ(window.document().clip().endFrame, 75);
   window.close();
-  EXPECT_FALSE(QFileInfo::exists(window.animation().recovery().recoveryPath())) << "a clean exit leaves none";
+  EXPECT_FALSE(QFileInfo::exists(window.recovery().recovery().recoveryPath())) << "a clean exit leaves none";
 }
 
 TEST(AnimateMissingMesh, TheUserLocatesAMeshThatMoved) {

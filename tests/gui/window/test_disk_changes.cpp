@@ -21,6 +21,7 @@
 #include "test_handles.h"
 #include "test_meshes.h"
 #include "test_paths.h"
+#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {

@@ -14,6 +14,7 @@
 #include <QTest>
 #include <QUrl>
 
+#include "document/display_state.h"
 #include "document/document.h"
 #include "gui_test_support.h"
 #include "viewport/viewport.h"

@@ -43,7 +43,7 @@ class RealMeshes : public test::WindowFixture {
   QPoint pixelOf(const Eigen::Vector3f& p) { return viewport().pixelOf(p).toPoint(); }
   /// Where a biped fitted into the document's mesh puts `bone` (a point inside a limb).
   Eigen::Vector3f boneMiddle(const Rig& fitted, const char* bone) {
-    const Handle& h = fitted.handles[std::size_t(fitted.find(bone))];
+    const RigHandle& h = fitted.handles[std::size_t(fitted.find(bone))];
     return 0.5f * (h.head + h.tail);
   }
 };
@@ -109,7 +109,7 @@ TEST_F(RealMeshes, ShiftBPlacesJointsInsideAnInsideOutMeshAndHangsNewChainsFromA
   key(Qt::Key_Escape);
   ASSERT_EQ(document().rig().handles.size(), 2u);
   const TriangleGrid grid(document().restMesh());  // parity: the winding does not matter
-  for (const Handle& h : document().rig().handles) {
+  for (const RigHandle& h : document().rig().handles) {
     EXPECT_TRUE(grid.contains(h.head)) << h.name << " head";
     EXPECT_TRUE(grid.contains(h.tail)) << h.name << " tail";
     EXPECT_LT(h.radius, 0.5f * extent(document().restMesh(), 0)) << "a leg's radius, not the camera's chord";

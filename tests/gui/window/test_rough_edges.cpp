@@ -64,7 +64,7 @@ class RoughEdges : public test::WindowFixture {
   }
   /// The head's bone direction at rest (what Y is in its Local space).
   Eigen::Vector3f boneAxis(int index) {
-    const Handle& h = document().rig().handles[std::size_t(index)];
+    const RigHandle& h = document().rig().handles[std::size_t(index)];
     return (h.tail - h.head).normalized();
   }
   Eigen::Vector3d shownAngles() {
@@ -185,7 +185,7 @@ TEST_F(RoughEdges, InLocalSpaceYRunsAlongTheBoneSoRYYTwists) {
   EXPECT_TRUE((frame->axes.transpose() * frame->axes).isIdentity(1e-4f));
   EXPECT_NEAR(frame->axes.determinant(), 1.0f, 1e-4f);
 
-  const Handle& h = document().rig().handles[std::size_t(head)];
+  const RigHandle& h = document().rig().handles[std::size_t(head)];
   const Eigen::Vector3f tailBefore = document().globals()[std::size_t(head)] * h.tail;
   QTest::mouseMove(&viewport(), viewport().rect().center());
   viewport().setFocus();
@@ -270,10 +270,10 @@ TEST_F(RoughEdges, InEditRigModeTheWheelZoomsAndCtrlWheelSetsTheRadius) {
 TEST_F(RoughEdges, TheExportDialogProposesAWritableFolderAndRemembersTheLastChoice) {
   QSettings().remove("export/path");
   ASSERT_TRUE(waitForWeights());
-  auto& animation = window_.animation();
+  auto& exports = window_.exports();
   const auto proposedFolder = [&] {
-    animation.exportGltfAction()->trigger();
-    ExportDialog* dialog = animation.exportDialog();
+    exports.exportGltfAction()->trigger();
+    ExportDialog* dialog = exports.exportDialog();
     EXPECT_NE(dialog, nullptr);
     if (!dialog) return QString();
     const QString folder = QFileInfo(dialog->path()).absolutePath();
@@ -293,8 +293,8 @@ TEST_F(RoughEdges, TheExportDialogProposesAWritableFolderAndRemembersTheLastChoi
   EXPECT_EQ(proposedFolder(), QDir(documents).absolutePath());
   // The last folder chosen is proposed next time.
   const auto chosen = test::scratchDir("gui_rough_edges_export_chosen");
-  animation.exportGltfAction()->trigger();
-  ExportDialog* dialog = animation.exportDialog();
+  exports.exportGltfAction()->trigger();
+  ExportDialog* dialog = exports.exportDialog();
   ASSERT_NE(dialog, nullptr);
   dialog->setPath(toQString(chosen / "walk.glb"));
   dialog->startExport();
@@ -307,14 +307,14 @@ TEST_F(RoughEdges, TheExportDialogProposesAWritableFolderAndRemembersTheLastChoi
   // Export Pose as Mesh as well: the documents folder first, then the last choice.
   QSettings().remove("export/poseMeshFolder");
   QString offered;
-  animation.setSaveFileChooser([&](const QString&, const QString& suggested, const QString&) {
+  exports.setSaveFileChooser([&](const QString&, const QString& suggested, const QString&) {
     offered = suggested;
     return toQString(chosen / "pose.obj");
   });
-  animation.exportPoseAction()->trigger();
+  exports.exportPoseAction()->trigger();
   EXPECT_EQ(QFileInfo(offered).absolutePath(), QDir(documents).absolutePath());
   EXPECT_TRUE(std::filesystem::exists(chosen / "pose.obj"));
-  animation.exportPoseAction()->trigger();
+  exports.exportPoseAction()->trigger();
   EXPECT_EQ(QFileInfo(offered).absolutePath(), QDir(toQString(chosen)).absolutePath());
   QSettings().remove("export/poseMeshFolder");
 }

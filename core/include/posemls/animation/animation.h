@@ -33,6 +33,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -90,6 +92,18 @@ struct ChannelSet {
 
 /// Keys whose frames differ by at most this are the same key.
 inline constexpr double kFrameEpsilon = 1e-6;
+
+/// Whether two frames are the same key's (within kFrameEpsilon).
+inline bool sameFrame(double a, double b) { return std::abs(a - b) <= kFrameEpsilon; }
+
+/// Index of the key at `frame` (sameFrame) in `keys`, sorted by frame, or -1. O(log n).
+/// The one lookup of a key by frame: editing, the dope sheet and the graph editor use it.
+template <class K>
+std::ptrdiff_t findKey(const std::vector<K>& keys, double frame) {
+  const auto it = std::lower_bound(keys.begin(), keys.end(), frame - kFrameEpsilon,
+                                   [](const K& k, double f) { return k.frame < f; });
+  return it != keys.end() && sameFrame(it->frame, frame) ? it - keys.begin() : -1;
+}
 
 /// The type of a key's slope (handle): the value's type, an angular velocity for rotations.
 template <class T>
@@ -153,6 +167,11 @@ struct KeyId {
 
   friend bool operator==(const KeyId&, const KeyId&) = default;
 };
+
+/// Whether two ids name the same key: the same handle and channel, sameFrame.
+inline bool sameKey(const KeyId& a, const KeyId& b) {
+  return a.channel == b.channel && a.handle == b.handle && sameFrame(a.frame, b.frame);
+}
 
 /// Keys copied out of a clip, with their original frames, by handle name.
 struct KeyClipboard {

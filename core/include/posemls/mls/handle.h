@@ -47,6 +47,9 @@ struct Handle {
   }
 };
 
+/// Most handles a deformer (and a rig: rig_limits.h) takes: tens are usual.
+inline constexpr int kMaxHandles = 10000;
+
 /// Whether two lists of handles have the same weights: the same length and each pair
 /// sameWeightsAs.
 bool sameWeightInputs(std::span<const Handle> a, std::span<const Handle> b);

@@ -36,7 +36,8 @@ struct RigSettings {
 };
 
 /// A handle of a rig: its deformation handle (shape, falloff, name) and what only a rig
-/// has, its place in the hierarchy, its mirror and its colour.
+/// has, its place in the hierarchy, its mirror and its colour. An aggregate:
+/// RigHandle{{.name = "arm", .head = ..., .tail = ...}, parentIndex}.
 struct RigHandle : Handle {
   int parent = -1;  ///< index into Rig::handles, -1 for a root
   /// The handle's counterpart on the other side of the rig's symmetry plane, by name.
@@ -44,10 +45,6 @@ struct RigHandle : Handle {
   std::string mirror;
   /// Display colour, each channel in [0, 1]; unset: the colour of its side (sideColor()).
   std::optional<Eigen::Vector3f> color;
-
-  RigHandle() = default;
-  /// A root handle of the given shape (no parent, mirror or colour of its own).
-  explicit RigHandle(const Handle& shape, int parentIndex = -1) : Handle(shape), parent(parentIndex) {}
 };
 
 struct Rig {

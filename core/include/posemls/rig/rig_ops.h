@@ -23,7 +23,7 @@ std::string uniqueHandleName(const Rig& rig, const std::string& wanted);
 /// Appends `handle` (its name made unique by uniqueHandleName(), its parent an index into
 /// the rig or -1) and returns its index. Throws RigError if the handle is invalid (see
 /// validateRig: a bad radius, parent out of range, a mirror that does not exist, ...).
-int addHandle(Rig& rig, Handle handle);
+int addHandle(Rig& rig, RigHandle handle);
 
 /// Removes handle `index`. Its children are reparented to its parent (roots become
 /// roots), later indices shift down by one, and mirror fields naming it are cleared.
