@@ -47,7 +47,9 @@ namespace fs = std::filesystem;
 
 /// Sanitizers shadow and quarantine memory (RSS means little there) and run slower.
 constexpr bool kSanitized = POSEMLS_TEST_SANITIZED;
-constexpr double kSecondsLimit = kSanitized ? 20.0 : 2.0;
+/// CPU seconds a rejection may cost: the child's own work, which the other core's load
+/// does not change (a wall clock on a shared 2-core machine does).
+constexpr double kCpuSecondsLimit = kSanitized ? 20.0 : 2.0;
 constexpr long kMemoryLimitKb = 64 * 1024;  ///< what a rejected small file may cost
 
 /// The process's peak resident memory (VmHWM), in KB.
@@ -72,9 +74,27 @@ void resetPeakRss() {
 struct ChildOutcome {
   enum Kind { Loaded, Rejected, OtherException, Crashed } kind = Crashed;
   std::string message;   ///< the error's message, or how the child died
-  double seconds = 0.0;  ///< time spent in `work`
-  long peakGrowthKb = 0; ///< growth of peak resident memory (VmHWM) during `work`
+  double seconds = 0.0;     ///< wall time spent in `work` (reported, not tested)
+  double cpuSeconds = 0.0;  ///< CPU time of `work` (user + system)
+  long bytesRead = 0;       ///< bytes `work` read from files (/proc/self/io rchar)
+  long peakGrowthKb = 0;    ///< growth of peak resident memory (VmHWM) during `work`
 };
+
+/// Bytes this process has read through read() and friends so far (Linux's rchar).
+long bytesReadSoFar() {
+  std::ifstream io("/proc/self/io");
+  std::string key;
+  long value = 0;
+  while (io >> key >> value)
+    if (key == "rchar:") return value;
+  return 0;
+}
+
+double cpuSecondsSoFar() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 /// Runs `work` in a forked child: whether it returned, threw posemls::Error or something
 /// else (or died), how long it took and how much its peak resident memory grew. `work`
@@ -90,6 +110,8 @@ ChildOutcome runInChild(const std::function<void()>& work) {
     resetPeakRss();
     const long before = peakRssKb();
     const auto start = std::chrono::steady_clock::now();
+    const double cpuStart = cpuSecondsSoFar();
+    const long readStart = bytesReadSoFar();
     int kind = ChildOutcome::Loaded;
     std::string message;
     try {
@@ -102,8 +124,10 @@ ChildOutcome runInChild(const std::function<void()>& work) {
       message = e.what();
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double cpu = cpuSecondsSoFar() - cpuStart;
+    const long read = bytesReadSoFar() - readStart;
     std::ostringstream out;
-    out << kind << "\n" << seconds << "\n" << (peakRssKb() - before) << "\n" << message;
+    out << kind << "\n" << seconds << "\n" << cpu << "\n" << read << "\n" << (peakRssKb() - before) << "\n" << message;
     const std::string text = out.str();
     std::size_t written = 0;
     while (written < text.size()) {
@@ -130,7 +154,7 @@ ChildOutcome runInChild(const std::function<void()>& work) {
   }
   std::istringstream in(text);
   int kind = 0;
-  in >> kind >> outcome.seconds >> outcome.peakGrowthKb;
+  in >> kind >> outcome.seconds >> outcome.cpuSeconds >> outcome.bytesRead >> outcome.peakGrowthKb;
   in.ignore(1);
   std::getline(in, outcome.message, '\0');
   outcome.kind = ChildOutcome::Kind(kind);
@@ -146,7 +170,8 @@ std::string le32(std::uint32_t v) { return std::string(reinterpret_cast<const ch
 std::string f32(float v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
 
 /// Writes `bytes` as `name` and expects `load` to reject it with every one of `parts` in
-/// the message, quickly and without a large allocation.
+/// the message, without a large allocation, reading no more than a few times the file and
+/// within a CPU-time limit.
 void expectRejected(const std::string& folderName, const std::string& name, const std::string& bytes,
                     const std::function<void(const fs::path&)>& load, const std::vector<std::string>& parts) {
   const fs::path folder = test::scratchDir("hostile_" + folderName);
@@ -158,11 +183,13 @@ void expectRejected(const std::string& folderName, const std::string& name, cons
   for (const std::string& part : parts)
     EXPECT_NE(outcome.message.find(part), std::string::npos) << "message: " << outcome.message << "\nmissing: " << part;
   EXPECT_NE(outcome.message.find(name), std::string::npos) << "the message does not name the file: " << outcome.message;
-  EXPECT_LT(outcome.seconds, kSecondsLimit);
+  EXPECT_LE(outcome.bytesRead, 4 * long(bytes.size()) + (1 << 20)) << "read past what the file holds";
+  EXPECT_LT(outcome.cpuSeconds, kCpuSecondsLimit);
   if (!kSanitized) {
     EXPECT_LT(outcome.peakGrowthKb, kMemoryLimitKb) << outcome.message;
   }
-  std::printf("  %-28s %7.3f s %7ld KB  %s\n", name.c_str(), outcome.seconds, outcome.peakGrowthKb, outcome.message.c_str());
+  std::printf("  %-28s %7.3f s cpu %9ld B read %7ld KB  %s\n", name.c_str(), outcome.cpuSeconds, outcome.bytesRead,
+              outcome.peakGrowthKb, outcome.message.c_str());
 }
 
 void expectMeshRejected(const std::string& folderName, const std::string& name, const std::string& bytes,

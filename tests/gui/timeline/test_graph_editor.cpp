@@ -316,39 +316,5 @@ TEST_F(GraphEditorWindow, OpenDragUndoWithCtrlZAndTheDopeSheetAgrees) {
   }
 }
 
-TEST_F(GraphEditorWindow, UndoHistoryListsStepsAndClickingOneGoesBack) {
-  openExample();
-  ASSERT_TRUE(waitForWeights());
-  QAction* open = window_.findChild<QAction*>("undoHistoryAction");
-  ASSERT_TRUE(open);
-  bool inEditMenu = false;
-  for (QAction* menu : window_.menuBar()->actions())
-    if (menu->menu() && menu->text().remove(QLatin1Char('&')) == "Edit" && menu->menu()->actions().contains(open)) inEditMenu = true;
-  EXPECT_TRUE(inEditMenu) << "Edit > Undo History";
-  open->trigger();
-  ASSERT_TRUE(window_.undoHistory().isVisible());
-  QUndoView* view = window_.undoHistory().view();
-
-  click(handlePixel(handle("head")));
-  window_.animation().timelineDock()->playback()->setCurrentFrame(3);
-  QApplication::processEvents();
-  const int start = document().undoStack()->count();
-  key(Qt::Key_I);  // insert key: one step
-  window_.animation().timelineDock()->playback()->setCurrentFrame(7);
-  key(Qt::Key_I);  // another
-  QApplication::processEvents();
-  ASSERT_EQ(document().undoStack()->count(), start + 2);
-  EXPECT_EQ(view->model()->rowCount(), start + 3) << "the original state plus one row per step";
-  EXPECT_EQ(view->model()->index(start + 2, 0).data().toString(), document().undoStack()->text(start + 1));
-
-  // Click the first key's row: the second is undone, the first kept.
-  const QRect row = view->visualRect(view->model()->index(start + 1, 0));
-  ASSERT_TRUE(row.isValid());
-  QTest::mouseClick(view->viewport(), Qt::LeftButton, Qt::NoModifier, row.center());
-  EXPECT_EQ(document().undoStack()->index(), start + 1);
-  EXPECT_TRUE(hasKey(document().clip(), {"head", Channel::Translation, 3.0})) << "only after the first step";
-  EXPECT_FALSE(hasKey(document().clip(), {"head", Channel::Translation, 7.0}));
-}
-
 }  // namespace
 }  // namespace posemls::ui

@@ -1,6 +1,6 @@
 // Posing through the real widgets: click a handle in the viewport, rotate it by dragging
 // a gizmo ring, modal G / R / S with constraints, typed numbers and cancel, undo and redo
-// restoring exact states, the properties dock, the outliner and the Pose menu.
+// restoring exact states and the Pose menu (the docks: tests/gui/docks/).
 
 #include <gtest/gtest.h>
 
@@ -182,92 +182,6 @@ TEST_F(Posing, ModalMoveAlongAnAxisByATypedDistance) {
   QTest::mouseMove(&viewport(), handlePixel(spine) + QPoint(80, 0));
   QTest::mouseClick(&viewport(), Qt::RightButton, Qt::NoModifier, handlePixel(spine) + QPoint(80, 0));
   EXPECT_EQ(document().pose().locals[std::size_t(spine)].scale, scale);
-}
-
-TEST_F(Posing, ThePropertiesDockEditsLiveAndOneFieldIsOneStep) {
-  const int forearm = handle("forearm.L");
-  document().setSelection({forearm});
-  auto& props = window_.properties();
-  const auto before = document().display().positions();
-  QDoubleSpinBox* rz = props.rotationSpin(2);
-  rz->setFocus();
-  for (int i = 0; i < 4; ++i) QTest::keyClick(rz, Qt::Key_Up);  // 4 steps of 5 degrees
-  // The fields are angles relative to the rest pose in the bone's frame (XYZ order).
-  const Eigen::Matrix3d bone = handleBoneAxes(document().rig().handles[std::size_t(forearm)]).cast<double>();
-  const Eigen::Vector3d shown(props.rotationSpin(0)->value(), props.rotationSpin(1)->value(), rz->value());
-  const Eigen::Matrix3d expected = bone * rotationFromAngles(shown, RotationOrder::XYZ).toRotationMatrix() * bone.transpose();
-  EXPECT_TRUE(document().pose().locals[std::size_t(forearm)].rotation.cast<double>().toRotationMatrix().isApprox(expected, 1e-4));
-  EXPECT_GT(maxMove(before, document().display().positions()), 0.01f);
-  EXPECT_EQ(document().undoStack()->count(), 1) << "the four steps merge";
-  props.alphaSpin()->setValue(1.5);
-  EXPECT_FLOAT_EQ(document().options().weights.alpha, 1.5f);
-  EXPECT_TRUE(waitForWeights());
-  props.modeCombo()->setCurrentIndex(2);
-  emit props.modeCombo()->activated(2);
-  EXPECT_EQ(document().options().mode, TransformMode::Similarity);
-  document().undoStack()->undo();
-  document().undoStack()->undo();
-  EXPECT_FLOAT_EQ(document().options().weights.alpha, 2.0f);
-}
-
-TEST_F(Posing, TheDeformationPanelSwitchesTheFalloffByKeyboard) {
-  auto& props = window_.properties();
-  // The example was saved before the surface falloff: it keeps the focal one it was made with.
-  EXPECT_EQ(document().options().weights.falloff, Falloff::Focal);
-  EXPECT_EQ(props.falloffCombo()->currentIndex(), 1);
-  EXPECT_FALSE(props.bandSpin()->isEnabled());
-  // The pointer rests over the viewport, as after a drag there: the focused combo box
-  // still gets its arrow key (the viewport's key router once took it as "next key").
-  QCursor::setPos(viewport().mapToGlobal(viewport().rect().center()));
-  props.falloffCombo()->setFocus();
-  ASSERT_TRUE(props.falloffCombo()->hasFocus());
-  QTest::keyClick(props.falloffCombo(), Qt::Key_Up);  // "From the surface"
-  EXPECT_EQ(document().options().weights.falloff, Falloff::Surface);
-  EXPECT_TRUE(props.bandSpin()->isEnabled());
-  props.bandSpin()->setFocus();
-  props.bandSpin()->selectAll();
-  QTest::keyClicks(props.bandSpin(), "0.5");
-  QTest::keyClick(props.bandSpin(), Qt::Key_Enter);
-  EXPECT_FLOAT_EQ(document().options().weights.band, 0.5f);
-  props.frameWeightSpin()->setValue(4.0);
-  EXPECT_FLOAT_EQ(document().options().frameWeight, 4.0f);
-  // The example predates the point pairs' reach: 0, the paper's pairs; typed in, it counts.
-  EXPECT_FLOAT_EQ(props.reachSpin()->value(), 0.0);
-  props.reachSpin()->setFocus();
-  props.reachSpin()->selectAll();
-  QTest::keyClicks(props.reachSpin(), "2");
-  QTest::keyClick(props.reachSpin(), Qt::Key_Enter);
-  EXPECT_FLOAT_EQ(document().options().weights.reach, 2.0f);
-  EXPECT_TRUE(waitForWeights());
-  ASSERT_NE(document().deformer(), nullptr);
-  EXPECT_EQ(document().deformer()->options().weights.falloff, Falloff::Surface);
-  EXPECT_FLOAT_EQ(document().deformer()->options().weights.band, 0.5f);
-  EXPECT_FLOAT_EQ(document().deformer()->options().weights.reach, 2.0f);
-  EXPECT_FALSE(document().deformer()->weights().keeps.empty());
-  for (int i = 0; i < 4; ++i) document().undoStack()->undo();
-  EXPECT_EQ(document().options().weights.falloff, Falloff::Focal);
-  EXPECT_EQ(props.falloffCombo()->currentIndex(), 1);
-  EXPECT_FLOAT_EQ(document().options().frameWeight, 1.0f);
-  EXPECT_FLOAT_EQ(document().options().weights.reach, 0.0f);
-  EXPECT_FLOAT_EQ(props.reachSpin()->value(), 0.0);
-}
-
-TEST_F(Posing, TheOutlinerRenamesAndReparents) {
-  const int hand = handle("hand.L");
-  auto* tree = window_.outliner().tree();
-  QTreeWidgetItem* item = tree->itemOf(hand);
-  ASSERT_NE(item, nullptr);
-  EXPECT_EQ(OutlinerTree::handleOf(item->parent()), handle("forearm.L"));
-  item->setText(0, "paw.L");  // what finishing an F2 edit does
-  ASSERT_TRUE(QTest::qWaitFor([&] { return document().rig().find("paw.L") == hand; }, 2000));
-  EXPECT_EQ(tree->itemOf(hand)->text(0), "paw.L");
-  emit tree->reparentRequested(hand, -1);  // what dropping it on the empty area does
-  ASSERT_TRUE(QTest::qWaitFor([&] { return document().rig().handles[std::size_t(hand)].parent == -1; }, 2000));
-  EXPECT_EQ(tree->itemOf(hand)->parent(), nullptr);
-  document().undoStack()->undo();
-  document().undoStack()->undo();
-  EXPECT_EQ(document().rig().handles[std::size_t(hand)].name, "hand.L");
-  EXPECT_EQ(document().rig().handles[std::size_t(hand)].parent, handle("forearm.L"));
 }
 
 TEST_F(Posing, ThePoseMenuResetsCopiesPastesAndMirrors) {

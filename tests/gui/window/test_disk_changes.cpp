@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <QElapsedTimer>
 #include <QFile>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -59,16 +58,16 @@ class DiskChanges : public test::WindowFixture {
     return it == clip.tracks.end() ? 0 : it->second.translation.size();
   }
   bool waitForQuestion(int ms = 5000) {
-    QElapsedTimer timer;
-    timer.start();
-    while (questions_.isEmpty() && timer.elapsed() < ms) QTest::qWait(20);
-    return !questions_.isEmpty();
+    return QTest::qWaitFor([&] { return !questions_.isEmpty(); }, ms);
   }
-  /// The error the window reported, within `ms`, naming `file`; clears the errors.
-  void expectErrorNaming(const std::string& file, qint64 startedMs, const QElapsedTimer& timer) {
-    EXPECT_LT(timer.elapsed() - startedMs, 5000) << "answered quickly";
+  /// The error the window reported naming `file`, from the input gate: the file was
+  /// refused before a byte of it was read (so neither /dev/zero nor a silent FIFO can keep
+  /// the window waiting); clears the errors.
+  void expectRefusedUnread(const std::string& file) {
     ASSERT_FALSE(errors_.isEmpty()) << "a message for " << file;
-    EXPECT_TRUE(errors_.join("\n").contains(QString::fromStdString(file))) << errors_.join("\n").toStdString();
+    const std::string all = errors_.join("\n").toStdString();
+    EXPECT_NE(all.find(file), std::string::npos) << all;
+    EXPECT_NE(all.find("not a regular file"), std::string::npos) << "refused by the gate, unread: " << all;
     errors_.clear();
   }
 
@@ -122,9 +121,7 @@ TEST_F(DiskChanges, ASaveAsksBeforeOverwritingAChangeNotShownYet) {
   EXPECT_EQ(keysOf(document().project()->clip()), 1u) << "and is shown";
 }
 
-TEST_F(DiskChanges, HostileProjectFilesGiveAMessageQuickly) {
-  QElapsedTimer timer;
-  timer.start();
+TEST_F(DiskChanges, HostileProjectFilesAreRefusedUnread) {
   const fs::path good = writeProject();
   ASSERT_TRUE(window_.openFile(QString::fromStdString(good.string())));
   const auto withMesh = [&](const std::string& meshPath, const std::string& name) {
@@ -135,22 +132,19 @@ TEST_F(DiskChanges, HostileProjectFilesGiveAMessageQuickly) {
   };
   window_.setMeshProblemQuestion([](const ProjectMeshCheck&) { return MeshProblemAnswer{MeshProblemAnswer::Choice::OpenAnyway, {}}; });
   // The project's mesh is /dev/zero, then a FIFO nobody writes to.
-  qint64 started = timer.elapsed();
   EXPECT_FALSE(window_.openFile(withMesh("/dev/zero", "zero_mesh.posemls")));
-  expectErrorNaming("/dev/zero", started, timer);
+  expectRefusedUnread("/dev/zero");
   const fs::path fifo = dir_ / "mesh.obj.fifo";
   fs::remove(fifo);
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  started = timer.elapsed();
   EXPECT_FALSE(window_.openFile(withMesh(fifo.string(), "fifo_mesh.posemls")));
-  expectErrorNaming("mesh.obj.fifo", started, timer);
+  expectRefusedUnread("mesh.obj.fifo");
   // The project itself is /dev/zero (a link named .posemls).
   const fs::path zeroProject = dir_ / "zero.posemls";
   fs::remove(zeroProject);
   fs::create_symlink("/dev/zero", zeroProject);
-  started = timer.elapsed();
   EXPECT_FALSE(window_.openFile(QString::fromStdString(zeroProject.string())));
-  expectErrorNaming("zero.posemls", started, timer);
+  expectRefusedUnread("zero.posemls");
   EXPECT_FALSE(document().rig().handles.empty()) << "the open project is still there";
 }
 
