@@ -42,8 +42,7 @@ std::string Args::required(const std::string& name) {
 std::optional<std::vector<std::string>> Args::values(const std::string& name, int count) {
   for (auto it = args_.begin(); it != args_.end(); ++it) {
     if (*it != name) continue;
-    if (args_.end() - (it + 1) < count)
-      throw UsageError("option " + name + " needs " + std::to_string(count) + " values");
+    if (args_.end() - (it + 1) < count) throw UsageError("option " + name + " needs " + std::to_string(count) + " values");
     std::vector<std::string> out(it + 1, it + 1 + count);
     args_.erase(it, it + 1 + count);
     return out;

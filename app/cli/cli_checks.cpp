@@ -30,16 +30,16 @@ bool sameFile(const fs::path& a, const fs::path& b) {
 double frameNumber(const std::string& text, const std::string& option) {
   const double frame = toNumber(text, option);
   if (!(std::abs(frame) <= kMaxFrame))
-    throw UsageError("option " + option + ": expected a frame from " + numberText(-kMaxFrame) + " to " +
-                     numberText(kMaxFrame) + ", got " + text);
+    throw UsageError("option " + option + ": expected a frame from " + numberText(-kMaxFrame) + " to " + numberText(kMaxFrame) +
+                     ", got " + text);
   return frame;
 }
 
 double fpsNumber(const std::string& text) {
   const double fps = toNumber(text, "--fps");
   if (!(fps >= kMinFps && fps <= kMaxFps))
-    throw UsageError("option --fps: expected a frame rate from " + numberText(kMinFps) + " to " + numberText(kMaxFps) +
-                     ", got " + text);
+    throw UsageError("option --fps: expected a frame rate from " + numberText(kMinFps) + " to " + numberText(kMaxFps) + ", got " +
+                     text);
   return fps;
 }
 
@@ -59,7 +59,8 @@ void refuseProjectInput(const std::string& out, const Project& project, const st
   for (const fs::path& output : outputs)
     for (const auto& [input, what] : inputs)
       if (sameFile(output, input))
-        throw Error("cannot write '" + output.string() + "': it is " + what + " (an input of the project); choose another output");
+        throw Error("cannot write '" + output.string() + "': it is " + what +
+                    " (an input of the project); choose another output");
 }
 
 void checkExportSize(const std::vector<const Clip*>& clips, std::size_t vertices, const GltfExportOptions& options) {
@@ -69,7 +70,8 @@ void checkExportSize(const std::vector<const Clip*>& clips, std::size_t vertices
   constexpr double kLimit = 4294967295.0;                 // GLB's 32-bit length
   if (bytes > kLimit)
     throw ExportError("the export would hold about " + numberText(bytes) + " bytes (" + numberText(frames) + " frames x " +
-                      std::to_string(vertices) + " vertices), more than GLB's limit of 4 GiB: shorten the clips or give --frame-step");
+                      std::to_string(vertices) +
+                      " vertices), more than GLB's limit of 4 GiB: shorten the clips or give --frame-step");
 }
 
 }  // namespace posemls::cli

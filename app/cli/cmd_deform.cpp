@@ -1,12 +1,13 @@
-// posemls-cli deform MESH --rig RIG.json --pose POSE.json [--mode M] [--distance D] [--alpha A] [--falloff F] [--band B] [--frame-weight W] [--reach R] -o OUT
+// posemls-cli deform MESH --rig RIG.json --pose POSE.json [--mode M] [--distance D] [--alpha A] [--falloff F] [--band B]
+// [--frame-weight W] [--reach R] -o OUT
 
 #include <chrono>
 #include <iostream>
 
 #include "commands.h"
 #include "deform_options.h"
-#include "posemls/mesh/mesh_io.h"
 #include "posemls/animation/pose_evaluation.h"
+#include "posemls/mesh/mesh_io.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/rig/rig_io.h"
 #include "posemls/rig/rig_ops.h"
@@ -37,8 +38,8 @@ int runDeform(Args& args) {
   using ms = std::chrono::duration<double, std::milli>;
   std::cout << "deformed " << mesh.vertexCount() << " vertices with " << rig.handles.size() << " handles ("
             << modeName(options.mode) << ", " << distanceName(options.weights.distance) << ", "
-            << falloffName(options.weights.falloff) << " falloff, alpha " << options.weights.alpha << "): weights " << ms(weighted - start).count() << " ms, deform "
-            << ms(end - weighted).count() << " ms -> " << outPath << "\n";
+            << falloffName(options.weights.falloff) << " falloff, alpha " << options.weights.alpha << "): weights "
+            << ms(weighted - start).count() << " ms, deform " << ms(end - weighted).count() << " ms -> " << outPath << "\n";
   return 0;
 }
 

@@ -96,8 +96,9 @@ int runExport(Args& args) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   for (const auto& warning : report.warnings) std::cerr << "posemls-cli export: warning: " << warning << "\n";
-  const std::string encoding = options.skin.enabled ? std::string("skin, correctives ") + correctivesName(options.skin.correctives)
-                                                   : targetEncodingName(options.targets);
+  const std::string encoding = options.skin.enabled
+                                   ? std::string("skin, correctives ") + correctivesName(options.skin.correctives)
+                                   : targetEncodingName(options.targets);
   std::printf("exported %zu clip%s as %zu animation%s (%s) -> %s\n", clips.size(), clips.size() == 1 ? "" : "s",
               report.animations, report.animations == 1 ? "" : "s", encoding.c_str(), outPath.c_str());
   std::printf("  frames   %zu (every %d)\n", report.frames, report.frameStep);
@@ -106,8 +107,8 @@ int runExport(Args& args) {
   std::printf("  error    %.3g (%.3g of the diagonal; bound %.3g)\n", report.maxError,
               report.diagonal > 0.0 ? report.maxError / report.diagonal : 0.0, report.errorBound);
   std::printf("  bytes    %zu in %zu file%s\n", report.bytes, report.files.size(), report.files.size() == 1 ? "" : "s");
-  std::printf("  time     %.2f s (bake %.2f, encode %.2f, write %.2f)\n", seconds, report.bakeSeconds,
-              report.encodeSeconds, report.writeSeconds);
+  std::printf("  time     %.2f s (bake %.2f, encode %.2f, write %.2f)\n", seconds, report.bakeSeconds, report.encodeSeconds,
+              report.writeSeconds);
   return 0;
 }
 

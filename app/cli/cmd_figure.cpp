@@ -24,8 +24,7 @@ int runFigure(Args& args) {
   FigureOptions options;
   if (auto resolution = args.option("--resolution")) {
     const long value = toInteger(*resolution, "--resolution");
-    if (value < 64 || value > 400)
-      throw UsageError("option --resolution: " + std::to_string(value) + " is outside [64, 400]");
+    if (value < 64 || value > 400) throw UsageError("option --resolution: " + std::to_string(value) + " is outside [64, 400]");
     options.resolution = static_cast<int>(value);
   }
   args.finish();
@@ -33,8 +32,7 @@ int runFigure(Args& args) {
   std::string extension = out.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension != ".obj" && extension != ".ply")
-    throw UsageError("option -o: '" + out.string() + "' must end in .obj or .ply");
+  if (extension != ".obj" && extension != ".ply") throw UsageError("option -o: '" + out.string() + "' must end in .obj or .ply");
 
   const auto start = std::chrono::steady_clock::now();
   const Mesh mesh = makeFigure(options);

@@ -27,8 +27,10 @@ int runFitRig(Args& args) {
   const std::optional<std::string> orientation = args.option("--orientation");
   if (orientation) {
     if (*orientation == "auto") options.orientation = FitOrientation::Auto;
-    else if (*orientation == "y-up") options.orientation = FitOrientation::YUp;
-    else throw UsageError("option --orientation: expected auto or y-up, got '" + *orientation + "'");
+    else if (*orientation == "y-up")
+      options.orientation = FitOrientation::YUp;
+    else
+      throw UsageError("option --orientation: expected auto or y-up, got '" + *orientation + "'");
   }
   // --up: the mesh's up axis; "auto" (and the default without --orientation) detects it.
   const std::optional<std::string> upText = args.option("--up");
@@ -61,20 +63,21 @@ int runFitRig(Args& args) {
 
   const Eigen::Vector3f fittedUp = fit.rotation * Eigen::Vector3f::UnitY();
   const Eigen::Vector3f forward = fit.rotation * Eigen::Vector3f::UnitZ();
-  std::printf("fitted template '%s' (%zu handles, %d joints) to %s (%zu vertices) in %.0f ms\n",
-              templateRig.name.c_str(), templateRig.handles.size(), fit.joints, meshPath.filename().string().c_str(),
-              mesh.vertexCount(), ms);
-  std::printf("  scale %.4g, up (%.3f, %.3f, %.3f), forward (%.3f, %.3f, %.3f); %.0f%% of the template inside after "
-              "alignment\n",
-              double(fit.scale), double(fittedUp.x()), double(fittedUp.y()), double(fittedUp.z()), double(forward.x()),
-              double(forward.y()), double(forward.z()), 100.0 * double(fit.alignmentInside));
+  std::printf("fitted template '%s' (%zu handles, %d joints) to %s (%zu vertices) in %.0f ms\n", templateRig.name.c_str(),
+              templateRig.handles.size(), fit.joints, meshPath.filename().string().c_str(), mesh.vertexCount(), ms);
+  std::printf(
+      "  scale %.4g, up (%.3f, %.3f, %.3f), forward (%.3f, %.3f, %.3f); %.0f%% of the template inside after "
+      "alignment\n",
+      double(fit.scale), double(fittedUp.x()), double(fittedUp.y()), double(fittedUp.z()), double(forward.x()),
+      double(forward.y()), double(forward.z()), 100.0 * double(fit.alignmentInside));
   if (up) std::printf("  mesh up axis %s (%s)\n", upAxisName(*up), upSource.c_str());
   std::printf("  %d of %d joints moved into the mesh's cross-sections; %s\n", fit.jointsMoved, fit.joints,
               fit.outside.empty() ? "every joint inside" : "some joints outside (see below)");
   if (fit.alignmentInside < 0.3f)
-    std::printf("warning: only %.0f%% of the template fell inside the mesh when aligned: is '%s' the right template "
-                "for this mesh?\n",
-                100.0 * double(fit.alignmentInside), templatePath.filename().string().c_str());
+    std::printf(
+        "warning: only %.0f%% of the template fell inside the mesh when aligned: is '%s' the right template "
+        "for this mesh?\n",
+        100.0 * double(fit.alignmentInside), templatePath.filename().string().c_str());
   if (!fit.outside.empty()) {
     std::printf("warning: %zu joint%s could not be placed inside the mesh:", fit.outside.size(),
                 fit.outside.size() == 1 ? "" : "s");
@@ -83,8 +86,7 @@ int runFitRig(Args& args) {
   }
   for (const std::string& retry : fit.retries) std::printf("  %s\n", retry.c_str());
   std::printf("chains: %zu placed, %d with warnings, %d failed\n",
-              fit.chains.size() - std::size_t(fit.failedChains() + fit.warningChains()), fit.warningChains(),
-              fit.failedChains());
+              fit.chains.size() - std::size_t(fit.failedChains() + fit.warningChains()), fit.warningChains(), fit.failedChains());
   for (const ChainReport& chain : fit.chains) {
     if (chain.status == ChainStatus::Placed && chain.retry.empty()) continue;
     std::printf("%s chain %s: %s", chain.status == ChainStatus::Failed ? "error:" : "warning:", chain.name.c_str(),

@@ -34,8 +34,9 @@ int runInfo(Args& args) {
   } else {
     char confidence[32];
     std::snprintf(confidence, sizeof confidence, "%.2f", double(up.confidence));
-    std::cout << "file: " << path << "\n" << formatReport(report) << "up axis: " << upAxisName(up.axis)
-              << " (detected from the flat ground side, confidence " << confidence << ")\n";
+    std::cout << "file: " << path << "\n"
+              << formatReport(report) << "up axis: " << upAxisName(up.axis) << " (detected from the flat ground side, confidence "
+              << confidence << ")\n";
     for (const std::string& w : warnings) std::cout << "warning: " << w << "\n";
   }
   return 0;

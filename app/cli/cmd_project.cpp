@@ -13,9 +13,9 @@
 
 #include "cli_checks.h"
 #include "commands.h"
-#include "posemls/base/atomic_file.h"
 #include "posemls/animation/animation.h"
 #include "posemls/animation/pose_evaluation.h"
+#include "posemls/base/atomic_file.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/project.h"
 #include "posemls/project/project_save.h"
@@ -82,7 +82,8 @@ int runNewProject(Args& args) {
   }
   std::optional<bool> flip;
   if (flipText && *flipText != "auto") {
-    if (*flipText != "yes" && *flipText != "no") throw UsageError("option --flip: expected auto, yes or no, got '" + *flipText + "'");
+    if (*flipText != "yes" && *flipText != "no")
+      throw UsageError("option --flip: expected auto, yes or no, got '" + *flipText + "'");
     flip = *flipText == "yes";
   }
   const Rig rig = loadRig(rigPath);
@@ -120,7 +121,8 @@ int runKey(Args& args) {
   Interpolation interpolation = Interpolation::Bezier;
   if (interpolationText) {
     const auto parsed = interpolationFromName(*interpolationText);
-    if (!parsed) throw UsageError("option --interpolation: expected constant, linear or bezier, got '" + *interpolationText + "'");
+    if (!parsed)
+      throw UsageError("option --interpolation: expected constant, linear or bezier, got '" + *interpolationText + "'");
     interpolation = *parsed;
   }
   const std::string readHash = currentContentHash(projectPath);  // a concurrent writer's edit is not lost
@@ -138,7 +140,8 @@ int runKey(Args& args) {
   Clip& clip = project.clip();
   if (control.chain && !remove) {
     const IkChain& chain = *control.chain;
-    if (blend && control.part == IkControlName::Pole) throw UsageError("--blend goes with the chain's name, '" + chain.name + "'");
+    if (blend && control.part == IkControlName::Pole)
+      throw UsageError("--blend goes with the chain's name, '" + chain.name + "'");
     const bool pole = control.part == IkControlName::Pole;
     const Eigen::Vector3f rest = pole ? chain.pole : chain.target;
     if (at && translate) throw UsageError("give --at or --translate, not both");
@@ -167,11 +170,14 @@ int runKey(Args& args) {
       throw UsageError("give --rotate-deg, --translate, --scale or --scale-along-across (or --delete)");
     if (rotate) insertKey(clip, handle, RotationKey{frame, eulerDegrees(vector3(*rotate, "--rotate-deg")), interpolation});
     if (translate) insertKey(clip, handle, TranslationKey{frame, vector3(*translate, "--translate"), interpolation});
-    if (scale) insertKey(clip, handle, ScaleKey{frame, Eigen::Vector2f::Constant(float(toNumber(*scale, "--scale"))), interpolation});
+    if (scale)
+      insertKey(clip, handle, ScaleKey{frame, Eigen::Vector2f::Constant(float(toNumber(*scale, "--scale"))), interpolation});
     if (scale2)
-      insertKey(clip, handle,
-                ScaleKey{frame, {float(toNumber((*scale2)[0], "--scale-along-across")), float(toNumber((*scale2)[1], "--scale-along-across"))},
-                         interpolation});
+      insertKey(
+          clip, handle,
+          ScaleKey{frame,
+                   {float(toNumber((*scale2)[0], "--scale-along-across")), float(toNumber((*scale2)[1], "--scale-along-across"))},
+                   interpolation});
     std::cout << "keyed '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
   }
   saveProjectUnlessChanged(project, projectPath, readHash);

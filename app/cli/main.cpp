@@ -56,16 +56,9 @@ commands:
 int main(int argc, char** argv) {
   using namespace posemls::cli;
   const std::map<std::string, std::function<int(Args&)>> commands = {
-      {"info", runInfo},
-      {"figure", runFigure},
-      {"deform", runDeform},
-      {"rigidity", runRigidity},
-      {"fit-rig", runFitRig},
-      {"new-project", runNewProject},
-      {"key", runKey},
-      {"clip", runClip},
-      {"sample", runSample},
-      {"export", runExport},
+      {"info", runInfo},      {"figure", runFigure},          {"deform", runDeform}, {"rigidity", runRigidity},
+      {"fit-rig", runFitRig}, {"new-project", runNewProject}, {"key", runKey},       {"clip", runClip},
+      {"sample", runSample},  {"export", runExport},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);

@@ -2,11 +2,11 @@
 // Progress on stderr for long work: a line that updates in place on a terminal, and a
 // few plain lines otherwise. Quiet for work that ends within a second.
 
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <string>
-#include <unistd.h>
 
 #include "posemls/base/progress.h"
 

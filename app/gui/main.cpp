@@ -34,8 +34,10 @@ int runScreenshot(const QCommandLineParser& parser, const QString& file) {
   ScreenshotOptions options;
   if (parser.isSet("size")) {
     const auto size = parseImageSize(parser.value("size"));
-    if (!size) return fail(2, QString("--size '%1': expected WxH, e.g. 1280x960, each side 1 to %2")
-                                  .arg(parser.value("size")).arg(kMaxScreenshotSide));
+    if (!size)
+      return fail(2, QString("--size '%1': expected WxH, e.g. 1280x960, each side 1 to %2")
+                         .arg(parser.value("size"))
+                         .arg(kMaxScreenshotSide));
     options.size = *size;
   }
   if (parser.isSet("view")) {
@@ -55,15 +57,20 @@ int runScreenshot(const QCommandLineParser& parser, const QString& file) {
   if (parser.isSet("gizmo")) {
     const QString kind = parser.value("gizmo");
     if (kind == "move") options.gizmo = GizmoKind::Translate;
-    else if (kind == "rotate") options.gizmo = GizmoKind::Rotate;
-    else if (kind == "scale") options.gizmo = GizmoKind::Scale;
-    else return fail(2, QString("--gizmo '%1': expected move, rotate or scale").arg(kind));
+    else if (kind == "rotate")
+      options.gizmo = GizmoKind::Rotate;
+    else if (kind == "scale")
+      options.gizmo = GizmoKind::Scale;
+    else
+      return fail(2, QString("--gizmo '%1': expected move, rotate or scale").arg(kind));
   }
   try {
     Document document;
     if (!file.isEmpty()) document.open(file);
-    else if (QFileInfo::exists(QStringLiteral(POSEMLS_EXAMPLE_PROJECT))) document.open(QStringLiteral(POSEMLS_EXAMPLE_PROJECT));
-    else document.openFigure();
+    else if (QFileInfo::exists(QStringLiteral(POSEMLS_EXAMPLE_PROJECT)))
+      document.open(QStringLiteral(POSEMLS_EXAMPLE_PROJECT));
+    else
+      document.openFigure();
     if (frame) document.setCurrentFrame(*frame);
     if (parser.isSet("select")) {
       std::vector<int> selection;
@@ -102,8 +109,7 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("Pose and animate 3D characters by moving-least-squares deformation.");
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addPositionalArgument("file", "A mesh to open (.obj .ply .off .stl .gltf .glb); the example figure if none.",
-                               "[FILE]");
+  parser.addPositionalArgument("file", "A mesh to open (.obj .ply .off .stl .gltf .glb); the example figure if none.", "[FILE]");
   parser.addOption({"screenshot", "Render FILE offscreen to <image> (.png, .jpg) and exit.", "image"});
   parser.addOption({"size", "Screenshot size, e.g. 1280x960 (the default).", "WxH"});
   parser.addOption({"view", "Screenshot view: front, side or three-quarter (the default).", "view"});

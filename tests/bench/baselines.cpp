@@ -5,8 +5,8 @@
 
 namespace posemls::bench {
 
-void linearBlendSkinning(const Deformer& deformer, const std::vector<Eigen::Affine3f>& globals,
-                         const std::vector<float>& restSoA, std::span<Eigen::Vector3f> out, int threads) {
+void linearBlendSkinning(const Deformer& deformer, const std::vector<Eigen::Affine3f>& globals, const std::vector<float>& restSoA,
+                         std::span<Eigen::Vector3f> out, int threads) {
   constexpr int kBlock = 64;
   const HandleWeights& w = deformer.weights();
   const std::size_t n = w.vertexCount;

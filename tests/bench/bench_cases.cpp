@@ -69,7 +69,7 @@ std::vector<Case> allCases(bool quick) {
   std::vector<Case> cases;
   const std::vector<std::pair<std::size_t, int>> sizes =
       quick ? std::vector<std::pair<std::size_t, int>>{{10000, 5}, {20000, 5}, {20000, 10}}
-            : std::vector<std::pair<std::size_t, int>>{{10000, 5},  {20000, 5},  {40000, 5},   {80000, 5},
+            : std::vector<std::pair<std::size_t, int>>{{10000, 5},  {20000, 5},  {40000, 5},  {80000, 5},
                                                        {80000, 10}, {80000, 15}, {437645, 5}, {3000000, 5}};
   for (const auto& [count, handles] : sizes) cases.push_back(syntheticCase(count, handles));
   Case armadillo;

@@ -4,11 +4,11 @@
 //
 //   posemls_bench [--quick] [--repeats N] [--json FILE]
 
+#include <omp.h>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <omp.h>
 #include <string>
 
 #include "baselines.h"
@@ -79,7 +79,8 @@ void runCase(const Case& c, int repeats, std::vector<Row>& rows) {
       rows.push_back({c.label, method, threads, ms, ms * 1e6 / pointHandles, ms / lbs, ms / svd,
                       double(deformer.stateBytes()) / pointHandles, floor, ms / floor});
     };
-    for (TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
+    for (TransformMode mode :
+         {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
       deformer.setMode(mode);
       deformer.setThreads(threads);
       add(modeName(mode), medianMs(repeats, [&] { deformer.deform(posed, out); }));
@@ -95,11 +96,11 @@ void runCase(const Case& c, int repeats, std::vector<Row>& rows) {
 
 void printTable(const std::vector<Row>& rows, const std::vector<PrecomputeRow>& pre) {
   std::printf("\nPer frame (median; ratios measured in the same run)\n");
-  std::printf("%-18s %-11s %3s %10s %9s %7s %8s %7s %9s %7s\n", "case", "method", "thr", "ms", "ns/ph", "xLBS",
-              "xSVD", "B/ph", "floor ms", "xfloor");
+  std::printf("%-18s %-11s %3s %10s %9s %7s %8s %7s %9s %7s\n", "case", "method", "thr", "ms", "ns/ph", "xLBS", "xSVD", "B/ph",
+              "floor ms", "xfloor");
   for (const Row& r : rows)
-    std::printf("%-18s %-11s %3d %10.3f %9.3f %7.2f %8.4f %7.2f %9.3f %7.2f\n", r.label.c_str(), r.method.c_str(),
-                r.threads, r.ms, r.nsPerPointHandle, r.vsLbs, r.vsSvd, r.bytesPerPointHandle, r.floorMs, r.vsFloor);
+    std::printf("%-18s %-11s %3d %10.3f %9.3f %7.2f %8.4f %7.2f %9.3f %7.2f\n", r.label.c_str(), r.method.c_str(), r.threads,
+                r.ms, r.nsPerPointHandle, r.vsLbs, r.vsSvd, r.bytesPerPointHandle, r.floorMs, r.vsFloor);
   std::printf("\nPrecomputation of weights (median, all cores)\n");
   std::printf("%-18s %10s %8s %14s %16s\n", "case", "vertices", "handles", "euclidean ms", "topological ms");
   for (const PrecomputeRow& p : pre) {
@@ -110,16 +111,25 @@ void printTable(const std::vector<Row>& rows, const std::vector<PrecomputeRow>& 
 }
 
 nlohmann::json toJson(const std::vector<Row>& rows, const std::vector<PrecomputeRow>& pre) {
-  nlohmann::json doc = {{"threads", omp_get_max_threads()}, {"frames", nlohmann::json::array()},
-                        {"precompute", nlohmann::json::array()}};
+  nlohmann::json doc = {
+      {"threads", omp_get_max_threads()}, {"frames", nlohmann::json::array()}, {"precompute", nlohmann::json::array()}};
   for (const Row& r : rows)
-    doc["frames"].push_back({{"case", r.label}, {"method", r.method}, {"threads", r.threads}, {"ms", r.ms},
-                             {"ns_per_point_handle", r.nsPerPointHandle}, {"ratio_lbs", r.vsLbs}, {"ratio_svd", r.vsSvd},
-                             {"bytes_per_point_handle", r.bytesPerPointHandle}, {"floor_ms", r.floorMs},
+    doc["frames"].push_back({{"case", r.label},
+                             {"method", r.method},
+                             {"threads", r.threads},
+                             {"ms", r.ms},
+                             {"ns_per_point_handle", r.nsPerPointHandle},
+                             {"ratio_lbs", r.vsLbs},
+                             {"ratio_svd", r.vsSvd},
+                             {"bytes_per_point_handle", r.bytesPerPointHandle},
+                             {"floor_ms", r.floorMs},
                              {"ratio_floor", r.vsFloor}});
   for (const PrecomputeRow& p : pre)
-    doc["precompute"].push_back({{"case", p.label}, {"vertices", p.vertices}, {"handles", p.handles},
-                                 {"euclidean_ms", p.euclideanMs}, {"topological_ms", p.topologicalMs}});
+    doc["precompute"].push_back({{"case", p.label},
+                                 {"vertices", p.vertices},
+                                 {"handles", p.handles},
+                                 {"euclidean_ms", p.euclideanMs},
+                                 {"topological_ms", p.topologicalMs}});
   return doc;
 }
 
@@ -134,8 +144,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--json" && i + 1 < argc) jsonPath = argv[++i];
+    else if (a == "--repeats" && i + 1 < argc)
+      repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--json" && i + 1 < argc)
+      jsonPath = argv[++i];
     else {
       std::fprintf(stderr, "usage: posemls_bench [--quick] [--repeats N] [--json FILE]\n");
       return 2;

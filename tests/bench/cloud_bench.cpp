@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "mesh/spatial_order.h"
-#include "timing.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/mls/weights.h"
 #include "posemls/rig/rig.h"
+#include "timing.h"
 
 namespace {
 
@@ -61,19 +61,20 @@ int main(int argc, char** argv) {
   bool quick = false, huge = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--huge")) huge = true;
+    else if (!std::strcmp(argv[i], "--huge"))
+      huge = true;
     else {
       std::fprintf(stderr, "usage: posemls_bench_cloud [--quick] [--huge]\n");
       return 2;
     }
   }
-  std::vector<std::size_t> sizes = quick ? std::vector<std::size_t>{20000, 50000} : std::vector<std::size_t>{100000, 300000, 1000000};
+  std::vector<std::size_t> sizes =
+      quick ? std::vector<std::size_t>{20000, 50000} : std::vector<std::size_t>{100000, 300000, 1000000};
   if (huge && !quick) sizes.push_back(10000000);
   const Rig rig = fiveHandles();
   WeightOptions options;
   options.distance = DistanceType::Topological;
-  std::printf("%10s %8s %10s %12s %12s %14s\n", "points", "handles", "graph s", "curve graph s", "weights s",
-              "s/point ratio");
+  std::printf("%10s %8s %10s %12s %12s %14s\n", "points", "handles", "graph s", "curve graph s", "weights s", "s/point ratio");
   double baseline = 0;
   for (const std::size_t n : sizes) {
     const Mesh cloud = shell(n);

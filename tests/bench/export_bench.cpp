@@ -16,13 +16,13 @@
 #include <filesystem>
 #include <string>
 
-#include "timing.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/project.h"
 #include "posemls/rig/rig_io.h"
 #include "test_clips.h"
 #include "test_paths.h"
+#include "timing.h"
 
 namespace {
 
@@ -34,8 +34,8 @@ using bench::secondsOf;
 /// row each; returns the number of broken ones (correctives above their bound).
 int skinnedRows(const Mesh& mesh, const Deformer& deformer, const Rig& rig, const std::vector<const Clip*>& clips,
                 const std::filesystem::path& stem, std::size_t compressedBytes) {
-  std::printf("%-22s %7s %6s %10s %10s %12s %8s %8s %9s\n", "skin", "frames", "K", "rms/diag", "max/diag", "bytes",
-              "fit s", "total s", "vs compr");
+  std::printf("%-22s %7s %6s %10s %10s %12s %8s %8s %9s\n", "skin", "frames", "K", "rms/diag", "max/diag", "bytes", "fit s",
+              "total s", "vs compr");
   int failures = 0;
   for (int influences : {4, 8})
     for (Correctives correctives : {Correctives::None, Correctives::Compressed}) {
@@ -46,8 +46,8 @@ int skinnedRows(const Mesh& mesh, const Deformer& deformer, const Rig& rig, cons
       const auto file = stem.string() + "_skin" + std::to_string(influences) + "_" + correctivesName(correctives) + ".glb";
       const double total = secondsOf([&] { report = exportGltf(mesh, deformer, rig, clips, file, options); });
       std::printf("%-22s %7zu %6zu %10.2e %10.2e %12zu %8.3f %8.3f %9.3f\n", name.c_str(), report.frames, report.targets,
-                  report.rmsError / report.diagonal, report.maxError / report.diagonal, report.bytes, report.fitSeconds,
-                  total, compressedBytes ? double(report.bytes) / double(compressedBytes) : 0.0);
+                  report.rmsError / report.diagonal, report.maxError / report.diagonal, report.bytes, report.fitSeconds, total,
+                  compressedBytes ? double(report.bytes) / double(compressedBytes) : 0.0);
       for (const auto& warning : report.warnings) std::printf("  warning: %s\n", warning.c_str());
       if (correctives == Correctives::Compressed && !(report.maxError <= report.errorBound * 1.0001)) ++failures;
     }
@@ -62,8 +62,10 @@ int main(int argc, char** argv) {
   std::filesystem::path out = std::filesystem::temp_directory_path() / "posemls_bench_export";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc)
+      out = argv[++i];
     else {
       std::fprintf(stderr, "usage: posemls_bench_export [--quick] [--frames N] [--out DIR]\n");
       return 2;
@@ -84,8 +86,8 @@ int main(int argc, char** argv) {
   const double weightSeconds = secondsOf([&] { deformer = std::make_unique<Deformer>(mesh, rig.deformationHandles()); });
   std::printf("%s: %zu vertices, %zu handles, %d frames; weights %.3f s\n\n", meshPath.filename().string().c_str(),
               mesh.vertexCount(), rig.handles.size(), frames, weightSeconds);
-  std::printf("%-11s %7s %6s %10s %12s %8s %8s %8s %8s %9s\n", "encoding", "frames", "K", "error/diag", "bytes",
-              "bake s", "encode s", "write s", "total s", "vs p-f");
+  std::printf("%-11s %7s %6s %10s %12s %8s %8s %8s %8s %9s\n", "encoding", "frames", "K", "error/diag", "bytes", "bake s",
+              "encode s", "write s", "total s", "vs p-f");
 
   std::size_t perFrameBytes = 0, compressedBytes = 0;
   int failures = 0;
@@ -96,11 +98,12 @@ int main(int argc, char** argv) {
     ExportReport report;
     const double total = secondsOf([&] { report = exportGltf(mesh, *deformer, rig, clip, file, options); });
     if (encoding == TargetEncoding::PerFrame) perFrameBytes = report.bytes;
-    else compressedBytes = report.bytes;
+    else
+      compressedBytes = report.bytes;
     const double ratio = perFrameBytes ? double(report.bytes) / double(perFrameBytes) : 0.0;
-    std::printf("%-11s %7zu %6zu %10.2e %12zu %8.3f %8.3f %8.3f %8.3f %9.3f\n", targetEncodingName(encoding),
-                report.frames, report.targets, report.maxError / report.diagonal, report.bytes, report.bakeSeconds,
-                report.encodeSeconds, report.writeSeconds, total, ratio);
+    std::printf("%-11s %7zu %6zu %10.2e %12zu %8.3f %8.3f %8.3f %8.3f %9.3f\n", targetEncodingName(encoding), report.frames,
+                report.targets, report.maxError / report.diagonal, report.bytes, report.bakeSeconds, report.encodeSeconds,
+                report.writeSeconds, total, ratio);
     for (const auto& warning : report.warnings) std::printf("  warning: %s\n", warning.c_str());
     if (report.targets == 0 || !(report.maxError <= report.errorBound * 1.0001)) ++failures;  // broken, not slow
   }
@@ -113,7 +116,8 @@ int main(int argc, char** argv) {
     const Mesh waveMesh = loadProjectMesh(project, wave);
     const Deformer waveDeformer(waveMesh, project.rig.deformationHandles(), project.deformation);
     GltfExportOptions compressed;
-    const ExportReport morph = exportGltf(waveMesh, waveDeformer, project.rig, project.clip(), out / "figure_wave_compressed.glb", compressed);
+    const ExportReport morph =
+        exportGltf(waveMesh, waveDeformer, project.rig, project.clip(), out / "figure_wave_compressed.glb", compressed);
     std::printf("\nfigure_wave: %zu vertices, %zu handles, %zu frames; compressed morph %zu bytes, %zu targets, %.2e\n",
                 waveMesh.vertexCount(), project.rig.handles.size(), morph.frames, morph.bytes, morph.targets,
                 morph.maxError / morph.diagonal);

@@ -29,8 +29,8 @@ double ownRotationDegrees(const Mesh& rest, const std::vector<Eigen::Vector3f>& 
 
 }  // namespace
 
-FlipAnalysis analyseFlips(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig,
-                          const Pose& pose, const HandleWeights& weights) {
+FlipAnalysis analyseFlips(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, const Rig& rig, const Pose& pose,
+                          const HandleWeights& weights) {
   const std::size_t n = rest.positions.size();
   std::vector<int> owner(n, 0);
   std::vector<float> largest(n, -1.0f);

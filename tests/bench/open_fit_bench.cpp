@@ -24,8 +24,8 @@ using namespace posemls;
 namespace {
 
 void row(const char* what, const Mesh& mesh, double ms, double baselineMs, const char* goal) {
-  std::printf("| %-34s | %9zu | %9zu | %9.1f | %7.2f | %-8s |\n", what, mesh.vertexCount(), mesh.faceCount(), ms,
-              ms / baselineMs, goal);
+  std::printf("| %-34s | %9zu | %9zu | %9.1f | %7.2f | %-8s |\n", what, mesh.vertexCount(), mesh.faceCount(), ms, ms / baselineMs,
+              goal);
 }
 
 }  // namespace
@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--repeats" && i + 1 < argc)
+      repeats = std::max(1, std::atoi(argv[++i]));
     else {
       std::fprintf(stderr, "usage: posemls_bench_open_fit [--quick] [--repeats N]\n");
       return 2;
@@ -50,9 +51,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("| %-34s | %9s | %9s | %9s | %7s | %-8s |\n", "work", "vertices", "triangles", "ms", "ratio", "goal");
-  std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(36, '-').c_str(), std::string(11, '-').c_str(),
-              std::string(11, '-').c_str(), std::string(11, '-').c_str(), std::string(9, '-').c_str(),
-              std::string(10, '-').c_str());
+  std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(36, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
+              std::string(11, '-').c_str(), std::string(9, '-').c_str(), std::string(10, '-').c_str());
 
   // Opening: the armadillo subdivided twice (1.38M triangles), Z-up and inside-out as a scan may come.
   Mesh big = loadMesh(armadilloPath);

@@ -13,8 +13,8 @@
 #include <QApplication>
 #include <QElapsedTimer>
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -25,9 +25,9 @@
 #include "common/eigen_qt.h"
 #include "common/progress_wait.h"
 #include "document/display_proxy.h"
-#include "document/scene_loading.h"
 #include "document/display_state.h"
 #include "document/document.h"
+#include "document/scene_loading.h"
 #include "pipeline_scene.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/project.h"
@@ -71,8 +71,8 @@ Update medianOf(const std::vector<Update>& updates) {
     for (const Update& u : updates) v.push_back(u.*field);
     return median(v);
   };
-  Update m{pick(&Update::deform), pick(&Update::normals), pick(&Update::upload), pick(&Update::draw),
-           pick(&Update::total), updates.empty() ? 0 : updates.front().vertices};
+  Update m{pick(&Update::deform), pick(&Update::normals), pick(&Update::upload),
+           pick(&Update::draw),   pick(&Update::total),   updates.empty() ? 0 : updates.front().vertices};
   return m;
 }
 
@@ -107,8 +107,8 @@ Update measure(ui::Document& document, ui::Viewport& viewport, const std::functi
 void printRow(const Row& r) {
   const Update& m = r.median;
   const double other = std::max(0.0, m.total - m.deform - m.normals - m.upload - m.draw);
-  std::printf("| %s | %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n", r.label.c_str(), r.what.c_str(),
-              m.vertices, m.deform, m.normals, m.upload, m.draw, other, m.total, m.total > 0 ? 1000.0 / m.total : 0.0);
+  std::printf("| %s | %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n", r.label.c_str(), r.what.c_str(), m.vertices,
+              m.deform, m.normals, m.upload, m.draw, other, m.total, m.total > 0 ? 1000.0 / m.total : 0.0);
   std::fflush(stdout);
 }
 
@@ -129,9 +129,8 @@ void runScene(Scene scene, int updates) {
   open.start();
   stalls.reset();
   ui::LoadedScene loaded;
-  ui::runWithProgress(nullptr, "opening", [&](const ProgressCallback& progress) {
-    loaded = ui::readMeshScene(ui::toQString(file), progress);
-  });
+  ui::runWithProgress(nullptr, "opening",
+                      [&](const ProgressCallback& progress) { loaded = ui::readMeshScene(ui::toQString(file), progress); });
   document.installScene(std::move(loaded));
   std::filesystem::remove(file);
   const double meshStall = stalls.longestMs();
@@ -150,7 +149,8 @@ void runScene(Scene scene, int updates) {
   waitFor([&] { return !document.display().displayProxy().building(); }, 600);
   const double proxyMs = double(open.elapsed());
   const double proxyPeak = peakResidentMiB();
-  const std::size_t proxyVertices = document.display().displayProxy().ready() ? document.display().displayProxy().mesh().mesh.vertexCount() : 0;
+  const std::size_t proxyVertices =
+      document.display().displayProxy().ready() ? document.display().displayProxy().mesh().mesh.vertexCount() : 0;
 
   // A drag: the left upper arm (or the first handle) turns 2 degrees per update about x.
   int handle = std::max(0, document.rig().find("upper_arm.L"));
@@ -180,18 +180,20 @@ void runScene(Scene scene, int updates) {
     document.display().endInteraction();
   }
   (void)document.display().positions();
-  for (const Row& row : {Row{scene.label, "drag, full", vertices, medianOf(full)},
-                         Row{scene.label, "drag, proxy", vertices, medianOf(proxy)},
-                         Row{scene.label, "playback, full", vertices, medianOf(playFull)},
-                         Row{scene.label, "playback, proxy", vertices, medianOf(playProxy)}})
+  for (const Row& row :
+       {Row{scene.label, "drag, full", vertices, medianOf(full)}, Row{scene.label, "drag, proxy", vertices, medianOf(proxy)},
+        Row{scene.label, "playback, full", vertices, medianOf(playFull)},
+        Row{scene.label, "playback, proxy", vertices, medianOf(playProxy)}})
     printRow(row);
   const Update f = medianOf(full);
-  std::printf("|   %s: %zu vertices, proxy %zu; posable after %.0f ms, proxy after %.0f ms; longest stall: "
-              "opening %.0f ms, weights %.0f ms, a proxy drag update %.0f ms; full-resolution CPU side "
-              "(deform + normals + upload) %.2fx deform; resident %.0f MiB (peak %.0f MiB: %.0f once opened, %.0f once "
-              "posable, %.0f once the proxy is built) |\n",
-              scene.label.c_str(), vertices, proxyVertices, posableMs, proxyMs, meshStall, weightsStall, dragStall,
-              f.deform > 0 ? (f.deform + f.normals + f.upload) / f.deform : 0.0, residentMiB(), peakResidentMiB(), openedPeak, posablePeak, proxyPeak);
+  std::printf(
+      "|   %s: %zu vertices, proxy %zu; posable after %.0f ms, proxy after %.0f ms; longest stall: "
+      "opening %.0f ms, weights %.0f ms, a proxy drag update %.0f ms; full-resolution CPU side "
+      "(deform + normals + upload) %.2fx deform; resident %.0f MiB (peak %.0f MiB: %.0f once opened, %.0f once "
+      "posable, %.0f once the proxy is built) |\n",
+      scene.label.c_str(), vertices, proxyVertices, posableMs, proxyMs, meshStall, weightsStall, dragStall,
+      f.deform > 0 ? (f.deform + f.normals + f.upload) / f.deform : 0.0, residentMiB(), peakResidentMiB(), openedPeak,
+      posablePeak, proxyPeak);
   std::fflush(stdout);
 }
 
@@ -211,8 +213,10 @@ int main(int argc, char** argv) {
   std::string only;  // run the scenes whose label contains this
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--updates") && i + 1 < argc) updates = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--updates") && i + 1 < argc)
+      updates = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
     else {
       std::fprintf(stderr, "usage: posemls_bench_pipeline [--quick] [--updates N] [--only LABEL]\n");
       return 2;
@@ -225,8 +229,9 @@ int main(int argc, char** argv) {
   ui::MeshRenderer::setSamples(samples);
   std::printf("OpenGL renderer: %s; multisampling: %d samples (the application's automatic choice)\n\n",
               renderer.toStdString().c_str(), samples);
-  std::printf("| mesh | update | vertices | deform ms | normals ms | upload ms | draw ms | other ms | total ms | per s |\n"
-              "|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | update | vertices | deform ms | normals ms | upload ms | draw ms | other ms | total ms | per s |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
   try {
     if (quick) {
       Scene small = armadilloScene("armadillo 14k, subdivided once", "armadillo_14k.obj", 1);
@@ -237,8 +242,8 @@ int main(int argc, char** argv) {
     const auto wanted = [&](const std::string& label) { return label.find(only) != std::string::npos; };
     if (wanted("figure")) {
       const Project figure = loadProject(test::sourceDir() / "examples/01_figure_wave/figure_wave.posemls");
-      runScene({"figure", loadProjectMesh(figure, test::sourceDir() / "examples/01_figure_wave/figure_wave.posemls"),
-                figure.rig, figure.clip()},
+      runScene({"figure", loadProjectMesh(figure, test::sourceDir() / "examples/01_figure_wave/figure_wave.posemls"), figure.rig,
+                figure.clip()},
                updates);
     }
     if (wanted("armadillo")) runScene(armadilloScene("armadillo", "armadillo.obj", 0), updates);

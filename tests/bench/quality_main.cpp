@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "flip_analysis.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/mls/rigidity_report.h"
 #include "posemls/rig/rig_io.h"
-#include "flip_analysis.h"
 #include "standard_poses.h"
 #include "test_paths.h"
 #include "timing.h"
@@ -145,8 +145,7 @@ struct Summary {
   std::size_t flips = 0;
   double msRatio = 0;  // per-frame time against the old default, same run
   bool meetsGoal() const {
-    return worstFollow >= 0.95 && jointPartEdgeP95 <= 0.02 && p95Ratio <= 1.0 && p99Ratio <= 1.0 && flips == 0 &&
-           msRatio <= 1.3;
+    return worstFollow >= 0.95 && jointPartEdgeP95 <= 0.02 && p95Ratio <= 1.0 && p99Ratio <= 1.0 && flips == 0 && msRatio <= 1.3;
   }
 };
 
@@ -174,8 +173,9 @@ Summary summarise(const std::vector<Run>& runs, const std::vector<Run>& paper, c
 
 void printFlips(const std::string& label, const std::vector<Run>& runs) {
   std::printf("\nFlipped triangles: %s (own rotation: the triangle's rest frame to its posed one)\n", label.c_str());
-  std::printf("| character | pose | flipped | against neighbours | across owners | own rotation <45 / 45-90 / 90-135 / >=135 deg "
-              "| median area ratio | owners | against the owner bone |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| character | pose | flipped | against neighbours | across owners | own rotation <45 / 45-90 / 90-135 / >=135 deg "
+      "| median area ratio | owners | against the owner bone |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Run& r : runs) {
     const FlipAnalysis& f = r.flips;
     if (f.flipped == 0 && f.againstOwner == 0) continue;
@@ -189,8 +189,9 @@ void printFlips(const std::string& label, const std::vector<Run>& runs) {
 
 void printDetails(const std::string& label, const std::vector<Run>& runs) {
   std::printf("\nDetails: %s\n", label.c_str());
-  std::printf("| character | pose | part | follow | bone deg | fitted deg | part edge p95 | mid-part edge p95 |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| character | pose | part | follow | bone deg | fitted deg | part edge p95 | mid-part edge p95 |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   for (const Run& r : runs)
     for (const PartRigidity& p : r.report.parts)
       std::printf("| %s | %s | %s | %.1f%% | %.1f | %.1f | %.2f%% | %.2f%% |\n", r.character.c_str(), r.pose.c_str(),
@@ -221,7 +222,10 @@ int run(bool quick, const std::vector<std::string>& details, const std::vector<s
       for (const NamedPose& p : c.poses) {
         const auto posed = poseRig(c.rig, p.pose);
         deformer.deform(posed, out);
-        runs[s].push_back({c.label, p.name, rigidityReport(c.mesh, out, deformer.handles(), globalTransforms(c.rig, p.pose), deformer.weights()), {}});
+        runs[s].push_back({c.label,
+                           p.name,
+                           rigidityReport(c.mesh, out, deformer.handles(), globalTransforms(c.rig, p.pose), deformer.weights()),
+                           {}});
         if (named(flips, list[s].label)) runs[s].back().flips = analyseFlips(c.mesh, out, c.rig, p.pose, deformer.weights());
         for (const PartRigidity& part : runs[s].back().report.parts)
           if (!std::isfinite(part.follow) || !std::isfinite(part.midEdgeChangeP95)) {
@@ -239,12 +243,14 @@ int run(bool quick, const std::vector<std::string>& details, const std::vector<s
       }
     }
   }
-  std::printf("\nQuality of the standard poses (%zu characters, %zu poses each at most; ratios against the paper's\n"
-              "alpha 1 on the same pose, worst pose; time against the old default on %s, one thread, same run:\n"
-              "%.3f ms a frame)\n",
-              chars.size(), chars.front().poses.size(), chars.back().label.c_str(), ms[1]);
-  std::printf("| setting | mean follow | worst follow (part) | head twist | mid-part edge p95 (part) | edge mean | "
-              "p95 / paper | p99 / paper | flips | ms / old | goal |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\nQuality of the standard poses (%zu characters, %zu poses each at most; ratios against the paper's\n"
+      "alpha 1 on the same pose, worst pose; time against the old default on %s, one thread, same run:\n"
+      "%.3f ms a frame)\n",
+      chars.size(), chars.front().poses.size(), chars.back().label.c_str(), ms[1]);
+  std::printf(
+      "| setting | mean follow | worst follow (part) | head twist | mid-part edge p95 (part) | edge mean | "
+      "p95 / paper | p99 / paper | flips | ms / old | goal |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t s = 0; s < list.size(); ++s) {
     Summary m = summarise(runs[s], runs[0], rigs);
     m.msRatio = ms[s] / std::max(ms[1], 1e-9);  // against the default (row 1)
@@ -269,8 +275,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
-    else if (a == "--details" && i + 1 < argc) details.push_back(argv[++i]);
-    else if (a == "--flips" && i + 1 < argc) flips.push_back(argv[++i]);
+    else if (a == "--details" && i + 1 < argc)
+      details.push_back(argv[++i]);
+    else if (a == "--flips" && i + 1 < argc)
+      flips.push_back(argv[++i]);
     else {
       std::fprintf(stderr, "usage: posemls_bench_quality [--quick] [--details LABEL]... [--flips LABEL]...\n");
       return 2;

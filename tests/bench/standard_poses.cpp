@@ -21,7 +21,8 @@ Eigen::Quaternionf turn(float degrees, const Eigen::Vector3f& axis) {
 // facing direction where the two are straight (a T-pose's arm, a straight leg).
 Eigen::Vector3f hingeAxis(const Rig& rig, const RigHandle& bone) {
   const Eigen::Vector3f d = direction(bone);
-  Eigen::Vector3f axis = bone.parent >= 0 ? Eigen::Vector3f(direction(rig.handles[bone.parent]).cross(d)) : Eigen::Vector3f::Zero();
+  Eigen::Vector3f axis =
+      bone.parent >= 0 ? Eigen::Vector3f(direction(rig.handles[bone.parent]).cross(d)) : Eigen::Vector3f::Zero();
   if (axis.norm() < 0.2f) axis = d.cross(kForward);
   if (axis.norm() < 0.2f) axis = Eigen::Vector3f::UnitX();
   return axis.normalized();
@@ -75,8 +76,8 @@ std::vector<NamedPose> standardPoses(const Rig& rig) {
   const RigHandle* armL = b.handle("upper_arm.L");
   const RigHandle* armR = b.handle("upper_arm.R");
   if (armL && armR)  // raised sideways: each arm's direction turns toward up
-    b.add("shoulders raised 80", {{"upper_arm.L", turn(80, direction(*armL).cross(kUp))},
-                                  {"upper_arm.R", turn(80, direction(*armR).cross(kUp))}});
+    b.add("shoulders raised 80",
+          {{"upper_arm.L", turn(80, direction(*armL).cross(kUp))}, {"upper_arm.R", turn(80, direction(*armR).cross(kUp))}});
   if (b.handle("spine")) {
     // Forward: up turns toward +Z. A root spine (the hips) also carries the legs and the
     // tail: hold them at rest, so the upper body bends over planted legs.

@@ -1,9 +1,9 @@
 #include "timing.h"
 
+#include <omp.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
-#include <omp.h>
 #include <vector>
 
 namespace posemls::bench {

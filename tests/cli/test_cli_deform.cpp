@@ -36,8 +36,8 @@ TEST(CliDeform, WritesTheDeformedMeshInTheInputOrder) {
   const Files f = barFiles("cli_deform");
   for (const char* mode : {"rigid", "rigid-fast", "similarity", "affine"}) {
     const auto out = f.dir / (std::string(mode) + ".ply");
-    const auto r = test::runCli("deform '" + f.mesh.string() + "' --rig '" + f.rig.string() + "' --pose '" +
-                                f.pose.string() + "' --mode " + mode + " -o '" + out.string() + "'");
+    const auto r = test::runCli("deform '" + f.mesh.string() + "' --rig '" + f.rig.string() + "' --pose '" + f.pose.string() +
+                                "' --mode " + mode + " -o '" + out.string() + "'");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const Mesh rest = loadMesh(f.mesh), posed = loadMesh(out);
     ASSERT_EQ(posed.positions.size(), rest.positions.size());
@@ -57,8 +57,8 @@ TEST(CliDeform, WritesTheDeformedMeshInTheInputOrder) {
 TEST(CliDeform, TopologicalDistanceAndAlphaOptions) {
   const Files f = barFiles("cli_deform_topo");
   const auto out = f.dir / "topo.obj";
-  const auto r = test::runCli("deform '" + f.mesh.string() + "' --rig '" + f.rig.string() + "' --pose '" +
-                              f.pose.string() + "' --distance topological --alpha 1 -o '" + out.string() + "'");
+  const auto r = test::runCli("deform '" + f.mesh.string() + "' --rig '" + f.rig.string() + "' --pose '" + f.pose.string() +
+                              "' --distance topological --alpha 1 -o '" + out.string() + "'");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("topological"), std::string::npos);
   EXPECT_EQ(loadMesh(out).positions.size(), loadMesh(f.mesh).positions.size());
@@ -66,7 +66,8 @@ TEST(CliDeform, TopologicalDistanceAndAlphaOptions) {
 
 TEST(CliDeform, ErrorsNameTheFileAndHandle) {
   const Files f = barFiles("cli_deform_errors");
-  const std::string base = "deform '" + f.mesh.string() + "' --pose '" + f.pose.string() + "' -o '" + (f.dir / "x.obj").string() + "'";
+  const std::string base =
+      "deform '" + f.mesh.string() + "' --pose '" + f.pose.string() + "' -o '" + (f.dir / "x.obj").string() + "'";
 
   std::string broken = kBarRig;
   broken.replace(broken.find("\"parent\": \"left\""), 16, "\"parent\": \"lft\"");

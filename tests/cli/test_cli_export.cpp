@@ -56,7 +56,8 @@ TEST_P(CliExportExamples, ExportValidatesAndPlaysBackTheProject) {
   const auto out = test::scratchDir("cli_export_" + name) / (name + c.extension);
   const auto r = test::runCli("export " + quoted(project) + " -o " + quoted(out) + " --targets " + c.encoding);
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  for (const char* line : {"frames", "targets", "error", "bytes", "time"}) EXPECT_NE(r.output.find(line), std::string::npos) << r.output;
+  for (const char* line : {"frames", "targets", "error", "bytes", "time"})
+    EXPECT_NE(r.output.find(line), std::string::npos) << r.output;
   EXPECT_VALID_GLTF(out);
   const double diagonal = diagonalOf(project);
   const double bound = std::string(c.encoding) == "per-frame" ? 2e-6 : 1e-3;

@@ -39,8 +39,7 @@ TEST(CliFigure, WritesAPlyAtTheDefaultResolution) {
   std::ifstream in(out, std::ios::binary);
   std::string header;
   for (std::string line; std::getline(in, line) && line != "end_header";) header += line + "\n";
-  EXPECT_NE(header.find("element vertex " + std::to_string(makeFigure().vertexCount())), std::string::npos)
-      << header;
+  EXPECT_NE(header.find("element vertex " + std::to_string(makeFigure().vertexCount())), std::string::npos) << header;
 }
 
 TEST(CliFigure, RejectsAnUnsupportedExtensionWithoutWriting) {

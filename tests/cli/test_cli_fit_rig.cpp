@@ -39,9 +39,11 @@ TEST(CliFitRig, FitsTheBipedIntoTheHuman) {
       EXPECT_GT(windingNumber(mesh, p.cast<double>()), 0.5) << h.name << " at " << p.transpose() << " is outside";
   // The rig deforms the mesh it was fitted to.
   const auto pose = dir / "wave.json";
-  std::ofstream(pose) << R"({"format": "posemls-pose", "version": 1, "handles": {"forearm.L": {"rotation": [0, 0, 0.38, 0.92]}}})";
+  std::ofstream(pose)
+      << R"({"format": "posemls-pose", "version": 1, "handles": {"forearm.L": {"rotation": [0, 0, 0.38, 0.92]}}})";
   const auto posed = dir / "posed.obj";
-  const auto d = test::runCli("deform " + quoted(human) + " --rig " + quoted(out) + " --pose " + quoted(pose) + " -o " + quoted(posed));
+  const auto d =
+      test::runCli("deform " + quoted(human) + " --rig " + quoted(out) + " --pose " + quoted(pose) + " -o " + quoted(posed));
   EXPECT_EQ(d.exitCode, 0) << d.output;
 }
 
@@ -65,7 +67,8 @@ TEST(CliFitRig, ErrorsNameTheFile) {
   const auto out = dir / "r.json";
   const auto human = test::sharedMesh("human_man.obj");
 
-  auto r = test::runCli("fit-rig " + quoted(human) + " --template " + quoted(dir / "no_such_template.json") + " -o " + quoted(out));
+  auto r =
+      test::runCli("fit-rig " + quoted(human) + " --template " + quoted(dir / "no_such_template.json") + " -o " + quoted(out));
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("rig 'no_such_template.json': cannot open file"), std::string::npos) << r.output;
 
@@ -105,7 +108,8 @@ TEST(CliRigSettings, DeformTakesTheRigsSettingsUnlessTheCommandLineSaysOtherwise
                 {"name": "b", "type": "ellipsoid", "head": [2,0,0], "tail": [4,0,0], "radius": 0.2, "parent": "a"}]})";
   const auto pose = dir / "p.json";
   std::ofstream(pose) << R"({"format": "posemls-pose", "version": 1, "handles": {"b": {"rotation": [0, 0, 0.38, 0.92]}}})";
-  const std::string base = "deform " + quoted(mesh) + " --rig " + quoted(rig) + " --pose " + quoted(pose) + " -o " + quoted(dir / "o.obj");
+  const std::string base =
+      "deform " + quoted(mesh) + " --rig " + quoted(rig) + " --pose " + quoted(pose) + " -o " + quoted(dir / "o.obj");
   auto r = test::runCli(base);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   // The rig sets alpha and distance; the falloff it leaves to the default (the surface one).

@@ -79,9 +79,11 @@ TEST(CliIk, PlantedFootThroughKeySampleExportAndBake) {
   // Bad input: usage errors (exit 2) and project errors (exit 1), the file untouched.
   EXPECT_NE(run("key " + quoted(project) + " --handle foot.L.ik --frame 0 --scale 2", 2).find("an IK target is keyed with"),
             std::string::npos);
-  EXPECT_NE(run("key " + quoted(project) + " --handle spine --frame 0 --at 0 0 0", 2).find("--at and --blend"), std::string::npos);
-  EXPECT_NE(run("key " + quoted(project) + " --handle foot.L.ik --frame 0 --blend 2", 2).find("--blend: expected a number in [0, 1]"),
+  EXPECT_NE(run("key " + quoted(project) + " --handle spine --frame 0 --at 0 0 0", 2).find("--at and --blend"),
             std::string::npos);
+  EXPECT_NE(
+      run("key " + quoted(project) + " --handle foot.L.ik --frame 0 --blend 2", 2).find("--blend: expected a number in [0, 1]"),
+      std::string::npos);
   EXPECT_NE(run("key " + quoted(project) + " --handle foot.R.ik --frame 0 --at 0 0 0", 1).find("nor an IK chain's target"),
             std::string::npos);
 }
@@ -96,7 +98,8 @@ TEST(CliIk, ARigFileWithABadChainIsRefusedByName) {
   std::ofstream(dir / "bad.json") << text;
   const auto r = test::runCli("new-project figure --rig " + quoted(dir / "bad.json") + " -o " + quoted(dir / "x.posemls"));
   EXPECT_EQ(r.exitCode, 1) << r.output;
-  EXPECT_NE(r.output.find("rig 'bad.json': ik chain 'foot.L.ik': 'shin.R' is not a child of 'thigh.L'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rig 'bad.json': ik chain 'foot.L.ik': 'shin.R' is not a child of 'thigh.L'"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.posemls"));
 }
 

@@ -24,8 +24,8 @@ TEST(CliInfo, PrintsTheReport) {
   const auto result = runCli("info " + quotedPath(cube()));
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_NE(result.output.find("cube_quads.obj"), std::string::npos) << result.output;
-  for (const char* line : {"vertices: 8\n", "faces: 12\n", "components: 1\n", "boundary edges: 0\n",
-                           "non-manifold edges: 0\n", "degenerate faces: 0\n", "unused vertices: 0\n", "closed: yes\n"})
+  for (const char* line : {"vertices: 8\n", "faces: 12\n", "components: 1\n", "boundary edges: 0\n", "non-manifold edges: 0\n",
+                           "degenerate faces: 0\n", "unused vertices: 0\n", "closed: yes\n"})
     EXPECT_NE(result.output.find(line), std::string::npos) << line << " not in:\n" << result.output;
 }
 

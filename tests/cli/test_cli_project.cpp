@@ -26,7 +26,8 @@ TEST(CliProject, SampleRunsOnTheBundledExampleOutOfTheBox) {
   // Half a second in, the left arm is raised: its hand is far above where it rests.
   float restTop = -1e9f, posedTop = -1e9f;
   for (std::size_t v = 0; v < rest.vertexCount(); ++v)
-    if (rest.positions[v].x() > 0.6f) restTop = std::max(restTop, rest.positions[v].y()), posedTop = std::max(posedTop, posed.positions[v].y());
+    if (rest.positions[v].x() > 0.6f)
+      restTop = std::max(restTop, rest.positions[v].y()), posedTop = std::max(posedTop, posed.positions[v].y());
   EXPECT_GT(posedTop, restTop + 0.2f);
 }
 

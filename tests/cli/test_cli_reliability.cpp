@@ -37,8 +37,8 @@ class CliReliability : public ::testing::Test {
   void writeRig(const std::string& x, const std::string& radius) {
     std::ofstream(dir_ / "bar.json") << R"({"format": "posemls-rig", "version": 1, "name": "bar", "handles": [
       {"name": "left", "type": "ellipsoid", "head": [0,0,0], "tail": [2,0,0], "radius": 0.2, "parent": null},
-      {"name": "right", "type": "ellipsoid", "head": [)" << x << R"(,0,0], "tail": [4,0,0], "radius": )" << radius
-                                     << R"(, "parent": "left"}]})";
+      {"name": "right", "type": "ellipsoid", "head": [)"
+                                     << x << R"(,0,0], "tail": [4,0,0], "radius": )" << radius << R"(, "parent": "left"}]})";
   }
   test::CliResult run(const std::string& args) { return test::runCli(args); }
   std::string projectBytes() {
@@ -62,10 +62,11 @@ TEST_F(CliReliability, NonFiniteDeformationFailsInsteadOfWritingNaN) {
 
 TEST_F(CliReliability, ClipValuesBeyondWhatCanBeReadBackAreRefused) {
   for (int f = 0; f < 33; ++f)
-    ASSERT_EQ(run("key " + quoted(project_) + " --handle right --frame " + std::to_string(f) + " --translate 0 0.01 0").exitCode, 0);
+    ASSERT_EQ(run("key " + quoted(project_) + " --handle right --frame " + std::to_string(f) + " --translate 0 0.01 0").exitCode,
+              0);
   const std::string before = projectBytes();
-  for (const std::string args : {"--fps 1e-6", "--fps 1e300", "--fps 1e-300", "--current-frame 1e300",
-                                 "--end 1e9", "--start -1e300"}) {
+  for (const std::string args :
+       {"--fps 1e-6", "--fps 1e300", "--fps 1e-300", "--current-frame 1e300", "--end 1e9", "--start -1e300"}) {
     const auto r = run("clip " + quoted(project_) + " " + args);
     EXPECT_NE(r.exitCode, 0) << args << ": " << r.output;
     EXPECT_EQ(projectBytes(), before) << args;
@@ -81,8 +82,9 @@ TEST_F(CliReliability, OutputsThatAreInputsOfTheProjectAreRefused) {
   std::ifstream in(dir_ / "bar.obj", std::ios::binary);
   const std::string meshBefore(std::istreambuf_iterator<char>(in), {});
   const std::string p = quoted(project_), mesh = quoted(dir_ / "bar.obj");
-  for (const std::string& args : {"sample " + p + " --frame 0 -o " + mesh, "export " + p + " -o " + mesh,
-                                 "export " + p + " -o " + p, "sample " + p + " --frame 0 -o " + quoted(dir_ / "." / "bar.obj")}) {
+  for (const std::string& args :
+       {"sample " + p + " --frame 0 -o " + mesh, "export " + p + " -o " + mesh, "export " + p + " -o " + p,
+        "sample " + p + " --frame 0 -o " + quoted(dir_ / "." / "bar.obj")}) {
     const auto r = run(args);
     EXPECT_NE(r.exitCode, 0) << args << ": " << r.output;
     EXPECT_NE(r.output.find("an input of the project"), std::string::npos) << r.output;
@@ -133,7 +135,8 @@ TEST_F(CliReliability, ConcurrentKeyCommandsNeverLoseAnEditSilently) {
     };
     for (const auto& [result, handle, frame] : {std::tuple{&a, "right", frameA}, std::tuple{&b, "left", frameB}}) {
       if (result->exitCode == 0) EXPECT_TRUE(keyed(handle, frame)) << "exit 0 but the key at " << frame << " was lost";
-      else EXPECT_NE(result->output.find("changed on disk since it was read"), std::string::npos) << result->output;
+      else
+        EXPECT_NE(result->output.find("changed on disk since it was read"), std::string::npos) << result->output;
     }
   }
 }

@@ -136,7 +136,8 @@ TEST(CliRigidity, ErrorsNameTheProblem) {
   EXPECT_NE(r.output.find("missing required option --pose"), std::string::npos) << r.output;
   r = test::runCli(f.command() + " --wobble");
   EXPECT_EQ(r.exitCode, 2);
-  r = test::runCli("rigidity '" + (f.dir / "none.obj").string() + "' --rig '" + f.rig.string() + "' --pose '" + f.pose.string() + "'");
+  r = test::runCli("rigidity '" + (f.dir / "none.obj").string() + "' --rig '" + f.rig.string() + "' --pose '" + f.pose.string() +
+                   "'");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("none.obj"), std::string::npos) << r.output;
 }

@@ -62,15 +62,14 @@ TEST(CliUpAxis, FitRigAndNewProjectOnAZUpInsideOutScan) {
   const Rig rig = loadRig(rigPath);
   Mesh outward = loadMesh(mesh);
   orientOutward(outward);
-  for (const RigHandle& h : rig.handles)
-    EXPECT_GT(windingNumber(outward, h.tail.cast<double>()), 0.5) << h.name;
+  for (const RigHandle& h : rig.handles) EXPECT_GT(windingNumber(outward, h.tail.cast<double>()), 0.5) << h.name;
   EXPECT_GT(rig.handles[rig.find("head")].tail.z(), rig.handles[rig.find("foot.L")].tail.z());
 
-  const auto given = test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up +z -o " +
-                                  quoted(dir / "given.json"));
+  const auto given =
+      test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up +z -o " + quoted(dir / "given.json"));
   EXPECT_NE(given.output.find("mesh up axis +z (given)"), std::string::npos) << given.output;
-  const auto bad = test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up sideways -o " +
-                                quoted(dir / "bad.json"));
+  const auto bad =
+      test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up sideways -o " + quoted(dir / "bad.json"));
   EXPECT_NE(bad.exitCode, 0);
   EXPECT_NE(bad.output.find("option --up: expected auto, +x, -x, +y, -y, +z or -z, got 'sideways'"), std::string::npos)
       << bad.output;

@@ -36,8 +36,8 @@ class InvariantViolation : public std::logic_error {
 /// The fuzz targets, one per loader and format (PLY twice: whole files, and binary data
 /// behind a valid header).
 inline const std::vector<std::string>& targetNames() {
-  static const std::vector<std::string> names = {"obj", "ply", "ply_binary", "off", "stl", "gltf",
-                                                 "glb", "rig", "pose",       "project"};
+  static const std::vector<std::string> names = {"obj",  "ply", "ply_binary", "off",  "stl",
+                                                 "gltf", "glb", "rig",        "pose", "project"};
   return names;
 }
 
@@ -165,11 +165,16 @@ inline void fuzzProject(const InputFolder& files, std::string_view bytes) {
 inline void runTarget(const InputFolder& files, const std::string& name, std::string_view bytes) {
   if (name == "obj" || name == "ply" || name == "off" || name == "stl" || name == "gltf" || name == "glb")
     fuzzMesh(files, bytes, "." + name);
-  else if (name == "ply_binary") fuzzMesh(files, plyBinaryFile(bytes), ".ply");
-  else if (name == "rig") fuzzRig(bytes);
-  else if (name == "pose") fuzzPose(bytes);
-  else if (name == "project") fuzzProject(files, bytes);
-  else throw std::invalid_argument("no fuzz target '" + name + "'");
+  else if (name == "ply_binary")
+    fuzzMesh(files, plyBinaryFile(bytes), ".ply");
+  else if (name == "rig")
+    fuzzRig(bytes);
+  else if (name == "pose")
+    fuzzPose(bytes);
+  else if (name == "project")
+    fuzzProject(files, bytes);
+  else
+    throw std::invalid_argument("no fuzz target '" + name + "'");
 }
 
 }  // namespace posemls::fuzz

@@ -35,7 +35,7 @@ inline int fuzzOne(const char* target, const std::uint8_t* data, std::size_t siz
 
 }  // namespace posemls::fuzz
 
-#define POSEMLS_FUZZ_TARGET(name)                                                  \
+#define POSEMLS_FUZZ_TARGET(name)                                                     \
   extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
-    return ::posemls::fuzz::fuzzOne(name, data, size);                             \
+    return ::posemls::fuzz::fuzzOne(name, data, size);                                \
   }

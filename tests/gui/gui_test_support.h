@@ -3,9 +3,9 @@
 // and image statistics.
 
 #include <QColor>
+#include <QGuiApplication>
 #include <QImage>
 #include <QOpenGLContext>
-#include <QGuiApplication>
 #include <QString>
 #include <cmath>
 #include <filesystem>
@@ -21,8 +21,7 @@
 namespace posemls::test {
 
 /// A UV sphere of `rings` x `segments` quads (poles closed by fans), radius `radius` at `center`.
-inline Mesh uvSphere(int rings, int segments, float radius = 1.0f,
-                     const Eigen::Vector3f& center = Eigen::Vector3f::Zero()) {
+inline Mesh uvSphere(int rings, int segments, float radius = 1.0f, const Eigen::Vector3f& center = Eigen::Vector3f::Zero()) {
   Mesh mesh;
   const float pi = std::numbers::pi_v<float>;
   mesh.positions.push_back(center + Eigen::Vector3f(0, radius, 0));
@@ -30,8 +29,8 @@ inline Mesh uvSphere(int rings, int segments, float radius = 1.0f,
     const float theta = pi * float(r) / float(rings);
     for (int s = 0; s < segments; ++s) {
       const float phi = 2.0f * pi * float(s) / float(segments);
-      mesh.positions.push_back(center + radius * Eigen::Vector3f(std::sin(theta) * std::sin(phi), std::cos(theta),
-                                                                 std::sin(theta) * std::cos(phi)));
+      mesh.positions.push_back(
+          center + radius * Eigen::Vector3f(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi)));
     }
   }
   mesh.positions.push_back(center - Eigen::Vector3f(0, radius, 0));
@@ -66,12 +65,12 @@ inline bool openGlAvailable() {
 }
 
 /// Stops the test with a clear reason when there is no OpenGL.
-#define POSEMLS_REQUIRE_OPENGL()                                                                            \
-  do {                                                                                                      \
-    if (!::posemls::test::openGlAvailable()) {                                                              \
-      FAIL() << "no OpenGL context on the '" << QGuiApplication::platformName().toStdString()              \
-             << "' platform: run the GUI tests through ctest (xvfb-run) or with an X display";             \
-    }                                                                                                       \
+#define POSEMLS_REQUIRE_OPENGL()                                                               \
+  do {                                                                                         \
+    if (!::posemls::test::openGlAvailable()) {                                                 \
+      FAIL() << "no OpenGL context on the '" << QGuiApplication::platformName().toStdString()  \
+             << "' platform: run the GUI tests through ctest (xvfb-run) or with an X display"; \
+    }                                                                                          \
   } while (0)
 
 /// Largest difference of one channel between two colours, 0-255.

@@ -4,11 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <QApplication>
 #include <QSurfaceFormat>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "test_paths.h"
 #include "viewport/mesh_renderer.h"

@@ -10,8 +10,8 @@
 #include <QTest>
 
 #include "common/eigen_qt.h"
-#include "document/weights_service.h"
 #include "document/document.h"
+#include "document/weights_service.h"
 #include "tools/pose_tool.h"
 #include "viewport/gizmo.h"
 #include "viewport/viewport.h"

@@ -1,10 +1,10 @@
 #pragma once
 // Runs posemls-cli as a child process and captures its exit code and output.
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 #include "test_paths.h"
 

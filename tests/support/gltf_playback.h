@@ -108,8 +108,7 @@ struct MorphPlayback {
     if (i == times.size()) return {weights.end() - std::ptrdiff_t(k), weights.end()};
     const double u = (t - times[i - 1]) / double(times[i] - times[i - 1]);
     std::vector<float> out(k);
-    for (std::size_t j = 0; j < k; ++j)
-      out[j] = float((1.0 - u) * weights[(i - 1) * k + j] + u * weights[i * k + j]);
+    for (std::size_t j = 0; j < k; ++j) out[j] = float((1.0 - u) * weights[(i - 1) * k + j] + u * weights[i * k + j]);
     return out;
   }
 

@@ -34,7 +34,7 @@ inline std::vector<std::uint32_t> readJoints(const tinygltf::Model& model, int i
 
 struct SkinnedPlayback {
   const tinygltf::Model* model = nullptr;
-  MorphPlayback morph;                   ///< the mesh's base and targets (weights of `animation`)
+  MorphPlayback morph;                             ///< the mesh's base and targets (weights of `animation`)
   std::vector<std::vector<std::uint32_t>> joints;  ///< per JOINTS_n set: #V x 4
   std::vector<std::vector<float>> weights;         ///< per WEIGHTS_n set: #V x 4
   std::vector<int> jointNodes;                     ///< skin.joints
@@ -48,7 +48,8 @@ struct SkinnedPlayback {
     Eigen::Quaternionf rotation = Eigen::Quaternionf::Identity();
     if (n.translation.size() == 3) translation = Eigen::Vector3d(n.translation.data()).cast<float>();
     if (n.scale.size() == 3) scale = Eigen::Vector3d(n.scale.data()).cast<float>();
-    if (n.rotation.size() == 4) rotation = Eigen::Quaternionf(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+    if (n.rotation.size() == 4)
+      rotation = Eigen::Quaternionf(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
     if (animation < int(model->animations.size())) {
       const auto& anim = model->animations[std::size_t(animation)];
       for (const auto& channel : anim.channels) {
@@ -128,7 +129,8 @@ inline SkinnedPlayback loadSkinnedPlayback(const tinygltf::Model& model, int ani
   const auto& skin = model.skins.at(0);
   playback.jointNodes = skin.joints;
   const auto matrices = readFloats(model, skin.inverseBindMatrices);
-  for (std::size_t j = 0; j < skin.joints.size(); ++j) playback.inverseBinds.push_back(Eigen::Map<const Eigen::Matrix4f>(&matrices[16 * j]));
+  for (std::size_t j = 0; j < skin.joints.size(); ++j)
+    playback.inverseBinds.push_back(Eigen::Map<const Eigen::Matrix4f>(&matrices[16 * j]));
   return playback;
 }
 

@@ -2,11 +2,11 @@
 // Runs the Khronos glTF validator (npm gltf-validator, installed into tools/ by
 // scripts/setup.sh) on a file: tools/validate-gltf.js prints the issue counts as JSON.
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 
 #include "test_paths.h"
 
@@ -18,8 +18,7 @@ struct ValidatorResult {
 };
 
 inline ValidatorResult validateGltf(const std::filesystem::path& file) {
-  const std::string command =
-      "node '" + (sourceDir() / "tools" / "validate-gltf.js").string() + "' '" + file.string() + "' 2>&1";
+  const std::string command = "node '" + (sourceDir() / "tools" / "validate-gltf.js").string() + "' '" + file.string() + "' 2>&1";
   ValidatorResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
@@ -33,8 +32,8 @@ inline ValidatorResult validateGltf(const std::filesystem::path& file) {
 }  // namespace posemls::test
 
 /// Asserts that the validator finds no error and no warning in `file`.
-#define EXPECT_VALID_GLTF(file)                                           \
-  do {                                                                    \
-    const auto validation_ = ::posemls::test::validateGltf(file);         \
+#define EXPECT_VALID_GLTF(file)                                                 \
+  do {                                                                          \
+    const auto validation_ = ::posemls::test::validateGltf(file);               \
     EXPECT_EQ(validation_.exitCode, 0) << (file) << "\n" << validation_.report; \
   } while (0)

@@ -128,9 +128,9 @@ inline Mesh quadMeshThroughObj(const Mesh& mesh, const std::string& name) {
 struct HardMesh {
   std::string name;
   Mesh mesh;
-  Eigen::Vector3f up;   ///< where the original +Y points now
-  bool insideOut;       ///< wound inside-out
-  bool closed;          ///< still closed (no holes, no cut)
+  Eigen::Vector3f up;  ///< where the original +Y points now
+  bool insideOut;      ///< wound inside-out
+  bool closed;         ///< still closed (no holes, no cut)
 };
 
 /// The corpus from one Y-up, outward mesh `base` of height `height`.
@@ -143,20 +143,22 @@ inline std::vector<HardMesh> hardMeshes(const std::string& name, const Mesh& bas
   corpus.push_back({name + " -z-up", turnedUp(base, -Eigen::Vector3f::UnitZ()), -Eigen::Vector3f::UnitZ(), false, true});
   corpus.push_back({name + " x-up", turnedUp(base, Eigen::Vector3f::UnitX()), Eigen::Vector3f::UnitX(), false, true});
   corpus.push_back({name + " mirrored", mirroredX(base), y, true, true});
-  corpus.push_back({name + " z-up mirrored", mirroredX(turnedUp(base, Eigen::Vector3f::UnitZ())), Eigen::Vector3f::UnitZ(),
-                    true, true});
-  corpus.push_back({name + " x1000", transformed(base, [](const Eigen::Vector3f& p) { return Eigen::Vector3f(1000.0f * p); }),
-                    y, false, true});
-  corpus.push_back({name + " x0.001", transformed(base, [](const Eigen::Vector3f& p) { return Eigen::Vector3f(0.001f * p); }),
-                    y, false, true});
-  const Eigen::Vector3f far = 1000.0f * size.maxCoeff() * Eigen::Vector3f(1.0f, -0.5f, 0.25f);
-  corpus.push_back({name + " far", transformed(base, [&](const Eigen::Vector3f& p) { return Eigen::Vector3f(p + far); }), y,
+  corpus.push_back(
+      {name + " z-up mirrored", mirroredX(turnedUp(base, Eigen::Vector3f::UnitZ())), Eigen::Vector3f::UnitZ(), true, true});
+  corpus.push_back({name + " x1000", transformed(base, [](const Eigen::Vector3f& p) { return Eigen::Vector3f(1000.0f * p); }), y,
                     false, true});
+  corpus.push_back({name + " x0.001", transformed(base, [](const Eigen::Vector3f& p) { return Eigen::Vector3f(0.001f * p); }), y,
+                    false, true});
+  const Eigen::Vector3f far = 1000.0f * size.maxCoeff() * Eigen::Vector3f(1.0f, -0.5f, 0.25f);
+  corpus.push_back(
+      {name + " far", transformed(base, [&](const Eigen::Vector3f& p) { return Eigen::Vector3f(p + far); }), y, false, true});
   // Holes: the bottom cut away (like the scanned bunny's) and two small ones on the torso.
   const float r = 0.04f * size.maxCoeff();
-  corpus.push_back({name + " holes", withHoles(base, {centre + Eigen::Vector3f(0, 0, 0.5f * size.z()),
-                                                      centre - Eigen::Vector3f(0, 0, 0.5f * size.z()),
-                                                      centre + Eigen::Vector3f(0, 0.2f * size.y(), 0.5f * size.z())}, r),
+  corpus.push_back({name + " holes",
+                    withHoles(base,
+                              {centre + Eigen::Vector3f(0, 0, 0.5f * size.z()), centre - Eigen::Vector3f(0, 0, 0.5f * size.z()),
+                               centre + Eigen::Vector3f(0, 0.2f * size.y(), 0.5f * size.z())},
+                              r),
                     y, false, false});
   corpus.push_back({name + " split", splitByPlane(base, y, centre.y()), y, false, false});
   corpus.push_back({name + " quads", quadMeshThroughObj(base, name), y, false, true});

@@ -23,8 +23,8 @@ struct Topology {
   int misorientedEdges = 0;     ///< two-face edges whose faces run the same way along it
   int nonManifoldVertices = 0;  ///< vertices whose faces do not form one fan
   int unusedVertices = 0;
-  int degenerateFaces = 0;      ///< repeated index or zero area
-  int duplicatePositions = 0;   ///< vertices at exactly the position of another
+  int degenerateFaces = 0;     ///< repeated index or zero area
+  int duplicatePositions = 0;  ///< vertices at exactly the position of another
   double signedVolume = 0;
 };
 
@@ -76,8 +76,7 @@ inline Topology analyse(const Mesh& mesh) {
       ++steps;
       if (at == fans[v].front().first) break;
     }
-    if (next.size() != fans[v].size() || steps != fans[v].size() || at != fans[v].front().first)
-      ++t.nonManifoldVertices;
+    if (next.size() != fans[v].size() || steps != fans[v].size() || at != fans[v].front().first) ++t.nonManifoldVertices;
   }
   std::vector<std::array<float, 3>> sorted;
   for (const auto& p : mesh.positions) sorted.push_back({p.x(), p.y(), p.z()});
@@ -89,7 +88,9 @@ inline Topology analyse(const Mesh& mesh) {
 /// Expects a closed, consistently oriented manifold with no unused vertices or degenerate
 /// faces, in `components` pieces (any number when negative).
 inline void expectClosedManifold(const Topology& t, int components = -1) {
-  if (components >= 0) { EXPECT_EQ(t.components, components); }
+  if (components >= 0) {
+    EXPECT_EQ(t.components, components);
+  }
   EXPECT_EQ(t.boundaryEdges, 0);
   EXPECT_EQ(t.nonManifoldEdges, 0);
   EXPECT_EQ(t.misorientedEdges, 0);

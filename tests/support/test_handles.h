@@ -22,7 +22,7 @@ std::string errorOf(const std::function<void()>& f) {
 
 /// An ellipsoid handle from head to tail.
 inline RigHandle bone(const std::string& name, const Eigen::Vector3f& head, const Eigen::Vector3f& tail, int parent,
-                   float radius = 0.05f) {
+                      float radius = 0.05f) {
   RigHandle h;
   h.name = name;
   h.type = HandleType::Ellipsoid;

@@ -1,8 +1,8 @@
 #pragma once
 // Small meshes built in code for the engine's property tests.
 
-#include <cmath>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 
 #include "posemls/mesh/mesh.h"

@@ -3,13 +3,13 @@
 // the mesh's morph targets and skeleton, as a viewer draws it) and reads back where every
 // vertex is at the given times, with what three.js made of the file.
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,17 +19,17 @@
 namespace posemls::test {
 
 struct ThreePlayback {
-  int exitCode = -1;           ///< 0: played; otherwise the script's output says why
-  std::string output;          ///< its JSON summary (or error text)
-  nlohmann::json summary;      ///< type, vertices, morphTargets, bones, boneNames, animations, duration
+  int exitCode = -1;                                    ///< 0: played; otherwise the script's output says why
+  std::string output;                                   ///< its JSON summary (or error text)
+  nlohmann::json summary;                               ///< type, vertices, morphTargets, bones, boneNames, animations, duration
   std::vector<std::vector<Eigen::Vector3f>> positions;  ///< per time: every vertex, world space
 };
 
 inline ThreePlayback playInThree(const std::filesystem::path& file, const std::vector<double>& times) {
   ThreePlayback result;
   const auto out = std::filesystem::path(file).replace_extension(".three.bin");
-  std::string command = "node '" + (sourceDir() / "tools" / "three-sample.mjs").string() + "' '" + file.string() +
-                        "' '" + out.string() + "'";
+  std::string command =
+      "node '" + (sourceDir() / "tools" / "three-sample.mjs").string() + "' '" + file.string() + "' '" + out.string() + "'";
   for (double t : times) command += " " + std::to_string(t);
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   if (!pipe) return result;

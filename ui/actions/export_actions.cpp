@@ -87,10 +87,9 @@ void ExportActions::showExportDialog() {
   }
   const Deformer* deformer = document_.project() ? document_.deformer() : nullptr;
   if (!deformer) {
-    reportError_(tr("Cannot export glTF"),
-                 document_.project() && !document_.rig().handles.empty()
-                     ? tr("The weights are still being computed; try again when they are ready.")
-                     : tr("The scene has no rig: add handles and animate them first."));
+    reportError_(tr("Cannot export glTF"), document_.project() && !document_.rig().handles.empty()
+                                               ? tr("The weights are still being computed; try again when they are ready.")
+                                               : tr("The scene has no rig: add handles and animate them first."));
     return;
   }
   try {

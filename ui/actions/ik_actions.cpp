@@ -11,8 +11,9 @@ IkActions::IkActions(Document& document, ErrorReporter report, QObject* parent)
     : QObject(parent), document_(document), report_(std::move(report)) {
   addChain_ = new QAction(tr("Add &IK Chain"), this);
   addChain_->setObjectName("addIkChainAction");
-  addChain_->setStatusTip(tr("A two-bone IK chain ending at the selected bone (foot, hand): drag its target "
-                             "(square) and pole (dot) in the view"));
+  addChain_->setStatusTip(
+      tr("A two-bone IK chain ending at the selected bone (foot, hand): drag its target "
+         "(square) and pole (dot) in the view"));
   connect(addChain_, &QAction::triggered, this, &IkActions::addChain);
   bake_ = new QAction(tr("Ba&ke IK to FK Keys"), this);
   bake_->setObjectName("bakeIkAction");

@@ -20,9 +20,12 @@ MeshFrameActions::MeshFrameActions(Document& document, QWidget* dialogParent, Er
     QAction* action = group_->addAction(tr("%1 Up").arg(name));
     action->setCheckable(true);
     action->setObjectName(QStringLiteral("upAxis") + QString::fromLatin1(upAxisName(axis)));
-    action->setStatusTip(tr("The mesh file's %1 axis points up: the view, the grid, fitting and the export turn it to +Y").arg(name));
+    action->setStatusTip(
+        tr("The mesh file's %1 axis points up: the view, the grid, fitting and the export turn it to +Y").arg(name));
     connect(action, &QAction::triggered, this, [this, axis] {
-      runGuarded(report_, tr("Cannot change the up axis"), [&] { document_.setMeshFrame({axis, document_.meshFrame().flipWinding}); });
+      runGuarded(report_, tr("Cannot change the up axis"), [&] {
+        document_.setMeshFrame({axis, document_.meshFrame().flipWinding});
+      });
       syncChecks();
     });
     upAxis_[std::size_t(i)] = action;

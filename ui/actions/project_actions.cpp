@@ -72,7 +72,8 @@ bool ProjectActions::saveTo(const QString& path) {
   const bool ok = runGuarded(report_, tr("Cannot save the project"), [&] {
     document_.setViewSettings(viewport_.viewSettings());
     if (path == document_.filePath()) document_.save();
-    else document_.saveAs(path);
+    else
+      document_.saveAs(path);
   });
   if (ok) {
     QSettings().setValue(kLastFolderKey, QFileInfo(path).absolutePath());

@@ -5,8 +5,8 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMainWindow>
-#include <QStatusBar>
 #include <QMenu>
+#include <QStatusBar>
 #include <QToolBar>
 #include <algorithm>
 
@@ -95,8 +95,8 @@ void RigActions::updateActions() {
 
 void RigActions::chooseTemplate() {
   const QString folder = QFileInfo::exists(POSEMLS_RIGS_DIR) ? QStringLiteral(POSEMLS_RIGS_DIR) : QString();
-  const QString path = QFileDialog::getOpenFileName(dialogParent_, tr("Load Rig Template"), folder,
-                                                    tr("Rigs (*.json);;All files (*)"));
+  const QString path =
+      QFileDialog::getOpenFileName(dialogParent_, tr("Load Rig Template"), folder, tr("Rigs (*.json);;All files (*)"));
   if (!path.isEmpty()) loadTemplate(path);
 }
 

@@ -34,8 +34,12 @@ void BackgroundTask::launch(Work work, Done done) {
       if (run->cancel) return false;
       if (fraction - reported >= 0.01 || fraction >= 1.0) {
         reported = fraction;
-        QMetaObject::invokeMethod(this, [this, run, fraction] { if (run == run_) emit progressed(fraction); },
-                                  Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this,
+            [this, run, fraction] {
+              if (run == run_) emit progressed(fraction);
+            },
+            Qt::QueuedConnection);
       }
       return true;
     };
@@ -54,8 +58,8 @@ void BackgroundTask::launch(Work work, Done done) {
     // thread, which would otherwise free it with the thread object.
     work = nullptr;
     if (run->cancel) cancelled = true;
-    QMetaObject::invokeMethod(this, [this, run, error, cancelled] { finish(run, error, cancelled); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, run, error, cancelled] { finish(run, error, cancelled); }, Qt::QueuedConnection);
   });
   thread->setParent(this);
   connect(thread, &QThread::finished, thread, &QObject::deleteLater);

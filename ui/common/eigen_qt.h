@@ -24,9 +24,7 @@ inline Eigen::Vector3f toEigen(const QVector3D& v) { return {v.x(), v.y(), v.z()
 inline Eigen::Vector2f toEigen(const QPointF& p) { return {float(p.x()), float(p.y())}; }
 
 /// Paths go through UTF-16 so non-ASCII file names survive on every platform.
-inline QString toQString(const std::filesystem::path& path) {
-  return QString::fromStdU16String(path.u16string());
-}
+inline QString toQString(const std::filesystem::path& path) { return QString::fromStdU16String(path.u16string()); }
 inline std::filesystem::path toPath(const QString& path) { return std::filesystem::path(path.toStdU16String()); }
 
 }  // namespace posemls::ui

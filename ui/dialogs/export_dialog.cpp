@@ -198,14 +198,13 @@ void ExportDialog::updateEstimate() {
   // Base: positions and normals (12 bytes each) and indices; a target: 12 bytes a vertex
   // for positions, as many again for normals; weights are small beside them.
   const double vertices = double(rest_.vertexCount());
-  const double base = vertices * (rest_.triangles.empty() ? 12.0 : 24.0) +
-                      double(rest_.triangles.size()) * 3.0 * (vertices <= 65535 ? 2.0 : 4.0);
+  const double base =
+      vertices * (rest_.triangles.empty() ? 12.0 : 24.0) + double(rest_.triangles.size()) * 3.0 * (vertices <= 65535 ? 2.0 : 4.0);
   const double perTarget = vertices * (normals_->isChecked() && !rest_.triangles.empty() ? 24.0 : 12.0);
   std::size_t frames = 0;
   try {
     for (const Clip& clip : clips_) frames += bakeFrames(clip, frameStep_->value()).size();
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   const std::size_t limit = std::size_t(maxTargets_->value());
   if (const int influences = skin_->currentData().toInt(); influences > 0) {
     // A skin: 20 bytes a vertex per 4 influences (byte joints, float weights); correctives
@@ -233,8 +232,8 @@ void ExportDialog::updateEstimate() {
 }
 
 void ExportDialog::chooseFile() {
-  const QString chosen = QFileDialog::getSaveFileName(this, tr("Export glTF"), path(),
-                                                      tr("glTF binary (*.glb);;glTF with a .bin (*.gltf)"));
+  const QString chosen =
+      QFileDialog::getSaveFileName(this, tr("Export glTF"), path(), tr("glTF binary (*.glb);;glTF with a .bin (*.gltf)"));
   if (!chosen.isEmpty()) setPath(chosen);
 }
 
@@ -320,8 +319,7 @@ void ExportDialog::readSettings() {
     // Keep the remembered folder (while it can still be written) and format, with the
     // scene's suggested name.
     const QFileInfo suggested(path());
-    setPath(remembered.absolutePath() + QLatin1Char('/') + suggested.completeBaseName() + QLatin1Char('.') +
-            remembered.suffix());
+    setPath(remembered.absolutePath() + QLatin1Char('/') + suggested.completeBaseName() + QLatin1Char('.') + remembered.suffix());
   }
   GltfExportOptions o;
   o.targets = TargetEncoding(settings.value(kEncodingKey, int(o.targets)).toInt());
@@ -333,8 +331,8 @@ void ExportDialog::readSettings() {
   const int influences = settings.value(kSkinKey, 0).toInt();
   o.skin.enabled = influences == 4 || influences == 8;
   if (o.skin.enabled) o.skin.influences = influences;
-  o.skin.correctives = settings.value(kCorrectivesKey, 0).toInt() == int(Correctives::Compressed) ? Correctives::Compressed
-                                                                                                   : Correctives::None;
+  o.skin.correctives =
+      settings.value(kCorrectivesKey, 0).toInt() == int(Correctives::Compressed) ? Correctives::Compressed : Correctives::None;
   setOptions(o);
 }
 

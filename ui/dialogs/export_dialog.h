@@ -35,8 +35,8 @@ class ExportDialog : public QDialog {
   /// Exports `clips` (one animation each) of the scene `rest` posing `rig` (its IK chains
   /// included) deformed by `deformer` (all copied: the window keeps posing and editing
   /// while the export runs). `suggestedPath` is used when no earlier choice is remembered.
-  ExportDialog(const Mesh& rest, const Deformer& deformer, Rig rig, std::vector<Clip> clips,
-               const QString& suggestedPath, QWidget* parent = nullptr);
+  ExportDialog(const Mesh& rest, const Deformer& deformer, Rig rig, std::vector<Clip> clips, const QString& suggestedPath,
+               QWidget* parent = nullptr);
   ~ExportDialog() override;
 
   /// The output file and the options as the controls show them.

@@ -39,7 +39,8 @@ void FitReportDialog::setReport(const std::vector<ChainReport>& chains) {
     for (const std::string& p : c.problems) text += QStringLiteral("; ") + QString::fromStdString(p);
     auto* item = new QListWidgetItem(text, list_);
     if (c.status == ChainStatus::Failed) item->setForeground(QColor(220, 60, 50)), failed = true;
-    else if (c.status == ChainStatus::Warnings) item->setForeground(QColor(200, 150, 30));
+    else if (c.status == ChainStatus::Warnings)
+      item->setForeground(QColor(200, 150, 30));
   }
   select_->setEnabled(failed);
 }

@@ -32,8 +32,8 @@ MeshProblemQuestion meshProblemDialog(QWidget* parent) {
   };
 }
 
-bool resolveProjectMesh(Project& project, const QString& projectPath, const MeshProblemQuestion& question,
-                        bool& acceptChanged, bool& modified) {
+bool resolveProjectMesh(Project& project, const QString& projectPath, const MeshProblemQuestion& question, bool& acceptChanged,
+                        bool& modified) {
   acceptChanged = modified = false;
   const ProjectMeshCheck check = checkProjectMesh(project, toPath(projectPath));
   if (check.state == ProjectMeshState::Found || check.state == ProjectMeshState::Builtin) return true;

@@ -28,7 +28,7 @@ MeshProblemQuestion meshProblemDialog(QWidget* parent);
 /// (a located mesh is relinked into the project). Returns false if the user cancelled.
 /// `acceptChanged` and `modified` say how to open it (Document::openLoadedProject).
 /// Throws posemls::Error naming the file if a located mesh cannot be read.
-bool resolveProjectMesh(Project& project, const QString& projectPath, const MeshProblemQuestion& question,
-                        bool& acceptChanged, bool& modified);
+bool resolveProjectMesh(Project& project, const QString& projectPath, const MeshProblemQuestion& question, bool& acceptChanged,
+                        bool& modified);
 
 }  // namespace posemls::ui

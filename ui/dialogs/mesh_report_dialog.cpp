@@ -15,7 +15,8 @@ QString meshReportSummary(const MeshReport& report, const QString& name) {
   if (warnings.empty()) return QString();
   QString line = name + QStringLiteral(": ") + QString::fromStdString(warnings.front());
   if (warnings.size() > 1) line += QObject::tr(" (+%1 more, View > Mesh Report)").arg(warnings.size() - 1);
-  else line += QObject::tr(" (View > Mesh Report)");
+  else
+    line += QObject::tr(" (View > Mesh Report)");
   return line;
 }
 
@@ -40,9 +41,7 @@ void MeshReportDialog::refresh() {
   const MeshReport& report = document_.restMeshReport();
   const UpAxisGuess guess = detectUpAxis(mesh);
   QString text = QString::fromStdString(formatReport(report));
-  text += tr("detected up axis: %1 (confidence %2)\n")
-              .arg(upAxisName(guess.axis))
-              .arg(double(guess.confidence), 0, 'f', 2);
+  text += tr("detected up axis: %1 (confidence %2)\n").arg(upAxisName(guess.axis)).arg(double(guess.confidence), 0, 'f', 2);
   for (const std::string& w : reportWarnings(report)) text += tr("warning: ") + QString::fromStdString(w) + QLatin1Char('\n');
   text_->setPlainText(text);
 }

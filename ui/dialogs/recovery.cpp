@@ -1,12 +1,12 @@
 #include "dialogs/recovery.h"
 
+#include <signal.h>
 #include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
 #include <QStandardPaths>
 #include <exception>
 #include <nlohmann/json.hpp>
-#include <signal.h>
 
 #include "common/eigen_qt.h"
 #include "posemls/base/atomic_file.h"
@@ -41,8 +41,8 @@ void RecoveryStore::write(const Project& project, const QString& projectPath, co
     if (!meshPath.isEmpty()) {
       copy.mesh.path = toPath(QFileInfo(meshPath).absoluteFilePath()).string();
     } else if (!projectPath.isEmpty() && QFileInfo(QString::fromStdString(copy.mesh.path)).isRelative()) {
-      copy.mesh.path = toPath(QFileInfo(projectPath).absoluteDir().absoluteFilePath(QString::fromStdString(copy.mesh.path)))
-                           .string();
+      copy.mesh.path =
+          toPath(QFileInfo(projectPath).absoluteDir().absoluteFilePath(QString::fromStdString(copy.mesh.path))).string();
     }
   }
   saveProject(copy, toPath(recoveryPath()));

@@ -25,7 +25,7 @@ struct RecoveryCandidate {
   QString recoveryPath;  ///< the .posemls to open
   QString originalPath;  ///< the project file it stands for; empty for an unsaved project
   QDateTime savedAt;
-  qint64 pid = 0;        ///< the process that wrote it (no longer running)
+  qint64 pid = 0;  ///< the process that wrote it (no longer running)
 };
 
 class RecoveryStore {

@@ -42,7 +42,8 @@ void OutlinerTree::dropEvent(QDropEvent* event) {
   event->setDropAction(Qt::CopyAction);
   event->accept();
   if (dragged >= 0 && dragged != parent) {
-    QMetaObject::invokeMethod(this, [this, dragged, parent] { emit reparentRequested(dragged, parent); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, dragged, parent] { emit reparentRequested(dragged, parent); }, Qt::QueuedConnection);
   }
 }
 

@@ -27,8 +27,7 @@ constexpr int kOptionsMergeBase = 3 << 24;
 
 const RotationOrder kOrders[] = {RotationOrder::XYZ, RotationOrder::XZY, RotationOrder::YXZ,
                                  RotationOrder::YZX, RotationOrder::ZXY, RotationOrder::ZYX};
-const TransformMode kModes[] = {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity,
-                                TransformMode::Affine};
+const TransformMode kModes[] = {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine};
 
 QHBoxLayout* row(std::initializer_list<QWidget*> widgets) {
   auto* layout = new QHBoxLayout;
@@ -135,7 +134,8 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   falloff_ = new QComboBox;
   falloff_->setObjectName("falloffCombo");
   falloff_->addItems({tr("From the surface"), tr("Focal (paper)")});
-  falloff_->setToolTip(tr("Where a bone's influence falls off from: its drawn capsule's surface, or its focal segment (the paper's)"));
+  falloff_->setToolTip(
+      tr("Where a bone's influence falls off from: its drawn capsule's surface, or its focal segment (the paper's)"));
   band_ = spin(0.01, 4.0, 0.05, 2, "bandSpin");
   band_->setToolTip(tr("Width of the blend between bones at a joint, in the rig's median bone size (surface falloff)"));
   frameWeight_ = spin(0.0, 64.0, 1.0, 1, "frameWeightSpin");
@@ -143,8 +143,9 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   form->addRow(tr("Falloff"), falloff_);
   form->addRow(tr("Band"), band_);
   reach_ = spin(0.0, 16.0, 0.5, 2, "reachSpin");
-  reach_->setToolTip(tr("How far out from a bone's axis, in its radius, the point that carries the mesh sits: "
-                        "0 on the axis (the paper's), larger toward the skin, so the skin turns with its bone"));
+  reach_->setToolTip(
+      tr("How far out from a bone's axis, in its radius, the point that carries the mesh sits: "
+         "0 on the axis (the paper's), larger toward the skin, so the skin turns with its bone"));
   form->addRow(tr("Frame weight"), frameWeight_);
   form->addRow(tr("Reach"), reach_);
   connect(mode_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(0); });
@@ -189,9 +190,8 @@ void PropertiesDock::showHandle() {
   const Eigen::Vector3d near = shownHandle_ == active ? shownAngles_ : Eigen::Vector3d::Zero();
   shownAngles_ = anglesFromRotation(inBone, currentOrder(), near);
   shownHandle_ = active;
-  const double values[] = {local.translation.x(), local.translation.y(), local.translation.z(),
-                           shownAngles_.x(),      shownAngles_.y(),      shownAngles_.z(),
-                           local.scale.x(),       local.scale.y()};
+  const double values[] = {local.translation.x(), local.translation.y(), local.translation.z(), shownAngles_.x(),
+                           shownAngles_.y(),      shownAngles_.z(),      local.scale.x(),       local.scale.y()};
   QDoubleSpinBox* boxes[] = {translation_[0], translation_[1], translation_[2], rotation_[0],
                              rotation_[1],    rotation_[2],    scale_[0],       scale_[1]};
   for (int i = 0; i < 8; ++i) {

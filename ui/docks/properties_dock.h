@@ -2,8 +2,8 @@
 // The Properties dock: the active handle's name, parent, radius and its local transform
 // in the pose (translation; rotation as Euler angles in degrees, in an order the user
 // picks, relative to the rest pose and in the bone's frame, Y along the bone, so a
-// twist reads as a turn about Y, continuous while it changes; scale along and across), and the deformation options (global mode, distance, alpha, falloff, band, frame weight). Edits apply live;
-// a run of edits of one field is one undo step.
+// twist reads as a turn about Y, continuous while it changes; scale along and across), and the deformation options (global mode,
+// distance, alpha, falloff, band, frame weight). Edits apply live; a run of edits of one field is one undo step.
 
 #include <Eigen/Core>
 #include <QDockWidget>
@@ -69,7 +69,7 @@ class PropertiesDock : public QDockWidget {
   QDoubleSpinBox* translation_[3] = {};
   QDoubleSpinBox* rotation_[3] = {};
   QComboBox* order_ = nullptr;
-  int shownHandle_ = -1;                              // whose angles the fields show
+  int shownHandle_ = -1;                                   // whose angles the fields show
   Eigen::Vector3d shownAngles_ = Eigen::Vector3d::Zero();  // the next reading stays near these
   QDoubleSpinBox* scale_[2] = {};
   QComboBox* mode_ = nullptr;

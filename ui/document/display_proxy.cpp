@@ -1,7 +1,7 @@
 #include "document/display_proxy.h"
 
-#include <QElapsedTimer>
 #include <sys/resource.h>
+#include <QElapsedTimer>
 #include <algorithm>
 
 #include "common/background_task.h"

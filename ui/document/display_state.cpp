@@ -121,8 +121,7 @@ bool DisplayState::renderProxy() {
   return true;
 }
 
-bool DisplayState::showPrecomputed(const Rig& rig, const Pose& solved, std::shared_ptr<Deformer> deformer,
-                                   BuiltDeformer& built) {
+bool DisplayState::showPrecomputed(const Rig& rig, const Pose& solved, std::shared_ptr<Deformer> deformer, BuiltDeformer& built) {
   if (!rest_ || built.globals.empty() || built.positions.size() != rest_->positions.size() || interacting()) return false;
   try {
     std::vector<Eigen::Affine3f> globals = globalTransforms(rig, solved);
@@ -144,8 +143,8 @@ bool DisplayState::showPrecomputed(const Rig& rig, const Pose& solved, std::shar
 void DisplayState::setDisplayedPositions(const std::vector<Eigen::Vector3f>& positions) {
   const std::size_t expected = rest_ ? rest_->positions.size() : 0;
   if (positions.size() != expected) {
-    throw Error("displayed positions: " + std::to_string(positions.size()) + " given, expected " +
-                std::to_string(expected) + " (the rest mesh's vertex count)");
+    throw Error("displayed positions: " + std::to_string(positions.size()) + " given, expected " + std::to_string(expected) +
+                " (the rest mesh's vertex count)");
   }
   positions_ = positions;
   fullStale_ = showingProxy_ = false;

@@ -97,7 +97,7 @@ class DisplayState : public QObject {
   /// The scene last shown: what an interaction's end, a new proxy and positions() deform.
   struct Shown {
     Rig rig;
-    std::optional<Pose> solved;         ///< nullopt: at rest
+    std::optional<Pose> solved;          ///< nullopt: at rest
     std::shared_ptr<Deformer> deformer;  ///< null: the weights are on their way
   };
   void render();

@@ -61,8 +61,8 @@ void Document::open(const QString& path) {
     case FileKind::Project: openProject(path); return;
     case FileKind::Unknown: break;
   }
-  throw Error("cannot open '" + path.toStdString() + "': unknown file type (expected a .posemls project or a mesh: " +
-              meshExtensionList("", " ").toStdString() + ")");
+  throw Error("cannot open '" + path.toStdString() +
+              "': unknown file type (expected a .posemls project or a mesh: " + meshExtensionList("", " ").toStdString() + ")");
 }
 
 void Document::openMesh(const QString& path) { installScene(readMeshScene(path)); }

@@ -44,7 +44,8 @@ void Document::selectHandle(int handle, bool add) {
   }
   std::vector<int> next = selection_;
   if (!next.empty() && next.back() == handle) next.pop_back();  // shift-click on the active one deselects it
-  else next.push_back(handle);
+  else
+    next.push_back(handle);
   setSelection(std::move(next));
 }
 
@@ -141,7 +142,7 @@ void Document::renameHandle(int index, const QString& name) {
       clip.tracks.insert_or_assign(renamed, std::move(track.mapped()));
     }
   }
-  project_->rig = std::move(next);  // same handles in the same order: the pose stays as it is
+  project_->rig = std::move(next);      // same handles in the same order: the pose stays as it is
   weights_->refresh(rig(), options());  // renamed handles keep their weights
   showScene();
   emit rigChanged();
@@ -186,8 +187,8 @@ void Document::replaceClip(const Clip& clip, const QString& text, int mergeKey) 
     return;
   }
   restoreClip(clip);
-  undoStack_.push(new commands::ClipCommand(before, clip, [this](const Clip& c) { restoreClip(c); },
-                                            text, mergeKey));
+  undoStack_.push(new commands::ClipCommand(
+      before, clip, [this](const Clip& c) { restoreClip(c); }, text, mergeKey));
 }
 
 void Document::restoreClip(const Clip& clip) {

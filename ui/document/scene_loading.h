@@ -21,14 +21,12 @@ namespace posemls::ui {
 /// the index build stay off the GUI thread (130 ms at 700k vertices otherwise).
 struct DisplayBuffers {
   VertexNormals normalIndex;
-  std::vector<Eigen::Vector3f> positions;  ///< the rest positions
-  std::vector<Eigen::Vector3f> normals;    ///< their normals
+  std::vector<Eigen::Vector3f> positions;   ///< the rest positions
+  std::vector<Eigen::Vector3f> normals;     ///< their normals
   std::shared_ptr<const Mesh> proxySource;  ///< a copy of the mesh for the display proxy's build, or null
 
   /// Whether these were made for a mesh of `vertexCount` vertices.
-  bool fit(std::size_t vertexCount) const {
-    return positions.size() == vertexCount && normalIndex.vertexCount() == vertexCount;
-  }
+  bool fit(std::size_t vertexCount) const { return positions.size() == vertexCount && normalIndex.vertexCount() == vertexCount; }
 };
 
 /// The display buffers of `mesh` (O(#V + #F), all cores for the normals); the proxy's
@@ -37,13 +35,13 @@ DisplayBuffers prepareDisplay(const Mesh& mesh, bool withProxySource = true);
 
 /// Everything a document needs to show a newly opened file.
 struct LoadedScene {
-  Mesh mesh;                            ///< in the working frame
-  std::unique_ptr<Project> project;     ///< never null
-  std::shared_ptr<Deformer> deformer;   ///< null for an empty rig
-  std::optional<MeshReport> report;     ///< the rest mesh's report, when made already
-  DisplayBuffers display;               ///< the rest mesh's, when made already
-  QString filePath;                     ///< the project file, empty for a mesh
-  QString meshPath;                     ///< the mesh file, empty for the figure
+  Mesh mesh;                           ///< in the working frame
+  std::unique_ptr<Project> project;    ///< never null
+  std::shared_ptr<Deformer> deformer;  ///< null for an empty rig
+  std::optional<MeshReport> report;    ///< the rest mesh's report, when made already
+  DisplayBuffers display;              ///< the rest mesh's, when made already
+  QString filePath;                    ///< the project file, empty for a mesh
+  QString meshPath;                    ///< the mesh file, empty for the figure
   QString displayName;
   bool meshFile = false;  ///< a mesh file, not a project: the window may offer to flip it
   bool modified = false;  ///< differs from its file (a relinked mesh, say)

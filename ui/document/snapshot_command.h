@@ -38,11 +38,7 @@ class SnapshotCommand : public QUndoCommand {
   /// with the same `mergeKey` (>= 0) and text in a row merge into one step from the first
   /// `before` to the last `after`.
   SnapshotCommand(State before, State after, Apply apply, const QString& text, int mergeKey = kNoMerge)
-      : QUndoCommand(text),
-        before_(std::move(before)),
-        after_(std::move(after)),
-        apply_(std::move(apply)),
-        mergeKey_(mergeKey) {}
+      : QUndoCommand(text), before_(std::move(before)), after_(std::move(after)), apply_(std::move(apply)), mergeKey_(mergeKey) {}
 
   void undo() override { apply(before_); }
   void redo() override {
@@ -53,9 +49,7 @@ class SnapshotCommand : public QUndoCommand {
   int id() const override { return mergeKey_ == kNoMerge ? -1 : Kind; }
   bool mergeWith(const QUndoCommand* other) override {
     const auto* next = dynamic_cast<const SnapshotCommand*>(other);
-    if (!next || mergeKey_ == kNoMerge || next->mergeKey_ != mergeKey_ ||
-        next->text() != text())
-      return false;
+    if (!next || mergeKey_ == kNoMerge || next->mergeKey_ != mergeKey_ || next->text() != text()) return false;
     after_ = next->after_;
     setObsolete(sameSnapshot(before_, after_));
     return true;

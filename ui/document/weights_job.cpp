@@ -26,8 +26,8 @@ double millisecondsSince(const QElapsedTimer& timer) { return double(timer.nsecs
 void WeightsJob::start(Mesh rest, std::vector<Handle> handles, DeformOptions options, FirstFrameRequest first) {
   auto built = std::make_shared<BuiltDeformer>();
   task_->restart(
-      [built, rest = std::move(rest), handles = std::move(handles), options, first = std::move(first)](
-          const ProgressCallback& progress) {
+      [built, rest = std::move(rest), handles = std::move(handles), options,
+       first = std::move(first)](const ProgressCallback& progress) {
         built->deformer = std::make_shared<Deformer>(rest, handles, options, progress);
         if (!first.rig || !first.normalIndex) return;
         try {

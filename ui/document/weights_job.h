@@ -25,9 +25,9 @@ class BackgroundTask;
 /// The pose to deform as soon as the weights are built (through the pose path:
 /// deformPose), and the normals' index to use.
 struct FirstFrameRequest {
-  std::optional<Rig> rig;   ///< nullopt: nothing to deform
-  Pose solved;              ///< a solved pose of `rig`
-  std::vector<Eigen::Affine3f> globals;  ///< globalTransforms(rig, solved): what the frame shows
+  std::optional<Rig> rig;                            ///< nullopt: nothing to deform
+  Pose solved;                                       ///< a solved pose of `rig`
+  std::vector<Eigen::Affine3f> globals;              ///< globalTransforms(rig, solved): what the frame shows
   std::shared_ptr<const VertexNormals> normalIndex;  ///< the rest mesh's
 };
 

@@ -66,10 +66,10 @@ class WeightsService : public QObject {
 
   std::shared_ptr<Deformer> deformer_;
   bool current_ = false;
-  bool requested_ = false;                 ///< a build for `requestedHandles_` runs
-  std::vector<Handle> requestedHandles_;   ///< what the running build computes
+  bool requested_ = false;                ///< a build for `requestedHandles_` runs
+  std::vector<Handle> requestedHandles_;  ///< what the running build computes
   WeightOptions requestedOptions_;
-  DeformOptions frameOptions_;             ///< the last update's per-frame settings
+  DeformOptions frameOptions_;  ///< the last update's per-frame settings
   WeightsJob* job_;
 };
 

@@ -140,11 +140,13 @@ void AnimationController::connectDocument() {
     if (!playing) fpsLabel_->hide();
     // While it plays the view may draw the display proxy; stopped, the full mesh.
     if (playing) document_.display().beginInteraction();
-    else document_.display().endInteraction();
+    else
+      document_.display().endInteraction();
   });
   connect(playback, &PlaybackController::playbackFailed, this,
           [this](const QString& message) { reportError_(tr("Playback stopped"), message); });
-  connect(dock_, &TimelineDock::editFailed, this, [this](const QString& message) { reportError_(tr("Cannot edit the clip"), message); });
+  connect(dock_, &TimelineDock::editFailed, this,
+          [this](const QString& message) { reportError_(tr("Cannot edit the clip"), message); });
   connect(dock_->insertKeyAction(), &QAction::triggered, this, [this] {
     if (!document_.project()) return;
     std::vector<std::string> names;

@@ -54,8 +54,7 @@ GraphKey baseKey(const std::string& handle, Channel channel, const std::vector<K
 }
 
 template <class K>
-void addVectorCurves(std::vector<GraphCurve>& out, const std::string& handle, Channel channel,
-                     const std::vector<K>& keys) {
+void addVectorCurves(std::vector<GraphCurve>& out, const std::string& handle, Channel channel, const std::vector<K>& keys) {
   std::vector<std::size_t> keySample;
   const std::vector<double> frames = sampleFrames(keys, keySample);
   const int size = static_cast<int>(keys.front().value.size());
@@ -171,12 +170,9 @@ std::string GraphCurve::label() const {
   static const char* const xyz[] = {"X", "Y", "Z"};
   static const char* const scale[] = {"along", "across"};
   switch (channel) {
-    case Channel::Translation:
-      return handle + ": location " + xyz[component];
-    case Channel::Rotation:
-      return handle + ": rotation " + xyz[component] + " (deg)";
-    case Channel::Scale:
-      break;
+    case Channel::Translation: return handle + ": location " + xyz[component];
+    case Channel::Rotation: return handle + ": rotation " + xyz[component] + " (deg)";
+    case Channel::Scale: break;
   }
   return handle + ": scale " + scale[component];
 }
@@ -189,8 +185,8 @@ bool GraphChannels::contains(Channel channel) const {
   return channel == Channel::Translation ? location : channel == Channel::Rotation ? rotation : scale;
 }
 
-std::vector<GraphCurve> buildGraphCurves(const Clip& clip, const std::vector<std::string>& handles,
-                                         RotationOrder order, GraphChannels channels) {
+std::vector<GraphCurve> buildGraphCurves(const Clip& clip, const std::vector<std::string>& handles, RotationOrder order,
+                                         GraphChannels channels) {
   std::vector<GraphCurve> out;
   for (const auto& [name, track] : clip.tracks) {
     if (!handles.empty() && std::find(handles.begin(), handles.end(), name) == handles.end()) continue;
@@ -201,8 +197,7 @@ std::vector<GraphCurve> buildGraphCurves(const Clip& clip, const std::vector<std
   return out;
 }
 
-std::optional<std::pair<std::size_t, std::size_t>> findGraphKey(const std::vector<GraphCurve>& curves,
-                                                                 const GraphPoint& point) {
+std::optional<std::pair<std::size_t, std::size_t>> findGraphKey(const std::vector<GraphCurve>& curves, const GraphPoint& point) {
   for (std::size_t c = 0; c < curves.size(); ++c) {
     if (!point.on(curves[c])) continue;
     for (std::size_t k = 0; k < curves[c].keys.size(); ++k)
@@ -281,7 +276,7 @@ std::optional<Clip> withHandleSlope(const Clip& clip, const std::vector<GraphCur
 }
 
 std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> graphBounds(const std::vector<GraphCurve>& curves,
-                                                                      const std::vector<GraphPoint>& only) {
+                                                                       const std::vector<GraphPoint>& only) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   Eigen::Vector2d lo(inf, inf), hi(-inf, -inf);
   const auto add = [&](const Eigen::Vector2d& p) {

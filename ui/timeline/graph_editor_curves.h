@@ -26,13 +26,13 @@ namespace posemls::ui {
 
 /// One key of a curve, in display units (degrees for rotations).
 struct GraphKey {
-  KeyId id;                  ///< the core key (a rotation key is shared by three curves)
+  KeyId id;  ///< the core key (a rotation key is shared by three curves)
   double frame = 0.0;
   double value = 0.0;
-  double slopeIn = 0.0;      ///< display units per frame
+  double slopeIn = 0.0;  ///< display units per frame
   double slopeOut = 0.0;
-  double spanIn = 1.0;       ///< frames from the key to its in handle (a third of the interval)
-  double spanOut = 1.0;      ///< frames to its out handle
+  double spanIn = 1.0;   ///< frames from the key to its in handle (a third of the interval)
+  double spanOut = 1.0;  ///< frames to its out handle
   KeyHandleType handles = KeyHandleType::AutoClamped;
   Interpolation interpolation = Interpolation::Bezier;
 
@@ -71,12 +71,11 @@ struct GraphChannels {
 
 /// The curves of the tracks named in `handles` (every track when empty), in track, channel,
 /// component order; rotations as angles in `order`.
-std::vector<GraphCurve> buildGraphCurves(const Clip& clip, const std::vector<std::string>& handles,
-                                         RotationOrder order, GraphChannels channels = {});
+std::vector<GraphCurve> buildGraphCurves(const Clip& clip, const std::vector<std::string>& handles, RotationOrder order,
+                                         GraphChannels channels = {});
 
 /// The curve and key index of `point` in `curves`, or nullopt.
-std::optional<std::pair<std::size_t, std::size_t>> findGraphKey(const std::vector<GraphCurve>& curves,
-                                                                 const GraphPoint& point);
+std::optional<std::pair<std::size_t, std::size_t>> findGraphKey(const std::vector<GraphCurve>& curves, const GraphPoint& point);
 
 /// The clip with the selected keys (`keys`: points with side 0) moved by `frameOffset`
 /// frames and their values by `valueOffset` display units (rotation keys: each selected
@@ -94,6 +93,6 @@ std::optional<Clip> withHandleSlope(const Clip& clip, const std::vector<GraphCur
 /// value)); of only the given points when `only` is non-empty (keys and their handles).
 /// nullopt when there is nothing.
 std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> graphBounds(const std::vector<GraphCurve>& curves,
-                                                                      const std::vector<GraphPoint>& only = {});
+                                                                       const std::vector<GraphPoint>& only = {});
 
 }  // namespace posemls::ui

@@ -33,8 +33,8 @@ GraphEditorDock::GraphEditorDock(QWidget* parent) : QDockWidget(tr("Graph Editor
   order_ = new QComboBox(body);
   order_->setObjectName(QStringLiteral("graphRotationOrder"));
   order_->setToolTip(tr("The order the rotation curves' angles apply in"));
-  for (RotationOrder order : {RotationOrder::XYZ, RotationOrder::XZY, RotationOrder::YXZ, RotationOrder::YZX,
-                              RotationOrder::ZXY, RotationOrder::ZYX})
+  for (RotationOrder order :
+       {RotationOrder::XYZ, RotationOrder::XZY, RotationOrder::YXZ, RotationOrder::YZX, RotationOrder::ZXY, RotationOrder::ZYX})
     order_->addItem(QString::fromLatin1(rotationOrderName(order)), int(order));
   interpolation_ = comboBox(body, "graphInterpolation", {tr("Constant"), tr("Linear"), tr("Bezier")},
                             tr("Interpolation from the selected keys to the next"));
@@ -77,8 +77,7 @@ GraphEditorDock::GraphEditorDock(QWidget* parent) : QDockWidget(tr("Graph Editor
           [this](int index) { graph_->setRotationOrder(RotationOrder(order_->itemData(index).toInt())); });
   connect(interpolation_, &QComboBox::activated, this,
           [this](int index) { graph_->setSelectedInterpolation(Interpolation(index)); });
-  connect(handleType_, &QComboBox::activated, this,
-          [this](int index) { graph_->setSelectedHandleType(KeyHandleType(index)); });
+  connect(handleType_, &QComboBox::activated, this, [this](int index) { graph_->setSelectedHandleType(KeyHandleType(index)); });
   connect(frameAll, &QToolButton::clicked, graph_, &GraphEditorWidget::frameAll);
   connect(frameSelected, &QToolButton::clicked, graph_, &GraphEditorWidget::frameSelected);
   connect(graph_, &GraphEditorWidget::selectionChanged, this, &GraphEditorDock::showSelection);

@@ -12,9 +12,7 @@ void GraphEditorView::setSize(double width, double height) {
 
 double GraphEditorView::xForFrame(double frame) const { return (frame - frame0_) / (frame1_ - frame0_) * width_; }
 double GraphEditorView::frameForX(double x) const { return frame0_ + x / width_ * (frame1_ - frame0_); }
-double GraphEditorView::yForValue(double value) const {
-  return (value1_ - value) / (value1_ - value0_) * height_;
-}
+double GraphEditorView::yForValue(double value) const { return (value1_ - value) / (value1_ - value0_) * height_; }
 double GraphEditorView::valueForY(double y) const { return value1_ - y / height_ * (value1_ - value0_); }
 
 void GraphEditorView::frame(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
@@ -68,8 +66,7 @@ void GraphEditorView::pan(double dx, double dy) {
   value1_ += dv;
 }
 
-std::optional<Eigen::Vector2d> GraphEditorView::pixelOf(const std::vector<GraphCurve>& curves,
-                                                        const GraphPoint& point) const {
+std::optional<Eigen::Vector2d> GraphEditorView::pixelOf(const std::vector<GraphCurve>& curves, const GraphPoint& point) const {
   const auto where = findGraphKey(curves, point);
   if (!where) return std::nullopt;
   const GraphKey& key = curves[where->first].keys[where->second];

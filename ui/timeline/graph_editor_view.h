@@ -47,8 +47,8 @@ class GraphEditorView {
   /// The key or handle drawn nearest to pixel (x, y) within `radius` pixels: handles are
   /// drawn (and found) only for keys in `showHandles` (points with side 0); a handle wins
   /// over a key at the same distance. nullopt when nothing is that near.
-  std::optional<GraphPoint> pointAt(const std::vector<GraphCurve>& curves, const std::vector<GraphPoint>& showHandles,
-                                    double x, double y, double radius) const;
+  std::optional<GraphPoint> pointAt(const std::vector<GraphCurve>& curves, const std::vector<GraphPoint>& showHandles, double x,
+                                    double y, double radius) const;
   /// The pixel of `point` (a key or a handle), if `curves` has it.
   std::optional<Eigen::Vector2d> pixelOf(const std::vector<GraphCurve>& curves, const GraphPoint& point) const;
 

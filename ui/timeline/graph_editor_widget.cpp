@@ -193,7 +193,8 @@ void GraphEditorWidget::mouseMoveEvent(QMouseEvent* event) {
       const double df = view_.frameForX(pos.x()) - key.frame;
       if (std::abs(df) < 1e-6 || (df > 0) != (pressed_.side > 0)) return;  // a handle stays on its side
       const double slope = (view_.valueForY(pos.y()) - key.value) / df;
-      if (auto result = withHandleSlope(dragStartClip_, dragStartCurves_, pressed_, slope, order_)) dragResult_ = std::move(result);
+      if (auto result = withHandleSlope(dragStartClip_, dragStartCurves_, pressed_, slope, order_))
+        dragResult_ = std::move(result);
     }
   } catch (const std::exception&) {
     return;  // e.g. a value core refuses: the last good preview stays
@@ -241,21 +242,16 @@ void GraphEditorWidget::wheelEvent(QWheelEvent* event) {
 
 void GraphEditorWidget::keyPressEvent(QKeyEvent* event) {
   switch (event->key()) {
-    case Qt::Key_Home:
-      frameAll();
-      return;
+    case Qt::Key_Home: frameAll(); return;
     case Qt::Key_F:
-    case Qt::Key_Period:
-      frameSelected();
-      return;
+    case Qt::Key_Period: frameSelected(); return;
     case Qt::Key_Escape:
       if (drag_ != Drag::None) {
         endDrag(false);
         return;
       }
       break;
-    default:
-      break;
+    default: break;
   }
   QWidget::keyPressEvent(event);
 }

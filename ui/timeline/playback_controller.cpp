@@ -54,8 +54,7 @@ PlaybackController::PlaybackController(QObject* parent) : QObject(parent) {
   for (QAction* action : actions_) action->setEnabled(false);
 }
 
-QAction* PlaybackController::addAction(const QString& text, const QKeySequence& shortcut,
-                                       void (PlaybackController::*slot)()) {
+QAction* PlaybackController::addAction(const QString& text, const QKeySequence& shortcut, void (PlaybackController::*slot)()) {
   auto* action = new QAction(text, this);
   action->setShortcut(shortcut);
   action->setToolTip(text + " (" + shortcut.toString(QKeySequence::NativeText) + ")");
@@ -126,8 +125,7 @@ void PlaybackController::pause() {
 }
 
 void PlaybackController::togglePlayback() {
-  if (playing_)
-    pause();
+  if (playing_) pause();
   else
     play();
 }
@@ -158,7 +156,7 @@ void PlaybackController::tick() {
     ++measureFrames_;
     const int generation = clockGeneration_;
     showFrame(frame);
-    if (!playing_ || !clip_) return;              // a slot paused, or the frame failed
+    if (!playing_ || !clip_) return;             // a slot paused, or the frame failed
     if (generation != clockGeneration_) return;  // a slot moved the frame: the clock restarted
     if (const qint64 ms = measureClock_.elapsed(); ms >= kMeasureMs) {
       achievedFps_ = measureFrames_ * 1000.0 / double(ms);

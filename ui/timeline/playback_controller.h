@@ -104,10 +104,10 @@ class PlaybackController : public QObject {
   bool playing_ = false;
 
   QTimer timer_;
-  QElapsedTimer clock_;     ///< since playback (re)started from baseFrame_
-  double baseFrame_ = 0.0;  ///< the frame at clock_'s zero
-  qint64 lastStep_ = 0;     ///< frames after baseFrame_ last shown
-  int clockGeneration_ = 0; ///< counts restartClock() calls
+  QElapsedTimer clock_;      ///< since playback (re)started from baseFrame_
+  double baseFrame_ = 0.0;   ///< the frame at clock_'s zero
+  qint64 lastStep_ = 0;      ///< frames after baseFrame_ last shown
+  int clockGeneration_ = 0;  ///< counts restartClock() calls
   QElapsedTimer measureClock_;
   int measureFrames_ = 0;
   double achievedFps_ = 0.0;

@@ -48,9 +48,9 @@ TimelineDock::TimelineDock(QWidget* parent) : QDockWidget(tr("Timeline"), parent
   auto* bar = new QHBoxLayout;
   column->addLayout(bar);
 
-  for (QAction* action : {playback_->startAction(), playback_->previousKeyAction(), playback_->previousFrameAction(),
-                          playback_->playAction(), playback_->nextFrameAction(), playback_->nextKeyAction(),
-                          playback_->endAction()})
+  for (QAction* action :
+       {playback_->startAction(), playback_->previousKeyAction(), playback_->previousFrameAction(), playback_->playAction(),
+        playback_->nextFrameAction(), playback_->nextKeyAction(), playback_->endAction()})
     bar->addWidget(makeButton(action, content));
 
   bar->addSpacing(8);
@@ -120,18 +120,15 @@ TimelineDock::TimelineDock(QWidget* parent) : QDockWidget(tr("Timeline"), parent
       if (clip.startFrame > end) clip.startFrame = end;
     });
   });
-  connect(fpsBox_, &QDoubleSpinBox::valueChanged, this, [this](double fps) {
-    editClip(tr("Set frame rate"), true, [fps](Clip& clip) { setClipFps(clip, fps, false); });
-  });
+  connect(fpsBox_, &QDoubleSpinBox::valueChanged, this,
+          [this](double fps) { editClip(tr("Set frame rate"), true, [fps](Clip& clip) { setClipFps(clip, fps, false); }); });
   connect(loopButton_, &QToolButton::toggled, this, [this](bool loop) {
     editClip(loop ? tr("Loop playback") : tr("Stop looping"), false, [loop](Clip& clip) { clip.loop = loop; });
   });
   refresh();
 }
 
-QList<QAction*> TimelineDock::shortcutActions() const {
-  return playback_->actions() << insertKeyAction_ << autoKeyAction_;
-}
+QList<QAction*> TimelineDock::shortcutActions() const { return playback_->actions() << insertKeyAction_ << autoKeyAction_; }
 
 void TimelineDock::setClip(const Clip* clip) {
   clip_ = clip;
@@ -155,8 +152,8 @@ void TimelineDock::refresh() {
   timeline_->refresh();
   playback_->refresh();
   const bool editable = clip_ && editor_;
-  for (QWidget* w : {static_cast<QWidget*>(startBox_), static_cast<QWidget*>(endBox_),
-                     static_cast<QWidget*>(fpsBox_), static_cast<QWidget*>(loopButton_)})
+  for (QWidget* w : {static_cast<QWidget*>(startBox_), static_cast<QWidget*>(endBox_), static_cast<QWidget*>(fpsBox_),
+                     static_cast<QWidget*>(loopButton_)})
     w->setEnabled(editable);
   frameBox_->setEnabled(clip_ != nullptr);
   insertKeyAction_->setEnabled(editable);

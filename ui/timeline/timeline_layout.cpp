@@ -11,8 +11,7 @@ namespace posemls::ui {
 
 // ---- rows -------------------------------------------------------------------------------
 
-void TimelineLayout::rebuildRows(const QStringList& filter, const Clip* clip, const QString& summaryLabel,
-                                 int height) {
+void TimelineLayout::rebuildRows(const QStringList& filter, const Clip* clip, const QString& summaryLabel, int height) {
   rows_.clear();
   std::vector<std::string> names;
   if (!filter.isEmpty()) {
@@ -77,9 +76,7 @@ int TimelineLayout::maxScroll(int height) const {
   return std::max(0, contentHeight - (height - kRulerHeight));
 }
 
-void TimelineLayout::scrollBy(int pixels, int height) {
-  scrollY_ = std::clamp(scrollY_ + pixels, 0, maxScroll(height));
-}
+void TimelineLayout::scrollBy(int pixels, int height) { scrollY_ = std::clamp(scrollY_ + pixels, 0, maxScroll(height)); }
 
 // ---- geometry ---------------------------------------------------------------------------
 
@@ -95,9 +92,7 @@ double TimelineLayout::frameAtX(double x, int width) const {
   return viewFirst_ + (x - left) / (right - left) * (viewLast_ - viewFirst_);
 }
 
-QRect TimelineLayout::rulerRect(QSize size) {
-  return QRect(kLabelWidth, 0, size.width() - kLabelWidth, kRulerHeight);
-}
+QRect TimelineLayout::rulerRect(QSize size) { return QRect(kLabelWidth, 0, size.width() - kLabelWidth, kRulerHeight); }
 
 QRect TimelineLayout::keyAreaRect(QSize size) {
   return QRect(kLabelWidth, kRulerHeight, size.width() - kLabelWidth, size.height() - kRulerHeight);
@@ -147,8 +142,7 @@ std::vector<KeyId> TimelineLayout::keysInBox(const Clip& clip, QRect box, int wi
   for (int r = 0; r < rowCount(); ++r) {
     const int y = rowTop(r) + kRowHeight / 2;
     for (const TimelineMarker& m : markersOf(clip, rows_[static_cast<std::size_t>(r)]))
-      if (box.contains(QPoint(qRound(xForFrame(m.frame, width)), y)))
-        keys.insert(keys.end(), m.keys.begin(), m.keys.end());
+      if (box.contains(QPoint(qRound(xForFrame(m.frame, width)), y))) keys.insert(keys.end(), m.keys.begin(), m.keys.end());
   }
   return keys;
 }

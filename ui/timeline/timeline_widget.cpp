@@ -25,15 +25,9 @@ std::optional<Interpolation> interpolationOf(const Clip& clip, const KeyId& id) 
     if (const std::ptrdiff_t at = findKey(keys, id.frame); at >= 0) out = keys[std::size_t(at)].interpolation;
   };
   switch (id.channel) {
-    case Channel::Translation:
-      find(it->second.translation);
-      break;
-    case Channel::Rotation:
-      find(it->second.rotation);
-      break;
-    case Channel::Scale:
-      find(it->second.scale);
-      break;
+    case Channel::Translation: find(it->second.translation); break;
+    case Channel::Rotation: find(it->second.rotation); break;
+    case Channel::Scale: find(it->second.scale); break;
   }
   return out;
 }
@@ -153,8 +147,7 @@ void TimelineWidget::pruneSelection() {
     selection_.clear();
     return;
   }
-  std::erase_if(selection_,
-                [&](const KeyId& key) { return !hasKey(*clip_, key) || !layout_.showsHandle(key.handle); });
+  std::erase_if(selection_, [&](const KeyId& key) { return !hasKey(*clip_, key) || !layout_.showsHandle(key.handle); });
 }
 
 // ---- geometry ---------------------------------------------------------------------------
@@ -183,9 +176,7 @@ std::optional<TimelineHit> TimelineWidget::markerAt(QPoint pos) const {
   return layout_.markerAt(*clip, pos, width());
 }
 
-QSize TimelineWidget::sizeHint() const {
-  return QSize(640, TimelineLayout::kRulerHeight + 5 * TimelineLayout::kRowHeight);
-}
+QSize TimelineWidget::sizeHint() const { return QSize(640, TimelineLayout::kRulerHeight + 5 * TimelineLayout::kRowHeight); }
 
 QSize TimelineWidget::minimumSizeHint() const {
   return QSize(TimelineLayout::kLabelWidth + 120, TimelineLayout::kRulerHeight + TimelineLayout::kRowHeight);
@@ -291,12 +282,9 @@ void TimelineWidget::setSelectedInterpolation(Interpolation interpolation) {
 
 QAction* TimelineWidget::interpolationAction(Interpolation interpolation) const {
   switch (interpolation) {
-    case Interpolation::Constant:
-      return constantAction_;
-    case Interpolation::Linear:
-      return linearAction_;
-    case Interpolation::Bezier:
-      break;
+    case Interpolation::Constant: return constantAction_;
+    case Interpolation::Linear: return linearAction_;
+    case Interpolation::Bezier: break;
   }
   return bezierAction_;
 }

@@ -160,13 +160,13 @@ class TimelineWidget : public QWidget {
   Mode mode_ = Mode::None;
   QPoint pressPos_;
   Qt::KeyboardModifiers pressModifiers_;
-  double anchorFrame_ = 0.0;          ///< the frame of the marker a drag started on
+  double anchorFrame_ = 0.0;            ///< the frame of the marker a drag started on
   std::vector<KeyId> pressMarkerKeys_;  ///< its keys
-  bool selectOnlyOnRelease_ = false;  ///< a click on a selected marker: select only it, unless it drags
-  std::vector<KeyId> dragOrigin_;     ///< the selection when the drag started
+  bool selectOnlyOnRelease_ = false;    ///< a click on a selected marker: select only it, unless it drags
+  std::vector<KeyId> dragOrigin_;       ///< the selection when the drag started
   double dragOffset_ = 0.0;
-  Clip preview_;  ///< the clip as the drag would leave it
-  std::vector<KeyId> boxBase_;        ///< the selection a box selection adds to
+  Clip preview_;                ///< the clip as the drag would leave it
+  std::vector<KeyId> boxBase_;  ///< the selection a box selection adds to
   QRect box_;
 
   QMenu* menu_ = nullptr;

@@ -20,9 +20,9 @@ namespace {
 
 /// The keys the timeline takes from the window while it has focus.
 bool isTimelineKey(const QKeyEvent* event, bool dragging) {
-  return event->matches(QKeySequence::Delete) || event->key() == Qt::Key_Backspace ||
-         event->matches(QKeySequence::Copy) || event->matches(QKeySequence::Paste) ||
-         event->matches(QKeySequence::SelectAll) || (dragging && event->key() == Qt::Key_Escape);
+  return event->matches(QKeySequence::Delete) || event->key() == Qt::Key_Backspace || event->matches(QKeySequence::Copy) ||
+         event->matches(QKeySequence::Paste) || event->matches(QKeySequence::SelectAll) ||
+         (dragging && event->key() == Qt::Key_Escape);
 }
 
 }  // namespace
@@ -40,7 +40,7 @@ void TimelineWidget::scrubTo(QPoint pos, Qt::KeyboardModifiers modifiers) {
 
 void TimelineWidget::mousePressEvent(QMouseEvent* event) {
   if (mode_ != Mode::None && (event->buttons() & Qt::LeftButton) && event->button() != Qt::LeftButton)
-    return;  // another button during a left-button gesture
+    return;                               // another button during a left-button gesture
   if (mode_ == Mode::Drag) cancelDrag();  // its release was lost (a popup took it)
   mode_ = Mode::None;
   const QPoint pos = event->position().toPoint();
@@ -65,8 +65,7 @@ void TimelineWidget::mousePressEvent(QMouseEvent* event) {
       deselect(hit->marker.keys);
       return;
     }
-    if (shift || !wasSelected)
-      select(hit->marker.keys, shift);
+    if (shift || !wasSelected) select(hit->marker.keys, shift);
     else
       selectOnlyOnRelease_ = true;  // unless this click starts a drag of the whole selection
     mode_ = Mode::PendingDrag;
@@ -83,9 +82,7 @@ void TimelineWidget::mousePressEvent(QMouseEvent* event) {
 void TimelineWidget::mouseMoveEvent(QMouseEvent* event) {
   const QPoint pos = event->position().toPoint();
   switch (mode_) {
-    case Mode::Scrub:
-      scrubTo(pos, event->modifiers());
-      break;
+    case Mode::Scrub: scrubTo(pos, event->modifiers()); break;
     case Mode::PendingDrag:
       if ((pos - pressPos_).manhattanLength() >= QApplication::startDragDistance() && clip_ && editor_) {
         mode_ = Mode::Drag;
@@ -96,14 +93,9 @@ void TimelineWidget::mouseMoveEvent(QMouseEvent* event) {
         updateDrag(pos, event->modifiers() | pressModifiers_);
       }
       break;
-    case Mode::Drag:
-      updateDrag(pos, event->modifiers());
-      break;
-    case Mode::Box:
-      updateBox(pos);
-      break;
-    case Mode::None:
-      break;
+    case Mode::Drag: updateDrag(pos, event->modifiers()); break;
+    case Mode::Box: updateBox(pos); break;
+    case Mode::None: break;
   }
 }
 
@@ -111,17 +103,13 @@ void TimelineWidget::mouseReleaseEvent(QMouseEvent* event) {
   if (event->button() != Qt::LeftButton) return;
   const QPoint pos = event->position().toPoint();
   switch (mode_) {
-    case Mode::Scrub:
-      mode_ = Mode::None;
-      break;
+    case Mode::Scrub: mode_ = Mode::None; break;
     case Mode::PendingDrag:
       mode_ = Mode::None;
       if (selectOnlyOnRelease_) select(pressMarkerKeys_, false);
       selectOnlyOnRelease_ = false;
       break;
-    case Mode::Drag:
-      finishDrag(pos, event->modifiers());
-      break;
+    case Mode::Drag: finishDrag(pos, event->modifiers()); break;
     case Mode::Box:
       updateBox(pos);
       mode_ = Mode::None;
@@ -130,8 +118,7 @@ void TimelineWidget::mouseReleaseEvent(QMouseEvent* event) {
       update();
       emit selectionChanged();
       break;
-    case Mode::None:
-      break;
+    case Mode::None: break;
   }
 }
 
@@ -198,8 +185,7 @@ void TimelineWidget::updateBox(QPoint pos) {
 // ---- keys, wheel, menu key, resize ------------------------------------------------------
 
 bool TimelineWidget::event(QEvent* event) {
-  if (event->type() == QEvent::ShortcutOverride &&
-      isTimelineKey(static_cast<QKeyEvent*>(event), mode_ == Mode::Drag)) {
+  if (event->type() == QEvent::ShortcutOverride && isTimelineKey(static_cast<QKeyEvent*>(event), mode_ == Mode::Drag)) {
     event->accept();
     return true;
   }

@@ -34,19 +34,21 @@ std::optional<IkMarker> pickIkMarker(const std::vector<IkMarker>& markers, const
   return best;
 }
 
-void addIkMarkers(OverlayScene& scene, const Document& document, const std::vector<IkMarker>& markers,
-                  const OrbitCamera& camera, float viewHeight, std::optional<IkControlRef> highlighted) {
+void addIkMarkers(OverlayScene& scene, const Document& document, const std::vector<IkMarker>& markers, const OrbitCamera& camera,
+                  float viewHeight, std::optional<IkControlRef> highlighted) {
   const Rig& rig = document.rig();
   const auto& globals = document.globals();
   const Eigen::Vector3f right = camera.right(), up = camera.up();
   for (const IkMarker& marker : markers) {
     const bool lit = highlighted && *highlighted == marker.ref;
-    const Eigen::Vector4f color = marker.ref.pole ? Eigen::Vector4f(0.3f, 0.95f, 0.9f, 1.0f) : Eigen::Vector4f(1.0f, 0.35f, 0.85f, 1.0f);
+    const Eigen::Vector4f color =
+        marker.ref.pole ? Eigen::Vector4f(0.3f, 0.95f, 0.9f, 1.0f) : Eigen::Vector4f(1.0f, 0.35f, 0.85f, 1.0f);
     const Eigen::Vector4f shown = lit ? Eigen::Vector4f(1.0f, 1.0f, 0.4f, 1.0f) : color;
     const float s = 7.0f * worldPerPixel(camera, marker.position, viewHeight);
     const Eigen::Vector3f p = marker.position;
     if (!marker.ref.pole) {  // a square with a cross, facing the camera
-      const Eigen::Vector3f a = p + s * (right + up), b = p + s * (right - up), c = p - s * (right + up), d = p - s * (right - up);
+      const Eigen::Vector3f a = p + s * (right + up), b = p + s * (right - up), c = p - s * (right + up),
+                            d = p - s * (right - up);
       scene.addLine(a, b, shown);
       scene.addLine(b, c, shown);
       scene.addLine(c, d, shown);
@@ -56,8 +58,9 @@ void addIkMarkers(OverlayScene& scene, const Document& document, const std::vect
     } else {
       const IkChain& chain = rig.ikChains[std::size_t(marker.ref.chain)];
       const int middle = rig.find(chain.lower);
-      if (middle >= 0) scene.addLine(globals[std::size_t(middle)] * rig.handles[std::size_t(middle)].pivot(), p,
-                                     Eigen::Vector4f(color.x(), color.y(), color.z(), 0.5f));
+      if (middle >= 0)
+        scene.addLine(globals[std::size_t(middle)] * rig.handles[std::size_t(middle)].pivot(), p,
+                      Eigen::Vector4f(color.x(), color.y(), color.z(), 0.5f));
     }
     scene.addPoint(p, shown);
   }

@@ -33,7 +33,7 @@ std::optional<IkMarker> pickIkMarker(const std::vector<IkMarker>& markers, const
                                      const Eigen::Vector2f& pixel, const Eigen::Vector2f& viewSize, float radius = 10.0f);
 
 /// Draws the markers, `highlighted` brighter, each pole linked to its chain's middle joint.
-void addIkMarkers(OverlayScene& scene, const Document& document, const std::vector<IkMarker>& markers,
-                  const OrbitCamera& camera, float viewHeight, std::optional<IkControlRef> highlighted);
+void addIkMarkers(OverlayScene& scene, const Document& document, const std::vector<IkMarker>& markers, const OrbitCamera& camera,
+                  float viewHeight, std::optional<IkControlRef> highlighted);
 
 }  // namespace posemls::ui

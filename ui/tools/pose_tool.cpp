@@ -8,11 +8,11 @@
 
 #include "common/eigen_qt.h"
 #include "document/command_ids.h"
+#include "document/display_state.h"
 #include "viewport/handle_geometry.h"
 #include "viewport/overlay_scene.h"
 #include "viewport/picking.h"
 #include "viewport/viewport.h"
-#include "document/display_state.h"
 
 namespace posemls::ui {
 
@@ -174,7 +174,8 @@ bool PoseTool::mousePress(QMouseEvent* event) {
   const Eigen::Vector2f pixel = pixelOf(event);
   if (session_) {
     if (event->button() == Qt::RightButton) cancel();
-    else if (event->button() == Qt::LeftButton && modal_) confirm();
+    else if (event->button() == Qt::LeftButton && modal_)
+      confirm();
     return true;
   }
   if (event->button() != Qt::LeftButton) return false;
@@ -201,7 +202,8 @@ bool PoseTool::mousePress(QMouseEvent* event) {
   }
   const bool add = event->modifiers() & Qt::ShiftModifier;
   if (hoveredHandle_ >= 0) document_.selectHandle(hoveredHandle_, add);
-  else if (!add) document_.setSelection({});
+  else if (!add)
+    document_.setSelection({});
   viewport_.refresh();
   return true;
 }
@@ -258,7 +260,8 @@ bool PoseTool::keyPress(QKeyEvent* event) {
     default: {
       const QString text = event->text();
       if (text.size() == 1 && (text[0].isDigit() || text[0] == '.')) typed_ += text;
-      else return true;  // a modal transform keeps the keyboard
+      else
+        return true;  // a modal transform keeps the keyboard
     }
   }
   bool ok = false;

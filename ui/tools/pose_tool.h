@@ -60,8 +60,8 @@ class PoseTool : public ViewportTool {
   TransformSpace space_ = TransformSpace::Local;
   Eigen::Matrix3f keyAxes_[2];  // the X, Y, Z keys' frames: the parent's, then the handle's own
   std::unique_ptr<TransformSession> session_;
-  bool modal_ = false;         ///< a G/R/S transform (confirmed by a click), not a gizmo drag
-  bool interacting_ = false;   ///< the document was told an interaction began (display proxy)
+  bool modal_ = false;        ///< a G/R/S transform (confirmed by a click), not a gizmo drag
+  bool interacting_ = false;  ///< the document was told an interaction began (display proxy)
   GizmoPart dragPart_ = GizmoPart::None;
   GizmoPart hoveredPart_ = GizmoPart::None;
   int hoveredHandle_ = -1;
@@ -69,10 +69,10 @@ class PoseTool : public ViewportTool {
   Eigen::Vector2f lastPixel_ = Eigen::Vector2f::Zero();
   std::optional<PoseState> before_;
   std::optional<IkControlRef> hoveredIk_;
-  std::optional<IkControlRef> draggedIk_;   ///< an IK target or pole being dragged in the view plane
+  std::optional<IkControlRef> draggedIk_;             ///< an IK target or pole being dragged in the view plane
   Eigen::Vector3f ikGrab_ = Eigen::Vector3f::Zero();  ///< the control minus the grab point
-  float ikDepth_ = 0.0f;                    ///< the grab point's distance along the view direction
-  int ikDragCount_ = 0;                     ///< each drag its own merge key: one undo step per drag
+  float ikDepth_ = 0.0f;                              ///< the grab point's distance along the view direction
+  int ikDragCount_ = 0;                               ///< each drag its own merge key: one undo step per drag
 };
 
 }  // namespace posemls::ui

@@ -17,7 +17,7 @@ namespace posemls::ui {
 
 namespace {
 
-constexpr float kRadiusFraction = 0.6f;  // a bone's radius over the limb's (as fitRig does)
+constexpr float kRadiusFraction = 0.6f;   // a bone's radius over the limb's (as fitRig does)
 constexpr int kWheelMergeBase = 1 << 20;  // merge keys of wheel runs, apart from drags' (0)
 
 Eigen::Vector2f pixelOf(const QMouseEvent* event) { return toEigen(event->position()); }
@@ -63,9 +63,10 @@ void RigTool::placeBoneJoint(const Eigen::Vector2f& pixel, Qt::KeyboardModifiers
     chainParent_ = (modifiers & Qt::ControlModifier) ? -1
                    : document_.activeHandle() >= 0   ? document_.activeHandle()
                                                      : nearestHandle(document_.rig(), joint);
-    viewport_.showStatus(chainParent_ < 0 ? QObject::tr("Add bone (a root): click where the bone ends")
-                                          : QObject::tr("Add bone under '%1': click where the bone ends")
-                                                .arg(QString::fromStdString(document_.rig().handles[std::size_t(chainParent_)].name)));
+    viewport_.showStatus(chainParent_ < 0
+                             ? QObject::tr("Add bone (a root): click where the bone ends")
+                             : QObject::tr("Add bone under '%1': click where the bone ends")
+                                   .arg(QString::fromStdString(document_.rig().handles[std::size_t(chainParent_)].name)));
     viewport_.refresh();
     return;
   }
@@ -127,14 +128,16 @@ void RigTool::beginJointDrag(const JointRef& joint, const Eigen::Vector2f& pixel
 
 void RigTool::dragTo(const Eigen::Vector2f& pixel) {
   if (!dragging_ || !before_) return;
-  const Eigen::Vector3f delta = planeDragDelta(viewport_.rayAt(dragPixel_), viewport_.rayAt(pixel), dragStart_,
-                                               viewport_.camera().forward());
+  const Eigen::Vector3f delta =
+      planeDragDelta(viewport_.rayAt(dragPixel_), viewport_.rayAt(pixel), dragStart_, viewport_.camera().forward());
   Rig rig = before_->rig;
   for (const JointRef& j : dragJoints_) {
     RigHandle& h = rig.handles[std::size_t(j.handle)];
     if (h.type == HandleType::Point) h.head = h.tail = h.head + delta;
-    else if (j.tail) h.tail += delta;
-    else h.head += delta;
+    else if (j.tail)
+      h.tail += delta;
+    else
+      h.head += delta;
   }
   try {
     document_.previewRig(rig);
@@ -172,15 +175,17 @@ bool RigTool::mousePress(QMouseEvent* event) {
   lastPixel_ = pixel;
   if (dragging_) {
     if (event->button() == Qt::RightButton) cancel();
-    else if (event->button() == Qt::LeftButton && modal_) finishDrag();
+    else if (event->button() == Qt::LeftButton && modal_)
+      finishDrag();
     return true;
   }
   if (event->button() != Qt::LeftButton) return false;
   try {
     if (mode_ == Mode::AddBone) placeBoneJoint(pixel, event->modifiers());
-    else if (mode_ == Mode::AddPoint) placePoint(pixel);
-    else if (const auto joint = pickJoint(document_.rig(), document_.globals(), viewport_.camera(), pixel,
-                                          viewport_.viewSize(), 8.0f)) {
+    else if (mode_ == Mode::AddPoint)
+      placePoint(pixel);
+    else if (const auto joint =
+                 pickJoint(document_.rig(), document_.globals(), viewport_.camera(), pixel, viewport_.viewSize(), 8.0f)) {
       document_.selectHandle(joint->handle, event->modifiers() & Qt::ShiftModifier);
       beginJointDrag(*joint, pixel, false);
     } else if (const auto pick = pickHandle(document_.rig(), document_.globals(), viewport_.rayAt(pixel))) {
@@ -229,13 +234,16 @@ bool RigTool::keyPress(QKeyEvent* event) {
   const int key = event->key();
   if (dragging_) {
     if (key == Qt::Key_Escape) cancel();
-    else if (key == Qt::Key_Return || key == Qt::Key_Enter) finishDrag();
+    else if (key == Qt::Key_Return || key == Qt::Key_Enter)
+      finishDrag();
     return true;
   }
   if (key == Qt::Key_Escape) {
     if (chainJoint_) endChain();
-    else if (mode_ != Mode::Edit) setMode(Mode::Edit);
-    else return false;
+    else if (mode_ != Mode::Edit)
+      setMode(Mode::Edit);
+    else
+      return false;
     return true;
   }
   if (key == Qt::Key_G && event->modifiers() == Qt::NoModifier && mode_ == Mode::Edit) {

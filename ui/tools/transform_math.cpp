@@ -84,8 +84,8 @@ LocalTransform translatedInWorld(const Rig& rig, const std::vector<Eigen::Affine
   return out;
 }
 
-LocalTransform rotatedInWorld(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index,
-                              const LocalTransform& local, const Eigen::Vector3f& worldAxis, float angle) {
+LocalTransform rotatedInWorld(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index, const LocalTransform& local,
+                              const Eigen::Vector3f& worldAxis, float angle) {
   // Turning X about its pivot c = X p by W gives P^-1 T(c) W T(-c) P L = T(t + p) W' R S T(-p)
   // with W' = Rp^T W Rp (Rp the parent's rotation): the translation stays, R becomes W' R.
   const Eigen::Vector3f axis = parentRotation(rig, globals, index).transpose() * worldAxis.normalized();

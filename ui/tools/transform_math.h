@@ -49,8 +49,8 @@ LocalTransform translatedInWorld(const Rig& rig, const std::vector<Eigen::Affine
 
 /// `local` turned by `angle` radians about the world direction `worldAxis` round the
 /// handle's posed pivot (the rotation is expressed in the parent's rest axes).
-LocalTransform rotatedInWorld(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index,
-                              const LocalTransform& local, const Eigen::Vector3f& worldAxis, float angle);
+LocalTransform rotatedInWorld(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index, const LocalTransform& local,
+                              const Eigen::Vector3f& worldAxis, float angle);
 
 /// `local` with its scale multiplied by (along, across) factors (clamped to >= 0.01).
 LocalTransform scaledBy(const LocalTransform& local, const Eigen::Vector2f& factors);

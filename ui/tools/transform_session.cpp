@@ -57,8 +57,10 @@ void TransformSession::cycleConstraint(Constraint constraint, int axis, const Ei
 void TransformSession::setConstraintFromPart(GizmoPart part) {
   axis_ = std::max(gizmoAxis(part), 0);
   if (part >= GizmoPart::PlaneX && part <= GizmoPart::PlaneZ) constraint_ = Constraint::Plane;
-  else if (part == GizmoPart::RingView || part == GizmoPart::ScaleUniform || part == GizmoPart::None) constraint_ = Constraint::None;
-  else constraint_ = Constraint::Axis;
+  else if (part == GizmoPart::RingView || part == GizmoPart::ScaleUniform || part == GizmoPart::None)
+    constraint_ = Constraint::None;
+  else
+    constraint_ = Constraint::Axis;
 }
 
 Pose TransformSession::update(const Eigen::Vector2f& pixel) {
@@ -74,8 +76,10 @@ Pose TransformSession::update(const Eigen::Vector2f& pixel) {
       } else {
         const Ray from = viewRay(camera_, startPixel_, viewport_), to = viewRay(camera_, pixel, viewport_);
         if (constraint_ == Constraint::Axis) delta = axisDragDelta(from, to, pivot_, axis);
-        else if (constraint_ == Constraint::Plane) delta = planeDragDelta(from, to, pivot_, axis);
-        else delta = planeDragDelta(from, to, pivot_, camera_.forward());
+        else if (constraint_ == Constraint::Plane)
+          delta = planeDragDelta(from, to, pivot_, axis);
+        else
+          delta = planeDragDelta(from, to, pivot_, camera_.forward());
       }
       lastValue_ = constraint_ == Constraint::Axis || typed_ ? delta.dot(axis) : delta.norm();
       return apply(delta, 0.0f, Eigen::Vector2f::Ones());
@@ -108,7 +112,8 @@ Pose TransformSession::apply(const Eigen::Vector3f& vector, float angle, const E
       case GizmoKind::Rotate: pose.locals[i] = rotatedInWorld(rig_, globals_, h, start_.locals[i], vector, angle); break;
       case GizmoKind::Scale: {
         Eigen::Vector2f f = factors;
-        if (rig_.handles[i].type == HandleType::Point) f = Eigen::Vector2f::Constant(factors.maxCoeff() != 1.0f ? factors.maxCoeff() : factors.minCoeff());
+        if (rig_.handles[i].type == HandleType::Point)
+          f = Eigen::Vector2f::Constant(factors.maxCoeff() != 1.0f ? factors.maxCoeff() : factors.minCoeff());
         pose.locals[i] = scaledBy(start_.locals[i], f);
         break;
       }
@@ -124,13 +129,17 @@ std::string TransformSession::describe() const {
   switch (kind_) {
     case GizmoKind::Translate:
       std::snprintf(text, sizeof text, "Move %.3f%s%s", double(lastValue_),
-                    constraint_ == Constraint::Plane ? " in the plane normal to " : constraint_ == Constraint::Axis ? " along " : "",
+                    constraint_ == Constraint::Plane  ? " in the plane normal to "
+                    : constraint_ == Constraint::Axis ? " along "
+                                                      : "",
                     along);
       break;
     case GizmoKind::Rotate:
       std::snprintf(text, sizeof text, "Rotate %s%s%.1f degrees", along, *along ? " " : "", double(lastValue_));
       break;
-    case GizmoKind::Scale: std::snprintf(text, sizeof text, "Scale %s%s%.3f", along, *along ? " " : "", double(lastValue_)); break;
+    case GizmoKind::Scale:
+      std::snprintf(text, sizeof text, "Scale %s%s%.3f", along, *along ? " " : "", double(lastValue_));
+      break;
   }
   return text;
 }

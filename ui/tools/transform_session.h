@@ -28,9 +28,9 @@ class TransformSession {
   /// Starts transforming `handles` (topmost of the selection) of `rig` from `start`, with
   /// the cursor at `startPixel`. `axes` are the constraint axes (columns), `pivot` the
   /// centre for rotation and scale on screen (the active handle's).
-  TransformSession(GizmoKind kind, const Rig& rig, const Pose& start, std::vector<int> handles,
-                   const Eigen::Vector3f& pivot, const Eigen::Matrix3f& axes, const OrbitCamera& camera,
-                   const Eigen::Vector2f& viewport, const Eigen::Vector2f& startPixel);
+  TransformSession(GizmoKind kind, const Rig& rig, const Pose& start, std::vector<int> handles, const Eigen::Vector3f& pivot,
+                   const Eigen::Matrix3f& axes, const OrbitCamera& camera, const Eigen::Vector2f& viewport,
+                   const Eigen::Vector2f& startPixel);
 
   GizmoKind kind() const { return kind_; }
   Constraint constraint() const { return constraint_; }
@@ -60,7 +60,7 @@ class TransformSession {
   Pose apply(const Eigen::Vector3f& worldDelta, float angle, const Eigen::Vector2f& factors) const;
 
   GizmoKind kind_;
-  int keyPresses_ = 0;  // cycleConstraint's step: 1 the first frame, 2 the second
+  int keyPresses_ = 0;         // cycleConstraint's step: 1 the first frame, 2 the second
   const char* axesName_ = "";  // which frame a key constraint is in, for describe()
   Rig rig_;
   Pose start_;

@@ -49,13 +49,9 @@ Eigen::Matrix4f OrbitCamera::viewMatrix() const {
   return view;
 }
 
-float OrbitCamera::nearPlane() const {
-  return std::max(distance_ * 0.01f, sceneRadius_ * 1e-3f);
-}
+float OrbitCamera::nearPlane() const { return std::max(distance_ * 0.01f, sceneRadius_ * 1e-3f); }
 
-float OrbitCamera::farPlane() const {
-  return distance_ + sceneRadius_ * kGroundExtent * 1.5f;
-}
+float OrbitCamera::farPlane() const { return distance_ + sceneRadius_ * kGroundExtent * 1.5f; }
 
 Eigen::Matrix4f OrbitCamera::projectionMatrix(float aspect) const {
   const float n = nearPlane(), f = farPlane();
@@ -69,9 +65,7 @@ Eigen::Matrix4f OrbitCamera::projectionMatrix(float aspect) const {
   return p;
 }
 
-void OrbitCamera::setDistance(float distance) {
-  distance_ = std::max(distance, sceneRadius_ * 1e-3f);
-}
+void OrbitCamera::setDistance(float distance) { distance_ = std::max(distance, sceneRadius_ * 1e-3f); }
 
 void OrbitCamera::setAngles(float yaw, float pitch) {
   yaw_ = std::remainder(yaw, 2.0f * kPi);
@@ -97,8 +91,7 @@ void OrbitCamera::zoom(float factor, const Eigen::Vector2f& ndc, float aspect) {
   // The point under the cursor on the plane through the target facing the camera; that
   // plane's visible extent scales with the distance, so scaling round it keeps it still.
   const float halfHeight = distance_ * std::tan(0.5f * fovY_);
-  const Eigen::Vector3f anchor =
-      target_ + right() * (ndc.x() * halfHeight * aspect) + up() * (ndc.y() * halfHeight);
+  const Eigen::Vector3f anchor = target_ + right() * (ndc.x() * halfHeight * aspect) + up() * (ndc.y() * halfHeight);
   target_ = anchor + (target_ - anchor) * s;
   distance_ = newDistance;
 }

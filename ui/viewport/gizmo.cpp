@@ -2,10 +2,10 @@
 
 #include "posemls/mesh/geometry.h"
 
-#include <cmath>
-#include <numbers>
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "viewport/view_ray.h"
 
@@ -58,15 +58,17 @@ std::vector<GizmoStroke> gizmoStrokes(GizmoKind kind, const GizmoFrame& frame, c
         const Eigen::Vector3f a = axis(i), b = axis((i + 1) % 3), d = axis((i + 2) % 3);
         // The shaft, then an arrowhead of two short strokes.
         strokes.push_back({nth(GizmoPart::AxisX, i), {c + 0.15f * s * a, c + s * a}, false});
-        strokes.push_back({nth(GizmoPart::AxisX, i), {c + 0.85f * s * a + 0.06f * s * b, c + s * a, c + 0.85f * s * a - 0.06f * s * b}, false});
-        strokes.push_back({nth(GizmoPart::AxisX, i), {c + 0.85f * s * a + 0.06f * s * d, c + s * a, c + 0.85f * s * a - 0.06f * s * d}, false});
+        strokes.push_back(
+            {nth(GizmoPart::AxisX, i), {c + 0.85f * s * a + 0.06f * s * b, c + s * a, c + 0.85f * s * a - 0.06f * s * b}, false});
+        strokes.push_back(
+            {nth(GizmoPart::AxisX, i), {c + 0.85f * s * a + 0.06f * s * d, c + s * a, c + 0.85f * s * a - 0.06f * s * d}, false});
       }
       for (int i = 0; i < 3; ++i) {
         const Eigen::Vector3f b = axis((i + 1) % 3), d = axis((i + 2) % 3);
-        strokes.push_back({nth(GizmoPart::PlaneX, i),
-                           {c + 0.3f * s * (b + d), c + 0.3f * s * b + 0.5f * s * d, c + 0.5f * s * (b + d),
-                            c + 0.5f * s * b + 0.3f * s * d},
-                           true});
+        strokes.push_back(
+            {nth(GizmoPart::PlaneX, i),
+             {c + 0.3f * s * (b + d), c + 0.3f * s * b + 0.5f * s * d, c + 0.5f * s * (b + d), c + 0.5f * s * b + 0.3f * s * d},
+             true});
       }
       break;
     case GizmoKind::Rotate:
@@ -118,9 +120,17 @@ GizmoPart hitGizmo(GizmoKind kind, const GizmoFrame& frame, const OrbitCamera& c
 
 int gizmoAxis(GizmoPart part) {
   switch (part) {
-    case GizmoPart::AxisX: case GizmoPart::PlaneX: case GizmoPart::RingX: case GizmoPart::ScaleRadial: return 0;
-    case GizmoPart::AxisY: case GizmoPart::PlaneY: case GizmoPart::RingY: case GizmoPart::ScaleAxial: return 1;
-    case GizmoPart::AxisZ: case GizmoPart::PlaneZ: case GizmoPart::RingZ: return 2;
+    case GizmoPart::AxisX:
+    case GizmoPart::PlaneX:
+    case GizmoPart::RingX:
+    case GizmoPart::ScaleRadial: return 0;
+    case GizmoPart::AxisY:
+    case GizmoPart::PlaneY:
+    case GizmoPart::RingY:
+    case GizmoPart::ScaleAxial: return 1;
+    case GizmoPart::AxisZ:
+    case GizmoPart::PlaneZ:
+    case GizmoPart::RingZ: return 2;
     default: return -1;
   }
 }

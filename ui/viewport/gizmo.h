@@ -16,13 +16,19 @@ enum class GizmoKind { Translate, Rotate, Scale };
 /// The part of a gizmo under the cursor. Axis i is column i of the gizmo's axes.
 enum class GizmoPart {
   None,
-  AxisX, AxisY, AxisZ,       ///< translate along an axis
-  PlaneX, PlaneY, PlaneZ,    ///< translate in the plane normal to an axis
-  RingX, RingY, RingZ,       ///< rotate about an axis
-  RingView,                  ///< rotate about the view direction
-  ScaleAxial,                ///< scale along the bone (axis Y)
-  ScaleRadial,               ///< scale across the bone (axes X and Z)
-  ScaleUniform,              ///< scale both
+  AxisX,
+  AxisY,
+  AxisZ,  ///< translate along an axis
+  PlaneX,
+  PlaneY,
+  PlaneZ,  ///< translate in the plane normal to an axis
+  RingX,
+  RingY,
+  RingZ,         ///< rotate about an axis
+  RingView,      ///< rotate about the view direction
+  ScaleAxial,    ///< scale along the bone (axis Y)
+  ScaleRadial,   ///< scale across the bone (axes X and Z)
+  ScaleUniform,  ///< scale both
 };
 
 /// Where a gizmo sits: its pivot, its unit axes (columns) and its world size (axis length).

@@ -10,12 +10,11 @@
 namespace posemls::ui {
 
 std::unique_ptr<QOpenGLShaderProgram> buildGlProgram(const char* name, const char* vertex, const char* geometry,
-                                                    const char* fragment) {
+                                                     const char* fragment) {
   auto program = std::make_unique<QOpenGLShaderProgram>();
   const auto fail = [&](const char* stage) {
     const auto* context = QOpenGLContext::currentContext();
-    const char* version =
-        context ? reinterpret_cast<const char*>(context->functions()->glGetString(GL_VERSION)) : nullptr;
+    const char* version = context ? reinterpret_cast<const char*>(context->functions()->glGetString(GL_VERSION)) : nullptr;
     throw Error(std::string("OpenGL: the ") + name + " " + stage + " shader failed (PoseMLS needs OpenGL 3.3; this is " +
                 (version ? version : "no context") + "): " + program->log().trimmed().toStdString());
   };

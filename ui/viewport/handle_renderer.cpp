@@ -195,8 +195,8 @@ void HandleRenderer::drawSolids(const Eigen::Matrix4f& view, const Eigen::Matrix
   glDisable(GL_CULL_FACE);
 }
 
-void HandleRenderer::drawVertices(const Eigen::Matrix4f& viewProjection, const std::vector<OverlayVertex>& vertices,
-                                  bool points, float pointSize) {
+void HandleRenderer::drawVertices(const Eigen::Matrix4f& viewProjection, const std::vector<OverlayVertex>& vertices, bool points,
+                                  float pointSize) {
   if (vertices.empty()) return;
   lineProgram_->bind();
   lineProgram_->setUniformValue("uViewProjection", toQt(viewProjection));
@@ -206,12 +206,13 @@ void HandleRenderer::drawVertices(const Eigen::Matrix4f& viewProjection, const s
   lineBuffer_.bind();
   lineBuffer_.allocate(vertices.data(), int(vertices.size() * sizeof(OverlayVertex)));
   if (points) glEnable(GL_PROGRAM_POINT_SIZE);
-  else glLineWidth(2.0f);  // wide lines are optional in the core profile: where unsupported they stay 1 pixel
+  else
+    glLineWidth(2.0f);  // wide lines are optional in the core profile: where unsupported they stay 1 pixel
   glDrawArrays(points ? GL_POINTS : GL_LINES, 0, GLsizei(vertices.size()));
   if (points) glDisable(GL_PROGRAM_POINT_SIZE);
-  else glLineWidth(1.0f);
-  while (glGetError() != GL_NO_ERROR) {
-  }
+  else
+    glLineWidth(1.0f);
+  while (glGetError() != GL_NO_ERROR) {}
   lineBuffer_.release();
   lineVao_.release();
   lineProgram_->release();

@@ -80,7 +80,7 @@ void MeshRenderer::createBuffers(MeshBuffers& mesh) {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   mesh.influence.bind();
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 0, nullptr);  // enabled only while an influence is shown
-  mesh.indices.bind();  // recorded in the VAO; not released while it is bound
+  mesh.indices.bind();                                          // recorded in the VAO; not released while it is bound
   mesh.vao.release();
   mesh.influence.release();
   mesh.vertexCount = mesh.indexCount = mesh.influenceCount = 0;
@@ -153,8 +153,7 @@ void MeshRenderer::setMesh(const std::vector<Eigen::Vector3f>& positions, const 
   shadowRadii_ = (0.5f * (hi - lo) * 1.35f).cwiseMax(Eigen::Vector2f::Constant(0.12f * radius));
 }
 
-void MeshRenderer::setPositions(const std::vector<Eigen::Vector3f>& positions,
-                                const std::vector<Eigen::Vector3f>& normals) {
+void MeshRenderer::setPositions(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& normals) {
   MeshBuffers& mesh = current();
   if (positions.size() != mesh.vertexCount || normals.size() != mesh.vertexCount) {
     throw Error("renderer: " + std::to_string(positions.size()) + " positions and " + std::to_string(normals.size()) +
@@ -250,7 +249,8 @@ void MeshRenderer::drawGround(const OrbitCamera& camera, QSize pixelSize) {
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   const float aspect = float(pixelSize.width()) / float(std::max(pixelSize.height(), 1));
   groundProgram_->bind();
-  groundProgram_->setUniformValue("uViewProjection", toQt(Eigen::Matrix4f(camera.projectionMatrix(aspect) * camera.viewMatrix())));
+  groundProgram_->setUniformValue("uViewProjection",
+                                  toQt(Eigen::Matrix4f(camera.projectionMatrix(aspect) * camera.viewMatrix())));
   groundProgram_->setUniformValue("uCenter", toQt(groundCenter_));
   groundProgram_->setUniformValue("uHalfSize", groundHalfSize_);
   groundProgram_->setUniformValue("uSpacing", gridSpacing_);

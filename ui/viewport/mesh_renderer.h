@@ -131,9 +131,9 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
   // Where the ground goes, from setMesh()'s positions.
   Eigen::Vector3f groundCenter_ = Eigen::Vector3f::Zero();  ///< on the ground, under the mesh's centre
   float groundHalfSize_ = 1.0f;
-  float gridSpacing_ = 0.1f;                                 ///< minor lines; major every 10
-  Eigen::Vector2f shadowCenter_ = Eigen::Vector2f::Zero();   ///< xz of the contact shadow
-  Eigen::Vector2f shadowRadii_ = Eigen::Vector2f::Zero();    ///< its half extents in x and z
+  float gridSpacing_ = 0.1f;                                ///< minor lines; major every 10
+  Eigen::Vector2f shadowCenter_ = Eigen::Vector2f::Zero();  ///< xz of the contact shadow
+  Eigen::Vector2f shadowRadii_ = Eigen::Vector2f::Zero();   ///< its half extents in x and z
 };
 
 }  // namespace posemls::ui

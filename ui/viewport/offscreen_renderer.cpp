@@ -20,8 +20,7 @@ std::string sizeText(QSize size) { return std::to_string(size.width()) + "x" + s
 // Puts back the context (and surface) that was current when it was made.
 class RestoreCurrentContext {
  public:
-  RestoreCurrentContext()
-      : context_(QOpenGLContext::currentContext()), surface_(context_ ? context_->surface() : nullptr) {}
+  RestoreCurrentContext() : context_(QOpenGLContext::currentContext()), surface_(context_ ? context_->surface() : nullptr) {}
   ~RestoreCurrentContext() {
     if (QOpenGLContext* now = QOpenGLContext::currentContext(); now && now != context_) now->doneCurrent();
     if (context_ && surface_) context_->makeCurrent(surface_);

@@ -55,19 +55,20 @@ void addHandles(OverlayScene& scene, const Rig& rig, const std::vector<Eigen::Af
     if (h.type == HandleType::Ellipsoid) scene.addLine(head, tail, axisColor);
     if (h.parent >= 0 && std::size_t(h.parent) < rig.handles.size()) {
       const RigHandle& parent = rig.handles[std::size_t(h.parent)];
-      const Eigen::Vector3f from = globals[std::size_t(h.parent)] * (parent.type == HandleType::Point ? parent.head : parent.tail);
+      const Eigen::Vector3f from =
+          globals[std::size_t(h.parent)] * (parent.type == HandleType::Point ? parent.head : parent.tail);
       if ((from - head).norm() > 1e-6f) scene.addLine(from, head, Eigen::Vector4f(0.85f, 0.85f, 0.85f, 0.45f));
     }
     if (highlight.joints) {
-      const Eigen::Vector4f jointColor = selected ? Eigen::Vector4f(1.0f, 0.75f, 0.3f, 1.0f) : Eigen::Vector4f(0.95f, 0.95f, 0.95f, 0.9f);
+      const Eigen::Vector4f jointColor =
+          selected ? Eigen::Vector4f(1.0f, 0.75f, 0.3f, 1.0f) : Eigen::Vector4f(0.95f, 0.95f, 0.95f, 0.9f);
       scene.addPoint(head, jointColor);
       if (h.type == HandleType::Ellipsoid) scene.addPoint(tail, jointColor);
     }
   }
 }
 
-void addGizmo(OverlayScene& scene, GizmoKind kind, const GizmoFrame& frame, const OrbitCamera& camera,
-              GizmoPart highlighted) {
+void addGizmo(OverlayScene& scene, GizmoKind kind, const GizmoFrame& frame, const OrbitCamera& camera, GizmoPart highlighted) {
   for (const GizmoStroke& stroke : gizmoStrokes(kind, frame, camera)) {
     const Eigen::Vector3f rgb = stroke.part == highlighted ? Eigen::Vector3f(1.0f, 0.9f, 0.2f) : gizmoColor(stroke.part);
     const Eigen::Vector4f color(rgb.x(), rgb.y(), rgb.z(), 1.0f);

@@ -39,7 +39,7 @@ struct OverlayScene {
 struct HandleHighlight {
   std::vector<int> selection;  ///< the active handle last
   int hovered = -1;
-  bool joints = false;         ///< draw heads and tails as points (rig editing)
+  bool joints = false;  ///< draw heads and tails as points (rig editing)
 };
 
 /// Adds every handle of `rig` posed by `globals`: its shape, its axis (head to tail) and a
@@ -48,7 +48,6 @@ void addHandles(OverlayScene& scene, const Rig& rig, const std::vector<Eigen::Af
                 const HandleHighlight& highlight);
 
 /// Adds a gizmo's strokes, `highlighted` drawn yellow.
-void addGizmo(OverlayScene& scene, GizmoKind kind, const GizmoFrame& frame, const OrbitCamera& camera,
-              GizmoPart highlighted);
+void addGizmo(OverlayScene& scene, GizmoKind kind, const GizmoFrame& frame, const OrbitCamera& camera, GizmoPart highlighted);
 
 }  // namespace posemls::ui

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "document/display_state.h"
-#include "document/weights_service.h"
 #include "document/document.h"
+#include "document/weights_service.h"
 #include "posemls/base/errors.h"
 #include "viewport/offscreen_renderer.h"
 #include "viewport/overlay_scene.h"
@@ -29,8 +29,8 @@ std::optional<QSize> parseImageSize(QStringView text) {
 QImage renderScreenshot(const Document& document, const ScreenshotOptions& options) {
   const QSize size = options.size;
   if (size.width() < 1 || size.height() < 1 || size.width() > kMaxScreenshotSide || size.height() > kMaxScreenshotSide) {
-    throw Error("screenshot: size " + std::to_string(size.width()) + "x" + std::to_string(size.height()) +
-                " is outside 1x1 to " + std::to_string(kMaxScreenshotSide) + "x" + std::to_string(kMaxScreenshotSide));
+    throw Error("screenshot: size " + std::to_string(size.width()) + "x" + std::to_string(size.height()) + " is outside 1x1 to " +
+                std::to_string(kMaxScreenshotSide) + "x" + std::to_string(kMaxScreenshotSide));
   }
   OrbitCamera camera;
   camera.setView(options.view);

@@ -19,11 +19,11 @@ namespace posemls::ui {
 class Document;
 
 struct ScreenshotOptions {
-  QSize size{1280, 960};                        ///< image size in pixels
-  ViewPreset view = ViewPreset::ThreeQuarter;   ///< camera direction; the mesh is framed in it
-  RenderOptions render;                         ///< wireframe, ground, influence (of the active handle)
-  bool handles = true;                          ///< draw the rig's handles over the mesh
-  std::optional<GizmoKind> gizmo;               ///< draw this gizmo on the active handle
+  QSize size{1280, 960};                       ///< image size in pixels
+  ViewPreset view = ViewPreset::ThreeQuarter;  ///< camera direction; the mesh is framed in it
+  RenderOptions render;                        ///< wireframe, ground, influence (of the active handle)
+  bool handles = true;                         ///< draw the rig's handles over the mesh
+  std::optional<GizmoKind> gizmo;              ///< draw this gizmo on the active handle
   TransformSpace gizmoSpace = TransformSpace::Local;
 };
 

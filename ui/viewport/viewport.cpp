@@ -3,23 +3,23 @@
 #include <QAction>
 #include <QElapsedTimer>
 #include <QGuiApplication>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLWidget>
 #include <QPainter>
 #include <QUndoStack>
 #include <QVBoxLayout>
-#include <QKeyEvent>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <exception>
+#include <numbers>
 
-#include "document/display_state.h"
-#include "document/weights_service.h"
-#include "document/document.h"
 #include "document/display_proxy.h"
+#include "document/display_state.h"
+#include "document/document.h"
+#include "document/weights_service.h"
 #include "posemls/base/errors.h"
 #include "tools/pose_tool.h"
 #include "tools/rig_tool.h"
@@ -82,9 +82,7 @@ Viewport::Viewport(Document& document, QWidget* parent)
 
 Viewport::~Viewport() = default;
 
-QString Viewport::glDescription() const {
-  return canvas_ ? canvas_->glDescription() : offscreen_->glDescription();
-}
+QString Viewport::glDescription() const { return canvas_ ? canvas_->glDescription() : offscreen_->glDescription(); }
 
 QSize Viewport::pixelSize() const {
   const qreal ratio = devicePixelRatioF();
@@ -95,7 +93,8 @@ float Viewport::aspect() const { return height() > 0 ? float(width()) / float(he
 
 void Viewport::refresh() {
   if (canvas_) canvas_->update();
-  else update();
+  else
+    update();
 }
 
 ViewportTool& Viewport::tool() {
@@ -317,7 +316,8 @@ void Viewport::reportFailure(const QString& message) {
   failed_ = true;
   failure_ = message;
   // Queued: this runs inside a paint, where a modal dialog must not open.
-  QMetaObject::invokeMethod(this, [this, message] { emit renderingFailed(message); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      this, [this, message] { emit renderingFailed(message); }, Qt::QueuedConnection);
 }
 
 void Viewport::resizeEvent(QResizeEvent* event) {
@@ -349,7 +349,8 @@ void Viewport::mousePressEvent(QMouseEvent* event) {
 void Viewport::mouseMoveEvent(QMouseEvent* event) {
   if (drag_ == Drag::None) {
     if (tool().mouseMove(event)) event->accept();
-    else QWidget::mouseMoveEvent(event);
+    else
+      QWidget::mouseMoveEvent(event);
     return;
   }
   const QPoint pos = event->position().toPoint();

@@ -163,8 +163,8 @@ class Viewport : public QWidget {
   OrbitCamera camera_;
   RenderOptions options_;
   bool showHandles_ = true;
-  Canvas* canvas_ = nullptr;                       // the QOpenGLWidget path
-  std::unique_ptr<OffscreenRenderer> offscreen_;   // or the fallback path
+  Canvas* canvas_ = nullptr;                      // the QOpenGLWidget path
+  std::unique_ptr<OffscreenRenderer> offscreen_;  // or the fallback path
   std::unique_ptr<PoseTool> poseTool_;
   std::unique_ptr<RigTool> rigTool_;
 
@@ -176,8 +176,8 @@ class Viewport : public QWidget {
     bool influenceStale = true;         // upload the influence values before it is drawn
   };
   UploadedMesh uploaded_[2];
-  bool meshDirty_ = true;        // a new mesh or renderer: both slots start over
-  bool groundPlaced_ = false;    // the ground sits under the current mesh
+  bool meshDirty_ = true;      // a new mesh or renderer: both slots start over
+  bool groundPlaced_ = false;  // the ground sits under the current mesh
   FrameTimings timings_;
   bool finishFrames_ = false;
   void markInfluenceStale();
@@ -186,13 +186,13 @@ class Viewport : public QWidget {
     int frames = 2, step = 1;
   } onion_;
   OnionSkinCache onionCache_;
-  bool ghostsDirty_ = true;      // pose and upload the ghosts at the next frame
+  bool ghostsDirty_ = true;         // pose and upload the ghosts at the next frame
   bool ghostTopologyDirty_ = true;  // a new ghost source (mesh or proxy): the cache starts over
   bool ghostUploadDirty_ = true;    // the renderer needs the ghosts' triangles again
-  double ghostsFrame_ = 0.0;     // the current frame the ghosts were made round
-  bool failed_ = false;          // rendering failed: stop trying, say so once
+  double ghostsFrame_ = 0.0;        // the current frame the ghosts were made round
+  bool failed_ = false;             // rendering failed: stop trying, say so once
   QString failure_;
-  bool autoFramed_ = true;       // the user has not moved the camera since the last frame: reframe on resize
+  bool autoFramed_ = true;  // the user has not moved the camera since the last frame: reframe on resize
   Drag drag_ = Drag::None;
   QPoint lastPos_;
 };

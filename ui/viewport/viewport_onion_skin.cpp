@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "document/document.h"
 #include "document/display_proxy.h"
 #include "document/display_state.h"
+#include "document/document.h"
 #include "document/weights_service.h"
 #include "posemls/animation/animation.h"
 #include "posemls/animation/pose_evaluation.h"

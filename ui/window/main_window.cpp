@@ -24,9 +24,9 @@
 #include <exception>
 
 #include "actions/ik_actions.h"
+#include "actions/mesh_frame_actions.h"
 #include "actions/onion_skin_actions.h"
 #include "actions/pose_actions.h"
-#include "actions/mesh_frame_actions.h"
 #include "actions/recent_files.h"
 #include "actions/rig_actions.h"
 #include "common/eigen_qt.h"
@@ -38,10 +38,10 @@
 #include "document/display_state.h"
 #include "document/document.h"
 #include "document/scene_loading.h"
-#include "window/antialiasing_menu.h"
-#include "window/proxy_menu.h"
 #include "viewport/screenshot.h"
 #include "viewport/viewport.h"
+#include "window/antialiasing_menu.h"
+#include "window/proxy_menu.h"
 #include "window/viewport_key_router.h"
 #include "window/weights_status.h"
 
@@ -66,8 +66,8 @@ MainWindow::MainWindow(QWidget* parent)
   meshFrameActions_ = new MeshFrameActions(*document_, this, forwardingReporter(), this);
   poseActions_ = new PoseActions(*document_, viewport_->poseTool(), forwardingReporter(), this);
   rigActions_ = new RigActions(*document_, viewport_->rigTool(), this, forwardingReporter(), this);
-  diskChange_ = new DiskChangePrompt(*document_, *projectActions_, this, [this] { return openFromDisk(document_->sourcePath()); },
-                                     this);
+  diskChange_ = new DiskChangePrompt(
+      *document_, *projectActions_, this, [this] { return openFromDisk(document_->sourcePath()); }, this);
   connect(projectActions_, &ProjectActions::saved, this, [this](const QString& path) {
     addRecentFile(path);
     updateTitle();
@@ -83,8 +83,8 @@ MainWindow::MainWindow(QWidget* parent)
   exports_ = new ExportActions(*this, *document_, forwardingReporter(), [this] { recovery_->autosaveNow(); });
   meshProblemQuestion_ = meshProblemDialog(this);
   recoveryQuestion_ = [this](const RecoveryCandidate& candidate) {
-    const QString what = candidate.originalPath.isEmpty() ? tr("an unsaved project")
-                                                          : QDir::toNativeSeparators(candidate.originalPath);
+    const QString what =
+        candidate.originalPath.isEmpty() ? tr("an unsaved project") : QDir::toNativeSeparators(candidate.originalPath);
     return QMessageBox::question(this, tr("Recover"),
                                  tr("PoseMLS did not close properly. Recover the changes to %1, autosaved %2?")
                                      .arg(what, QLocale().toString(candidate.savedAt.toLocalTime(), QLocale::ShortFormat))) ==
@@ -100,7 +100,8 @@ MainWindow::MainWindow(QWidget* parent)
   connect(viewport_, &Viewport::errorOccurred, this, [this](const QString& message) { reportError(tr("Cannot edit"), message); });
   connect(viewport_, &Viewport::statusMessage, this, [this](const QString& text) {
     if (text.isEmpty()) statusBar()->clearMessage();
-    else statusBar()->showMessage(text);
+    else
+      statusBar()->showMessage(text);
   });
   connect(viewport_, &Viewport::renderingFailed, this,
           [this](const QString& message) { reportError(tr("Cannot draw the view"), message); });
@@ -431,7 +432,8 @@ void MainWindow::chooseFileToOpen() {
 }
 
 void MainWindow::exportViewImage() {
-  const QString base = document_->filePath().isEmpty() ? QStringLiteral("figure") : QFileInfo(document_->filePath()).completeBaseName();
+  const QString base =
+      document_->filePath().isEmpty() ? QStringLiteral("figure") : QFileInfo(document_->filePath()).completeBaseName();
   QSettings settings;
   const QString folder = settings.value(kLastFolderKey, QDir::homePath()).toString();
   const QString path = QFileDialog::getSaveFileName(this, tr("Export View Image"), QDir(folder).filePath(base + ".png"),
@@ -447,10 +449,11 @@ void MainWindow::exportViewImage() {
 
 void MainWindow::showAbout() {
   const QString gl = viewport_->glDescription();
-  QMessageBox::about(this, tr("About PoseMLS"),
-                     tr("<h3>PoseMLS %1</h3><p>Posing and animating 3D characters by moving-least-squares "
-                        "deformation.</p><p>%2</p>")
-                         .arg(QCoreApplication::applicationVersion(), gl.isEmpty() ? tr("OpenGL not started") : gl.toHtmlEscaped()));
+  QMessageBox::about(
+      this, tr("About PoseMLS"),
+      tr("<h3>PoseMLS %1</h3><p>Posing and animating 3D characters by moving-least-squares "
+         "deformation.</p><p>%2</p>")
+          .arg(QCoreApplication::applicationVersion(), gl.isEmpty() ? tr("OpenGL not started") : gl.toHtmlEscaped()));
 }
 
 void MainWindow::addRecentFile(const QString& path) { recent_->add(path); }
@@ -474,7 +477,8 @@ void MainWindow::updateMeshStatus() {
   const QString summary =
       mesh.vertexCount() == 0 ? QString() : meshReportSummary(document_->restMeshReport(), document_->displayName());
   if (!summary.isEmpty()) statusBar()->showMessage(summary, 15000);
-  else if (!meshWarning_.isEmpty() && statusBar()->currentMessage() == meshWarning_) statusBar()->clearMessage();
+  else if (!meshWarning_.isEmpty() && statusBar()->currentMessage() == meshWarning_)
+    statusBar()->clearMessage();
   meshWarning_ = summary;
   const QLocale locale;
   meshLabel_->setText(tr("%1 vertices, %2 triangles, %3 up")
@@ -507,7 +511,8 @@ void MainWindow::dropEvent(QDropEvent* event) {
   if (path.isEmpty()) return;
   event->acceptProposedAction();
   // Queued: an error dialog must not open while the drag source waits for the drop.
-  QMetaObject::invokeMethod(this, [this, path] { openFile(path); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      this, [this, path] { openFile(path); }, Qt::QueuedConnection);
 }
 
 }  // namespace posemls::ui

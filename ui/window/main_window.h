@@ -7,15 +7,15 @@
 #include <QStringList>
 #include <functional>
 
+#include "actions/export_actions.h"
 #include "actions/mesh_frame_actions.h"
 #include "actions/project_actions.h"
 #include "common/error_reporter.h"
 #include "dialogs/mesh_relink.h"
-#include "actions/export_actions.h"
 #include "timeline/animation_controller.h"
+#include "viewport/camera.h"
 #include "window/disk_change_prompt.h"
 #include "window/session_recovery.h"
-#include "viewport/camera.h"
 
 class QAction;
 class QLabel;

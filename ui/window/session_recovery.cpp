@@ -12,8 +12,7 @@
 
 namespace posemls::ui {
 
-SessionRecovery::SessionRecovery(QMainWindow& window, Document& document, ErrorReporter reportError,
-                                 RecoveryStore recovery)
+SessionRecovery::SessionRecovery(QMainWindow& window, Document& document, ErrorReporter reportError, RecoveryStore recovery)
     : QObject(&window), document_(document), reportError_(std::move(reportError)), recovery_(std::move(recovery)) {
   setObjectName(QStringLiteral("sessionRecovery"));
   autosaver_ = new Autosaver(
@@ -21,9 +20,8 @@ SessionRecovery::SessionRecovery(QMainWindow& window, Document& document, ErrorR
         if (document_.project()) recovery_.write(*document_.project(), document_.filePath(), document_.meshPath());
       },
       [this] { return !document_.undoStack()->isClean(); }, this);
-  autosaver_->setErrorHandler([&window](const QString& message) {
-    window.statusBar()->showMessage(tr("Autosave failed: %1").arg(message), 10000);
-  });
+  autosaver_->setErrorHandler(
+      [&window](const QString& message) { window.statusBar()->showMessage(tr("Autosave failed: %1").arg(message), 10000); });
 }
 
 void SessionRecovery::autosaveNow() { autosaver_->saveNow(); }

@@ -24,8 +24,7 @@ class SessionRecovery : public QObject {
 
   /// Autosaves `document` into `recovery` (tests pass a scratch folder); failures show in
   /// `window`'s status bar.
-  SessionRecovery(QMainWindow& window, Document& document, ErrorReporter reportError,
-                  RecoveryStore recovery = RecoveryStore());
+  SessionRecovery(QMainWindow& window, Document& document, ErrorReporter reportError, RecoveryStore recovery = RecoveryStore());
 
   const RecoveryStore& recovery() const { return recovery_; }
   Autosaver& autosaver() { return *autosaver_; }

@@ -40,12 +40,9 @@ const char* channelName(Channel channel) { return enumName(kChannelNames, channe
 
 bool ChannelSet::contains(Channel channel) const {
   switch (channel) {
-    case Channel::Translation:
-      return translation;
-    case Channel::Rotation:
-      return rotation;
-    case Channel::Scale:
-      break;
+    case Channel::Translation: return translation;
+    case Channel::Rotation: return rotation;
+    case Channel::Scale: break;
   }
   return scale;
 }

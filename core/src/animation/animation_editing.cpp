@@ -27,9 +27,7 @@ std::string formatNumber(double v) {
 
 std::string clipLabel(const Clip& clip) { return "clip '" + clip.name + "'"; }
 
-std::string trackLabel(const Clip& clip, const std::string& handle) {
-  return clipLabel(clip) + ": track '" + handle + "'";
-}
+std::string trackLabel(const Clip& clip, const std::string& handle) { return clipLabel(clip) + ": track '" + handle + "'"; }
 
 /// Inserts `key` keeping `keys` sorted, replacing a key within kFrameEpsilon.
 template <class K>
@@ -38,8 +36,7 @@ void insertSorted(std::vector<K>& keys, const K& key) {
     keys[at] = key;
     return;
   }
-  const auto it =
-      std::upper_bound(keys.begin(), keys.end(), key.frame, [](double f, const K& k) { return f < k.frame; });
+  const auto it = std::upper_bound(keys.begin(), keys.end(), key.frame, [](double f, const K& k) { return f < k.frame; });
   keys.insert(it, key);
 }
 
@@ -148,8 +145,7 @@ void insertPoseKeys(Clip& clip, const Rig& rig, const Pose& pose, double frame, 
   } else {
     for (const std::string& name : handles) {
       const int index = rig.find(name);
-      if (index < 0)
-        throw RigError("handle '" + name + "': not in the rig" + (rig.name.empty() ? "" : " '" + rig.name + "'"));
+      if (index < 0) throw RigError("handle '" + name + "': not in the rig" + (rig.name.empty() ? "" : " '" + rig.name + "'"));
       indices.push_back(index);
     }
   }
@@ -399,8 +395,8 @@ std::optional<double> previousKeyFrame(const Clip& clip, double frame, const std
 }
 
 bool clipsEqual(const Clip& a, const Clip& b) {
-  if (a.name != b.name || a.fps != b.fps || a.startFrame != b.startFrame || a.endFrame != b.endFrame ||
-      a.loop != b.loop || a.tracks.size() != b.tracks.size())
+  if (a.name != b.name || a.fps != b.fps || a.startFrame != b.startFrame || a.endFrame != b.endFrame || a.loop != b.loop ||
+      a.tracks.size() != b.tracks.size())
     return false;
   return std::equal(a.tracks.begin(), a.tracks.end(), b.tracks.begin(), [](const auto& x, const auto& y) {
     return x.first == y.first && sameKeys(x.second.translation, y.second.translation) &&

@@ -56,8 +56,8 @@ template <class K>
 json keysJson(const std::vector<K>& keys) {
   json out = json::array();
   for (const K& k : keys) {
-    json key = {{"frame", numberJson(k.frame)}, {"value", valueJson(k.value)},
-                {"interpolation", interpolationName(k.interpolation)}};
+    json key = {
+        {"frame", numberJson(k.frame)}, {"value", valueJson(k.value)}, {"interpolation", interpolationName(k.interpolation)}};
     if (k.handles != KeyHandleType::AutoClamped) key["handles"] = keyHandleTypeName(k.handles);  // old readers: unchanged
     if (k.handles == KeyHandleType::Aligned) key["slope"] = vectorJson(k.slopeOut);
     if (k.handles == KeyHandleType::Free) {
@@ -130,8 +130,7 @@ void readHandles(const json& entry, K& key, const std::string& label) {
   if (!entry.contains("handles")) return;
   const json& name = entry["handles"];
   const auto type = name.is_string() ? keyHandleTypeFromName(name.get<std::string>()) : std::nullopt;
-  if (!type)
-    throw ProjectError(label + ": field 'handles': expected \"auto_clamped\", \"aligned\", \"free\" or \"vector\"");
+  if (!type) throw ProjectError(label + ": field 'handles': expected \"auto_clamped\", \"aligned\", \"free\" or \"vector\"");
   key.handles = *type;
   constexpr int size = K::Slope::RowsAtCompileTime;
   const auto slope = [&](const char* field) {

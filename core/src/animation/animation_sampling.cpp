@@ -19,8 +19,7 @@ using Vec3d = Eigen::Vector3d;
 /// Precondition: keys.front().frame < frame < keys.back().frame.
 template <class K>
 std::size_t segmentOf(const std::vector<K>& keys, double frame) {
-  const auto it =
-      std::upper_bound(keys.begin(), keys.end(), frame, [](double f, const K& k) { return f < k.frame; });
+  const auto it = std::upper_bound(keys.begin(), keys.end(), frame, [](double f, const K& k) { return f < k.frame; });
   return static_cast<std::size_t>(it - keys.begin()) - 1;
 }
 
@@ -44,10 +43,8 @@ template <class V>
 std::pair<double, double> componentSlopes(const std::vector<Key<V>>& keys, std::size_t j, int c) {
   const Key<V>& k = keys[j];
   switch (k.handles) {
-    case KeyHandleType::Aligned:
-      return {k.slopeOut[c], k.slopeOut[c]};
-    case KeyHandleType::Free:
-      return {k.slopeIn[c], k.slopeOut[c]};
+    case KeyHandleType::Aligned: return {k.slopeOut[c], k.slopeOut[c]};
+    case KeyHandleType::Free: return {k.slopeIn[c], k.slopeOut[c]};
     case KeyHandleType::Vector: {
       const bool hasBefore = j > 0;
       const bool hasAfter = j + 1 < keys.size();
@@ -57,8 +54,7 @@ std::pair<double, double> componentSlopes(const std::vector<Key<V>>& keys, std::
       if (!hasAfter) out = in;
       return {in, out};
     }
-    case KeyHandleType::AutoClamped:
-      break;
+    case KeyHandleType::AutoClamped: break;
   }
   const double slope = autoClampedSlope(keys, j, c);
   return {slope, slope};
@@ -151,8 +147,7 @@ Vec3d autoClampedVelocity(const std::vector<RotationKey>& keys, std::size_t j) {
   if (j == 0 || j + 1 >= keys.size()) return Vec3d::Zero();
   const Quatd q = toDouble(keys[j].value);
   // log(a^-1 b) is the same vector in a's and b's body frames (it commutes with itself).
-  const Vec3d before =
-      logShort(toDouble(keys[j - 1].value).conjugate() * q) / (keys[j].frame - keys[j - 1].frame);
+  const Vec3d before = logShort(toDouble(keys[j - 1].value).conjugate() * q) / (keys[j].frame - keys[j - 1].frame);
   const Vec3d after = logShort(q.conjugate() * toDouble(keys[j + 1].value)) / (keys[j + 1].frame - keys[j].frame);
   if (!(before.dot(after) > 0.0)) return Vec3d::Zero();  // the motion reverses or turns aside
   Vec3d mean = 0.5 * (before + after);
@@ -165,24 +160,21 @@ Vec3d autoClampedVelocity(const std::vector<RotationKey>& keys, std::size_t j) {
 std::pair<Vec3d, Vec3d> rotationSlopes(const std::vector<RotationKey>& keys, std::size_t j) {
   const RotationKey& k = keys[j];
   switch (k.handles) {
-    case KeyHandleType::Aligned:
-      return {k.slopeOut.cast<double>(), k.slopeOut.cast<double>()};
-    case KeyHandleType::Free:
-      return {k.slopeIn.cast<double>(), k.slopeOut.cast<double>()};
+    case KeyHandleType::Aligned: return {k.slopeOut.cast<double>(), k.slopeOut.cast<double>()};
+    case KeyHandleType::Free: return {k.slopeIn.cast<double>(), k.slopeOut.cast<double>()};
     case KeyHandleType::Vector: {
       const Quatd q = toDouble(k.value);
       const bool hasBefore = j > 0;
       const bool hasAfter = j + 1 < keys.size();
       Vec3d in = hasBefore ? Vec3d(logShort(toDouble(keys[j - 1].value).conjugate() * q) / (k.frame - keys[j - 1].frame))
                            : Vec3d::Zero();
-      Vec3d out = hasAfter ? Vec3d(logShort(q.conjugate() * toDouble(keys[j + 1].value)) / (keys[j + 1].frame - k.frame))
-                           : Vec3d::Zero();
+      Vec3d out =
+          hasAfter ? Vec3d(logShort(q.conjugate() * toDouble(keys[j + 1].value)) / (keys[j + 1].frame - k.frame)) : Vec3d::Zero();
       if (!hasBefore) in = out;
       if (!hasAfter) out = in;
       return {in, out};
     }
-    case KeyHandleType::AutoClamped:
-      break;
+    case KeyHandleType::AutoClamped: break;
   }
   const Vec3d velocity = autoClampedVelocity(keys, j);
   return {velocity, velocity};

@@ -12,8 +12,8 @@ bool sameLocal(const LocalTransform& a, const LocalTransform& b) {
 
 void checkFits(const Rig& rig, const Pose& pose, const char* which) {
   if (pose.locals.size() != rig.handles.size())
-    throw SolveError(std::string(which) + " pose has " + std::to_string(pose.locals.size()) +
-                     " transforms for a rig of " + std::to_string(rig.handles.size()) + " handles");
+    throw SolveError(std::string(which) + " pose has " + std::to_string(pose.locals.size()) + " transforms for a rig of " +
+                     std::to_string(rig.handles.size()) + " handles");
 }
 
 }  // namespace

@@ -26,14 +26,13 @@ std::vector<double> bakeFrames(const Clip& clip, int frameStep) {
   return frames;
 }
 
-BakedAnimation bakeClip(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,
-                        const Clip& clip, const BakeOptions& options, const ProgressCallback& progress) {
+BakedAnimation bakeClip(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles, const Clip& clip,
+                        const BakeOptions& options, const ProgressCallback& progress) {
   return bakeClips(deformer, rig, triangles, {&clip}, options, progress);
 }
 
 BakedAnimation bakeClips(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,
-                         const std::vector<const Clip*>& clips, const BakeOptions& options,
-                         const ProgressCallback& progress) {
+                         const std::vector<const Clip*>& clips, const BakeOptions& options, const ProgressCallback& progress) {
   BakedAnimation baked;
   baked.vertexCount = deformer.vertexCount();
   std::vector<const Clip*> clipOfFrame;

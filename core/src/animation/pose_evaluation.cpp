@@ -37,17 +37,15 @@ Pose evaluatePose(const Clip& clip, const Rig& rig, double frame) {
 void deformPose(const Deformer& deformer, const Rig& rig, const Pose& solved, std::span<Eigen::Vector3f> out) {
   const std::vector<Handle>& weighted = deformer.handles();
   if (weighted.size() != rig.handles.size())
-    throw SolveError("deform: the weights were computed for " + std::to_string(weighted.size()) +
-                     " handles, the rig has " + std::to_string(rig.handles.size()) + ": recompute them");
+    throw SolveError("deform: the weights were computed for " + std::to_string(weighted.size()) + " handles, the rig has " +
+                     std::to_string(rig.handles.size()) + ": recompute them");
   for (std::size_t i = 0; i < weighted.size(); ++i)
     if (!weighted[i].sameWeightsAs(rig.handles[i]))
-      throw SolveError("deform: handle '" + rig.handles[i].name +
-                       "' changed since its weights were computed: recompute them");
+      throw SolveError("deform: handle '" + rig.handles[i].name + "' changed since its weights were computed: recompute them");
   deformer.deform(poseRig(rig, solved), out);
 }
 
-void evaluateFrame(const Deformer& deformer, const Rig& rig, const Clip& clip, double frame,
-                   std::span<Eigen::Vector3f> out) {
+void evaluateFrame(const Deformer& deformer, const Rig& rig, const Clip& clip, double frame, std::span<Eigen::Vector3f> out) {
   deformPose(deformer, rig, evaluatePose(clip, rig, frame), out);
 }
 

@@ -10,12 +10,9 @@ namespace posemls::detail {
 template <class Track, class F>
 decltype(auto) withChannel(Track& track, Channel channel, F&& f) {
   switch (channel) {
-    case Channel::Translation:
-      return f(track.translation);
-    case Channel::Rotation:
-      return f(track.rotation);
-    case Channel::Scale:
-      break;
+    case Channel::Translation: return f(track.translation);
+    case Channel::Rotation: return f(track.rotation);
+    case Channel::Scale: break;
   }
   return f(track.scale);
 }

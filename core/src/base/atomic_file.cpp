@@ -145,8 +145,7 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
   writeFileAtomically(path, bytes, std::nullopt);
 }
 
-void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes,
-                         const std::optional<std::string>& readHash) {
+void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes, const std::optional<std::string>& readHash) {
   if (path.empty() || !path.has_filename()) fail(path, "not a file name");
   removeStaleTemporaries(path);
 

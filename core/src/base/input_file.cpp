@@ -14,8 +14,7 @@
 
 namespace posemls {
 
-InputFile::InputFile(const std::filesystem::path& path, const std::string& where, std::uintmax_t maxBytes)
-    : where_(where) {
+InputFile::InputFile(const std::filesystem::path& path, const std::string& where, std::uintmax_t maxBytes) : where_(where) {
   // O_NONBLOCK: opening a FIFO with no writer would otherwise wait forever.
   fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) {
@@ -31,8 +30,8 @@ InputFile::InputFile(const std::filesystem::path& path, const std::string& where
   if (size_ > maxBytes) {
     ::close(fd_);
     fd_ = -1;
-    throw Error(where + ": the file is " + std::to_string(size_) + " bytes, more than the limit of " +
-                std::to_string(maxBytes) + " bytes");
+    throw Error(where + ": the file is " + std::to_string(size_) + " bytes, more than the limit of " + std::to_string(maxBytes) +
+                " bytes");
   }
 }
 

@@ -18,7 +18,8 @@ inline bool jsonNestedDeeperThan(std::string_view text, std::size_t limit) {
     const char c = text[i];
     if (inString) {
       if (c == '\\') ++i;
-      else if (c == '"') inString = false;
+      else if (c == '"')
+        inString = false;
     } else if (c == '"') {
       inString = true;
     } else if (c == '[' || c == '{') {

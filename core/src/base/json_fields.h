@@ -51,8 +51,7 @@ void checkFormat(const json& doc, const std::string& format, int maxVersion, con
   if (!doc.is_object()) throw E(where + ": expected a JSON object at the top level");
   if (!doc.contains("format") || !doc["format"].is_string() || doc["format"].get<std::string>() != format)
     throw E(where + ": field 'format': expected \"" + format + "\"");
-  if (!doc.contains("version") || !doc["version"].is_number_integer())
-    throw E(where + ": field 'version': expected an integer");
+  if (!doc.contains("version") || !doc["version"].is_number_integer()) throw E(where + ": field 'version': expected an integer");
   const int version = doc["version"].get<int>();
   if (version < 1 || version > maxVersion)
     throw E(where + ": field 'version': version " + std::to_string(version) + " is not supported (this build reads 1 to " +

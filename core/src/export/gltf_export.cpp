@@ -79,15 +79,14 @@ struct ExportPlan {
   std::vector<const Clip*> clips;   ///< the clips with keys, in order: one animation each
   const Clip* stillClip = nullptr;  ///< the clip of a still file's handle nodes (the first given)
   bool skinned = false;
-  bool normals = false;             ///< normal deltas in morph targets
+  bool normals = false;  ///< normal deltas in morph targets
   int frameStep = 1;
   bool animated() const { return !clips.empty(); }
 };
 
 void checkOptions(const Mesh& rest, const Deformer& deformer, const Rig& rig, const std::vector<const Clip*>& clips,
                   const std::filesystem::path& path, const GltfExportOptions& options, const std::string& context) {
-  if (deformer.vertexCount() != rest.vertexCount())
-    throw ExportError(context + ": the deformer was built for another mesh");
+  if (deformer.vertexCount() != rest.vertexCount()) throw ExportError(context + ": the deformer was built for another mesh");
   if (!deformer.weightsHoldFor(rig.deformationHandles(), deformer.options()))
     throw ExportError(context + ": the deformer's weights were computed for another rig: recompute them");
   if (clips.empty()) throw ExportError(context + ": no clip to export");
@@ -114,9 +113,9 @@ ExportPlan planExport(const Mesh& rest, const Deformer& deformer, const Rig& rig
     if (hasKeys(*clip)) {
       plan.clips.push_back(clip);
     } else {
-      report.warnings.push_back("clip '" + clip->name + "' has no keys: " +
-                                (allClips.size() == 1 ? "the file holds the rest pose, without morph targets or animation"
-                                                      : "left out"));
+      report.warnings.push_back(
+          "clip '" + clip->name + "' has no keys: " +
+          (allClips.size() == 1 ? "the file holds the rest pose, without morph targets or animation" : "left out"));
     }
   }
   plan.stillClip = allClips.front();
@@ -131,12 +130,11 @@ ExportPlan planExport(const Mesh& rest, const Deformer& deformer, const Rig& rig
   if (plan.animated() && !plan.skinned && options.targets == TargetEncoding::PerFrame) {
     plan.frameStep = stepWithin(plan.clips, options.frameStep, options.maxTargets);
     if (plan.frameStep != options.frameStep) {
-      report.warnings.push_back("per-frame: " + std::to_string(framesAt(plan.clips, options.frameStep)) +
-                                " frames need as many morph targets, more than the limit of " +
-                                std::to_string(options.maxTargets) +
-                                " (three.js and many mobile GPUs fail beyond it); exported every " +
-                                ordinal(plan.frameStep) +
-                                " frame instead. Use --targets compressed, a larger --frame-step, or --max-targets N to lift the limit");
+      report.warnings.push_back(
+          "per-frame: " + std::to_string(framesAt(plan.clips, options.frameStep)) +
+          " frames need as many morph targets, more than the limit of " + std::to_string(options.maxTargets) +
+          " (three.js and many mobile GPUs fail beyond it); exported every " + ordinal(plan.frameStep) +
+          " frame instead. Use --targets compressed, a larger --frame-step, or --max-targets N to lift the limit");
     }
   }
   report.frameStep = plan.frameStep;
@@ -161,8 +159,9 @@ BakedAnimation bakeForExport(const ExportPlan& plan, const Mesh& rest, const Def
 /// file whose error nobody can bound.
 void checkFiniteError(double error) {
   if (!std::isfinite(error)) {
-    throw ExportError("export: the baked animation overflows float arithmetic (its encoding error is not finite); "
-                      "check the pose's scales and the handles' positions");
+    throw ExportError(
+        "export: the baked animation overflows float arithmetic (its encoding error is not finite); "
+        "check the pose's scales and the handles' positions");
   }
 }
 
@@ -186,9 +185,9 @@ MorphTargets encodeMorphTargets(const ExportPlan& plan, const BakedAnimation& ba
   report.maxError = plan.animated() ? reconstructionError(baked, rest.positions, targets) : 0.0;
   checkFiniteError(report.maxError);
   if (options.targets == TargetEncoding::Compressed && report.maxError > report.errorBound) {
-    report.warnings.push_back("compressed: the limit of " + std::to_string(options.maxTargets) +
-                              " targets reaches an error of " + std::to_string(report.maxError) + ", above the bound " +
-                              std::to_string(report.errorBound) + "; raise --max-targets or --max-error");
+    report.warnings.push_back("compressed: the limit of " + std::to_string(options.maxTargets) + " targets reaches an error of " +
+                              std::to_string(report.maxError) + ", above the bound " + std::to_string(report.errorBound) +
+                              "; raise --max-targets or --max-error");
   }
   return targets;
 }
@@ -196,8 +195,7 @@ MorphTargets encodeMorphTargets(const ExportPlan& plan, const BakedAnimation& ba
 void encodeSkinned(detail::SkinEncoding& skin, const ExportPlan& plan, const BakedAnimation& baked, const Mesh& rest,
                    const Deformer& deformer, const Rig& rig, const GltfExportOptions& options, ExportReport& report,
                    const ProgressCallback& progress) {
-  detail::encodeSkin(skin, rest, deformer, rig, plan.clips, baked, options.skin, report.errorBound, options.maxTargets,
-                     progress);
+  detail::encodeSkin(skin, rest, deformer, rig, plan.clips, baked, options.skin, report.errorBound, options.maxTargets, progress);
   dropNegligibleDeltas(skin.correctives, TargetEncoding::Compressed, report.diagonal, skin.correctiveBound);
   detail::finishCorrectives(skin, rest);  // the error below is the file's, quantization included
   const SkinError error = detail::skinnedError(skin, baked);
@@ -217,11 +215,12 @@ void encodeSkinned(detail::SkinEncoding& skin, const ExportPlan& plan, const Bak
 
 /// The handle nodes of clip `c`'s frames: the skin's joints, or the handles as empties
 /// when asked for, or none.
-std::vector<detail::HandleNodeTrack> animatedHandleNodes(const ExportPlan& plan, const BakedAnimation& baked,
-                                                         const Rig& rig, const detail::SkinEncoding* skin,
-                                                         const GltfExportOptions& options, std::size_t c) {
+std::vector<detail::HandleNodeTrack> animatedHandleNodes(const ExportPlan& plan, const BakedAnimation& baked, const Rig& rig,
+                                                         const detail::SkinEncoding* skin, const GltfExportOptions& options,
+                                                         std::size_t c) {
   const std::size_t first = baked.clipStarts[c], count = baked.clipStarts[c + 1] - first;
-  if (skin) return detail::jointNodes(rig, std::span(skin->transforms).subspan(first * rig.handles.size(), count * rig.handles.size()));
+  if (skin)
+    return detail::jointNodes(rig, std::span(skin->transforms).subspan(first * rig.handles.size(), count * rig.handles.size()));
   if (!options.handles) return {};
   const std::vector<double> frames(baked.frames.begin() + std::ptrdiff_t(first),
                                    baked.frames.begin() + std::ptrdiff_t(first + count));
@@ -229,9 +228,8 @@ std::vector<detail::HandleNodeTrack> animatedHandleNodes(const ExportPlan& plan,
 }
 
 detail::GltfScene buildScene(const ExportPlan& plan, const BakedAnimation& baked, const Mesh& rest,
-                             const std::vector<Eigen::Vector3f>& restNormals, const Rig& rig,
-                             const MorphTargets& targets, const detail::SkinEncoding* skin,
-                             const GltfExportOptions& options) {
+                             const std::vector<Eigen::Vector3f>& restNormals, const Rig& rig, const MorphTargets& targets,
+                             const detail::SkinEncoding* skin, const GltfExportOptions& options) {
   detail::GltfScene scene;
   scene.meshName = options.meshName.empty() ? "character" : options.meshName;
   scene.rest = skin ? &skin->base : &rest;
@@ -259,14 +257,12 @@ detail::GltfScene buildScene(const ExportPlan& plan, const BakedAnimation& baked
 }  // namespace
 
 ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig, const Clip& clip,
-                        const std::filesystem::path& path, const GltfExportOptions& options,
-                        const ProgressCallback& progress) {
+                        const std::filesystem::path& path, const GltfExportOptions& options, const ProgressCallback& progress) {
   return exportGltf(rest, deformer, rig, std::vector<const Clip*>{&clip}, path, options, progress);
 }
 
-ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig,
-                        const std::vector<const Clip*>& clips, const std::filesystem::path& path,
-                        const GltfExportOptions& options, const ProgressCallback& progress) {
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig, const std::vector<const Clip*>& clips,
+                        const std::filesystem::path& path, const GltfExportOptions& options, const ProgressCallback& progress) {
   ExportReport report;
   const BoundingBox box = boundingBox(rest.positions);
   report.diagonal = double((box.max - box.min).norm());
@@ -285,7 +281,8 @@ ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& r
   detail::SkinEncoding skin;
   MorphTargets targets;
   if (plan.skinned) encodeSkinned(skin, plan, baked, rest, deformer, rig, options, report, encodeProgress);
-  else targets = encodeMorphTargets(plan, baked, rest, restNormals, options, report, encodeProgress);
+  else
+    targets = encodeMorphTargets(plan, baked, rest, restNormals, options, report, encodeProgress);
   const detail::GltfScene scene = buildScene(plan, baked, rest, restNormals, rig, plan.skinned ? skin.correctives : targets,
                                              plan.skinned ? &skin : nullptr, options);
   report.animations = scene.animations.size();

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "posemls/base/atomic_file.h"
-#include "posemls/base/input_file.h"
 #include "posemls/base/errors.h"
+#include "posemls/base/input_file.h"
 
 namespace posemls::detail {
 
@@ -162,7 +162,8 @@ class GltfBuilder {
     if (vertexCount <= 65535) {  // 65535 is the primitive-restart value for shorts
       std::vector<std::uint16_t> indices;
       indices.reserve(accessor.count);
-      for (const auto& t : triangles) indices.insert(indices.end(), {std::uint16_t(t[0]), std::uint16_t(t[1]), std::uint16_t(t[2])});
+      for (const auto& t : triangles)
+        indices.insert(indices.end(), {std::uint16_t(t[0]), std::uint16_t(t[1]), std::uint16_t(t[2])});
       accessor.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
       accessor.bufferView = addView(indices.data(), indices.size() * 2, kElementArrayBuffer);
     } else {
@@ -175,8 +176,8 @@ class GltfBuilder {
  private:
   /// Makes `accessor` sparse: the vertices `moved` (indices as unsigned shorts or ints)
   /// take `values` (`bytes` long, in the accessor's component type); the rest are zero.
-  void makeSparse(tinygltf::Accessor& accessor, const std::vector<std::uint32_t>& moved, bool shortIndices,
-                  const void* values, std::size_t bytes) {
+  void makeSparse(tinygltf::Accessor& accessor, const std::vector<std::uint32_t>& moved, bool shortIndices, const void* values,
+                  std::size_t bytes) {
     ++sparse_;
     accessor.sparse.isSparse = true;
     accessor.sparse.count = int(moved.size());
@@ -286,8 +287,9 @@ void addHandleChannels(GltfBuilder& builder, const std::vector<HandleNodeTrack>&
     const int node = firstNode + int(i);
     std::vector<float> rotations;
     for (const auto& r : handle.rotation) rotations.insert(rotations.end(), {r.x(), r.y(), r.z(), r.w()});
-    addSampler(animation, node, "translation", timeInput,
-               builder.addFloats({handle.translation.data()->data(), handle.translation.size() * 3}, TINYGLTF_TYPE_VEC3, 3, false));
+    addSampler(
+        animation, node, "translation", timeInput,
+        builder.addFloats({handle.translation.data()->data(), handle.translation.size() * 3}, TINYGLTF_TYPE_VEC3, 3, false));
     addSampler(animation, node, "rotation", timeInput, builder.addFloats(rotations, TINYGLTF_TYPE_VEC4, 4, false));
     addSampler(animation, node, "scale", timeInput,
                builder.addFloats({handle.scale.data()->data(), handle.scale.size() * 3}, TINYGLTF_TYPE_VEC3, 3, false));
@@ -358,10 +360,11 @@ tinygltf::Primitive buildPrimitive(GltfBuilder& builder, const GltfScene& scene)
   if (scene.skin) addSkinAttributes(builder, *scene.skin->weights, primitive);
   const MorphTargets& targets = *scene.targets;
   for (std::size_t k = 0; k < targets.targetCount; ++k) {
-    std::map<std::string, int> target{
-        {"POSITION", scene.quantized && onShortGrid(targets.positionsOf(k)) ? builder.addShortDeltas(targets.positionsOf(k))
-                                                                              : builder.addDeltas(targets.positionsOf(k))}};
-    if (primitive.attributes.count("NORMAL") && !targets.normalDeltas.empty()) target["NORMAL"] = builder.addDeltas(targets.normalsOf(k));
+    std::map<std::string, int> target{{"POSITION", scene.quantized && onShortGrid(targets.positionsOf(k))
+                                                       ? builder.addShortDeltas(targets.positionsOf(k))
+                                                       : builder.addDeltas(targets.positionsOf(k))}};
+    if (primitive.attributes.count("NORMAL") && !targets.normalDeltas.empty())
+      target["NORMAL"] = builder.addDeltas(targets.normalsOf(k));
     primitive.targets.push_back(std::move(target));
   }
   return primitive;
@@ -387,8 +390,7 @@ EncodedGltf encodeGlb(const GltfScene& scene) {
   mesh.name = scene.meshName;
   mesh.primitives.push_back(buildPrimitive(builder, scene));
   if (targets.targetCount > 0) {
-    if (!targets.defaultWeights.empty())
-      mesh.weights.assign(targets.defaultWeights.begin(), targets.defaultWeights.end());
+    if (!targets.defaultWeights.empty()) mesh.weights.assign(targets.defaultWeights.begin(), targets.defaultWeights.end());
     else
       mesh.weights.assign(targets.weights.begin(), targets.weights.begin() + std::ptrdiff_t(targets.targetCount));
     mesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", stringArray(targets.names)}});
@@ -415,7 +417,8 @@ EncodedGltf encodeGlb(const GltfScene& scene) {
                  builder.addFloats(std::span<const float>(targets.weights).subspan(clip.firstFrame * k, clip.times.size() * k),
                                    TINYGLTF_TYPE_SCALAR, 1, false));
     }
-    if (firstHandleNode >= 0 && !clip.handles.empty()) addHandleChannels(builder, clip.handles, firstHandleNode, timeInput, animation);
+    if (firstHandleNode >= 0 && !clip.handles.empty())
+      addHandleChannels(builder, clip.handles, firstHandleNode, timeInput, animation);
     if (!animation.channels.empty()) model.animations.push_back(std::move(animation));
   }
 
@@ -457,8 +460,7 @@ std::string bufferUriOf(const std::filesystem::path& path) {
     return {};
   }
   const auto json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!json.is_object() || !json.contains("buffers") || !json["buffers"].is_array() || json["buffers"].empty())
-    return {};
+  if (!json.is_object() || !json.contains("buffers") || !json["buffers"].is_array() || json["buffers"].empty()) return {};
   const auto& buffer = json["buffers"][0];
   return buffer.is_object() && buffer.contains("uri") && buffer["uri"].is_string() ? buffer["uri"].get<std::string>()
                                                                                    : std::string();
@@ -491,7 +493,8 @@ std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const 
     const std::filesystem::path binPath = primaryInUse ? alternate : primary;
     // A buffer file there that the current .gltf does not use belongs to someone else.
     if (std::error_code ignored; std::filesystem::exists(binPath, ignored) && inUse != uriEncode(binPath.filename().string()))
-      fail("'" + binPath.filename().string() + "' beside it is not this .gltf's buffer; not overwriting it (move it or choose another name)");
+      fail("'" + binPath.filename().string() +
+           "' beside it is not this .gltf's buffer; not overwriting it (move it or choose another name)");
     std::vector<std::filesystem::path> files;
     if (json.contains("buffers")) {
       const std::size_t binAt = 20 + jsonLength;

@@ -35,8 +35,8 @@ struct GltfAnimation {
 
 /// A skin on the mesh: the handle nodes are its joints (in the same order).
 struct GltfSkin {
-  const SkinWeights* weights = nullptr;        ///< JOINTS_n / WEIGHTS_n, 4 influences per set
-  std::vector<Eigen::Affine3f> inverseBinds;   ///< one per joint
+  const SkinWeights* weights = nullptr;       ///< JOINTS_n / WEIGHTS_n, 4 influences per set
+  std::vector<Eigen::Affine3f> inverseBinds;  ///< one per joint
 };
 
 /// Everything one export file holds.
@@ -45,9 +45,9 @@ struct GltfScene {
   const Mesh* rest = nullptr;
   const std::vector<Eigen::Vector3f>* restNormals = nullptr;  ///< unit; nullptr or empty: none (points)
   const MorphTargets* targets = nullptr;                      ///< may hold no target
-  std::vector<HandleNodeTrack> handleRest;   ///< the handle nodes (one sample each: their initial transform); empty: none
-  std::vector<GltfAnimation> animations;     ///< one per clip; empty: a still scene
-  const GltfSkin* skin = nullptr;            ///< nullptr: no skin
+  std::vector<HandleNodeTrack> handleRest;  ///< the handle nodes (one sample each: their initial transform); empty: none
+  std::vector<GltfAnimation> animations;    ///< one per clip; empty: a still scene
+  const GltfSkin* skin = nullptr;           ///< nullptr: no skin
   /// KHR_mesh_quantization: normals as normalized bytes, and the targets whose deltas are
   /// on the SHORT grid (roundDeltasToShorts) as normalized shorts.
   bool quantized = false;
@@ -73,8 +73,7 @@ std::vector<std::filesystem::path> writeGltfFiles(const std::string& glb, const 
 /// translation is the posed head, the rotation is the nearest rotation of the posed
 /// frame (a bone's local +Y runs from head to tail, as Blender's bones), the scale its
 /// stretch along the node's axes.
-std::vector<HandleNodeTrack> bakeHandleNodes(const struct Rig& rig, const struct Clip& clip,
-                                             const std::vector<double>& frames);
+std::vector<HandleNodeTrack> bakeHandleNodes(const struct Rig& rig, const struct Clip& clip, const std::vector<double>& frames);
 
 /// Each handle's joint in its bind (rest) pose, in world space: at the rest head, local
 /// +Y along head -> tail. A skin's inverse bind matrices are their inverses.

@@ -77,8 +77,9 @@ std::vector<HandleNodeTrack> jointNodes(const Rig& rig, std::span<const Eigen::A
       const int parent = rig.handles[i].parent;
       const Eigen::Affine3d world = (frame[i] * binds[i]).cast<double>();
       const Eigen::Affine3d local =
-          parent < 0 ? world
-                     : Eigen::Affine3d((frame[parent] * binds[std::size_t(parent)]).cast<double>().inverse(Eigen::Affine) * world);
+          parent < 0
+              ? world
+              : Eigen::Affine3d((frame[parent] * binds[std::size_t(parent)]).cast<double>().inverse(Eigen::Affine) * world);
       appendSample(tracks[i], local.translation().cast<float>(), local.linear().cast<float>());
     }
   }

@@ -1,5 +1,5 @@
-#include "posemls/base/enum_names.h"
 #include "posemls/export/morph_targets.h"
+#include "posemls/base/enum_names.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -42,9 +42,7 @@ class Displacements {
   Eigen::Index rows() const { return frames_.rows(); }
   Eigen::Index cols() const { return frames_.cols(); }
   /// Rows [r, r + n): n x F.
-  MatrixXfCol block(Eigen::Index r, Eigen::Index n) const {
-    return frames_.middleRows(r, n).colwise() - rest_.segment(r, n);
-  }
+  MatrixXfCol block(Eigen::Index r, Eigen::Index n) const { return frames_.middleRows(r, n).colwise() - rest_.segment(r, n); }
   /// Calls work(r, block) for every block of rows on all cores (`work` must be thread-safe).
   template <class Work>
   void forEachBlock(Work&& work) const {
@@ -136,8 +134,7 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
                                const std::vector<Eigen::Vector3f>& restNormals, const CompressionOptions& options,
                                const ProgressCallback& progress) {
   if (!(options.maxError > 0.0f) || !std::isfinite(options.maxError))
-    throw ExportError("compressed targets: the error bound must be a positive number, got " +
-                      std::to_string(options.maxError));
+    throw ExportError("compressed targets: the error bound must be a positive number, got " + std::to_string(options.maxError));
   MorphTargets targets;
   targets.vertexCount = rest.size();
   targets.frameCount = baked.frameCount();
@@ -151,8 +148,7 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
   const Eigen::MatrixXd v = eigen.eigenvectors().rowwise().reverse();
   // Directions with a singular value under 1e-6 of the largest are noise of the float data.
   std::size_t rank = 0;
-  while (rank < std::size_t(lambda.size()) && lambda[Eigen::Index(rank)] > 1e-12 * lambda[0] &&
-         lambda[Eigen::Index(rank)] > 0.0)
+  while (rank < std::size_t(lambda.size()) && lambda[Eigen::Index(rank)] > 1e-12 * lambda[0] && lambda[Eigen::Index(rank)] > 0.0)
     ++rank;
   const std::size_t cap = options.maxTargets == 0 ? rank : std::min(rank, options.maxTargets);
   const auto fits = [&](std::size_t k) {
@@ -206,8 +202,7 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
   return targets;
 }
 
-double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest,
-                           const MorphTargets& targets) {
+double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest, const MorphTargets& targets) {
   const Displacements d(baked.positions, baked.frameCount(), rest);
   const auto k = Eigen::Index(targets.targetCount);
   const ConstMap deltas(k > 0 ? targets.positionDeltas.data()->data() : nullptr, d.rows(), k);
@@ -215,8 +210,8 @@ double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen:
   const ConstMap weights(targets.weights.data(), k, d.cols());
   double worst = 0.0;
   d.forEachBlock([&](Eigen::Index r, const MatrixXfCol& block) {
-    const double error = k > 0 ? largestVertexError(block - deltas.middleRows(r, block.rows()) * weights)
-                               : largestVertexError(block);
+    const double error =
+        k > 0 ? largestVertexError(block - deltas.middleRows(r, block.rows()) * weights) : largestVertexError(block);
 #pragma omp critical(reconstruction_error)
     worst = std::max(worst, error);
   });

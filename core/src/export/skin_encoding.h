@@ -15,9 +15,9 @@ struct SkinEncoding {
   GltfSkin skin;                            ///< points at `weights`: keep this object where it is
   MorphTargets correctives;                 ///< rest-space targets; none without correctives
   Mesh base;  ///< the skinned mesh as written: the rest mesh plus what finishCorrectives moved out of the targets
-  double correctiveBound = 0.0;             ///< the rest-space bound the correctives were fitted to
+  double correctiveBound = 0.0;  ///< the rest-space bound the correctives were fitted to
   double fitSeconds = 0.0;
-  bool refined = false;                     ///< the joints' transforms were refined by the fit
+  bool refined = false;  ///< the joints' transforms were refined by the fit
 };
 
 /// Throws ExportError (starting with `context`) if `rig` cannot be a skin (fewer than 2
@@ -29,9 +29,8 @@ void checkSkinnable(const Rig& rig, const SkinExportOptions& options, const std:
 /// correctives the compressed rest-space targets whose skinned result is within `bound`
 /// (capped at `maxTargets`). Progress in [0, 1]; throws Cancelled.
 void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, const Rig& rig,
-                const std::vector<const Clip*>& clips,
-                const BakedAnimation& baked, const SkinExportOptions& options, double bound, std::size_t maxTargets,
-                const ProgressCallback& progress);
+                const std::vector<const Clip*>& clips, const BakedAnimation& baked, const SkinExportOptions& options,
+                double bound, std::size_t maxTargets, const ProgressCallback& progress);
 
 /// The correctives as written (after dropping negligible deltas): their weights in
 /// [0, 1] (weightsIntoUnitRange; `base` takes the offset) and their deltas on the SHORT

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <numeric>
 
-#include "posemls/animation/animation.h"
-#include "posemls/animation/pose_evaluation.h"
 #include "export/skin_encoding.h"
 #include "export/skin_terms.h"
+#include "posemls/animation/animation.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/errors.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/rig/pose.h"
@@ -84,8 +84,8 @@ detail::CandidateVector solveSimplexQp(const detail::CandidateMatrix& h, const d
 /// The weights of one vertex: the QP over `candidates`, then again over its `influences`
 /// largest weights; written into the vertex's slots, largest first, summing to 1 in float.
 /// The QP's system is H + beta I and g + beta prior (skin_terms.h: H, g).
-void fitVertex(const detail::SkinTerms& terms, std::size_t v, const Eigen::Vector3f& p,
-               std::vector<std::uint16_t> candidates, const detail::CandidateVector& prior, double beta, SkinWeights& skin) {
+void fitVertex(const detail::SkinTerms& terms, std::size_t v, const Eigen::Vector3f& p, std::vector<std::uint16_t> candidates,
+               const detail::CandidateVector& prior, double beta, SkinWeights& skin) {
   struct {
     detail::CandidateMatrix h;
     detail::CandidateVector g;
@@ -144,8 +144,8 @@ std::vector<std::uint16_t> largest(const Eigen::VectorXd& values, std::size_t co
 /// Runs work(v) for every vertex on all cores, block by block (`terms` prepared for each),
 /// reporting progress in [from, to] per block.
 template <class Work>
-void forEachVertex(std::size_t vertexCount, detail::SkinTerms& terms, const ProgressCallback& progress, double from,
-                   double to, Work&& work) {
+void forEachVertex(std::size_t vertexCount, detail::SkinTerms& terms, const ProgressCallback& progress, double from, double to,
+                   Work&& work) {
   for (std::size_t start = 0; start < vertexCount; start += kBlock) {
     const auto end = std::int64_t(std::min(vertexCount, start + kBlock));
     terms.prepare(start, std::size_t(end));
@@ -189,14 +189,16 @@ void refineTransforms(const BakedAnimation& baked, const Mesh& rest, const SkinW
   std::vector<std::vector<std::pair<std::uint32_t, float>>> influenced(jointCount);
   for (std::size_t v = 0; v < vertexCount; ++v)
     for (std::size_t s = 0; s < k; ++s)
-      if (skin.weights[v * k + s] > 1e-3f) influenced[skin.joints[v * k + s]].emplace_back(std::uint32_t(v), skin.weights[v * k + s]);
+      if (skin.weights[v * k + s] > 1e-3f)
+        influenced[skin.joints[v * k + s]].emplace_back(std::uint32_t(v), skin.weights[v * k + s]);
   const auto frames = std::int64_t(baked.frameCount());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t f = 0; f < frames; ++f) {
     Eigen::Affine3f* frame = transforms.data() + std::size_t(f) * jointCount;
     const auto positions = baked.positionsAt(std::size_t(f));
     std::vector<Eigen::Vector3f> predicted(vertexCount);
-    for (std::size_t v = 0; v < vertexCount; ++v) predicted[v] = skinPoint(skin, transforms, std::size_t(f), v, rest.positions[v]);
+    for (std::size_t v = 0; v < vertexCount; ++v)
+      predicted[v] = skinPoint(skin, transforms, std::size_t(f), v, rest.positions[v]);
     for (std::size_t j = 0; j < jointCount; ++j) {
       if (influenced[j].size() < 4) continue;  // too few vertices to fix a rotation: the handle's stays
       // Target of joint j at v: what the others leave, divided by w (weight w^2).
@@ -214,8 +216,7 @@ void refineTransforms(const BakedAnimation& baked, const Mesh& rest, const SkinW
         sumPT += a * p * t.transpose();
       }
       const Eigen::Affine3f updated = procrustes(weight, sumP, sumT, sumPT);
-      for (const auto& [v, w] : influenced[j])
-        predicted[v] += w * (updated * rest.positions[v] - frame[j] * rest.positions[v]);
+      for (const auto& [v, w] : influenced[j]) predicted[v] += w * (updated * rest.positions[v] - frame[j] * rest.positions[v]);
       frame[j] = updated;
     }
   }
@@ -310,7 +311,8 @@ void smoothWeights(SkinWeights& skin, const BakedAnimation& baked, const Mesh& r
           const std::uint16_t j = first.joints[u * k + s];
           auto it = std::find_if(mean.begin(), mean.end(), [&](const auto& e) { return e.first == j; });
           if (it == mean.end()) mean.emplace_back(j, scale * w);
-          else it->second += scale * w;
+          else
+            it->second += scale * w;
         }
       };
       const std::uint32_t begin = graph.offsets[v], end = graph.offsets[v + 1];
@@ -386,8 +388,8 @@ std::vector<Eigen::Affine3f> skinningTransforms(const Rig& rig, const std::vecto
   return transforms;
 }
 
-Eigen::Affine3f blendedTransform(const SkinWeights& skin, const std::vector<Eigen::Affine3f>& transforms,
-                                 std::size_t frame, std::size_t v) {
+Eigen::Affine3f blendedTransform(const SkinWeights& skin, const std::vector<Eigen::Affine3f>& transforms, std::size_t frame,
+                                 std::size_t v) {
   const auto k = std::size_t(skin.influences);
   Eigen::Affine3f blended;
   blended.matrix().setZero();

@@ -2,9 +2,11 @@
 
 namespace posemls::detail {
 
-SkinTerms::SkinTerms(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms, std::size_t joints,
-                     bool paired)
-    : baked_(baked), transforms_(transforms), joints_(joints), frames_(baked.frameCount()),
+SkinTerms::SkinTerms(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms, std::size_t joints, bool paired)
+    : baked_(baked),
+      transforms_(transforms),
+      joints_(joints),
+      frames_(baked.frameCount()),
       paired_(paired && joints <= kPairedJoints) {
   if (!paired_) return;
   stacked_.resize(Eigen::Index(4 * joints_), Eigen::Index(3 * frames_));
@@ -22,7 +24,8 @@ void SkinTerms::prepare(std::size_t start, std::size_t end) {
   Eigen::MatrixXd tracks(Eigen::Index(3 * frames_), count);  // column b: q_(start+b) over the frames
   for (std::size_t f = 0; f < frames_; ++f) {
     const auto positions = baked_.positionsAt(f);
-    for (Eigen::Index b = 0; b < count; ++b) tracks.block<3, 1>(Eigen::Index(3 * f), b) = positions[start + std::size_t(b)].cast<double>();
+    for (Eigen::Index b = 0; b < count; ++b)
+      tracks.block<3, 1>(Eigen::Index(3 * f), b) = positions[start + std::size_t(b)].cast<double>();
   }
   u_.noalias() = stacked_ * tracks;
   squares_ = tracks.colwise().squaredNorm().transpose();
@@ -40,8 +43,8 @@ double SkinTerms::residual(std::size_t v, const Eigen::Vector3f& p, std::size_t 
   return q.dot(gram_.block<4, 4>(at, at) * q) - 2.0 * q.dot(u_.block<4, 1>(at, b)) + squares_[b];
 }
 
-void SkinTerms::system(std::size_t v, const Eigen::Vector3f& p, const std::vector<std::uint16_t>& candidates,
-                       CandidateMatrix& h, CandidateVector& g) const {
+void SkinTerms::system(std::size_t v, const Eigen::Vector3f& p, const std::vector<std::uint16_t>& candidates, CandidateMatrix& h,
+                       CandidateVector& g) const {
   const auto n = Eigen::Index(candidates.size());
   h.resize(n, n);
   g.resize(n);

@@ -31,8 +31,7 @@ class SkinTerms {
 
   /// `transforms`: frames x joints, frame-major. `paired` false forces the per-frame
   /// sums (the tests compare the two).
-  SkinTerms(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms, std::size_t joints,
-            bool paired = true);
+  SkinTerms(const BakedAnimation& baked, const std::vector<Eigen::Affine3f>& transforms, std::size_t joints, bool paired = true);
 
   /// Sums the baked positions of vertices [start, end) over the frames; the queries
   /// below ask about those vertices only. Not concurrently with the queries.

@@ -62,7 +62,8 @@ BakedAnimation unskinned(const BakedAnimation& baked, const Mesh& rest, const Sk
       const Eigen::Vector3f& q = baked.positionsAt(f)[v];
       largest = std::max(largest, (blended * p - q).norm());
       const bool invertible = std::abs(blended.linear().determinant()) > 1e-9f;
-      out.positions[f * vertices + v] = invertible ? Eigen::Vector3f(blended.linear().inverse() * (q - blended.translation())) : p;
+      out.positions[f * vertices + v] =
+          invertible ? Eigen::Vector3f(blended.linear().inverse() * (q - blended.translation())) : p;
     }
     if (double(largest) <= within)
       for (std::size_t f = 0; f < frames; ++f) out.positions[f * vertices + v] = p;
@@ -79,14 +80,13 @@ void checkSkinnable(const Rig& rig, const SkinExportOptions& options, const std:
   if (options.influences != 4 && options.influences != 8)
     throw ExportError(context + ": a skin has 4 or 8 influences per vertex, got " + std::to_string(options.influences));
   if (rig.handles.size() < 2)
-    throw ExportError(context + ": a skin needs a rig of at least 2 handles, this one has " +
-                      std::to_string(rig.handles.size()) + " (export it as morph targets instead)");
+    throw ExportError(context + ": a skin needs a rig of at least 2 handles, this one has " + std::to_string(rig.handles.size()) +
+                      " (export it as morph targets instead)");
 }
 
 void encodeSkin(SkinEncoding& out, const Mesh& rest, const Deformer& deformer, const Rig& rig,
-                const std::vector<const Clip*>& clips,
-                const BakedAnimation& baked, const SkinExportOptions& options, double bound, std::size_t maxTargets,
-                const ProgressCallback& progress) {
+                const std::vector<const Clip*>& clips, const BakedAnimation& baked, const SkinExportOptions& options,
+                double bound, std::size_t maxTargets, const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   SkinFitOptions fitOptions;
   fitOptions.influences = options.influences;

@@ -21,7 +21,7 @@ namespace {
 using Eigen::Matrix3f;
 using Eigen::Vector3f;
 
-constexpr float kHeight = 1.8f;  // the figure's design height, which sets the cell size
+constexpr float kHeight = 1.8f;                           // the figure's design height, which sets the cell size
 constexpr int kMinResolution = 64, kMaxResolution = 400;  // see FigureOptions::resolution
 // A bound on the field's slope for narrow-band sampling: the round cones and the sole
 // cut are exact distances (slope 1) and smooth-min keeps that, but the ellipsoid
@@ -51,7 +51,7 @@ struct Shape {
   // Ellipsoid: semi-axes `radii` along the rows of `toLocal`, centred on `centre`.
   Vector3f centre{0, 0, 0}, radii{1, 1, 1};
   Matrix3f toLocal = Matrix3f::Identity();
-  float blend = 0.02f;  ///< smooth-union width with the shapes before it, metres
+  float blend = 0.02f;             ///< smooth-union width with the shapes before it, metres
   float quarterOverBlend = 12.5f;  ///< 0.25 / blend
   // A sphere containing the shape, for skipping it where it cannot matter.
   Vector3f boundCentre{0, 0, 0};
@@ -113,8 +113,7 @@ Shape roundCone(const Vector3f& a, float ra, const Vector3f& b, float rb, float 
 
 /// An ellipsoid whose first semi-axis points along `xAxis` and second as close to
 /// `yAxis` as is orthogonal to it.
-Shape ellipsoid(const Vector3f& centre, const Vector3f& radii, const Vector3f& xAxis, const Vector3f& yAxis,
-                float blend) {
+Shape ellipsoid(const Vector3f& centre, const Vector3f& radii, const Vector3f& xAxis, const Vector3f& yAxis, float blend) {
   Shape s;
   s.kind = Shape::Kind::Ellipsoid;
   s.centre = centre;
@@ -154,40 +153,39 @@ Shape mirrored(const Shape& s) {
 /// dress them. Coordinates are metres, Y up, facing +Z, the left side on +X.
 struct Design {
   std::vector<FigureBone> bones;
-  std::vector<Shape> shapes;  ///< in blending order: the big torso pieces first
+  std::vector<Shape> shapes;       ///< in blending order: the big torso pieces first
   std::vector<std::uint16_t> all;  ///< 0, 1, ..., shapes.size() - 1
-  float soleBlend = 0.015f;   ///< rounding where the soles are cut flat at y = 0
+  float soleBlend = 0.015f;        ///< rounding where the soles are cut flat at y = 0
 };
 
 Design buildDesign() {
   Design d;
   std::vector<Shape> left;  // shapes of the left side, mirrored onto the right at the end
-  const auto bone = [&](const std::string& name, const std::string& parent, Vector3f head, float radius,
-                        Vector3f tail, float tailRadius, float blend, bool sided = false) {
+  const auto bone = [&](const std::string& name, const std::string& parent, Vector3f head, float radius, Vector3f tail,
+                        float tailRadius, float blend, bool sided = false) {
     d.bones.push_back({name, head, tail, radius, tailRadius, parent});
     (sided ? left : d.shapes).push_back(roundCone(head, radius, tail, tailRadius, blend));
   };
   // A bone of the left side ("name.L"); the right one is mirrored from it at the end.
-  const auto sideBone = [&](const std::string& name, const std::string& parent, Vector3f head, float radius,
-                            Vector3f tail, float tailRadius, float blend) {
-    bone(name + ".L", parent, head, radius, tail, tailRadius, blend, true);
-  };
+  const auto sideBone = [&](const std::string& name, const std::string& parent, Vector3f head, float radius, Vector3f tail,
+                            float tailRadius,
+                            float blend) { bone(name + ".L", parent, head, radius, tail, tailRadius, blend, true); };
 
   // Torso: heavy hips, a round belly, a broad chest and a hunched back.
   bone("spine", "", {0.0f, 0.86f, -0.04f}, 0.18f, {0.0f, 1.12f, -0.01f}, 0.19f, 0.05f);
   bone("chest", "spine", {0.0f, 1.12f, -0.01f}, 0.19f, {0.0f, 1.35f, -0.03f}, 0.16f, 0.06f);
-  d.shapes.push_back(ellipsoid({0.0f, 0.98f, 0.04f}, {0.22f, 0.23f, 0.21f}, 0.08f));    // belly
-  d.shapes.push_back(ellipsoid({0.0f, 0.88f, -0.07f}, {0.23f, 0.15f, 0.17f}, 0.08f));   // hips
-  d.shapes.push_back(ellipsoid({0.0f, 1.25f, -0.01f}, {0.25f, 0.18f, 0.17f}, 0.08f));   // rib cage
-  d.shapes.push_back(ellipsoid({0.0f, 1.23f, -0.10f}, {0.20f, 0.20f, 0.15f}, 0.08f));   // back
-  left.push_back(ellipsoid({0.09f, 1.29f, 0.08f}, {0.10f, 0.07f, 0.07f}, 0.05f));       // pectoral
+  d.shapes.push_back(ellipsoid({0.0f, 0.98f, 0.04f}, {0.22f, 0.23f, 0.21f}, 0.08f));   // belly
+  d.shapes.push_back(ellipsoid({0.0f, 0.88f, -0.07f}, {0.23f, 0.15f, 0.17f}, 0.08f));  // hips
+  d.shapes.push_back(ellipsoid({0.0f, 1.25f, -0.01f}, {0.25f, 0.18f, 0.17f}, 0.08f));  // rib cage
+  d.shapes.push_back(ellipsoid({0.0f, 1.23f, -0.10f}, {0.20f, 0.20f, 0.15f}, 0.08f));  // back
+  left.push_back(ellipsoid({0.09f, 1.29f, 0.08f}, {0.10f, 0.07f, 0.07f}, 0.05f));      // pectoral
   // Neck and a big head with a long snout, a brow and tall ears.
   bone("neck", "chest", {0.0f, 1.35f, -0.03f}, 0.11f, {0.0f, 1.49f, 0.02f}, 0.095f, 0.06f);
   bone("head", "neck", {0.0f, 1.49f, 0.02f}, 0.10f, {0.0f, 1.67f, 0.05f}, 0.09f, 0.05f);
-  d.shapes.push_back(ellipsoid({0.0f, 1.60f, 0.04f}, {0.13f, 0.125f, 0.14f}, 0.05f));              // cranium
+  d.shapes.push_back(ellipsoid({0.0f, 1.60f, 0.04f}, {0.13f, 0.125f, 0.14f}, 0.05f));                 // cranium
   d.shapes.push_back(roundCone({0.0f, 1.585f, 0.13f}, 0.08f, {0.0f, 1.545f, 0.30f}, 0.045f, 0.04f));  // snout
   d.shapes.push_back(roundCone({0.0f, 1.51f, 0.06f}, 0.07f, {0.0f, 1.49f, 0.22f}, 0.038f, 0.04f));    // jaw
-  d.shapes.push_back(ellipsoid({0.0f, 1.55f, 0.33f}, {0.04f, 0.032f, 0.028f}, 0.03f));              // nose
+  d.shapes.push_back(ellipsoid({0.0f, 1.55f, 0.33f}, {0.04f, 0.032f, 0.028f}, 0.03f));                // nose
   {
     // Ears lean out and open towards the front: broad side facing `facing`.
     const Vector3f up = Vector3f(0.42f, 0.9f, 0.0f).normalized(), facing = Vector3f(0.35f, 0.0f, 0.94f);
@@ -203,8 +201,8 @@ Design buildDesign() {
   sideBone("hand", "forearm.L", {0.71f, 1.07f, -0.01f}, 0.055f, {0.83f, 0.99f, 0.01f}, 0.055f, 0.03f);
   {
     const Vector3f elbow{0.47f, 1.22f, -0.05f}, wrist{0.71f, 1.07f, -0.01f}, knuckles{0.83f, 0.99f, 0.01f};
-    left.push_back(ellipsoid(elbow + 0.35f * (wrist - elbow), {0.12f, 0.075f, 0.075f}, wrist - elbow,
-                             Vector3f::UnitY(), 0.04f));  // forearm muscle
+    left.push_back(ellipsoid(elbow + 0.35f * (wrist - elbow), {0.12f, 0.075f, 0.075f}, wrist - elbow, Vector3f::UnitY(),
+                             0.04f));  // forearm muscle
     const Vector3f along = (knuckles - wrist).normalized();
     const Vector3f across = (Vector3f::UnitZ() - Vector3f::UnitZ().dot(along) * along).normalized();
     const Vector3f palmDown = along.cross(across);  // points down, out of the palm
@@ -224,9 +222,9 @@ Design buildDesign() {
   sideBone("thigh", "spine", {0.13f, 0.86f, -0.03f}, 0.14f, {0.19f, 0.48f, 0.04f}, 0.10f, 0.06f);
   sideBone("shin", "thigh.L", {0.19f, 0.48f, 0.04f}, 0.095f, {0.21f, 0.14f, -0.03f}, 0.075f, 0.04f);
   sideBone("foot", "shin.L", {0.21f, 0.14f, -0.03f}, 0.08f, {0.23f, 0.06f, 0.16f}, 0.065f, 0.04f);
-  left.push_back(ellipsoid({0.19f, 0.48f, 0.095f}, {0.065f, 0.065f, 0.05f}, 0.03f));   // knee cap
-  left.push_back(ellipsoid({0.20f, 0.34f, -0.01f}, {0.085f, 0.12f, 0.085f}, 0.05f));   // calf
-  left.push_back(ellipsoid({0.225f, 0.045f, 0.07f}, {0.10f, 0.065f, 0.18f}, 0.04f));   // foot pad
+  left.push_back(ellipsoid({0.19f, 0.48f, 0.095f}, {0.065f, 0.065f, 0.05f}, 0.03f));  // knee cap
+  left.push_back(ellipsoid({0.20f, 0.34f, -0.01f}, {0.085f, 0.12f, 0.085f}, 0.05f));  // calf
+  left.push_back(ellipsoid({0.225f, 0.045f, 0.07f}, {0.10f, 0.065f, 0.18f}, 0.04f));  // foot pad
   for (int t = -1; t <= 1; ++t) {
     const Vector3f root{0.23f + 0.05f * float(t), 0.05f, 0.15f};
     const Vector3f tip{0.23f + 0.08f * float(t), 0.03f, 0.30f - 0.02f * float(t * t)};
@@ -241,9 +239,7 @@ Design buildDesign() {
 
   // Mirror the left side onto the right, bones and shapes.
   const std::size_t boneCount = d.bones.size();
-  const auto isLeft = [](const std::string& name) {
-    return name.size() >= 2 && name.compare(name.size() - 2, 2, ".L") == 0;
-  };
+  const auto isLeft = [](const std::string& name) { return name.size() >= 2 && name.compare(name.size() - 2, 2, ".L") == 0; };
   for (std::size_t i = 0; i < boneCount; ++i) {
     if (!isLeft(d.bones[i].name)) continue;
     FigureBone r = d.bones[i];  // a copy: push_back below may move the vector
@@ -304,9 +300,7 @@ struct LocalShapes {
       f = std::isinf(f) ? g : smoothMin(f, g, s.blend, s.quarterOverBlend);
     }
   }
-  bool covers(const Vector3f& p, float extra) const {
-    return design && (p - centre).norm() + extra <= radius;
-  }
+  bool covers(const Vector3f& p, float extra) const { return design && (p - centre).norm() + extra <= radius; }
   float operator()(const Vector3f& p) const { return evaluate(*design, ids.data(), ids.size(), p); }
 };
 
@@ -415,10 +409,8 @@ Mesh makeFigure(const FigureOptions& options) {
   if (options.resolution < kMinResolution || options.resolution > kMaxResolution)
     throw std::invalid_argument("makeFigure: resolution " + std::to_string(options.resolution) + " is outside [" +
                                 std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) + "]");
-  if (options.relaxIterations < 0)
-    throw std::invalid_argument("makeFigure: relaxIterations must not be negative");
-  const int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (options.relaxIterations < 0) throw std::invalid_argument("makeFigure: relaxIterations must not be negative");
+  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Design& d = design();
   const float cell = kHeight / float(options.resolution);
 
@@ -437,9 +429,7 @@ Mesh makeFigure(const FigureOptions& options) {
   const int ny = static_cast<int>(std::ceil((hi.y() + margin) / cell)) + 3;
   const int nz = static_cast<int>(std::ceil((hi.z() - lo.z() + 2.0f * margin) / cell)) + 1;
   const Vector3f origin(-cell * float(nx / 2), -1.5f * cell, lo.z() - margin);
-  const LocalField local = [&d](const Vector3f& centre, float radius) -> PointField {
-    return LocalShapes(d, centre, radius);
-  };
+  const LocalField local = [&d](const Vector3f& centre, float radius) -> PointField { return LocalShapes(d, centre, radius); };
   const ScalarGrid grid = sampleGrid(local, origin, cell, Eigen::Vector3i(nx, ny, nz), threads, kLipschitz);
   Mesh mesh = marchingCubes(grid, 0.0f);
   if (options.relaxIterations > 0) relax(d, mesh, options.relaxIterations, cell, threads);

@@ -17,13 +17,11 @@ namespace {
 // Cube corners and edges in the numbering of Lorensen & Cline and Paul Bourke's tables:
 // corners 0-3 go round the z = 0 face, 4-7 round z = 1; edges 0-3 and 4-7 go round
 // those faces, 8-11 join them.
-constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                               {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
 constexpr int kEdgeCorners[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
                                      {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
 // The corners of each face, counter-clockwise seen from outside the cube.
-constexpr int kFaceCorners[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                    {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}};
+constexpr int kFaceCorners[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}};
 
 /// How one cell pattern is cut: the closed loops of crossed edges the surface makes
 /// on the cell's faces, and how each loop is split into triangles.
@@ -66,8 +64,7 @@ struct CaseTable {
     bool shareFace[12][12] = {};
     for (const auto& face : kFaceCorners)
       for (int m = 0; m < 4; ++m)
-        for (int n = 0; n < 4; ++n)
-          shareFace[edgeOf[face[m]][face[(m + 1) % 4]]][edgeOf[face[n]][face[(n + 1) % 4]]] = true;
+        for (int n = 0; n < 4; ++n) shareFace[edgeOf[face[m]][face[(m + 1) % 4]]][edgeOf[face[n]][face[(n + 1) % 4]]] = true;
 
     for (int pattern = 0; pattern < 256; ++pattern) {
       const auto inside = [pattern](int corner) { return (pattern >> corner) & 1; };
@@ -122,8 +119,8 @@ constexpr std::uint32_t kNoVertex = 0xffffffffu;
 
 }  // namespace
 
-ScalarGrid sampleGrid(const LocalField& local, const Eigen::Vector3f& origin, float spacing,
-                      const Eigen::Vector3i& size, int threads, float lipschitz) {
+ScalarGrid sampleGrid(const LocalField& local, const Eigen::Vector3f& origin, float spacing, const Eigen::Vector3i& size,
+                      int threads, float lipschitz) {
   if (size.minCoeff() < 1) throw std::invalid_argument("sampleGrid: every grid size must be at least 1");
   if (!(spacing > 0.0f)) throw std::invalid_argument("sampleGrid: spacing must be positive");
   if (!(lipschitz >= 0.0f)) throw std::invalid_argument("sampleGrid: lipschitz must not be negative");
@@ -181,24 +178,21 @@ ScalarGrid sampleGrid(const LocalField& local, const Eigen::Vector3f& origin, fl
   return grid;
 }
 
-ScalarGrid sampleGrid(const PointField& field, const Eigen::Vector3f& origin, float spacing,
-                      const Eigen::Vector3i& size, int threads, float lipschitz) {
-  return sampleGrid([&field](const Eigen::Vector3f&, float) { return field; }, origin, spacing, size, threads,
-                    lipschitz);
+ScalarGrid sampleGrid(const PointField& field, const Eigen::Vector3f& origin, float spacing, const Eigen::Vector3i& size,
+                      int threads, float lipschitz) {
+  return sampleGrid([&field](const Eigen::Vector3f&, float) { return field; }, origin, spacing, size, threads, lipschitz);
 }
 
 Mesh marchingCubes(const ScalarGrid& grid, float iso, float minEdgeFraction) {
   const int nx = grid.size.x(), ny = grid.size.y(), nz = grid.size.z();
   if (grid.size.minCoeff() < 0 ||
       grid.values.size() != static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz))
-    throw std::invalid_argument("marchingCubes: the grid holds " + std::to_string(grid.values.size()) +
-                                " samples, expected " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
-                                std::to_string(nz));
+    throw std::invalid_argument("marchingCubes: the grid holds " + std::to_string(grid.values.size()) + " samples, expected " +
+                                std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz));
   if (!(minEdgeFraction >= 0.0f && minEdgeFraction < 0.5f))
     throw std::invalid_argument("marchingCubes: minEdgeFraction must be in [0, 0.5)");
   for (std::size_t n = 0; n < grid.values.size(); ++n)
-    if (std::isnan(grid.values[n]))
-      throw std::invalid_argument("marchingCubes: sample " + std::to_string(n) + " is NaN");
+    if (std::isnan(grid.values[n])) throw std::invalid_argument("marchingCubes: sample " + std::to_string(n) + " is NaN");
 
   Mesh mesh;
   if (nx < 2 || ny < 2 || nz < 2) return mesh;

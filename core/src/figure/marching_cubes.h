@@ -26,9 +26,7 @@ struct ScalarGrid {
                (static_cast<std::size_t>(j) + static_cast<std::size_t>(size.y()) * static_cast<std::size_t>(k));
   }
   /// World position of node (i, j, k).
-  Eigen::Vector3f position(int i, int j, int k) const {
-    return origin + spacing * Eigen::Vector3f(float(i), float(j), float(k));
-  }
+  Eigen::Vector3f position(int i, int j, int k) const { return origin + spacing * Eigen::Vector3f(float(i), float(j), float(k)); }
 };
 
 /// A scalar field f(p), called concurrently: it must not write shared state.
@@ -53,12 +51,12 @@ using LocalField = std::function<PointField(const Eigen::Vector3f& centre, float
 /// all marchingCubes() reads.
 /// Throws std::invalid_argument if a size is < 1, spacing <= 0 or lipschitz < 0, and
 /// rethrows the first exception the field throws.
-ScalarGrid sampleGrid(const LocalField& local, const Eigen::Vector3f& origin, float spacing,
-                      const Eigen::Vector3i& size, int threads = 0, float lipschitz = 0.0f);
+ScalarGrid sampleGrid(const LocalField& local, const Eigen::Vector3f& origin, float spacing, const Eigen::Vector3i& size,
+                      int threads = 0, float lipschitz = 0.0f);
 
 /// sampleGrid() for a field that is not narrowed.
-ScalarGrid sampleGrid(const PointField& field, const Eigen::Vector3f& origin, float spacing,
-                      const Eigen::Vector3i& size, int threads = 0, float lipschitz = 0.0f);
+ScalarGrid sampleGrid(const PointField& field, const Eigen::Vector3f& origin, float spacing, const Eigen::Vector3i& size,
+                      int threads = 0, float lipschitz = 0.0f);
 
 /// The surface {f = iso} of the sampled field, polygonised cell by cell.
 ///

@@ -213,7 +213,8 @@ DecimatedMesh decimateMesh(const Mesh& rest, std::size_t targetVertices, const P
     const std::uint32_t piece = pieceOf(rank);
     for (std::uint32_t v : rest.triangles[order[rank]]) {
       if (owner[v] == kNone) owner[v] = piece;
-      else if (owner[v] != piece) seam[v] = 1;
+      else if (owner[v] != piece)
+        seam[v] = 1;
     }
   }
   // A vertex only one piece uses is that piece's interior.

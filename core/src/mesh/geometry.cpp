@@ -24,8 +24,8 @@ void perpendicularBasis(const Eigen::Vector3f& axis, Eigen::Vector3f& u, Eigen::
   v = axis.cross(u).normalized();
 }
 
-CrossSection probeCrossSection(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis,
-                               float reach, int pairCount) {
+CrossSection probeCrossSection(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis, float reach,
+                               int pairCount) {
   Eigen::Vector3f u, v;
   perpendicularBasis(axis, u, v);
   const int half = std::max(2, pairCount);
@@ -74,8 +74,7 @@ float sectionRadius(const TriangleGrid& grid, const Eigen::Vector3f& p, const Ei
   return s.closedPairs > 0 ? s.meanHalfChord : fallback;
 }
 
-std::optional<MeshPassage> firstPassage(const TriangleGrid& grid, const Eigen::Vector3f& origin,
-                                        const Eigen::Vector3f& dir) {
+std::optional<MeshPassage> firstPassage(const TriangleGrid& grid, const Eigen::Vector3f& origin, const Eigen::Vector3f& dir) {
   const BoundingBox& box = grid.bounds();
   const float reach = (origin - box.center()).norm() + box.diagonal() + 1.0f;
   // Hits at (about) the same t are one crossing through a shared edge.

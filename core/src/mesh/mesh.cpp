@@ -13,8 +13,7 @@ BoundingBox boundingBox(const std::vector<Eigen::Vector3f>& positions) {
   return box;
 }
 
-void computeVertexNormals(const std::vector<Eigen::Vector3f>& positions,
-                          const std::vector<Triangle>& triangles,
+void computeVertexNormals(const std::vector<Eigen::Vector3f>& positions, const std::vector<Triangle>& triangles,
                           std::vector<Eigen::Vector3f>& normals) {
   if (normals.size() != positions.size()) normals.resize(positions.size());
   computeVertexNormals(std::span<const Eigen::Vector3f>(positions), triangles, std::span<Eigen::Vector3f>(normals));

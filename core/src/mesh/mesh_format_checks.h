@@ -11,8 +11,8 @@
 // must then contain (readWithOpenMesh compares).
 
 #include <cstddef>
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -30,8 +30,7 @@ inline constexpr std::size_t kFirstBytes = 4096;
 /// Refuses, from the first bytes (`head`) and the size alone, a file that cannot be the
 /// format `extension` names: a NUL byte in a text format, no 'ply' line, no GLB magic,
 /// a .gltf that does not start like JSON. Runs before the file is read whole.
-void checkFirstBytes(const std::filesystem::path& path, const std::string& extension, std::string_view head,
-                     std::uintmax_t size);
+void checkFirstBytes(const std::filesystem::path& path, const std::string& extension, std::string_view head, std::uintmax_t size);
 
 /// What a checked file must give: OpenMesh's result is compared with it.
 struct Expected {

@@ -78,9 +78,12 @@ Mesh loadMesh(const std::filesystem::path& path) {
   } else {
     detail::Expected expected;
     if (extension == ".obj") expected = detail::checkObj(path, bytes);
-    else if (extension == ".ply") expected = detail::checkPly(path, bytes);
-    else if (extension == ".off") expected = detail::checkOff(path, bytes);
-    else expected = detail::checkStl(path, bytes);
+    else if (extension == ".ply")
+      expected = detail::checkPly(path, bytes);
+    else if (extension == ".off")
+      expected = detail::checkOff(path, bytes);
+    else
+      expected = detail::checkStl(path, bytes);
     if (expected.vertices == std::size_t{0}) fail(path, "no vertices (empty mesh)");
     mesh = detail::readWithOpenMesh(path, expected);
   }
@@ -91,8 +94,8 @@ Mesh loadMesh(const std::filesystem::path& path) {
   for (std::size_t v = 0; v < mesh.positions.size(); ++v)
     if (!mesh.positions[v].allFinite()) fail(path, "vertex " + std::to_string(v) + " has a non-finite coordinate");
   if (const auto bad = firstIndexOutOfRange(mesh))
-    fail(path, "triangle " + std::to_string(bad->first) + ": vertex index " + std::to_string(bad->second) +
-                   " is out of range (" + std::to_string(mesh.positions.size()) + " vertices)");
+    fail(path, "triangle " + std::to_string(bad->first) + ": vertex index " + std::to_string(bad->second) + " is out of range (" +
+                   std::to_string(mesh.positions.size()) + " vertices)");
   return mesh;
 }
 

@@ -17,9 +17,9 @@
 #include <string_view>
 #include <vector>
 
+#include "base/json_depth.h"
 #include "posemls/base/errors.h"
 #include "posemls/base/input_file.h"
-#include "base/json_depth.h"
 
 namespace posemls::detail {
 namespace {
@@ -59,17 +59,14 @@ class GltfReader {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw MeshIoError("mesh '" + path_.string() + "': " + problem);
-  }
+  [[noreturn]] void fail(const std::string& problem) const { throw MeshIoError("mesh '" + path_.string() + "': " + problem); }
 
   /// The default scene's root nodes; the first scene's if none is marked default; every
   /// node that is no other node's child if the file has no scene at all.
   std::vector<int> rootNodes() const {
     if (!model_.scenes.empty()) {
       const int scene = model_.defaultScene >= 0 ? model_.defaultScene : 0;
-      if (scene >= static_cast<int>(model_.scenes.size()))
-        fail("the default scene " + std::to_string(scene) + " does not exist");
+      if (scene >= static_cast<int>(model_.scenes.size())) fail("the default scene " + std::to_string(scene) + " does not exist");
       return model_.scenes[static_cast<std::size_t>(scene)].nodes;
     }
     std::vector<bool> isChild(model_.nodes.size(), false);
@@ -110,8 +107,7 @@ class GltfReader {
   }
 
   void visit(int index, const Eigen::Matrix4d& parent) {
-    if (index < 0 || index >= static_cast<int>(model_.nodes.size()))
-      fail("node " + std::to_string(index) + " does not exist");
+    if (index < 0 || index >= static_cast<int>(model_.nodes.size())) fail("node " + std::to_string(index) + " does not exist");
     if (visiting_[static_cast<std::size_t>(index)]) fail("node " + std::to_string(index) + " is its own ancestor");
     visiting_[static_cast<std::size_t>(index)] = true;
     const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(index)];
@@ -137,7 +133,8 @@ class GltfReader {
 
   View accessorView(int index, const std::string& what) const {
     const std::string name = what + " (accessor " + std::to_string(index) + ")";
-    if (index < 0 || index >= static_cast<int>(model_.accessors.size())) fail(what + ": accessor " + std::to_string(index) + " does not exist");
+    if (index < 0 || index >= static_cast<int>(model_.accessors.size()))
+      fail(what + ": accessor " + std::to_string(index) + " does not exist");
     const tinygltf::Accessor& accessor = model_.accessors[static_cast<std::size_t>(index)];
     if (accessor.sparse.isSparse) fail(name + ": sparse accessors are not supported");
     if (accessor.bufferView < 0 || accessor.bufferView >= static_cast<int>(model_.bufferViews.size()))
@@ -211,13 +208,17 @@ class GltfReader {
         std::uint32_t index = 0;
         switch (indices.componentType) {
           case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: index = *at; break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t i16; std::memcpy(&i16, at, 2); index = i16; break; }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t i16;
+            std::memcpy(&i16, at, 2);
+            index = i16;
+            break;
+          }
           case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&index, at, 4); break;
           default: fail(what + ": indices must be unsigned byte, short or int");
         }
         if (index >= positions.count)
-          fail(what + ": index " + std::to_string(index) + " is out of range (" + std::to_string(positions.count) +
-               " vertices)");
+          fail(what + ": index " + std::to_string(index) + " is out of range (" + std::to_string(positions.count) + " vertices)");
         corners[k] = index;
       }
     } else {
@@ -227,8 +228,7 @@ class GltfReader {
 
     const auto at = [&](std::size_t k) { return static_cast<std::uint32_t>(base + corners[k]); };
     if (mode == TINYGLTF_MODE_TRIANGLES) {
-      if (corners.size() % 3 != 0)
-        fail(what + ": " + std::to_string(corners.size()) + " corners is not a multiple of 3");
+      if (corners.size() % 3 != 0) fail(what + ": " + std::to_string(corners.size()) + " corners is not a multiple of 3");
       for (std::size_t k = 0; k < corners.size(); k += 3) mesh_.triangles.push_back({at(k), at(k + 1), at(k + 2)});
     } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
       // Triangle i is (i, i + 1 + i % 2, i + 2 - i % 2): every other one flipped.
@@ -267,21 +267,22 @@ bool readBufferThroughGate(std::vector<unsigned char>* out, std::string* error, 
 Mesh loadGltf(const std::filesystem::path& path, const std::string& bytes, bool binary) {
   // Read by loadMesh rather than by tinygltf, so that the JSON's depth is checked first.
   if (jsonNestedDeeperThan(binary ? glbJsonChunk(bytes) : std::string_view(bytes), kMaxJsonDepth))
-    throw MeshIoError("mesh '" + path.string() + "': JSON nested more than " + std::to_string(kMaxJsonDepth) +
-                      " levels deep");
+    throw MeshIoError("mesh '" + path.string() + "': JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skipImage, nullptr);
-  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readBufferThroughGate, &tinygltf::WriteWholeFile, nullptr});
+  loader.SetFsCallbacks(
+      {&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readBufferThroughGate, &tinygltf::WriteWholeFile, nullptr});
   tinygltf::Model model;
   std::string error;
   std::string warning;
   const std::string folder = path.parent_path().string();  // where external buffers are found
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data,
-                                                       static_cast<unsigned int>(std::min<std::size_t>(bytes.size(), 0xFFFFFFFFu)), folder)
-                         : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
-                                                      static_cast<unsigned int>(std::min<std::size_t>(bytes.size(), 0xFFFFFFFFu)), folder);
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data,
+                                           static_cast<unsigned int>(std::min<std::size_t>(bytes.size(), 0xFFFFFFFFu)), folder)
+             : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
+                                          static_cast<unsigned int>(std::min<std::size_t>(bytes.size(), 0xFFFFFFFFu)), folder);
   if (!ok) {
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
     throw MeshIoError("mesh '" + path.string() + "': not a valid " + (binary ? "GLB" : "glTF") + " file" +

@@ -1,19 +1,19 @@
 // Orientation: two-face edges from per-vertex buckets, pieces by a union-find the threads
 // share, signed volumes per piece from its area centroid, and the walk that makes a piece agree.
 
-#include "posemls/base/enum_names.h"
 #include "posemls/mesh/mesh_orientation.h"
+#include "posemls/base/enum_names.h"
 
+#include <omp.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 #include <memory>
 #include <numeric>
 #include <queue>
 
-#include "posemls/base/errors.h"
 #include "mesh/concurrent_disjoint_sets.h"
+#include "posemls/base/errors.h"
 
 namespace posemls {
 namespace {
@@ -50,8 +50,8 @@ void checkIndices(const Mesh& mesh) {
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
     for (const std::uint32_t v : mesh.triangles[f])
       if (v >= n)
-        throw Error("mesh orientation: triangle " + std::to_string(f) + " uses vertex " + std::to_string(v) +
-                    ", the mesh has " + std::to_string(n));
+        throw Error("mesh orientation: triangle " + std::to_string(f) + " uses vertex " + std::to_string(v) + ", the mesh has " +
+                    std::to_string(n));
 }
 
 /// A counting sort of the directed edges by lower vertex: each thread counts and then files
@@ -184,8 +184,7 @@ void forEachAdjacency(const EdgeBuckets& buckets, Visit&& visit, Ahead&& ahead) 
         }
         if (earlier || same != 2) continue;  // reported once, from the first of the two
         const std::uint32_t f = i->faceAndForward & ~kForward, g = partner->faceAndForward & ~kForward;
-        if (f != g)
-          visit(me, Adjacency{f, g, (i->faceAndForward & kForward) != (partner->faceAndForward & kForward)});
+        if (f != g) visit(me, Adjacency{f, g, (i->faceAndForward & kForward) != (partner->faceAndForward & kForward)});
       }
     }
   }
@@ -262,8 +261,7 @@ std::vector<VolumeSums> volumes(const Mesh& mesh, const Pieces& pieces, const st
   const std::size_t n = pieces.count();
   // Per-thread sums when the pieces are few (a character: a handful), else one pass.
   const bool parallel = n <= 4096 && mesh.triangles.size() > 100000;
-  std::vector<std::vector<VolumeSums>> perThread(parallel ? std::size_t(omp_get_max_threads()) : 1,
-                                                 std::vector<VolumeSums>(n));
+  std::vector<std::vector<VolumeSums>> perThread(parallel ? std::size_t(omp_get_max_threads()) : 1, std::vector<VolumeSums>(n));
 #pragma omp parallel if (parallel)
   {
     std::vector<VolumeSums>& sums = perThread[std::size_t(omp_get_thread_num())];
@@ -293,9 +291,9 @@ std::vector<VolumeSums> volumes(const Mesh& mesh, const Pieces& pieces, const st
 
 namespace {
 constexpr EnumName<SurfaceOrientation> kOrientationNames[] = {{SurfaceOrientation::Undetermined, "undetermined"},
-                                                               {SurfaceOrientation::Outward, "outward"},
-                                                               {SurfaceOrientation::InsideOut, "inside-out"},
-                                                               {SurfaceOrientation::Mixed, "mixed"}};
+                                                              {SurfaceOrientation::Outward, "outward"},
+                                                              {SurfaceOrientation::InsideOut, "inside-out"},
+                                                              {SurfaceOrientation::Mixed, "mixed"}};
 }  // namespace
 
 const char* orientationName(SurfaceOrientation orientation) { return enumName(kOrientationNames, orientation); }
@@ -307,10 +305,13 @@ OrientationReport analyzeOrientation(const Mesh& mesh) {
   // faces whose edge disagrees.
   mesh_detail::ConcurrentDisjointSets sets(mesh.triangles.size());
   std::vector<OwnLine<std::vector<std::uint32_t>>> disagreeing(static_cast<std::size_t>(omp_get_max_threads()));
-  forEachAdjacency(buckets, [&](std::size_t thread, const Adjacency& a) {
-    sets.unite(a.f, a.g);
-    if (!a.agree) disagreeing[thread].value.push_back(a.f);
-  }, [&](std::uint32_t f) { sets.prefetch(f); });
+  forEachAdjacency(
+      buckets,
+      [&](std::size_t thread, const Adjacency& a) {
+        sets.unite(a.f, a.g);
+        if (!a.agree) disagreeing[thread].value.push_back(a.f);
+      },
+      [&](std::uint32_t f) { sets.prefetch(f); });
   const Pieces pieces = labelPieces(sets, mesh.triangles.size());
   const std::vector<VolumeSums> sums = volumes(mesh, pieces, nullptr);
   report.pieces.resize(pieces.count());
@@ -321,14 +322,19 @@ OrientationReport analyzeOrientation(const Mesh& mesh) {
     PieceOrientation& p = report.pieces[i];
     p.signedVolume = sums[i].volume();
     if (p.disagreeingEdges > 0) p.orientation = SurfaceOrientation::Mixed, ++report.mixedPieces;
-    else if (!sums[i].determined()) p.orientation = SurfaceOrientation::Undetermined, ++report.flatPieces;
-    else if (p.signedVolume > 0) p.orientation = SurfaceOrientation::Outward, ++report.outwardPieces;
-    else p.orientation = SurfaceOrientation::InsideOut, ++report.insideOutPieces;
+    else if (!sums[i].determined())
+      p.orientation = SurfaceOrientation::Undetermined, ++report.flatPieces;
+    else if (p.signedVolume > 0)
+      p.orientation = SurfaceOrientation::Outward, ++report.outwardPieces;
+    else
+      p.orientation = SurfaceOrientation::InsideOut, ++report.insideOutPieces;
   }
   if (report.mixedPieces > 0 || (report.outwardPieces > 0 && report.insideOutPieces > 0))
     report.orientation = SurfaceOrientation::Mixed;
-  else if (report.outwardPieces > 0) report.orientation = SurfaceOrientation::Outward;
-  else if (report.insideOutPieces > 0) report.orientation = SurfaceOrientation::InsideOut;
+  else if (report.outwardPieces > 0)
+    report.orientation = SurfaceOrientation::Outward;
+  else if (report.insideOutPieces > 0)
+    report.orientation = SurfaceOrientation::InsideOut;
   return report;
 }
 
@@ -340,10 +346,13 @@ std::size_t orientOutward(Mesh& mesh) {
   const EdgeBuckets buckets = bucketEdges(mesh);
   mesh_detail::ConcurrentDisjointSets sets(mesh.triangles.size());
   std::vector<OwnLine<std::vector<Adjacency>>> adjacencies(static_cast<std::size_t>(omp_get_max_threads()));
-  forEachAdjacency(buckets, [&](std::size_t thread, const Adjacency& a) {
-    sets.unite(a.f, a.g);
-    adjacencies[thread].value.push_back(a);
-  }, [](std::uint32_t) {});
+  forEachAdjacency(
+      buckets,
+      [&](std::size_t thread, const Adjacency& a) {
+        sets.unite(a.f, a.g);
+        adjacencies[thread].value.push_back(a);
+      },
+      [](std::uint32_t) {});
   const Pieces pieces = labelPieces(sets, mesh.triangles.size());
   // Walk each piece breadth first from its first face, flipping a neighbour that disagrees
   // with the face it is reached from.
@@ -393,8 +402,8 @@ std::string describeOrientation(const OrientationReport& r) {
     case SurfaceOrientation::Undetermined: return "undetermined (no piece encloses a volume)";
     case SurfaceOrientation::Mixed: break;
   }
-  std::string text = "mixed: " + std::to_string(r.outwardPieces) + " piece" + (r.outwardPieces == 1 ? "" : "s") +
-                     " outward, " + std::to_string(r.insideOutPieces) + " inside-out";
+  std::string text = "mixed: " + std::to_string(r.outwardPieces) + " piece" + (r.outwardPieces == 1 ? "" : "s") + " outward, " +
+                     std::to_string(r.insideOutPieces) + " inside-out";
   if (r.mixedPieces > 0)
     text += ", " + std::to_string(r.mixedPieces) + " wound inconsistently (" + std::to_string(r.disagreeingEdges) +
             " edges whose faces disagree)";

@@ -15,8 +15,7 @@ namespace {
 using Vec3d = Eigen::Vector3d;
 
 /// Möller-Trumbore in double precision: t of the crossing, or a negative number.
-double intersectTriangle(const Vec3d& origin, const Vec3d& dir, const Vec3d& a, const Vec3d& b, const Vec3d& c,
-                         bool& leaving) {
+double intersectTriangle(const Vec3d& origin, const Vec3d& dir, const Vec3d& a, const Vec3d& b, const Vec3d& c, bool& leaving) {
   const Vec3d e1 = b - a, e2 = c - a;
   const Vec3d pvec = dir.cross(e2);
   const double det = e1.dot(pvec);
@@ -33,8 +32,8 @@ double intersectTriangle(const Vec3d& origin, const Vec3d& dir, const Vec3d& a, 
 }
 
 // intersectTriangle on face `t` of `positions`, in double precision.
-double intersectFace(const std::vector<Eigen::Vector3f>& positions, const Triangle& t, const Vec3d& origin,
-                     const Vec3d& dir, bool& leaving) {
+double intersectFace(const std::vector<Eigen::Vector3f>& positions, const Triangle& t, const Vec3d& origin, const Vec3d& dir,
+                     bool& leaving) {
   return intersectTriangle(origin, dir, positions[t[0]].cast<double>(), positions[t[1]].cast<double>(),
                            positions[t[2]].cast<double>(), leaving);
 }
@@ -87,8 +86,7 @@ double distanceToMesh(const Mesh& mesh, const Vec3d& p) {
   return std::sqrt(best);
 }
 
-TriangleGrid::TriangleGrid(const Mesh& mesh, float trianglesPerCell)
-    : positions_(mesh.positions), triangles_(mesh.triangles) {
+TriangleGrid::TriangleGrid(const Mesh& mesh, float trianglesPerCell) : positions_(mesh.positions), triangles_(mesh.triangles) {
   for (const Triangle& t : triangles_)
     for (std::uint32_t v : t)
       if (v >= positions_.size())
@@ -210,15 +208,15 @@ std::vector<RayHit> TriangleGrid::hits(const Eigen::Vector3f& origin, const Eige
     first = false;
     return true;
   });
-  std::sort(out.begin(), out.end(), [](const RayHit& a, const RayHit& b) { return a.t < b.t || (a.t == b.t && a.triangle < b.triangle); });
+  std::sort(out.begin(), out.end(),
+            [](const RayHit& a, const RayHit& b) { return a.t < b.t || (a.t == b.t && a.triangle < b.triangle); });
   // A hit exactly on a cell boundary can still be seen from both cells.
   out.erase(std::unique(out.begin(), out.end(), [](const RayHit& a, const RayHit& b) { return a.triangle == b.triangle; }),
             out.end());
   return out;
 }
 
-std::optional<RayHit> TriangleGrid::firstHit(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                                             float tMax) const {
+std::optional<RayHit> TriangleGrid::firstHit(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float tMax) const {
   std::optional<RayHit> best;
   const float length = direction.norm();
   if (!(length > 0.0f)) return best;

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "posemls/base/errors.h"
 #include "mesh/disjoint_sets.h"
+#include "posemls/base/errors.h"
 
 namespace posemls {
 namespace {
@@ -95,7 +95,8 @@ MeshReport reportMesh(const Mesh& mesh) {
   }
   for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) {
     if (!used[v]) ++report.unusedVertices;
-    else if (sets.find(v) == v) ++report.components;
+    else if (sets.find(v) == v)
+      ++report.components;
   }
 
   // Undirected edges as sorted 64-bit keys; a run of equal keys is one edge and its length
@@ -116,7 +117,8 @@ MeshReport reportMesh(const Mesh& mesh) {
     while (j < edges.size() && edges[j] == edges[i]) ++j;
     const std::size_t incident = j - i;
     if (incident == 1) ++report.boundaryEdges;
-    else if (incident >= 3) ++report.nonManifoldEdges;
+    else if (incident >= 3)
+      ++report.nonManifoldEdges;
     i = j;
   }
   report.orientation = analyzeOrientation(mesh);
@@ -132,8 +134,7 @@ std::vector<std::string> reportWarnings(const MeshReport& r) {
   if (r.boundaryEdges > 0)
     lines.push_back(count(r.boundaryEdges, "boundary edge", "boundary edges") +
                     ": the surface has holes or is cut open (was the file cut short?)");
-  if (r.unusedVertices > 0)
-    lines.push_back(count(r.unusedVertices, "vertex no face uses", "vertices no face uses"));
+  if (r.unusedVertices > 0) lines.push_back(count(r.unusedVertices, "vertex no face uses", "vertices no face uses"));
   if (r.nonManifoldEdges > 0)
     lines.push_back(count(r.nonManifoldEdges, "non-manifold edge", "non-manifold edges") + " (three or more faces)");
   if (r.degenerateFaces > 0) lines.push_back(count(r.degenerateFaces, "degenerate face", "degenerate faces") + " (zero area)");
@@ -165,8 +166,8 @@ std::string formatReport(const MeshReport& report) {
   if (box.min.x() <= box.max.x()) {
     text += "bounding box: " + vectorText(box.min) + " .. " + vectorText(box.max) + "\n";
     const Eigen::Vector3f size = box.max - box.min;
-    text += "size: " + shortest(size.x()) + " x " + shortest(size.y()) + " x " + shortest(size.z()) +
-            " (diagonal " + shortest(box.diagonal()) + ")\n";
+    text += "size: " + shortest(size.x()) + " x " + shortest(size.y()) + " x " + shortest(size.z()) + " (diagonal " +
+            shortest(box.diagonal()) + ")\n";
   } else {
     text += "bounding box: empty\n";
   }
@@ -195,8 +196,10 @@ std::string reportToJson(const MeshReport& report) {
   }
   const OrientationReport& o = report.orientation;
   json["orientation"] = orientationName(o.orientation);
-  json["orientationPieces"] = {{"outward", o.outwardPieces}, {"insideOut", o.insideOutPieces},
-                               {"inconsistent", o.mixedPieces}, {"flat", o.flatPieces},
+  json["orientationPieces"] = {{"outward", o.outwardPieces},
+                               {"insideOut", o.insideOutPieces},
+                               {"inconsistent", o.mixedPieces},
+                               {"flat", o.flatPieces},
                                {"disagreeingEdges", o.disagreeingEdges}};
   return json.dump(2);
 }

@@ -24,8 +24,7 @@ void fail(const std::filesystem::path& path, const std::string& problem) {
 std::string lineRef(std::size_t line) { return "line " + std::to_string(line) + ": "; }
 
 std::string lowerCase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return text;
 }
 

@@ -1,14 +1,14 @@
 // The up-axis guess: one pass for the bounding box of the face centroids, one for the
 // area in the bottom and top slices along each axis (both shared among the threads).
 
-#include "posemls/base/enum_names.h"
 #include "posemls/mesh/mesh_up_axis.h"
+#include "posemls/base/enum_names.h"
 
+#include <omp.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <omp.h>
 #include <vector>
 
 namespace posemls {
@@ -100,8 +100,7 @@ SliceAreas sliceAreas(const Mesh& mesh, const Eigen::AlignedBox3d& box) {
       for (int axis = 0; axis < 3; ++axis) {
         const double facing = std::abs(cross[axis]) > 0.8 * 2.0 * area ? area : 0.0;  // winding does not matter
         if (centroid[axis] - lo[axis] <= slice[axis]) sums.inSlice[2 * axis] += area, sums.facing[2 * axis] += facing;
-        if (hi[axis] - centroid[axis] <= slice[axis])
-          sums.inSlice[2 * axis + 1] += area, sums.facing[2 * axis + 1] += facing;
+        if (hi[axis] - centroid[axis] <= slice[axis]) sums.inSlice[2 * axis + 1] += area, sums.facing[2 * axis + 1] += facing;
       }
     }
     perThread[std::size_t(omp_get_thread_num())] = sums;

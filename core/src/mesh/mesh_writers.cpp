@@ -15,8 +15,8 @@ void appendFloat(std::string& out, float value) {
   char buffer[32];
   // max_digits10 significant digits: reading back (as double, then rounded to float,
   // which is how OpenMesh reads) gives the same float bit for bit.
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general,
-                                    std::numeric_limits<float>::max_digits10);
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, std::numeric_limits<float>::max_digits10);
   out.append(buffer, result.ptr);
 }
 

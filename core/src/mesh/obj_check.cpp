@@ -37,7 +37,8 @@ Expected checkObj(const std::filesystem::path& path, std::string_view text) {
       if (tokens.size() < 3 || parseReal(tokens[1], value) != Number::Ok || parseReal(tokens[2], value) != Number::Ok)
         fail(path, where() + "texture coordinate needs two numbers");
     } else if (keyword == "f") {
-      if (tokens.size() < 4) fail(path, where() + "face needs at least three vertices, found " + std::to_string(tokens.size() - 1));
+      if (tokens.size() < 4)
+        fail(path, where() + "face needs at least three vertices, found " + std::to_string(tokens.size() - 1));
       face.clear();
       for (std::size_t k = 1; k < tokens.size(); ++k) {
         const std::string_view vertex = tokens[k].substr(0, tokens[k].find('/'));

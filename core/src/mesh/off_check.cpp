@@ -30,8 +30,7 @@ Expected checkOff(const std::filesystem::path& path, std::string_view text) {
     normals = true;
     magic.remove_prefix(1);
   }
-  if (magic == "4OFF" || magic == "nOFF" || magic == "4nOFF")
-    fail(path, "line 1: 4D and nD OFF files are not supported");
+  if (magic == "4OFF" || magic == "nOFF" || magic == "4nOFF") fail(path, "line 1: 4D and nD OFF files are not supported");
   if (magic != "OFF") fail(path, "line 1: not an OFF file (the first line must be 'OFF')");
   if (tokens.size() > 1) {
     if (tokens[1] == "BINARY") fail(path, "line 1: binary OFF files are not supported");
@@ -95,7 +94,8 @@ Expected checkOff(const std::filesystem::path& path, std::string_view text) {
       fail(path, where() + "values after its " + std::to_string(size) + " vertex indices (face colours need a COFF header)");
     for (long long k = 1; k <= size; ++k) {
       long long index = 0;
-      if (!parseInteger(tokens[static_cast<std::size_t>(k)], index)) fail(path, where() + "malformed vertex index " + quoted(tokens[static_cast<std::size_t>(k)]));
+      if (!parseInteger(tokens[static_cast<std::size_t>(k)], index))
+        fail(path, where() + "malformed vertex index " + quoted(tokens[static_cast<std::size_t>(k)]));
       if (index < 0 || index >= static_cast<long long>(vertexCount))
         fail(path, where() + "vertex index " + std::to_string(index) + " is out of range (the file has " +
                        std::to_string(vertexCount) + " vertices)");

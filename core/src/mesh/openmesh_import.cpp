@@ -38,9 +38,7 @@ class ArrayImporter : public OpenMesh::IO::BaseImporter {
   std::size_t polygons() const { return polygons_; }
 
   VertexHandle add_vertex(const Vec3f& p) override { return push(Eigen::Vector3f(p[0], p[1], p[2])); }
-  VertexHandle add_vertex(const Vec3d& p) override {
-    return push(Eigen::Vector3d(p[0], p[1], p[2]).cast<float>());
-  }
+  VertexHandle add_vertex(const Vec3d& p) override { return push(Eigen::Vector3d(p[0], p[1], p[2]).cast<float>()); }
   VertexHandle add_vertex() override { return push(Eigen::Vector3f::Zero()); }
   void set_point(VertexHandle v, const Vec3f& p) override {
     if (v.idx() >= 0 && static_cast<std::size_t>(v.idx()) < mesh_.positions.size())
@@ -58,8 +56,8 @@ class ArrayImporter : public OpenMesh::IO::BaseImporter {
     }
     for (const VertexHandle& v : polygon) {
       if (v.idx() < 0 || static_cast<std::size_t>(v.idx()) >= mesh_.positions.size()) {
-        record("face " + std::to_string(face) + ": vertex index " + std::to_string(v.idx()) +
-               " is out of range (the file has " + std::to_string(mesh_.positions.size()) + " vertices so far)");
+        record("face " + std::to_string(face) + ": vertex index " + std::to_string(v.idx()) + " is out of range (the file has " +
+               std::to_string(mesh_.positions.size()) + " vertices so far)");
         return FaceHandle();
       }
     }
@@ -134,8 +132,7 @@ class ArrayImporter : public OpenMesh::IO::BaseImporter {
 /// Silences OpenMesh's omerr/omlog/omout for one read and restores them after.
 class QuietOpenMesh {
  public:
-  QuietOpenMesh()
-      : err_(::omerr().is_enabled()), log_(::omlog().is_enabled()), out_(::omout().is_enabled()) {
+  QuietOpenMesh() : err_(::omerr().is_enabled()), log_(::omlog().is_enabled()), out_(::omout().is_enabled()) {
     ::omerr().disable();
     ::omlog().disable();
     ::omout().disable();

@@ -23,7 +23,8 @@ bool fitsPlyInteger(long long value, PlyType type) {
     case PlyType::UInt8: return value >= 0 && value <= 255;
     case PlyType::Int16: return value >= -32768 && value <= 32767;
     case PlyType::UInt16: return value >= 0 && value <= 65535;
-    case PlyType::Int32: return value >= std::numeric_limits<std::int32_t>::min() && value <= std::numeric_limits<std::int32_t>::max();
+    case PlyType::Int32:
+      return value >= std::numeric_limits<std::int32_t>::min() && value <= std::numeric_limits<std::int32_t>::max();
     case PlyType::UInt32: return value >= 0 && value <= std::numeric_limits<std::uint32_t>::max();
     default: return false;
   }
@@ -36,9 +37,7 @@ bool readIntoFloat(const std::string& name, PlyType type) {
   return name == "nx" || name == "ny" || name == "nz" || name == "u" || name == "v" || name == "s" || name == "t";
 }
 
-std::string elementRef(const PlyElement& element, std::size_t instance) {
-  return element.name + " " + std::to_string(instance);
-}
+std::string elementRef(const PlyElement& element, std::size_t instance) { return element.name + " " + std::to_string(instance); }
 
 /// Checks ascii PLY data: one element per line, every number readable, indices in range.
 void checkPlyAscii(const std::filesystem::path& path, std::string_view bytes, const PlyHeader& header) {
@@ -101,8 +100,7 @@ void checkPlyAscii(const std::filesystem::path& path, std::string_view bytes, co
           double number = 0.0;
           if (parseReal(value, number) != Number::Ok)
             fail(path, where() + "malformed number " + quoted(value) + " for '" + property.name + "'");
-          if ((isVertex || isFace) && readIntoFloat(property.name, property.type) &&
-              !std::isfinite(static_cast<float>(number)))
+          if ((isVertex || isFace) && readIntoFloat(property.name, property.type) && !std::isfinite(static_cast<float>(number)))
             fail(path, where() + "value " + quoted(value) + " for '" + property.name + "' is beyond float range");
         } else {
           long long number = 0;
@@ -224,7 +222,8 @@ void checkPlyBinary(const std::filesystem::path& path, std::string_view bytes, c
 Expected checkPly(const std::filesystem::path& path, std::string_view bytes) {
   const PlyHeader header = parsePlyHeader(path, bytes);
   if (header.format == PlyFormat::Ascii) checkPlyAscii(path, bytes, header);
-  else checkPlyBinary(path, bytes, header);
+  else
+    checkPlyBinary(path, bytes, header);
   Expected expected;
   expected.vertices = header.vertexCount();
   expected.polygons = header.faceCount();

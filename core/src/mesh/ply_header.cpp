@@ -89,10 +89,14 @@ class HeaderReader {
       const std::string_view keyword = tokens_[0];
       if (keyword == "comment") continue;
       if (keyword == "obj_info") readObjInfo();
-      else if (keyword == "format") readFormat();
-      else if (keyword == "element") readElement();
-      else if (keyword == "property") readProperty(trim(lines[i].text));
-      else failHere("unknown header keyword " + quoted(keyword));
+      else if (keyword == "format")
+        readFormat();
+      else if (keyword == "element")
+        readElement();
+      else if (keyword == "property")
+        readProperty(trim(lines[i].text));
+      else
+        failHere("unknown header keyword " + quoted(keyword));
     }
     if (!seenFormat_) fail(path_, "PLY header has no format line after 'ply'");
     if (header_.vertexElement < 0) fail(path_, "PLY header has no vertex element");
@@ -118,9 +122,12 @@ class HeaderReader {
     if (!(std::abs(version) < std::numeric_limits<float>::max()))
       failHere("PLY version " + quoted(tokens_[2]) + " is out of range (expected 1.0)");
     if (tokens_[1] == "ascii") header_.format = PlyFormat::Ascii;
-    else if (tokens_[1] == "binary_little_endian") header_.format = PlyFormat::BinaryLittleEndian;
-    else if (tokens_[1] == "binary_big_endian") header_.format = PlyFormat::BinaryBigEndian;
-    else failHere("unknown PLY format " + quoted(tokens_[1]));
+    else if (tokens_[1] == "binary_little_endian")
+      header_.format = PlyFormat::BinaryLittleEndian;
+    else if (tokens_[1] == "binary_big_endian")
+      header_.format = PlyFormat::BinaryBigEndian;
+    else
+      failHere("unknown PLY format " + quoted(tokens_[1]));
     seenFormat_ = true;
   }
 
@@ -180,8 +187,8 @@ class HeaderReader {
 
 /// A vertex property OpenMesh reads correctly: x, y, z (recorded in header.xyz) and the
 /// normals and texture coordinates as floats, colours as integers or float.
-void checkVertexProperty(const std::filesystem::path& path, PlyHeader& header, const PlyProperty& property,
-                         std::size_t p, const std::string& what) {
+void checkVertexProperty(const std::filesystem::path& path, PlyHeader& header, const PlyProperty& property, std::size_t p,
+                         const std::string& what) {
   if (property.isList) fail(path, what + ": list properties on vertices are not supported");
   const std::string& n = property.name;
   if (n == "x" || n == "y" || n == "z") {
@@ -200,8 +207,7 @@ void checkVertexProperty(const std::filesystem::path& path, PlyHeader& header, c
 
 /// A face property OpenMesh reads correctly: the index list first, texture coordinates,
 /// an integer texnumber, colours as integers or float.
-void checkFaceProperty(const std::filesystem::path& path, const PlyProperty& property, std::size_t p,
-                       const std::string& what) {
+void checkFaceProperty(const std::filesystem::path& path, const PlyProperty& property, std::size_t p, const std::string& what) {
   if (p == 0) {
     if (!property.isList || (property.name != "vertex_indices" && property.name != "vertex_index"))
       fail(path, "the face element's first property must be the list 'vertex_indices'");
@@ -224,8 +230,10 @@ void checkProperties(const std::filesystem::path& path, PlyHeader& header) {
       const PlyProperty& property = element.properties[p];
       const std::string what = element.name + " property '" + property.name + "'";
       if (static_cast<int>(e) == header.vertexElement) checkVertexProperty(path, header, property, p, what);
-      else if (static_cast<int>(e) == header.faceElement) checkFaceProperty(path, property, p, what);
-      else if (property.isList) fail(path, what + ": list properties are only supported on faces");
+      else if (static_cast<int>(e) == header.faceElement)
+        checkFaceProperty(path, property, p, what);
+      else if (property.isList)
+        fail(path, what + ": list properties are only supported on faces");
     }
   }
   if (header.xyz[0] < 0 || header.xyz[1] < 0 || header.xyz[2] < 0)
@@ -252,8 +260,9 @@ void checkBinaryLayout(const std::filesystem::path& path, const std::vector<Head
   }
   const bool crlf = streamPosition + 1 < bytes.size() && bytes[streamPosition] == '\r' && bytes[streamPosition + 1] == '\n';
   if (streamPosition + (crlf ? 14 : 12) != dataStart)
-    fail(path, "binary PLY header layout that OpenMesh's reader misreads (a comment, blank line or trailing spaces "
-               "just before end_header); move or remove it");
+    fail(path,
+         "binary PLY header layout that OpenMesh's reader misreads (a comment, blank line or trailing spaces "
+         "just before end_header); move or remove it");
 }
 
 }  // namespace

@@ -40,20 +40,16 @@ enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
 struct PlyHeader {
   PlyFormat format = PlyFormat::Ascii;
   std::vector<PlyElement> elements;
-  std::size_t dataStart = 0;      ///< byte offset of the first data byte
-  std::size_t headerLines = 0;    ///< number of header lines (for ascii line numbers)
+  std::size_t dataStart = 0;    ///< byte offset of the first data byte
+  std::size_t headerLines = 0;  ///< number of header lines (for ascii line numbers)
   int vertexElement = -1;
   int faceElement = -1;
   std::array<int, 3> xyz{-1, -1, -1};  ///< property indices of x, y, z in the vertex element
 
   /// The last element OpenMesh's reader reads: the faces (it stops after them), else the last.
-  std::size_t lastRead() const {
-    return faceElement >= 0 ? static_cast<std::size_t>(faceElement) : elements.size() - 1;
-  }
+  std::size_t lastRead() const { return faceElement >= 0 ? static_cast<std::size_t>(faceElement) : elements.size() - 1; }
   std::size_t vertexCount() const { return elements[static_cast<std::size_t>(vertexElement)].count; }
-  std::size_t faceCount() const {
-    return faceElement >= 0 ? elements[static_cast<std::size_t>(faceElement)].count : 0;
-  }
+  std::size_t faceCount() const { return faceElement >= 0 ? elements[static_cast<std::size_t>(faceElement)].count : 0; }
   /// True if property `p` of the vertex element is x, y or z.
   bool isCoordinate(std::size_t p) const {
     const int index = static_cast<int>(p);

@@ -44,7 +44,8 @@ std::vector<std::uint32_t> spatialOrder(std::span<const Eigen::Vector3f> points)
     keyed[std::size_t(i)] = {code, std::uint32_t(i)};
   }
   if (n > 100000) __gnu_parallel::sort(keyed.begin(), keyed.end());
-  else std::sort(keyed.begin(), keyed.end());
+  else
+    std::sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> order(points.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = keyed[i].second;
   return order;

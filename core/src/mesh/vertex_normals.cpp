@@ -11,7 +11,9 @@
 namespace posemls {
 
 VertexNormals::VertexNormals(const std::vector<Triangle>& triangles, std::span<const Eigen::Vector3f> restPositions)
-    : order_(mesh_detail::spatialOrder(restPositions)), offsets_(restPositions.size() + 1, 0), faces_(3 * triangles.size()),
+    : order_(mesh_detail::spatialOrder(restPositions)),
+      offsets_(restPositions.size() + 1, 0),
+      faces_(3 * triangles.size()),
       triangles_(triangles.size()) {
   const std::size_t vertexCount = restPositions.size();
   // Each vertex's triangles in original (increasing) order, by original vertex.
@@ -54,8 +56,7 @@ VertexNormals::VertexNormals(const std::vector<Triangle>& triangles, std::span<c
 void VertexNormals::compute(std::span<const Eigen::Vector3f> positions, std::vector<Eigen::Vector3f>& normals) const {
   const std::size_t n = vertexCount();
   if (positions.size() != n) {
-    throw Error("normals: " + std::to_string(positions.size()) + " positions for an index of " + std::to_string(n) +
-                " vertices");
+    throw Error("normals: " + std::to_string(positions.size()) + " positions for an index of " + std::to_string(n) + " vertices");
   }
   if (normals.size() != n) normals.resize(n);
   const std::ptrdiff_t faceCount = std::ptrdiff_t(triangles_.size());

@@ -1,9 +1,9 @@
-#include "posemls/base/enum_names.h"
 #include "posemls/mls/deformer.h"
+#include "posemls/base/enum_names.h"
 
+#include <omp.h>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <omp.h>
 
 #include "mls/mls_kernels.h"
 #include "posemls/base/errors.h"
@@ -52,7 +52,8 @@ std::size_t deformBlocks(const std::vector<detail::HandleFrame>& frames, const s
       constexpr bool similarity = Mode == TransformMode::Similarity || affine;
       constexpr bool covariance = Mode != TransformMode::RigidFast;
       if (reach) accumulate<affine, similarity, covariance, true>(b, frames.data(), handleCount, begin, count, n);
-      else accumulate<affine, similarity, covariance, false>(b, frames.data(), handleCount, begin, count, n);
+      else
+        accumulate<affine, similarity, covariance, false>(b, frames.data(), handleCount, begin, count, n);
       if constexpr (Mode == TransformMode::RigidFast) {
         rotationVectorMean(b, frames.data(), handleCount, begin, count);
       } else {
@@ -76,8 +77,8 @@ void reportNonFinite(std::size_t bad, const std::vector<Handle>& handles, const 
   std::size_t strongest = 0;
   for (std::size_t i = 1; i < handles.size(); ++i)
     if (weights.weightsOf(i)[bad] > weights.weightsOf(strongest)[bad]) strongest = i;
-  throw SolveError("deform: vertex " + std::to_string(bad) + " came out non-finite (NaN or Inf) in mode " +
-                   modeName(mode) + "; handle '" + handles[strongest].name +
+  throw SolveError("deform: vertex " + std::to_string(bad) + " came out non-finite (NaN or Inf) in mode " + modeName(mode) +
+                   "; handle '" + handles[strongest].name +
                    "' weighs most there: check its position and radius, the pose's scales, and alpha");
 }
 
@@ -109,12 +110,11 @@ const char* distanceName(DistanceType distance) { return enumName(kDistanceNames
 DistanceType distanceFromName(const std::string& name) { return requireEnumName<SolveError>(kDistanceNames, name, "distance"); }
 
 bool sameWeightOptions(const WeightOptions& a, const WeightOptions& b) {
-  return a.alpha == b.alpha && a.distance == b.distance && a.falloff == b.falloff && a.band == b.band &&
-         a.reach == b.reach && a.knnNeighbours == b.knnNeighbours;
+  return a.alpha == b.alpha && a.distance == b.distance && a.falloff == b.falloff && a.band == b.band && a.reach == b.reach &&
+         a.knnNeighbours == b.knnNeighbours;
 }
 
-Deformer::Deformer(const Mesh& rest, std::vector<Handle> handles, const DeformOptions& options,
-                   const ProgressCallback& progress)
+Deformer::Deformer(const Mesh& rest, std::vector<Handle> handles, const DeformOptions& options, const ProgressCallback& progress)
     : handles_(std::move(handles)), options_(options) {
   if (handles_.size() > std::size_t(kMaxHandles))
     throw RigError("deformer: " + std::to_string(handles_.size()) + " handles, more than the limit of " +
@@ -138,8 +138,7 @@ Deformer::Deformer(const Deformer& full, std::span<const std::uint32_t> subset)
   const std::size_t fullCount = full.vertexCount(), n = subset.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (subset[i] >= fullCount) {
-      throw SolveError("deformer: subset vertex " + std::to_string(subset[i]) + " of a mesh of " +
-                       std::to_string(fullCount));
+      throw SolveError("deformer: subset vertex " + std::to_string(subset[i]) + " of a mesh of " + std::to_string(fullCount));
     }
   }
   weights_.vertexCount = n;
@@ -216,6 +215,5 @@ void Deformer::deform(const std::vector<PosedHandle>& posed, std::span<Eigen::Ve
   }
   reportNonFinite(bad, handles_, weights_, options_.mode);
 }
-
 
 }  // namespace posemls

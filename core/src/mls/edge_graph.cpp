@@ -6,8 +6,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <nanoflann.hpp>
+#include <numeric>
 
 #include "mls/radix_heap.h"
 
@@ -37,7 +37,9 @@ struct Cloud {
   std::size_t kdtree_get_point_count() const { return points.size(); }
   float kdtree_get_pt(std::size_t index, std::size_t dim) const { return points[index][int(dim)]; }
   template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
 };
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3, std::uint32_t>;
 
@@ -146,8 +148,7 @@ void fillAdjacency(const Mesh& mesh, Buckets b, EdgeGraph& g) {
 EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& progress) {
   const std::size_t n = mesh.positions.size();
   EdgeGraph g;
-  fillAdjacency(mesh,
-                mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn, progress) : bucketsOf(n, triangleEdges(mesh)), g);
+  fillAdjacency(mesh, mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn, progress) : bucketsOf(n, triangleEdges(mesh)), g);
   reportProgress(progress, 0.95);
 
   // Components by breadth-first search.

@@ -21,14 +21,14 @@ constexpr int kBlock = 64;
 
 struct Block {
   alignas(64) float x[kBlock], y[kBlock], z[kBlock];  // rest positions
-  alignas(64) float P[3][kBlock];    // p* - v
-  alignas(64) float Q[3][kBlock];    // q* - v
-  alignas(64) float C[9][kBlock];    // sum w q^ p^^T (+ frame terms), row-major
-  alignas(64) float PP[6][kBlock];   // sum w p^ p^^T: xx xy xz yy yz zz (affine)
-  alignas(64) float pp[kBlock];      // sum w |p^|^2 (similarity)
-  alignas(64) float L[kBlock];       // sum w frameWeight l^2
-  alignas(64) float M[9][kBlock];    // the fitted linear map
-  alignas(64) float rv[4][kBlock];   // rigid-fast: weighted rotation vector sum and weight sum
+  alignas(64) float P[3][kBlock];                     // p* - v
+  alignas(64) float Q[3][kBlock];                     // q* - v
+  alignas(64) float C[9][kBlock];                     // sum w q^ p^^T (+ frame terms), row-major
+  alignas(64) float PP[6][kBlock];                    // sum w p^ p^^T: xx xy xz yy yz zz (affine)
+  alignas(64) float pp[kBlock];                       // sum w |p^|^2 (similarity)
+  alignas(64) float L[kBlock];                        // sum w frameWeight l^2
+  alignas(64) float M[9][kBlock];                     // the fitted linear map
+  alignas(64) float rv[4][kBlock];                    // rigid-fast: weighted rotation vector sum and weight sum
 };
 
 // A group of vertices in one SIMD register (GCC/clang vector extensions): the sums over
@@ -79,7 +79,7 @@ inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes 
   const Lanes before = s.W, after = before + w;
   s.W = after;
   const Lanes share = after > zero ? w / (after > zero ? after : one) : zero;  // how far the means move
-  const Lanes gain = before * share;                                         // w W / W'
+  const Lanes gain = before * share;                                           // w W / W'
   // The point pair relative to v: p - v and q - v.
   Lanes px = f.head[0] - x + l * f.axis[0], py = f.head[1] - y + l * f.axis[1], pz = f.head[2] - z + l * f.axis[2];
   Lanes qx = f.posedHead[0] - x + l * f.posedAxis[0], qy = f.posedHead[1] - y + l * f.posedAxis[1];
@@ -98,13 +98,23 @@ inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes 
   }
   const Lanes dpx = px - s.P[0], dpy = py - s.P[1], dpz = pz - s.P[2];
   const Lanes dqx = qx - s.Q[0], dqy = qy - s.Q[1], dqz = qz - s.Q[2];
-  s.P[0] += share * dpx; s.P[1] += share * dpy; s.P[2] += share * dpz;
-  s.Q[0] += share * dqx; s.Q[1] += share * dqy; s.Q[2] += share * dqz;
+  s.P[0] += share * dpx;
+  s.P[1] += share * dpy;
+  s.P[2] += share * dpz;
+  s.Q[0] += share * dqx;
+  s.Q[1] += share * dqy;
+  s.Q[2] += share * dqz;
   if constexpr (!Covariance) return;
   const Lanes gx = gain * dqx, gy = gain * dqy, gz = gain * dqz;
-  s.C[0] += gx * dpx; s.C[1] += gx * dpy; s.C[2] += gx * dpz;
-  s.C[3] += gy * dpx; s.C[4] += gy * dpy; s.C[5] += gy * dpz;
-  s.C[6] += gz * dpx; s.C[7] += gz * dpy; s.C[8] += gz * dpz;
+  s.C[0] += gx * dpx;
+  s.C[1] += gx * dpy;
+  s.C[2] += gx * dpz;
+  s.C[3] += gy * dpx;
+  s.C[4] += gy * dpy;
+  s.C[5] += gy * dpz;
+  s.C[6] += gz * dpx;
+  s.C[7] += gz * dpy;
+  s.C[8] += gz * dpz;
   if constexpr (Ellipsoid) {
     for (int e = 0; e < 9; ++e) s.C[e] += w * f.frame[e];
     if constexpr (Similarity || Affine) s.L += w * f.frameScale;  // the rigid fit needs no L
@@ -112,8 +122,12 @@ inline void addHandle(LaneSums& s, const detail::HandleFrame& f, Lanes x, Lanes 
   if constexpr (Similarity) s.pp += gain * (dpx * dpx + dpy * dpy + dpz * dpz);
   if constexpr (Affine) {
     const Lanes gpx = gain * dpx, gpy = gain * dpy;
-    s.PP[0] += gpx * dpx; s.PP[1] += gpx * dpy; s.PP[2] += gpx * dpz;
-    s.PP[3] += gpy * dpy; s.PP[4] += gpy * dpz; s.PP[5] += gain * dpz * dpz;
+    s.PP[0] += gpx * dpx;
+    s.PP[1] += gpx * dpy;
+    s.PP[2] += gpx * dpz;
+    s.PP[3] += gpy * dpy;
+    s.PP[4] += gpy * dpz;
+    s.PP[5] += gain * dpz * dpz;
   }
 }
 
@@ -176,7 +190,9 @@ inline void rotationVectorMean(Block& b, const detail::HandleFrame* frames, int 
     if (f.lambdas) {  // an ellipsoid: its own rotation, weighted w * frameWeight * l^2
       for (int k = 0; k < count; ++k) {
         const float wt = w[k] * f.frameScale;
-        b.rv[0][k] += wt * f.logRotation[0]; b.rv[1][k] += wt * f.logRotation[1]; b.rv[2][k] += wt * f.logRotation[2];
+        b.rv[0][k] += wt * f.logRotation[0];
+        b.rv[1][k] += wt * f.logRotation[1];
+        b.rv[2][k] += wt * f.logRotation[2];
         b.rv[3][k] += wt;
       }
       continue;
@@ -184,15 +200,18 @@ inline void rotationVectorMean(Block& b, const detail::HandleFrame* frames, int 
     for (int k = 0; k < count; ++k) {
       // p^ = p - p*, q^ = q - q* (both relative to v, so v cancels).
       const float px = f.head[0] - b.x[k] - b.P[0][k], py = f.head[1] - b.y[k] - b.P[1][k], pz = f.head[2] - b.z[k] - b.P[2][k];
-      const float qx = f.posedHead[0] - b.x[k] - b.Q[0][k], qy = f.posedHead[1] - b.y[k] - b.Q[1][k], qz = f.posedHead[2] - b.z[k] - b.Q[2][k];
+      const float qx = f.posedHead[0] - b.x[k] - b.Q[0][k], qy = f.posedHead[1] - b.y[k] - b.Q[1][k],
+                  qz = f.posedHead[2] - b.z[k] - b.Q[2][k];
       const float cx = py * qz - pz * qy, cy = pz * qx - px * qz, cz = px * qy - py * qx;
       const float sine = std::sqrt(cx * cx + cy * cy + cz * cz);  // |p^||q^| sin(theta)
-      const float cosine = px * qx + py * qy + pz * qz;          // |p^||q^| cos(theta)
+      const float cosine = px * qx + py * qy + pz * qz;           // |p^||q^| cos(theta)
       const float theta = fastmath::atan2Positive(sine, cosine);
       const float lengths = std::sqrt((px * px + py * py + pz * pz) * (qx * qx + qy * qy + qz * qz));
       // w~ r_i = w |p^||q^| theta n_i = w |p^||q^| theta (p^ x q^) / |p^ x q^|
       const float scale = sine > 1e-30f ? w[k] * lengths * theta / sine : w[k];
-      b.rv[0][k] += scale * cx; b.rv[1][k] += scale * cy; b.rv[2][k] += scale * cz;
+      b.rv[0][k] += scale * cx;
+      b.rv[1][k] += scale * cy;
+      b.rv[2][k] += scale * cz;
       b.rv[3][k] += w[k] * lengths;
     }
   }
@@ -211,9 +230,15 @@ inline void rotationVectorMean(Block& b, const detail::HandleFrame* frames, int 
     fastmath::sinCos(t >= twoPi ? t - twoPi : t, sine, cosine);
     const float s = t > 1e-8f ? sine / t : 1.0f;
     const float c = t > 1e-8f ? (1.0f - cosine) / t2 : 0.5f;
-    b.M[0][k] = 1 - c * (ry * ry + rz * rz); b.M[1][k] = -s * rz + c * rx * ry; b.M[2][k] = s * ry + c * rx * rz;
-    b.M[3][k] = s * rz + c * rx * ry; b.M[4][k] = 1 - c * (rx * rx + rz * rz); b.M[5][k] = -s * rx + c * ry * rz;
-    b.M[6][k] = -s * ry + c * rx * rz; b.M[7][k] = s * rx + c * ry * rz; b.M[8][k] = 1 - c * (rx * rx + ry * ry);
+    b.M[0][k] = 1 - c * (ry * ry + rz * rz);
+    b.M[1][k] = -s * rz + c * rx * ry;
+    b.M[2][k] = s * ry + c * rx * rz;
+    b.M[3][k] = s * rz + c * rx * ry;
+    b.M[4][k] = 1 - c * (rx * rx + rz * rz);
+    b.M[5][k] = -s * rx + c * ry * rz;
+    b.M[6][k] = -s * ry + c * rx * rz;
+    b.M[7][k] = s * rx + c * ry * rz;
+    b.M[8][k] = 1 - c * (rx * rx + ry * ry);
   }
 }
 

@@ -79,7 +79,8 @@ PartRigidity measurePart(const Mesh& rest, const std::vector<Eigen::Vector3f>& d
   posedCentre /= double(part.vertices);
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   for (std::size_t v = 0; v < rest.positions.size(); ++v)
-    if (owner[v] == h) covariance += (deformed[v].cast<double>() - posedCentre) * (rest.positions[v].cast<double>() - restCentre).transpose();
+    if (owner[v] == h)
+      covariance += (deformed[v].cast<double>() - posedCentre) * (rest.positions[v].cast<double>() - restCentre).transpose();
   const Eigen::Matrix3f fitted = nearestRotation(covariance.cast<float>());
   part.fittedAngleDegrees = angleOf(fitted);
   part.angleErrorDegrees = angleOf(fitted * boneRotation.transpose());
@@ -110,7 +111,8 @@ std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Ei
   std::vector<std::size_t> flipped;
   for (std::size_t i = 0; i < rest.triangles.size(); ++i) {
     const Triangle& t = rest.triangles[i];
-    const Eigen::Vector3f normal = (rest.positions[t[1]] - rest.positions[t[0]]).cross(rest.positions[t[2]] - rest.positions[t[0]]);
+    const Eigen::Vector3f normal =
+        (rest.positions[t[1]] - rest.positions[t[0]]).cross(rest.positions[t[2]] - rest.positions[t[0]]);
     if (!(normal.squaredNorm() > 0.0f)) continue;
     const Eigen::Vector3f posed = (deformed[t[1]] - deformed[t[0]]).cross(deformed[t[2]] - deformed[t[0]]);
     if (!(posed.dot(blendedRotation(weights, rotations, t) * normal) > 0.0f)) flipped.push_back(i);
@@ -118,9 +120,8 @@ std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Ei
   return flipped;
 }
 
-RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed,
-                              std::span<const Handle> handles, const std::vector<Eigen::Affine3f>& globals,
-                              const HandleWeights& weights) {
+RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, std::span<const Handle> handles,
+                              const std::vector<Eigen::Affine3f>& globals, const HandleWeights& weights) {
   const std::size_t n = rest.positions.size();
   if (deformed.size() != n || weights.vertexCount != n || weights.handleCount != handles.size() ||
       globals.size() != handles.size())

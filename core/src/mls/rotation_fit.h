@@ -13,8 +13,8 @@
 
 namespace posemls::kernels {
 
-constexpr int kNewtonSteps = 4;         // from the bound below: enough for nearly every vertex
-constexpr int kExtraNewtonSteps = 12;   // then for a block where some vertex has not converged
+constexpr int kNewtonSteps = 4;          // from the bound below: enough for nearly every vertex
+constexpr int kExtraNewtonSteps = 12;    // then for a block where some vertex has not converged
 constexpr float kStepTolerance = 1e-6f;  // the last Newton step, relative to lambda
 // The quartic's slope at lambda (the product of lambda's gaps to the other three
 // eigenvalues, with |C|_F = 1) below which the float solution is not trusted. With
@@ -43,9 +43,15 @@ inline void hornMatrix(const float c[9], float n[10]) {
 
 /// Rotation matrix (row-major) of the unit quaternion (w, x, y, z).
 inline void quaternionToMatrix(float w, float x, float y, float z, float r[9]) {
-  r[0] = 1 - 2 * (y * y + z * z); r[1] = 2 * (x * y - w * z);     r[2] = 2 * (x * z + w * y);
-  r[3] = 2 * (x * y + w * z);     r[4] = 1 - 2 * (x * x + z * z); r[5] = 2 * (y * z - w * x);
-  r[6] = 2 * (x * z - w * y);     r[7] = 2 * (y * z + w * x);     r[8] = 1 - 2 * (x * x + y * y);
+  r[0] = 1 - 2 * (y * y + z * z);
+  r[1] = 2 * (x * y - w * z);
+  r[2] = 2 * (x * z + w * y);
+  r[3] = 2 * (x * y + w * z);
+  r[4] = 1 - 2 * (x * x + z * z);
+  r[5] = 2 * (y * z - w * x);
+  r[6] = 2 * (x * z - w * y);
+  r[7] = 2 * (y * z + w * x);
+  r[8] = 1 - 2 * (x * x + y * y);
 }
 
 /// Exact fallback for one vertex: the top eigenvector of N by a 4x4 eigensolver.
@@ -70,10 +76,10 @@ inline float det2(float a, float b, float c, float d) {
 /// 9 arrays. Lanes with C == 0 (or below the smallest normal float) get the identity.
 template <int Block>
 void fitRotations(const float (&C)[9][Block], float (&R)[9][Block], int count) {
-  alignas(64) float unit[Block];   // 1 / |C|_F: everything below is for C / |C|_F
-  alignas(64) float t[Block];      // |C|_F^2 (1 up to rounding)
-  alignas(64) float i2[Block];     // |cof C|_F^2, the sum of the squared 2x2 minors
-  alignas(64) float det[Block];    // det C
+  alignas(64) float unit[Block];  // 1 / |C|_F: everything below is for C / |C|_F
+  alignas(64) float t[Block];     // |C|_F^2 (1 up to rounding)
+  alignas(64) float i2[Block];    // |cof C|_F^2, the sum of the squared 2x2 minors
+  alignas(64) float det[Block];   // det C
   alignas(64) float lambda[Block];
   alignas(64) float step[Block];   // the last Newton step
   alignas(64) float slope[Block];  // the quartic's slope at lambda; the fallback's test
@@ -158,9 +164,26 @@ void fitRotations(const float (&C)[9][Block], float (&R)[9][Block], int count) {
     // largest |q_j|: the best conditioned.
     const float d0 = std::fabs(j00), d1 = std::fabs(j11), d2 = std::fabs(j22), d3 = std::fabs(j33);
     float w = j00, x = j01, y = j02, z = j03, best = d0;
-    if (d1 > best) { best = d1; w = j01; x = j11; y = j12; z = j13; }
-    if (d2 > best) { best = d2; w = j02; x = j12; y = j22; z = j23; }
-    if (d3 > best) { w = j03; x = j13; y = j23; z = j33; }
+    if (d1 > best) {
+      best = d1;
+      w = j01;
+      x = j11;
+      y = j12;
+      z = j13;
+    }
+    if (d2 > best) {
+      best = d2;
+      w = j02;
+      x = j12;
+      y = j22;
+      z = j23;
+    }
+    if (d3 > best) {
+      w = j03;
+      x = j13;
+      y = j23;
+      z = j33;
+    }
     const float norm2 = w * w + x * x + y * y + z * z;
     const float inv = norm2 > 0.0f ? 1.0f / std::sqrt(norm2) : 0.0f;
     w = norm2 > 0.0f ? w * inv : 1.0f;  // C == 0: the identity

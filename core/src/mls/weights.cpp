@@ -1,5 +1,5 @@
-#include "posemls/base/enum_names.h"
 #include "posemls/mls/weights.h"
+#include "posemls/base/enum_names.h"
 
 #include <algorithm>
 #include <atomic>
@@ -72,8 +72,8 @@ void ellipsoidLambdas(const Mesh& rest, const Handle& h, std::size_t begin, std:
 // The reach's factor keep = 1 - min(1, reach / |v - e(v)|) for vertices [begin, end), from
 // their lambdas (WeightOptions::reach): the point pair p = v + keep (e - v) lies `reach`
 // out from the segment toward v, or at v itself when v is nearer.
-void ellipsoidKeeps(const Mesh& rest, const Handle& h, float reach, const float* lambdas, std::size_t begin,
-                    std::size_t end, float* out) {
+void ellipsoidKeeps(const Mesh& rest, const Handle& h, float reach, const float* lambdas, std::size_t begin, std::size_t end,
+                    float* out) {
   const Eigen::Vector3f ab = h.tail - h.head;
   for (std::size_t v = begin; v < end; ++v) {
     const float distance = (rest.positions[v] - (h.head + lambdas[v] * ab)).norm();
@@ -186,7 +186,11 @@ void chunkToWeights(const Exponents& exponents, float* values, std::size_t n, st
         const float ratio = reference[k] / d[k];
         const float r2 = ratio * ratio;
         const float r4 = r2 * r2;  // alpha 1, 2 (and the surface default 4) without pow
-        const float w = std::max(e == 2.0f ? r2 : e == 4.0f ? r4 : e == 8.0f ? r4 * r4 : e == 0.0f ? 1.0f : std::pow(ratio, e),
+        const float w = std::max(e == 2.0f   ? r2
+                                 : e == 4.0f ? r4
+                                 : e == 8.0f ? r4 * r4
+                                 : e == 0.0f ? 1.0f
+                                             : std::pow(ratio, e),
                                  floors ? floors[k] : 0.0f);
         d[k] = w;
         sum[k] += w;
@@ -290,8 +294,8 @@ void surfaceDistances(const Mesh& rest, const Handle& h, float scale, float band
 }
 
 // Topological: shortest paths (in handle sizes, 1 at the drawn surface) made lengths.
-void topologicalToSurface(std::span<const Handle> handles, float scale, float band, float* values, std::size_t n, std::size_t begin,
-                          std::size_t end) {
+void topologicalToSurface(std::span<const Handle> handles, float scale, float band, float* values, std::size_t n,
+                          std::size_t begin, std::size_t end) {
   for (std::size_t i = 0; i < handles.size(); ++i) {
     const Handle& h = handles[i];
     const float size = handleSize(h), radius = h.radius;
@@ -304,8 +308,8 @@ void topologicalToSurface(std::span<const Handle> handles, float scale, float ba
 // The floor of each vertex of [begin, end): kSurfaceMinWeight where its nearest handle is
 // at least half a band away (its drawn surface), fading to 0 toward a point handle's
 // centre, where that handle must hold all the weight (METHOD.md property 2).
-void surfaceFloors(const float* distances, std::size_t handles, std::size_t n, float band, std::size_t begin,
-                   std::size_t end, float* floors) {
+void surfaceFloors(const float* distances, std::size_t handles, std::size_t n, float band, std::size_t begin, std::size_t end,
+                   float* floors) {
   for (std::size_t v = begin; v < end; ++v) floors[v - begin] = std::numeric_limits<float>::max();
   for (std::size_t i = 0; i < handles; ++i)
     for (std::size_t v = begin; v < end; ++v) floors[v - begin] = std::min(floors[v - begin], distances[i * n + v]);
@@ -347,7 +351,8 @@ HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, 
 
   const bool topological = options.distance == DistanceType::Topological;
   if (topological) result.weights = handleDistances(rest, handles, options, progress);
-  else detail::resizeOnHugePages(result.weights, n * handles.size());
+  else
+    detail::resizeOnHugePages(result.weights, n * handles.size());
   const Exponents exponents = exponentsOf(handles, options.alpha);
   const bool surface = options.falloff == Falloff::Surface;
   const float scale = surface ? surfaceScale(handles) : 0.0f;
@@ -357,7 +362,8 @@ HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, 
     for (std::size_t i = 0; i < handles.size(); ++i) {
       float* out = result.weights.data() + i * n;
       if (!topological && surface) surfaceDistances(rest, handles[i], scale, options.band, begin, end, out);
-      else if (!topological) euclideanDistances(rest, handles[i], begin, end, out);
+      else if (!topological)
+        euclideanDistances(rest, handles[i], begin, end, out);
       if (result.lambdaSlot[i] >= 0) {
         float* lambdas = result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n;
         ellipsoidLambdas(rest, handles[i], begin, end, lambdas);

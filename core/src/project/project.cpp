@@ -7,16 +7,16 @@
 #include <optional>
 #include <sstream>
 
-#include "posemls/animation/pose_evaluation.h"
 #include "animation/animation_json.h"
 #include "base/json_fields.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/atomic_file.h"
 #include "posemls/base/errors.h"
 #include "posemls/base/input_file.h"
-#include "posemls/project/project_save.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/mesh_frame.h"
+#include "posemls/project/project_save.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_ops.h"
 #include "rig/rig_json.h"
@@ -89,8 +89,8 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
 }
 
 json deformationToJson(const DeformOptions& d) {
-  return {{"mode", modeName(d.mode)}, {"distance", distanceName(d.weights.distance)}, {"alpha", d.weights.alpha},
-          {"frameWeight", d.frameWeight}, {"falloff", falloffName(d.weights.falloff)}, {"band", d.weights.band},
+  return {{"mode", modeName(d.mode)},     {"distance", distanceName(d.weights.distance)}, {"alpha", d.weights.alpha},
+          {"frameWeight", d.frameWeight}, {"falloff", falloffName(d.weights.falloff)},    {"band", d.weights.band},
           {"reach", d.weights.reach}};
 }
 
@@ -109,7 +109,8 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
   }
   if (j.contains("alpha")) d.weights.alpha = json_fields::number<ProjectError>(j["alpha"], "deformation.alpha", where);
   if (d.weights.alpha < 0) throw ProjectError(where + ": field 'deformation.alpha': must be >= 0");
-  if (j.contains("frameWeight")) d.frameWeight = json_fields::number<ProjectError>(j["frameWeight"], "deformation.frameWeight", where);
+  if (j.contains("frameWeight"))
+    d.frameWeight = json_fields::number<ProjectError>(j["frameWeight"], "deformation.frameWeight", where);
   if (d.frameWeight < 0) throw ProjectError(where + ": field 'deformation.frameWeight': must be >= 0");
   if (j.contains("band")) d.weights.band = json_fields::number<ProjectError>(j["band"], "deformation.band", where);
   if (!(d.weights.band > 0)) throw ProjectError(where + ": field 'deformation.band': must be > 0");
@@ -119,10 +120,11 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
 }
 
 json viewToJson(const ViewSettings& v) {
-  return {{"yaw", v.yawDegrees}, {"pitch", v.pitchDegrees}, {"distance", v.distance},
-          {"target", json_fields::toJson(v.target)}, {"showHandles", v.showHandles}, {"wireframe", v.wireframe},
-          {"influence", v.influence}, {"onionSkin", v.onionSkin}, {"onionFrames", v.onionFrames},
-          {"onionStep", v.onionStep}};
+  return {{"yaw", v.yawDegrees},          {"pitch", v.pitchDegrees},
+          {"distance", v.distance},       {"target", json_fields::toJson(v.target)},
+          {"showHandles", v.showHandles}, {"wireframe", v.wireframe},
+          {"influence", v.influence},     {"onionSkin", v.onionSkin},
+          {"onionFrames", v.onionFrames}, {"onionStep", v.onionStep}};
 }
 
 ViewSettings viewFromJson(const json& j, const std::string& where) {
@@ -220,7 +222,8 @@ Project loadProject(const std::filesystem::path& path) {
       throw ProjectError(where + ": field 'activeClip': expected a clip index below " + std::to_string(p.clips.size()));
     p.activeClip = int(active);
   }
-  if (doc.contains("currentFrame")) p.currentFrame = json_fields::number<ProjectError>(doc["currentFrame"], "currentFrame", where);
+  if (doc.contains("currentFrame"))
+    p.currentFrame = json_fields::number<ProjectError>(doc["currentFrame"], "currentFrame", where);
   if (doc.contains("view")) p.view = viewFromJson(doc["view"], where);
   return p;
 }
@@ -230,11 +233,15 @@ namespace {
 void writeProject(const Project& project, const std::filesystem::path& path, const std::optional<std::string>& readHash) {
   json clips = json::array();
   for (const Clip& c : project.clips) clips.push_back(clipToJson(c));
-  const json doc = {{"format", "posemls-project"}, {"version", kProjectVersion},
-                    {"mesh", meshToJson(project.mesh)},    {"rig", rigToJson(project.rig)},
+  const json doc = {{"format", "posemls-project"},
+                    {"version", kProjectVersion},
+                    {"mesh", meshToJson(project.mesh)},
+                    {"rig", rigToJson(project.rig)},
                     {"deformation", deformationToJson(project.deformation)},
-                    {"clips", clips},                       {"activeClip", project.activeClip},
-                    {"currentFrame", project.currentFrame}, {"view", viewToJson(project.view)}};
+                    {"clips", clips},
+                    {"activeClip", project.activeClip},
+                    {"currentFrame", project.currentFrame},
+                    {"view", viewToJson(project.view)}};
   try {
     writeFileAtomically(path, doc.dump(1) + "\n", readHash);
   } catch (const Error& e) {

@@ -19,8 +19,8 @@ Eigen::Vector3f pivotOf(const Rig& rig, const std::vector<Eigen::Affine3f>& glob
 
 // Turns handle `index` about its posed pivot by the world rotation `world`: in the
 // parent's frame that is the conjugate Rp^T W Rp applied before the local rotation.
-void turnInWorld(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index,
-                 const Eigen::Matrix3f& world, Pose& pose) {
+void turnInWorld(const Rig& rig, const std::vector<Eigen::Affine3f>& globals, int index, const Eigen::Matrix3f& world,
+                 Pose& pose) {
   const Eigen::Matrix3f parent = rotationOf(globals, rig.handles[index].parent);
   const Eigen::Quaternionf local(Eigen::Matrix3f(parent.transpose() * world * parent));
   LocalTransform& l = pose.locals[index];
@@ -99,7 +99,10 @@ void solveIk(const Rig& rig, const std::vector<IkControls>& controls, Pose& pose
   std::vector<int> rank(rig.handles.size(), 0);
   const std::vector<int> order = parentFirstOrder(rig);
   for (std::size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
-  struct Bones { std::size_t chain; int upper, lower, end; };
+  struct Bones {
+    std::size_t chain;
+    int upper, lower, end;
+  };
   std::vector<Bones> chains;
   for (std::size_t c = 0; c < rig.ikChains.size(); ++c) {
     const IkChain& chain = rig.ikChains[c];
@@ -131,8 +134,8 @@ void solveIk(const Rig& rig, const std::vector<IkControls>& controls, Pose& pose
 
     // Swing the upper bone onto the new middle joint, then the lower onto the end joint
     // (each from where the previous step left it), then turn the end bone.
-    turnInWorld(rig, globals, bones.upper,
-                Eigen::Quaternionf::FromTwoVectors(knee - root, middle - root).toRotationMatrix(), pose);
+    turnInWorld(rig, globals, bones.upper, Eigen::Quaternionf::FromTwoVectors(knee - root, middle - root).toRotationMatrix(),
+                pose);
     globals = globalTransforms(rig, pose);
     const Eigen::Vector3f kneeNow = pivotOf(rig, globals, bones.lower);
     const Eigen::Vector3f ankleNow = pivotOf(rig, globals, bones.end);

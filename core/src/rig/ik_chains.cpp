@@ -37,9 +37,11 @@ void checkChain(const Rig& rig, std::size_t c, const std::string& context,
   const int lower = handle(chain.lower, "lower bone");
   const int end = handle(chain.end, "end bone");
   if (rig.handles[lower].parent != upper)
-    throw RigError(label + ": '" + chain.lower + "' is not a child of '" + chain.upper + "' (a chain is upper, its child, its grandchild)");
+    throw RigError(label + ": '" + chain.lower + "' is not a child of '" + chain.upper +
+                   "' (a chain is upper, its child, its grandchild)");
   if (rig.handles[end].parent != lower)
-    throw RigError(label + ": '" + chain.end + "' is not a child of '" + chain.lower + "' (a chain is upper, its child, its grandchild)");
+    throw RigError(label + ": '" + chain.end + "' is not a child of '" + chain.lower +
+                   "' (a chain is upper, its child, its grandchild)");
   for (const std::string& bone : {chain.upper, chain.lower, chain.end})
     if (const auto [it, fresh] = boneOwner.emplace(bone, chain.name); !fresh)
       throw RigError(label + ": '" + bone + "' is already in the chain '" + it->second + "'");
@@ -108,7 +110,8 @@ IkChain makeIkChain(const Rig& rig, int end, const std::vector<Eigen::Affine3f>&
   const int lower = endHandle.parent;
   const int upper = lower >= 0 ? rig.handles[lower].parent : -1;
   if (upper < 0)
-    throw RigError("ik chain: '" + endHandle.name + "' needs a parent and a grandparent (upper, lower, end) for a two-bone chain");
+    throw RigError("ik chain: '" + endHandle.name +
+                   "' needs a parent and a grandparent (upper, lower, end) for a two-bone chain");
   IkChain chain;
   chain.upper = rig.handles[upper].name;
   chain.lower = rig.handles[lower].name;

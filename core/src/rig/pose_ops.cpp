@@ -25,8 +25,7 @@ int indexOf(const Rig& rig, const std::string& name) {
 /// The unit plane normal; throws RigError when it has none.
 Eigen::Vector3f unitNormal(const Eigen::Vector3f& n) {
   const float length = n.norm();
-  if (!(std::isfinite(length) && length > 0.0f))
-    throw RigError("mirror plane: normal must be a finite non-zero vector");
+  if (!(std::isfinite(length) && length > 0.0f)) throw RigError("mirror plane: normal must be a finite non-zero vector");
   return length == 1.0f ? n : Eigen::Vector3f(n / length);
 }
 
@@ -70,8 +69,8 @@ std::size_t pastePose(const PoseClipboard& clipboard, const Rig& rig, Pose& pose
   checkSize(rig, pose);
   std::set<int> only;
   for (const std::string& name : options.only) only.insert(indexOf(rig, name));
-  const Eigen::Vector3f n = options.flipped ? unitNormal(options.planeNormal.value_or(rig.symmetry.normal))
-                                             : Eigen::Vector3f::UnitX();
+  const Eigen::Vector3f n =
+      options.flipped ? unitNormal(options.planeNormal.value_or(rig.symmetry.normal)) : Eigen::Vector3f::UnitX();
   std::size_t written = 0;
   for (const auto& [name, local] : clipboard.transforms) {
     int index = rig.find(name);
@@ -90,9 +89,7 @@ std::size_t pastePose(const PoseClipboard& clipboard, const Rig& rig, Pose& pose
   return written;
 }
 
-LocalTransform mirrorTransform(const LocalTransform& local, const Eigen::Vector3f& n) {
-  return reflect(local, unitNormal(n));
-}
+LocalTransform mirrorTransform(const LocalTransform& local, const Eigen::Vector3f& n) { return reflect(local, unitNormal(n)); }
 
 Pose mirrorPose(const Rig& rig, const Pose& pose, const MirrorOptions& options) {
   checkSize(rig, pose);

@@ -106,8 +106,7 @@ Eigen::Vector3f sideColor(HandleSide side) {
 }
 
 Eigen::Vector3f handleColor(const Rig& rig, int index) {
-  if (index >= 0 && index < static_cast<int>(rig.handles.size()) && rig.handles[index].color)
-    return *rig.handles[index].color;
+  if (index >= 0 && index < static_cast<int>(rig.handles.size()) && rig.handles[index].color) return *rig.handles[index].color;
   return sideColor(handleSide(rig, index));
 }
 
@@ -118,8 +117,8 @@ void validateRig(const Rig& rig, const std::string& context) {
   const float length = plane.normal.norm();
   if (!(length > 0.0f)) throw RigError(context + ": symmetry: normal has zero length");
   if (std::abs(length - 1.0f) > 1e-4f)
-    throw RigError(context + ": symmetry: normal must have unit length, got " + formatVector(plane.normal) +
-                   " of length " + std::to_string(length));
+    throw RigError(context + ": symmetry: normal must have unit length, got " + formatVector(plane.normal) + " of length " +
+                   std::to_string(length));
   if (rig.settings.alpha && (!std::isfinite(*rig.settings.alpha) || *rig.settings.alpha < 0.0f))
     throw RigError(context + ": settings: alpha must be a number >= 0");
 
@@ -166,7 +165,8 @@ void validateRig(const Rig& rig, const std::string& context) {
       walk.push_back(p);
       p = rig.handles[p].parent;
     }
-    if (p != -1 && depth[p] == kOnWalk) throw RigError(handleLabel(context, i, rig.handles[i].name) + ": parent chain forms a cycle");
+    if (p != -1 && depth[p] == kOnWalk)
+      throw RigError(handleLabel(context, i, rig.handles[i].name) + ": parent chain forms a cycle");
     int d = p == -1 ? -1 : depth[p];
     for (auto it = walk.rbegin(); it != walk.rend(); ++it) depth[*it] = ++d;
     if (d > kMaxRigDepth)

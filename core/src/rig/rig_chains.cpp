@@ -47,8 +47,8 @@ void checkOwn(const Rig& rig, const TriangleGrid& grid, float fraction, const st
   if (!report.failedJoints.empty()) {
     std::string joints;
     for (const std::string& j : report.failedJoints) joints += (joints.empty() ? "" : ", ") + j;
-    report.problems.insert(report.problems.begin(), "joint" + std::string(report.failedJoints.size() > 1 ? "s " : " ") +
-                                                        joints + " outside the mesh");
+    report.problems.insert(report.problems.begin(),
+                           "joint" + std::string(report.failedJoints.size() > 1 ? "s " : " ") + joints + " outside the mesh");
   }
   const RigHandle& last = rig.handles[std::size_t(report.handles.back())];
   if (children[std::size_t(report.handles.back())].empty() && last.type == HandleType::Ellipsoid && grid.contains(last.tail)) {
@@ -69,8 +69,7 @@ void checkOwn(const Rig& rig, const TriangleGrid& grid, float fraction, const st
 /// middle of its longest bone the mesh reaches further than 0.6 of the chain's length in
 /// most directions across the bone, as inside a ball or a block; a real limb, even a
 /// bulky head, is narrower than that relative to its chain.
-void checkInALimb(const Rig& rig, const TriangleGrid& grid, const std::vector<std::vector<int>>& children,
-                  ChainReport& report) {
+void checkInALimb(const Rig& rig, const TriangleGrid& grid, const std::vector<std::vector<int>>& children, ChainReport& report) {
   if (!children[std::size_t(report.handles.back())].empty()) return;
   float length = 0.0f, longest = 0.0f;
   const RigHandle* bone = nullptr;
@@ -93,9 +92,11 @@ void checkInALimb(const Rig& rig, const TriangleGrid& grid, const std::vector<st
     if (!grid.firstHit(mid, std::cos(angle) * u + std::sin(angle) * v, reach)) ++wide;
   }
   if (2 * wide <= kDirections) return;
-  report.problems.insert(report.problems.begin(),
-                         "lies in no limb of its own: round " + bone->name + " the mesh is wider than 0.6 of the chain's length "
-                         "in " + std::to_string(wide) + " of " + std::to_string(kDirections) + " directions (a ball or a block?)");
+  report.problems.insert(report.problems.begin(), "lies in no limb of its own: round " + bone->name +
+                                                      " the mesh is wider than 0.6 of the chain's length "
+                                                      "in " +
+                                                      std::to_string(wide) + " of " + std::to_string(kDirections) +
+                                                      " directions (a ball or a block?)");
   const std::string end = rig.handles[std::size_t(report.handles.back())].name + " tail";
   if (std::find(report.failedJoints.begin(), report.failedJoints.end(), end) == report.failedJoints.end())
     report.failedJoints.push_back(end);
@@ -120,8 +121,9 @@ void checkSharing(const Rig& rig, float fraction, std::vector<ChainReport>& chai
             distanceToSegment(endA.tail, h.head, h.tail) < 0.8f * (endA.tail - endA.head).norm())
           shares = true;
       }
-      if (shares) chains[a].problems.insert(chains[a].problems.begin(), "shares a limb with chain " + chains[b].name +
-                                                                            ": its end " + endA.name + " tail lies in it");
+      if (shares)
+        chains[a].problems.insert(chains[a].problems.begin(),
+                                  "shares a limb with chain " + chains[b].name + ": its end " + endA.name + " tail lies in it");
       if (shares && std::find(chains[a].failedJoints.begin(), chains[a].failedJoints.end(), endA.name + " tail") ==
                         chains[a].failedJoints.end())
         chains[a].failedJoints.push_back(endA.name + " tail");
@@ -147,9 +149,9 @@ void checkCounterparts(const Rig& rig, std::vector<ChainReport>& chains) {
     const float mine = chainLength(rig, chain), theirs = chainLength(rig, *other);
     const RigHandle& end = rig.handles[std::size_t(chain.handles.back())];
     if (mine < 0.5f * theirs) {
-      chain.problems.insert(chain.problems.begin(),
-                            "squeezed to " + std::to_string(int(std::lround(100.0f * mine / theirs))) + "% of the length of " +
-                                other->name + ": it ran into another part of the mesh");
+      chain.problems.insert(chain.problems.begin(), "squeezed to " + std::to_string(int(std::lround(100.0f * mine / theirs))) +
+                                                        "% of the length of " + other->name +
+                                                        ": it ran into another part of the mesh");
       if (std::find(chain.failedJoints.begin(), chain.failedJoints.end(), end.name + " tail") == chain.failedJoints.end())
         chain.failedJoints.push_back(end.name + " tail");
     } else if ((rig.symmetry.reflect(end.tail) - rig.handles[std::size_t(other->handles.back())].tail).norm() >

@@ -31,9 +31,9 @@ struct Joint {
   Vec3 aligned = Vec3::Zero();  ///< where the alignment put it
   Vec3 position = Vec3::Zero();
   bool placed = false;
-  std::vector<int> handles;  ///< handles with this joint as head or tail
-  std::string label;         ///< "thigh.L head"
-  bool centre = true;        ///< centred in the passes (not a head hanging off its parent)
+  std::vector<int> handles;      ///< handles with this joint as head or tail
+  std::string label;             ///< "thigh.L head"
+  bool centre = true;            ///< centred in the passes (not a head hanging off its parent)
   Vec3 placedAt = Vec3::Zero();  ///< where the bone placement left it, before the passes
 };
 
@@ -53,8 +53,9 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
   if (mesh.triangles.empty()) throw RigError(where + ": the mesh has no triangles");
   if (options.raysPerSection < 4 || options.centringIterations < 0 || !(options.sectionReach > 0.0f) ||
       !(options.radiusFraction > 0.0f) || !(options.orientationTolerance >= 0.0f && options.orientationTolerance < 1.0f))
-    throw RigError(where + ": an option is out of range (rays >= 4, iterations >= 0, reach and radius fraction > 0, "
-                           "tolerance in [0, 1))");
+    throw RigError(where +
+                   ": an option is out of range (rays >= 4, iterations >= 0, reach and radius fraction > 0, "
+                   "tolerance in [0, 1))");
   for (const Vec3& p : mesh.positions)
     if (!p.allFinite()) throw RigError(where + ": the mesh has a NaN or Inf position");
 
@@ -99,7 +100,8 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
       headJoint[h] = tailJoint[parent];
     } else {
       headJoint[h] = static_cast<int>(joints.size());
-      joints.push_back({handle.head, handle.head, false, {}, handle.name + (handle.type == HandleType::Point ? "" : " head"), true});
+      joints.push_back(
+          {handle.head, handle.head, false, {}, handle.name + (handle.type == HandleType::Point ? "" : " head"), true});
     }
     joints[headJoint[h]].handles.push_back(h);
     if (handle.type == HandleType::Point) {
@@ -158,8 +160,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
       Vec3 p = parent >= 0 ? parentMotion.apply(handle.head) : handle.head;
       snap.bringInside(p, sectionAxis, 0.5f * height, handle.radius);
       // (A root sits in the torso, whose section is wide: it gets twice the reach.)
-      if (parent < 0)
-        p = snap.centre(p, sectionAxis, 2.0f * reachOf(h), std::max(1, options.centringIterations), expectedOf(h));
+      if (parent < 0) p = snap.centre(p, sectionAxis, 2.0f * reachOf(h), std::max(1, options.centringIterations), expectedOf(h));
       if (parent >= 0 && options.followLimbs && handle.type == HandleType::Ellipsoid && handle.halfLength() > 0.0f)
         p = slideAttachment(h, p, guessDir);
       head.position = p;
@@ -208,8 +209,7 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
       float reach = kInf;
       for (int h : joint.handles) {
         const RigHandle& handle = aligned.handles[h];
-        if (handle.type == HandleType::Point)
-          axis += handle.parent >= 0 ? currentDir(handle.parent) : up;
+        if (handle.type == HandleType::Point) axis += handle.parent >= 0 ? currentDir(handle.parent) : up;
         else
           axis += currentDir(h);
         reach = std::min(reach, reachOf(h));
@@ -252,8 +252,8 @@ FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& op
     handle.tail = handle.type == HandleType::Point ? handle.head : joints[tailJoint[h]].position;
     const Vec3 axis = handle.type == HandleType::Point ? (handle.parent >= 0 ? currentDir(handle.parent) : up) : currentDir(h);
     float sectionRadius = kInf;
-    const std::vector<float> at = handle.type == HandleType::Point ? std::vector<float>{0.0f}
-                                                                   : std::vector<float>{0.25f, 0.5f, 0.75f};
+    const std::vector<float> at =
+        handle.type == HandleType::Point ? std::vector<float>{0.0f} : std::vector<float>{0.25f, 0.5f, 0.75f};
     for (float f : at) {
       const Vec3 p = handle.head + f * (handle.tail - handle.head);
       if (!snap.inside(p)) continue;

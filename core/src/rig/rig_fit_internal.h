@@ -60,10 +60,10 @@ Alignment chooseAlignment(const Rig& rig, const Mesh& mesh, const TriangleGrid& 
 
 /// What rays cast around a point in the plane perpendicular to an axis found.
 struct Section {
-  Vec3 shift = Vec3::Zero();  ///< least-squares move to the middle of the closed chords
-  int closedPairs = 0;        ///< opposite ray pairs that both left the surface within reach (and were used)
-  int openPairs = 0;          ///< pairs with a ray that ran past reach
-  float meanHalfChord = 0.0f; ///< mean (a + b) / 2 over the closed pairs
+  Vec3 shift = Vec3::Zero();   ///< least-squares move to the middle of the closed chords
+  int closedPairs = 0;         ///< opposite ray pairs that both left the surface within reach (and were used)
+  int openPairs = 0;           ///< pairs with a ray that ran past reach
+  float meanHalfChord = 0.0f;  ///< mean (a + b) / 2 over the closed pairs
 };
 
 /// Ray casts against the mesh for the fit: cross-sections, finding a limb's direction,
@@ -109,8 +109,8 @@ class Snapper {
   /// share of rays there that run past `reach`, so a limb of about the right thickness
   /// beats a way into (or along the side of) the torso. If none is free, the one
   /// whose ray runs farthest. `run` gets the free distance along it (<= length + margin).
-  Vec3 findDirection(const Vec3& head, const Vec3& guess, float length, float margin, float expected, float reach,
-                     float& run, float* costOut = nullptr) const;
+  Vec3 findDirection(const Vec3& head, const Vec3& guess, float length, float margin, float expected, float reach, float& run,
+                     float* costOut = nullptr) const;
 
  private:
   const TriangleGrid& grid_;

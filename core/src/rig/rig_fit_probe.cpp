@@ -90,8 +90,8 @@ float Snapper::halfChord(const Vec3& p, const Vec3& axis, float reach, int pairs
   return closed > 0 ? sum / float(closed) : reach;
 }
 
-Vec3 Snapper::findDirection(const Vec3& head, const Vec3& guess, float length, float margin, float expected,
-                            float reach, float& run, float* costOut) const {
+Vec3 Snapper::findDirection(const Vec3& head, const Vec3& guess, float length, float margin, float expected, float reach,
+                            float& run, float* costOut) const {
   const float need = length + margin;
   Vec3 u, v;
   perpendicularBasis(guess, u, v);

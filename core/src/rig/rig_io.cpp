@@ -56,7 +56,8 @@ Pose poseFromJsonText(const std::string& text, const Rig& rig, const std::string
     if (index < 0) throw RigError(label + ": not in the rig" + (rig.name.empty() ? "" : " '" + rig.name + "'"));
     if (!entry.is_object()) throw RigError(label + ": expected an object");
     LocalTransform& local = pose.locals[index];
-    if (entry.contains("translation")) local.translation = json_fields::vector<RigError, 3>(entry["translation"], "translation", label);
+    if (entry.contains("translation"))
+      local.translation = json_fields::vector<RigError, 3>(entry["translation"], "translation", label);
     if (entry.contains("rotation")) {
       const Eigen::Vector4f q = json_fields::vector<RigError, 4>(entry["rotation"], "rotation", label);
       if (!(q.norm() > 1e-12f)) throw RigError(label + ": field 'rotation': quaternion has zero length");

@@ -115,9 +115,8 @@ IkChain readIkChain(const json& c, const Rig& rig, const std::string& where) {
 
 json ikChainToJson(const IkChain& chain) {
   const auto name = [](const std::string& n) { return n.empty() ? json() : json(n); };
-  json pole = chain.poleHandle.empty()
-                  ? json{{"position", json_fields::toJson(chain.pole)}, {"parent", name(chain.poleParent)}}
-                  : json{{"handle", chain.poleHandle}};
+  json pole = chain.poleHandle.empty() ? json{{"position", json_fields::toJson(chain.pole)}, {"parent", name(chain.poleParent)}}
+                                       : json{{"handle", chain.poleHandle}};
   return {{"name", chain.name},
           {"upper", chain.upper},
           {"lower", chain.lower},
@@ -180,8 +179,7 @@ json rigToJson(const Rig& rig) {
       out["tail"] = json_fields::toJson(h.tail);
     }
     out["radius"] = h.radius;
-    out["parent"] = h.parent >= 0 && h.parent < static_cast<int>(rig.handles.size()) ? json(rig.handles[h.parent].name)
-                                                                                        : json();
+    out["parent"] = h.parent >= 0 && h.parent < static_cast<int>(rig.handles.size()) ? json(rig.handles[h.parent].name) : json();
     if (h.influence != 1.0f || h.alpha) {
       out["weight"] = {{"size", h.influence}};
       if (h.alpha) out["weight"]["alpha"] = *h.alpha;

@@ -135,8 +135,7 @@ std::vector<int> mirrorHandles(Rig& rig, int index, bool withDescendants) {
     if (targetName.empty()) continue;  // a centre handle stays as it is
     const int existing = out.find(targetName);
     // Both sides selected: copy only the chosen one.
-    if (existing >= 0 && existing < static_cast<int>(rig.handles.size()) && inChain[existing] &&
-        handleSide(rig, source) != from)
+    if (existing >= 0 && existing < static_cast<int>(rig.handles.size()) && inChain[existing] && handleSide(rig, source) != from)
       continue;
     const RigHandle s = out.handles[source];  // a copy: push_back below may move the vector
     RigHandle mirrored = existing >= 0 ? out.handles[existing] : RigHandle{};

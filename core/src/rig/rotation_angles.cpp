@@ -1,5 +1,5 @@
-#include "posemls/base/enum_names.h"
 #include "posemls/rig/rotation_angles.h"
+#include "posemls/base/enum_names.h"
 
 #include <array>
 #include <cmath>
@@ -35,9 +35,9 @@ bool sameRotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 }  // namespace
 
 namespace {
-constexpr EnumName<RotationOrder> kRotationOrderNames[] = {
-    {RotationOrder::XYZ, "XYZ"}, {RotationOrder::XZY, "XZY"}, {RotationOrder::YXZ, "YXZ"},
-    {RotationOrder::YZX, "YZX"}, {RotationOrder::ZXY, "ZXY"}, {RotationOrder::ZYX, "ZYX"}};
+constexpr EnumName<RotationOrder> kRotationOrderNames[] = {{RotationOrder::XYZ, "XYZ"}, {RotationOrder::XZY, "XZY"},
+                                                           {RotationOrder::YXZ, "YXZ"}, {RotationOrder::YZX, "YZX"},
+                                                           {RotationOrder::ZXY, "ZXY"}, {RotationOrder::ZYX, "ZYX"}};
 }  // namespace
 
 const char* rotationOrderName(RotationOrder order) { return enumName(kRotationOrderNames, order); }

@@ -104,7 +104,8 @@ TEST(KeyHandles, ChangingTheTypeKeepsTheCurveWhereItShould) {
     EXPECT_EQ(setHandleType(edited, keys, type), keys.size());
     EXPECT_FALSE(clipsEqual(edited, original));
     for (double f = 0; f <= 30; f += 0.7) {
-      EXPECT_TRUE(sampleTrack(edited.tracks["arm"], f).translation.isApprox(sampleTrack(clip.tracks["arm"], f).translation, 1e-5f));
+      EXPECT_TRUE(
+          sampleTrack(edited.tracks["arm"], f).translation.isApprox(sampleTrack(clip.tracks["arm"], f).translation, 1e-5f));
       EXPECT_TRUE(sampleTrack(edited.tracks["arm"], f).rotation.isApprox(sampleTrack(clip.tracks["arm"], f).rotation, 1e-5f));
       EXPECT_TRUE(sampleTrack(edited.tracks["arm"], f).scale.isApprox(sampleTrack(clip.tracks["arm"], f).scale, 1e-5f));
     }
@@ -115,10 +116,12 @@ TEST(KeyHandles, ChangingTheTypeKeepsTheCurveWhereItShould) {
   Clip freed = vector;
   setHandleType(freed, keys, KeyHandleType::Free);
   for (double f = 0; f <= 30; f += 0.7) {
-    EXPECT_TRUE(sampleTrack(freed.tracks["arm"], f).translation.isApprox(sampleTrack(vector.tracks["arm"], f).translation, 1e-5f));
+    EXPECT_TRUE(
+        sampleTrack(freed.tracks["arm"], f).translation.isApprox(sampleTrack(vector.tracks["arm"], f).translation, 1e-5f));
     EXPECT_TRUE(sampleTrack(freed.tracks["arm"], f).rotation.isApprox(sampleTrack(vector.tracks["arm"], f).rotation, 1e-5f));
   }
-  EXPECT_FALSE(sampleTrack(vector.tracks["arm"], 2).translation.isApprox(sampleTrack(original.tracks.at("arm"), 2).translation, 1e-4f));
+  EXPECT_FALSE(
+      sampleTrack(vector.tracks["arm"], 2).translation.isApprox(sampleTrack(original.tracks.at("arm"), 2).translation, 1e-4f));
 }
 
 TEST(KeyHandles, RotationSlopesAreBodyAngularVelocities) {
@@ -158,15 +161,17 @@ TEST(KeyHandles, DraggedHandlesStopBeingComputed) {
   const TranslationKey& b = clip.tracks["arm"].translation[1];
   EXPECT_EQ(b.handles, KeyHandleType::Free);
   EXPECT_EQ(b.slopeIn, Vector3f(1, 2, 3));
-  EXPECT_EQ(test::errorOf<ProjectError>(
-                [&] { setKeySlopes(clip, {"arm", Channel::Scale, 0}, Vector3f(Vector3f::Zero()), Vector3f(Vector3f::Zero())); }),
+  EXPECT_EQ(test::errorOf<ProjectError>([&] {
+              setKeySlopes(clip, {"arm", Channel::Scale, 0}, Vector3f(Vector3f::Zero()), Vector3f(Vector3f::Zero()));
+            }),
             "clip '': track 'arm': scale key: slopes of the wrong size for the channel");
   EXPECT_EQ(test::errorOf<ProjectError>([&] {
               setKeySlopes(clip, {"arm", Channel::Scale, 0}, Vector2f(NAN, 0), Vector2f(0, 0));
             }),
             "clip '': track 'arm': scale key: slope is not finite (NaN or Inf)");
-  EXPECT_EQ(test::errorOf<ProjectError>(
-                [&] { setKeySlopes(clip, {"arm", Channel::Scale, 3}, Vector2f(Vector2f::Zero()), Vector2f(Vector2f::Zero())); }),
+  EXPECT_EQ(test::errorOf<ProjectError>([&] {
+              setKeySlopes(clip, {"arm", Channel::Scale, 3}, Vector2f(Vector2f::Zero()), Vector2f(Vector2f::Zero()));
+            }),
             "clip '': track 'arm': scale key: no key at frame 3");
 }
 

@@ -135,16 +135,14 @@ TEST(Interp, BezierIsFlatAtExtremaAndEnds) {
   // x: a maximum at frame 10; y: monotone, so smooth and not flat at frame 10.
   std::vector<TranslationKey> keys = {{0, Vector3f(0, 0, 0)}, {10, Vector3f(2, 1, 0)}, {25, Vector3f(-1, 3, 0)}};
   const double d = 1e-3;
-  auto slope = [&](double at, int c) {
-    return (sampleChannel(keys, at + d)[c] - sampleChannel(keys, at - d)[c]) / (2 * d);
-  };
+  auto slope = [&](double at, int c) { return (sampleChannel(keys, at + d)[c] - sampleChannel(keys, at - d)[c]) / (2 * d); };
   auto oneSided = [&](double at, double step, int c) {
     return (sampleChannel(keys, at + step)[c] - sampleChannel(keys, at)[c]) / step;
   };
-  EXPECT_NEAR(slope(10, 0), 0.0, 1e-3);       // the extremum
-  EXPECT_NEAR(oneSided(0, d, 0), 0.0, 1e-3);  // the first key
-  EXPECT_NEAR(oneSided(25, -d, 1), 0.0, 1e-3);  // the last key
-  EXPECT_GT(slope(10, 1), 0.05);              // not an extremum: the mean of 0.1 and 0.133
+  EXPECT_NEAR(slope(10, 0), 0.0, 1e-3);                        // the extremum
+  EXPECT_NEAR(oneSided(0, d, 0), 0.0, 1e-3);                   // the first key
+  EXPECT_NEAR(oneSided(25, -d, 1), 0.0, 1e-3);                 // the last key
+  EXPECT_GT(slope(10, 1), 0.05);                               // not an extremum: the mean of 0.1 and 0.133
   EXPECT_NEAR(oneSided(10, -d, 1), oneSided(10, d, 1), 1e-3);  // and C1 there
   // Nothing above the peak.
   for (double frame = 0; frame <= 25; frame += 0.05) EXPECT_LE(sampleChannel(keys, frame).x(), 2.0f);

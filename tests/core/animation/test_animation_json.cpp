@@ -4,8 +4,8 @@
 
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <random>
+#include <sstream>
 
 #include "animation/animation_json.h"
 #include "posemls/base/errors.h"
@@ -76,8 +76,7 @@ Clip randomClip(std::uint32_t seed) {
       frame += gap(rng);
       const auto interpolation = static_cast<Interpolation>(mode(rng));
       insertKey(clip, handle, TranslationKey{frame, Vector3f(value(rng), value(rng), value(rng)), interpolation});
-      insertKey(clip, handle,
-                RotationKey{frame, Quaternionf(value(rng), value(rng), value(rng), value(rng)), interpolation});
+      insertKey(clip, handle, RotationKey{frame, Quaternionf(value(rng), value(rng), value(rng), value(rng)), interpolation});
       insertKey(clip, handle, ScaleKey{frame + 0.25, Vector2f(positive(rng), positive(rng)), interpolation});
     }
   }
@@ -173,8 +172,7 @@ TEST(ClipJson, WritingAnInvalidClipThrows) {
   clip.name = "broken";
   insertKey(clip, "a", TranslationKey{0, Vector3f::Zero()});
   clip.tracks.at("a").translation[0].value.x() = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_EQ(errorOf([&] { clipToJson(clip); }),
-            "clip 'broken': track 'a': translation key 0: value is not finite (NaN or Inf)");
+  EXPECT_EQ(errorOf([&] { clipToJson(clip); }), "clip 'broken': track 'a': translation key 0: value is not finite (NaN or Inf)");
 }
 
 TEST(ClipJson, ErrorsNameTheClipTrackKeyAndField) {
@@ -195,8 +193,7 @@ TEST(ClipJson, ErrorsNameTheClipTrackKeyAndField) {
 
   // The rest by substring.
   auto has = [](const std::string& message, const std::string& part) {
-    return message.find(part) != std::string::npos ? ::testing::AssertionSuccess()
-                                                   : ::testing::AssertionFailure() << message;
+    return message.find(part) != std::string::npos ? ::testing::AssertionSuccess() : ::testing::AssertionFailure() << message;
   };
   EXPECT_TRUE(has(waveError(R"("name": "wave")", R"("name": 3)"), p + "clip: field 'name': expected a string"));
   EXPECT_TRUE(has(waveError(R"("fps": 24)", R"("fps": "fast")"), "clip 'wave': field 'fps': expected a number"));
@@ -223,8 +220,8 @@ TEST(ClipJson, ErrorsNameTheClipTrackKeyAndField) {
   EXPECT_TRUE(has(waveError(R"([1, 1])", R"([1, 0])"), "track 'forearm.L': scale key 0: field 'value': scale must be positive"));
   EXPECT_TRUE(has(waveError(R"([0, 0.1, 0])", R"([0, 0.1])"),
                   "track 'forearm.L': translation key 1: field 'value': expected an array of 3 numbers"));
-  EXPECT_TRUE(has(waveError(R"([0, 0.1, 0])", R"([0, 1e300, 0])"),
-                  "translation key 1: field 'value': value 1e+300 is too large"));
+  EXPECT_TRUE(
+      has(waveError(R"([0, 0.1, 0])", R"([0, 1e300, 0])"), "translation key 1: field 'value': value 1e+300 is too large"));
   EXPECT_TRUE(has(waveError(R"([0, 0, 0, 1])", R"([0, 0, 1])"),
                   "track 'forearm.L': rotation key 0: field 'value': expected an array of 4 numbers"));
   EXPECT_TRUE(has(waveError(R"("interpolation": "linear")", R"("interpolation": 1)"),

@@ -50,8 +50,10 @@ TEST(Clip, DeleteKeysRemovesThemAndEmptyTracks) {
   Clip clip = clipWith(Interpolation::Bezier);
   insertKey(clip, "b", ScaleKey{3, Vector2f(2, 2)});
   const std::size_t before = allKeys(clip).size();
-  EXPECT_EQ(deleteKeys(clip, {{"upper", Channel::Translation, 7.5}, {"b", Channel::Scale, 3},
-                              {"upper", Channel::Rotation, 99}, {"nobody", Channel::Scale, 0}}),
+  EXPECT_EQ(deleteKeys(clip, {{"upper", Channel::Translation, 7.5},
+                              {"b", Channel::Scale, 3},
+                              {"upper", Channel::Rotation, 99},
+                              {"nobody", Channel::Scale, 0}}),
             2u);
   EXPECT_EQ(allKeys(clip).size(), before - 2);
   EXPECT_FALSE(clip.tracks.contains("b"));
@@ -70,7 +72,9 @@ TEST(Clip, MoveKeyKeepsOrderAndReplacesAKeyItLandsOn) {
   EXPECT_EQ(framesOf(keys), (std::vector<double>{7.5, 20, 31.25}));
   EXPECT_EQ(keys[1].value, moved);
   EXPECT_EQ(clip.tracks.at("upper").rotation.size(), 4u);  // other channels untouched
-  EXPECT_EQ(errorOf([&] { moveKey(clip, {"upper", Channel::Translation, 3}, 4); }),
+  EXPECT_EQ(errorOf([&] {
+              moveKey(clip, {"upper", Channel::Translation, 3}, 4);
+            }),
             "clip 'test': track 'upper': translation key: no key at frame 3");
 }
 
@@ -100,8 +104,10 @@ TEST(Clip, RetimeScalesAboutTheStartFrame) {
   // The curve is stretched: frame 10 + 2 (f - 10) now shows what frame f showed.
   const Rig rig = armRig();
   for (double f : {3.0, 12.0, 25.0})
-    EXPECT_LT((sampleClip(clip, rig, 10 + 2 * (f - 10)).locals[0].translation -
-               sampleClip(original, rig, f).locals[0].translation).norm(), 1e-5f)
+    EXPECT_LT(
+        (sampleClip(clip, rig, 10 + 2 * (f - 10)).locals[0].translation - sampleClip(original, rig, f).locals[0].translation)
+            .norm(),
+        1e-5f)
         << f;
   // Squeezing keys together merges them.
   retimeClip(clip, 1e-9);
@@ -118,7 +124,9 @@ TEST(Clip, SetFpsKeepsTimesOrFrames) {
   EXPECT_DOUBLE_EQ(clip.endFrame, 120);
   for (double seconds : {0.1, 0.5, 0.9})
     EXPECT_LT((sampleClipAtTime(clip, rig, seconds).locals[0].translation -
-               sampleClipAtTime(original, rig, seconds).locals[0].translation).norm(), 1e-5f)
+               sampleClipAtTime(original, rig, seconds).locals[0].translation)
+                  .norm(),
+              1e-5f)
         << seconds;
   Clip frames = original;
   setClipFps(frames, 15, false);

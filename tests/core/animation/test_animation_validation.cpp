@@ -25,15 +25,25 @@ TEST(Clip, EditsRejectBadValuesAndLeaveTheClipAlone) {
   Clip clip;
   clip.name = "bad";
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(errorOf([&] { insertKey(clip, "a", TranslationKey{nan, Vector3f::Zero()}); }),
+  EXPECT_EQ(errorOf([&] {
+              insertKey(clip, "a", TranslationKey{nan, Vector3f::Zero()});
+            }),
             "clip 'bad': track 'a': translation key: frame is not finite");
-  EXPECT_EQ(errorOf([&] { insertKey(clip, "a", RotationKey{0, Quaternionf(0, 0, 0, 0)}); }),
+  EXPECT_EQ(errorOf([&] {
+              insertKey(clip, "a", RotationKey{0, Quaternionf(0, 0, 0, 0)});
+            }),
             "clip 'bad': track 'a': rotation key: quaternion has zero length");
-  EXPECT_EQ(errorOf([&] { insertKey(clip, "a", ScaleKey{0, Vector2f(1, 0)}); }),
+  EXPECT_EQ(errorOf([&] {
+              insertKey(clip, "a", ScaleKey{0, Vector2f(1, 0)});
+            }),
             "clip 'bad': track 'a': scale key: scale must be positive");
-  EXPECT_EQ(errorOf([&] { insertKey(clip, "a", TranslationKey{0, Vector3f(0, static_cast<float>(nan), 0)}); }),
+  EXPECT_EQ(errorOf([&] {
+              insertKey(clip, "a", TranslationKey{0, Vector3f(0, static_cast<float>(nan), 0)});
+            }),
             "clip 'bad': track 'a': translation key: value is not finite (NaN or Inf)");
-  EXPECT_EQ(errorOf([&] { insertKey(clip, "", TranslationKey{0, Vector3f::Zero()}); }),
+  EXPECT_EQ(errorOf([&] {
+              insertKey(clip, "", TranslationKey{0, Vector3f::Zero()});
+            }),
             "clip 'bad': track '': handle name is empty");
   EXPECT_TRUE(clip.tracks.empty());
   EXPECT_EQ(errorOf([&] { moveKeys(clip, {}, nan); }), "clip 'bad': move offset is not finite");

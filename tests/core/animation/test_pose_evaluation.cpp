@@ -96,8 +96,7 @@ TEST(PoseEvaluation, OldProjectsLoadAndPlayUnchanged) {
   EXPECT_TRUE(project.rig.ikChains.empty());
   for (double f : {0.0, 7.5, 20.0}) {
     const Pose a = evaluatePose(project.clip(), project.rig, f), b = sampleClip(project.clip(), project.rig, f);
-    for (std::size_t i = 0; i < a.locals.size(); ++i)
-      EXPECT_EQ(a.locals[i].rotation.coeffs(), b.locals[i].rotation.coeffs());
+    for (std::size_t i = 0; i < a.locals.size(); ++i) EXPECT_EQ(a.locals[i].rotation.coeffs(), b.locals[i].rotation.coeffs());
   }
 }
 
@@ -112,9 +111,11 @@ TEST(PoseEvaluation, BadChainsInARigFile) {
   };
   EXPECT_EQ(error("\"upper\": \"thigh.L\"", "\"upper\": \"hip.L\""),
             "rig 'f.json': ik chain 'foot.L.ik': upper bone 'hip.L' does not exist");
-  EXPECT_EQ(error("\"lower\": \"shin.L\"", "\"lower\": \"tail\""),
-            "rig 'f.json': ik chain 'foot.L.ik': 'tail' is not a child of 'thigh.L' (a chain is upper, its child, its grandchild)");
-  EXPECT_EQ(error("\"upper\": \"thigh.L\"", "\"upper\": 3"), "rig 'f.json': ik chain 0 'foot.L.ik': field 'upper': expected a string");
+  EXPECT_EQ(
+      error("\"lower\": \"shin.L\"", "\"lower\": \"tail\""),
+      "rig 'f.json': ik chain 'foot.L.ik': 'tail' is not a child of 'thigh.L' (a chain is upper, its child, its grandchild)");
+  EXPECT_EQ(error("\"upper\": \"thigh.L\"", "\"upper\": 3"),
+            "rig 'f.json': ik chain 0 'foot.L.ik': field 'upper': expected a string");
   EXPECT_EQ(error("\"ik\": [", "\"ik\": [3, "), "rig 'f.json': ik chain 0: expected an object");
   EXPECT_EQ(error("\"pole\": {", "\"pole\": {\"handle\": 7, "),
             "rig 'f.json': ik chain 0 'foot.L.ik': pole: field 'handle': expected a handle name or null");

@@ -38,7 +38,7 @@ TEST(AtomicFileGuard, StaleTemporariesOfDeadWritersAreRemoved) {
   const fs::path target = dir / "scene.glb";
   const fs::path stale = dir / (".scene.glb.tmp-" + std::to_string(deadPid()) + "-0-123");
   const fs::path live = dir / (".scene.glb.tmp-" + std::to_string(::getppid()) + "-0-456");  // a running process
-  const fs::path other = dir / (".other.glb.tmp-" + std::to_string(deadPid()) + "-0-789");  // another target
+  const fs::path other = dir / (".other.glb.tmp-" + std::to_string(deadPid()) + "-0-789");   // another target
   const fs::path unrelated = dir / ".scene.glb.tmp-notapid";
   for (const fs::path& p : {stale, live, other, unrelated}) std::ofstream(p) << "partial";
   writeFileAtomically(target, "new");
@@ -59,8 +59,9 @@ TEST(AtomicFileGuard, WriteRefusesWhenTheFileChangedSinceItWasRead) {
     writeFileAtomically(target, "my version", readHash);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "cannot write '" + target.string() +
-                                         "': the file changed on disk since it was read (another program wrote it); nothing was written");
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write '" + target.string() +
+                  "': the file changed on disk since it was read (another program wrote it); nothing was written");
   }
   EXPECT_EQ(read(target), "version 2 by someone else");
   writeFileAtomically(target, "my version", currentContentHash(target));
@@ -85,15 +86,13 @@ TEST(AtomicFileGuard, TwoGuardedWritersNeverBothPass) {
       try {
         writeFileAtomically(target, "a", readHash);
         ++ok;
-      } catch (const Error&) {
-      }
+      } catch (const Error&) {}
     });
     std::thread b([&] {
       try {
         writeFileAtomically(target, "b", readHash);
         ++ok;
-      } catch (const Error&) {
-      }
+      } catch (const Error&) {}
     });
     a.join();
     b.join();

@@ -69,16 +69,20 @@ std::string unescape(const std::string& text, std::size_t line) {
     }
     const char c = text[++i];
     if (c == 'n') out += '\n';
-    else if (c == 'r') out += '\r';
-    else if (c == 't') out += '\t';
-    else if (c == '\\' || c == '|') out += c;
+    else if (c == 'r')
+      out += '\r';
+    else if (c == 't')
+      out += '\t';
+    else if (c == '\\' || c == '|')
+      out += c;
     else if (c == 'x' && i + 2 < text.size()) {
       out += char(std::stoi(text.substr(i + 1, 2), nullptr, 16));
       i += 2;
     } else if (c == 'R') {
       const std::size_t countEnd = text.find('}', i);
       const std::size_t textEnd = text.find('}', countEnd + 2);
-      if (countEnd == std::string::npos || textEnd == std::string::npos) throw std::runtime_error("bad \\R at line " + std::to_string(line));
+      if (countEnd == std::string::npos || textEnd == std::string::npos)
+        throw std::runtime_error("bad \\R at line " + std::to_string(line));
       const std::size_t count = std::stoul(text.substr(i + 2, countEnd - i - 2));
       const std::string piece = unescape(text.substr(countEnd + 2, textEnd - countEnd - 2), line);
       for (std::size_t k = 0; k < count; ++k) out += piece;
@@ -95,10 +99,14 @@ std::string escapeCell(const std::string& text) {
   std::string out;
   for (const char c : text) {
     if (c == '\\') out += "\\\\";
-    else if (c == '|') out += "\\|";
-    else if (c == '\n') out += "\\n";
-    else if (c == '`') out += "\\x60";
-    else out += c;
+    else if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '`')
+      out += "\\x60";
+    else
+      out += c;
   }
   return out;
 }

@@ -141,8 +141,10 @@ TEST_F(InputGate, LargeFileOfZerosCostsNoMemory) {
     fs::resize_file(path, std::uintmax_t{2} << 30);
     const std::string error = errorWithin5s([&] {
       if (name.ends_with(".json")) loadRig(path);
-      else if (name.ends_with(".posemls")) loadProject(path);
-      else loadMesh(path);
+      else if (name.ends_with(".posemls"))
+        loadProject(path);
+      else
+        loadMesh(path);
     });
     EXPECT_FALSE(contains(error, "(hung)") || contains(error, "(no error)")) << name << ": " << error;
     EXPECT_LT(peakRssKb() - before, 64 * 1024) << name << ": " << error;

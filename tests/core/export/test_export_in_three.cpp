@@ -23,7 +23,8 @@ std::string threeNodeName(const std::string& name) {
   std::string out;
   for (char c : name) {
     if (c == ' ' || c == '\t' || c == '\n') out += '_';
-    else if (std::string_view("[].:/").find(c) == std::string_view::npos) out += c;
+    else if (std::string_view("[].:/").find(c) == std::string_view::npos)
+      out += c;
   }
   return out;
 }

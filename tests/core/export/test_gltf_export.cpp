@@ -54,7 +54,8 @@ TEST(GltfExport, PerFrameTargetsPlayBackExactlyAtBakedFrames) {
   ASSERT_EQ(playback.times.size(), 31u);
   for (int frame = 0; frame <= 30; ++frame) {
     EXPECT_FLOAT_EQ(playback.times[std::size_t(frame)], float(frame / 30.0));
-    EXPECT_LE(test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(*s.deformer, s.rig, clip, frame)), 2e-6 * s.diagonal)
+    EXPECT_LE(test::maxDistance(playback.positionsAt(frame / 30.0), evaluated(*s.deformer, s.rig, clip, frame)),
+              2e-6 * s.diagonal)
         << "frame " << frame;
   }
   // The file is a proper scene: a named node with the mesh, extras naming each target.
@@ -123,7 +124,9 @@ TEST(GltfExport, EveryClipIsAnAnimationOverOneSetOfTargets) {
     const auto report = exportGltf(s.mesh, *s.deformer, s.rig, {&wave, &walk, &idle}, file, options);
     EXPECT_EQ(report.animations, 2u);
     EXPECT_EQ(report.frames, 21u + 31u);
-    if (encoding == TargetEncoding::PerFrame) { EXPECT_EQ(report.targets, 52u); }
+    if (encoding == TargetEncoding::PerFrame) {
+      EXPECT_EQ(report.targets, 52u);
+    }
     ASSERT_EQ(report.warnings.size(), 1u);
     EXPECT_NE(report.warnings[0].find("'idle' has no keys: left out"), std::string::npos) << report.warnings[0];
     EXPECT_VALID_GLTF(file);
@@ -176,8 +179,8 @@ TwoBars twoBars(int segments = 40) {
     for (auto& i : tri) i += std::uint32_t(n);
     scene.mesh.triangles.push_back(tri);
   }
-  scene.rig.handles = {test::point("a", {2, 0, 0}, -1), test::point("b", {0, 0, 100}, -1),
-                       test::point("c", {4, 0, 100}, -1), test::point("d", {2, 0.25f, 100}, -1)};
+  scene.rig.handles = {test::point("a", {2, 0, 0}, -1), test::point("b", {0, 0, 100}, -1), test::point("c", {4, 0, 100}, -1),
+                       test::point("d", {2, 0.25f, 100}, -1)};
   scene.clip.name = "nudge";
   scene.clip.endFrame = 10;
   insertKey(scene.clip, "a", TranslationKey{0.0, Eigen::Vector3f::Zero()});
@@ -329,7 +332,8 @@ TEST(GltfExport, AFailedWriteKeepsThePreviousFile) {
   exportGltf(s.mesh, *s.deformer, s.rig, clip, file);
   const auto before = std::filesystem::file_size(file);
   setWriteFaultForTesting(1000);
-  const std::string message = test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, test::swingClip(s.rig, 21, 12), file); });
+  const std::string message =
+      test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, test::swingClip(s.rig, 21, 12), file); });
   setWriteFaultForTesting(std::nullopt);
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_EQ(std::filesystem::file_size(file), before);

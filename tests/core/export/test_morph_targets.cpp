@@ -94,8 +94,8 @@ std::vector<std::vector<Eigen::Vector3f>> played(const MorphTargets& t, const st
     for (std::size_t v = 0; v < p.size(); ++v) {
       if (!offset.empty()) p[v] += offset[v];
       for (std::size_t k = 0; k < t.targetCount; ++k) {
-        const float w = f < t.frameCount ? t.weights[f * t.targetCount + k]
-                                         : (t.defaultWeights.empty() ? t.weights[k] : t.defaultWeights[k]);
+        const float w =
+            f < t.frameCount ? t.weights[f * t.targetCount + k] : (t.defaultWeights.empty() ? t.weights[k] : t.defaultWeights[k]);
         p[v] += w * t.positionsOf(k)[v];
       }
     }
@@ -144,8 +144,12 @@ TEST(MorphTargets, DeltasWithinOneRoundToTheShortGridAndOthersStayFloat) {
   targets.vertexCount = 3;
   targets.frameCount = 1;
   targets.targetCount = 2;
-  targets.positionDeltas = {{0.1234567f, -0.5f, 1.0f}, {0, 0, 0}, {-0.3333333f, 0.25f, 0},  // within [-1, 1]
-                            {1.5f, 0, 0}, {0.1f, 0, 0}, {0, 0, 0}};                           // beyond
+  targets.positionDeltas = {{0.1234567f, -0.5f, 1.0f},
+                            {0, 0, 0},
+                            {-0.3333333f, 0.25f, 0},  // within [-1, 1]
+                            {1.5f, 0, 0},
+                            {0.1f, 0, 0},
+                            {0, 0, 0}};  // beyond
   targets.weights = {1.0f, 1.0f};
   const auto original = targets.positionDeltas;
   EXPECT_EQ(roundDeltasToShorts(targets), 1u);

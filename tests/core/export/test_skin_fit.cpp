@@ -8,10 +8,10 @@
 #include <cstdio>
 
 #include "export/skin_terms.h"
+#include "figure_wave_project.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/skin_fit.h"
 #include "posemls/project/project.h"
-#include "figure_wave_project.h"
 #include "test_paths.h"
 
 namespace posemls {

@@ -12,10 +12,10 @@
 #include "gltf_validator.h"
 #include "hard_meshes.h"
 #include "posemls/animation/pose_evaluation.h"
-#include "posemls/rig/rig_limits.h"
 #include "posemls/base/errors.h"
 #include "posemls/export/gltf_export.h"
 #include "posemls/project/project.h"
+#include "posemls/rig/rig_limits.h"
 #include "test_clips.h"
 #include "test_handles.h"
 #include "test_meshes.h"
@@ -81,7 +81,8 @@ TEST(SkinnedExport, JointsWeightsAndAnimationPlayBackAsReported) {
   EXPECT_NEAR(playbackError(file, *s.deformer, s.rig, clip, 1), report.maxError, 1e-4 * s.diagonal);
   // At the rest pose (before any key moves it) the skin is the identity.
   const auto playback = test::loadSkinnedPlayback(model);
-  EXPECT_LE(test::maxDistance(playback.positionsAt(-1.0), evaluated(*s.deformer, s.rig, clip, clip.startFrame)), report.maxError + 1e-5);
+  EXPECT_LE(test::maxDistance(playback.positionsAt(-1.0), evaluated(*s.deformer, s.rig, clip, clip.startFrame)),
+            report.maxError + 1e-5);
 }
 
 TEST(SkinnedExport, CorrectivesBringEveryFrameWithinTheBound) {
@@ -189,20 +190,23 @@ TEST(SkinnedExport, BadInputIsAClearError) {
   options.skin.enabled = true;
   Clip still;  // no keys: nothing to fit to
   still.name = "still";
-  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, still, dir / "x.glb", options); }).find("no clip has keys"),
-            std::string::npos);
+  EXPECT_NE(
+      test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, still, dir / "x.glb", options); }).find("no clip has keys"),
+      std::string::npos);
 
   const Mesh bar = test::barMesh(4.0f, 0.3f, 8);
   Rig one;
   one.handles.push_back(test::bone("only", {0, 0, 0}, {4, 0, 0}, -1, 0.5f));
   const Deformer single(bar, one.deformationHandles());
-  const std::string message = test::errorOf([&] { exportGltf(bar, single, one, test::swingClip(one, 5, 1), dir / "x.glb", options); });
+  const std::string message =
+      test::errorOf([&] { exportGltf(bar, single, one, test::swingClip(one, 5, 1), dir / "x.glb", options); });
   EXPECT_NE(message.find("at least 2 handles, this one has 1"), std::string::npos) << message;
   EXPECT_NE(message.find((dir / "x.glb").string()), std::string::npos) << message;
 
   options.skin.influences = 5;
-  EXPECT_NE(test::errorOf([&] { exportGltf(s.mesh, *s.deformer, s.rig, test::swingClip(s.rig, 5, 1), dir / "x.glb", options); })
-                .find("4 or 8 influences"),
+  EXPECT_NE(test::errorOf([&] {
+              exportGltf(s.mesh, *s.deformer, s.rig, test::swingClip(s.rig, 5, 1), dir / "x.glb", options);
+            }).find("4 or 8 influences"),
             std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "x.glb"));
 }

@@ -29,7 +29,6 @@ const Mesh& figure() {
   return mesh;
 }
 
-
 void expectClosedManifoldInOnePiece(const Mesh& mesh) {
   const Topology t = analyse(mesh);
   test::expectClosedManifold(t, 1);
@@ -113,8 +112,7 @@ TEST(Figure, IsMirrorSymmetricInX) {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           const auto range = buckets.equal_range(key(m, dx, dy, dz));
-          for (auto it = range.first; it != range.second; ++it)
-            best = std::min(best, (mesh.positions[it->second] - m).norm());
+          for (auto it = range.first; it != range.second; ++it) best = std::min(best, (mesh.positions[it->second] - m).norm());
         }
     unmatched += best > kCell;
   }
@@ -162,17 +160,16 @@ TEST(Figure, SkeletonHasTheBlenderNamesParentsFirst) {
   // .R mirrors .L, and .L is on +X.
   for (const FigureBone& l : bones) {
     if (l.name.size() < 2 || l.name.substr(l.name.size() - 2) != ".L") continue;
-    const auto r = std::find_if(bones.begin(), bones.end(), [&](const FigureBone& b) {
-      return b.name == l.name.substr(0, l.name.size() - 1) + "R";
-    });
+    const auto r = std::find_if(bones.begin(), bones.end(),
+                                [&](const FigureBone& b) { return b.name == l.name.substr(0, l.name.size() - 1) + "R"; });
     ASSERT_NE(r, bones.end()) << l.name;
     EXPECT_GT(l.tail.x(), 0.0f) << l.name;
     EXPECT_EQ(r->head, Eigen::Vector3f(-l.head.x(), l.head.y(), l.head.z())) << r->name;
     EXPECT_EQ(r->tail, Eigen::Vector3f(-l.tail.x(), l.tail.y(), l.tail.z())) << r->name;
     EXPECT_EQ(r->radius, l.radius);
-    const std::string mirroredParent =
-        l.parent.size() > 2 && l.parent.substr(l.parent.size() - 2) == ".L" ? l.parent.substr(0, l.parent.size() - 1) + "R"
-                                                                            : l.parent;
+    const std::string mirroredParent = l.parent.size() > 2 && l.parent.substr(l.parent.size() - 2) == ".L"
+                                           ? l.parent.substr(0, l.parent.size() - 1) + "R"
+                                           : l.parent;
     EXPECT_EQ(r->parent, mirroredParent);
   }
 }

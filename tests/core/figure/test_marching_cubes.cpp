@@ -19,15 +19,14 @@ namespace posemls {
 namespace {
 
 using test::analyse;
-using test::Topology;
 using test::expectClosedManifold;
-
+using test::Topology;
 
 ScalarGrid sphereGrid(float radius, float spacing, float lipschitz = 0.0f) {
   const int n = static_cast<int>(std::ceil(2.0f * (radius + 2.0f * spacing) / spacing)) + 1;
   const Eigen::Vector3f origin = Eigen::Vector3f::Constant(-0.5f * spacing * float(n - 1));
-  return sampleGrid([radius](const Eigen::Vector3f& p) { return p.norm() - radius; }, origin, spacing,
-                    Eigen::Vector3i(n, n, n), 2, lipschitz);
+  return sampleGrid([radius](const Eigen::Vector3f& p) { return p.norm() - radius; }, origin, spacing, Eigen::Vector3i(n, n, n),
+                    2, lipschitz);
 }
 
 TEST(MarchingCubes, SphereIsClosedManifoldOutwardAndOnTheSphere) {

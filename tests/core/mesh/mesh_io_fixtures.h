@@ -25,9 +25,7 @@
 
 namespace posemls::test::mesh_io_fixtures {
 
-inline std::filesystem::path meshData(const std::string& name) {
-  return posemls::test::dataDir() / "meshes" / name;
-}
+inline std::filesystem::path meshData(const std::string& name) { return posemls::test::dataDir() / "meshes" / name; }
 
 inline void writeBytes(const std::filesystem::path& path, std::string_view bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -96,16 +94,19 @@ inline const std::vector<Eigen::Vector3f> kCubePositions = {{0, 0, 0}, {1, 0, 0}
 inline double signedVolume(const Mesh& mesh) {
   double volume = 0.0;
   for (const auto& t : mesh.triangles)
-    volume += mesh.positions[t[0]].cast<double>().dot(
-                  mesh.positions[t[1]].cast<double>().cross(mesh.positions[t[2]].cast<double>())) / 6.0;
+    volume +=
+        mesh.positions[t[0]].cast<double>().dot(mesh.positions[t[1]].cast<double>().cross(mesh.positions[t[2]].cast<double>())) /
+        6.0;
   return volume;
 }
 
 inline double area(const Mesh& mesh) {
   double total = 0.0;
   for (const auto& t : mesh.triangles)
-    total += 0.5 * (mesh.positions[t[1]] - mesh.positions[t[0]]).cast<double>()
-                       .cross((mesh.positions[t[2]] - mesh.positions[t[0]]).cast<double>()).norm();
+    total += 0.5 * (mesh.positions[t[1]] - mesh.positions[t[0]])
+                       .cast<double>()
+                       .cross((mesh.positions[t[2]] - mesh.positions[t[0]]).cast<double>())
+                       .norm();
   return total;
 }
 

@@ -12,13 +12,13 @@
 #include <span>
 #include <thread>
 
+#include "hard_meshes.h"
 #include "posemls/mesh/decimate.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mesh/mesh_queries.h"
 #include "posemls/mesh/vertex_normals.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/rig/pose.h"
-#include "hard_meshes.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -152,12 +152,20 @@ TEST(Decimate, InPiecesTheSeamsCloseAndTheShapeIsKept) {
   EXPECT_LT(inPieces, 2e-3 * boundingBox(mesh.positions).diagonal());
 
   std::vector<double> reported;
-  const DecimatedMesh small = decimateMesh(mesh, 300, [&](double f) { reported.push_back(f); return true; }, pieceVertices);
+  const DecimatedMesh small = decimateMesh(
+      mesh, 300,
+      [&](double f) {
+        reported.push_back(f);
+        return true;
+      },
+      pieceVertices);
   expectClosedProxyOf(mesh, small, 300);
   ASSERT_FALSE(reported.empty());
   EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end())) << "one progress over all the pieces";
   EXPECT_EQ(reported.back(), 1.0);
-  EXPECT_THROW(decimateMesh(mesh, 300, [](double f) { return f < 0.5; }, pieceVertices), Cancelled);
+  EXPECT_THROW(decimateMesh(
+                   mesh, 300, [](double f) { return f < 0.5; }, pieceVertices),
+               Cancelled);
 }
 
 /// The summed length of the edges only one triangle uses; fails on an edge of three or more.
@@ -181,14 +189,17 @@ TEST(Decimate, InPiecesAnOpenSplitMeshKeepsItsBordersAndNoMore) {
   const Mesh closed = armadillo();
   const BoundingBox box = boundingBox(closed.positions);
   const Eigen::Vector3f centre = box.center();
-  Mesh mesh = test::withHoles(closed, {closed.positions[100], closed.positions[5000], closed.positions[9000]}, 0.04f * box.diagonal());
-  mesh = test::splitByPlane(mesh, Eigen::Vector3f(0.3f, 1.0f, 0.2f).normalized(), Eigen::Vector3f(0.3f, 1.0f, 0.2f).normalized().dot(centre));
+  Mesh mesh =
+      test::withHoles(closed, {closed.positions[100], closed.positions[5000], closed.positions[9000]}, 0.04f * box.diagonal());
+  mesh = test::splitByPlane(mesh, Eigen::Vector3f(0.3f, 1.0f, 0.2f).normalized(),
+                            Eigen::Vector3f(0.3f, 1.0f, 0.2f).normalized().dot(centre));
   const double borders = boundaryLength(mesh);
   ASSERT_GT(borders, 0.1 * double(box.diagonal()));
   const DecimatedMesh pieced = decimateMesh(mesh, 2000, {}, mesh.vertexCount() / 5 + 1);
   EXPECT_LE(pieced.mesh.vertexCount(), 2000u);
   EXPECT_GE(pieced.mesh.vertexCount(), 1800u);
-  for (std::size_t i = 0; i < pieced.sourceVertex.size(); ++i) ASSERT_EQ(pieced.mesh.positions[i], mesh.positions[pieced.sourceVertex[i]]);
+  for (std::size_t i = 0; i < pieced.sourceVertex.size(); ++i)
+    ASSERT_EQ(pieced.mesh.positions[i], mesh.positions[pieced.sourceVertex[i]]);
   const double kept = boundaryLength(pieced.mesh);
   EXPECT_GT(kept, 0.8 * borders) << "a border was closed or lost";
   EXPECT_LT(kept, 1.1 * borders) << "a crack opened where pieces meet";
@@ -215,19 +226,19 @@ TEST(SubsetDeformer, EvaluatesTheSubsetExactlyAsTheFullDeformer) {
   }
   const std::vector<std::uint32_t> subset = decimateMesh(mesh, 1500).sourceVertex;
   for (TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Affine})
-  for (float reach : {0.0f, 2.0f}) {  // the reach's factors are gathered with the weights
-    DeformOptions options;
-    options.mode = mode;
-    options.weights.reach = reach;
-    const Deformer full(mesh, rig.deformationHandles(), options);
-    const Deformer part(full, subset);
-    EXPECT_EQ(part.vertexCount(), subset.size());
-    std::vector<Eigen::Vector3f> all(mesh.vertexCount()), some(subset.size());
-    full.deform(poseRig(rig, pose), all);
-    part.deform(poseRig(rig, pose), some);
-    for (std::size_t i = 0; i < subset.size(); ++i)
-      ASSERT_LT((some[i] - all[subset[i]]).norm(), 1e-6f) << modeName(mode) << " reach " << reach;
-  }
+    for (float reach : {0.0f, 2.0f}) {  // the reach's factors are gathered with the weights
+      DeformOptions options;
+      options.mode = mode;
+      options.weights.reach = reach;
+      const Deformer full(mesh, rig.deformationHandles(), options);
+      const Deformer part(full, subset);
+      EXPECT_EQ(part.vertexCount(), subset.size());
+      std::vector<Eigen::Vector3f> all(mesh.vertexCount()), some(subset.size());
+      full.deform(poseRig(rig, pose), all);
+      part.deform(poseRig(rig, pose), some);
+      for (std::size_t i = 0; i < subset.size(); ++i)
+        ASSERT_LT((some[i] - all[subset[i]]).norm(), 1e-6f) << modeName(mode) << " reach " << reach;
+    }
   const Deformer full(mesh, rig.deformationHandles());
   const std::vector<std::uint32_t> bad{0, std::uint32_t(mesh.vertexCount())};
   EXPECT_THROW(Deformer(full, bad), SolveError);

@@ -19,12 +19,10 @@ TEST(MeshIo, GltfWithEmbeddedBufferAppliesComposedNodeTransforms) {
   // holding the unit square, and "matrix" (translate 0,5,0) holding a non-indexed
   // triangle. A points primitive is skipped; node 3 is outside the scene.
   const Mesh mesh = posemls::loadMesh(meshData("square_and_triangle.gltf"));
-  const std::vector<Eigen::Vector3f> expected = {{10, 0, 0}, {10, 2, 0}, {8, 2, 0}, {8, 0, 0},
-                                                 {0, 5, 1},  {1, 5, 1},  {0, 6, 1}};
+  const std::vector<Eigen::Vector3f> expected = {{10, 0, 0}, {10, 2, 0}, {8, 2, 0}, {8, 0, 0}, {0, 5, 1}, {1, 5, 1}, {0, 6, 1}};
   ASSERT_EQ(mesh.vertexCount(), expected.size());
   for (std::size_t v = 0; v < expected.size(); ++v)
-    EXPECT_LT((mesh.positions[v] - expected[v]).norm(), 1e-5f)
-        << "vertex " << v << ": " << mesh.positions[v].transpose();
+    EXPECT_LT((mesh.positions[v] - expected[v]).norm(), 1e-5f) << "vertex " << v << ": " << mesh.positions[v].transpose();
   EXPECT_EQ(mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}, {4, 5, 6}}));
 }
 
@@ -62,12 +60,19 @@ namespace {
 
 std::string minimalGltf(const std::string& primitive, const std::string& accessors, const std::string& bufferBase64,
                         std::size_t bufferLength, const std::string& node = R"({"mesh":0})") {
-  return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[)" + node + "],"
-         R"("meshes":[{"primitives":[)" + primitive + R"(]}],)"
-         R"("buffers":[{"byteLength":)" + std::to_string(bufferLength) +
-         R"(,"uri":"data:application/octet-stream;base64,)" + bufferBase64 + R"("}],)"
-         R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" + std::to_string(bufferLength) + R"(}],)"
-         R"("accessors":[)" + accessors + "]}";
+  return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[)" + node +
+         "],"
+         R"("meshes":[{"primitives":[)" +
+         primitive +
+         R"(]}],)"
+         R"("buffers":[{"byteLength":)" +
+         std::to_string(bufferLength) + R"(,"uri":"data:application/octet-stream;base64,)" + bufferBase64 +
+         R"("}],)"
+         R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" +
+         std::to_string(bufferLength) +
+         R"(}],)"
+         R"("accessors":[)" +
+         accessors + "]}";
 }
 
 // 36 bytes: the float triangle (0,0,0) (1,0,0) (0,1,0).
@@ -90,11 +95,12 @@ TEST(MeshIoErrors, GltfBrokenFiles) {
                   minimalGltf(R"({"attributes":{"POSITION":0}})",
                               R"({"bufferView":0,"componentType":5126,"count":4,"type":"VEC3"})", kTriangleBase64, 36),
                   {"mesh 0 primitive 0 POSITION", "reach past the end"});
-  expectLoadError("gltf_index", "index.gltf",
-                  minimalGltf(R"({"attributes":{"POSITION":0},"indices":1})",
-                              kTriangleAccessor + R"(,{"bufferView":0,"byteOffset":12,"componentType":5121,"count":3,"type":"SCALAR"})",
-                              kTriangleBase64, 36),
-                  {"index 128 is out of range"});
+  expectLoadError(
+      "gltf_index", "index.gltf",
+      minimalGltf(R"({"attributes":{"POSITION":0},"indices":1})",
+                  kTriangleAccessor + R"(,{"bufferView":0,"byteOffset":12,"componentType":5121,"count":3,"type":"SCALAR"})",
+                  kTriangleBase64, 36),
+      {"index 128 is out of range"});
   expectLoadError("gltf_int_positions", "int_positions.gltf",
                   minimalGltf(R"({"attributes":{"POSITION":0}})",
                               R"({"bufferView":0,"componentType":5125,"count":3,"type":"VEC3"})", kTriangleBase64, 36),

@@ -49,8 +49,10 @@ TEST(MeshIoErrors, UnknownExtension) {
 TEST(MeshIoErrors, EmptyMeshes) {
   expectLoadError("empty", "empty.obj", "", {"no vertices"});
   expectLoadError("empty", "comments.obj", "# nothing\n\ng group\n", {"no vertices"});
-  expectLoadError("empty", "empty.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                  "property float z\nend_header\n", {"no vertices"});
+  expectLoadError("empty", "empty.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                  "property float z\nend_header\n",
+                  {"no vertices"});
   expectLoadError("empty", "empty.off", "OFF\n0 0 0\n", {"no vertices"});
   expectLoadError("empty", "empty.stl", binaryStl({}), {"no vertices"});
   expectLoadError("empty", "empty_ascii.stl", "solid empty\nendsolid empty\n", {"no vertices"});

@@ -182,11 +182,14 @@ TEST(MeshIoErrors, OffMissingNumbers) {
 
 TEST(MeshIoErrors, OffBadValuesAndUnsupportedForms) {
   expectLoadError("off_nan", "nan.off", "OFF\n4 1 0\n0 0 0\n1 nan 0\n1 1 0\n0 1 0\n3 0 1 2\n", {"line 4", "not finite"});
-  expectLoadError("off_index", "index.off", "OFF\n4 1 0\n" + kSquareVertices + "3 0 1 9\n", {"line 7", "vertex index 9 is out of range"});
+  expectLoadError("off_index", "index.off", "OFF\n4 1 0\n" + kSquareVertices + "3 0 1 9\n",
+                  {"line 7", "vertex index 9 is out of range"});
   expectLoadError("off_extra", "extra.off", "OFF\n4 1 0\n" + kSquareVertices + "3 0 1 2 255 0 0\n", {"COFF"});
-  expectLoadError("off_comment", "comment.off", "OFF\n# made by hand\n4 1 0\n" + kSquareVertices + "3 0 1 2\n", {"line 2", "comments"});
+  expectLoadError("off_comment", "comment.off", "OFF\n# made by hand\n4 1 0\n" + kSquareVertices + "3 0 1 2\n",
+                  {"line 2", "comments"});
   expectLoadError("off_one_line", "one_line.off", "OFF 4 1 0\n" + kSquareVertices + "3 0 1 2\n", {"line after 'OFF'"});
   expectLoadError("off_binary", "binary.off", "OFF BINARY\n", {"binary OFF"});
   expectLoadError("off_magic", "magic.off", "PLY\n", {"not an OFF file"});
-  expectLoadError("off_trailing", "trailing.off", "OFF\n4 1 0\n" + kSquareVertices + "3 0 1 2\n3 0 2 3\n", {"data after the last face"});
+  expectLoadError("off_trailing", "trailing.off", "OFF\n4 1 0\n" + kSquareVertices + "3 0 1 2\n3 0 2 3\n",
+                  {"data after the last face"});
 }

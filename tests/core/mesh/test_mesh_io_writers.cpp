@@ -60,8 +60,8 @@ TEST(MeshIo, RoundTripKeepsPositionsBitForBitAndOrder) {
 
 TEST(MeshIo, RoundTripOfEveryTestMesh) {
   const fs::path folder = posemls::test::scratchDir("mesh_io_round_trip_files");
-  for (const char* source : {"cube_quads.obj", "cube_quads.ply", "cube_quads.off", "cube_ascii.stl",
-                             "square_and_triangle.gltf", "unused_vertex.obj"}) {
+  for (const char* source : {"cube_quads.obj", "cube_quads.ply", "cube_quads.off", "cube_ascii.stl", "square_and_triangle.gltf",
+                             "unused_vertex.obj"}) {
     const Mesh mesh = posemls::loadMesh(meshData(source));
     for (const char* extension : {".obj", ".ply"}) {
       SCOPED_TRACE(std::string(source) + " as " + extension);

@@ -48,9 +48,9 @@ TEST(MeshQueries, WindingNumberAndDistanceOnACube) {
 TEST(MeshQueries, ClosestPointOnTriangleRegions) {
   const Vec a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_TRUE(closestPointOnTriangle(Vec(0.2, 0.2, 5), a, b, c).isApprox(Vec(0.2, 0.2, 0)));  // face
-  EXPECT_TRUE(closestPointOnTriangle(Vec(-1, -1, 0), a, b, c).isApprox(a));                  // vertex
-  EXPECT_TRUE(closestPointOnTriangle(Vec(0.5, -2, 0), a, b, c).isApprox(Vec(0.5, 0, 0)));    // edge ab
-  EXPECT_TRUE(closestPointOnTriangle(Vec(1, 1, 0), a, b, c).isApprox(Vec(0.5, 0.5, 0)));     // edge bc
+  EXPECT_TRUE(closestPointOnTriangle(Vec(-1, -1, 0), a, b, c).isApprox(a));                   // vertex
+  EXPECT_TRUE(closestPointOnTriangle(Vec(0.5, -2, 0), a, b, c).isApprox(Vec(0.5, 0, 0)));     // edge ab
+  EXPECT_TRUE(closestPointOnTriangle(Vec(1, 1, 0), a, b, c).isApprox(Vec(0.5, 0.5, 0)));      // edge bc
   // A degenerate (zero-area) triangle still gives a point on it, never a NaN.
   const Vec q = closestPointOnTriangle(Vec(0.3, 1, 0), a, b, Vec(0.5, 0, 0));
   EXPECT_TRUE(q.allFinite());

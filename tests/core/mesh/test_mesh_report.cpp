@@ -194,15 +194,14 @@ TEST_P(MeshReportShared, CountsMatchTheIndex) {
   RecordProperty("report_ms", static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(reported - loaded).count()));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    MeshReport, MeshReportShared,
-    ::testing::Values(SharedCounts{"armadillo.obj", 43243, 86482, 1, 0, kUnchecked},
-                      SharedCounts{"armadillo_14k.obj", 14587, 29170, 1, 0, kUnchecked},
-                      SharedCounts{"bunny.obj", 35947, 69451, kUnchecked, 223, 1113},
-                      SharedCounts{"human_man.obj", 6890, 13776, 1, 0, kUnchecked}),
-    [](const ::testing::TestParamInfo<SharedCounts>& info) {
-      std::string name = std::filesystem::path(info.param.name).stem().string();
-      for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(MeshReport, MeshReportShared,
+                         ::testing::Values(SharedCounts{"armadillo.obj", 43243, 86482, 1, 0, kUnchecked},
+                                           SharedCounts{"armadillo_14k.obj", 14587, 29170, 1, 0, kUnchecked},
+                                           SharedCounts{"bunny.obj", 35947, 69451, kUnchecked, 223, 1113},
+                                           SharedCounts{"human_man.obj", 6890, 13776, 1, 0, kUnchecked}),
+                         [](const ::testing::TestParamInfo<SharedCounts>& info) {
+                           std::string name = std::filesystem::path(info.param.name).stem().string();
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });

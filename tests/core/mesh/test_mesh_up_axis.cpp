@@ -39,8 +39,8 @@ TEST(UpAxis, DetectedOnMeshesTurnedEveryWay) {
     EXPECT_GT(guess.confidence, 0.2f) << name;
     for (const test::HardMesh& hard : test::hardMeshes(name, base)) {
       if (!hard.closed) continue;  // the cut variants lose part of their ground
-      EXPECT_TRUE(upVector(detectUpAxis(hard.mesh).axis).isApprox(hard.up)) << hard.name << ": got "
-                                                                           << upAxisName(detectUpAxis(hard.mesh).axis);
+      EXPECT_TRUE(upVector(detectUpAxis(hard.mesh).axis).isApprox(hard.up))
+          << hard.name << ": got " << upAxisName(detectUpAxis(hard.mesh).axis);
     }
     const Mesh negY = test::turnedUp(base, -Eigen::Vector3f::UnitY());
     EXPECT_EQ(detectUpAxis(negY).axis, UpAxis::NegY) << name;

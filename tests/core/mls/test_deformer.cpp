@@ -85,15 +85,16 @@ TEST(Deformer, RestPoseIsIdentityInEveryMode) {
       const Rig rig = rigFor(scene.mesh, seed, 4 + int(seed) * 2);
       for (TransformMode mode : kAllModes)
         for (Falloff falloff : kFalloffs)
-        for (float reach : kReaches) {
-          DeformOptions options;
-          options.mode = mode;
-          options.weights.falloff = falloff;
-          options.weights.reach = reach;
-          const auto out = deformMesh(scene.mesh, rig, Pose::rest(rig.handles.size()), options);
-          EXPECT_LT(maxDistance(out, scene.mesh.positions), 1e-5f * diagonal)
-              << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff) << " reach " << reach;
-        }
+          for (float reach : kReaches) {
+            DeformOptions options;
+            options.mode = mode;
+            options.weights.falloff = falloff;
+            options.weights.reach = reach;
+            const auto out = deformMesh(scene.mesh, rig, Pose::rest(rig.handles.size()), options);
+            EXPECT_LT(maxDistance(out, scene.mesh.positions), 1e-5f * diagonal)
+                << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff) << " reach "
+                << reach;
+          }
     }
   }
 }
@@ -116,17 +117,17 @@ TEST(Deformer, VertexAtPointHandleLandsOnItsPosedPosition) {
       const auto posed = poseRig(rig, pose);
       for (TransformMode mode : kAllModes)
         for (Falloff falloff : kFalloffs)
-        for (float reach : kReaches) {
-          DeformOptions options;
-          options.mode = mode;
-          options.weights.falloff = falloff;
-          options.weights.reach = reach;
-          const auto out = deformMesh(scene.mesh, rig, pose, options);
-          for (std::size_t k = 0; k < onHandle.size(); k += 2)
-            EXPECT_LT((out[onHandle[k + 1]] - posed[onHandle[k]].head).norm(), 1e-5f * diagonal)
-                << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff)
-                << " reach " << reach << " handle " << onHandle[k];
-        }
+          for (float reach : kReaches) {
+            DeformOptions options;
+            options.mode = mode;
+            options.weights.falloff = falloff;
+            options.weights.reach = reach;
+            const auto out = deformMesh(scene.mesh, rig, pose, options);
+            for (std::size_t k = 0; k < onHandle.size(); k += 2)
+              EXPECT_LT((out[onHandle[k + 1]] - posed[onHandle[k]].head).norm(), 1e-5f * diagonal)
+                  << scene.label << " seed " << seed << " mode " << modeName(mode) << " " << falloffName(falloff) << " reach "
+                  << reach << " handle " << onHandle[k];
+          }
     }
   }
 }
@@ -147,23 +148,23 @@ TEST(Deformer, OneRigidMotionOfAllHandlesIsReproduced) {
       // a point handle, its twist set by weights near the floor); at 1e-6 it is 8e-6.
       for (TransformMode mode : kAllModes)
         for (Falloff falloff : kFalloffs)
-        for (float reach : kReaches) {
-          DeformOptions options;
-          options.mode = mode;
-          options.weights.falloff = falloff;
-          options.weights.reach = reach;
-          if (falloff == Falloff::Surface) options.weights.alpha = 3, options.frameWeight = 4;
-          const float error = maxDistance(deformMesh(scene.mesh, rig, pose, options), expected) / diagonal;
-          if (mode == TransformMode::RigidFast) {
-            std::cout << "[rigid-fast] " << scene.label << " seed " << seed << " " << falloffName(falloff)
-                      << " rotation " << Eigen::AngleAxisf(rotation).angle() * 180.0f / float(M_PI)
-                      << " deg: max error / bbox diagonal = " << error << "\n";
-            EXPECT_TRUE(std::isfinite(error));
-          } else {
-            EXPECT_LT(error, 1e-5f) << scene.label << " seed " << seed << " mode " << modeName(mode) << " "
-                                    << falloffName(falloff) << " reach " << reach;
+          for (float reach : kReaches) {
+            DeformOptions options;
+            options.mode = mode;
+            options.weights.falloff = falloff;
+            options.weights.reach = reach;
+            if (falloff == Falloff::Surface) options.weights.alpha = 3, options.frameWeight = 4;
+            const float error = maxDistance(deformMesh(scene.mesh, rig, pose, options), expected) / diagonal;
+            if (mode == TransformMode::RigidFast) {
+              std::cout << "[rigid-fast] " << scene.label << " seed " << seed << " " << falloffName(falloff) << " rotation "
+                        << Eigen::AngleAxisf(rotation).angle() * 180.0f / float(M_PI)
+                        << " deg: max error / bbox diagonal = " << error << "\n";
+              EXPECT_TRUE(std::isfinite(error));
+            } else {
+              EXPECT_LT(error, 1e-5f) << scene.label << " seed " << seed << " mode " << modeName(mode) << " "
+                                      << falloffName(falloff) << " reach " << reach;
+            }
           }
-        }
     }
   }
 }
@@ -193,15 +194,15 @@ TEST(Deformer, DegenerateCasesStayFinite) {
     const Pose pose = randomPose(rig, 3, 1.0f, 0.3f);
     for (TransformMode mode : kAllModes)
       for (Falloff falloff : kFalloffs)
-      for (float reach : kReaches) {
-        DeformOptions options;
-        options.mode = mode;
-        options.weights.alpha = alpha;
-        options.weights.falloff = falloff;
-        options.weights.reach = reach;
-        const auto out = deformMesh(mesh, rig, pose, options);
-        EXPECT_TRUE(allFinite(out)) << label << " " << modeName(mode) << " " << falloffName(falloff) << " reach " << reach;
-      }
+        for (float reach : kReaches) {
+          DeformOptions options;
+          options.mode = mode;
+          options.weights.alpha = alpha;
+          options.weights.falloff = falloff;
+          options.weights.reach = reach;
+          const auto out = deformMesh(mesh, rig, pose, options);
+          EXPECT_TRUE(allFinite(out)) << label << " " << modeName(mode) << " " << falloffName(falloff) << " reach " << reach;
+        }
   };
   Rig onVertex;
   onVertex.handles.push_back(RigHandle{{.name = "a", .head = mesh.positions[5], .tail = mesh.positions[5]}});
@@ -216,7 +217,8 @@ TEST(Deformer, DegenerateCasesStayFinite) {
   check(coincident, 1.0f, "coincident handles");
 
   Rig zeroLength;
-  zeroLength.handles.push_back(RigHandle{{.name = "bone", .type = HandleType::Ellipsoid, .head = {0, 0.5f, 0}, .tail = {0, 0.5f, 0}}});
+  zeroLength.handles.push_back(
+      RigHandle{{.name = "bone", .type = HandleType::Ellipsoid, .head = {0, 0.5f, 0}, .tail = {0, 0.5f, 0}}});
   zeroLength.handles.push_back(RigHandle{{.name = "p", .head = {0, -0.5f, 0}, .tail = {0, -0.5f, 0}}});
   check(zeroLength, 1.0f, "zero-length ellipsoid");
 
@@ -227,7 +229,8 @@ TEST(Deformer, DegenerateCasesStayFinite) {
   single.handles.push_back(RigHandle{{.name = "only", .head = {0, 0, 0}, .tail = {0, 0, 0}}});
   check(single, 1.0f, "one point handle");
   Rig singleBone;
-  singleBone.handles.push_back(RigHandle{{.name = "only", .type = HandleType::Ellipsoid, .head = {0, -0.5f, 0}, .tail = {0, 0.5f, 0}}});
+  singleBone.handles.push_back(
+      RigHandle{{.name = "only", .type = HandleType::Ellipsoid, .head = {0, -0.5f, 0}, .tail = {0, 0.5f, 0}}});
   check(singleBone, 1.0f, "one ellipsoid");
 }
 
@@ -237,7 +240,8 @@ TEST(Deformer, ZeroLengthEllipsoidActsAsPointHandle) {
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3f at(0.3f * float(i) - 0.3f, 0.2f * float(i), 0.1f);
     asPoints.handles.push_back(RigHandle{{.name = "h" + std::to_string(i), .head = at, .tail = at, .radius = 0.1f}});
-    asBones.handles.push_back(RigHandle{{.name = "h" + std::to_string(i), .type = HandleType::Ellipsoid, .head = at, .tail = at, .radius = 0.1f}});
+    asBones.handles.push_back(
+        RigHandle{{.name = "h" + std::to_string(i), .type = HandleType::Ellipsoid, .head = at, .tail = at, .radius = 0.1f}});
   }
   const Pose pose = randomPose(asPoints, 4, 0.5f, 0.2f);
   for (TransformMode mode : kAllModes) {
@@ -252,8 +256,10 @@ TEST(Deformer, ZeroLengthEllipsoidActsAsPointHandle) {
 TEST(Deformer, EllipsoidTwistTwistsTheBar) {
   const Mesh bar = test::barMesh(4.0f, 0.25f, 80);
   Rig rig;
-  rig.handles.push_back(RigHandle{{.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f}});
-  rig.handles.push_back(RigHandle{{.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f}, 0});
+  rig.handles.push_back(
+      RigHandle{{.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f}});
+  rig.handles.push_back(
+      RigHandle{{.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f}, 0});
   Pose pose = Pose::rest(2);
   const float twist = float(M_PI) / 2.0f;
   pose.locals[1].rotation = Eigen::AngleAxisf(twist, Eigen::Vector3f::UnitX());
@@ -274,11 +280,13 @@ TEST(Deformer, EllipsoidTwistTwistsTheBar) {
       if (std::fabs(x - 2.0f) < 0.1f) middle += angle, ++nm;
       // The twist keeps each vertex at its distance from the axis (up to small bulging);
       // affine blends the two rotations linearly and so thins the middle, as skinning does.
-      if (mode != TransformMode::Affine) { EXPECT_NEAR(out[v].tail<2>().norm(), 0.25f, 0.05f) << modeName(mode); }
+      if (mode != TransformMode::Affine) {
+        EXPECT_NEAR(out[v].tail<2>().norm(), 0.25f, 0.05f) << modeName(mode);
+      }
     }
     leftEnd /= float(nl), rightEnd /= float(nr), middle /= float(nm);
-    std::cout << "[twist] " << modeName(mode) << ": left end " << leftEnd * 180 / M_PI << " deg, middle "
-              << middle * 180 / M_PI << ", right end " << rightEnd * 180 / M_PI << " (bone twisted 90)\n";
+    std::cout << "[twist] " << modeName(mode) << ": left end " << leftEnd * 180 / M_PI << " deg, middle " << middle * 180 / M_PI
+              << ", right end " << rightEnd * 180 / M_PI << " (bone twisted 90)\n";
     EXPECT_GT(rightEnd, 0.6f * twist) << modeName(mode);
     EXPECT_LT(std::fabs(leftEnd), 0.4f * twist) << modeName(mode);
     EXPECT_GT(middle, leftEnd) << modeName(mode);
@@ -313,47 +321,47 @@ TEST(Deformer, RigidFitMatchesSvdOnRandomPoses) {
   const Rig rig = rigFor(mesh, 31, 7);
   const Pose pose = randomPose(rig, 31, 1.2f, 0.3f);
   for (float reach : {0.0f, 2.0f, 6.0f}) {
-  DeformOptions options;
-  options.weights.reach = reach;
-  Deformer deformer(mesh, rig.deformationHandles(), options);
-  std::vector<Eigen::Vector3f> out(mesh.positions.size());
-  const auto posed = poseRig(rig, pose);
-  deformer.deform(posed, out);
-  const HandleWeights& w = deformer.weights();
-  for (std::size_t v = 0; v < mesh.positions.size(); v += 13) {
-    Eigen::Vector3d ps = Eigen::Vector3d::Zero(), qs = Eigen::Vector3d::Zero();
-    std::vector<Eigen::Vector3d> p, q;
-    for (std::size_t i = 0; i < rig.handles.size(); ++i) {
-      const Handle& h = rig.handles[i];
-      const double lambda = w.lambdasOf(i) ? w.lambdasOf(i)[v] : 0.0;
-      const Eigen::Vector3d e = h.head.cast<double>() + lambda * (h.tail - h.head).cast<double>();
-      const Eigen::Vector3d ePosed = posed[i].head.cast<double>() + lambda * (posed[i].tail - posed[i].head).cast<double>();
-      // Toward v by min(|v - e|, reach * radius); the offset moves with the bone.
-      const Eigen::Vector3d toVertex = mesh.positions[v].cast<double>() - e;
-      const double out = w.lambdasOf(i) ? std::min(toVertex.norm(), double(reach) * h.radius) : 0.0;
-      const Eigen::Vector3d offset = out > 0.0 ? Eigen::Vector3d(out * toVertex.normalized()) : Eigen::Vector3d::Zero();
-      p.push_back(e + offset);
-      q.push_back(ePosed + posed[i].linear.cast<double>() * offset);
-      ps += w.weightsOf(i)[v] * p.back();
-      qs += w.weightsOf(i)[v] * q.back();
-    }
-    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < rig.handles.size(); ++i) {
-      const double wi = w.weightsOf(i)[v];
-      c += wi * (q[i] - qs) * (p[i] - ps).transpose();
-      if (w.lambdasOf(i)) {
-        const double l = rig.handles[i].semiMajor();
-        c += wi * options.frameWeight * l * l * posed[i].linear.cast<double>();
+    DeformOptions options;
+    options.weights.reach = reach;
+    Deformer deformer(mesh, rig.deformationHandles(), options);
+    std::vector<Eigen::Vector3f> out(mesh.positions.size());
+    const auto posed = poseRig(rig, pose);
+    deformer.deform(posed, out);
+    const HandleWeights& w = deformer.weights();
+    for (std::size_t v = 0; v < mesh.positions.size(); v += 13) {
+      Eigen::Vector3d ps = Eigen::Vector3d::Zero(), qs = Eigen::Vector3d::Zero();
+      std::vector<Eigen::Vector3d> p, q;
+      for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+        const Handle& h = rig.handles[i];
+        const double lambda = w.lambdasOf(i) ? w.lambdasOf(i)[v] : 0.0;
+        const Eigen::Vector3d e = h.head.cast<double>() + lambda * (h.tail - h.head).cast<double>();
+        const Eigen::Vector3d ePosed = posed[i].head.cast<double>() + lambda * (posed[i].tail - posed[i].head).cast<double>();
+        // Toward v by min(|v - e|, reach * radius); the offset moves with the bone.
+        const Eigen::Vector3d toVertex = mesh.positions[v].cast<double>() - e;
+        const double out = w.lambdasOf(i) ? std::min(toVertex.norm(), double(reach) * h.radius) : 0.0;
+        const Eigen::Vector3d offset = out > 0.0 ? Eigen::Vector3d(out * toVertex.normalized()) : Eigen::Vector3d::Zero();
+        p.push_back(e + offset);
+        q.push_back(ePosed + posed[i].linear.cast<double>() * offset);
+        ps += w.weightsOf(i)[v] * p.back();
+        qs += w.weightsOf(i)[v] * q.back();
       }
+      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+      for (std::size_t i = 0; i < rig.handles.size(); ++i) {
+        const double wi = w.weightsOf(i)[v];
+        c += wi * (q[i] - qs) * (p[i] - ps).transpose();
+        if (w.lambdasOf(i)) {
+          const double l = rig.handles[i].semiMajor();
+          c += wi * options.frameWeight * l * l * posed[i].linear.cast<double>();
+        }
+      }
+      Eigen::JacobiSVD<Eigen::Matrix3d> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+      d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+      const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
+      const Eigen::Vector3d expected = r * (mesh.positions[v].cast<double>() - ps) + qs;
+      EXPECT_LT((expected - out[v].cast<double>()).norm(), 2e-5) << "vertex " << v << " reach " << reach;
     }
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
-    const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
-    const Eigen::Vector3d expected = r * (mesh.positions[v].cast<double>() - ps) + qs;
-    EXPECT_LT((expected - out[v].cast<double>()).norm(), 2e-5) << "vertex " << v << " reach " << reach;
-  }
-  EXPECT_EQ(w.keeps.empty(), reach == 0.0f);
+    EXPECT_EQ(w.keeps.empty(), reach == 0.0f);
   }
 }
 

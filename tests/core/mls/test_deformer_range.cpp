@@ -67,7 +67,8 @@ TEST(DeformerRange, HugeRadiusOrPoseScaleThrowsInsteadOfNaN) {
     const std::string message = test::errorOf<SolveError>([&] { out = deformMesh(sphere, huge, shifted, options); });
     // Either a finite result or a clear error, never NaN.
     if (message == "(no error)") EXPECT_EQ(nonFinite(out), 0u) << modeName(mode);
-    else EXPECT_NE(message.find("came out non-finite"), std::string::npos) << message;
+    else
+      EXPECT_NE(message.find("came out non-finite"), std::string::npos) << message;
 
     Rig pair;
     pair.handles = {test::point("root", {0, 0, 0}, -1), test::point("tip", {0.5f, 0, 0}, 0)};
@@ -76,7 +77,8 @@ TEST(DeformerRange, HugeRadiusOrPoseScaleThrowsInsteadOfNaN) {
     out.clear();
     const std::string scaledMessage = test::errorOf<SolveError>([&] { out = deformMesh(sphere, pair, scaled, options); });
     if (scaledMessage == "(no error)") EXPECT_EQ(nonFinite(out), 0u) << modeName(mode);
-    else EXPECT_NE(scaledMessage.find("handle '"), std::string::npos) << scaledMessage;
+    else
+      EXPECT_NE(scaledMessage.find("handle '"), std::string::npos) << scaledMessage;
   }
 }
 

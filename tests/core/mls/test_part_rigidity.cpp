@@ -39,7 +39,8 @@ TEST(PartRigidity, ExactRigidMotionFollowsFully) {
   const Eigen::Affine3f X = globalTransforms(bar.rig, pose)[0];
   std::vector<Eigen::Vector3f> moved;
   for (const auto& v : bar.mesh.positions) moved.push_back(X * v);
-  const RigidityReport r = rigidityReport(bar.mesh, moved, bar.rig.deformationHandles(), globalTransforms(bar.rig, pose), bar.weights);
+  const RigidityReport r =
+      rigidityReport(bar.mesh, moved, bar.rig.deformationHandles(), globalTransforms(bar.rig, pose), bar.weights);
   ASSERT_EQ(r.parts.size(), 2u);  // the child moves with its parent
   for (const PartRigidity& p : r.parts) {
     EXPECT_NEAR(p.follow, 1.0, 1e-5) << p.handle;
@@ -60,7 +61,8 @@ TEST(PartRigidity, StayingAtRestFollowsNotAtAll) {
   const Bar bar;
   Pose pose = Pose::rest(2);
   pose.locals[1].rotation = Eigen::AngleAxisf(1.0f, Eigen::Vector3f::UnitZ());
-  const RigidityReport r = rigidityReport(bar.mesh, bar.mesh.positions, bar.rig.deformationHandles(), globalTransforms(bar.rig, pose), bar.weights);
+  const RigidityReport r =
+      rigidityReport(bar.mesh, bar.mesh.positions, bar.rig.deformationHandles(), globalTransforms(bar.rig, pose), bar.weights);
   ASSERT_EQ(r.parts.size(), 1u);
   EXPECT_EQ(r.parts[0].handle, "right");
   EXPECT_NEAR(r.parts[0].follow, 0.0, 1e-6);
@@ -75,7 +77,8 @@ TEST(PartRigidity, StretchAndFlipsAreCounted) {
   // Stretched 10% along the bar: edges along it change by 10%, those around it not at all.
   std::vector<Eigen::Vector3f> stretched;
   for (const auto& v : bar.mesh.positions) stretched.push_back({1.1f * v.x(), v.y(), v.z()});
-  RigidityReport r = rigidityReport(bar.mesh, stretched, bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights);
+  RigidityReport r =
+      rigidityReport(bar.mesh, stretched, bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights);
   EXPECT_TRUE(r.parts.empty());
   EXPECT_NEAR(r.edgeChangeMax, 0.1, 1e-4);
   EXPECT_GT(r.edgeChangeMean, 0.01);
@@ -85,14 +88,20 @@ TEST(PartRigidity, StretchAndFlipsAreCounted) {
   // against where the bones carry them. Mirrored in z: the triangles facing +-z turn over.
   std::vector<Eigen::Vector3f> turned, mirrored;
   for (const auto& v : bar.mesh.positions) turned.push_back({v.x(), -v.y(), -v.z()}), mirrored.push_back({v.x(), v.y(), -v.z()});
-  EXPECT_GT(rigidityReport(bar.mesh, turned, bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights).flippedTriangles, bar.mesh.triangles.size() / 2);
+  EXPECT_GT(rigidityReport(bar.mesh, turned, bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights)
+                .flippedTriangles,
+            bar.mesh.triangles.size() / 2);
   r = rigidityReport(bar.mesh, mirrored, bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights);
   EXPECT_GT(r.flippedTriangles, bar.mesh.triangles.size() / 4);
   EXPECT_LT(r.flippedTriangles, bar.mesh.triangles.size() * 3 / 4);
   // Collapsed to a point: every triangle is degenerate, so flipped.
   const std::vector<Eigen::Vector3f> collapsed(bar.mesh.positions.size(), Eigen::Vector3f(1, 2, 3));
-  EXPECT_EQ(rigidityReport(bar.mesh, collapsed, bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights).flippedTriangles, bar.mesh.triangles.size());
-  EXPECT_THROW(rigidityReport(bar.mesh, std::vector<Eigen::Vector3f>(3), bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights), SolveError);
+  EXPECT_EQ(rigidityReport(bar.mesh, collapsed, bar.rig.deformationHandles(), globalTransforms(bar.rig, rest), bar.weights)
+                .flippedTriangles,
+            bar.mesh.triangles.size());
+  EXPECT_THROW(rigidityReport(bar.mesh, std::vector<Eigen::Vector3f>(3), bar.rig.deformationHandles(),
+                              globalTransforms(bar.rig, rest), bar.weights),
+               SolveError);
 }
 
 // A flip is measured against the rotation the weights blend, not the owner bone's: a
@@ -112,12 +121,15 @@ TEST(PartRigidity, AFlipIsTurnedAgainstTheBlendedRotationNotALag) {
   Pose pose = Pose::rest(3);
   pose.locals[2].rotation = Eigen::AngleAxisf(170.0f / float(kDegrees), Eigen::Vector3f::UnitX());
   // Left at rest: it lags the owner by 170 degrees, yet nothing turned over.
-  EXPECT_EQ(rigidityReport(bar.mesh, bar.mesh.positions, rig.deformationHandles(), globalTransforms(rig, pose), weights).flippedTriangles, 0u);
+  EXPECT_EQ(rigidityReport(bar.mesh, bar.mesh.positions, rig.deformationHandles(), globalTransforms(rig, pose), weights)
+                .flippedTriangles,
+            0u);
   EXPECT_TRUE(flippedTriangles(bar.mesh, bar.mesh.positions, globalTransforms(rig, pose), weights).empty());
   // Turned 180 degrees about the bar: every triangle off the axis faces against the blend.
   std::vector<Eigen::Vector3f> turned;
   for (const auto& v : bar.mesh.positions) turned.push_back({v.x(), -v.y(), -v.z()});
-  const std::size_t flipped = rigidityReport(bar.mesh, turned, rig.deformationHandles(), globalTransforms(rig, pose), weights).flippedTriangles;
+  const std::size_t flipped =
+      rigidityReport(bar.mesh, turned, rig.deformationHandles(), globalTransforms(rig, pose), weights).flippedTriangles;
   EXPECT_GT(flipped, bar.mesh.triangles.size() * 3 / 4);
   EXPECT_EQ(flippedTriangles(bar.mesh, turned, globalTransforms(rig, pose), weights).size(), flipped);
 }

@@ -1,5 +1,5 @@
-// The rigidity report of issue 3 (the focal falloff; issue 16's is tests/bench/quality_main.cpp): the armadillo posed with rigs/armadillo.json, an elbow
-// and a knee bent by 60 degrees, every mode. Prints the table; asserts what must hold.
+// The rigidity report of issue 3 (the focal falloff; issue 16's is tests/bench/quality_main.cpp): the armadillo posed with
+// rigs/armadillo.json, an elbow and a knee bent by 60 degrees, every mode. Prints the table; asserts what must hold.
 
 #include <gtest/gtest.h>
 
@@ -72,11 +72,14 @@ TEST(RigidityReport, ArmadilloElbowAndKneeBentSixtyDegrees) {
   // The exact rigid mode's local rotations at each alpha: the reference of that alpha's rows.
   std::map<float, std::vector<Eigen::Quaternionf>> rigidAt;
   for (float alpha : {1.0f, 2.0f, 3.0f}) run(TransformMode::Rigid, alpha, 1.0f, &rigidAt[alpha]);
-  std::printf("\n| mode | alpha | frame weight | mean edge change | max edge change | rotation vs exact rigid, same alpha (deg) | hand follows bend |\n");
+  std::printf(
+      "\n| mode | alpha | frame weight | mean edge change | max edge change | rotation vs exact rigid, same alpha (deg) | hand "
+      "follows bend |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   std::map<std::string, Measured> results;
   for (float alpha : {1.0f, 2.0f}) {
-    for (TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
+    for (TransformMode mode :
+         {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
       std::vector<Eigen::Quaternionf> rotations;
       const auto [stretch, follow] = run(mode, alpha, 1.0f, &rotations);
       const Measured m{stretch, meanRotationDifferenceDegrees(rotations, rigidAt[alpha]), follow};

@@ -49,18 +49,42 @@ void checkBlock(unsigned seed, const std::function<Eigen::Vector3d(std::mt19937&
 }
 
 TEST(RotationFit, MatchesSvdOnWellConditionedCovariances) {
-  checkBlock(1, [](std::mt19937& r) { std::uniform_real_distribution<double> u(0.3, 1.0); return Eigen::Vector3d(1.0, u(r), u(r)); }, 1e-5);
+  checkBlock(
+      1,
+      [](std::mt19937& r) {
+        std::uniform_real_distribution<double> u(0.3, 1.0);
+        return Eigen::Vector3d(1.0, u(r), u(r));
+      },
+      1e-5);
 }
 
 TEST(RotationFit, MatchesSvdOnRankDeficientCovariances) {
   // Handles nearly coplanar or nearly collinear as seen from the vertex.
-  checkBlock(2, [](std::mt19937& r) { std::uniform_real_distribution<double> u(0.0, 1e-3); return Eigen::Vector3d(1.0, 0.3, u(r)); }, 1e-4);
-  checkBlock(3, [](std::mt19937& r) { std::uniform_real_distribution<double> u(0.01, 0.05); return Eigen::Vector3d(1.0, u(r), 0.0); }, 1e-3);
+  checkBlock(
+      2,
+      [](std::mt19937& r) {
+        std::uniform_real_distribution<double> u(0.0, 1e-3);
+        return Eigen::Vector3d(1.0, 0.3, u(r));
+      },
+      1e-4);
+  checkBlock(
+      3,
+      [](std::mt19937& r) {
+        std::uniform_real_distribution<double> u(0.01, 0.05);
+        return Eigen::Vector3d(1.0, u(r), 0.0);
+      },
+      1e-3);
 }
 
 TEST(RotationFit, MatchesSvdOnReflectedCovariances) {
   // det(C) < 0: the nearest rotation flips the smallest axis, never a reflection.
-  checkBlock(4, [](std::mt19937& r) { std::uniform_real_distribution<double> u(0.2, 0.9); return Eigen::Vector3d(1.0, u(r), -0.1 * u(r)); }, 1e-4);
+  checkBlock(
+      4,
+      [](std::mt19937& r) {
+        std::uniform_real_distribution<double> u(0.2, 0.9);
+        return Eigen::Vector3d(1.0, u(r), -0.1 * u(r));
+      },
+      1e-4);
 }
 
 TEST(RotationFit, ZeroCovarianceGivesIdentity) {
@@ -221,7 +245,8 @@ TEST(RotationFit, QcpOnReflectedCovariances) {
     float C[9][kBlock], R[9][kBlock];
     for (int k = 0; k < kBlock; ++k) {
       const double s2 = 0.2 + 0.8 * u(rng);
-      const Eigen::Matrix3d c = randomRotation(rng) * Eigen::Vector3d(1.0, s2, -tie * s2).asDiagonal() * randomRotation(rng).transpose();
+      const Eigen::Matrix3d c =
+          randomRotation(rng) * Eigen::Vector3d(1.0, s2, -tie * s2).asDiagonal() * randomRotation(rng).transpose();
       inputs.push_back(c);
       for (int e = 0; e < 9; ++e) C[e][k] = float(c(e / 3, e % 3));
     }
@@ -242,7 +267,8 @@ TEST(RotationFit, QcpIsScaleFree) {
   std::uniform_real_distribution<double> u(0.1, 1.0);
   float C[9][kBlock], R[9][kBlock], reference[9][kBlock];
   for (int k = 0; k < kBlock; ++k) {
-    const Eigen::Matrix3d c = randomRotation(rng) * Eigen::Vector3d(1.0, u(rng), u(rng)).asDiagonal() * randomRotation(rng).transpose();
+    const Eigen::Matrix3d c =
+        randomRotation(rng) * Eigen::Vector3d(1.0, u(rng), u(rng)).asDiagonal() * randomRotation(rng).transpose();
     for (int e = 0; e < 9; ++e) C[e][k] = float(c(e / 3, e % 3));
   }
   kernels::fitRotations<kBlock>(C, reference, kBlock);

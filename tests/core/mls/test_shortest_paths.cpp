@@ -88,7 +88,8 @@ TEST(ShortestPaths, ACloudsTopologicalDistancesDoNotDependOnItsPointOrder) {
   rig.handles.push_back(RigHandle{{.name = "side", .head = {-0.2f, 0, 0.9f}, .tail = {0.2f, 0, 0.9f}, .radius = 0.3f}});
   WeightOptions options;
   options.distance = DistanceType::Topological;
-  const std::vector<float> d = handleDistances(cloud, rig.deformationHandles(), options), e = handleDistances(shuffled, rig.deformationHandles(), options);
+  const std::vector<float> d = handleDistances(cloud, rig.deformationHandles(), options),
+                           e = handleDistances(shuffled, rig.deformationHandles(), options);
   const std::size_t n = cloud.positions.size();
   ASSERT_EQ(d.size(), 2 * n);
   const std::vector<float> euclidean = handleDistances(cloud, rig.deformationHandles(), {});

@@ -39,7 +39,9 @@ TEST(Weights, SumToOneAndFavourTheNearerHandle) {
   const HandleWeights w = computeWeights(mesh, rig.deformationHandles(), {});
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     const float y = mesh.positions[v].y();
-    if (std::fabs(y) > 0.05f) { EXPECT_EQ(w.weightsOf(0)[v] > w.weightsOf(1)[v], y > 0.0f); }
+    if (std::fabs(y) > 0.05f) {
+      EXPECT_EQ(w.weightsOf(0)[v] > w.weightsOf(1)[v], y > 0.0f);
+    }
   }
 }
 
@@ -79,12 +81,15 @@ TEST(Weights, TheSurfaceFalloffGivesTheSkinToTheNearerCapsule) {
   // lower head, 0.03-0.07 outside the head's capsule and 0.1-0.13 outside the chest's.
   mesh.positions = {{0.08f, 1.5f, 0.0f}, {0.1f, 1.5f, 0.0f}, {0.12f, 1.52f, 0.0f}};
   Rig rig;
-  rig.handles.push_back(RigHandle{{.name = "chest", .type = HandleType::Ellipsoid, .head = {0, 1.12f, 0}, .tail = {0, 1.35f, 0}, .radius = 0.096f}});
-  rig.handles.push_back(RigHandle{{.name = "head", .type = HandleType::Ellipsoid, .head = {0, 1.49f, 0}, .tail = {0, 1.67f, 0}, .radius = 0.054f}});
+  rig.handles.push_back(RigHandle{
+      {.name = "chest", .type = HandleType::Ellipsoid, .head = {0, 1.12f, 0}, .tail = {0, 1.35f, 0}, .radius = 0.096f}});
+  rig.handles.push_back(
+      RigHandle{{.name = "head", .type = HandleType::Ellipsoid, .head = {0, 1.49f, 0}, .tail = {0, 1.67f, 0}, .radius = 0.054f}});
   WeightOptions surface;  // the default
   ASSERT_EQ(surface.falloff, Falloff::Surface);
   const WeightOptions focal = deformOptionsBeforeSurfaceFalloff().weights;
-  const HandleWeights ws = computeWeights(mesh, rig.deformationHandles(), surface), wf = computeWeights(mesh, rig.deformationHandles(), focal);
+  const HandleWeights ws = computeWeights(mesh, rig.deformationHandles(), surface),
+                      wf = computeWeights(mesh, rig.deformationHandles(), focal);
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     EXPECT_GT(ws.weightsOf(1)[v], 0.85f) << "vertex " << v;  // focal: 0.77-0.82
     EXPECT_GT(ws.weightsOf(1)[v], wf.weightsOf(1)[v] + 0.07f) << "vertex " << v;
@@ -98,7 +103,8 @@ TEST(Weights, TheSurfaceFalloffGivesTheSkinToTheNearerCapsule) {
 TEST(Weights, LambdaRunsFromHeadToTail) {
   const Mesh bar = test::barMesh(4.0f, 0.25f, 40);
   Rig rig;
-  rig.handles.push_back(RigHandle{{.name = "bone", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {3, 0, 0}, .radius = 0.2f}});
+  rig.handles.push_back(
+      RigHandle{{.name = "bone", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {3, 0, 0}, .radius = 0.2f}});
   const HandleWeights w = computeWeights(bar, rig.deformationHandles(), {});
   const float* lambda = w.lambdasOf(0);
   ASSERT_NE(lambda, nullptr);
@@ -106,9 +112,15 @@ TEST(Weights, LambdaRunsFromHeadToTail) {
     const float x = bar.positions[v].x();
     EXPECT_GE(lambda[v], 0.0f);
     EXPECT_LE(lambda[v], 1.0f);
-    if (x < 0.5f) { EXPECT_LT(lambda[v], 0.2f); }
-    if (x > 3.5f) { EXPECT_GT(lambda[v], 0.8f); }
-    if (std::fabs(x - 2.0f) < 0.01f) { EXPECT_NEAR(lambda[v], 0.5f, 1e-3f); }
+    if (x < 0.5f) {
+      EXPECT_LT(lambda[v], 0.2f);
+    }
+    if (x > 3.5f) {
+      EXPECT_GT(lambda[v], 0.8f);
+    }
+    if (std::fabs(x - 2.0f) < 0.01f) {
+      EXPECT_NEAR(lambda[v], 0.5f, 1e-3f);
+    }
   }
 }
 
@@ -120,7 +132,7 @@ TEST(EdgeGraph, ComponentsAndShortestPaths) {
   std::vector<float> d;
   shortestPaths(graph, {{0, 0.0f}}, d);
   EXPECT_FLOAT_EQ(d[0], 0.0f);
-  EXPECT_FLOAT_EQ(d[4], 4.0f);                // along a grid line
+  EXPECT_FLOAT_EQ(d[4], 4.0f);                        // along a grid line
   EXPECT_NEAR(d[24], 4.0f * std::sqrt(2.0f), 1e-5f);  // along the diagonals
   EXPECT_TRUE(std::isinf(d[25]));
 }
@@ -143,7 +155,8 @@ TEST(Weights, TopologicalFallsBackToEuclideanOnUntouchedComponents) {
   const std::size_t first = mesh.positions.size();
   Mesh other = test::sphereMesh(10, 12);
   for (auto& p : other.positions) mesh.positions.push_back(p + Eigen::Vector3f(5, 0, 0));
-  for (auto t : other.triangles) mesh.triangles.push_back({t[0] + std::uint32_t(first), t[1] + std::uint32_t(first), t[2] + std::uint32_t(first)});
+  for (auto t : other.triangles)
+    mesh.triangles.push_back({t[0] + std::uint32_t(first), t[1] + std::uint32_t(first), t[2] + std::uint32_t(first)});
   const Rig rig = twoPoints({0, 1, 0}, {0, -1, 0});
   WeightOptions topological;
   topological.distance = DistanceType::Topological;

@@ -106,8 +106,9 @@ TEST(MeshFrame, OldProjectsReadAsYUpAndBadFieldsAreNamed) {
   const Project read = loadProject(write(old));
   EXPECT_EQ(read.mesh.upAxis, UpAxis::PosY);
   EXPECT_FALSE(read.mesh.flipWinding);
-  for (const auto& [bad, field] : {std::pair{replaceOnce(text, "\"up\": \"+y\"", "\"up\": \"up\""), "mesh.up"},
-                                   std::pair{replaceOnce(text, "\"flipWinding\": false", "\"flipWinding\": 1"), "mesh.flipWinding"}}) {
+  for (const auto& [bad, field] :
+       {std::pair{replaceOnce(text, "\"up\": \"+y\"", "\"up\": \"up\""), "mesh.up"},
+        std::pair{replaceOnce(text, "\"flipWinding\": false", "\"flipWinding\": 1"), "mesh.flipWinding"}}) {
     try {
       loadProject(write(bad));
       ADD_FAILURE() << "no error for a bad " << field;
@@ -128,7 +129,8 @@ TEST(MeshFrame, ReframingTurnsTheRigAndKeysWithTheMesh) {
   project.clips.front() = test::swingClip(project.rig, 20, 7);
   project.view.target = {0.1f, 0.2f, 0.3f};
   std::vector<Eigen::Vector3f> before(working.vertexCount()), after(working.vertexCount());
-  evaluateFrame(Deformer(working, project.rig.deformationHandles(), project.deformation), project.rig, project.clip(), 13.0, before);
+  evaluateFrame(Deformer(working, project.rig.deformationHandles(), project.deformation), project.rig, project.clip(), 13.0,
+                before);
 
   const Eigen::Matrix3f turn = reframeProject(project, working, MeshFrame{UpAxis::NegX, false});
   EXPECT_EQ(project.mesh.upAxis, UpAxis::NegX);
@@ -142,7 +144,8 @@ TEST(MeshFrame, ReframingTurnsTheRigAndKeysWithTheMesh) {
     ASSERT_LT((reopened.positions[v] - working.positions[v]).norm(), 1e-5f) << v;
   Mesh outward = working;
   flipWinding(outward);  // the deformer does not care about winding; the comparison does not either
-  evaluateFrame(Deformer(outward, project.rig.deformationHandles(), project.deformation), project.rig, project.clip(), 13.0, after);
+  evaluateFrame(Deformer(outward, project.rig.deformationHandles(), project.deformation), project.rig, project.clip(), 13.0,
+                after);
   const float diagonal = boundingBox(working.positions).diagonal();
   float worst = 0.0f;
   for (std::size_t v = 0; v < before.size(); ++v) worst = std::max(worst, (turn * before[v] - after[v]).norm());

@@ -36,15 +36,18 @@ Fixture barProject(const std::string& name) {
   saveMesh(test::barMesh(4.0f, 0.25f, 30), f.mesh);
   Rig rig;
   rig.name = "bar";
-  rig.handles.push_back(RigHandle{{.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f}});
-  rig.handles.push_back(RigHandle{{.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f}, 0});
+  rig.handles.push_back(
+      RigHandle{{.name = "left", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {2, 0, 0}, .radius = 0.2f}});
+  rig.handles.push_back(
+      RigHandle{{.name = "right", .type = HandleType::Ellipsoid, .head = {2, 0, 0}, .tail = {4, 0, 0}, .radius = 0.2f}, 0});
   f.p = newProject(f.mesh, rig, f.project);
   f.p.deformation.mode = TransformMode::Similarity;
   f.p.deformation.weights.alpha = 1.5f;
   Clip& clip = f.p.clip();
   clip.loop = true;
   insertKey(clip, "right", RotationKey{0, Eigen::Quaternionf::Identity(), Interpolation::Bezier});
-  insertKey(clip, "right", RotationKey{30, Eigen::Quaternionf(Eigen::AngleAxisf(1.2f, Eigen::Vector3f::UnitZ())), Interpolation::Linear});
+  insertKey(clip, "right",
+            RotationKey{30, Eigen::Quaternionf(Eigen::AngleAxisf(1.2f, Eigen::Vector3f::UnitZ())), Interpolation::Linear});
   insertKey(clip, "left", TranslationKey{10, {0, 0.3f, 0}, Interpolation::Constant});
   insertKey(clip, "right", ScaleKey{20, {1.2f, 0.9f}, Interpolation::Bezier});
   f.p.currentFrame = 12.5;
@@ -196,7 +199,8 @@ TEST(Project, RoundTripGivesIdenticalEvaluation) {
   ASSERT_EQ(again.rig.handles.size(), 2u);
 
   const Mesh mesh = loadProjectMesh(again, f.project);
-  const Deformer a(mesh, f.p.rig.deformationHandles(), f.p.deformation), b(mesh, again.rig.deformationHandles(), again.deformation);
+  const Deformer a(mesh, f.p.rig.deformationHandles(), f.p.deformation),
+      b(mesh, again.rig.deformationHandles(), again.deformation);
   std::vector<Eigen::Vector3f> pa(mesh.vertexCount()), pb(mesh.vertexCount());
   for (double frame : {0.0, 7.0, 10.0, 15.5, 30.0, 75.0}) {
     evaluateFrame(a, f.p.rig, f.p.clip(), frame, pa);

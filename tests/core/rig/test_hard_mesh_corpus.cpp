@@ -40,7 +40,8 @@ void checkLegIk(const test::HardMesh& hard, Rig rig) {
   ASSERT_GE(foot, 0);
   // The leg posed first (hip forward, knee bent about the mesh's own side axis), as a
   // user would before reaching for IK.
-  const Eigen::Vector3f side = (rig.handles[std::size_t(rig.find("thigh.R"))].head - rig.handles[std::size_t(thigh)].head).normalized();
+  const Eigen::Vector3f side =
+      (rig.handles[std::size_t(rig.find("thigh.R"))].head - rig.handles[std::size_t(thigh)].head).normalized();
   Pose pose = Pose::rest(rig.handles.size());
   pose.locals[std::size_t(thigh)].rotation = Eigen::AngleAxisf(0.4f, side);
   pose.locals[std::size_t(shin)].rotation = Eigen::AngleAxisf(-0.6f, side);
@@ -70,7 +71,8 @@ void checkLegIk(const test::HardMesh& hard, Rig rig) {
   const Eigen::Vector3f line = (ankle - hip).normalized();
   const Eigen::Vector3f bend = (knee - hip) - (knee - hip).dot(line) * line;
   const Eigen::Vector3f shownLine = (shownFoot - pivotOf(rig, pose, thigh)).normalized();
-  const Eigen::Vector3f shownBend = (shownKnee - pivotOf(rig, pose, thigh)) - (shownKnee - pivotOf(rig, pose, thigh)).dot(shownLine) * shownLine;
+  const Eigen::Vector3f shownBend =
+      (shownKnee - pivotOf(rig, pose, thigh)) - (shownKnee - pivotOf(rig, pose, thigh)).dot(shownLine) * shownLine;
   EXPECT_GT(bend.dot(shownBend), 0.0f) << "the knee flipped";
   const auto posed = deformMesh(hard.mesh, rig, lifted);
   for (const Eigen::Vector3f& p : posed) ASSERT_TRUE(p.allFinite());

@@ -114,7 +114,7 @@ TEST(Ik, TheKneeNeverFlipsWhenTheTargetCrossesThePolePlane) {
       const Eigen::Vector3f bend = (knee - hip) - (knee - hip).dot(axis) * axis;
       const Eigen::Vector3f poleSide = (chain.pole - hip) - (chain.pole - hip).dot(axis) * axis;
       EXPECT_GT(bend.dot(poleSide), 0.0f) << "step " << s;  // the knee points at the pole
-      if (s > 0) {  // continuous: no jump
+      if (s > 0) {                                          // continuous: no jump
         EXPECT_LT((knee - previousKnee).norm(), 0.02f) << "step " << s;
       }
       previousKnee = knee;
@@ -223,11 +223,14 @@ TEST(Ik, ValidationNamesTheChainAndTheProblem) {
     edit(rig.ikChains[0]);
     return test::errorOf<RigError>([&] { validateRig(rig, "rig 'f.json'"); });
   };
-  EXPECT_EQ(error([](IkChain& c) { c.upper = "thygh.L"; }), "rig 'f.json': ik chain 'foot.L.ik': upper bone 'thygh.L' does not exist");
-  EXPECT_EQ(error([](IkChain& c) { c.upper = "spine"; }),
-            "rig 'f.json': ik chain 'foot.L.ik': 'shin.L' is not a child of 'spine' (a chain is upper, its child, its grandchild)");
-  EXPECT_EQ(error([](IkChain& c) { c.end = "tail"; }),
-            "rig 'f.json': ik chain 'foot.L.ik': 'tail' is not a child of 'shin.L' (a chain is upper, its child, its grandchild)");
+  EXPECT_EQ(error([](IkChain& c) { c.upper = "thygh.L"; }),
+            "rig 'f.json': ik chain 'foot.L.ik': upper bone 'thygh.L' does not exist");
+  EXPECT_EQ(
+      error([](IkChain& c) { c.upper = "spine"; }),
+      "rig 'f.json': ik chain 'foot.L.ik': 'shin.L' is not a child of 'spine' (a chain is upper, its child, its grandchild)");
+  EXPECT_EQ(
+      error([](IkChain& c) { c.end = "tail"; }),
+      "rig 'f.json': ik chain 'foot.L.ik': 'tail' is not a child of 'shin.L' (a chain is upper, its child, its grandchild)");
   EXPECT_EQ(error([&](IkChain& c) { c.pole = good.handles[good.find("thigh.L")].head * 0.5f + c.target * 0.5f; }),
             "rig 'f.json': ik chain 'foot.L.ik': the pole lies on the chain (on the line from 'thigh.L' to 'foot.L'): it must be "
             "off to the side the middle joint bends to");
@@ -235,8 +238,10 @@ TEST(Ik, ValidationNamesTheChainAndTheProblem) {
             "rig 'f.json': ik chain 'foot.L.ik': pole handle 'foot.L' moves with the chain (it is 'thigh.L' or below it)");
   EXPECT_EQ(error([](IkChain& c) { c.targetParent = "shin.L"; }),
             "rig 'f.json': ik chain 'foot.L.ik': target parent 'shin.L' moves with the chain (it is 'thigh.L' or below it)");
-  EXPECT_EQ(error([](IkChain& c) { c.name = "spine"; }), "rig 'f.json': ik chain 'spine': the name 'spine' is also a handle's name");
-  EXPECT_EQ(error([](IkChain& c) { c.blend = 1.5f; }), "rig 'f.json': ik chain 'foot.L.ik': blend must be in [0, 1], got 1.500000");
+  EXPECT_EQ(error([](IkChain& c) { c.name = "spine"; }),
+            "rig 'f.json': ik chain 'spine': the name 'spine' is also a handle's name");
+  EXPECT_EQ(error([](IkChain& c) { c.blend = 1.5f; }),
+            "rig 'f.json': ik chain 'foot.L.ik': blend must be in [0, 1], got 1.500000");
   Rig twice = good;
   twice.ikChains.push_back(good.ikChains[0]);
   twice.ikChains[1].name = "again";

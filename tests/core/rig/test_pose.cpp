@@ -10,8 +10,10 @@ namespace {
 
 Rig armRig() {
   Rig rig;
-  rig.handles.push_back(RigHandle{{.name = "upper", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {1, 0, 0}, .radius = 0.1f}});
-  rig.handles.push_back(RigHandle{{.name = "fore", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {2, 0, 0}, .radius = 0.1f}, 0});
+  rig.handles.push_back(
+      RigHandle{{.name = "upper", .type = HandleType::Ellipsoid, .head = {0, 0, 0}, .tail = {1, 0, 0}, .radius = 0.1f}});
+  rig.handles.push_back(
+      RigHandle{{.name = "fore", .type = HandleType::Ellipsoid, .head = {1, 0, 0}, .tail = {2, 0, 0}, .radius = 0.1f}, 0});
   rig.handles.push_back(RigHandle{{.name = "tip", .head = {2.5f, 0, 0}, .tail = {2.5f, 0, 0}, .radius = 0.05f}, 1});
   return rig;
 }
@@ -81,9 +83,7 @@ TEST(Pose, NearestRotationOfAScaledRotation) {
   EXPECT_TRUE(nearestRotation(Eigen::Matrix3f::Zero()).isIdentity());
 }
 
-TEST(Pose, MismatchedPoseIsAnError) {
-  EXPECT_THROW(poseRig(armRig(), Pose::rest(2)), SolveError);
-}
+TEST(Pose, MismatchedPoseIsAnError) { EXPECT_THROW(poseRig(armRig(), Pose::rest(2)), SolveError); }
 
 }  // namespace
 }  // namespace posemls

@@ -12,8 +12,8 @@
 namespace posemls {
 namespace {
 
-using test::errorOf;
 using test::bone;
+using test::errorOf;
 using test::point;
 
 using Eigen::AngleAxisf;
@@ -27,13 +27,13 @@ Rig symmetricRig() {
   Rig rig;
   rig.name = "sym";
   rig.handles = {
-      bone("spine", {0, 1, 0}, {0, 1.5f, 0}, -1),                     // 0
-      bone("upper_arm.L", {0.2f, 1.4f, 0}, {0.5f, 1.4f, 0.1f}, 0),    // 1
-      bone("forearm.L", {0.5f, 1.4f, 0.1f}, {0.78f, 1.3f, 0.1f}, 1),  // 2
-      point("hand.L", {0.85f, 1.3f, 0.15f}, 2),                       // 3
-      point("head", {0, 1.7f, 0.02f}, 0),                             // 4
-      point("hand.R", {-0.85f, 1.3f, 0.15f}, 7),                      // 5
-      bone("upper_arm.R", {-0.2f, 1.4f, 0}, {-0.5f, 1.4f, 0.1f}, 0),  // 6
+      bone("spine", {0, 1, 0}, {0, 1.5f, 0}, -1),                       // 0
+      bone("upper_arm.L", {0.2f, 1.4f, 0}, {0.5f, 1.4f, 0.1f}, 0),      // 1
+      bone("forearm.L", {0.5f, 1.4f, 0.1f}, {0.78f, 1.3f, 0.1f}, 1),    // 2
+      point("hand.L", {0.85f, 1.3f, 0.15f}, 2),                         // 3
+      point("head", {0, 1.7f, 0.02f}, 0),                               // 4
+      point("hand.R", {-0.85f, 1.3f, 0.15f}, 7),                        // 5
+      bone("upper_arm.R", {-0.2f, 1.4f, 0}, {-0.5f, 1.4f, 0.1f}, 0),    // 6
       bone("forearm.R", {-0.5f, 1.4f, 0.1f}, {-0.78f, 1.3f, 0.1f}, 6),  // 7
   };
   validateRig(rig, "test rig");

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 
-#include "hard_meshes.h"
 #include <cstdlib>
+#include "hard_meshes.h"
 
 #include "posemls/base/errors.h"
 #include "posemls/figure/figure.h"

@@ -82,7 +82,8 @@ TEST(RigIo, ErrorsNameTheFileAndTheHandle) {
 TEST(RigIo, ValidationOfARigBuiltInCode) {
   Rig rig = rigFromJsonText(kArm, "arm.json");
   rig.handles[1].head.y() = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_EQ(errorOf([&] { validateRig(rig, "rig 'arm'"); }), "rig 'arm': handle 1 'forearm': position is not finite (NaN or Inf)");
+  EXPECT_EQ(errorOf([&] { validateRig(rig, "rig 'arm'"); }),
+            "rig 'arm': handle 1 'forearm': position is not finite (NaN or Inf)");
   rig.handles[1].head.y() = 0.0f;
   rig.handles[2].parent = 7;
   EXPECT_EQ(errorOf([&] { validateRig(rig, "rig 'arm'"); }), "rig 'arm': handle 2 'tip': parent index out of range");
@@ -236,8 +237,9 @@ TEST(PoseIo, ErrorsNameTheFileAndTheHandle) {
   EXPECT_NE(poseError(R"("tip": {"translation": [0, 1e999, 0]})").find("pose 'p.json': not valid JSON: number overflow"),
             std::string::npos);
   EXPECT_NE(poseError(R"("tip": {"scale": -1})").find("field 'scale': must be positive"), std::string::npos);
-  EXPECT_NE(errorOf([&] { poseFromJsonText(R"({"format": "posemls-pose", "version": 2})", rig, "p.json"); })
-                .find("pose 'p.json': field 'version'"),
+  EXPECT_NE(errorOf([&] {
+              poseFromJsonText(R"({"format": "posemls-pose", "version": 2})", rig, "p.json");
+            }).find("pose 'p.json': field 'version'"),
             std::string::npos);
 }
 

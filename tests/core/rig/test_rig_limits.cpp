@@ -26,13 +26,11 @@ Rig chain(int count) {
 }
 
 std::string depthMessage(int handle) {
-  return "handle " + std::to_string(handle) + " 'h" + std::to_string(handle) + "': parent chain is " +
-         std::to_string(handle) + " handles deep, more than the limit of " + std::to_string(kMaxRigDepth);
+  return "handle " + std::to_string(handle) + " 'h" + std::to_string(handle) + "': parent chain is " + std::to_string(handle) +
+         " handles deep, more than the limit of " + std::to_string(kMaxRigDepth);
 }
 
-TEST(RigLimits, ChainAtTheDepthLimitIsAccepted) {
-  EXPECT_NO_THROW(validateRig(chain(kMaxRigDepth + 1), "rig 'chain'"));
-}
+TEST(RigLimits, ChainAtTheDepthLimitIsAccepted) { EXPECT_NO_THROW(validateRig(chain(kMaxRigDepth + 1), "rig 'chain'")); }
 
 TEST(RigLimits, DeeperChainIsRefusedNamingTheLimit) {
   EXPECT_EQ(test::errorOf<RigError>([] { validateRig(chain(kMaxRigDepth + 2), "rig 'chain'"); }),
@@ -56,9 +54,9 @@ TEST(RigLimits, HundredThousandDeepRigFileAndProjectAreRefused) {
 TEST(RigLimits, TooManyHandlesAreRefused) {
   Rig flat;
   for (int i = 0; i <= kMaxRigHandles; ++i) flat.handles.push_back(test::point("p" + std::to_string(i), {0, 0, float(i)}, -1));
-  EXPECT_EQ(test::errorOf<RigError>([&] { validateRig(flat, "rig 'flat'"); }),
-            "rig 'flat': " + std::to_string(kMaxRigHandles + 1) + " handles, more than the limit of " +
-                std::to_string(kMaxRigHandles));
+  EXPECT_EQ(
+      test::errorOf<RigError>([&] { validateRig(flat, "rig 'flat'"); }),
+      "rig 'flat': " + std::to_string(kMaxRigHandles + 1) + " handles, more than the limit of " + std::to_string(kMaxRigHandles));
 }
 
 TEST(RigLimits, ReparentingPastTheDepthLimitIsRefused) {

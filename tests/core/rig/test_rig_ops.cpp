@@ -155,7 +155,7 @@ TEST(RigOps, MirrorAChainAndBackGivesTheOriginal) {
 TEST(RigOps, MirrorAcrossAnotherPlaneAndFromTheCentre) {
   Rig rig = armRig();
   rig.symmetry.normal = Eigen::Vector3f(1, 0, 0);
-  rig.symmetry.offset = 0.05f;  // the plane x = 0.05
+  rig.symmetry.offset = 0.05f;   // the plane x = 0.05
   mirrorHandles(rig, 2, false);  // one handle: forearm.R appears, its parent is upper_arm.L's mirror... missing: the same parent
   const RigHandle& fore = rig.handles[rig.find("forearm.R")];
   EXPECT_TRUE(fore.head.isApprox(Eigen::Vector3f(-0.3f, 1.3f, -0.05f)));

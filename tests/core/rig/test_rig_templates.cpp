@@ -15,10 +15,10 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <iostream>
-#include <map>
 #include <cmath>
+#include <iostream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -58,8 +58,10 @@ double distanceToEllipse(double e0, double e1, double y0, double y1) {
     const double ratio0 = n0 / (s + r0), ratio1 = z1 / (s + 1.0);
     const double gs = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
     if (gs > 0.0) s0 = s;
-    else if (gs < 0.0) s1 = s;
-    else break;
+    else if (gs < 0.0)
+      s1 = s;
+    else
+      break;
   }
   const double x0 = r0 * y0 / (s + r0), x1 = y1 / (s + 1.0);
   return std::hypot(x0 - y0, x1 - y1);
@@ -167,8 +169,8 @@ TEST_P(RigTemplate, JointsLieInsideTheSurfaceAndClearOfIt) {
     }
     for (const auto& [which, p] : joints) {
       const double w = windingNumber(mesh, p);
-      EXPECT_GT(w, 0.5) << h.name << " " << which << " (" << p.transpose() << ") is outside " << t.meshFile
-                        << ": winding number " << w;
+      EXPECT_GT(w, 0.5) << h.name << " " << which << " (" << p.transpose() << ") is outside " << t.meshFile << ": winding number "
+                        << w;
       const double d = distanceToMesh(mesh, p);
       EXPECT_GE(d, 0.5 * h.radius) << h.name << " " << which << " (" << p.transpose() << ") is " << d
                                    << " from the surface, less than half its radius " << h.radius;
@@ -214,8 +216,7 @@ TEST(RigTemplateGeometry, DistanceToTheDrawnShape) {
 INSTANTIATE_TEST_SUITE_P(Shipped, RigTemplate,
                          ::testing::Values(Template{"armadillo.json", "armadillo.obj", 13, 2},
                                            Template{"human.json", "human_man.obj", 19, 0},
-                                           Template{"figure.json", "figure", 22, 0},
-                                           Template{"biped.json", "", 19, 0},
+                                           Template{"figure.json", "figure", 22, 0}, Template{"biped.json", "", 19, 0},
                                            Template{"quadruped.json", "", 19, 0}),
                          [](const ::testing::TestParamInfo<Template>& info) {
                            return info.param.rigFile.substr(0, info.param.rigFile.find('.'));
@@ -270,8 +271,8 @@ void expectInside(const FitResult& fit, const Mesh& mesh, const std::string& wha
       inside += w > 0.5;
       EXPECT_GT(w, 0.5) << what << ": " << h.name << " at " << p.transpose() << " is outside (winding number " << w << ")";
     }
-  std::cout << "[ fit      ] " << what << ": " << inside << " of " << joints << " heads and tails inside, scale "
-            << fit.scale << ", " << fit.jointsMoved << " of " << fit.joints << " joints moved\n";
+  std::cout << "[ fit      ] " << what << ": " << inside << " of " << joints << " heads and tails inside, scale " << fit.scale
+            << ", " << fit.jointsMoved << " of " << fit.joints << " joints moved\n";
 }
 
 /// The fitted rig's frame in mesh coordinates: its up, side (the symmetry normal, to the
@@ -352,7 +353,8 @@ TEST(FitTemplate, FigureTemplateOnItsOwnMeshStaysNearlyPut) {
   EXPECT_NEAR(fit.scale, 1.0f, 0.1f) << "its ears stand above the head bone";
   double total = 0.0;
   for (std::size_t i = 0; i < figure.handles.size(); ++i)
-    total += (fit.rig.handles[i].head - figure.handles[i].head).norm() + (fit.rig.handles[i].tail - figure.handles[i].tail).norm();
+    total +=
+        (fit.rig.handles[i].head - figure.handles[i].head).norm() + (fit.rig.handles[i].tail - figure.handles[i].tail).norm();
   EXPECT_LT(total / double(2 * figure.handles.size()), 0.06) << "mean joint displacement";
 }
 

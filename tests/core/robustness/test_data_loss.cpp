@@ -158,14 +158,17 @@ TEST(DataLoss, InterruptedRigAndPoseSavesKeepThePreviousFile) {
   other.handles[1].radius = 0.2f;
   other.name = "other";
   sweepFaults<RigError>(
-      "rig", [&](const fs::path& f) { saveRig(scene.rig, f / "rig.json"); }, [&](const fs::path& f) { saveRig(other, f / "rig.json"); },
+      "rig", [&](const fs::path& f) { saveRig(scene.rig, f / "rig.json"); },
+      [&](const fs::path& f) { saveRig(other, f / "rig.json"); },
       [&](const fs::path& f) { EXPECT_EQ(loadRig(f / "rig.json").handles[1].radius, 0.2f); }, 40, 3);
   Pose pose = Pose::rest(scene.rig.handles.size());
   pose.locals[1].translation = {0.1f, 0.2f, 0.3f};
   sweepFaults<RigError>(
       "pose", [&](const fs::path& f) { savePose(Pose::rest(3), scene.rig, f / "pose.json"); },
       [&](const fs::path& f) { savePose(pose, scene.rig, f / "pose.json"); },
-      [&](const fs::path& f) { EXPECT_TRUE(loadPose(f / "pose.json", scene.rig).locals[1].translation.isApprox(pose.locals[1].translation)); },
+      [&](const fs::path& f) {
+        EXPECT_TRUE(loadPose(f / "pose.json", scene.rig).locals[1].translation.isApprox(pose.locals[1].translation));
+      },
       40, 4);
 }
 
@@ -198,7 +201,8 @@ TEST(DataLoss, RepeatedGltfExportsLeaveOneBufferBesideTheJson) {
   const Deformer deformer(scene.mesh, scene.rig.deformationHandles());
   const fs::path folder = test::scratchDir("data_loss_gltf_repeat");
   for (int k = 0; k < 4; ++k) {
-    const ExportReport report = exportGltf(scene.mesh, deformer, scene.rig, test::swingClip(scene.rig, 5 + k, unsigned(k)), folder / "a.gltf");
+    const ExportReport report =
+        exportGltf(scene.mesh, deformer, scene.rig, test::swingClip(scene.rig, 5 + k, unsigned(k)), folder / "a.gltf");
     ASSERT_EQ(report.files.size(), 2u);
     const Snapshot files = snapshot(folder);
     EXPECT_EQ(files.size(), 2u) << names(files);
@@ -271,7 +275,8 @@ TEST(DataLossTmpfsChild, SavesOnAFullTmpfs) {
     std::function<void()> writeOld, writeNew;
   };
   const std::vector<Case> cases = {
-      {"shot.posemls", [&] { saveProject(scene.project(0), folder / "shot.posemls"); }, [&] { saveProject(large, folder / "shot.posemls"); }},
+      {"shot.posemls", [&] { saveProject(scene.project(0), folder / "shot.posemls"); },
+       [&] { saveProject(large, folder / "shot.posemls"); }},
       {"mesh.ply", [&] { saveMesh(test::sphereMesh(8, 8), folder / "mesh.ply"); }, [&] { saveMesh(big, folder / "mesh.ply"); }},
       {"rig.json", [&] { saveRig(scene.rig, folder / "rig.json"); },
        [&] {
@@ -283,7 +288,8 @@ TEST(DataLossTmpfsChild, SavesOnAFullTmpfs) {
        [&] {
          GltfExportOptions o;
          o.targets = TargetEncoding::PerFrame;
-         exportGltf(big, Deformer(big, scene.rig.deformationHandles()), scene.rig, test::swingClip(scene.rig, 30, 2), folder / "a.gltf", o);
+         exportGltf(big, Deformer(big, scene.rig.deformationHandles()), scene.rig, test::swingClip(scene.rig, 30, 2),
+                    folder / "a.gltf", o);
        }},
   };
   std::mt19937 random(13);
@@ -349,8 +355,8 @@ TEST(DataLossTmpfsChild, SavesOnAFullTmpfs) {
 TEST(DataLoss, FullTmpfsKeepsThePreviousFiles) {
   const fs::path folder = test::scratchDir("data_loss_tmpfs");
   // The child runs this binary's DataLossTmpfsChild test with the folder in its environment.
-  const std::string command = "POSEMLS_DATA_LOSS_TMPFS='" + folder.string() +
-                              "' /proc/" + std::to_string(getpid()) + "/exe --gtest_filter=DataLossTmpfsChild.* 2>&1";
+  const std::string command = "POSEMLS_DATA_LOSS_TMPFS='" + folder.string() + "' /proc/" + std::to_string(getpid()) +
+                              "/exe --gtest_filter=DataLossTmpfsChild.* 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string output;

@@ -67,8 +67,8 @@ TEST(FuzzRegressions, EveryKeptCrashInputIsLoadedOrRejectedWithItsMessage) {
       std::string expected;
       std::getline(std::ifstream(expectFile), expected);
       EXPECT_FALSE(outcome.loaded) << input << " loaded; expected the error '" << expected << "'";
-      EXPECT_NE(outcome.error.find(expected), std::string::npos) << input << "\n  got: " << outcome.error
-                                                                  << "\n  expected: " << expected;
+      EXPECT_NE(outcome.error.find(expected), std::string::npos)
+          << input << "\n  got: " << outcome.error << "\n  expected: " << expected;
     }
   }
   EXPECT_GT(inputs, 0u) << "no inputs under " << test::dataDir() / "fuzz_regressions";
@@ -90,13 +90,13 @@ TEST(FuzzRegressions, SeedCorpusIsLoadedOrRejectedCleanly) {
 /// says it is (a seed that stopped loading would starve the fuzzer of valid structure).
 TEST(FuzzRegressions, SeedCorpusNamesSayWhetherTheyLoad) {
   const fuzz::InputFolder folder(test::scratchDir("fuzz_seed_names"));
-  const std::vector<std::string> broken = {"bad",   "nan",   "cut",       "short",   "wrong", "huge", "no_end",
-                                           "cycle", "missing", "deep",   "zero",    "unknown", "out_of",
-                                           "not_json", "truncated"};
+  const std::vector<std::string> broken = {"bad",     "nan",  "cut",  "short",   "wrong",  "huge",     "no_end",   "cycle",
+                                           "missing", "deep", "zero", "unknown", "out_of", "not_json", "truncated"};
   for (const std::string& target : fuzz::targetNames())
     for (const fs::path& input : inputsIn(test::sourceDir() / "tests" / "fuzz" / "corpus" / target)) {
       const std::string name = input.filename().string();
-      const bool shouldFail = std::any_of(broken.begin(), broken.end(), [&](const std::string& b) { return name.find(b) != std::string::npos; });
+      const bool shouldFail =
+          std::any_of(broken.begin(), broken.end(), [&](const std::string& b) { return name.find(b) != std::string::npos; });
       const Outcome outcome = replay(folder, target, input);
       EXPECT_EQ(outcome.loaded, !shouldFail) << target << "/" << name << ": " << outcome.error;
     }

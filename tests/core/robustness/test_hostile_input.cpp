@@ -73,7 +73,7 @@ void resetPeakRss() {
 
 struct ChildOutcome {
   enum Kind { Loaded, Rejected, OtherException, Crashed } kind = Crashed;
-  std::string message;   ///< the error's message, or how the child died
+  std::string message;      ///< the error's message, or how the child died
   double seconds = 0.0;     ///< wall time spent in `work` (reported, not tested)
   double cpuSeconds = 0.0;  ///< CPU time of `work` (user + system)
   long bytesRead = 0;       ///< bytes `work` read from files (/proc/self/io rchar)
@@ -194,7 +194,8 @@ void expectRejected(const std::string& folderName, const std::string& name, cons
 
 void expectMeshRejected(const std::string& folderName, const std::string& name, const std::string& bytes,
                         const std::vector<std::string>& parts) {
-  expectRejected(folderName, name, bytes, [](const fs::path& p) { (void)loadMesh(p); }, parts);
+  expectRejected(
+      folderName, name, bytes, [](const fs::path& p) { (void)loadMesh(p); }, parts);
 }
 
 const std::string kXyz = "property float x\nproperty float y\nproperty float z\n";
@@ -211,10 +212,10 @@ TEST(HostileInput, HeadersClaimingATrillionElements) {
                          kFaceList + "end_header\n",
                      {"element 'face' count 1000000000000 is too large"});
   // Within the count's range but far beyond the file: refused before reading a record.
-  expectMeshRejected("claims", "billions_binary.ply",
-                     "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n" + kXyz + "end_header\n" +
-                         std::string(24, '\0'),
-                     {"truncated", "4000000000 vertices", "24 bytes remain"});
+  expectMeshRejected(
+      "claims", "billions_binary.ply",
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n" + kXyz + "end_header\n" + std::string(24, '\0'),
+      {"truncated", "4000000000 vertices", "24 bytes remain"});
   expectMeshRejected("claims", "billions_ascii.ply",
                      "ply\nformat ascii 1.0\nelement vertex 4000000000\n" + kXyz + "end_header\n0 0 0\n1 0 0\n",
                      {"truncated", "4000000000 vertices", "ends after 2"});
@@ -225,8 +226,8 @@ TEST(HostileInput, HeadersClaimingATrillionElements) {
   expectMeshRejected("claims", "billions.off", "OFF\n2000000000 1 0\n0 0 0\n",
                      {"truncated", "2000000000 vertices", "the file has 1"});
   // Binary STL's count is 32 bits: the largest, over one triangle's worth of bytes.
-  const std::string triangle = std::string(12, '\0') + f32(0) + f32(0) + f32(0) + f32(1) + f32(0) + f32(0) + f32(0) +
-                               f32(1) + f32(0) + std::string(2, '\0');
+  const std::string triangle = std::string(12, '\0') + f32(0) + f32(0) + f32(0) + f32(1) + f32(0) + f32(0) + f32(0) + f32(1) +
+                               f32(0) + std::string(2, '\0');
   expectMeshRejected("claims", "max_count.stl", std::string(80, ' ') + le32(0xFFFFFFFFu) + triangle,
                      {"binary STL", "4294967295 triangles", "134 bytes"});
   // Many binary STL headers start with "solid": still read as a binary file that is cut.
@@ -239,11 +240,10 @@ TEST(HostileInput, HeadersClaimingATrillionElements) {
 TEST(HostileInput, FilesEndingMidRecord) {
   expectMeshRejected("cut", "cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1", {"truncated", "line 3"});
   expectMeshRejected("cut", "cut_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2", {"truncated", "line 4"});
-  expectMeshRejected("cut", "cut_ascii.ply",
-                     "ply\nformat ascii 1.0\nelement vertex 3\n" + kXyz + "end_header\n0 0 0\n1 0 0\n0 1",
+  expectMeshRejected("cut", "cut_ascii.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + kXyz + "end_header\n0 0 0\n1 0 0\n0 1",
                      {"truncated", "vertex 2"});
-  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n" + kXyz + "element face 1\n" + kFaceList +
-                       "end_header\n";
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\n" + kXyz + "element face 1\n" + kFaceList + "end_header\n";
   for (int k = 0; k < 9; ++k) binary += f32(float(k % 2));
   binary += std::string(1, '\3') + le32(0) + le32(1);  // the third index is missing
   expectMeshRejected("cut", "cut_binary.ply", binary, {"truncated", "1 face (at least 13 bytes), 9 bytes remain"});
@@ -278,9 +278,11 @@ TEST(HostileInput, BinaryPlyWithWrongSizes) {
                      {"truncated", "4 faces", "13 bytes remain"});
   expectMeshRejected("sizes", "long_list.ply", ply("float", 3, 1, floats + std::string(1, '\xff') + le32(0) + le32(1) + le32(2)),
                      {"truncated", "face 0"});
-  expectMeshRejected("sizes", "index_past_vertices.ply", ply("float", 3, 1, floats + std::string(1, '\3') + le32(0) + le32(1) + le32(7)),
+  expectMeshRejected("sizes", "index_past_vertices.ply",
+                     ply("float", 3, 1, floats + std::string(1, '\3') + le32(0) + le32(1) + le32(7)),
                      {"face 0", "vertex index 7 is out of range", "3 vertices"});
-  expectMeshRejected("sizes", "negative_index.ply", ply("float", 3, 1, floats + std::string(1, '\3') + le32(0) + le32(1) + le32(0xFFFFFFFFu)),
+  expectMeshRejected("sizes", "negative_index.ply",
+                     ply("float", 3, 1, floats + std::string(1, '\3') + le32(0) + le32(1) + le32(0xFFFFFFFFu)),
                      {"face 0", "vertex index -1 is out of range"});
 }
 
@@ -295,10 +297,12 @@ std::string gltfText(const std::string& accessors, const std::string& views, std
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
     "buffers": [{"byteLength": )" +
          std::to_string(byteLength) + R"(, "uri": "data:application/octet-stream;base64,)" + base64 + R"("}],
-    "bufferViews": )" + views + R"(, "accessors": )" + accessors + "}";
+    "bufferViews": )" +
+         views + R"(, "accessors": )" + accessors + "}";
 }
 
-const std::string kViews = R"([{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}])";
+const std::string kViews =
+    R"([{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}])";
 std::string accessorsWith(const std::string& positionCount, const std::string& positionOffset = "0") {
   return R"([{"bufferView": 0, "byteOffset": )" + positionOffset + R"(, "componentType": 5126, "count": )" + positionCount +
          R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}, {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}])";
@@ -319,17 +323,26 @@ TEST(HostileInput, GltfAccessorsOutsideTheirBuffers) {
                      {"POSITION (accessor 0)", "reach past the end of bufferView 0"});
   expectMeshRejected("gltf", "huge_offset.gltf", gltfText(accessorsWith("3", "9223372036854775807"), kViews),
                      {"reach past the end of bufferView 0"});
-  expectMeshRejected("gltf", "view_past_buffer.gltf",
-                     gltfText(accessorsWith("3"), R"([{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 40, "byteLength": 6}])"),
-                     {"indices (accessor 1)", "bufferView 1 reaches past the end of its buffer"});
-  expectMeshRejected("gltf", "view_wraps.gltf",
-                     gltfText(accessorsWith("3"), R"([{"buffer": 0, "byteOffset": 18446744073709551600, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}])"),
-                     {"POSITION (accessor 0): bufferView 0 reaches past the end of its buffer"});
-  expectMeshRejected("gltf", "no_such_view.gltf",
-                     gltfText(R"([{"bufferView": 7, "componentType": 5126, "count": 3, "type": "VEC3"}, {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}])", kViews),
-                     {"POSITION (accessor 0): no valid bufferView"});
+  expectMeshRejected(
+      "gltf", "view_past_buffer.gltf",
+      gltfText(accessorsWith("3"),
+               R"([{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 40, "byteLength": 6}])"),
+      {"indices (accessor 1)", "bufferView 1 reaches past the end of its buffer"});
+  expectMeshRejected(
+      "gltf", "view_wraps.gltf",
+      gltfText(
+          accessorsWith("3"),
+          R"([{"buffer": 0, "byteOffset": 18446744073709551600, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}])"),
+      {"POSITION (accessor 0): bufferView 0 reaches past the end of its buffer"});
+  expectMeshRejected(
+      "gltf", "no_such_view.gltf",
+      gltfText(
+          R"([{"bufferView": 7, "componentType": 5126, "count": 3, "type": "VEC3"}, {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}])",
+          kViews),
+      {"POSITION (accessor 0): no valid bufferView"});
   // A buffer claiming a terabyte over 44 bytes of data: tinygltf compares before it allocates.
-  expectMeshRejected("gltf", "terabyte_buffer.gltf", gltfText(accessorsWith("3"), kViews, 1000000000000), {"not a valid glTF file"});
+  expectMeshRejected("gltf", "terabyte_buffer.gltf", gltfText(accessorsWith("3"), kViews, 1000000000000),
+                     {"not a valid glTF file"});
   // The same in a GLB: its BIN chunk is 44 bytes.
   std::string json = gltfText(accessorsWith("3"), kViews, 1000000000000);
   const auto uri = json.find(R"(, "uri")");
@@ -354,7 +367,9 @@ TEST(HostileInput, JsonNestedAMillionDeep) {
   std::string deepObject;
   for (int i = 0; i < 1000000; ++i) deepObject += "{\"a\":";
   deepObject += "0" + std::string(1000000, '}');
-  const Rig rig = rigFromJsonText(R"({"format": "posemls-rig", "version": 1, "handles": [{"name": "root", "type": "point", "position": [0, 0, 0], "radius": 0.1}]})", "r");
+  const Rig rig = rigFromJsonText(
+      R"({"format": "posemls-rig", "version": 1, "handles": [{"name": "root", "type": "point", "position": [0, 0, 0], "radius": 0.1}]})",
+      "r");
   expectRejected("json", "deep_rig.json", deepArray, [](const fs::path& p) { (void)loadRig(p); },
                  {"rig 'deep_rig.json'", "JSON nested more than 64 levels deep"});
   expectRejected("json", "deep_object_rig.json", "{\"format\": \"posemls-rig\", \"x\": " + deepObject + "}",
@@ -362,7 +377,8 @@ TEST(HostileInput, JsonNestedAMillionDeep) {
   expectRejected("json", "deep_pose.json", deepArray, [&](const fs::path& p) { (void)loadPose(p, rig); },
                  {"pose 'deep_pose.json'", "nested more than 64 levels deep"});
   expectRejected("json", "deep_project.posemls", "{\"format\": \"posemls-project\", \"rig\": " + deepArray + "}",
-                 [](const fs::path& p) { (void)loadProject(p); }, {"project 'deep_project.posemls'", "nested more than 64 levels deep"});
+                 [](const fs::path& p) { (void)loadProject(p); },
+                 {"project 'deep_project.posemls'", "nested more than 64 levels deep"});
   expectRejected("json", "deep_object.posemls", deepObject, [](const fs::path& p) { (void)loadProject(p); },
                  {"nested more than 64 levels deep"});
   // glTF's JSON goes through tinygltf, which has no depth limit of its own.
@@ -371,8 +387,8 @@ TEST(HostileInput, JsonNestedAMillionDeep) {
   expectMeshRejected("json", "deep.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + deepArray + "}",
                      {"JSON nested more than 512 levels deep"});
   const std::string json = "{\"asset\": {\"version\": \"2.0\"}, \"extensions\": {\"x\": " + deepArray + "}} ";
-  const std::string glb = le32(0x46546C67) + le32(2) + le32(std::uint32_t(20 + json.size())) +
-                          le32(std::uint32_t(json.size())) + le32(0x4E4F534A) + json;
+  const std::string glb = le32(0x46546C67) + le32(2) + le32(std::uint32_t(20 + json.size())) + le32(std::uint32_t(json.size())) +
+                          le32(0x4E4F534A) + json;
   expectMeshRejected("json", "deep.glb", glb, {"JSON nested more than 512 levels deep"});
 }
 
@@ -425,9 +441,10 @@ void expectWithinMemoryGoal(int side) {
   ASSERT_EQ(outcome.kind, ChildOutcome::Loaded) << outcome.message;
   const double vertices = double(side) * side;
   const double bytesPerVertex = double(outcome.peakGrowthKb) * 1024.0 / vertices;
-  std::printf("  %.0f vertices: load + weights + deform in %.2f s, peak RSS growth %.1f MB = %.0f bytes per vertex "
-              "(goal %.0f, the paper's 537 MB at 3,000,000 x 5)\n",
-              vertices, outcome.seconds, double(outcome.peakGrowthKb) / 1024.0, bytesPerVertex, kGoalBytesPerVertex);
+  std::printf(
+      "  %.0f vertices: load + weights + deform in %.2f s, peak RSS growth %.1f MB = %.0f bytes per vertex "
+      "(goal %.0f, the paper's 537 MB at 3,000,000 x 5)\n",
+      vertices, outcome.seconds, double(outcome.peakGrowthKb) / 1024.0, bytesPerVertex, kGoalBytesPerVertex);
   if (!kSanitized) {
     EXPECT_LT(bytesPerVertex, kGoalBytesPerVertex);
   }

@@ -7,18 +7,18 @@
 // and the Khronos validator passes the exports (all of them in the long run, a sample in
 // the short one: one node process per batch of files).
 //
-// Short (the normal suite): 240 cases (24 under sanitizers, on the human and the figure). Long: POSEMLS_SOAK_CASES=5000. Fixed seeds: case
-// k is the same in every run (POSEMLS_SOAK_SEED changes the base).
+// Short (the normal suite): 240 cases (24 under sanitizers, on the human and the figure). Long: POSEMLS_SOAK_CASES=5000. Fixed
+// seeds: case k is the same in every run (POSEMLS_SOAK_SEED changes the base).
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sys/wait.h>
 #include <thread>
 
 #include "posemls/animation/animation.h"
@@ -64,8 +64,9 @@ const std::vector<std::pair<std::string, Mesh>>& soakMeshes() {
   static const auto meshes = [] {
     std::vector<std::pair<std::string, Mesh>> out;
     // Under sanitizers only the smallest (a Debug build reads and weighs the others slowly).
-    const std::vector<std::string> names = POSEMLS_SOAK_SANITIZED ? std::vector<std::string>{"human_man.obj"}
-                                                                   : std::vector<std::string>{"human_man.obj", "armadillo_14k.obj", "bunny.obj"};
+    const std::vector<std::string> names = POSEMLS_SOAK_SANITIZED
+                                               ? std::vector<std::string>{"human_man.obj"}
+                                               : std::vector<std::string>{"human_man.obj", "armadillo_14k.obj", "bunny.obj"};
     for (const std::string& name : names)
       if (fs::exists(test::sharedMesh(name))) out.emplace_back(name, loadMesh(test::sharedMesh(name)));
     FigureOptions figure;
@@ -192,11 +193,11 @@ SoakCase makeCase(unsigned seed, int k) {
   c.exportFile = "case" + std::to_string(k) + (chance(0.7) ? ".glb" : ".gltf");
 
   char text[256];
-  std::snprintf(text, sizeof text, "case %d: %s x%g, %d handles [%s], %s, %s alpha %g, %zu tracks, frames %g..%g%s, %s %s",
-                k, meshName.c_str(), double(meshScale), handles, kinds.c_str(), modeName(c.options.mode),
+  std::snprintf(text, sizeof text, "case %d: %s x%g, %d handles [%s], %s, %s alpha %g, %zu tracks, frames %g..%g%s, %s %s", k,
+                meshName.c_str(), double(meshScale), handles, kinds.c_str(), modeName(c.options.mode),
                 distanceName(c.options.weights.distance), double(c.options.weights.alpha), c.clip.tracks.size(),
-                c.clip.startFrame, c.clip.endFrame, c.clip.loop ? " loop" : "",
-                targetEncodingName(c.exportOptions.targets), c.exportFile.c_str());
+                c.clip.startFrame, c.clip.endFrame, c.clip.loop ? " loop" : "", targetEncodingName(c.exportOptions.targets),
+                c.exportFile.c_str());
   c.description = text;
   return c;
 }
@@ -251,7 +252,8 @@ std::vector<std::string> validateBatch(const std::vector<fs::path>& files) {
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (code == 0) return {};
   const auto json = nlohmann::json::parse(output, nullptr, false);
-  if (code != 1 || json.is_discarded()) return {"the validator failed (exit " + std::to_string(code) + "): " + output.substr(0, 500)};
+  if (code != 1 || json.is_discarded())
+    return {"the validator failed (exit " + std::to_string(code) + "): " + output.substr(0, 500)};
   std::vector<std::string> bad;
   const auto add = [&](const nlohmann::json& report, const std::string& file) {
     if (report.value("errors", 0) || report.value("warnings", 0)) bad.push_back(file + ": " + report.dump().substr(0, 600));
@@ -307,14 +309,14 @@ TEST(Soak, RandomRigsAndClipsDeformBakeAndExportCleanly) {
             entry.path().filename().string().rfind(fs::path(c.exportFile).stem().string() + ".", 0) == 0)
           fs::remove(entry.path());
     }
-    if (cases >= 1000 && (k + 1) % 500 == 0)
-      std::printf("  soak: %d / %d cases, %d passed\n", k + 1, cases, passed);
+    if (cases >= 1000 && (k + 1) % 500 == 0) std::printf("  soak: %d / %d cases, %d passed\n", k + 1, cases, passed);
   }
   flush();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("  soak (seed %u): %d cases, %d passed (no NaN or Inf in weights, poses, deformations, bakes, exports); "
-              "%d exports validated, %d invalid; %.1f s\n",
-              seed, cases, passed, validated, invalid, seconds);
+  std::printf(
+      "  soak (seed %u): %d cases, %d passed (no NaN or Inf in weights, poses, deformations, bakes, exports); "
+      "%d exports validated, %d invalid; %.1f s\n",
+      seed, cases, passed, validated, invalid, seconds);
   for (const std::string& f : failures) ADD_FAILURE() << f;
   EXPECT_EQ(passed, cases);
   EXPECT_EQ(invalid, 0);
@@ -340,7 +342,8 @@ TEST(Threaded, EvaluationOnAllCoresMatchesOneThread) {
     const Deformer single(mesh, rig.deformationHandles(), one), parallel(mesh, rig.deformationHandles(), all);
     EXPECT_EQ(single.weights().weights, parallel.weights().weights);
     EXPECT_EQ(single.weights().lambdas, parallel.weights().lambdas);
-    for (const TransformMode mode : {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
+    for (const TransformMode mode :
+         {TransformMode::Rigid, TransformMode::RigidFast, TransformMode::Similarity, TransformMode::Affine}) {
       Deformer a = single, b = parallel;
       a.setMode(mode);
       b.setMode(mode);

@@ -7,10 +7,10 @@
 
 #include "actions/project_actions.h"
 #include "common/eigen_qt.h"
-#include "gui_test_support.h"
-#include "posing_fixture.h"
 #include "document/display_state.h"
 #include "document/weights_service.h"
+#include "gui_test_support.h"
+#include "posing_fixture.h"
 
 namespace posemls::ui {
 namespace {
@@ -22,8 +22,8 @@ TEST_F(ProjectFiles, SaveAsAndReopenGiveTheSameScene) {
   EXPECT_FALSE(window_.isWindowModified());
   const int head = handle("head");
   Pose pose = document().pose();
-  pose.locals[std::size_t(head)].rotation = Eigen::Quaternionf(Eigen::AngleAxisf(0.4f, Eigen::Vector3f::UnitY())) *
-                                            pose.locals[std::size_t(head)].rotation;
+  pose.locals[std::size_t(head)].rotation =
+      Eigen::Quaternionf(Eigen::AngleAxisf(0.4f, Eigen::Vector3f::UnitY())) * pose.locals[std::size_t(head)].rotation;
   document().setPose(pose, "turn the head");
   EXPECT_TRUE(window_.isWindowModified());
   EXPECT_TRUE(window_.windowTitle().contains("[*]"));
@@ -76,9 +76,8 @@ TEST_F(ProjectFiles, ClosingWithChangesAsksAndCancelKeepsTheWindow) {
 
 TEST_F(ProjectFiles, SavingAMeshMadeInCodeReportsWhy) {
   document().setMesh(test::uvSphere(8, 12), {}, "ball");
-  window_.projectActions().setPathChooser([](const QString&) {
-    return toQString(test::scratchDir("gui_project_files_code") / "ball.posemls");
-  });
+  window_.projectActions().setPathChooser(
+      [](const QString&) { return toQString(test::scratchDir("gui_project_files_code") / "ball.posemls"); });
   EXPECT_FALSE(window_.projectActions().save());
   ASSERT_EQ(errors_.size(), 1);
   EXPECT_TRUE(errors_[0].contains("no file")) << errors_[0].toStdString();

@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <QSignalSpy>
-#include <QTest>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <QSignalSpy>
+#include <QTest>
 
 #include "common/eigen_qt.h"
 #include "dialogs/recovery.h"
@@ -18,9 +18,7 @@
 namespace posemls::ui {
 namespace {
 
-Project exampleProject() {
-  return loadProject(test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls");
-}
+Project exampleProject() { return loadProject(test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls"); }
 
 /// A process id that is certainly not running: a child that has exited and been reaped.
 qint64 deadPid() {

@@ -139,7 +139,8 @@ TEST_F(Docks, UndoHistoryListsStepsAndClickingOneGoesBack) {
   ASSERT_TRUE(open);
   bool inEditMenu = false;
   for (QAction* menu : window_.menuBar()->actions())
-    if (menu->menu() && menu->text().remove(QLatin1Char('&')) == "Edit" && menu->menu()->actions().contains(open)) inEditMenu = true;
+    if (menu->menu() && menu->text().remove(QLatin1Char('&')) == "Edit" && menu->menu()->actions().contains(open))
+      inEditMenu = true;
   EXPECT_TRUE(inEditMenu) << "Edit > Undo History";
   open->trigger();
   ASSERT_TRUE(window_.undoHistory().isVisible());

@@ -12,11 +12,11 @@
 
 #include "cli_runner.h"
 #include "document/display_proxy.h"
+#include "document/display_state.h"
 #include "posemls/animation/pose_evaluation.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posing_fixture.h"
 #include "test_paths.h"
-#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {
@@ -31,7 +31,9 @@ class DisplayProxyTest : public test::WindowFixture {
     ASSERT_TRUE(QTest::qWaitFor([&] { return document().display().displayProxy().ready(); }, 60000)) << "no proxy built";
   }
   /// The full deformation of the document's pose, computed here from scratch.
-  std::vector<Eigen::Vector3f> fullShape() { return deformMesh(document().restMesh(), document().rig(), document().pose(), document().options()); }
+  std::vector<Eigen::Vector3f> fullShape() {
+    return deformMesh(document().restMesh(), document().rig(), document().pose(), document().options());
+  }
   float diagonal() { return boundingBox(document().restMesh().positions).diagonal(); }
 };
 
@@ -107,8 +109,7 @@ TEST_F(DisplayProxyTest, AGizmoDragDrawsTheProxyAndExportsTheFullMesh) {
   window_.document().saveAs(toQString(dir / "shot.posemls"));
   ASSERT_TRUE(window_.exports().exportPoseAsMesh(toQString(dir / "after.obj")));
   const auto cli = test::runCli("sample '" + (dir / "shot.posemls").string() + "' --frame " +
-                                std::to_string(document().currentFrame()) +
-                                " -o '" + (dir / "cli.obj").string() + "'");
+                                std::to_string(document().currentFrame()) + " -o '" + (dir / "cli.obj").string() + "'");
   ASSERT_EQ(cli.exitCode, 0) << cli.output;
   const Mesh after = loadMesh(dir / "after.obj"), sampled = loadMesh(dir / "cli.obj");
   ASSERT_EQ(after.vertexCount(), sampled.vertexCount());
@@ -120,7 +121,8 @@ TEST_F(DisplayProxyTest, PlaybackShowsTheProxyUntilItStopsAndTheSettingTurnsItOf
   document().display().beginInteraction();  // what playback's start does
   document().setCurrentFrame(10.0);
   EXPECT_TRUE(document().display().showingProxy());
-  EXPECT_LT(maxMove(document().display().positions(), fullShape()), 1e-6f * diagonal()) << "the full positions are deformed on first use";
+  EXPECT_LT(maxMove(document().display().positions(), fullShape()), 1e-6f * diagonal())
+      << "the full positions are deformed on first use";
   document().display().endInteraction();
   EXPECT_FALSE(document().display().showingProxy());
 

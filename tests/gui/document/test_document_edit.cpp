@@ -11,8 +11,8 @@
 
 #include "common/eigen_qt.h"
 #include "document/display_state.h"
-#include "document/weights_service.h"
 #include "document/document.h"
+#include "document/weights_service.h"
 #include "gui_test_support.h"
 #include "posemls/base/errors.h"
 #include "posemls/mesh/mesh.h"
@@ -150,7 +150,8 @@ TEST_F(DocumentEdit, ReplacingTheClipIsAnUndoStepAndResamplesThePose) {
   QSignalSpy frameChanged(&document, &Document::currentFrameChanged);
   Clip clip = document.clip();
   insertKey(clip, "upper", RotationKey{0.0, Eigen::Quaternionf::Identity(), Interpolation::Linear});
-  insertKey(clip, "upper", RotationKey{20.0, Eigen::Quaternionf(Eigen::AngleAxisf(1.0f, Eigen::Vector3f::UnitX())), Interpolation::Linear});
+  insertKey(clip, "upper",
+            RotationKey{20.0, Eigen::Quaternionf(Eigen::AngleAxisf(1.0f, Eigen::Vector3f::UnitX())), Interpolation::Linear});
   document.replaceClip(clip, "keys");
   EXPECT_GT(clipChanged.count(), 0);
   document.setCurrentFrame(10.0);

@@ -12,6 +12,8 @@
 #include <QTest>
 #include <QUndoStack>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include "actions/export_actions.h"
 #include "common/eigen_qt.h"
 #include "dialogs/export_dialog.h"
@@ -24,8 +26,6 @@
 #include "timeline/playback_controller.h"
 #include "timeline/timeline_dock.h"
 #include "window/session_recovery.h"
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace posemls::ui {
 namespace {

@@ -9,8 +9,8 @@
 #include <QImage>
 #include <QMenu>
 #include <QMenuBar>
-#include <QUndoView>
 #include <QUndoStack>
+#include <QUndoView>
 #include <cstdlib>
 
 #include "docks/undo_history_dock.h"
@@ -80,8 +80,8 @@ TEST(GraphCurves, MovingARotationAngleKeyChangesOnlyThatAngle) {
   const Clip moved = withKeysMoved(clip, curves, {key}, 2.0, 15.0, RotationOrder::ZYX);
   const auto& rotation = moved.tracks.at("arm").rotation;
   ASSERT_EQ(rotation[1].frame, 12.0);
-  const Eigen::Vector3d angles = anglesFromRotation(rotation[1].value.cast<double>(), RotationOrder::ZYX,
-                                                    Eigen::Vector3d(15, 0, 28.6));
+  const Eigen::Vector3d angles =
+      anglesFromRotation(rotation[1].value.cast<double>(), RotationOrder::ZYX, Eigen::Vector3d(15, 0, 28.6));
   EXPECT_NEAR(angles.x(), 15.0, 1e-3);
   EXPECT_NEAR(angles.y(), 0.0, 1e-3);
   EXPECT_NEAR(angles.z(), 28.6479, 1e-3);
@@ -112,8 +112,8 @@ TEST(GraphCurves, DraggingAHandleSetsTheSlopeTheCurveLeavesWith) {
               curveOf(freeCurves, "arm", Channel::Rotation, 2)->keys[1].slopeIn, 1e-2);
   // The sampled angle just before the key follows the new slope.
   const double e = 0.01;
-  const Eigen::Vector3d before = anglesFromRotation(
-      sampleChannel(turned->tracks.at("arm").rotation, 10.0 - e).cast<double>(), RotationOrder::XYZ);
+  const Eigen::Vector3d before =
+      anglesFromRotation(sampleChannel(turned->tracks.at("arm").rotation, 10.0 - e).cast<double>(), RotationOrder::XYZ);
   EXPECT_NEAR((ry.value - before.y()) / e, 2.0, 0.05);
 }
 
@@ -285,8 +285,8 @@ TEST_F(GraphEditorWindow, OpenDragUndoWithCtrlZAndTheDopeSheetAgrees) {
   ASSERT_TRUE(where) << "the graph shows the key where it was dropped";
   const auto was = findGraphKey(startCurves, picked);
   ASSERT_TRUE(was);
-  EXPECT_GT(graph->curves()[where->first].keys[where->second].value,
-            startCurves[was->first].keys[was->second].value + 0.5) << "dragged up: the angle grew";
+  EXPECT_GT(graph->curves()[where->first].keys[where->second].value, startCurves[was->first].keys[was->second].value + 0.5)
+      << "dragged up: the angle grew";
   TimelineWidget* sheet = window_.animation().timelineDock()->timeline();
   EXPECT_TRUE(sheet->markerPosition("head", frame + 4.0)) << "the dope sheet shows the key where it was dragged";
 

@@ -23,8 +23,9 @@ using test::testClip;
 void edit(QUndoStack& stack, Clip& clip, const Clip& after, const QString& text, bool mergeable = false) {
   const Clip before = clip;
   clip = after;
-  stack.push(new commands::ClipCommand(before, after, [&clip](const Clip& to) { clip = to; }, text,
-                                       mergeable ? commands::kTimelineFieldMerge : commands::kNoMerge));
+  stack.push(new commands::ClipCommand(
+      before, after, [&clip](const Clip& to) { clip = to; }, text,
+      mergeable ? commands::kTimelineFieldMerge : commands::kNoMerge));
 }
 
 // ---- the undo command -----------------------------------------------------------------------

@@ -34,12 +34,10 @@ inline Clip testClip() {
   for (double f : {0.0, 10.0, 20.0}) {
     const float v = static_cast<float>(f);
     insertKey(clip, "arm", TranslationKey{f, Eigen::Vector3f(v, 1, 2)});
-    insertKey(clip, "arm",
-              RotationKey{f, Eigen::Quaternionf(Eigen::AngleAxisf(0.05f * v, Eigen::Vector3f::UnitZ()))});
+    insertKey(clip, "arm", RotationKey{f, Eigen::Quaternionf(Eigen::AngleAxisf(0.05f * v, Eigen::Vector3f::UnitZ()))});
     insertKey(clip, "arm", ScaleKey{f, Eigen::Vector2f(1 + 0.1f * v, 1)});
   }
-  for (double f : {5.0, 15.0})
-    insertKey(clip, "leg", TranslationKey{f, Eigen::Vector3f(0, static_cast<float>(f), 0)});
+  for (double f : {5.0, 15.0}) insertKey(clip, "leg", TranslationKey{f, Eigen::Vector3f(0, static_cast<float>(f), 0)});
   return clip;
 }
 
@@ -109,15 +107,13 @@ class Timeline : public testing::Test {
     EXPECT_TRUE(at.has_value()) << "no marker of '" << handle << "' at " << frame;
     return at.value_or(QPoint());
   }
-  QPoint ruler(double frame) const {
-    return QPoint(qRound(widget_.xForFrame(frame)), widget_.rulerRect().center().y());
-  }
+  QPoint ruler(double frame) const { return QPoint(qRound(widget_.xForFrame(frame)), widget_.rulerRect().center().y()); }
   QPoint at(double frame, int y) const { return QPoint(qRound(widget_.xForFrame(frame)), y); }
 
   /// A mouse move with the left button held and `modifiers` (QTest::mouseMove has none).
   void moveTo(QPoint pos, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-    QMouseEvent event(QEvent::MouseMove, QPointF(pos), widget_.mapToGlobal(QPointF(pos)), Qt::NoButton,
-                      Qt::LeftButton, modifiers);
+    QMouseEvent event(QEvent::MouseMove, QPointF(pos), widget_.mapToGlobal(QPointF(pos)), Qt::NoButton, Qt::LeftButton,
+                      modifiers);
     QApplication::sendEvent(&widget_, &event);
   }
   void drag(QPoint from, QPoint to, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
@@ -143,9 +139,8 @@ class Timeline : public testing::Test {
 
   std::size_t selectedCount(const std::string& handle, double frame) const {
     return static_cast<std::size_t>(
-        std::count_if(widget_.selectedKeys().begin(), widget_.selectedKeys().end(), [&](const KeyId& key) {
-          return key.handle == handle && std::abs(key.frame - frame) < 1e-9;
-        }));
+        std::count_if(widget_.selectedKeys().begin(), widget_.selectedKeys().end(),
+                      [&](const KeyId& key) { return key.handle == handle && std::abs(key.frame - frame) < 1e-9; }));
   }
 
   ClipDocument doc_;

@@ -100,7 +100,9 @@ TEST_F(IkPosing, ChainFromTheRigMenuTargetDraggedFootPlantedWhileScrubbing) {
   // What the GUI shows is what core evaluates for the CLI and the export.
   const Pose core = evaluatePose(document().clip(), document().rig(), document().currentFrame());
   EXPECT_LT((globalTransforms(document().rig(), core)[std::size_t(foot)] * document().rig().handles[std::size_t(foot)].pivot() -
-             pivotShown(foot)).norm(), 1e-6f);
+             pivotShown(foot))
+                .norm(),
+            1e-6f);
 
   // Undo back past the drag (the hips' two steps, then the drag): the target is back.
   while (document().undoStack()->index() > steps + 1) document().undoStack()->undo();

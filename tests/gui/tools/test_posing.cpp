@@ -18,13 +18,13 @@
 #include "common/eigen_qt.h"
 #include "docks/outliner_dock.h"
 #include "docks/properties_dock.h"
+#include "document/display_state.h"
+#include "document/weights_service.h"
+#include "posemls/rig/rotation_angles.h"
 #include "posing_fixture.h"
 #include "tools/pose_tool.h"
 #include "viewport/gizmo.h"
 #include "viewport/handle_geometry.h"
-#include "posemls/rig/rotation_angles.h"
-#include "document/display_state.h"
-#include "document/weights_service.h"
 
 namespace posemls::ui {
 namespace {
@@ -73,10 +73,12 @@ TEST_F(Posing, DraggingAGizmoRingRotatesTheHandleAndTheMeshFollows) {
   const Pose poseAfter = document().pose();
   document().undoStack()->undo();
   EXPECT_EQ(document().display().positions(), before) << "undo restores the exact shape";
-  EXPECT_TRUE(document().pose().locals[std::size_t(upper)].rotation.coeffs() == poseBefore.locals[std::size_t(upper)].rotation.coeffs());
+  EXPECT_TRUE(document().pose().locals[std::size_t(upper)].rotation.coeffs() ==
+              poseBefore.locals[std::size_t(upper)].rotation.coeffs());
   document().undoStack()->redo();
   EXPECT_EQ(document().display().positions(), after);
-  EXPECT_TRUE(document().pose().locals[std::size_t(upper)].rotation.coeffs() == poseAfter.locals[std::size_t(upper)].rotation.coeffs());
+  EXPECT_TRUE(document().pose().locals[std::size_t(upper)].rotation.coeffs() ==
+              poseAfter.locals[std::size_t(upper)].rotation.coeffs());
 }
 
 TEST_F(Posing, TheTwistRingTurnsTheBoneAboutItsOwnAxis) {

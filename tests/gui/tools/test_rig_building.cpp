@@ -9,11 +9,11 @@
 
 #include "actions/rig_actions.h"
 #include "common/eigen_qt.h"
+#include "document/display_state.h"
 #include "gui_test_support.h"
 #include "posemls/mesh/mesh_queries.h"
 #include "posing_fixture.h"
 #include "tools/rig_tool.h"
-#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {
@@ -28,8 +28,8 @@ class RigBuilding : public test::WindowFixture {
   }
   QPoint pixelOf(const Eigen::Vector3f& p) { return viewport().pixelOf(p).toPoint(); }
   void wheel(QPoint at, int angle, Qt::KeyboardModifiers modifiers = Qt::ControlModifier) {
-    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, modifiers,
-                      Qt::NoScrollPhase, false);
+    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, modifiers, Qt::NoScrollPhase,
+                      false);
     QApplication::sendEvent(&viewport(), &event);
   }
 };
@@ -39,7 +39,8 @@ TEST_F(RigBuilding, ClicksPlaceAChainOfBonesInsideTheMesh) {
   EXPECT_TRUE(document().editingRig());
   EXPECT_EQ(viewport().rigTool().mode(), RigTool::Mode::AddBone);
   std::vector<Ray> rays;
-  for (const Eigen::Vector3f& p : {Eigen::Vector3f(0, 0.25f, 0), Eigen::Vector3f(0.1f, 0.6f, 0), Eigen::Vector3f(0.2f, 0.95f, 0)}) {
+  for (const Eigen::Vector3f& p :
+       {Eigen::Vector3f(0, 0.25f, 0), Eigen::Vector3f(0.1f, 0.6f, 0), Eigen::Vector3f(0.2f, 0.95f, 0)}) {
     click(pixelOf(p));
     rays.push_back(viewport().rayAt(toEigen(QPointF(pixelOf(p)))));
     if (rays.size() == 1) {
@@ -55,7 +56,8 @@ TEST_F(RigBuilding, ClicksPlaceAChainOfBonesInsideTheMesh) {
   for (int i = 0; i < 3; ++i) {
     EXPECT_GT(windingNumber(document().restMesh(), joints[i].cast<double>()), 0.5) << "inside: " << joints[i].transpose();
     const Eigen::Vector3f off = joints[i] - rays[std::size_t(i)].origin;
-    EXPECT_LT((off - off.dot(rays[std::size_t(i)].direction) * rays[std::size_t(i)].direction).norm(), 1e-3f) << "on the click's ray";
+    EXPECT_LT((off - off.dot(rays[std::size_t(i)].direction) * rays[std::size_t(i)].direction).norm(), 1e-3f)
+        << "on the click's ray";
     // Midway between where the ray enters and leaves a sphere: the foot of the perpendicular from its centre.
     EXPECT_NEAR((joints[i] - centre).dot(rays[std::size_t(i)].direction), 0.0f, 0.01f) << joints[i].transpose();
   }

@@ -108,9 +108,11 @@ TEST(Gizmo, HitTestsFindEachPartWhereItIsDrawn) {
   const OrbitCamera camera = frontCamera();
   const GizmoFrame frame = makeGizmoFrame({0, 1, 0}, Eigen::Matrix3f::Identity(), camera, kView.y());
   const Eigen::Vector2f centre = *projectToPixel(camera, frame.pivot, kView);
-  EXPECT_NEAR((*projectToPixel(camera, frame.pivot + frame.size * Eigen::Vector3f::UnitX(), kView) - centre).norm(),
-              kGizmoPixels, 0.5f);
-  const auto pixel = [&](const Eigen::Vector3f& offset) { return *projectToPixel(camera, frame.pivot + frame.size * offset, kView); };
+  EXPECT_NEAR((*projectToPixel(camera, frame.pivot + frame.size * Eigen::Vector3f::UnitX(), kView) - centre).norm(), kGizmoPixels,
+              0.5f);
+  const auto pixel = [&](const Eigen::Vector3f& offset) {
+    return *projectToPixel(camera, frame.pivot + frame.size * offset, kView);
+  };
   EXPECT_EQ(hitGizmo(GizmoKind::Translate, frame, camera, pixel({0.7f, 0, 0}), kView), GizmoPart::AxisX);
   EXPECT_EQ(hitGizmo(GizmoKind::Translate, frame, camera, pixel({0, 0.7f, 0}), kView), GizmoPart::AxisY);
   EXPECT_EQ(hitGizmo(GizmoKind::Translate, frame, camera, pixel({0.4f, 0.4f, 0}), kView), GizmoPart::PlaneZ);
@@ -129,9 +131,12 @@ TEST(Gizmo, DragDeltasFollowTheCursorAlongAxesAndPlanes) {
   const OrbitCamera camera = frontCamera();
   const Eigen::Vector3f pivot(0, 1, 0);
   const auto ray = [&](const Eigen::Vector3f& p) { return viewRay(camera, *projectToPixel(camera, p, kView), kView); };
-  const Eigen::Vector3f along = axisDragDelta(ray(pivot), ray(pivot + Eigen::Vector3f(0.3f, 0.2f, 0)), pivot, Eigen::Vector3f::UnitX());
-  EXPECT_LT((along - Eigen::Vector3f(0.3f, 0, 0)).norm(), 0.005f) << "about the cursor's move along X (perspective bends it)" << along.transpose();
-  const Eigen::Vector3f inPlane = planeDragDelta(ray(pivot), ray(pivot + Eigen::Vector3f(0.3f, 0.2f, 0)), pivot, Eigen::Vector3f::UnitZ());
+  const Eigen::Vector3f along =
+      axisDragDelta(ray(pivot), ray(pivot + Eigen::Vector3f(0.3f, 0.2f, 0)), pivot, Eigen::Vector3f::UnitX());
+  EXPECT_LT((along - Eigen::Vector3f(0.3f, 0, 0)).norm(), 0.005f)
+      << "about the cursor's move along X (perspective bends it)" << along.transpose();
+  const Eigen::Vector3f inPlane =
+      planeDragDelta(ray(pivot), ray(pivot + Eigen::Vector3f(0.3f, 0.2f, 0)), pivot, Eigen::Vector3f::UnitZ());
   EXPECT_TRUE(inPlane.isApprox(Eigen::Vector3f(0.3f, 0.2f, 0), 1e-4f)) << inPlane.transpose();
   EXPECT_TRUE(axisDragDelta(ray(pivot), ray(pivot + Eigen::Vector3f(0, 0.2f, 0)), pivot, Eigen::Vector3f::UnitZ()).isZero())
       << "an axis pointing at the eye does not move";

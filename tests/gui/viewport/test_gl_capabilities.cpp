@@ -36,7 +36,8 @@ TEST(GlCapabilities, TheSettingIsRememberedAndAppliedAtStart) {
   MeshRenderer::setSamples(4);  // the other tests' pictures are made with the default
   QSurfaceFormat::setDefaultFormat(MeshRenderer::surfaceFormat());
   if (before.isValid()) QSettings().setValue("view/antialiasing", before);
-  else QSettings().remove("view/antialiasing");
+  else
+    QSettings().remove("view/antialiasing");
 }
 
 }  // namespace

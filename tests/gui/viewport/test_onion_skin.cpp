@@ -9,13 +9,13 @@
 #include <QTest>
 #include <algorithm>
 
+#include "document/display_proxy.h"
+#include "document/display_state.h"
 #include "gui_test_support.h"
+#include "posemls/animation/pose_evaluation.h"
 #include "posing_fixture.h"
 #include "test_paths.h"
-#include "document/display_proxy.h"
-#include "posemls/animation/pose_evaluation.h"
 #include "viewport/onion_skin.h"
-#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {
@@ -144,7 +144,8 @@ TEST_F(OnionSkin, GhostsComeFromTheDisplayProxyWhereOneIsBuiltAndLieOnTheFullRes
   EXPECT_LT(worst, 1e-5f);
   EXPECT_GT((full[proxy.sourceVertex[0]] - document().restMesh().positions[proxy.sourceVertex[0]]).norm() +
                 (full[proxy.sourceVertex.back()] - document().restMesh().positions[proxy.sourceVertex.back()]).norm(),
-            0.0f) << "the frame is posed";
+            0.0f)
+      << "the frame is posed";
 }
 
 TEST(OnionSkinFrames, AreStepApartOnEachSideInsideTheClip) {

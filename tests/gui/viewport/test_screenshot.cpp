@@ -42,7 +42,7 @@ float luminance(QRgb c) { return (0.2126f * qRed(c) + 0.7152f * qGreen(c) + 0.07
 
 // The pixels where `scene` differs from `background` (the same view without a mesh).
 struct Coverage {
-  int inside = 0;                 ///< differing pixels in the middle half of the image
+  int inside = 0;  ///< differing pixels in the middle half of the image
   int insideTotal = 0;
   int border = 0;                 ///< differing pixels on the image's outer edge
   std::vector<float> luminances;  ///< of every differing pixel

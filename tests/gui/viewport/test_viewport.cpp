@@ -35,8 +35,8 @@ class ViewportTest : public testing::Test {
   QPoint centre() { return viewport().rect().center(); }
 
   void wheel(QPoint at, int angle) {
-    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, Qt::NoModifier,
-                      Qt::NoScrollPhase, false);
+    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase,
+                      false);
     QApplication::sendEvent(&viewport(), &event);
   }
 

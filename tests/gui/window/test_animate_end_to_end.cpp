@@ -10,7 +10,10 @@
 #include <QPushButton>
 #include <QUndoStack>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include "dialogs/export_dialog.h"
+#include "document/display_state.h"
 #include "gltf_playback.h"
 #include "gltf_validator.h"
 #include "posemls/animation/pose_evaluation.h"
@@ -21,9 +24,6 @@
 #include "timeline/playback_controller.h"
 #include "timeline/timeline_dock.h"
 #include "timeline/timeline_widget.h"
-#include "document/display_state.h"
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace posemls::ui {
 namespace {

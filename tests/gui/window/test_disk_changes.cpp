@@ -6,12 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <QFile>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
 
 #include "actions/project_actions.h"
+#include "document/display_state.h"
 #include "gui_test_support.h"
 #include "posemls/animation/animation.h"
 #include "posemls/mesh/mesh_io.h"
@@ -20,7 +21,6 @@
 #include "test_handles.h"
 #include "test_meshes.h"
 #include "test_paths.h"
-#include "document/display_state.h"
 
 namespace posemls::ui {
 namespace {
@@ -130,7 +130,9 @@ TEST_F(DiskChanges, HostileProjectFilesAreRefusedUnread) {
     std::ofstream(dir_ / name) << doc.dump();
     return QString::fromStdString((dir_ / name).string());
   };
-  window_.setMeshProblemQuestion([](const ProjectMeshCheck&) { return MeshProblemAnswer{MeshProblemAnswer::Choice::OpenAnyway, {}}; });
+  window_.setMeshProblemQuestion([](const ProjectMeshCheck&) {
+    return MeshProblemAnswer{MeshProblemAnswer::Choice::OpenAnyway, {}};
+  });
   // The project's mesh is /dev/zero, then a FIFO nobody writes to.
   EXPECT_FALSE(window_.openFile(withMesh("/dev/zero", "zero_mesh.posemls")));
   expectRefusedUnread("/dev/zero");

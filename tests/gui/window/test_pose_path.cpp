@@ -41,8 +41,7 @@ struct SavedProject {
   std::unique_ptr<Deformer> deformer;
   double diagonal = 0.0;
 
-  explicit SavedProject(const fs::path& path)
-      : project(loadProject(path)), mesh(loadProjectMesh(project, path)) {
+  explicit SavedProject(const fs::path& path) : project(loadProject(path)), mesh(loadProjectMesh(project, path)) {
     deformer = std::make_unique<Deformer>(mesh, project.rig.deformationHandles(), project.deformation);
     diagonal = boundingBox(mesh.positions).diagonal();
   }
@@ -63,7 +62,8 @@ struct Playback {
 
   Playback(const fs::path& file, bool isSkinned) : skinned(isSkinned), model(test::loadGltfModel(file)) {
     if (skinned) skin = test::loadSkinnedPlayback(model);
-    else morph = test::loadMorphPlayback(model);
+    else
+      morph = test::loadMorphPlayback(model);
   }
   std::vector<Eigen::Vector3f> at(double t) const { return skinned ? skin.positionsAt(t) : morph.positionsAt(t); }
 };
@@ -149,8 +149,8 @@ class PosePath : public test::WindowFixture {
 
     for (double frame : {frames.front(), frames[frames.size() / 2], frames.back()}) {
       const fs::path sampled = dir / (name + "_sample.obj");
-      const test::CliResult sample = test::runCli("sample '" + project.string() + "' --frame " + std::to_string(frame) +
-                                                  " -o '" + sampled.string() + "'");
+      const test::CliResult sample =
+          test::runCli("sample '" + project.string() + "' --frame " + std::to_string(frame) + " -o '" + sampled.string() + "'");
       ASSERT_EQ(sample.exitCode, 0) << sample.output;
       EXPECT_LE(test::maxDistance(loadMesh(sampled).positions, saved.at(frame)), 1e-6 * saved.diagonal)
           << "sample at frame " << frame;

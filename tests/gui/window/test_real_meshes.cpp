@@ -7,8 +7,8 @@
 
 #include <QAction>
 #include <QDir>
-#include <QListWidget>
 #include <QLabel>
+#include <QListWidget>
 #include <QStatusBar>
 
 #include "actions/rig_actions.h"

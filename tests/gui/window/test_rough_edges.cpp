@@ -58,8 +58,8 @@ class RoughEdges : public test::WindowFixture {
     ASSERT_TRUE(tree->hasFocus()) << "the click gives the tree the focus";
   }
   void wheel(QPoint at, int angle, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, modifiers,
-                      Qt::NoScrollPhase, false);
+    QWheelEvent event(at, viewport().mapToGlobal(at), QPoint(), QPoint(0, angle), Qt::NoButton, modifiers, Qt::NoScrollPhase,
+                      false);
     QApplication::sendEvent(&viewport(), &event);
   }
   /// The head's bone direction at rest (what Y is in its Local space).

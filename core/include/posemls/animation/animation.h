@@ -100,8 +100,8 @@ inline bool sameFrame(double a, double b) { return std::abs(a - b) <= kFrameEpsi
 /// The one lookup of a key by frame: editing, the dope sheet and the graph editor use it.
 template <class K>
 std::ptrdiff_t findKey(const std::vector<K>& keys, double frame) {
-  const auto it = std::lower_bound(keys.begin(), keys.end(), frame - kFrameEpsilon,
-                                   [](const K& k, double f) { return k.frame < f; });
+  const auto it =
+      std::lower_bound(keys.begin(), keys.end(), frame - kFrameEpsilon, [](const K& k, double f) { return k.frame < f; });
   return it != keys.end() && sameFrame(it->frame, frame) ? it - keys.begin() : -1;
 }
 
@@ -148,10 +148,10 @@ struct HandleTrack {
 /// startFrame + seconds * fps.
 struct Clip {
   std::string name;
-  double fps = 30.0;        ///< frames per second, > 0
-  double startFrame = 0.0;  ///< the first frame of the playback range
-  double endFrame = 60.0;   ///< the last frame of the playback range, >= startFrame
-  bool loop = false;        ///< frames outside [startFrame, endFrame] wrap into it when sampled
+  double fps = 30.0;                          ///< frames per second, > 0
+  double startFrame = 0.0;                    ///< the first frame of the playback range
+  double endFrame = 60.0;                     ///< the last frame of the playback range, >= startFrame
+  bool loop = false;                          ///< frames outside [startFrame, endFrame] wrap into it when sampled
   std::map<std::string, HandleTrack> tracks;  ///< by handle name
 
   /// Length of the playback range in seconds: (endFrame - startFrame) / fps.
@@ -202,9 +202,8 @@ void insertKey(Clip& clip, const std::string& handle, const ScaleKey& key);
 /// empty keys every handle of the rig. Throws RigError naming a handle the rig lacks,
 /// SolveError if the pose does not have one transform per handle, ProjectError on a
 /// non-finite frame or value.
-void insertPoseKeys(Clip& clip, const Rig& rig, const Pose& pose, double frame,
-                    const std::vector<std::string>& handles = {}, ChannelSet channels = {},
-                    Interpolation interpolation = Interpolation::Bezier);
+void insertPoseKeys(Clip& clip, const Rig& rig, const Pose& pose, double frame, const std::vector<std::string>& handles = {},
+                    ChannelSet channels = {}, Interpolation interpolation = Interpolation::Bezier);
 
 /// Every key of the clip, by track name, channel, then frame.
 std::vector<KeyId> allKeys(const Clip& clip);

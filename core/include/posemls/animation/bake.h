@@ -15,14 +15,14 @@
 namespace posemls {
 
 struct BakeOptions {
-  int frameStep = 1;     ///< bake every Nth frame from the clip's start (>= 1); the end frame is always baked
-  bool normals = true;   ///< also compute the deformed vertex normals (area weighted, unit length)
+  int frameStep = 1;    ///< bake every Nth frame from the clip's start (>= 1); the end frame is always baked
+  bool normals = true;  ///< also compute the deformed vertex normals (area weighted, unit length)
 };
 
 /// One or more clips baked at lists of frames, one clip after the other.
 struct BakedAnimation {
-  std::vector<double> frames;  ///< clip frames, increasing within each clip
-  std::vector<double> times;   ///< seconds from the clip's start, (frame - startFrame) / fps
+  std::vector<double> frames;           ///< clip frames, increasing within each clip
+  std::vector<double> times;            ///< seconds from the clip's start, (frame - startFrame) / fps
   std::vector<std::size_t> clipStarts;  ///< clip c's frames are [clipStarts[c], clipStarts[c + 1])
   std::size_t vertexCount = 0;
   std::vector<Eigen::Vector3f> positions;  ///< frames.size() x #V, frame-major
@@ -46,8 +46,8 @@ std::vector<double> bakeFrames(const Clip& clip, int frameStep);
 /// IK solved, then deformed on all cores), normals (when asked) from `triangles`, several
 /// frames at once. Throws ExportError on bad options, SolveError when the deformer's
 /// weights are not the rig's, Cancelled when `progress` returns false.
-BakedAnimation bakeClip(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,
-                        const Clip& clip, const BakeOptions& options = {}, const ProgressCallback& progress = {});
+BakedAnimation bakeClip(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles, const Clip& clip,
+                        const BakeOptions& options = {}, const ProgressCallback& progress = {});
 
 /// Several clips baked one after the other (see BakedAnimation::clipStarts), as bakeClip.
 BakedAnimation bakeClips(const Deformer& deformer, const Rig& rig, const std::vector<Triangle>& triangles,

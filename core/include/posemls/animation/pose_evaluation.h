@@ -44,12 +44,10 @@ Pose evaluatePose(const Clip& clip, const Rig& rig, double frame);
 void deformPose(const Deformer& deformer, const Rig& rig, const Pose& solved, std::span<Eigen::Vector3f> out);
 
 /// evaluatePose then deformPose: the mesh at `frame` of `clip`. Deterministic.
-void evaluateFrame(const Deformer& deformer, const Rig& rig, const Clip& clip, double frame,
-                   std::span<Eigen::Vector3f> out);
+void evaluateFrame(const Deformer& deformer, const Rig& rig, const Clip& clip, double frame, std::span<Eigen::Vector3f> out);
 
 /// One-shot: deform `rest` by a solved `pose` of `rig` (builds a Deformer; for tests and scripts).
-std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose,
-                                        const DeformOptions& options = {});
+std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose, const DeformOptions& options = {});
 
 /// Bakes the IK of every chain into FK rotation keys of its three bones at every
 /// `frameStep`th whole frame from the clip's start (and its end), linear, and sets each

@@ -23,8 +23,7 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
 /// since: "cannot write '<path>': the file changed on disk since it was read (another
 /// program wrote it); nothing was written". The check and the rename hold an exclusive
 /// flock on ".<name>.lock" beside the file, so two such writers cannot both pass.
-void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes,
-                         const std::optional<std::string>& readHash);
+void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes, const std::optional<std::string>& readHash);
 
 /// "fnv1a64:<16 hex digits>" of the file's bytes, "" if it does not exist (a FIFO or device
 /// hashes as empty: it is never read). Throws posemls::Error if it cannot be read.

@@ -22,11 +22,11 @@ namespace posemls {
 
 struct GltfExportOptions {
   TargetEncoding targets = TargetEncoding::Compressed;  ///< compressed: a small basis; per-frame: exact frames
-  double maxError = 1e-3;       ///< compressed: largest vertex error, as a fraction of the rest mesh's bounding-box diagonal
-  int frameStep = 1;            ///< bake every Nth frame (the end frame always)
-  bool normals = true;          ///< write normal deltas in the targets
-  bool handles = false;         ///< also write the handles as animated empty nodes
-  std::size_t maxTargets = 256; ///< three.js and mobile GPUs fail beyond 256; 0: no limit
+  double maxError = 1e-3;        ///< compressed: largest vertex error, as a fraction of the rest mesh's bounding-box diagonal
+  int frameStep = 1;             ///< bake every Nth frame (the end frame always)
+  bool normals = true;           ///< write normal deltas in the targets
+  bool handles = false;          ///< also write the handles as animated empty nodes
+  std::size_t maxTargets = 256;  ///< three.js and mobile GPUs fail beyond 256; 0: no limit
   std::string meshName = "character";  ///< the mesh's node and mesh name
   /// A skin instead of whole-mesh targets (`targets` is then unused; maxError bounds the
   /// correctives, or only warns without them; the handles are the joints).
@@ -36,22 +36,22 @@ struct GltfExportOptions {
 /// What an export wrote, for the user.
 struct ExportReport {
   std::vector<std::filesystem::path> files;  ///< the .glb, or the .gltf then its .bin
-  std::size_t frames = 0;       ///< baked frames, all clips together
-  std::size_t animations = 0;   ///< clips written as animations (clips without keys are left out)
-  int frameStep = 1;            ///< the step used (raised from the option to fit the target limit)
-  std::size_t targets = 0;      ///< morph targets written
-  std::size_t sparseAccessors = 0;  ///< target accessors stored sparsely
-  double maxError = 0.0;        ///< largest vertex error at the baked frames, as written
-  double errorBound = 0.0;      ///< the bound asked for (compressed), mesh units: maxError x diagonal
-  double diagonal = 0.0;        ///< the rest mesh's bounding-box diagonal
-  std::size_t bytes = 0;        ///< total size of the files written
+  std::size_t frames = 0;                    ///< baked frames, all clips together
+  std::size_t animations = 0;                ///< clips written as animations (clips without keys are left out)
+  int frameStep = 1;                         ///< the step used (raised from the option to fit the target limit)
+  std::size_t targets = 0;                   ///< morph targets written
+  std::size_t sparseAccessors = 0;           ///< target accessors stored sparsely
+  double maxError = 0.0;                     ///< largest vertex error at the baked frames, as written
+  double errorBound = 0.0;                   ///< the bound asked for (compressed), mesh units: maxError x diagonal
+  double diagonal = 0.0;                     ///< the rest mesh's bounding-box diagonal
+  std::size_t bytes = 0;                     ///< total size of the files written
   double bakeSeconds = 0.0, encodeSeconds = 0.0, writeSeconds = 0.0;
   // A skinned export (options.skin.enabled) also reports:
-  std::size_t joints = 0;       ///< joints of the skin (the rig's handles); 0: no skin
-  int influences = 0;           ///< joints per vertex
-  double rmsError = 0.0;        ///< root mean square vertex error at the baked frames, mesh units
-  double fitSeconds = 0.0;      ///< fitting the weights (and the correctives), part of encodeSeconds
-  std::string jointTransforms;  ///< where the joints' animation comes from
+  std::size_t joints = 0;             ///< joints of the skin (the rig's handles); 0: no skin
+  int influences = 0;                 ///< joints per vertex
+  double rmsError = 0.0;              ///< root mean square vertex error at the baked frames, mesh units
+  double fitSeconds = 0.0;            ///< fitting the weights (and the correctives), part of encodeSeconds
+  std::string jointTransforms;        ///< where the joints' animation comes from
   std::vector<std::string> warnings;  ///< limits hit, parts left out; each a sentence
 };
 
@@ -73,9 +73,9 @@ struct ExportReport {
 /// The steps, each a function of gltf_export.cpp: plan (every check and choice before any
 /// work) -> bake (bakeClips) -> encode (morph targets, or a skin with correctives) ->
 /// scene (mesh, targets or skin, handle nodes, animations) -> write (atomic).
-ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig,
-                        const std::vector<const Clip*>& clips, const std::filesystem::path& path,
-                        const GltfExportOptions& options = {}, const ProgressCallback& progress = {});
+ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig, const std::vector<const Clip*>& clips,
+                        const std::filesystem::path& path, const GltfExportOptions& options = {},
+                        const ProgressCallback& progress = {});
 
 /// One clip: exportGltf(rest, deformer, rig, {&clip}, path, options, progress).
 ExportReport exportGltf(const Mesh& rest, const Deformer& deformer, const Rig& rig, const Clip& clip,

@@ -55,8 +55,8 @@ MorphTargets perFrameTargets(const BakedAnimation& baked, const std::vector<Eige
                              const std::vector<Eigen::Vector3f>& restNormals = {});
 
 struct CompressionOptions {
-  float maxError = 0.0f;        ///< the largest vertex error allowed over all frames, in mesh units (> 0)
-  std::size_t maxTargets = 256; ///< never more targets than this (0: no limit but the frame count)
+  float maxError = 0.0f;         ///< the largest vertex error allowed over all frames, in mesh units (> 0)
+  std::size_t maxTargets = 256;  ///< never more targets than this (0: no limit but the frame count)
 };
 
 /// The smallest basis (by bisection on K) whose reconstruction error over all baked frames
@@ -70,8 +70,7 @@ MorphTargets compressedTargets(const BakedAnimation& baked, const std::vector<Ei
 
 /// The largest distance, over all baked frames and vertices, between the baked position
 /// and rest + sum_k w_k target_k.
-double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest,
-                           const MorphTargets& targets);
+double reconstructionError(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest, const MorphTargets& targets);
 
 /// Sets to zero every position delta shorter than `threshold` (and the normal delta of
 /// the same vertex), so that targets which move few vertices can be stored sparsely.

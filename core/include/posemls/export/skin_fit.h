@@ -60,14 +60,13 @@ std::vector<Eigen::Affine3f> skinningTransforms(const Rig& rig, const std::vecto
 /// pass's neighbours are `rest`'s edges (k nearest neighbours for points, see
 /// buildEdgeGraph). Throws ExportError on bad options, Cancelled when `progress` returns false.
 SkinWeights fitSkinWeights(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
-                           const HandleWeights& prior, const SkinFitOptions& options = {},
-                           const ProgressCallback& progress = {});
+                           const HandleWeights& prior, const SkinFitOptions& options = {}, const ProgressCallback& progress = {});
 
 /// The weights and the joints' skinning transforms of a fit (see fitSkin).
 struct SkinFit {
   SkinWeights weights;
   std::vector<Eigen::Affine3f> transforms;  ///< frames x joints, frame-major
-  bool refined = false;  ///< the transforms were refined (rigid, fitted), not the handles' posed ones
+  bool refined = false;                     ///< the transforms were refined (rigid, fitted), not the handles' posed ones
 };
 
 /// Weights fitted to `transforms` (the handles' posed ones), then options.refinements
@@ -84,8 +83,8 @@ Eigen::Vector3f skinPoint(const SkinWeights& skin, const std::vector<Eigen::Affi
                           std::size_t v, const Eigen::Vector3f& point);
 
 /// The blended transform sum_j w_vj M_j(f) of vertex v at frame f.
-Eigen::Affine3f blendedTransform(const SkinWeights& skin, const std::vector<Eigen::Affine3f>& transforms,
-                                 std::size_t frame, std::size_t v);
+Eigen::Affine3f blendedTransform(const SkinWeights& skin, const std::vector<Eigen::Affine3f>& transforms, std::size_t frame,
+                                 std::size_t v);
 
 struct SkinError {
   double rms = 0.0;      ///< root mean square vertex distance over all frames and vertices
@@ -95,7 +94,6 @@ struct SkinError {
 /// The distance between the skinned rest mesh (plus `restOffsets`, frames x #V, if not
 /// empty: the correctives' displacement in rest space) and the baked positions.
 SkinError skinError(const BakedAnimation& baked, const std::vector<Eigen::Vector3f>& rest, const SkinWeights& skin,
-                    const std::vector<Eigen::Affine3f>& transforms,
-                    const std::vector<Eigen::Vector3f>& restOffsets = {});
+                    const std::vector<Eigen::Affine3f>& transforms, const std::vector<Eigen::Vector3f>& restOffsets = {});
 
 }  // namespace posemls

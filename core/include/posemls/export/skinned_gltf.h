@@ -17,8 +17,8 @@ const char* correctivesName(Correctives correctives);
 Correctives correctivesFromName(const std::string& name);
 
 struct SkinExportOptions {
-  bool enabled = false;   ///< write a skin instead of whole-mesh morph targets
-  int influences = 4;     ///< joints per vertex: 4 (JOINTS_0/WEIGHTS_0, what three.js reads) or 8 (also _1)
+  bool enabled = false;  ///< write a skin instead of whole-mesh morph targets
+  int influences = 4;    ///< joints per vertex: 4 (JOINTS_0/WEIGHTS_0, what three.js reads) or 8 (also _1)
   Correctives correctives = Correctives::None;
 };
 

@@ -13,7 +13,7 @@
 namespace posemls {
 
 struct DecimatedMesh {
-  Mesh mesh;                           ///< the proxy: positions are rest positions of `sourceVertex`
+  Mesh mesh;                                ///< the proxy: positions are rest positions of `sourceVertex`
   std::vector<std::uint32_t> sourceVertex;  ///< proxy vertex i is rest vertex sourceVertex[i] (increasing)
 };
 

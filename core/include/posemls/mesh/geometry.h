@@ -52,13 +52,12 @@ struct CrossSection {
 /// middle of the closed chords in the least-squares sense, using only chords at most
 /// twice as long as the shortest: where a limb meets the torso the long chords run into
 /// the torso and would drag the point there.
-CrossSection probeCrossSection(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis,
-                               float reach, int pairs = 4);
+CrossSection probeCrossSection(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis, float reach,
+                               int pairs = 4);
 
 /// A limb's radius at `p` across `axis`: probeCrossSection's mean half chord, `fallback`
 /// when p is outside or no pair closes within `reach`.
-float sectionRadius(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis, float reach,
-                    float fallback);
+float sectionRadius(const TriangleGrid& grid, const Eigen::Vector3f& p, const Eigen::Vector3f& axis, float reach, float fallback);
 
 /// A stretch of a ray inside the mesh.
 struct MeshPassage {
@@ -73,7 +72,6 @@ struct MeshPassage {
 /// crossing to its second, or from the origin to the first when the origin is inside, by
 /// ray parity, whatever the faces' winding. nullopt if it misses the mesh or grazes an
 /// open surface.
-std::optional<MeshPassage> firstPassage(const TriangleGrid& grid, const Eigen::Vector3f& origin,
-                                        const Eigen::Vector3f& dir);
+std::optional<MeshPassage> firstPassage(const TriangleGrid& grid, const Eigen::Vector3f& origin, const Eigen::Vector3f& dir);
 
 }  // namespace posemls

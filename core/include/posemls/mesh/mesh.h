@@ -36,8 +36,7 @@ BoundingBox boundingBox(const std::vector<Eigen::Vector3f>& positions);
 /// Area-weighted vertex normals of `positions` over `triangles` (#V by 3, unit length;
 /// a vertex no triangle touches, or whose faces have zero area, gets (0, 0, 1)).
 /// `normals` is resized only when its size differs, so a per-frame call does not allocate.
-void computeVertexNormals(const std::vector<Eigen::Vector3f>& positions,
-                          const std::vector<Triangle>& triangles,
+void computeVertexNormals(const std::vector<Eigen::Vector3f>& positions, const std::vector<Triangle>& triangles,
                           std::vector<Eigen::Vector3f>& normals);
 /// The same into a caller's array of #V normals (for baking many frames without copies).
 void computeVertexNormals(std::span<const Eigen::Vector3f> positions, const std::vector<Triangle>& triangles,

@@ -41,8 +41,7 @@ Mesh loadMesh(const std::filesystem::path& path);
 /// `normals`, if given (#V, as positions), are written too. The write is atomic: a
 /// temporary file beside `path` is renamed over it only once complete.
 /// Throws MeshIoError naming the file on an unknown extension or a failed write.
-void saveMesh(const Mesh& mesh, const std::filesystem::path& path,
-              const std::vector<Eigen::Vector3f>* normals = nullptr);
+void saveMesh(const Mesh& mesh, const std::filesystem::path& path, const std::vector<Eigen::Vector3f>* normals = nullptr);
 
 /// The extensions loadMesh accepts, lower case with the dot (".obj", ...).
 const std::vector<std::string>& supportedMeshExtensions();

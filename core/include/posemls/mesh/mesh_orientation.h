@@ -34,7 +34,7 @@ struct PieceOrientation {
 
 struct OrientationReport {
   SurfaceOrientation orientation = SurfaceOrientation::Undetermined;  ///< of the whole mesh
-  std::vector<PieceOrientation> pieces;  ///< largest first
+  std::vector<PieceOrientation> pieces;                               ///< largest first
   std::size_t outwardPieces = 0, insideOutPieces = 0, mixedPieces = 0, flatPieces = 0;
   std::size_t disagreeingEdges = 0;
 };

@@ -20,8 +20,8 @@ double windingNumber(const Mesh& mesh, const Eigen::Vector3d& p);
 
 /// The point of triangle `a b c` closest to `p` (Ericson, Real-Time Collision
 /// Detection 5.1.5). A degenerate triangle gives a point on its edges.
-Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c);
 
 /// Exact distance from `p` to the nearest triangle of `mesh`, O(#F); +infinity for a
 /// mesh without triangles.
@@ -29,9 +29,9 @@ double distanceToMesh(const Mesh& mesh, const Eigen::Vector3d& p);
 
 /// Where a ray meets a triangle.
 struct RayHit {
-  float t = 0.0f;                ///< distance along the (unit) ray direction
-  std::uint32_t triangle = 0;    ///< index into Mesh::triangles
-  bool leaving = false;          ///< the ray crosses from the triangle's back to its front
+  float t = 0.0f;              ///< distance along the (unit) ray direction
+  std::uint32_t triangle = 0;  ///< index into Mesh::triangles
+  bool leaving = false;        ///< the ray crosses from the triangle's back to its front
 };
 
 /// A uniform grid of cells over a mesh's bounding box, each listing the triangles whose

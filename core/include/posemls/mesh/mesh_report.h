@@ -12,12 +12,12 @@ namespace posemls {
 struct MeshReport {
   std::size_t vertices = 0;
   std::size_t faces = 0;
-  std::size_t components = 0;          ///< connected components over faces (unused vertices not counted)
-  std::size_t boundaryEdges = 0;       ///< edges with exactly one incident face
-  std::size_t nonManifoldEdges = 0;    ///< edges with three or more incident faces
-  std::size_t degenerateFaces = 0;     ///< faces of zero area (repeated index or collinear corners;
-                                       ///< |(b-a) x (c-a)| <= FLT_EPSILON * longest edge^2, in double)
-  std::size_t unusedVertices = 0;      ///< vertices no face uses
+  std::size_t components = 0;        ///< connected components over faces (unused vertices not counted)
+  std::size_t boundaryEdges = 0;     ///< edges with exactly one incident face
+  std::size_t nonManifoldEdges = 0;  ///< edges with three or more incident faces
+  std::size_t degenerateFaces = 0;   ///< faces of zero area (repeated index or collinear corners;
+                                     ///< |(b-a) x (c-a)| <= FLT_EPSILON * longest edge^2, in double)
+  std::size_t unusedVertices = 0;    ///< vertices no face uses
   BoundingBox bounds;
   /// Which way the faces are wound, per piece and overall (mesh_orientation.h).
   OrientationReport orientation;

@@ -34,10 +34,10 @@ class VertexNormals {
   void compute(std::span<const Eigen::Vector3f> positions, std::vector<Eigen::Vector3f>& normals) const;
 
  private:
-  std::vector<std::uint32_t> order_;        ///< the k-th vertex visited
-  std::vector<std::uint32_t> offsets_;      ///< the k-th visited vertex's triangles: faces_[offsets_[k] .. offsets_[k+1])
-  std::vector<std::uint32_t> faces_;        ///< renumbered triangle indices, in increasing original order per vertex
-  std::vector<Triangle> triangles_;         ///< the triangles, renumbered
+  std::vector<std::uint32_t> order_;    ///< the k-th vertex visited
+  std::vector<std::uint32_t> offsets_;  ///< the k-th visited vertex's triangles: faces_[offsets_[k] .. offsets_[k+1])
+  std::vector<std::uint32_t> faces_;    ///< renumbered triangle indices, in increasing original order per vertex
+  std::vector<Triangle> triangles_;     ///< the triangles, renumbered
 };
 
 }  // namespace posemls

@@ -12,9 +12,9 @@
 
 #include "posemls/base/progress.h"
 #include "posemls/mesh/mesh.h"
-#include "posemls/mls/weights.h"
 #include "posemls/mls/handle.h"
 #include "posemls/mls/posed_handle.h"
+#include "posemls/mls/weights.h"
 
 namespace posemls {
 
@@ -37,17 +37,17 @@ DistanceType distanceFromName(const std::string& name);
 namespace detail {
 /// Per-frame constants of one handle, in the form the kernels stream through.
 struct HandleFrame {
-  float head[3];        ///< rest head a
-  float axis[3];        ///< rest b - a (zero for a point)
-  float posedHead[3];   ///< a'
-  float posedAxis[3];   ///< b' - a'
-  float frame[9];       ///< frameWeight * l^2 * A, row-major (zero for a point)
-  float frameScale;     ///< frameWeight * l^2 (zero for a point)
-  float logRotation[3]; ///< axis * angle of the handle's rotation (rigid-fast)
-  const float* keeps;   ///< #V factors (1 - reach share) of the point pair's offset, or nullptr (HandleWeights::keeps)
-  float linear[9];      ///< A, row-major: carries the point pair's offset from the segment
-  const float* weights; ///< #V weights of this handle
-  const float* lambdas; ///< #V lambdas, or nullptr for a point
+  float head[3];         ///< rest head a
+  float axis[3];         ///< rest b - a (zero for a point)
+  float posedHead[3];    ///< a'
+  float posedAxis[3];    ///< b' - a'
+  float frame[9];        ///< frameWeight * l^2 * A, row-major (zero for a point)
+  float frameScale;      ///< frameWeight * l^2 (zero for a point)
+  float logRotation[3];  ///< axis * angle of the handle's rotation (rigid-fast)
+  const float* keeps;    ///< #V factors (1 - reach share) of the point pair's offset, or nullptr (HandleWeights::keeps)
+  float linear[9];       ///< A, row-major: carries the point pair's offset from the segment
+  const float* weights;  ///< #V weights of this handle
+  const float* lambdas;  ///< #V lambdas, or nullptr for a point
 };
 }  // namespace detail
 
@@ -117,7 +117,7 @@ class Deformer {
   std::vector<Handle> handles_;
   DeformOptions options_;
   HandleWeights weights_;
-  std::vector<float> restSoA_;  ///< x of all vertices, then y, then z
+  std::vector<float> restSoA_;                      ///< x of all vertices, then y, then z
   mutable std::vector<detail::HandleFrame> frame_;  ///< per-frame handle constants, sized once
 };
 

@@ -10,16 +10,16 @@
 #include <vector>
 
 #include "posemls/mesh/mesh.h"
-#include "posemls/mls/weights.h"
 #include "posemls/mls/handle.h"
+#include "posemls/mls/weights.h"
 
 namespace posemls {
 
 /// One handle the pose moves, over the vertices whose largest weight is that handle.
 struct PartRigidity {
   std::string handle;
-  int index = -1;              ///< in the rig's handle order
-  std::size_t vertices = 0;    ///< vertices the handle owns
+  int index = -1;            ///< in the rig's handle order
+  std::size_t vertices = 0;  ///< vertices the handle owns
   /// 1 - mean |v' - X v| / mean |X v - v|, X the bone's posed world transform: 1 follows
   /// the bone exactly, 0 stays at rest.
   double follow = 0.0;
@@ -54,8 +54,7 @@ std::vector<std::size_t> flippedTriangles(const Mesh& rest, const std::vector<Ei
 /// The report of `deformed` (the rest mesh's vertex order) against `rest` moved by the
 /// handles' posed world transforms `globals` (rig/pose.h's globalTransforms, one per
 /// handle); `weights` says which handle owns each vertex. Throws SolveError if the sizes disagree.
-RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed,
-                              std::span<const Handle> handles, const std::vector<Eigen::Affine3f>& globals,
-                              const HandleWeights& weights);
+RigidityReport rigidityReport(const Mesh& rest, const std::vector<Eigen::Vector3f>& deformed, std::span<const Handle> handles,
+                              const std::vector<Eigen::Affine3f>& globals, const HandleWeights& weights);
 
 }  // namespace posemls

@@ -20,7 +20,8 @@ enum class DistanceType {
 /// What a handle's distance is measured from (docs/DEFORMATION.md).
 enum class Falloff {
   Focal,    ///< the paper's metric as is: d = 1 on the drawn ellipsoid, falling off from its focal segment
-  Surface,  ///< from the drawn capsule (focal segment widened by the radius) in mesh units: a vertex on a limb's skin is "at" its bone
+  Surface,  ///< from the drawn capsule (focal segment widened by the radius) in mesh units: a vertex on a limb's skin is "at" its
+            ///< bone
 };
 
 /// The settings of a new deformer, project and CLI run, in one place (weights.cpp; the
@@ -58,7 +59,7 @@ struct WeightOptions {
   /// paper's point e(v) on the segment; r moves it up to r radii toward v (all the way for
   /// a vertex that near), and its posed point moves with the bone, so a twist turns it.
   float reach = kDeformationDefaults.reach;
-  int knnNeighbours = 8;                          ///< graph degree for a mesh without faces
+  int knnNeighbours = 8;  ///< graph degree for a mesh without faces
 };
 
 /// Normalised weights and ellipsoid parameters of one rest mesh and rig.

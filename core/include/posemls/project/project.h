@@ -17,11 +17,11 @@ namespace posemls {
 
 /// Where the project's rest mesh comes from: a file beside the project, or the bundled figure.
 struct MeshSource {
-  bool builtinFigure = false;    ///< the figure core generates (no file)
-  int figureResolution = 120;    ///< its marching-cubes resolution
-  std::string path;              ///< a file, relative to the project's folder (or absolute)
-  std::string contentHash;       ///< "fnv1a64:<16 hex digits>" of the file's bytes when saved
-  std::size_t vertexCount = 0;   ///< when saved, to explain a mismatch
+  bool builtinFigure = false;   ///< the figure core generates (no file)
+  int figureResolution = 120;   ///< its marching-cubes resolution
+  std::string path;             ///< a file, relative to the project's folder (or absolute)
+  std::string contentHash;      ///< "fnv1a64:<16 hex digits>" of the file's bytes when saved
+  std::size_t vertexCount = 0;  ///< when saved, to explain a mismatch
   /// The file's up axis: the project works in a +Y-up frame (the file's turned by
   /// rotationToYUp(upAxis)), so the camera, grid, views, templates and the glTF export
   /// all see a +Y-up character. The rig and the keys are stored in that working frame.

@@ -14,10 +14,10 @@ namespace posemls {
 
 /// A chain's animated controls at one frame (what its tracks key), one per Rig::ikChains.
 struct IkControls {
-  Eigen::Vector3f targetOffset = Eigen::Vector3f::Zero();  ///< from the rest target, in its space's rest axes
+  Eigen::Vector3f targetOffset = Eigen::Vector3f::Zero();              ///< from the rest target, in its space's rest axes
   Eigen::Quaternionf targetRotation = Eigen::Quaternionf::Identity();  ///< turns the end bone, in its space
-  Eigen::Vector3f poleOffset = Eigen::Vector3f::Zero();    ///< from the rest pole point (unused for a pole handle)
-  float blend = 1.0f;                                      ///< clamped to [0, 1]
+  Eigen::Vector3f poleOffset = Eigen::Vector3f::Zero();                ///< from the rest pole point (unused for a pole handle)
+  float blend = 1.0f;                                                  ///< clamped to [0, 1]
 };
 
 /// Controls at rest for every chain (blend: each chain's own default).

@@ -16,11 +16,11 @@ struct IkChain {
   std::string lower;
   std::string end;
   Eigen::Vector3f target = Eigen::Vector3f::Zero();  ///< rest position (default: end's pivot)
-  std::string targetParent;  ///< empty: the target lives in world space; else it moves with this handle
-  std::string poleHandle;    ///< non-empty: the pole is this handle's posed pivot
-  Eigen::Vector3f pole = Eigen::Vector3f::Zero();  ///< else the pole point's rest position
-  std::string poleParent;    ///< the pole point's space, as targetParent
-  float blend = 1.0f;        ///< IK/FK blend without blend keys: 1 full IK, 0 plain FK
+  std::string targetParent;                          ///< empty: the target lives in world space; else it moves with this handle
+  std::string poleHandle;                            ///< non-empty: the pole is this handle's posed pivot
+  Eigen::Vector3f pole = Eigen::Vector3f::Zero();    ///< else the pole point's rest position
+  std::string poleParent;                            ///< the pole point's space, as targetParent
+  float blend = 1.0f;                                ///< IK/FK blend without blend keys: 1 full IK, 0 plain FK
 
   bool operator==(const IkChain&) const = default;
 };

@@ -50,8 +50,8 @@ struct RigHandle : Handle {
 struct Rig {
   std::string name;
   std::vector<RigHandle> handles;
-  SymmetryPlane symmetry;  ///< default x = 0
-  RigSettings settings;    ///< default: none
+  SymmetryPlane symmetry;         ///< default x = 0
+  RigSettings settings;           ///< default: none
   std::vector<IkChain> ikChains;  ///< two-bone IK chains (rig/ik.h); default: none
 
   /// Index of the handle called `name`, or -1.

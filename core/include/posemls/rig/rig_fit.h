@@ -78,8 +78,8 @@ const char* chainStatusName(ChainStatus status);
 /// A chain: a run of handles from a root or a branching point to the next branching
 /// point or a leaf (hips; spine, chest; upper_arm.L, forearm.L, hand.L; ...).
 struct ChainReport {
-  std::string name;                       ///< its first handle's name
-  std::vector<int> handles;               ///< indices into the rig, parents first
+  std::string name;          ///< its first handle's name
+  std::vector<int> handles;  ///< indices into the rig, parents first
   ChainStatus status = ChainStatus::Placed;
   std::vector<std::string> problems;      ///< why it failed or warns, one sentence each
   std::vector<std::string> failedJoints;  ///< "hand.R tail": the joints to look at
@@ -115,7 +115,7 @@ struct FitResult {
   Eigen::Vector3f translation = Eigen::Vector3f::Zero();
   float alignmentInside = 0.0f;   ///< share of the template's sample points inside the mesh after the alignment
   float alignmentCovered = 0.0f;  ///< share of the mesh's vertices within 3 radii of an aligned bone
-  int joints = 0;                ///< distinct joints (a head glued to its parent's tail counts once)
+  int joints = 0;                 ///< distinct joints (a head glued to its parent's tail counts once)
   /// Joints the snapping moved by more than 1% of the mesh's height from where the
   /// alignment put them.
   int jointsMoved = 0;
