@@ -48,6 +48,7 @@ add_library(posemls_core STATIC
   src/project/project.cpp
   src/project/mesh_frame.cpp
   src/project/project_mesh.cpp
+  src/rig/fit_markers.cpp
   src/rig/ik.cpp
   src/rig/ik_chains.cpp
   src/rig/pose.cpp
@@ -55,12 +56,15 @@ add_library(posemls_core STATIC
   src/rig/rig.cpp
   src/rig/rig_fit.cpp
   src/rig/rig_chains.cpp
-  src/rig/rig_fit_alignment.cpp
-  src/rig/rig_fit_probe.cpp
   src/rig/rig_io.cpp
   src/rig/rig_json.cpp
   src/rig/rig_ops.cpp
   src/rig/rotation_angles.cpp
+  src/shape/character_axes.cpp
+  src/shape/shape_analysis.cpp
+  src/shape/shape_extremities.cpp
+  src/shape/shape_frame.cpp
+  src/shape/shape_graph.cpp
 )
 add_library(posemls::core ALIAS posemls_core)
 target_include_directories(posemls_core PUBLIC include PRIVATE src)

@@ -115,7 +115,7 @@ SliceAreas sliceAreas(const Mesh& mesh, const Eigen::AlignedBox3d& box) {
 
 }  // namespace
 
-UpAxisGuess detectUpAxis(const Mesh& mesh) {
+UpAxisGuess flatSideUpAxis(const Mesh& mesh) {
   UpAxisGuess guess;
   const Eigen::AlignedBox3d box = centroidBox(mesh);
   if (box.isEmpty()) return guess;

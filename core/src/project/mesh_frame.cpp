@@ -4,6 +4,7 @@
 
 #include "posemls/mesh/mesh_orientation.h"
 #include "posemls/rig/rig_fit.h"
+#include "posemls/shape/character_axes.h"
 
 namespace posemls {
 
@@ -26,7 +27,7 @@ void rotateClip(Clip& clip, const Eigen::Matrix3f& rotation) {
 
 MeshFrame detectMeshFrame(const Mesh& fileMesh) {
   MeshFrame frame;
-  frame.upAxis = detectUpAxis(fileMesh).axis;
+  frame.upAxis = detectCharacterAxes(fileMesh).up;
   frame.flipWinding = analyzeOrientation(fileMesh).orientation == SurfaceOrientation::InsideOut;
   return frame;
 }

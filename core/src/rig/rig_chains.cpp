@@ -1,20 +1,26 @@
-// The fit's per-chain report: the chains of a rig, the checks on each (inside, its own
-// limb, reaching its limb's end) and the mirror retry of a failed chain.
+// A rig's chains, their roles (from the handles' names, else their place in the rig), and
+// the fit's check of a placed rig against the mesh's structure.
 
-#include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <string>
 
 #include "posemls/base/enum_names.h"
+#include "posemls/mesh/geometry.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_ops.h"
-#include "rig/rig_fit_internal.h"
+#include "rig/fit_internal.h"
 
 namespace posemls {
 
-using fit_detail::Vec3;
-
 namespace {
+
+constexpr EnumName<ChainStatus> kChainStatusNames[] = {
+    {ChainStatus::Failed, "failed"}, {ChainStatus::Placed, "placed"}, {ChainStatus::Warnings, "placed with warnings"}};
+constexpr EnumName<ChainRole> kChainRoleNames[] = {{ChainRole::Body, "body"}, {ChainRole::Head, "head"},
+                                                   {ChainRole::Tail, "tail"}, {ChainRole::Arm, "arm"},
+                                                   {ChainRole::Leg, "leg"},   {ChainRole::Other, "other"}};
 
 std::vector<std::vector<int>> childrenOf(const Rig& rig) {
   std::vector<std::vector<int>> children(rig.handles.size());
@@ -23,159 +29,105 @@ std::vector<std::vector<int>> childrenOf(const Rig& rig) {
   return children;
 }
 
-bool isAncestor(const Rig& rig, int ancestor, int h) {
-  for (int at = rig.handles[std::size_t(h)].parent; at >= 0; at = rig.handles[std::size_t(at)].parent)
-    if (at == ancestor) return true;
-  return false;
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
-/// One chain's own checks (inside, bones inside, reaching the limb's end), into `report`.
-void checkOwn(const Rig& rig, const TriangleGrid& grid, float fraction, const std::vector<std::vector<int>>& children,
-              ChainReport& report) {
-  for (std::size_t i = 0; i < report.handles.size(); ++i) {
-    const RigHandle& h = rig.handles[std::size_t(report.handles[i])];
-    const bool point = h.type == HandleType::Point;
-    if (i == 0 && !grid.contains(h.head)) report.failedJoints.push_back(h.name + (point ? "" : " head"));
-    if (point) continue;
-    if (!grid.contains(h.tail)) report.failedJoints.push_back(h.name + " tail");
-    for (float f : {0.25f, 0.5f, 0.75f})
-      if (!grid.contains(h.head + f * (h.tail - h.head))) {
-        report.problems.push_back("bone " + h.name + " leaves the mesh between its joints");
-        break;
-      }
-  }
-  if (!report.failedJoints.empty()) {
-    std::string joints;
-    for (const std::string& j : report.failedJoints) joints += (joints.empty() ? "" : ", ") + j;
-    report.problems.insert(report.problems.begin(),
-                           "joint" + std::string(report.failedJoints.size() > 1 ? "s " : " ") + joints + " outside the mesh");
-  }
-  const RigHandle& last = rig.handles[std::size_t(report.handles.back())];
-  if (children[std::size_t(report.handles.back())].empty() && last.type == HandleType::Ellipsoid && grid.contains(last.tail)) {
-    const Vec3 d = last.tail - last.head;
-    if (d.norm() > 0.0f) {
-      const float length = d.norm(), expected = last.radius / fraction;
-      const float limit = std::max(length, 3.0f * expected);
-      const auto hit = grid.firstHit(last.tail, d.normalized(), 4.0f * limit);
-      const float run = hit ? hit->t : 4.0f * limit;
-      if (run > limit)
-        report.problems.push_back("ends short of its limb's extremity (" + std::to_string(int(std::lround(run / length * 100))) +
-                                  "% of " + last.name + "'s length more limb beyond it)");
-    }
-  }
+bool contains(const std::string& name, std::initializer_list<const char*> words) {
+  return std::any_of(words.begin(), words.end(), [&](const char* w) { return name.find(w) != std::string::npos; });
 }
 
-/// Fails a leaf chain (an arm, a leg, a head, a tail) that lies in no limb: round the
-/// middle of its longest bone the mesh reaches further than 0.6 of the chain's length in
-/// most directions across the bone, as inside a ball or a block; a real limb, even a
-/// bulky head, is narrower than that relative to its chain.
-void checkInALimb(const Rig& rig, const TriangleGrid& grid, const std::vector<std::vector<int>>& children, ChainReport& report) {
-  if (!children[std::size_t(report.handles.back())].empty()) return;
-  float length = 0.0f, longest = 0.0f;
-  const RigHandle* bone = nullptr;
+/// The role the names say: the first handle naming a part decides, head before limbs.
+std::optional<ChainRole> roleByName(const Rig& rig, const std::vector<int>& chain) {
+  bool head = false, tail = false, arm = false, leg = false, body = false;
+  for (int h : chain) {
+    const std::string n = lower(rig.handles[std::size_t(h)].name);
+    head = head || contains(n, {"head", "skull", "nose", "jaw", "snout"});
+    tail = tail || contains(n, {"tail"});
+    arm = arm || contains(n, {"arm", "hand", "wrist", "finger", "shoulder", "clavicle", "elbow", "forepaw"});
+    leg = leg || contains(n, {"thigh", "shin", "foot", "leg", "calf", "knee", "toe", "hoof", "hindpaw", "ankle"});
+    body = body || contains(n, {"hip", "spine", "chest", "pelvis", "torso", "neck", "root", "body", "belly"});
+  }
+  if (head) return ChainRole::Head;
+  if (tail) return ChainRole::Tail;
+  if (arm) return ChainRole::Arm;
+  if (leg) return ChainRole::Leg;
+  if (body) return ChainRole::Body;
+  return std::nullopt;
+}
+
+/// A leaf chain's role from where its end lies in the rig's rest layout (Y up, +Z forward,
+/// symmetric about the rig's plane): at the bottom a leg, off the plane an arm, at the top
+/// the head, behind the tail.
+ChainRole roleByPlace(const Rig& rig, const std::vector<int>& chain) {
+  float low = std::numeric_limits<float>::infinity(), high = -low;
+  for (const RigHandle& h : rig.handles) low = std::min({low, h.head.y(), h.tail.y()}), high = std::max({high, h.head.y(), h.tail.y()});
+  const float height = std::max(high - low, 1e-6f);
+  const Eigen::Vector3f end = rig.handles[std::size_t(chain.back())].tail;
+  if (end.y() - low < 0.15f * height) return ChainRole::Leg;
+  if (std::abs(rig.symmetry.signedDistance(end)) > 0.15f * height) return ChainRole::Arm;
+  if (high - end.y() < 0.2f * height) return ChainRole::Head;
+  return end.z() < 0.0f ? ChainRole::Tail : ChainRole::Other;
+}
+
+std::string joint(const RigHandle& h, bool tail) { return h.name + (h.type == HandleType::Point ? "" : tail ? " tail" : " head"); }
+
+void fail(ChainReport& report, const std::string& problem) {
+  report.status = ChainStatus::Failed;
+  report.problems.push_back(problem);
+}
+
+void warn(ChainReport& report, const std::string& problem) {
+  if (report.status == ChainStatus::Placed) report.status = ChainStatus::Warnings;
+  report.problems.push_back(problem);
+}
+
+std::string percent(float share) { return std::to_string(int(std::lround(100.0f * share))) + "%"; }
+
+/// Every bone inside the mesh along its length: five points each (a point handle: itself).
+void checkInside(const Rig& rig, const TriangleGrid& grid, ChainReport& report) {
   for (int h : report.handles) {
     const RigHandle& handle = rig.handles[std::size_t(h)];
-    if (handle.type != HandleType::Ellipsoid) continue;
-    const float l = (handle.tail - handle.head).norm();
-    length += l;
-    if (l > longest) longest = l, bone = &handle;
-  }
-  if (!bone || longest <= 0.0f) return;
-  const Vec3 mid = 0.5f * (bone->head + bone->tail), axis = (bone->tail - bone->head) / longest;
-  if (!grid.contains(mid)) return;  // reported as outside already
-  const Vec3 u = axis.unitOrthogonal(), v = axis.cross(u);
-  const float reach = 0.6f * length;
-  int wide = 0;
-  constexpr int kDirections = 8;
-  for (int k = 0; k < kDirections; ++k) {
-    const float angle = float(k) * 6.2831853f / float(kDirections);
-    if (!grid.firstHit(mid, std::cos(angle) * u + std::sin(angle) * v, reach)) ++wide;
-  }
-  if (2 * wide <= kDirections) return;
-  report.problems.insert(report.problems.begin(), "lies in no limb of its own: round " + bone->name +
-                                                      " the mesh is wider than 0.6 of the chain's length "
-                                                      "in " +
-                                                      std::to_string(wide) + " of " + std::to_string(kDirections) +
-                                                      " directions (a ball or a block?)");
-  const std::string end = rig.handles[std::size_t(report.handles.back())].name + " tail";
-  if (std::find(report.failedJoints.begin(), report.failedJoints.end(), end) == report.failedJoints.end())
-    report.failedJoints.push_back(end);
-}
-
-/// Marks chains whose end joint lies in another chain's limb.
-void checkSharing(const Rig& rig, float fraction, std::vector<ChainReport>& chains) {
-  for (std::size_t a = 0; a < chains.size(); ++a) {
-    const RigHandle& endA = rig.handles[std::size_t(chains[a].handles.back())];
-    for (std::size_t b = 0; b < chains.size(); ++b) {
-      if (a == b) continue;
-      const int firstA = chains[a].handles.front(), firstB = chains[b].handles.front();
-      if (isAncestor(rig, firstA, firstB) || isAncestor(rig, firstB, firstA)) continue;
-      bool shares = false;
-      const RigHandle& endB = rig.handles[std::size_t(chains[b].handles.back())];
-      if ((endA.tail - endB.tail).norm() < 0.5f * (endA.radius + endB.radius)) shares = true;
-      for (int hb : chains[b].handles) {
-        const RigHandle& h = rig.handles[std::size_t(hb)];
-        if (h.type == HandleType::Point) continue;
-        // Inside the other bone's limb: nearer its axis than its expected cross-section radius.
-        if (distanceToSegment(endA.tail, h.head, h.tail) < 0.8f * h.radius / fraction &&
-            distanceToSegment(endA.tail, h.head, h.tail) < 0.8f * (endA.tail - endA.head).norm())
-          shares = true;
+    int outside = 0, samples = 0;
+    for (int k = 0; k <= 4; ++k, ++samples) {
+      if (handle.type == HandleType::Point && k > 0) break;
+      const Eigen::Vector3f p = handle.head + (float(k) / 4.0f) * (handle.tail - handle.head);
+      if (!grid.contains(p)) {
+        ++outside;
+        if (k == 0) report.failedJoints.push_back(joint(handle, false));
+        if (k == 4) report.failedJoints.push_back(joint(handle, true));
       }
-      if (shares)
-        chains[a].problems.insert(chains[a].problems.begin(),
-                                  "shares a limb with chain " + chains[b].name + ": its end " + endA.name + " tail lies in it");
-      if (shares && std::find(chains[a].failedJoints.begin(), chains[a].failedJoints.end(), endA.name + " tail") ==
-                        chains[a].failedJoints.end())
-        chains[a].failedJoints.push_back(endA.name + " tail");
     }
+    if (outside > 0)
+      fail(report, "'" + handle.name + "' leaves the mesh at " + std::to_string(outside) + " of its " + std::to_string(samples) +
+                       (samples == 1 ? " point" : " points"));
   }
 }
 
-float chainLength(const Rig& rig, const ChainReport& chain) {
-  float length = 0.0f;
-  for (int h : chain.handles) length += (rig.handles[std::size_t(h)].tail - rig.handles[std::size_t(h)].head).norm();
-  return length;
-}
-
-/// Compares each chain with its counterpart across the symmetry plane: one squeezed to
-/// under half its counterpart's length ran into something else (an ear, the torso) and
-/// fails; ends far from mirror images of each other only warn (a walking pose is asymmetric).
-void checkCounterparts(const Rig& rig, std::vector<ChainReport>& chains) {
-  for (ChainReport& chain : chains) {
-    const std::string counterpart = counterpartName(rig, chain.handles.front());
-    const auto other = std::find_if(chains.begin(), chains.end(), [&](const ChainReport& c) { return c.name == counterpart; });
-    if (counterpart.empty() || other == chains.end() || &*other == &chain || other->handles.size() != chain.handles.size())
-      continue;
-    const float mine = chainLength(rig, chain), theirs = chainLength(rig, *other);
-    const RigHandle& end = rig.handles[std::size_t(chain.handles.back())];
-    if (mine < 0.5f * theirs) {
-      chain.problems.insert(chain.problems.begin(), "squeezed to " + std::to_string(int(std::lround(100.0f * mine / theirs))) +
-                                                        "% of the length of " + other->name +
-                                                        ": it ran into another part of the mesh");
-      if (std::find(chain.failedJoints.begin(), chain.failedJoints.end(), end.name + " tail") == chain.failedJoints.end())
-        chain.failedJoints.push_back(end.name + " tail");
-    } else if ((rig.symmetry.reflect(end.tail) - rig.handles[std::size_t(other->handles.back())].tail).norm() >
-               0.5f * std::max(mine, theirs)) {
-      chain.problems.push_back("not the mirror image of " + other->name + " (a pose, or a misplaced chain?)");
-    }
+/// The extremity whose branch's first third holds `end`, or -1; `distance` gets how far
+/// `end` is from the nearest branch centre of any extremity.
+int extremityAt(const ShapeAnalysis& shape, const Eigen::Vector3f& end, float& distance) {
+  int found = -1;
+  distance = std::numeric_limits<float>::infinity();
+  float best = distance;
+  for (std::size_t i = 0; i < shape.extremities.size(); ++i) {
+    const Extremity& e = shape.extremities[i];
+    float nearest = (end - e.position).norm(), along = 0.0f, radius = 0.0f;
+    for (const BranchSample& s : e.branch)
+      if ((end - s.centre).norm() < nearest) nearest = (end - s.centre).norm(), along = s.distance, radius = s.radius;
+    distance = std::min(distance, nearest);
+    const bool inFirstThird = along <= std::max(e.length() / 3.0f, 2.0f * radius);
+    const bool onAxis = nearest <= std::max(2.5f * radius, 0.06f * shape.height);
+    if (inFirstThird && onAxis && nearest < best) best = nearest, found = int(i);
   }
+  return found;
 }
 
-void settle(std::vector<ChainReport>& chains) {
-  for (ChainReport& c : chains) {
-    const bool failed = !c.failedJoints.empty();
-    c.status = failed ? ChainStatus::Failed : c.problems.empty() ? ChainStatus::Placed : ChainStatus::Warnings;
-  }
-}
-
-}  // namespace
-
-namespace {
-constexpr EnumName<ChainStatus> kChainStatusNames[] = {
-    {ChainStatus::Failed, "failed"}, {ChainStatus::Placed, "placed"}, {ChainStatus::Warnings, "placed with warnings"}};
 }  // namespace
 
 const char* chainStatusName(ChainStatus status) { return enumName(kChainStatusNames, status); }
+const char* chainRoleName(ChainRole role) { return enumName(kChainRoleNames, role); }
 
 int FitResult::failedChains() const {
   return int(std::count_if(chains.begin(), chains.end(), [](const ChainReport& c) { return c.status == ChainStatus::Failed; }));
@@ -183,71 +135,105 @@ int FitResult::failedChains() const {
 int FitResult::warningChains() const {
   return int(std::count_if(chains.begin(), chains.end(), [](const ChainReport& c) { return c.status == ChainStatus::Warnings; }));
 }
+bool FitResult::wantsMarkers() const {
+  return failedChains() > 0 || frame.upConfidence < 0.2f || frame.forwardConfidence < 0.2f || !shapeProblem.empty();
+}
 
-std::vector<std::vector<int>> rigChains(const Rig& rig) {
+std::vector<ChainReport> rigChains(const Rig& rig) {
   const auto children = childrenOf(rig);
-  std::vector<std::vector<int>> chains;
+  std::vector<ChainReport> chains;
   for (int h : parentFirstOrder(rig)) {
     const int parent = rig.handles[std::size_t(h)].parent;
     if (parent >= 0 && children[std::size_t(parent)].size() == 1) continue;  // continues its parent's chain
-    std::vector<int> chain{h};
-    while (children[std::size_t(chain.back())].size() == 1) chain.push_back(children[std::size_t(chain.back())].front());
-    chains.push_back(std::move(chain));
+    ChainReport report;
+    report.handles = {h};
+    while (children[std::size_t(report.handles.back())].size() == 1)
+      report.handles.push_back(children[std::size_t(report.handles.back())].front());
+    report.name = rig.handles[std::size_t(h)].name;
+    const bool leaf = children[std::size_t(report.handles.back())].empty();
+    const std::optional<ChainRole> named = roleByName(rig, report.handles);
+    report.role = named ? *named : leaf ? roleByPlace(rig, report.handles) : ChainRole::Body;
+    if (!leaf && report.role != ChainRole::Body) report.role = ChainRole::Body;  // limbs end in leaves
+    const HandleSide side = handleSide(rig, report.handles.back());
+    report.side = side == HandleSide::Left ? 1 : side == HandleSide::Right ? -1 : 0;
+    chains.push_back(std::move(report));
   }
   return chains;
 }
 
-std::vector<ChainReport> checkRigChains(const Rig& rig, const TriangleGrid& grid, float radiusFraction) {
-  const auto children = childrenOf(rig);
-  std::vector<ChainReport> reports;
-  for (auto& handles : rigChains(rig)) {
-    ChainReport report;
-    report.name = rig.handles[std::size_t(handles.front())].name;
-    report.handles = std::move(handles);
-    checkOwn(rig, grid, radiusFraction, children, report);
-    checkInALimb(rig, grid, children, report);
-    reports.push_back(std::move(report));
+bool fit_detail::roleFits(ChainRole role, const Extremity& e, bool quadruped) {
+  switch (role) {
+    case ChainRole::Head: return e.role == ExtremityRole::Head;
+    case ChainRole::Tail: return e.role == ExtremityRole::Tail;
+    case ChainRole::Leg: return e.role == ExtremityRole::Foot && (!quadruped || !e.front);
+    case ChainRole::Arm: return e.role == ExtremityRole::Hand || (quadruped && e.role == ExtremityRole::Foot && e.front);
+    default: return false;
   }
-  checkSharing(rig, radiusFraction, reports);
-  checkCounterparts(rig, reports);
-  settle(reports);
-  return reports;
 }
 
-namespace fit_detail {
+std::string fit_detail::describe(const Extremity& e) {
+  std::string text = extremityRoleName(e.role);
+  if (e.side != 0) text += e.side > 0 ? ", left" : ", right";
+  if (e.role == ExtremityRole::Foot && e.front) text += ", front";
+  return text;
+}
 
-int mirrorFailedChains(Rig& rig, std::vector<ChainReport>& chains, const TriangleGrid& grid, float radiusFraction) {
-  int fixed = 0;
-  for (ChainReport& chain : chains) {
-    if (chain.status != ChainStatus::Failed) continue;
-    const std::string counterpart = counterpartName(rig, chain.handles.front());
-    const auto other = std::find_if(chains.begin(), chains.end(), [&](const ChainReport& c) { return c.name == counterpart; });
-    if (counterpart.empty() || other == chains.end() || other->status == ChainStatus::Failed ||
-        other->handles.size() != chain.handles.size())
+std::vector<ChainReport> checkRigChains(const Rig& rig, const ShapeAnalysis& shape, const TriangleGrid& grid) {
+  std::vector<ChainReport> chains = rigChains(rig);
+  const bool quadruped = fit_detail::isQuadruped(shape);
+  std::vector<int> endsAt(chains.size(), -1);
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    ChainReport& report = chains[c];
+    checkInside(rig, grid, report);
+    const bool limb = report.role == ChainRole::Head || report.role == ChainRole::Tail || report.role == ChainRole::Arm ||
+                      report.role == ChainRole::Leg;
+    if (limb && !shape.problem.empty()) {
+      fail(report, shape.problem);
       continue;
-    Rig trial = rig;
-    for (std::size_t i = 0; i < chain.handles.size(); ++i) {
-      const RigHandle& source = rig.handles[std::size_t(other->handles[i])];
-      RigHandle& target = trial.handles[std::size_t(chain.handles[i])];
-      target.head = rig.symmetry.reflect(source.head);
-      target.tail = rig.symmetry.reflect(source.tail);
-      target.radius = source.radius;
     }
-    std::vector<ChainReport> checked = checkRigChains(trial, grid, radiusFraction);
-    const auto mine = std::find_if(checked.begin(), checked.end(), [&](const ChainReport& c) { return c.name == chain.name; });
-    if (mine == checked.end() || mine->status == ChainStatus::Failed) continue;
-    rig = std::move(trial);
-    for (ChainReport& c : checked) {
-      const auto before = std::find_if(chains.begin(), chains.end(), [&](const ChainReport& b) { return b.name == c.name; });
-      if (before != chains.end()) c.retry = before->retry;
+    if (limb) {
+      const RigHandle& last = rig.handles[std::size_t(report.handles.back())];
+      float distance = 0.0f;
+      const int e = extremityAt(shape, last.tail, distance);
+      if (e < 0) {
+        fail(report, "ends at no extremity of the mesh (" + std::to_string(distance) + " from the nearest limb's axis)");
+        report.failedJoints.push_back(joint(last, true));
+      } else {
+        endsAt[c] = e;
+        const Extremity& tip = shape.extremities[std::size_t(e)];
+        report.extremity = fit_detail::describe(tip);
+        if (!fit_detail::roleFits(report.role, tip, quadruped))
+          fail(report, std::string("ends at the ") + fit_detail::describe(tip) + ", not at a " + chainRoleName(report.role) +
+                           "'s extremity");
+      }
     }
-    mine->retry = "mirrored from " + other->name + " across the symmetry plane";
-    chains = std::move(checked);
-    ++fixed;
-    return fixed + mirrorFailedChains(rig, chains, grid, radiusFraction);  // the list was replaced: start over
+    if (report.side != 0) {
+      float mean = 0.0f;
+      for (int h : report.handles) mean += 0.5f * rig.symmetry.signedDistance(rig.handles[std::size_t(h)].head + rig.handles[std::size_t(h)].tail);
+      mean /= float(report.handles.size());
+      if (mean * float(report.side) < -0.01f * std::max(shape.height, 1e-6f))
+        fail(report, std::string("lies on the ") + (report.side > 0 ? "right" : "left") + " side of the symmetry plane, though it is a " +
+                         (report.side > 0 ? "left" : "right") + " chain");
+    }
   }
-  return fixed;
+  // No two chains at one extremity.
+  for (std::size_t a = 0; a < chains.size(); ++a)
+    for (std::size_t b = a + 1; b < chains.size(); ++b)
+      if (endsAt[a] >= 0 && endsAt[a] == endsAt[b]) {
+        fail(chains[a], "shares its extremity (" + chains[a].extremity + ") with '" + chains[b].name + "'");
+        fail(chains[b], "shares its extremity (" + chains[b].extremity + ") with '" + chains[a].name + "'");
+      }
+  // Mirror counterparts of about the same length.
+  for (ChainReport& report : chains) {
+    if (report.side == 0) continue;
+    const int other = rig.find(counterpartName(rig, report.handles.front()));
+    const auto mirror = std::find_if(chains.begin(), chains.end(), [&](const ChainReport& c) { return c.handles.front() == other; });
+    if (mirror == chains.end()) continue;
+    const float mine = fit_detail::chainLength(rig, report.handles), theirs = fit_detail::chainLength(rig, mirror->handles);
+    if (theirs > 0.0f && mine > 1.35f * theirs)
+      warn(report, "is " + percent(mine / theirs - 1.0f) + " longer than its mirror '" + mirror->name + "'");
+  }
+  return chains;
 }
 
-}  // namespace fit_detail
 }  // namespace posemls

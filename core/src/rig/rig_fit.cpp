@@ -1,341 +1,458 @@
-// fitRig: checks its inputs, aligns the template (rig_fit_alignment.cpp), then places the
-// joints parents first, runs the centring passes and the inside check, and sets the radii.
+// fitRig: a template laid into a mesh by the mesh's structure (rig_fit.h). The steps:
+// analyse the shape; give each limb chain of the template the extremity of its role and
+// side (markers first); map the template's body onto the mesh's (its junctions: where
+// the legs meet the body, where the arms and the head do); lay each limb chain along its
+// branch at the template's proportions; centre the body's joints in the cross-sections;
+// take the radii from the cross-sections; check.
 
 #include "posemls/rig/rig_fit.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "posemls/base/errors.h"
-#include "posemls/mesh/mesh_orientation.h"
-#include "posemls/mesh/mesh_queries.h"
+#include "posemls/mesh/geometry.h"
 #include "posemls/rig/rig_ops.h"
-#include "rig/rig_fit_internal.h"
+#include "rig/fit_internal.h"
 
 namespace posemls {
 
-using fit_detail::Alignment;
-using fit_detail::chooseAlignment;
-using fit_detail::kInf;
-using fit_detail::Mat3;
-using fit_detail::Section;
-using fit_detail::Snapper;
-using fit_detail::templateExtent;
-using fit_detail::templateFrame;
-using fit_detail::Vec3;
-
 namespace {
 
-struct Joint {
-  Vec3 aligned = Vec3::Zero();  ///< where the alignment put it
-  Vec3 position = Vec3::Zero();
-  bool placed = false;
-  std::vector<int> handles;      ///< handles with this joint as head or tail
-  std::string label;             ///< "thigh.L head"
-  bool centre = true;            ///< centred in the passes (not a head hanging off its parent)
-  Vec3 placedAt = Vec3::Zero();  ///< where the bone placement left it, before the passes
-};
+using Vec3 = Eigen::Vector3f;
 
-/// How a placed handle moved: x -> fittedHead + rotation * (x - alignedHead).
-struct Motion {
-  Mat3 rotation = Mat3::Identity();
-  Vec3 alignedHead = Vec3::Zero();
-  Vec3 fittedHead = Vec3::Zero();
-  Vec3 apply(const Vec3& x) const { return fittedHead + rotation * (x - alignedHead); }
-};
+/// The joints of a chain in order: the first handle's head, then every handle's tail (a
+/// point handle: its position).
+std::vector<Vec3> chainJoints(const Rig& rig, const std::vector<int>& chain) {
+  std::vector<Vec3> joints{rig.handles[std::size_t(chain.front())].head};
+  for (int h : chain) joints.push_back(rig.handles[std::size_t(h)].tail);
+  return joints;
+}
 
-/// One fit in the mesh's own frame (options.up unset).
-FitResult fitOnce(const Rig& templateRig, const Mesh& mesh, const FitOptions& options) {
-  const std::string where = "fitting rig '" + (templateRig.name.empty() ? std::string("template") : templateRig.name) + "'";
-  validateRig(templateRig, "rig '" + templateRig.name + "'");
-  if (templateRig.handles.empty()) throw RigError(where + ": the template has no handles");
-  if (mesh.triangles.empty()) throw RigError(where + ": the mesh has no triangles");
-  if (options.raysPerSection < 4 || options.centringIterations < 0 || !(options.sectionReach > 0.0f) ||
-      !(options.radiusFraction > 0.0f) || !(options.orientationTolerance >= 0.0f && options.orientationTolerance < 1.0f))
-    throw RigError(where +
-                   ": an option is out of range (rays >= 4, iterations >= 0, reach and radius fraction > 0, "
-                   "tolerance in [0, 1))");
-  for (const Vec3& p : mesh.positions)
-    if (!p.allFinite()) throw RigError(where + ": the mesh has a NaN or Inf position");
+/// Each joint's share of the chain's length from its start (0 ... 1).
+std::vector<float> jointFractions(const std::vector<Vec3>& joints) {
+  std::vector<float> out(joints.size(), 0.0f);
+  for (std::size_t i = 1; i < joints.size(); ++i) out[i] = out[i - 1] + (joints[i] - joints[i - 1]).norm();
+  const float total = out.back();
+  for (float& f : out) f = total > 0.0f ? f / total : 0.0f;
+  if (total <= 0.0f)
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = out.size() > 1 ? float(i) / float(out.size() - 1) : 0.0f;
+  return out;
+}
 
-  const TriangleGrid grid(mesh);
-  const Snapper snap(grid, options);
-  const Alignment alignment = chooseAlignment(templateRig, mesh, grid, options, where);
-
-  FitResult result;
-  result.rotation = alignment.rotation;
-  result.scale = alignment.scale;
-  result.translation = alignment.translation;
-  result.alignmentInside = alignment.inside;
-  result.alignmentCovered = alignment.covered;
-
-  // The aligned template.
-  Rig aligned = templateRig;
-  const auto place = [&](const Vec3& x) -> Vec3 { return alignment.scale * (alignment.rotation * x) + alignment.translation; };
-  for (RigHandle& h : aligned.handles) {
-    h.head = place(h.head);
-    h.tail = h.type == HandleType::Point ? h.head : place(h.tail);
-    h.radius *= alignment.scale;
+/// A polyline measured by arc length.
+class Polyline {
+ public:
+  explicit Polyline(std::vector<Vec3> points) : points_(std::move(points)), arc_(points_.size(), 0.0f) {
+    for (std::size_t i = 1; i < points_.size(); ++i) arc_[i] = arc_[i - 1] + (points_[i] - points_[i - 1]).norm();
   }
-  aligned.symmetry.normal = (alignment.rotation * templateRig.symmetry.normal).normalized();
-  aligned.symmetry.offset = aligned.symmetry.normal.dot(place(templateRig.symmetry.offset * templateRig.symmetry.normal));
-  const Vec3 up = alignment.rotation * templateFrame(templateRig).col(1);
-  const float height = alignment.scale * [&] {
-    Vec3 lo, hi;
-    templateExtent(templateRig, templateFrame(templateRig), options.radiusFraction, lo, hi);
-    return hi.y() - lo.y();
-  }();
-
-  // Joints: a head within a hair of its parent's tail is glued to it.
-  const int count = static_cast<int>(aligned.handles.size());
-  const std::vector<int> order = parentFirstOrder(aligned);
-  std::vector<int> headJoint(count, -1), tailJoint(count, -1);
-  std::vector<Joint> joints;
-  const float glue = 1e-4f * height;
-  for (int h : order) {
-    const RigHandle& handle = aligned.handles[h];
-    const int parent = handle.parent;
-    if (parent >= 0 && (handle.head - aligned.handles[parent].tail).norm() <= glue) {
-      headJoint[h] = tailJoint[parent];
-    } else {
-      headJoint[h] = static_cast<int>(joints.size());
-      joints.push_back(
-          {handle.head, handle.head, false, {}, handle.name + (handle.type == HandleType::Point ? "" : " head"), true});
-    }
-    joints[headJoint[h]].handles.push_back(h);
-    if (handle.type == HandleType::Point) {
-      tailJoint[h] = headJoint[h];
-    } else {
-      tailJoint[h] = static_cast<int>(joints.size());
-      joints.push_back({handle.tail, handle.tail, false, {h}, handle.name + " tail", true});
-    }
+  float length() const { return arc_.empty() ? 0.0f : arc_.back(); }
+  Vec3 at(float s) const {
+    if (points_.size() == 1 || s <= 0.0f) return points_.front();
+    for (std::size_t i = 1; i < points_.size(); ++i)
+      if (s <= arc_[i]) {
+        const float span = arc_[i] - arc_[i - 1];
+        return span > 0.0f ? Vec3(points_[i - 1] + (s - arc_[i - 1]) / span * (points_[i] - points_[i - 1])) : points_[i];
+      }
+    return points_.back();
   }
-  const auto reachOf = [&](int h) { return options.sectionReach * aligned.handles[h].radius; };
-  // The cross-section radius a bone expects around it (its radius is that fraction of it).
-  const auto expectedOf = [&](int h) { return aligned.handles[h].radius / options.radiusFraction; };
-  const auto alignedDir = [&](int h) -> Vec3 {
-    const RigHandle& handle = aligned.handles[h];
-    const Vec3 d = handle.tail - handle.head;
-    return d.norm() > 0.0f ? Vec3(d.normalized()) : up;
-  };
-
-  // Snap, parents first.
-  std::vector<Motion> motion(count);
-  std::vector<Vec3> fittedDir(count, up);
-  std::vector<Vec3> fittedHead(count, Vec3::Zero()), fittedTail(count, Vec3::Zero());
-  // A head hanging off its parent (a shoulder off the chest) may slide along the parent,
-  // from half its length back to a third beyond, to where the bone finds its limb best:
-  // a character's proportions differ from the template's (a big head, a short torso).
-  const auto slideAttachment = [&](int h, const Vec3& start, const Vec3& guess) -> Vec3 {
-    const RigHandle& handle = aligned.handles[h];
-    const int parent = handle.parent;
-    const Vec3 along = fittedTail[parent] - fittedHead[parent];
-    const float length = (handle.tail - handle.head).norm();
-    const float margin = std::min(0.5f * handle.radius, 0.25f * length);
-    Vec3 best = start;
-    float bestCost = kInf;
-    for (float offset : {0.0f, -0.1f, 0.1f, -0.2f, 0.2f, -0.3f, 0.3f, -0.4f, -0.5f}) {
-      const Vec3 p = start + offset * along;
-      if (!snap.inside(p)) continue;
-      float run = 0.0f, cost = 0.0f;
-      snap.findDirection(p, guess, length, margin, expectedOf(h), reachOf(h), run, &cost);
-      cost += 2.0f * std::abs(offset);
-      if (cost < bestCost) bestCost = cost, best = p;
+  /// The arc length of the point of the polyline nearest `p`.
+  float project(const Vec3& p) const {
+    float best = 0.0f, nearest = std::numeric_limits<float>::infinity();
+    for (std::size_t i = 1; i < points_.size(); ++i) {
+      const float t = segmentParameter(p, points_[i - 1], points_[i]);
+      const Vec3 q = points_[i - 1] + t * (points_[i] - points_[i - 1]);
+      if ((p - q).norm() < nearest) nearest = (p - q).norm(), best = arc_[i - 1] + t * (arc_[i] - arc_[i - 1]);
     }
     return best;
-  };
-  for (int h : order) {
-    const RigHandle& handle = aligned.handles[h];
-    const int parent = handle.parent;
-    const Motion parentMotion = parent >= 0 ? motion[parent] : Motion{Mat3::Identity(), Vec3::Zero(), Vec3::Zero()};
-    const Vec3 guessDir = (parentMotion.rotation * alignedDir(h)).normalized();
-    const Vec3 sectionAxis =
-        handle.type == HandleType::Point || handle.halfLength() == 0.0f ? (parent >= 0 ? fittedDir[parent] : up) : guessDir;
-    Joint& head = joints[headJoint[h]];
-    if (!head.placed) {
-      // A root is centred in its cross-section; a head hanging off its parent (a hip, a
-      // shoulder) keeps its place relative to the parent: centring it would drag it to
-      // the middle of the torso it starts in.
-      Vec3 p = parent >= 0 ? parentMotion.apply(handle.head) : handle.head;
-      snap.bringInside(p, sectionAxis, 0.5f * height, handle.radius);
-      // (A root sits in the torso, whose section is wide: it gets twice the reach.)
-      if (parent < 0) p = snap.centre(p, sectionAxis, 2.0f * reachOf(h), std::max(1, options.centringIterations), expectedOf(h));
-      if (parent >= 0 && options.followLimbs && handle.type == HandleType::Ellipsoid && handle.halfLength() > 0.0f)
-        p = slideAttachment(h, p, guessDir);
-      head.position = p;
-      head.placed = true;
-      head.centre = parent < 0;
-    }
-    const Vec3 headPos = joints[headJoint[h]].position;
-    if (handle.type == HandleType::Point) {
-      fittedHead[h] = fittedTail[h] = headPos;
-      motion[h] = {parentMotion.rotation, handle.head, headPos};
-      fittedDir[h] = sectionAxis;
-      continue;
-    }
-    const float length = (handle.tail - handle.head).norm();
-    const float margin = std::min(0.5f * handle.radius, 0.25f * length);
-    Vec3 dir = guessDir;
-    float run = length + margin;
-    if (options.followLimbs && snap.inside(headPos))
-      dir = snap.findDirection(headPos, guessDir, length, margin, expectedOf(h), reachOf(h), run);
-    Vec3 tail = headPos + std::clamp(run - margin, 0.0f, length) * dir;
-    snap.bringInside(tail, dir, 0.5f * height, handle.radius);
-    tail = snap.centre(tail, dir, reachOf(h), std::max(1, options.centringIterations), expectedOf(h));
-    joints[tailJoint[h]].position = tail;
-    joints[tailJoint[h]].placed = true;
-    fittedHead[h] = headPos;
-    fittedTail[h] = tail;
-    const Vec3 d = tail - headPos;
-    // A bone squeezed to under a third of its length says little about where its children point.
-    const bool trusted = d.norm() >= 0.3f * length && d.norm() > 1e-6f * height;
-    fittedDir[h] = d.norm() > 1e-6f * height ? Vec3(d.normalized()) : guessDir;
-    motion[h] = {trusted ? Mat3(Eigen::Quaternionf::FromTwoVectors(alignedDir(h), fittedDir[h]).toRotationMatrix())
-                         : parentMotion.rotation,
-                 handle.head, headPos};
   }
 
-  for (Joint& joint : joints) joint.placedAt = joint.position;
-  // Centring passes over every joint, perpendicular to the bones that meet there.
-  const auto currentDir = [&](int h) -> Vec3 {
-    const Vec3 d = joints[tailJoint[h]].position - joints[headJoint[h]].position;
-    return d.norm() > 1e-6f * height ? Vec3(d.normalized()) : fittedDir[h];
+ private:
+  std::vector<Vec3> points_;
+  std::vector<float> arc_;
+};
+
+/// The template's frame onto the mesh's: the template is Y up, +Z forward, +X left.
+Eigen::Matrix3f frameRotation(const CharacterFrame& frame) {
+  Eigen::Matrix3f r;
+  r.col(0) = frame.left;
+  r.col(1) = frame.up;
+  r.col(2) = frame.forward;
+  return r;
+}
+
+/// The user's up axis over the structure's: forward kept as far as it can be.
+CharacterFrame frameWithUp(CharacterFrame frame, const Vec3& up) {
+  Vec3 forward = frame.forward - frame.forward.dot(up) * up;
+  if (forward.norm() < 1e-3f) forward = frame.up - frame.up.dot(up) * up;
+  if (forward.norm() < 1e-3f) forward = up.unitOrthogonal();
+  frame.up = up;
+  frame.forward = forward.normalized();
+  frame.left = up.cross(frame.forward).normalized();
+  return frame;
+}
+
+/// The marker fixing the tip of the chain ending in handle `handle`, or null.
+const Vec3* tipMarker(const FitMarkers& markers, const std::string& handle) {
+  for (const MarkerMeaning& m : kMarkers)
+    if (m.tip && m.handle == handle)
+      if (const auto it = markers.points.find(std::string(m.marker)); it != markers.points.end()) return &it->second;
+  return nullptr;
+}
+
+/// Limb chains to extremities: a tip marker picks the extremity nearest it; otherwise the
+/// extremity of the chain's role and side (a centred one when that side has none).
+std::vector<int> assignExtremities(const Rig& templ, const std::vector<ChainReport>& chains, const ShapeAnalysis& shape,
+                                   const FitMarkers& markers) {
+  const bool quadruped = fit_detail::isQuadruped(shape);
+  std::vector<int> assigned(chains.size(), -1);
+  std::vector<char> taken(shape.extremities.size(), 0);
+  const auto nearest = [&](const Vec3& p) {
+    int best = -1;
+    for (std::size_t i = 0; i < shape.extremities.size(); ++i)
+      if (!taken[i] && (best < 0 || (shape.extremities[i].position - p).norm() < (shape.extremities[std::size_t(best)].position - p).norm()))
+        best = int(i);
+    return best >= 0 && (shape.extremities[std::size_t(best)].position - p).norm() < 0.15f * shape.height ? best : -1;
   };
-  for (int it = 0; it < options.centringIterations; ++it) {
-    for (Joint& joint : joints) {
-      if (!joint.centre) continue;
-      Vec3 axis = Vec3::Zero();
-      float reach = kInf;
-      for (int h : joint.handles) {
-        const RigHandle& handle = aligned.handles[h];
-        if (handle.type == HandleType::Point) axis += handle.parent >= 0 ? currentDir(handle.parent) : up;
-        else
-          axis += currentDir(h);
-        reach = std::min(reach, reachOf(h));
+  for (std::size_t c = 0; c < chains.size(); ++c)
+    if (const Vec3* marker = tipMarker(markers, templ.handles[std::size_t(chains[c].handles.back())].name))
+      if (const int e = nearest(*marker); e >= 0) assigned[c] = e, taken[std::size_t(e)] = 1;
+  for (int pass = 0; pass < 2; ++pass)  // exact sides first, then a centred extremity
+    for (std::size_t c = 0; c < chains.size(); ++c) {
+      if (assigned[c] >= 0) continue;
+      for (std::size_t i = 0; i < shape.extremities.size(); ++i) {
+        const Extremity& e = shape.extremities[i];
+        if (taken[i] || !fit_detail::roleFits(chains[c].role, e, quadruped)) continue;
+        const bool sideFits = chains[c].side == 0 || e.side == chains[c].side || (pass == 1 && e.side == 0);
+        if (!sideFits) continue;
+        assigned[c] = int(i), taken[i] = 1;
+        break;
       }
-      if (!(axis.norm() > 1e-6f) || !std::isfinite(reach)) continue;
-      // In all the passes a joint moves at most one expected cross-section radius.
-      const float room = reach / options.sectionReach / options.radiusFraction - (joint.position - joint.placedAt).norm();
-      if (room <= 0.0f) continue;
-      joint.position = snap.centre(joint.position, axis.normalized(), reach, 1, room);
+    }
+  return assigned;
+}
+
+bool isLimb(ChainRole role) {
+  return role == ChainRole::Head || role == ChainRole::Tail || role == ChainRole::Arm || role == ChainRole::Leg;
+}
+
+/// Where the template's body meets its limbs, and the mesh's: the mean start of the legs
+/// (hind junction) and of the arms and head (front junction), on the symmetry plane.
+struct Junctions {
+  Vec3 hind = Vec3::Zero(), front = Vec3::Zero();
+  bool hasHind = false, hasFront = false;
+};
+
+Vec3 ontoPlane(const Vec3& p, const Vec3& normal, const Vec3& point) { return p - normal.dot(p - point) * normal; }
+
+Junctions templateJunctions(const Rig& templ, const std::vector<ChainReport>& chains) {
+  Junctions j;
+  Vec3 hind = Vec3::Zero(), front = Vec3::Zero();
+  int legs = 0, fronts = 0;
+  const Vec3 n = templ.symmetry.normal, point = templ.symmetry.offset * n;
+  for (const ChainReport& c : chains) {
+    const Vec3 start = ontoPlane(templ.handles[std::size_t(c.handles.front())].head, n, point);
+    if (c.role == ChainRole::Leg) hind += start, ++legs;
+    if (c.role == ChainRole::Arm || c.role == ChainRole::Head) front += start, ++fronts;
+  }
+  if (legs) j.hind = hind / float(legs), j.hasHind = true;
+  if (fronts) j.front = front / float(fronts), j.hasFront = true;
+  return j;
+}
+
+/// The middle of the body through `p` along `axis`: halfway between the surface the two
+/// rays from `p` meet first; from a point outside (under a belly, between the legs), the
+/// middle of the first stretch of the body the ray along `axis` crosses; p itself when
+/// neither finds one.
+Vec3 middleAlong(const TriangleGrid& grid, const Vec3& p, const Vec3& axis) {
+  if (!grid.contains(p)) {
+    const auto passage = firstPassage(grid, p, axis);
+    return passage ? passage->middle() : p;
+  }
+  const float reach = 2.0f * grid.bounds().diagonal();
+  const auto a = grid.firstHit(p, axis, reach), b = grid.firstHit(p, -axis, reach);
+  return a && b ? Vec3(p + 0.5f * (a->t - b->t) * axis) : p;
+}
+
+Junctions meshJunctions(const std::vector<ChainReport>& chains, const std::vector<int>& assigned, const ShapeAnalysis& shape,
+                        const CharacterFrame& frame, const TriangleGrid& grid) {
+  Junctions j;
+  Vec3 hind = Vec3::Zero(), front = Vec3::Zero();
+  int legs = 0, fronts = 0;
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    if (assigned[c] < 0) continue;
+    const Extremity& e = shape.extremities[std::size_t(assigned[c])];
+    if (e.branch.empty()) continue;
+    // Where the limb meets the body, in the middle of the body there (a leg's root is at
+    // the belly, the hip inside the haunch above it).
+    const Vec3 root = middleAlong(grid, ontoPlane(e.branch.back().centre, frame.left, frame.planePoint), frame.up);
+    if (chains[c].role == ChainRole::Leg) hind += root, ++legs;
+    if (chains[c].role == ChainRole::Arm || chains[c].role == ChainRole::Head) front += root, ++fronts;
+  }
+  if (legs) j.hind = hind / float(legs), j.hasHind = true;
+  if (fronts) j.front = front / float(fronts), j.hasFront = true;
+  return j;
+}
+
+/// The template's body onto the mesh's: the frame's rotation, bent about the side axis
+/// so that the body's axis (hind to front junction) lies along the mesh's, scaled to its
+/// length (else to the height), the hind junctions (else the centres) on each other.
+struct BodyMap {
+  float scale = 1.0f;
+  Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();
+  Vec3 translation = Vec3::Zero();
+  Vec3 operator()(const Vec3& p) const { return scale * (rotation * p) + translation; }
+};
+
+BodyMap bodyMap(const Rig& templ, const Junctions& t, const Junctions& m, const ShapeAnalysis& shape,
+                const CharacterFrame& frame) {
+  BodyMap map;
+  map.rotation = frameRotation(frame);
+  float low = std::numeric_limits<float>::infinity(), high = -low;
+  Vec3 centre = Vec3::Zero();
+  for (const RigHandle& h : templ.handles) {
+    low = std::min({low, h.head.y() - h.radius, h.tail.y() - h.radius});
+    high = std::max({high, h.head.y() + h.radius, h.tail.y() + h.radius});
+    centre += 0.5f * (h.head + h.tail);
+  }
+  centre /= float(std::max<std::size_t>(templ.handles.size(), 1));
+  map.scale = high > low && shape.height > 0.0f ? shape.height / (high - low) : 1.0f;
+  Vec3 anchorTemplate = centre, anchorMesh = shape.centre;
+  if (t.hasHind && t.hasFront && m.hasHind && m.hasFront) {
+    const Vec3 axisT = map.rotation * (t.front - t.hind), axisM = m.front - m.hind;
+    if (axisT.norm() > 1e-6f && axisM.norm() > 1e-3f * shape.height) {
+      map.scale = axisM.norm() / axisT.norm();
+      map.rotation = Eigen::Quaternionf::FromTwoVectors(axisT, axisM).toRotationMatrix() * map.rotation;
     }
   }
+  if (t.hasHind && m.hasHind) anchorTemplate = t.hind, anchorMesh = m.hind;
+  else if (t.hasFront && m.hasFront) anchorTemplate = t.front, anchorMesh = m.front;
+  map.translation = anchorMesh - map.scale * (map.rotation * anchorTemplate);
+  return map;
+}
 
-  // Every joint inside by winding number (of the mesh wound outward, so an inside-out or
-  // mixed mesh gives +1 inside too); one outside gets one more try.
-  Mesh outward;
-  const bool reoriented = analyzeOrientation(mesh).orientation != SurfaceOrientation::Outward;
-  if (reoriented) {
-    outward = mesh;
-    orientOutward(outward);
+/// The joint markers that fix joints of `chain`: joint index (0 the chain's start) ->
+/// position.
+std::vector<std::pair<std::size_t, Vec3>> jointMarkers(const Rig& templ, const std::vector<int>& chain, const FitMarkers& markers) {
+  std::vector<std::pair<std::size_t, Vec3>> out;
+  for (const MarkerMeaning& m : kMarkers) {
+    if (m.tip) continue;
+    const auto it = markers.points.find(std::string(m.marker));
+    if (it == markers.points.end()) continue;
+    for (std::size_t k = 0; k < chain.size(); ++k)
+      if (templ.handles[std::size_t(chain[k])].name == m.handle) out.emplace_back(m.tail ? k + 1 : k, it->second);
   }
-  const Mesh& oriented = reoriented ? outward : mesh;
-  const auto in = [&](const Vec3& p) { return windingNumber(oriented, p.cast<double>()) > 0.5; };
-  for (Joint& joint : joints) {
-    if (in(joint.position)) continue;
-    Vec3 p = joint.position;
-    const int h = joint.handles.front();
-    if (snap.bringInside(p, currentDir(h), 0.5f * height, aligned.handles[h].radius) && in(p)) {
-      joint.position = p;
-      continue;
+  return out;
+}
+
+/// Lays `joints` along `curve` at the template's `fractions`, the fixed joints where
+/// their markers are and the others spread between them as in the template.
+std::vector<Vec3> layAlong(const Polyline& curve, const std::vector<float>& fractions,
+                           std::vector<std::pair<std::size_t, Vec3>> fixed) {
+  const std::size_t n = fractions.size();
+  fixed.emplace_back(0, curve.at(0.0f));
+  fixed.emplace_back(n - 1, curve.at(curve.length()));
+  std::sort(fixed.begin(), fixed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  fixed.erase(std::unique(fixed.begin(), fixed.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+              fixed.end());
+  std::vector<Vec3> out(n);
+  for (std::size_t f = 0; f + 1 < fixed.size(); ++f) {
+    const auto& [a, pa] = fixed[f];
+    const auto& [b, pb] = fixed[f + 1];
+    const float sa = a == 0 ? 0.0f : curve.project(pa), sb = b == n - 1 ? curve.length() : curve.project(pb);
+    for (std::size_t i = a; i <= b; ++i) {
+      const float share = fractions[b] > fractions[a] ? (fractions[i] - fractions[a]) / (fractions[b] - fractions[a]) : 0.0f;
+      out[i] = curve.at(sa + share * (sb - sa));
     }
-    result.outside.push_back(joint.label);
+    out[a] = pa;
+    out[b] = pb;
   }
+  return out;
+}
 
-  // Write back, and set radii from the cross-sections.
-  Rig& fitted = result.rig;
-  fitted = aligned;
-  for (int h = 0; h < count; ++h) {
-    RigHandle& handle = fitted.handles[h];
-    handle.head = joints[headJoint[h]].position;
-    handle.tail = handle.type == HandleType::Point ? handle.head : joints[tailJoint[h]].position;
-    const Vec3 axis = handle.type == HandleType::Point ? (handle.parent >= 0 ? currentDir(handle.parent) : up) : currentDir(h);
-    float sectionRadius = kInf;
-    const std::vector<float> at =
-        handle.type == HandleType::Point ? std::vector<float>{0.0f} : std::vector<float>{0.25f, 0.5f, 0.75f};
-    for (float f : at) {
-      const Vec3 p = handle.head + f * (handle.tail - handle.head);
-      if (!snap.inside(p)) continue;
-      const Section s = snap.section(p, axis, 1.5f * reachOf(h));
-      if (s.closedPairs > 0) sectionRadius = std::min(sectionRadius, s.meanHalfChord);
+/// The branch's centreline from the limb's start `start` to a few percent of the branch
+/// short of the tip (or to `tip`, where a marker puts it): the curve a limb chain is laid
+/// along. The branch (tip first) is walked from the ring after the one nearest `start`.
+Polyline limbCurve(const Extremity& e, const Vec3& start, const Vec3* tip) {
+  std::vector<Vec3> points{start};
+  if (e.branch.empty()) {
+    points.push_back(tip ? *tip : e.position);
+    return Polyline(std::move(points));
+  }
+  std::size_t from = 0;
+  for (std::size_t i = 1; i < e.branch.size(); ++i)
+    if ((e.branch[i].centre - start).norm() < (e.branch[from].centre - start).norm()) from = i;
+  // The last ring kept: the one nearest the tip marker, else the first a few percent in.
+  std::size_t last = 0;
+  if (tip) {
+    for (std::size_t i = 1; i < e.branch.size(); ++i)
+      if ((e.branch[i].centre - *tip).norm() < (e.branch[last].centre - *tip).norm()) last = i;
+  } else {
+    while (last + 1 < e.branch.size() && e.branch[last].distance < 0.06f * e.length()) ++last;
+  }
+  for (std::size_t i = from; i-- > last;) points.push_back(e.branch[i].centre);
+  if (points.size() == 1) points.push_back(e.branch[last].centre);
+  if (tip) points.push_back(*tip);
+  return Polyline(std::move(points));
+}
+
+/// Points of the segment a-b (five) outside the mesh.
+int outsidePoints(const TriangleGrid& grid, const Vec3& a, const Vec3& b) {
+  int outside = 0;
+  for (int k = 0; k <= 4; ++k) outside += !grid.contains(a + (float(k) / 4.0f) * (b - a));
+  return outside;
+}
+
+/// Slides each free joint along the curve (up to 15% of its length either way) to where
+/// the bones meeting there leave the mesh least: a straight bone across a bent limb (a
+/// horse's hock, an elbow) cuts its corner.
+std::vector<Vec3> keepBonesInside(const TriangleGrid& grid, const Polyline& curve, std::vector<Vec3> joints,
+                                  const std::vector<std::pair<std::size_t, Vec3>>& fixed) {
+  const float step = 0.05f * curve.length();
+  for (std::size_t i = 1; i + 1 < joints.size(); ++i) {
+    if (std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == i; })) continue;
+    const float s0 = curve.project(joints[i]);
+    int best = outsidePoints(grid, joints[i - 1], joints[i]) + outsidePoints(grid, joints[i], joints[i + 1]);
+    Vec3 chosen = joints[i];
+    for (int k : {1, -1, 2, -2, 3, -3}) {
+      if (best == 0) break;
+      const Vec3 p = curve.at(s0 + float(k) * step);
+      const int outside = outsidePoints(grid, joints[i - 1], p) + outsidePoints(grid, p, joints[i + 1]);
+      if (outside < best) best = outside, chosen = p;
     }
-    if (std::isfinite(sectionRadius) && sectionRadius > 0.0f)
-      handle.radius = std::max(options.radiusFraction * sectionRadius, 1e-4f * height);
+    joints[i] = chosen;
   }
-  validateRig(fitted, where);
+  return joints;
+}
 
-  // The per-chain report, and a failed chain replaced by its counterpart's mirror image.
-  result.chains = checkRigChains(fitted, grid, options.radiusFraction);
-  if (fit_detail::mirrorFailedChains(fitted, result.chains, grid, options.radiusFraction) > 0) {
-    std::vector<std::string> still;
-    for (const std::string& label : result.outside) {
-      const auto space = label.rfind(' ');
-      const int h = fitted.find(label.substr(0, space));
-      const bool tail = space != std::string::npos && label.substr(space + 1) == "tail";
-      if (h < 0 || !in(tail ? fitted.handles[h].tail : fitted.handles[h].head)) still.push_back(label);
-    }
-    result.outside = std::move(still);
+/// Moves `p` toward `towards` until it is inside the mesh (a dozen halvings), when it is not.
+Vec3 pullInside(const TriangleGrid& grid, Vec3 p, const Vec3& towards) {
+  if (grid.contains(p) || !grid.contains(towards)) return p;
+  Vec3 in = towards, out = p;
+  for (int i = 0; i < 12; ++i) {
+    const Vec3 mid = 0.5f * (in + out);
+    (grid.contains(mid) ? in : out) = mid;
   }
-  for (ChainReport& chain : result.chains)
-    for (int h : chain.handles)
-      for (const std::string& label : result.outside)
-        if (label.rfind(fitted.handles[h].name + " ", 0) == 0 || label == fitted.handles[h].name) {
-          if (std::find(chain.failedJoints.begin(), chain.failedJoints.end(), label) == chain.failedJoints.end()) {
-            chain.failedJoints.push_back(label);
-            chain.problems.push_back("joint " + label + " outside the mesh by winding number");
-          }
-          chain.status = ChainStatus::Failed;
-        }
+  return in;
+}
 
-  result.joints = static_cast<int>(joints.size());
-  for (const Joint& joint : joints)
-    if ((joint.position - joint.aligned).norm() > 0.01f * height) ++result.jointsMoved;
-  return result;
+/// The ring radius of `e`'s branch nearest `p`.
+float ringRadiusNear(const Extremity& e, const Vec3& p) {
+  float best = 0.0f, nearest = std::numeric_limits<float>::infinity();
+  for (const BranchSample& s : e.branch)
+    if ((s.centre - p).norm() < nearest) nearest = (s.centre - p).norm(), best = s.radius;
+  return best;
+}
+
+void setHandle(RigHandle& h, const Vec3& head, const Vec3& tail) {
+  h.head = head;
+  h.tail = h.type == HandleType::Point ? head : tail;
 }
 
 }  // namespace
 
 FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& options) {
-  // A given up axis: fit the mesh turned to +Y with only headings about up, turn the rig back.
-  const auto attempt = [&](const FitOptions& o) -> FitResult {
-    if (!o.up) return fitOnce(templateRig, mesh, o);
-    const Mat3 toY = rotationToYUp(*o.up);
-    Mesh turned = mesh;
-    for (Vec3& p : turned.positions) p = toY * p;
-    FitOptions yUp = o;
-    yUp.up.reset();
-    yUp.orientation = FitOrientation::YUp;
-    FitResult r = fitOnce(templateRig, turned, yUp);
-    rotateRig(r.rig, toY.transpose());
-    r.rotation = toY.transpose() * r.rotation;
-    r.translation = toY.transpose() * r.translation;
-    return r;
-  };
-  FitResult result = attempt(options);
-  if (result.failedChains() == 0) return result;
-  // Chains failed: try the other orientation search and keep whichever fails fewer.
-  FitOptions other = options;
-  std::string label;
-  if (options.up) {
-    other.up.reset();
-    other.orientation = FitOrientation::Auto;
-    label = "orientation auto (every axis layout)";
-  } else {
-    other.up = detectUpAxis(mesh).axis;
-    label = std::string("up ") + upAxisName(*other.up) + " (the detected up axis)";
+  validateRig(templateRig, "template '" + templateRig.name + "'");
+  if (templateRig.handles.empty()) throw RigError("template '" + templateRig.name + "': has no handles to fit");
+  if (!(options.radiusFraction > 0.0f) || !std::isfinite(options.radiusFraction))
+    throw RigError("fitting rig '" + templateRig.name + "': the radius fraction must be a positive number");
+  FitResult result;
+  const ShapeAnalysis shape = analyseShape(mesh, options.shape);
+  result.shapeProblem = shape.problem;
+  result.frame = options.up ? frameWithUp(shape.frame, upVector(*options.up)) : shape.frame;
+  const CharacterFrame& frame = result.frame;
+  const TriangleGrid grid(mesh);
+  const std::vector<ChainReport> chains = rigChains(templateRig);
+  const std::vector<int> assigned = shape.problem.empty() ? assignExtremities(templateRig, chains, shape, options.markers)
+                                                          : std::vector<int>(chains.size(), -1);
+
+  // The body: mapped by the junctions, a groin marker moving the hind one.
+  Junctions meshJ = meshJunctions(chains, assigned, shape, frame, grid);
+  if (const auto groin = options.markers.points.find("groin"); groin != options.markers.points.end())
+    meshJ.hind = ontoPlane(groin->second, frame.left, frame.planePoint), meshJ.hasHind = true;
+  const BodyMap map = bodyMap(templateRig, templateJunctions(templateRig, chains), meshJ, shape, frame);
+  Rig& rig = result.rig = templateRig;
+  for (RigHandle& h : rig.handles) setHandle(h, map(h.head), map(h.tail));
+  for (RigHandle& h : rig.handles) h.radius = std::max(templateRig.handles.size() ? h.radius * map.scale : h.radius, 1e-6f);
+  rig.symmetry.normal = frame.left;
+  rig.symmetry.offset = frame.left.dot(frame.planePoint);
+
+  // The limbs: along their branches.
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    const ChainReport& chain = chains[c];
+    if (!isLimb(chain.role) || assigned[c] < 0) continue;
+    const Extremity& e = shape.extremities[std::size_t(assigned[c])];
+    const std::vector<float> fractions = jointFractions(chainJoints(templateRig, chain.handles));
+    // Where the body map put the chain's start, inside the body (toward the limb's root).
+    const Vec3 start = pullInside(grid, rig.handles[std::size_t(chain.handles.front())].head,
+                                  e.branch.empty() ? shape.centre : e.branch.back().centre);
+    const Vec3* tip = tipMarker(options.markers, rig.handles[std::size_t(chain.handles.back())].name);
+    const Polyline curve = limbCurve(e, start, tip);
+    if (curve.length() <= 0.0f) continue;
+    const auto fixed = jointMarkers(templateRig, chain.handles, options.markers);
+    const std::vector<Vec3> joints = keepBonesInside(grid, curve, layAlong(curve, fractions, fixed), fixed);
+    for (std::size_t k = 0; k < chain.handles.size(); ++k) {
+      RigHandle& h = rig.handles[std::size_t(chain.handles[k])];
+      setHandle(h, joints[k], joints[k + 1]);
+      const float ring = ringRadiusNear(e, 0.5f * (h.head + h.tail));
+      if (ring > 0.0f) h.radius = options.radiusFraction * ring;
+    }
   }
-  std::vector<std::string> retries = result.retries;
-  try {
-    FitResult second = attempt(other);
-    retries.push_back("retried with " + label + ": " + std::to_string(second.failedChains()) + " chain" +
-                      (second.failedChains() == 1 ? "" : "s") + " failed against " + std::to_string(result.failedChains()) +
-                      (second.failedChains() < result.failedChains() ? " (kept)" : " (not kept)"));
-    if (second.failedChains() < result.failedChains()) result = std::move(second);
-  } catch (const RigError& e) {
-    retries.push_back("retried with " + label + ": " + e.what());
+  // A handle hanging off a limb (a finger, a heel point) follows its parent's head.
+  for (const ChainReport& chain : chains) {
+    const int parent = rig.handles[std::size_t(chain.handles.front())].parent;
+    if (isLimb(chain.role) || parent < 0) continue;
+    const RigHandle& was = templateRig.handles[std::size_t(parent)];
+    const RigHandle& now = rig.handles[std::size_t(parent)];
+    if (map(was.head).isApprox(now.head) && map(was.tail).isApprox(now.tail)) continue;  // the parent kept the body map
+    const Vec3 shift = now.tail - map(was.tail);
+    for (int h : chain.handles) setHandle(rig.handles[std::size_t(h)], rig.handles[std::size_t(h)].head + shift,
+                                          rig.handles[std::size_t(h)].tail + shift);
   }
-  result.retries = std::move(retries);
+  // The body's joints: centred in their cross-sections, inside the mesh, radii from them.
+  const Vec3 centre = grid.contains(shape.centre) ? shape.centre : boundingBox(mesh.positions).center();
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    if (isLimb(chains[c].role) && assigned[c] >= 0) continue;
+    for (int index : chains[c].handles) {
+      RigHandle& h = rig.handles[std::size_t(index)];
+      const Vec3 axis = (h.tail - h.head).norm() > 0.0f ? Vec3((h.tail - h.head).normalized()) : frame.up;
+      const float reach = 0.6f * std::max(shape.height, 1e-6f);
+      Vec3 head = pullInside(grid, h.head, centre), tail = pullInside(grid, h.tail, centre);
+      for (Vec3* p : {&head, &tail}) *p = middleAlong(grid, middleAlong(grid, *p, frame.left), frame.up);
+      // A glued head moves with its parent's tail.
+      if (h.parent >= 0 && templateRig.handles[std::size_t(index)].head.isApprox(templateRig.handles[std::size_t(h.parent)].tail))
+        head = rig.handles[std::size_t(h.parent)].tail;
+      setHandle(h, head, tail);
+      const float section = sectionRadius(grid, 0.5f * (h.head + h.tail), axis, reach, 0.0f);
+      if (section > 0.0f) h.radius = options.radiusFraction * section;
+    }
+  }
+  validateRig(rig, "fitted rig '" + rig.name + "'");
+
+  // The check, and what is left over.
+  result.chains = checkRigChains(rig, shape, grid);
+  std::vector<char> used(shape.extremities.size(), 0);
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    if (assigned[c] >= 0) {
+      used[std::size_t(assigned[c])] = 1;
+    } else if (isLimb(chains[c].role) && shape.problem.empty()) {
+      ChainReport& report = result.chains[c];
+      report.status = ChainStatus::Failed;
+      report.problems.insert(report.problems.begin(), std::string("no limb found for it: the mesh has no free ") +
+                                                          chainRoleName(chains[c].role) + " extremity" +
+                                                          (chains[c].side ? (chains[c].side > 0 ? " on the left" : " on the right") : ""));
+      result.unmatched.push_back("chain '" + chains[c].name + "' (" + chainRoleName(chains[c].role) + ") found no limb");
+    }
+  }
+  for (std::size_t i = 0; i < shape.extremities.size(); ++i)
+    if (!used[i] && shape.extremities[i].role != ExtremityRole::Other) {
+      const Vec3& p = shape.extremities[i].position;
+      char where[96];
+      std::snprintf(where, sizeof where, " at (%.3g, %.3g, %.3g)", double(p.x()), double(p.y()), double(p.z()));
+      result.unmatched.push_back("the mesh's " + fit_detail::describe(shape.extremities[i]) + where + " has no chain in the template");
+    }
   return result;
 }
 

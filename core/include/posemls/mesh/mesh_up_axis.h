@@ -33,10 +33,11 @@ struct UpAxisGuess {
   float confidence = 0.0f;
 };
 
-/// Guesses the up axis of a character or object standing on the ground, from where its
-/// flat "ground" side is (see UpAxisGuess::scores). +Y wins ties within 10% (the glTF and
-/// template convention), and an empty or flat mesh gives +Y with confidence 0. O(F),
-/// about 10 ms per million triangles. Not meaningful for a character lying down.
-UpAxisGuess detectUpAxis(const Mesh& mesh);
+/// Guesses the up axis of an object standing on the ground from where its flat "ground"
+/// side is (see UpAxisGuess::scores). +Y wins ties within 10% (the glTF and template
+/// convention), and an empty or flat mesh gives +Y with confidence 0. O(F), about 10 ms per
+/// million triangles. A character's up comes from its structure first
+/// (shape/character_axes.h): this is the fallback where no feet stand on a ground.
+UpAxisGuess flatSideUpAxis(const Mesh& mesh);
 
 }  // namespace posemls

@@ -11,7 +11,7 @@
 
 namespace posemls {
 
-/// What opening `fileMesh` should do by default: its detected up axis (detectUpAxis) and a
+/// What opening `fileMesh` should do by default: its detected up axis (detectCharacterAxes) and a
 /// flip when every piece is inside-out (analyzeOrientation). The GUI asks before flipping.
 /// (MeshFrame is in project.h.)
 MeshFrame detectMeshFrame(const Mesh& fileMesh);
