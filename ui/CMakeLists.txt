@@ -13,9 +13,9 @@ add_library(posemls_ui STATIC
   dialogs/export_dialog.cpp
   dialogs/mesh_relink.cpp
   dialogs/mesh_report_dialog.cpp
-  dialogs/fit_report_dialog.cpp
   dialogs/recovery.cpp
   dialogs/shortcuts_dialog.cpp
+  docks/fit_report_dock.cpp
   docks/outliner_dock.cpp
   docks/properties_dock.cpp
   document/disk_watch.cpp

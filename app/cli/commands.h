@@ -9,7 +9,7 @@ int runInfo(Args& args);        ///< posemls-cli info MESH [--json]
 int runFigure(Args& args);      ///< posemls-cli figure -o OUT.(obj|ply)
 int runDeform(Args& args);      ///< posemls-cli deform MESH --rig RIG --pose POSE -o OUT
 int runRigidity(Args& args);    ///< posemls-cli rigidity MESH --rig RIG --pose POSE [--json] ...
-int runFitRig(Args& args);      ///< posemls-cli fit-rig MESH --template RIG -o OUT [--orientation auto|y-up] [--name NAME]
+int runFitRig(Args& args);      ///< posemls-cli fit-rig MESH --template RIG -o OUT [--up AXIS] [--markers FILE] [--name NAME]
 int runNewProject(Args& args);  ///< posemls-cli new-project MESH --rig RIG -o PROJECT
 int runKey(Args& args);         ///< posemls-cli key PROJECT --handle NAME --frame F ...
 int runClip(Args& args);        ///< posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]

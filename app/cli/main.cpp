@@ -28,7 +28,7 @@ commands:
   rigidity MESH --rig RIG.json --pose POSE.json [--json] [the deform options]
                                  how far each posed part follows its bone, the part's own
                                  edge change, the mesh's edge change and flipped triangles
-  fit-rig MESH --template RIG.json -o OUT.json [--up auto|+y|+z|...] [--orientation auto|y-up] [--name NAME]
+  fit-rig MESH --template RIG.json -o OUT.json [--up auto|+y|+z|...] [--markers MARKERS.json] [--name NAME]
                                  fit a template rig (rigs/biped.json, ...) into a mesh
   new-project MESH|figure --rig RIG.json -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
                                  a project over a mesh file (or the bundled figure)

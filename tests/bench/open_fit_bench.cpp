@@ -16,6 +16,7 @@
 #include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
+#include "posemls/shape/character_axes.h"
 #include "test_paths.h"
 #include "timing.h"
 
@@ -59,19 +60,19 @@ int main(int argc, char** argv) {
   if (!quick) big = test::subdivided(test::subdivided(big));
   big = test::mirroredX(test::turnedUp(big, Eigen::Vector3f::UnitZ()));
   const double report = bench::medianMs(repeats, [&] { (void)reportMesh(big); });
-  const double up = bench::medianMs(repeats, [&] { (void)detectUpAxis(big); });
+  const double up = bench::medianMs(repeats, [&] { (void)detectCharacterAxes(big); });
   const double orientation = bench::medianMs(repeats, [&] { (void)analyzeOrientation(big); });
   row("validation report (baseline)", big, report, report, "");
-  row("detectUpAxis", big, up, report, "");
+  row("detectCharacterAxes", big, up, report, "");
   row("analyzeOrientation", big, orientation, report, "");
   row("detection + orientation on open", big, up + orientation, report, "");
   // The goal's size: the first million of those triangles (an open mesh: a cut scan).
   Mesh million = big;
   if (million.triangles.size() > 1000000) million.triangles.resize(1000000);
-  const double upMillion = bench::medianMs(repeats, [&] { (void)detectUpAxis(million); });
+  const double upMillion = bench::medianMs(repeats, [&] { (void)detectCharacterAxes(million); });
   const double orientationMillion = bench::medianMs(repeats, [&] { (void)analyzeOrientation(million); });
   row("  the same at 1M triangles", million, upMillion + orientationMillion, report, "< 100 ms");
-  std::printf("  (detected %s, orientation %s)\n", upAxisName(detectUpAxis(big).axis),
+  std::printf("  (detected %s, orientation %s)\n", upAxisName(detectCharacterAxes(big).up),
               orientationName(analyzeOrientation(big).orientation));
 
   // Fitting: the biped into the human, as it is and subdivided to 110k vertices.
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
   const Mesh human = loadMesh(humanPath);
   Mesh dense = quick ? human : test::subdivided(test::subdivided(human));
   FitOptions options;
-  options.up = detectUpAxis(human).axis;
+  options.up = detectCharacterAxes(human).up;
   int failed = 0;
   const double small = bench::medianMs(repeats, [&] { failed = fitRig(biped, human, options).failedChains(); });
   const double large = bench::medianMs(repeats, [&] { failed += fitRig(biped, dense, options).failedChains(); });

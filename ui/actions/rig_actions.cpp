@@ -12,7 +12,7 @@
 
 #include "common/eigen_qt.h"
 #include "common/progress_wait.h"
-#include "dialogs/fit_report_dialog.h"
+#include "docks/fit_report_dock.h"
 #include "document/document.h"
 #include "posemls/rig/rig_io.h"
 #include "posemls/rig/rig_ops.h"
@@ -121,10 +121,16 @@ bool RigActions::loadTemplate(const QString& path) {
                              .arg(fit.warningChains())
                              .arg(fit.failedChains());
     if (auto* window = qobject_cast<QMainWindow*>(dialogParent_)) window->statusBar()->showMessage(line, 15000);
-    auto* panel = dialogParent_ ? dialogParent_->findChild<FitReportDialog*>(QStringLiteral("fitReportDialog")) : nullptr;
-    if (!panel) panel = new FitReportDialog(document_, dialogParent_);
-    panel->setReport(fit.chains);
-    if (fit.failedChains() > 0) {
+    auto* panel = dialogParent_ ? dialogParent_->findChild<FitReportDock*>(QStringLiteral("fitReportDock")) : nullptr;
+    if (!panel) {
+      panel = new FitReportDock(document_, dialogParent_);
+      if (auto* window = qobject_cast<QMainWindow*>(dialogParent_)) {
+        window->addDockWidget(Qt::RightDockWidgetArea, panel);
+        panel->hide();
+      }
+    }
+    panel->setReport(fit);
+    if (fit.failedChains() > 0 || !fit.unmatched.empty()) {
       panel->selectFailed();
       panel->show();
     }

@@ -6,7 +6,7 @@
 
 #include "document/document.h"
 #include "posemls/mesh/mesh_report.h"
-#include "posemls/mesh/mesh_up_axis.h"
+#include "posemls/shape/character_axes.h"
 
 namespace posemls::ui {
 
@@ -39,9 +39,13 @@ MeshReportDialog::MeshReportDialog(Document& document, QWidget* parent) : QDialo
 void MeshReportDialog::refresh() {
   const Mesh& mesh = document_.restMesh();
   const MeshReport& report = document_.restMeshReport();
-  const UpAxisGuess guess = detectUpAxis(mesh);
+  const CharacterAxes axes = detectCharacterAxes(mesh);
   QString text = QString::fromStdString(formatReport(report));
-  text += tr("detected up axis: %1 (confidence %2)\n").arg(upAxisName(guess.axis)).arg(double(guess.confidence), 0, 'f', 2);
+  text += tr("detected up axis: %1 (confidence %2), forward axis: %3 (confidence %4)\n")
+              .arg(upAxisName(axes.up))
+              .arg(double(axes.upConfidence), 0, 'f', 2)
+              .arg(upAxisName(axes.forward))
+              .arg(double(axes.forwardConfidence), 0, 'f', 2);
   for (const std::string& w : reportWarnings(report)) text += tr("warning: ") + QString::fromStdString(w) + QLatin1Char('\n');
   text_->setPlainText(text);
 }

@@ -9,6 +9,7 @@
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/project/mesh_frame.h"
+#include "posemls/shape/character_axes.h"
 
 namespace posemls::ui {
 
@@ -30,7 +31,7 @@ LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress)
   reportProgress(progress, 0.6);
   // Shown +Y up from the start; a flip is the window's question (meshFileOpened).
   scene.project = emptyProject();
-  scene.project->mesh.upAxis = detectUpAxis(scene.mesh).axis;
+  scene.project->mesh.upAxis = detectCharacterAxes(scene.mesh).up;
   toWorkingFrame(scene.mesh, scene.project->mesh);
   reportProgress(progress, 0.7);
   scene.report = reportMesh(scene.mesh);  // the status bar and the flip question read it at once

@@ -86,22 +86,32 @@ void warn(ChainReport& report, const std::string& problem) {
 std::string percent(float share) { return std::to_string(int(std::lround(100.0f * share))) + "%"; }
 
 /// Every bone inside the mesh along its length: five points each (a point handle: itself).
+/// A bone whose joints are inside and whose middle only grazes the surface (outside by
+/// less than half its radius: a thigh across the crease of a penguin's belly) warns.
 void checkInside(const Rig& rig, const TriangleGrid& grid, ChainReport& report) {
   for (int h : report.handles) {
     const RigHandle& handle = rig.handles[std::size_t(h)];
     int outside = 0, samples = 0;
+    float farthest = 0.0f;
+    bool jointOutside = false;
     for (int k = 0; k <= 4; ++k, ++samples) {
       if (handle.type == HandleType::Point && k > 0) break;
       const Eigen::Vector3f p = handle.head + (float(k) / 4.0f) * (handle.tail - handle.head);
-      if (!grid.contains(p)) {
-        ++outside;
-        if (k == 0) report.failedJoints.push_back(joint(handle, false));
-        if (k == 4) report.failedJoints.push_back(joint(handle, true));
-      }
+      if (grid.contains(p)) continue;
+      ++outside;
+      float distance = 0.0f;
+      grid.closestPoint(p, &distance);
+      farthest = std::max(farthest, distance);
+      if (k == 0 || k == 4 || handle.type == HandleType::Point) jointOutside = true;
+      if (k == 0) report.failedJoints.push_back(joint(handle, false));
+      if (k == 4) report.failedJoints.push_back(joint(handle, true));
     }
-    if (outside > 0)
-      fail(report, "'" + handle.name + "' leaves the mesh at " + std::to_string(outside) + " of its " + std::to_string(samples) +
-                       (samples == 1 ? " point" : " points"));
+    if (outside == 0) continue;
+    const std::string where = " at " + std::to_string(outside) + " of its " + std::to_string(samples) + (samples == 1 ? " point" : " points");
+    if (!jointOutside && farthest < 0.5f * handle.radius)
+      warn(report, "'" + handle.name + "' grazes the surface" + where);
+    else
+      fail(report, "'" + handle.name + "' leaves the mesh" + where);
   }
 }
 
@@ -181,6 +191,8 @@ std::string fit_detail::describe(const Extremity& e) {
 std::vector<ChainReport> checkRigChains(const Rig& rig, const ShapeAnalysis& shape, const TriangleGrid& grid) {
   std::vector<ChainReport> chains = rigChains(rig);
   const bool quadruped = fit_detail::isQuadruped(shape);
+  const bool hasHead = std::any_of(shape.extremities.begin(), shape.extremities.end(),
+                                   [](const Extremity& e) { return e.role == ExtremityRole::Head; });
   std::vector<int> endsAt(chains.size(), -1);
   for (std::size_t c = 0; c < chains.size(); ++c) {
     ChainReport& report = chains[c];
@@ -195,7 +207,9 @@ std::vector<ChainReport> checkRigChains(const Rig& rig, const ShapeAnalysis& sha
       const RigHandle& last = rig.handles[std::size_t(report.handles.back())];
       float distance = 0.0f;
       const int e = extremityAt(shape, last.tail, distance);
-      if (e < 0) {
+      if (e < 0 && report.role == ChainRole::Head && !hasHead) {
+        warn(report, "the mesh shows no head of its own: laid up to the top of the body");
+      } else if (e < 0) {
         fail(report, "ends at no extremity of the mesh (" + std::to_string(distance) + " from the nearest limb's axis)");
         report.failedJoints.push_back(joint(last, true));
       } else {
@@ -209,7 +223,10 @@ std::vector<ChainReport> checkRigChains(const Rig& rig, const ShapeAnalysis& sha
     }
     if (report.side != 0) {
       float mean = 0.0f;
-      for (int h : report.handles) mean += 0.5f * rig.symmetry.signedDistance(rig.handles[std::size_t(h)].head + rig.handles[std::size_t(h)].tail);
+      for (int h : report.handles) {
+        const RigHandle& handle = rig.handles[std::size_t(h)];
+        mean += 0.5f * (rig.symmetry.signedDistance(handle.head) + rig.symmetry.signedDistance(handle.tail));
+      }
       mean /= float(report.handles.size());
       if (mean * float(report.side) < -0.01f * std::max(shape.height, 1e-6f))
         fail(report, std::string("lies on the ") + (report.side > 0 ? "right" : "left") + " side of the symmetry plane, though it is a " +

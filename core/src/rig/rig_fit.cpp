@@ -176,6 +176,31 @@ Vec3 middleAlong(const TriangleGrid& grid, const Vec3& p, const Vec3& axis) {
   return a && b ? Vec3(p + 0.5f * (a->t - b->t) * axis) : p;
 }
 
+/// Moves `p` toward `towards` until it is inside the mesh (a dozen halvings), when it is not.
+Vec3 pullInside(const TriangleGrid& grid, Vec3 p, const Vec3& towards) {
+  if (grid.contains(p) || !grid.contains(towards)) return p;
+  Vec3 in = towards, out = p;
+  for (int i = 0; i < 12; ++i) {
+    const Vec3 mid = 0.5f * (in + out);
+    (grid.contains(mid) ? in : out) = mid;
+  }
+  return in;
+}
+
+/// Where a limb's axis enters the body: its root ring's centre, on along the limb's axis by
+/// the ring's radius.
+Vec3 insideRoot(const Extremity& e) {
+  Vec3 root = e.branch.back().centre;
+  if (e.branch.size() < 2) return root;
+  const Vec3 inward = root - e.branch[e.branch.size() - 2].centre;
+  return inward.norm() > 0.0f ? Vec3(root + e.branch.back().radius * inward.normalized()) : root;
+}
+
+/// The mesh's junctions: each limb's root (its branch's last ring) on the symmetry plane,
+/// averaged per junction, then moved inside and centred across the body's axis (hind to
+/// front): a biped's along forward (its torso stands up), a quadruped's along up (from the
+/// belly into the haunch). Centring along the axis itself would put a biped's hips
+/// halfway up its torso.
 Junctions meshJunctions(const std::vector<ChainReport>& chains, const std::vector<int>& assigned, const ShapeAnalysis& shape,
                         const CharacterFrame& frame, const TriangleGrid& grid) {
   Junctions j;
@@ -185,14 +210,24 @@ Junctions meshJunctions(const std::vector<ChainReport>& chains, const std::vecto
     if (assigned[c] < 0) continue;
     const Extremity& e = shape.extremities[std::size_t(assigned[c])];
     if (e.branch.empty()) continue;
-    // Where the limb meets the body, in the middle of the body there (a leg's root is at
-    // the belly, the hip inside the haunch above it).
-    const Vec3 root = middleAlong(grid, ontoPlane(e.branch.back().centre, frame.left, frame.planePoint), frame.up);
+    // A hip lies inside the body above where the leg leaves it (a penguin's stubs start
+    // at its belly's underside).
+    const Vec3 root = ontoPlane(chains[c].role == ChainRole::Leg ? insideRoot(e) : e.branch.back().centre, frame.left,
+                                frame.planePoint);
     if (chains[c].role == ChainRole::Leg) hind += root, ++legs;
     if (chains[c].role == ChainRole::Arm || chains[c].role == ChainRole::Head) front += root, ++fronts;
   }
   if (legs) j.hind = hind / float(legs), j.hasHind = true;
   if (fronts) j.front = front / float(fronts), j.hasFront = true;
+  Vec3 across = frame.up;
+  if (j.hasHind && j.hasFront && (j.front - j.hind).norm() > 1e-3f * shape.height) {
+    const Vec3 a = frame.left.cross(j.front - j.hind);
+    if (a.norm() > 1e-6f) across = a.normalized();
+  }
+  const Vec3 inside = grid.contains(shape.centre) ? shape.centre : ontoPlane(shape.centre, frame.left, frame.planePoint);
+  const auto centred = [&](const Vec3& root) { return middleAlong(grid, pullInside(grid, root, inside), across); };
+  if (j.hasHind) j.hind = centred(j.hind);
+  if (j.hasFront) j.front = centred(j.front);
   return j;
 }
 
@@ -298,6 +333,21 @@ Polyline limbCurve(const Extremity& e, const Vec3& start, const Vec3* tip) {
   return Polyline(std::move(points));
 }
 
+bool hasRole(const ShapeAnalysis& shape, ExtremityRole role) {
+  return std::any_of(shape.extremities.begin(), shape.extremities.end(), [&](const Extremity& e) { return e.role == role; });
+}
+
+/// From `start` along `direction` to a tenth short of the surface (or to `tip`, a marker):
+/// where a head chain goes when the mesh shows no head of its own (a penguin's, a head
+/// between two ears).
+Polyline toTheSurface(const TriangleGrid& grid, const Vec3& start, const Vec3& direction, const Vec3* tip) {
+  if (tip) return Polyline({start, *tip});
+  if (direction.norm() <= 0.0f) return Polyline({start});
+  const Vec3 d = direction.normalized();
+  const auto hit = grid.firstHit(start, d, 2.0f * grid.bounds().diagonal());
+  return Polyline({start, hit ? Vec3(start + 0.9f * hit->t * d) : start});
+}
+
 /// Points of the segment a-b (five) outside the mesh.
 int outsidePoints(const TriangleGrid& grid, const Vec3& a, const Vec3& b) {
   int outside = 0;
@@ -305,38 +355,60 @@ int outsidePoints(const TriangleGrid& grid, const Vec3& a, const Vec3& b) {
   return outside;
 }
 
-/// Slides each free joint along the curve (up to 15% of its length either way) to where
-/// the bones meeting there leave the mesh least: a straight bone across a bent limb (a
-/// horse's hock, an elbow) cuts its corner.
+/// Chooses where along `curve` the chain's joints go: each free joint at its template
+/// place or up to 30% of the curve either way (the end only back toward the root), the
+/// combination whose bones leave the mesh least, then nearest the template's places. A
+/// straight bone across a bent limb (a hock, an elbow, a tail hanging from the rump) cuts
+/// its corner; another place along the curve does not. Joint 0 and marked joints stay.
 std::vector<Vec3> keepBonesInside(const TriangleGrid& grid, const Polyline& curve, std::vector<Vec3> joints,
                                   const std::vector<std::pair<std::size_t, Vec3>>& fixed) {
-  const float step = 0.05f * curve.length();
-  for (std::size_t i = 1; i + 1 < joints.size(); ++i) {
-    if (std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == i; })) continue;
+  struct Candidate {
+    Vec3 p;
+    float arc, shift;
+  };
+  const std::size_t n = joints.size();
+  const float length = curve.length();
+  if (n < 2 || length <= 0.0f) return joints;
+  std::vector<std::vector<Candidate>> candidates(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const float s0 = curve.project(joints[i]);
-    int best = outsidePoints(grid, joints[i - 1], joints[i]) + outsidePoints(grid, joints[i], joints[i + 1]);
-    Vec3 chosen = joints[i];
-    for (int k : {1, -1, 2, -2, 3, -3}) {
-      if (best == 0) break;
-      const Vec3 p = curve.at(s0 + float(k) * step);
-      const int outside = outsidePoints(grid, joints[i - 1], p) + outsidePoints(grid, p, joints[i + 1]);
-      if (outside < best) best = outside, chosen = p;
+    const bool pinned = i == 0 || std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == i; });
+    if (pinned) {
+      candidates[i].push_back({joints[i], s0, 0.0f});
+      continue;
     }
-    joints[i] = chosen;
+    const bool end = i + 1 == n;
+    for (int k = end ? 0 : -6; k <= 6; ++k) {
+      const float shift = end ? -0.025f * float(k) : 0.05f * float(k);
+      const float s = std::clamp(s0 + shift * length, 0.0f, length);
+      candidates[i].push_back({k == 0 ? joints[i] : curve.at(s), s, std::abs(shift)});
+    }
+  }
+  // Dynamic programming over consecutive pairs: a bone's cost is its points outside.
+  const float kInfinity = std::numeric_limits<float>::infinity();
+  std::vector<std::vector<float>> cost(n);
+  std::vector<std::vector<int>> from(n);
+  cost[0].assign(candidates[0].size(), 0.0f);
+  for (std::size_t i = 1; i < n; ++i) {
+    cost[i].assign(candidates[i].size(), kInfinity);
+    from[i].assign(candidates[i].size(), 0);
+    for (std::size_t c = 0; c < candidates[i].size(); ++c)
+      for (std::size_t b = 0; b < candidates[i - 1].size(); ++b) {
+        const Candidate &prev = candidates[i - 1][b], &here = candidates[i][c];
+        if (!(cost[i - 1][b] < kInfinity) || (candidates[i].size() > 1 && here.arc <= prev.arc)) continue;
+        const float total = cost[i - 1][b] + float(outsidePoints(grid, prev.p, here.p)) + 0.1f * here.shift;
+        if (total < cost[i][c]) cost[i][c] = total, from[i][c] = int(b);
+      }
+  }
+  int chosen = int(std::min_element(cost[n - 1].begin(), cost[n - 1].end()) - cost[n - 1].begin());
+  if (!(cost[n - 1][std::size_t(chosen)] < kInfinity)) return joints;
+  for (std::size_t i = n; i-- > 0;) {
+    joints[i] = candidates[i][std::size_t(chosen)].p;
+    if (i > 0) chosen = from[i][std::size_t(chosen)];
   }
   return joints;
 }
 
-/// Moves `p` toward `towards` until it is inside the mesh (a dozen halvings), when it is not.
-Vec3 pullInside(const TriangleGrid& grid, Vec3 p, const Vec3& towards) {
-  if (grid.contains(p) || !grid.contains(towards)) return p;
-  Vec3 in = towards, out = p;
-  for (int i = 0; i < 12; ++i) {
-    const Vec3 mid = 0.5f * (in + out);
-    (grid.contains(mid) ? in : out) = mid;
-  }
-  return in;
-}
 
 /// The ring radius of `e`'s branch nearest `p`.
 float ringRadiusNear(const Extremity& e, const Vec3& p) {
@@ -379,15 +451,38 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
   rig.symmetry.normal = frame.left;
   rig.symmetry.offset = frame.left.dot(frame.planePoint);
 
+  // A head the mesh does not set off from its body: straight up to the top.
+  const bool headless = shape.problem.empty() && !hasRole(shape, ExtremityRole::Head);
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    const ChainReport& chain = chains[c];
+    if (chain.role != ChainRole::Head || assigned[c] >= 0 || !headless) continue;
+    RigHandle &first = rig.handles[std::size_t(chain.handles.front())], &last = rig.handles[std::size_t(chain.handles.back())];
+    const Vec3 start = pullInside(grid, first.head, shape.centre);
+    const Vec3* tip = tipMarker(options.markers, last.name);
+    const Polyline curve = toTheSurface(grid, start, last.tail - first.head, tip);
+    if (curve.length() <= 0.0f) continue;
+    const auto fixed = jointMarkers(templateRig, chain.handles, options.markers);
+    const std::vector<Vec3> joints = layAlong(curve, jointFractions(chainJoints(templateRig, chain.handles)), fixed);
+    for (std::size_t k = 0; k < chain.handles.size(); ++k) {
+      RigHandle& h = rig.handles[std::size_t(chain.handles[k])];
+      setHandle(h, joints[k], joints[k + 1]);
+      const float section = sectionRadius(grid, 0.5f * (h.head + h.tail), (h.tail - h.head).normalized(), shape.height, 0.0f);
+      if (section > 0.0f) h.radius = options.radiusFraction * section;
+    }
+  }
+
   // The limbs: along their branches.
   for (std::size_t c = 0; c < chains.size(); ++c) {
     const ChainReport& chain = chains[c];
     if (!isLimb(chain.role) || assigned[c] < 0) continue;
     const Extremity& e = shape.extremities[std::size_t(assigned[c])];
     const std::vector<float> fractions = jointFractions(chainJoints(templateRig, chain.handles));
-    // Where the body map put the chain's start, inside the body (toward the limb's root).
-    const Vec3 start = pullInside(grid, rig.handles[std::size_t(chain.handles.front())].head,
-                                  e.branch.empty() ? shape.centre : e.branch.back().centre);
+    // Where the body map put the chain's start, inside the body (toward the limb's root);
+    // a tail's at its own root, just inside the rump (the map's hips may be far from it).
+    const Vec3 mapped = rig.handles[std::size_t(chain.handles.front())].head;
+    const Vec3 start = chain.role == ChainRole::Tail && e.branch.size() >= 2
+                           ? pullInside(grid, insideRoot(e), mapped)
+                           : pullInside(grid, mapped, e.branch.empty() ? shape.centre : e.branch.back().centre);
     const Vec3* tip = tipMarker(options.markers, rig.handles[std::size_t(chain.handles.back())].name);
     const Polyline curve = limbCurve(e, start, tip);
     if (curve.length() <= 0.0f) continue;
@@ -420,7 +515,11 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
       const Vec3 axis = (h.tail - h.head).norm() > 0.0f ? Vec3((h.tail - h.head).normalized()) : frame.up;
       const float reach = 0.6f * std::max(shape.height, 1e-6f);
       Vec3 head = pullInside(grid, h.head, centre), tail = pullInside(grid, h.tail, centre);
-      for (Vec3* p : {&head, &tail}) *p = middleAlong(grid, middleAlong(grid, *p, frame.left), frame.up);
+      // Across the bone in the symmetry plane: a biped's upright spine centred front to
+      // back, a quadruped's level one belly to back.
+      const Vec3 crossing = frame.left.cross(axis);
+      const Vec3 across = crossing.norm() > 0.3f ? Vec3(crossing.normalized()) : frame.up;
+      for (Vec3* p : {&head, &tail}) *p = middleAlong(grid, middleAlong(grid, *p, frame.left), across);
       // A glued head moves with its parent's tail.
       if (h.parent >= 0 && templateRig.handles[std::size_t(index)].head.isApprox(templateRig.handles[std::size_t(h.parent)].tail))
         head = rig.handles[std::size_t(h.parent)].tail;
@@ -437,7 +536,7 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
   for (std::size_t c = 0; c < chains.size(); ++c) {
     if (assigned[c] >= 0) {
       used[std::size_t(assigned[c])] = 1;
-    } else if (isLimb(chains[c].role) && shape.problem.empty()) {
+    } else if (isLimb(chains[c].role) && shape.problem.empty() && !(headless && chains[c].role == ChainRole::Head)) {
       ChainReport& report = result.chains[c];
       report.status = ChainStatus::Failed;
       report.problems.insert(report.problems.begin(), std::string("no limb found for it: the mesh has no free ") +

@@ -84,7 +84,7 @@ std::vector<Extremity> findExtremities(const ShapeAnalysis& shape, std::uint32_t
   std::vector<Extremity> tips;
   for (std::uint32_t c : candidates) {
     const float strength = (agd[c] - low) / (high - low);
-    if (strength < options.minStrength) break;
+    if (strength < options.minStrength || agd[c] < options.minProtrusion * low) break;
     if (suppressed[c]) continue;
     const std::vector<float> ball = graphDistances(graph, std::span(&c, 1), nullptr, radius);
     for (std::size_t i = 0; i < n; ++i)
@@ -201,6 +201,14 @@ std::vector<BranchSample> traceBranch(const ShapeAnalysis& shape, std::uint32_t 
   const float bodyRadius = body.empty() ? bandRadii[centre - 1] : body[body.size() / 2];
   std::size_t root = centre - 1;
   while (root > 0 && !(bandRadii[root] < 0.5f * bodyRadius && bandRadii[root - 1] < 0.5f * bodyRadius)) --root;
+  // A thin limb leaving a broad body (a tail at the rump) ends where its ring's radius
+  // jumps: rings past that are crescents on the body, their centres outside it. Only in
+  // the branch's outer half, so a hand's thumb does not cut the arm at the palm.
+  for (std::size_t k = 1; k <= root; ++k)
+    if (rings[k].distance > 0.5f * rings[root].distance && rings[k].radius > 1.6f * rings[k - 1].radius) {
+      root = k - 1;
+      break;
+    }
   rings.resize(root + 1);
   return rings;
 }

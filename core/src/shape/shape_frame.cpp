@@ -406,9 +406,12 @@ void orientShape(ShapeAnalysis& shape, const Mesh& mesh) {
       if (a != head && !shape.extremities[std::size_t(a)].front && (tail < 0 || a < tail)) tail = a;
     if (tail >= 0) shape.extremities[std::size_t(tail)].role = ExtremityRole::Tail;
   } else {
-    // A biped: the highest tip on the plane is the head; the most lateral tip on each side a hand.
+    // A biped: the highest tip on the plane, in the upper part, is the head (none where the
+    // head is not set off from the body, or stands between ears); the most lateral tip on
+    // each side a hand.
     for (int a : axial)
-      if (head < 0 || up.dot(shape.extremities[std::size_t(a)].position) > up.dot(shape.extremities[std::size_t(head)].position))
+      if (up.dot(shape.extremities[std::size_t(a)].position) - low > 0.6f * h &&
+          (head < 0 || up.dot(shape.extremities[std::size_t(a)].position) > up.dot(shape.extremities[std::size_t(head)].position)))
         head = a;
     if (head >= 0) shape.extremities[std::size_t(head)].role = ExtremityRole::Head;
     for (int sideSign : {1, -1}) {

@@ -1,4 +1,4 @@
-// Tests of detectUpAxis and the axis helpers, on the shared meshes and the figure turned
+// Tests of flatSideUpAxis and the axis helpers, on the shared meshes and the figure turned
 // every way the hard-mesh corpus turns them.
 
 #include <gtest/gtest.h>
@@ -34,20 +34,20 @@ TEST(UpAxis, DetectedOnMeshesTurnedEveryWay) {
   for (const char* name : {"armadillo_14k.obj", "bunny.obj", "human_man.obj"})
     bases.emplace_back(name, loadMesh(test::sharedMesh(name)));
   for (const auto& [name, base] : bases) {
-    const UpAxisGuess guess = detectUpAxis(base);
+    const UpAxisGuess guess = flatSideUpAxis(base);
     EXPECT_EQ(guess.axis, UpAxis::PosY) << name;
     EXPECT_GT(guess.confidence, 0.2f) << name;
     for (const test::HardMesh& hard : test::hardMeshes(name, base)) {
       if (!hard.closed) continue;  // the cut variants lose part of their ground
-      EXPECT_TRUE(upVector(detectUpAxis(hard.mesh).axis).isApprox(hard.up))
-          << hard.name << ": got " << upAxisName(detectUpAxis(hard.mesh).axis);
+      EXPECT_TRUE(upVector(flatSideUpAxis(hard.mesh).axis).isApprox(hard.up))
+          << hard.name << ": got " << upAxisName(flatSideUpAxis(hard.mesh).axis);
     }
     const Mesh negY = test::turnedUp(base, -Eigen::Vector3f::UnitY());
-    EXPECT_EQ(detectUpAxis(negY).axis, UpAxis::NegY) << name;
+    EXPECT_EQ(flatSideUpAxis(negY).axis, UpAxis::NegY) << name;
   }
 }
 
 TEST(UpAxis, NoGroundMeansYWithNoConfidence) {
-  EXPECT_EQ(detectUpAxis(Mesh{}).axis, UpAxis::PosY);
-  EXPECT_EQ(detectUpAxis(Mesh{}).confidence, 0.0f);
+  EXPECT_EQ(flatSideUpAxis(Mesh{}).axis, UpAxis::PosY);
+  EXPECT_EQ(flatSideUpAxis(Mesh{}).confidence, 0.0f);
 }

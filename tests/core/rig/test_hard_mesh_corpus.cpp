@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <limits>
 
 #include "hard_meshes.h"
 #include "posemls/animation/pose_evaluation.h"
@@ -22,6 +23,8 @@
 #include "posemls/rig/ik.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
+#include "posemls/shape/character_axes.h"
+#include "posemls/shape/shape_analysis.h"
 #include "test_clips.h"
 #include "test_paths.h"
 
@@ -52,8 +55,10 @@ void checkLegIk(const test::HardMesh& hard, Rig rig) {
                           (rig.handles[std::size_t(foot)].pivot() - rig.handles[std::size_t(shin)].pivot()).norm();
   Pose kept = pose;
   solveIk(rig, restIkControls(rig), kept);
-  EXPECT_LT((pivotOf(rig, kept, foot) - shownFoot).norm(), 1e-4f * legLength) << "adding the chain moved the foot";
-  EXPECT_LT((pivotOf(rig, kept, shin) - shownKnee).norm(), 1e-3f * legLength) << "adding the chain moved the knee";
+  // Floats far from the origin (the "far" variant) round at a few ulps of the position.
+  const float rounding = 8.0f * std::numeric_limits<float>::epsilon() * shownFoot.norm();
+  EXPECT_LT((pivotOf(rig, kept, foot) - shownFoot).norm(), 1e-4f * legLength + rounding) << "adding the chain moved the foot";
+  EXPECT_LT((pivotOf(rig, kept, shin) - shownKnee).norm(), 1e-3f * legLength + rounding) << "adding the chain moved the knee";
 
   // Lift the foot by a fifth of the leg along the mesh's up (Z or X for the turned variants).
   std::vector<IkControls> controls = restIkControls(rig);
@@ -80,15 +85,13 @@ void checkLegIk(const test::HardMesh& hard, Rig rig) {
 
 void runCorpusCase(const test::HardMesh& hard, const Rig& templ, const std::filesystem::path& dir, bool exportIt) {
   SCOPED_TRACE(hard.name);
-  const UpAxisGuess up = detectUpAxis(hard.mesh);
-  if (hard.closed) {
-    EXPECT_TRUE(upVector(up.axis).isApprox(hard.up)) << "detected " << upAxisName(up.axis);
-  }
+  const CharacterAxes axes = detectCharacterAxes(hard.mesh);
+  EXPECT_TRUE(upVector(axes.up).isApprox(hard.up)) << "detected " << upAxisName(axes.up);
   const OrientationReport orientation = analyzeOrientation(hard.mesh);
   EXPECT_EQ(orientation.orientation == SurfaceOrientation::InsideOut, hard.insideOut);
 
   FitOptions options;
-  options.up = up.axis;
+  options.up = axes.up;
   const FitResult fit = fitRig(templ, hard.mesh, options);
   ASSERT_EQ(fit.chains.size(), rigChains(templ).size());
   if (hard.closed) {
@@ -96,7 +99,8 @@ void runCorpusCase(const test::HardMesh& hard, const Rig& templ, const std::file
   }
   // An independent check agrees with the report: no chain called placed is outside or in another's limb.
   const TriangleGrid grid(hard.mesh);
-  const std::vector<ChainReport> again = checkRigChains(fit.rig, grid);
+  const ShapeAnalysis shape = analyseShape(hard.mesh);
+  const std::vector<ChainReport> again = checkRigChains(fit.rig, shape, grid);
   for (std::size_t i = 0; i < fit.chains.size(); ++i) {
     const ChainReport& reported = fit.chains[i];
     if (reported.status == ChainStatus::Failed) {

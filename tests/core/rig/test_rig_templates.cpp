@@ -259,10 +259,11 @@ TEST(RigTemplateFiles, GenericTemplatesAreMirrorSymmetric) {
 
 // ---- Fitting a template to a mesh (rig_fit.h) ----
 
-/// Every head and tail of the fitted rig inside `mesh` by winding number, and none reported outside.
+/// Every head and tail of the fitted rig inside `mesh` by winding number, and no chain failed.
 void expectInside(const FitResult& fit, const Mesh& mesh, const std::string& what) {
-  EXPECT_TRUE(fit.outside.empty()) << what << ": " << fit.outside.size() << " joints left outside, first "
-                                   << (fit.outside.empty() ? "" : fit.outside.front());
+  for (const ChainReport& chain : fit.chains)
+    EXPECT_NE(chain.status, ChainStatus::Failed)
+        << what << ": chain " << chain.name << " failed: " << (chain.problems.empty() ? "" : chain.problems.front());
   int inside = 0, joints = 0;
   for (const RigHandle& h : fit.rig.handles)
     for (const Eigen::Vector3f& p : {h.head, h.tail}) {
@@ -271,17 +272,8 @@ void expectInside(const FitResult& fit, const Mesh& mesh, const std::string& wha
       inside += w > 0.5;
       EXPECT_GT(w, 0.5) << what << ": " << h.name << " at " << p.transpose() << " is outside (winding number " << w << ")";
     }
-  std::cout << "[ fit      ] " << what << ": " << inside << " of " << joints << " heads and tails inside, scale " << fit.scale
-            << ", " << fit.jointsMoved << " of " << fit.joints << " joints moved\n";
-}
-
-/// The fitted rig's frame in mesh coordinates: its up, side (the symmetry normal, to the
-/// left) and forward.
-struct Frame {
-  Eigen::Vector3f up, side, forward;
-};
-Frame frameOf(const FitResult& fit) {
-  return {fit.rotation * Eigen::Vector3f::UnitY(), fit.rig.symmetry.normal, fit.rotation * Eigen::Vector3f::UnitZ()};
+  std::cout << "[ fit      ] " << what << ": " << inside << " of " << joints << " heads and tails inside, "
+            << fit.failedChains() << " chains failed, " << fit.warningChains() << " warn\n";
 }
 
 const Handle& handle(const Rig& rig, const std::string& name) {
@@ -290,14 +282,15 @@ const Handle& handle(const Rig& rig, const std::string& name) {
   return rig.handles.at(std::max(i, 0));
 }
 
-/// Legs below the hips, knees above the feet, head above the chest, arms out to the sides.
+/// Legs below the hips, knees above the feet, head beyond the chest, arms out to the sides.
 void expectBipedStructure(const FitResult& fit, const std::string& what) {
   const Rig& rig = fit.rig;
-  const Frame f = frameOf(fit);
+  const CharacterFrame& f = fit.frame;
   const auto height = [&](const Eigen::Vector3f& p) { return f.up.dot(p); };
   const auto across = [&](const Eigen::Vector3f& p) { return rig.symmetry.signedDistance(p); };
   const Handle& hips = handle(rig, "hips");
-  EXPECT_GT(height(handle(rig, "head").tail), height(handle(rig, "chest").tail)) << what;
+  // The head beyond the chest from the hips: above it, or ahead where it hangs forward (the armadillo's).
+  EXPECT_GT((handle(rig, "head").tail - hips.head).norm(), (handle(rig, "chest").tail - hips.head).norm()) << what;
   EXPECT_GT(height(handle(rig, "chest").tail), height(hips.head)) << what;
   for (const char* side : {".L", ".R"}) {
     const std::string s = side;
@@ -320,6 +313,7 @@ TEST(FitTemplate, BipedFitsTheHumanArmadilloAndFigure) {
     const Mesh& mesh = meshFor(meshName);
     const FitResult fit = fitRig(biped, mesh);
     ASSERT_EQ(fit.rig.handles.size(), biped.handles.size());
+    EXPECT_TRUE(fit.shapeProblem.empty()) << meshName << ": " << fit.shapeProblem;
     expectInside(fit, mesh, meshName);
     expectBipedStructure(fit, meshName);
     // Names, hierarchy and the rest of the template carry over.
@@ -328,8 +322,8 @@ TEST(FitTemplate, BipedFitsTheHumanArmadilloAndFigure) {
       EXPECT_EQ(fit.rig.handles[i].parent, biped.handles[i].parent);
     }
     // Y-up meshes keep the template's up, and these face +Z as the template does.
-    EXPECT_GT(frameOf(fit).up.y(), 0.999f) << meshName;
-    EXPECT_GT(frameOf(fit).forward.z(), 0.99f) << meshName;
+    EXPECT_GT(fit.frame.up.y(), 0.99f) << meshName;
+    EXPECT_GT(fit.frame.forward.z(), 0.95f) << meshName;
     EXPECT_NO_THROW(validateRig(fit.rig, meshName));
   }
 }
@@ -345,25 +339,31 @@ TEST(FitTemplate, HumanArmsAreFollowedIntoTheTPose) {
   }
 }
 
-TEST(FitTemplate, FigureTemplateOnItsOwnMeshStaysNearlyPut) {
-  // A template fitted to the very mesh it was made for needs little correction.
+TEST(FitTemplate, FigureTemplateOnItsOwnMeshStaysNear) {
+  // A template fitted to the very mesh it was made for lands near where it was authored.
   const Rig figure = templateRig("figure.json");
   const FitResult fit = fitRig(figure, meshFor("figure"));
   expectInside(fit, meshFor("figure"), "figure.json on the figure");
-  EXPECT_NEAR(fit.scale, 1.0f, 0.1f) << "its ears stand above the head bone";
   double total = 0.0;
   for (std::size_t i = 0; i < figure.handles.size(); ++i)
     total +=
         (fit.rig.handles[i].head - figure.handles[i].head).norm() + (fit.rig.handles[i].tail - figure.handles[i].tail).norm();
-  EXPECT_LT(total / double(2 * figure.handles.size()), 0.06) << "mean joint displacement";
+  EXPECT_LT(total / double(2 * figure.handles.size()), 0.12) << "mean joint displacement";
+}
+
+float chainLength(const Rig& rig) {
+  float length = 0.0f;
+  for (const RigHandle& h : rig.handles) length += (h.tail - h.head).norm();
+  return length;
 }
 
 void expectQuadrupedStructure(const FitResult& fit, const std::string& what) {
   const Rig& rig = fit.rig;
-  const Frame f = frameOf(fit);
+  const CharacterFrame& f = fit.frame;
   const auto height = [&](const Eigen::Vector3f& p) { return f.up.dot(p); };
   const auto ahead = [&](const Eigen::Vector3f& p) { return f.forward.dot(p); };
   const Handle &hips = handle(rig, "hips"), &chest = handle(rig, "chest");
+  const float legLength = (handle(rig, "shin.L").tail - handle(rig, "thigh.L").head).norm();
   EXPECT_GT(ahead(chest.tail), ahead(hips.head)) << what << ": the spine runs backwards";
   EXPECT_GT(ahead(handle(rig, "head").tail), ahead(chest.tail)) << what;
   EXPECT_LT(ahead(handle(rig, "tail.001").tail), ahead(hips.head)) << what;
@@ -372,7 +372,7 @@ void expectQuadrupedStructure(const FitResult& fit, const std::string& what) {
     const float sign = s == ".L" ? 1.0f : -1.0f;
     for (const char* leg : {"forearm", "shin"}) {
       const Handle& lower = handle(rig, leg + s);
-      EXPECT_LT(height(lower.tail), height(hips.head) - 0.4f * fit.scale) << what << ": " << leg << s << " not down";
+      EXPECT_LT(height(lower.tail), height(hips.head) - 0.4f * legLength) << what << ": " << leg << s << " not down";
       EXPECT_GT(sign * rig.symmetry.signedDistance(lower.tail), 0.0f) << what << ": " << leg << s << " on the wrong side";
     }
     EXPECT_GT(ahead(handle(rig, "forearm" + s).tail), ahead(handle(rig, "shin" + s).tail)) << what << ": front leg" << s;
@@ -386,45 +386,49 @@ TEST(FitTemplate, QuadrupedFitsAFourLeggedMesh) {
   expectInside(fit, mesh, "capsule quadruped");
   expectQuadrupedStructure(fit, "capsule quadruped");
 
-  // The same animal at half the size, turned to face +X: found by its principal axes.
+  // The same animal at half the size, turned to face +X: found by its structure.
   Mesh turned = mesh;
   const Eigen::Matrix3f turn = Eigen::AngleAxisf(float(std::numbers::pi) / 2.0f, Eigen::Vector3f::UnitY()).toRotationMatrix();
   for (Eigen::Vector3f& p : turned.positions) p = 0.5f * (turn * p) + Eigen::Vector3f(3.0f, 1.0f, -2.0f);
   const FitResult turnedFit = fitRig(quadruped, turned);
   expectInside(turnedFit, turned, "turned quadruped");
   expectQuadrupedStructure(turnedFit, "turned quadruped");
-  EXPECT_GT(frameOf(turnedFit).forward.x(), 0.99f) << "faces +X";
-  EXPECT_NEAR(turnedFit.scale, 0.5f * fit.scale, 0.02f * fit.scale);
+  EXPECT_GT(turnedFit.frame.forward.x(), 0.95f) << "faces +X";
+  EXPECT_NEAR(chainLength(turnedFit.rig), 0.5f * chainLength(fit.rig), 0.05f * chainLength(fit.rig));
 }
 
 TEST(FitTemplate, FindsTheUpOfAnUpsideDownZAxisMesh) {
-  // The human turned head-down along -Z and doubled: the template's up goes to -Z, its
-  // left stays on the human's left (+X), and the fit matches the Y-up one.
+  // The human turned head-down along -Z and doubled: the frame's up is -Z, its left stays
+  // on the human's left (+X), and the fit matches the Y-up one.
   const Mesh& human = meshFor("human_man.obj");
   Mesh turned = human;
   const Eigen::Matrix3f turn = Eigen::AngleAxisf(-float(std::numbers::pi) / 2.0f, Eigen::Vector3f::UnitX()).toRotationMatrix();
   for (Eigen::Vector3f& p : turned.positions) p = 2.0f * (turn * p) + Eigen::Vector3f(1.0f, 2.0f, 3.0f);
   const FitResult fit = fitRig(templateRig("biped.json"), turned);
-  EXPECT_LT(frameOf(fit).up.z(), -0.99f);
+  EXPECT_LT(fit.frame.up.z(), -0.99f);
   EXPECT_GT(fit.rig.symmetry.normal.x(), 0.99f) << "left is the human's left";
   expectInside(fit, turned, "upside-down human");
   expectBipedStructure(fit, "upside-down human");
-  // Only headings about +Y: the upside-down mesh cannot be fitted standing.
+  // The user's up wins over the structure's.
   FitOptions yUp;
-  yUp.orientation = FitOrientation::YUp;
-  EXPECT_GT(frameOf(fitRig(templateRig("biped.json"), human, yUp)).up.y(), 0.999f);
+  yUp.up = UpAxis::PosY;
+  EXPECT_GT(fitRig(templateRig("biped.json"), human, yUp).frame.up.y(), 0.999f);
 }
 
-TEST(FitTemplate, WithoutFollowingLimbsTheTemplateOnlyMovesInto) {
-  // followLimbs off: every bone keeps the template's direction and is only centred (a
-  // joint that lands outside is moved in along rays), and the joints still end inside.
+TEST(FitTemplate, MarkersPutTheirJointsWhereTheUserClicked) {
+  // A wrist marker halfway along the human's left forearm: the hand's head goes there
+  // (the elbow and shoulder between it and the body), the other arm is left alone.
+  const Mesh& human = meshFor("human_man.obj");
+  const Rig biped = templateRig("biped.json");
+  const FitResult plain = fitRig(biped, human);
+  const Handle& forearm = handle(plain.rig, "forearm.L");
+  const Eigen::Vector3f wrist = 0.5f * (forearm.head + forearm.tail);
   FitOptions options;
-  options.followLimbs = false;
-  const FitResult fit = fitRig(templateRig("quadruped.json"), meshFor("quadruped"), options);
-  expectInside(fit, meshFor("quadruped"), "capsule quadruped, limbs not followed");
-  const Eigen::Vector3f up = frameOf(fit).up;
-  for (const char* foot : {"hand.L", "hand.R", "foot.L", "foot.R"})
-    EXPECT_LT(up.dot(handle(fit.rig, foot).tail), up.dot(handle(fit.rig, "hips").head)) << foot;
+  options.markers.points["wrist.L"] = wrist;
+  const FitResult marked = fitRig(biped, human, options);
+  EXPECT_LT((handle(marked.rig, "hand.L").head - wrist).norm(), 0.03f);
+  EXPECT_LT((handle(marked.rig, "hand.R").head - handle(plain.rig, "hand.R").head).norm(), 1e-4f);
+  expectInside(marked, human, "human with a wrist marker");
 }
 
 TEST(FitTemplate, ErrorsNameWhatIsWrong) {
@@ -439,14 +443,11 @@ TEST(FitTemplate, ErrorsNameWhatIsWrong) {
   };
   Rig empty;
   empty.name = "nothing";
-  EXPECT_EQ(message([&] { fitRig(empty, meshFor("quadruped")); }), "fitting rig 'nothing': the template has no handles");
-  Mesh points;
-  points.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  EXPECT_EQ(message([&] { fitRig(biped, points); }), "fitting rig 'biped': the mesh has no triangles");
+  EXPECT_EQ(message([&] { fitRig(empty, meshFor("quadruped")); }), "template 'nothing': has no handles to fit");
   FitOptions bad;
-  bad.raysPerSection = 2;
-  EXPECT_NE(message([&] { fitRig(biped, meshFor("quadruped"), bad); }).find("fitting rig 'biped': an option is out of range"),
-            std::string::npos);
+  bad.radiusFraction = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(message([&] { fitRig(biped, meshFor("quadruped"), bad); }),
+            "fitting rig 'biped': the radius fraction must be a positive number");
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include <QStatusBar>
 
 #include "actions/rig_actions.h"
-#include "dialogs/fit_report_dialog.h"
+#include "docks/fit_report_dock.h"
 #include "gui_test_support.h"
 #include "hard_meshes.h"
 #include "posemls/mesh/mesh_io.h"
@@ -154,7 +154,7 @@ TEST_F(RealMeshes, TheStatusLineWarnsOnlyAboutTheOpenMesh) {
 TEST_F(RealMeshes, FittingIntoABallReportsFailedChainsAndSelectsThem) {
   document().setMesh(test::uvSphere(24, 32, 0.5f, Eigen::Vector3f(0, 0.5f, 0)), {}, "ball");
   ASSERT_TRUE(window_.rigActions().loadTemplate(QStringLiteral(POSEMLS_RIGS_DIR) + "/biped.json"));
-  auto* panel = window_.findChild<FitReportDialog*>();
+  auto* panel = window_.findChild<FitReportDock*>();
   ASSERT_NE(panel, nullptr);
   EXPECT_TRUE(panel->isVisible()) << "failed chains open the panel";
   EXPECT_EQ(panel->list()->count(), int(rigChains(document().rig()).size()));
