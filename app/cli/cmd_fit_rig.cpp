@@ -61,7 +61,7 @@ int runFitRig(Args& args) {
               options.markers.empty() ? "" : (", with " + std::to_string(options.markers.points.size()) + " markers").c_str());
   std::printf("  ");
   printVector("up", fit.frame.up);
-  std::printf("%s, ", options.up ? " (given)" : "");
+  std::printf("%s, ", options.up ? " (given)" : " (detected)");
   printVector("forward", fit.frame.forward);
   std::printf("; confidence up %.2f, forward %.2f\n", double(fit.frame.upConfidence), double(fit.frame.forwardConfidence));
   if (!fit.shapeProblem.empty()) std::printf("warning: %s\n", fit.shapeProblem.c_str());

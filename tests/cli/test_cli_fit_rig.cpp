@@ -27,8 +27,11 @@ TEST(CliFitRig, FitsTheBipedIntoTheHuman) {
   const auto human = test::sharedMesh("human_man.obj");
   const auto r = test::runCli("fit-rig " + quoted(human) + " --template " + quoted(kBiped) + " -o " + quoted(out));
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  for (const char* said : {"fitted template 'biped'", "scale ", "joints moved", "every joint inside", "wrote "})
+  for (const char* said : {"fitted template 'biped'", "up (0.000, 1.000, 0.000)", "chains: 7 placed, 0 with warnings, 0 failed",
+                           "neck           head   placed at the head", "thigh.L        leg    placed at the foot, left",
+                           "shoulder.R     arm    placed at the hand, right", "wrote "})
     EXPECT_NE(r.output.find(said), std::string::npos) << said << " in:\n" << r.output;
+  EXPECT_EQ(r.output.find("hint:"), std::string::npos) << r.output;
 
   const Rig rig = loadRig(out);
   EXPECT_EQ(rig.name, "human_rig");
@@ -47,19 +50,58 @@ TEST(CliFitRig, FitsTheBipedIntoTheHuman) {
   EXPECT_EQ(d.exitCode, 0) << d.output;
 }
 
-TEST(CliFitRig, OptionsNameAndOrientation) {
+TEST(CliFitRig, OptionsUpMarkersAndName) {
   const auto dir = test::scratchDir("cli_fit_rig_options");
   const auto out = dir / "r.json";
-  const auto r = test::runCli("fit-rig " + quoted(test::sharedMesh("human_man.obj")) + " --template " + quoted(kBiped) +
-                              " --orientation y-up --name adam -o " + quoted(out));
+  const auto human = quoted(test::sharedMesh("human_man.obj"));
+  auto r = test::runCli("fit-rig " + human + " --template " + quoted(kBiped) + " --up +y --name adam -o " + quoted(out));
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_EQ(loadRig(out).name, "adam");
-  const auto bad = test::runCli("fit-rig " + quoted(test::sharedMesh("human_man.obj")) + " --template " + quoted(kBiped) +
-                                " --orientation sideways -o " + quoted(out));
+  EXPECT_NE(r.output.find("up (0.000, 1.000, 0.000) (given)"), std::string::npos) << r.output;
+  const auto bad = test::runCli("fit-rig " + human + " --template " + quoted(kBiped) + " --up sideways -o " + quoted(out));
   EXPECT_EQ(bad.exitCode, 2);
-  EXPECT_NE(bad.output.find("option --orientation: expected auto or y-up, got 'sideways'"), std::string::npos) << bad.output;
-  const auto missing = test::runCli("fit-rig " + quoted(test::sharedMesh("human_man.obj")) + " -o " + quoted(out));
+  EXPECT_NE(bad.output.find("option --up: expected auto, +x, -x, +y, -y, +z or -z, got 'sideways'"), std::string::npos)
+      << bad.output;
+  const auto missing = test::runCli("fit-rig " + human + " -o " + quoted(out));
   EXPECT_EQ(missing.exitCode, 2) << missing.output;
+
+  // A markers file: the left wrist put where the user clicked.
+  const auto markers = dir / "markers.json";
+  std::ofstream(markers) << R"({"format": "posemls-markers", "version": 1, "markers": {"wrist.L": [0.6, 1.43, -0.03]}})";
+  r = test::runCli("fit-rig " + human + " --template " + quoted(kBiped) + " --markers " + quoted(markers) + " -o " + quoted(out));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("with 1 markers"), std::string::npos) << r.output;
+  const Rig rig = loadRig(out);
+  EXPECT_LT((rig.handles[std::size_t(rig.find("hand.L"))].head - Eigen::Vector3f(0.6f, 1.43f, -0.03f)).norm(), 0.03f);
+  // A broken one: named, nothing written.
+  std::filesystem::remove(out);
+  std::ofstream(markers) << R"({"format": "posemls-markers", "version": 1, "markers": {"elbow.X": [0, 1, 0]}})";
+  r = test::runCli("fit-rig " + human + " --template " + quoted(kBiped) + " --markers " + quoted(markers) + " -o " + quoted(out));
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find("markers.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("elbow.X"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CliFitRig, TheQuadrupedOnTheShippedAnimalsSaysWhereEachChainWent) {
+  // The horse and the camel nobody made for this project: every limb at an extremity of
+  // its own role and side, the head forward, the hind legs behind the front ones.
+  const auto dir = test::scratchDir("cli_fit_rig_animals");
+  const auto quadruped = test::sourceDir() / "rigs" / "quadruped.json";
+  for (const char* animal : {"horse_sumner.obj", "camel_sumner.obj"}) {
+    SCOPED_TRACE(animal);
+    const auto out = dir / (std::string(animal) + ".json");
+    const auto r = test::runCli("fit-rig " + quoted(test::sharedMesh(animal)) + " --template " + quoted(quadruped) + " -o " + quoted(out));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    for (const char* said : {"0 failed", "neck           head   placed", "at the head", "upper_arm.L    arm    placed",
+                             "at the foot, left, front", "thigh.R        leg    placed", "at the foot, right"})
+      EXPECT_NE(r.output.find(said), std::string::npos) << said << " in:\n" << r.output;
+    const Rig rig = loadRig(out);
+    const auto tailOf = [&](const char* name) { return rig.handles[std::size_t(rig.find(name))].tail; };
+    EXPECT_GT(tailOf("head").z(), tailOf("chest").z()) << "the head is ahead (+Z)";
+    EXPECT_GT(tailOf("hand.L").z(), tailOf("foot.L").z()) << "forelegs ahead of the hind legs";
+    EXPECT_GT(tailOf("hand.L").x(), 0.0f) << "left is +X";
+  }
 }
 
 TEST(CliFitRig, ErrorsNameTheFile) {

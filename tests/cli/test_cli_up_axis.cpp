@@ -57,7 +57,7 @@ TEST(CliUpAxis, FitRigAndNewProjectOnAZUpInsideOutScan) {
   const auto rigPath = dir / "rig.json";
   const auto fit = test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " -o " + quoted(rigPath));
   ASSERT_EQ(fit.exitCode, 0) << fit.output;
-  for (const char* said : {"mesh up axis +z (detected)", "chains: ", " 0 failed", "every joint inside"})
+  for (const char* said : {"up (0.000, 0.000, 1.000) (detected)", "chains: 7 placed", " 0 failed"})
     EXPECT_NE(fit.output.find(said), std::string::npos) << said << " in:\n" << fit.output;
   const Rig rig = loadRig(rigPath);
   Mesh outward = loadMesh(mesh);
@@ -67,7 +67,7 @@ TEST(CliUpAxis, FitRigAndNewProjectOnAZUpInsideOutScan) {
 
   const auto given =
       test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up +z -o " + quoted(dir / "given.json"));
-  EXPECT_NE(given.output.find("mesh up axis +z (given)"), std::string::npos) << given.output;
+  EXPECT_NE(given.output.find("up (0.000, 0.000, 1.000) (given)"), std::string::npos) << given.output;
   const auto bad =
       test::runCli("fit-rig " + quoted(mesh) + " --template " + quoted(kBiped) + " --up sideways -o " + quoted(dir / "bad.json"));
   EXPECT_NE(bad.exitCode, 0);
