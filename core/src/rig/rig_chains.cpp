@@ -2,6 +2,7 @@
 // the fit's check of a placed rig against the mesh's structure.
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <cmath>
 #include <string>
@@ -87,7 +88,8 @@ std::string percent(float share) { return std::to_string(int(std::lround(100.0f 
 
 /// Every bone inside the mesh along its length: five points each (a point handle: itself).
 /// A bone whose joints are inside and whose middle only grazes the surface (outside by
-/// less than half its radius: a thigh across the crease of a penguin's belly) warns.
+/// less than its radius: a thigh across the crease of a penguin's belly, a straight bone
+/// along a thin curved tail) warns.
 void checkInside(const Rig& rig, const TriangleGrid& grid, ChainReport& report) {
   for (int h : report.handles) {
     const RigHandle& handle = rig.handles[std::size_t(h)];
@@ -107,8 +109,11 @@ void checkInside(const Rig& rig, const TriangleGrid& grid, ChainReport& report) 
       if (k == 4) report.failedJoints.push_back(joint(handle, true));
     }
     if (outside == 0) continue;
-    const std::string where = " at " + std::to_string(outside) + " of its " + std::to_string(samples) + (samples == 1 ? " point" : " points");
-    if (!jointOutside && farthest < 0.5f * handle.radius)
+    char by[48];
+    std::snprintf(by, sizeof by, " (by %.3g)", double(farthest));
+    const std::string where =
+        " at " + std::to_string(outside) + " of its " + std::to_string(samples) + (samples == 1 ? " point" : " points") + by;
+    if (!jointOutside && farthest < handle.radius)
       warn(report, "'" + handle.name + "' grazes the surface" + where);
     else
       fail(report, "'" + handle.name + "' leaves the mesh" + where);

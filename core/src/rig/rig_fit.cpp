@@ -308,7 +308,7 @@ std::vector<Vec3> layAlong(const Polyline& curve, const std::vector<float>& frac
 }
 
 /// The branch's centreline from the limb's start `start` to a few percent of the branch
-/// short of the tip (or to `tip`, where a marker puts it): the curve a limb chain is laid
+/// short of the tip (3%; or to `tip`, where a marker puts it): the curve a limb chain is laid
 /// along. The branch (tip first) is walked from the ring after the one nearest `start`.
 Polyline limbCurve(const Extremity& e, const Vec3& start, const Vec3* tip) {
   std::vector<Vec3> points{start};
@@ -319,13 +319,13 @@ Polyline limbCurve(const Extremity& e, const Vec3& start, const Vec3* tip) {
   std::size_t from = 0;
   for (std::size_t i = 1; i < e.branch.size(); ++i)
     if ((e.branch[i].centre - start).norm() < (e.branch[from].centre - start).norm()) from = i;
-  // The last ring kept: the one nearest the tip marker, else the first a few percent in.
+  // The last ring kept: the one nearest the tip marker, else the first 3% of the branch in.
   std::size_t last = 0;
   if (tip) {
     for (std::size_t i = 1; i < e.branch.size(); ++i)
       if ((e.branch[i].centre - *tip).norm() < (e.branch[last].centre - *tip).norm()) last = i;
   } else {
-    while (last + 1 < e.branch.size() && e.branch[last].distance < 0.06f * e.length()) ++last;
+    while (last + 1 < e.branch.size() && e.branch[last].distance < 0.03f * e.length()) ++last;
   }
   for (std::size_t i = from; i-- > last;) points.push_back(e.branch[i].centre);
   if (points.size() == 1) points.push_back(e.branch[last].centre);

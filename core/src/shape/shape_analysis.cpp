@@ -1,5 +1,6 @@
 #include "posemls/shape/shape_analysis.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -13,6 +14,22 @@ namespace {
 constexpr EnumName<ExtremityRole> kRoleNames[] = {{ExtremityRole::Other, "other"}, {ExtremityRole::Head, "head"},
                                                   {ExtremityRole::Tail, "tail"},   {ExtremityRole::Foot, "foot"},
                                                   {ExtremityRole::Hand, "hand"}};
+/// The spread of `points` (where `keep`) across its thinnest principal direction over the
+/// spread along its largest: 0 for a flat sheet.
+float thinness(const std::vector<Eigen::Vector3f>& points, const std::vector<char>& keep) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double count = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (keep[i]) mean += points[i].cast<double>(), count += 1.0;
+  if (count < 4.0) return 0.0f;
+  mean /= count;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (keep[i]) covariance += (points[i].cast<double>() - mean) * (points[i].cast<double>() - mean).transpose();
+  const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return spread.z() > 0.0 ? float(spread.x() / spread.z()) : 0.0f;
+}
+
 }  // namespace
 
 const char* extremityRoleName(ExtremityRole role) { return enumName(kRoleNames, role); }
@@ -47,6 +64,11 @@ ShapeAnalysis analyseShape(const Mesh& mesh, const ShapeOptions& options, const 
     return shape;
   }
   shape.agd = shape_detail::averageGeodesicDistance(shape.graph, shape.inBody, options.agdSources, shape.diameter, progress);
+  if (const float flatness = thinness(shape.graph.positions, shape.inBody); flatness < 0.02f) {
+    shape.problem = "no limbs found: the shape is flat (its thinnest extent is " + std::to_string(int(std::lround(100.0f * flatness))) +
+                    "% of its largest), a sheet with no inside for bones";
+    return shape;
+  }
   std::uint32_t centre = 0;
   for (std::uint32_t i = 0; i < shape.graph.nodeCount(); ++i)
     if (shape.inBody[i] && (!shape.inBody[centre] || shape.agd[i] < shape.agd[centre])) centre = i;

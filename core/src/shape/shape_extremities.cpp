@@ -97,15 +97,22 @@ std::vector<Extremity> findExtremities(const ShapeAnalysis& shape, std::uint32_t
     tips.push_back(std::move(tip));
     if (tips.size() >= 32) break;  // a spiky ball is not a character
   }
-  // Tips of one limb (two claws of a foot, the fingers of a hand): geodesically closer to
-  // a stronger tip than half their limbs' length. The stronger one stands for the limb.
+  // Tips of one limb (two claws of a foot, a heel, the fingers of a hand, ears beside a
+  // nose): geodesically closer to a stronger tip than half their limbs' length, or than a
+  // 0.45 of their way to the body's centre (a heel's branch may end early, at the foot).
+  // The stronger one stands for the limb.
   std::vector<Extremity> limbs;
+  std::vector<float> toCentre;
   for (Extremity& tip : tips) {
     const std::vector<float> d = graphDistances(graph, std::span(&tip.node, 1));
-    const bool sameLimb = std::any_of(limbs.begin(), limbs.end(), [&](const Extremity& kept) {
-      return d[kept.node] < 0.5f * std::min(kept.length(), tip.length());
-    });
-    if (!sameLimb) limbs.push_back(std::move(tip));
+    const float mine = centreNode < d.size() ? d[centreNode] : 0.0f;
+    bool sameLimb = false;
+    for (std::size_t k = 0; k < limbs.size() && !sameLimb; ++k)
+      sameLimb = d[limbs[k].node] < 0.5f * std::min(limbs[k].length(), tip.length()) ||
+                 d[limbs[k].node] < 0.45f * std::min(toCentre[k], mine);
+    if (sameLimb) continue;
+    limbs.push_back(std::move(tip));
+    toCentre.push_back(mine);
   }
   return limbs;
 }

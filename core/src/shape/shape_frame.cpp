@@ -144,7 +144,7 @@ Stance stanceOf(const ShapeAnalysis& shape, const Body& body, const Vec3& up) {
   // Files are drawn along their axes: where the structure leaves two ups open, an axis wins.
   const float axis = up.cwiseAbs().maxCoeff() > std::cos(5.0f * float(std::numbers::pi) / 180.0f) ? 0.5f : 0.0f;
   stance.score =
-      ground + (stable ? 0.75f : 0.0f) + tallness + 0.25f * massHeight + soleScore + axis;
+      ground + (stable ? 0.75f : 0.0f) + tallness + 1.5f * massHeight + soleScore + axis;
   stance.stable = stable, stance.tallness = tallness, stance.massHeight = massHeight, stance.soles = soleScore;
   return stance;
 }

@@ -67,7 +67,7 @@ struct ShapeOptions {
   ShapeGraphOptions graph;
   int agdSources = 48;              ///< farthest-point sources of the average geodesic distance
   float tipRadius = 0.12f;          ///< a tip is the largest AGD within this share of the shape's geodesic diameter
-  float minStrength = 0.45f;        ///< weaker local maxima (bumps, a belly) are not extremities
+  float minStrength = 0.4f;         ///< weaker local maxima (bumps, a belly) are not extremities
   /// A tip's average geodesic distance is at least this many times the centre's: a ball's
   /// or a blob's bumps (all about as far as the centre) are no limbs.
   float minProtrusion = 1.2f;
