@@ -1,7 +1,9 @@
-// What opening a mesh and fitting a template cost: the up-axis detection and the
-// orientation check on a mesh of about a million triangles (goal: under 100 ms together),
-// against the validation report measured in the same run; and fit-rig of the biped into a
-// 100k-vertex human (goal: under 1 s), against the same fit at the file's own 7k vertices.
+// What opening a mesh and fitting a template cost. Opening: the character axes (the shape
+// analysis, shape/shape_analysis.h) and the orientation check on the armadillo subdivided
+// to 692k vertices, against the validation report measured in the same run. Fitting: the
+// shape analysis and the fit by structure at about 100k vertices (the human subdivided:
+// goal under 1 s) and over 1M (the camel subdivided to 1.4M: goal under 5 s), against the
+// fit of the human as it comes (7k vertices).
 //   posemls_bench_open_fit [--quick] [--repeats N]
 // --quick (the CI smoke) uses the meshes as they are, one repeat, and asserts no time.
 
@@ -17,6 +19,7 @@
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
 #include "posemls/shape/character_axes.h"
+#include "posemls/shape/shape_analysis.h"
 #include "test_paths.h"
 #include "timing.h"
 
@@ -25,7 +28,7 @@ using namespace posemls;
 namespace {
 
 void row(const char* what, const Mesh& mesh, double ms, double baselineMs, const char* goal) {
-  std::printf("| %-34s | %9zu | %9zu | %9.1f | %7.2f | %-8s |\n", what, mesh.vertexCount(), mesh.faceCount(), ms, ms / baselineMs,
+  std::printf("| %-36s | %9zu | %9zu | %9.1f | %7.2f | %-8s |\n", what, mesh.vertexCount(), mesh.faceCount(), ms, ms / baselineMs,
               goal);
 }
 
@@ -51,8 +54,8 @@ int main(int argc, char** argv) {
     std::printf("shared meshes not found: nothing to measure\n");
     return 0;
   }
-  std::printf("| %-34s | %9s | %9s | %9s | %7s | %-8s |\n", "work", "vertices", "triangles", "ms", "ratio", "goal");
-  std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(36, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
+  std::printf("| %-36s | %9s | %9s | %9s | %7s | %-8s |\n", "work", "vertices", "triangles", "ms", "ratio", "goal");
+  std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(38, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
               std::string(11, '-').c_str(), std::string(9, '-').c_str(), std::string(10, '-').c_str());
 
   // Opening: the armadillo subdivided twice (1.38M triangles), Z-up and inside-out as a scan may come.
@@ -71,21 +74,29 @@ int main(int argc, char** argv) {
   if (million.triangles.size() > 1000000) million.triangles.resize(1000000);
   const double upMillion = bench::medianMs(repeats, [&] { (void)detectCharacterAxes(million); });
   const double orientationMillion = bench::medianMs(repeats, [&] { (void)analyzeOrientation(million); });
-  row("  the same at 1M triangles", million, upMillion + orientationMillion, report, "< 100 ms");
+  row("  the same at 1M triangles", million, upMillion + orientationMillion, report, "");
   std::printf("  (detected %s, orientation %s)\n", upAxisName(detectCharacterAxes(big).up),
               orientationName(analyzeOrientation(big).orientation));
 
-  // Fitting: the biped into the human, as it is and subdivided to 110k vertices.
+  // Fitting: the biped into the human as it is and subdivided to 110k vertices; the
+  // quadruped into the camel subdivided to 1.4M. Shape analysis alone, then the whole fit.
   const Rig biped = loadRig(test::sourceDir() / "rigs" / "biped.json");
+  const Rig quadruped = loadRig(test::sourceDir() / "rigs" / "quadruped.json");
   const Mesh human = loadMesh(humanPath);
-  Mesh dense = quick ? human : test::subdivided(test::subdivided(human));
-  FitOptions options;
-  options.up = detectCharacterAxes(human).up;
+  const Mesh dense = quick ? human : test::subdivided(test::subdivided(human));
+  Mesh camel = loadMesh(test::sharedMesh("camel_sumner.obj"));
+  if (!quick) camel = test::subdivided(test::subdivided(test::subdivided(camel)));
   int failed = 0;
-  const double small = bench::medianMs(repeats, [&] { failed = fitRig(biped, human, options).failedChains(); });
-  const double large = bench::medianMs(repeats, [&] { failed += fitRig(biped, dense, options).failedChains(); });
+  const double small = bench::medianMs(repeats, [&] { failed = fitRig(biped, human).failedChains(); });
+  const double shape100k = bench::medianMs(repeats, [&] { (void)analyseShape(dense); });
+  const double fit100k = bench::medianMs(repeats, [&] { failed += fitRig(biped, dense).failedChains(); });
+  const double shape1M = bench::medianMs(repeats, [&] { (void)analyseShape(camel); });
+  const double fit1M = bench::medianMs(repeats, [&] { failed += fitRig(quadruped, camel).failedChains(); });
   row("fit-rig biped, human as is (base)", human, small, small, "");
-  row("fit-rig biped, human subdivided", dense, large, small, "< 1 s");
+  row("shape analysis, human subdivided", dense, shape100k, small, "");
+  row("fit-rig biped, human subdivided", dense, fit100k, small, "< 1 s");
+  row("shape analysis, camel subdivided", camel, shape1M, small, "");
+  row("fit-rig quadruped, camel subdivided", camel, fit1M, small, "< 5 s");
   std::printf("  (failed chains: %d)\n", failed);
   return 0;
 }
