@@ -44,6 +44,7 @@ add_library(posemls_ui STATIC
   tools/ik_controls.cpp
   tools/limb_probe.cpp
   tools/pose_tool.cpp
+  tools/marker_tool.cpp
   tools/rig_tool.cpp
   tools/transform_math.cpp
   tools/transform_session.cpp

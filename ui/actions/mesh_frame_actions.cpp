@@ -30,6 +30,15 @@ MeshFrameActions::MeshFrameActions(Document& document, QWidget* dialogParent, Er
     });
     upAxis_[std::size_t(i)] = action;
   }
+  auto_ = new QAction(tr("&Auto"), this);
+  auto_->setObjectName(QStringLiteral("upAxisAuto"));
+  auto_->setStatusTip(tr("Read the up axis from the character: the ground its feet stand on, its head, its symmetry"));
+  connect(auto_, &QAction::triggered, this, [this] {
+    runGuarded(report_, tr("Cannot change the up axis"), [&] {
+      document_.setMeshFrame({document_.detectedUpAxis(), document_.meshFrame().flipWinding});
+    });
+    syncChecks();
+  });
   flip_ = new QAction(tr("&Flip Faces"), this);
   flip_->setObjectName(QStringLiteral("flipWindingAction"));
   flip_->setCheckable(true);
@@ -46,6 +55,8 @@ MeshFrameActions::MeshFrameActions(Document& document, QWidget* dialogParent, Er
 void MeshFrameActions::addTo(QMenu* menu) {
   QMenu* up = menu->addMenu(tr("&Up Axis"));
   up->menuAction()->setObjectName(QStringLiteral("upAxisMenu"));
+  up->addAction(auto_);
+  up->addSeparator();
   for (QAction* action : upAxis_) up->addAction(action);
   menu->addAction(flip_);
 }

@@ -1,6 +1,7 @@
 #pragma once
-// View > Up Axis and View > Flip Faces: the mesh file's frame (core's mesh_frame.h), and
-// the question a freshly opened inside-out mesh asks. The question can be replaced, so
+// View > Up Axis (Auto: from the character's structure; or an axis) and View > Flip
+// Faces: the mesh file's frame (core's mesh_frame.h), each change one undo step; and the
+// question a freshly opened inside-out mesh asks. The question can be replaced, so
 // tests need no modal dialog.
 
 #include <QObject>
@@ -33,6 +34,8 @@ class MeshFrameActions : public QObject {
   void setFlipQuestion(FlipQuestion question) { question_ = std::move(question); }
   /// The action choosing up axis `index` in UpAxis order (objectName "upAxis+z", ...).
   QAction* upAxisAction(int index) const { return upAxis_[std::size_t(index)]; }
+  /// Up Axis > Auto (objectName "upAxisAuto"): the axis the structure gives.
+  QAction* autoUpAction() const { return auto_; }
   QAction* flipAction() const { return flip_; }
 
  public slots:
@@ -49,6 +52,7 @@ class MeshFrameActions : public QObject {
   QActionGroup* group_ = nullptr;
   std::array<QAction*, 6> upAxis_{};
   QAction* flip_ = nullptr;
+  QAction* auto_ = nullptr;
 };
 
 }  // namespace posemls::ui

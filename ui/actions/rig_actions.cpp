@@ -16,12 +16,20 @@
 #include "document/document.h"
 #include "posemls/rig/rig_io.h"
 #include "posemls/rig/rig_ops.h"
+#include "posemls/base/errors.h"
+#include "tools/marker_tool.h"
 #include "tools/rig_tool.h"
 
 namespace posemls::ui {
 
-RigActions::RigActions(Document& document, RigTool& tool, QWidget* dialogParent, ErrorReporter report, QObject* parent)
-    : QObject(parent), document_(document), tool_(tool), dialogParent_(dialogParent), report_(std::move(report)) {
+RigActions::RigActions(Document& document, RigTool& tool, MarkerTool& markers, QWidget* dialogParent, ErrorReporter report,
+                       QObject* parent)
+    : QObject(parent),
+      document_(document),
+      tool_(tool),
+      dialogParent_(dialogParent),
+      report_(std::move(report)),
+      markerTool_(markers) {
   edit_ = new QAction(tr("&Edit Rig"), this);
   edit_->setObjectName("editRigAction");
   edit_->setCheckable(true);
@@ -62,6 +70,14 @@ RigActions::RigActions(Document& document, RigTool& tool, QWidget* dialogParent,
   template_->setObjectName("loadTemplateAction");
   template_->setStatusTip(tr("Load a rig template from rigs/ and fit it into the mesh"));
   connect(template_, &QAction::triggered, this, &RigActions::chooseTemplate);
+  placeMarkers_ = new QAction(tr("Place &Markers..."), this);
+  placeMarkers_->setObjectName("placeMarkersAction");
+  placeMarkers_->setStatusTip(
+      tr("Click chin, wrists, elbows, knees and groin (a quadruped: nose, paws, tail) on the mesh, then fit the template again"));
+  connect(placeMarkers_, &QAction::triggered, this, &RigActions::placeMarkers);
+  connect(&markerTool_, &MarkerTool::finished, this, [this](const FitMarkers& markers) {
+    if (!templatePath_.isEmpty()) fitTemplate(templatePath_, markers);
+  });
 
   connect(&document_, &Document::editingRigChanged, this, &RigActions::updateActions);
   connect(&document_, &Document::selectionChanged, this, &RigActions::updateActions);
@@ -78,6 +94,7 @@ void RigActions::populate(QMenu* menu, QToolBar* toolBar) {
   menu->addAction(mirror_);
   menu->addSeparator();
   menu->addAction(template_);
+  menu->addAction(placeMarkers_);
   toolBar->addSeparator();
   toolBar->addAction(edit_);
   toolBar->addAction(addBone_);
@@ -100,13 +117,27 @@ void RigActions::chooseTemplate() {
   if (!path.isEmpty()) loadTemplate(path);
 }
 
-bool RigActions::loadTemplate(const QString& path) {
+bool RigActions::loadTemplate(const QString& path) { return fitTemplate(path, {}); }
+
+void RigActions::placeMarkers() {
+  if (templatePath_.isEmpty()) chooseTemplate();  // fits it once, and remembers it
+  if (templatePath_.isEmpty()) return;
+  runGuarded(report_, tr("Cannot place markers"), [&] {
+    const std::vector<MarkerMeaning> wanted = markersFor(loadRig(toPath(templatePath_)));
+    if (wanted.empty()) throw RigError("template '" + templatePath_.toStdString() + "' has no handle any marker names");
+    markerTool_.start(wanted);
+  });
+}
+
+bool RigActions::fitTemplate(const QString& path, const FitMarkers& markers) {
   return runGuarded(report_, tr("Cannot load the rig template"), [&] {
     const Rig templateRig = loadRig(toPath(path));
+    templatePath_ = path;
     // On a worker (the window stays responsive); the rest mesh cannot change meanwhile,
     // as the progress dialog is window-modal.
     FitResult fit;
     FitOptions options;
+    options.markers = markers;
     options.up = UpAxis::PosY;  // the document's working frame is +Y up (View > Up Axis turns the file)
     const Mesh& rest = document_.restMesh();
     runWithProgress(dialogParent_, tr("Fitting %1...").arg(QFileInfo(path).completeBaseName()),
@@ -115,22 +146,25 @@ bool RigActions::loadTemplate(const QString& path) {
     document_.setRig(fit.rig, tr("Fit Template '%1'").arg(QFileInfo(path).completeBaseName()));
     // The per-chain report: a line in the status bar; failed chains open the report panel
     // (without taking the focus) with their handles selected, so they show highlighted.
-    const QString line = tr("Fitted '%1': %2 chains, %3 with warnings, %4 failed")
-                             .arg(QFileInfo(path).completeBaseName())
-                             .arg(fit.chains.size())
-                             .arg(fit.warningChains())
-                             .arg(fit.failedChains());
+    QString line = tr("Fitted '%1': %2 chains, %3 with warnings, %4 failed")
+                       .arg(QFileInfo(path).completeBaseName())
+                       .arg(fit.chains.size())
+                       .arg(fit.warningChains())
+                       .arg(fit.failedChains());
+    if (!markers.empty()) line += tr(", with %1 markers").arg(markers.points.size());
+    if (fit.wantsMarkers()) line += tr(" (Rig > Place Markers guides the fit)");
     if (auto* window = qobject_cast<QMainWindow*>(dialogParent_)) window->statusBar()->showMessage(line, 15000);
     auto* panel = dialogParent_ ? dialogParent_->findChild<FitReportDock*>(QStringLiteral("fitReportDock")) : nullptr;
     if (!panel) {
       panel = new FitReportDock(document_, dialogParent_);
+      connect(panel, &FitReportDock::markersRequested, this, &RigActions::placeMarkers);
       if (auto* window = qobject_cast<QMainWindow*>(dialogParent_)) {
         window->addDockWidget(Qt::RightDockWidgetArea, panel);
         panel->hide();
       }
     }
     panel->setReport(fit);
-    if (fit.failedChains() > 0 || !fit.unmatched.empty()) {
+    if (fit.failedChains() > 0 || !fit.unmatched.empty() || fit.wantsMarkers()) {
       panel->selectFailed();
       panel->show();
     }

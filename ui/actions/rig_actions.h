@@ -7,6 +7,7 @@
 #include <QString>
 
 #include "common/error_reporter.h"
+#include "posemls/rig/fit_markers.h"
 
 class QAction;
 class QMenu;
@@ -17,12 +18,14 @@ namespace posemls::ui {
 
 class Document;
 class RigTool;
+class MarkerTool;
 
 class RigActions : public QObject {
   Q_OBJECT
 
  public:
-  RigActions(Document& document, RigTool& tool, QWidget* dialogParent, ErrorReporter report, QObject* parent);
+  RigActions(Document& document, RigTool& tool, MarkerTool& markers, QWidget* dialogParent, ErrorReporter report,
+             QObject* parent);
 
   /// Fills the Rig menu and adds the building tools to `toolBar`.
   void populate(QMenu* menu, QToolBar* toolBar);
@@ -30,11 +33,17 @@ class RigActions : public QObject {
   /// Edit Rig (Tab): its shortcut works only in the widget it is added to (the viewport),
   /// so Tab still moves the focus in the docks.
   QAction* editAction() const { return edit_; }
+  QAction* placeMarkersAction() const { return placeMarkers_; }
 
  public slots:
   /// Loads the rig template at `path` (rig JSON), fits it to the rest mesh and makes it the
   /// rig, as one undo step. Reports failures; true on success.
   bool loadTemplate(const QString& path);
+  /// loadTemplate() honouring `markers` (placed with Place Markers).
+  bool fitTemplate(const QString& path, const FitMarkers& markers);
+  /// Rig > Place Markers: asks for the markers of the last template (choosing one first
+  /// when none was loaded) in the viewport, then fits it with them.
+  void placeMarkers();
   /// Deletes the selected handles (their children go to their parents).
   void deleteSelected();
   /// Mirrors the active handle and its descendants onto the other side.
@@ -57,6 +66,9 @@ class RigActions : public QObject {
   QAction* delete_ = nullptr;
   QAction* mirror_ = nullptr;
   QAction* template_ = nullptr;
+  QAction* placeMarkers_ = nullptr;
+  MarkerTool& markerTool_;
+  QString templatePath_;  ///< the template last fitted, for Place Markers
 };
 
 }  // namespace posemls::ui

@@ -9,6 +9,7 @@ enum CommandId : int {
   kRigCommand = 2,
   kOptionsCommand = 3,
   kClipCommand = 4,
+  kMeshFrameCommand = 5,
 };
 
 /// A merge key that never merges.

@@ -11,12 +11,14 @@
 #include "common/eigen_qt.h"
 #include "document/display_state.h"
 #include "document/scene_loading.h"
+#include "document/snapshot_command.h"
 #include "document/weights_service.h"
 #include "posemls/base/errors.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/project/mesh_frame.h"
+#include "posemls/shape/character_axes.h"
 #include "posemls/rig/rig_ops.h"
 
 namespace posemls::ui {
@@ -98,6 +100,7 @@ void Document::installScene(LoadedScene scene) {
   rest_ = std::move(scene.mesh);
   grid_.reset();
   report_ = std::move(scene.report);
+  forward_ = scene.forward;
   project_ = std::move(scene.project);
   weights_->install(std::move(scene.deformer), project_->rig, project_->deformation);
   clipPreview_.reset();
@@ -134,17 +137,23 @@ void Document::importScene(LoadedScene scene) {
   if (filePath_.isEmpty()) displayName_ = scene.displayName;
   restMeshReplaced(std::move(scene.display));
   report_ = std::move(scene.report);
+  forward_ = scene.forward;
   emit meshChanged();
   requestWeights();
   emit meshFileOpened();
 }
 
 void Document::restMeshReplaced(DisplayBuffers display) {
+  forward_.reset();
+  restMeshChanged(std::move(display));
+  undoStack_.clear();
+  undoStack_.resetClean();  // modified until saved
+}
+
+void Document::restMeshChanged(DisplayBuffers display) {
   grid_.reset();
   report_.reset();
   weights_->clear();
-  undoStack_.clear();
-  undoStack_.resetClean();  // modified until saved
   display_->setRestMesh(rest_, std::move(display));
   showScene();
 }
@@ -154,11 +163,35 @@ MeshFrame Document::meshFrame() const { return {project_->mesh.upAxis, project_-
 void Document::setMeshFrame(const MeshFrame& frame) {
   const MeshFrame now = meshFrame();
   if (frame.upAxis == now.upAxis && frame.flipWinding == now.flipWinding) return;
+  applyMeshFrame(frame);
+  const QString text = frame.upAxis != now.upAxis ? tr("Up Axis %1").arg(QString::fromLatin1(upAxisName(frame.upAxis)).toUpper())
+                       : frame.flipWinding          ? tr("Flip Faces")
+                                                    : tr("Unflip Faces");
+  auto* command = new commands::MeshFrameCommand(now, frame, [this](const MeshFrame& f) { applyMeshFrame(f); }, text);
+  undoStack_.push(command);
+}
+
+UpAxis Document::detectedUpAxis() const {
+  Mesh file = rest_;  // back in the file's own frame
+  const Eigen::Matrix3f toFile = workingFrameRotation(project_->mesh).transpose();
+  for (Eigen::Vector3f& p : file.positions) p = toFile * p;
+  return detectCharacterAxes(file).up;
+}
+
+Eigen::Matrix3f Document::fileAxes() const { return workingFrameRotation(project_->mesh); }
+
+Eigen::Vector3f Document::characterForward() const {
+  if (!forward_) forward_ = ui::characterForward(rest_);
+  return *forward_;
+}
+
+void Document::applyMeshFrame(const MeshFrame& frame) {
   weights_->clear();
-  reframeProject(*project_, rest_, frame);
+  const Eigen::Matrix3f turn = reframeProject(*project_, rest_, frame);
+  if (forward_) forward_ = (turn * *forward_).normalized();
   clipPreview_.reset();
   resamplePose();
-  restMeshReplaced({});
+  restMeshChanged({});
   emit meshChanged();
   emit rigChanged();
   emit poseChanged();

@@ -105,9 +105,18 @@ class Document : public QObject {
   /// flipped or not): the project stores it (mesh_frame.h).
   MeshFrame meshFrame() const;
   /// Turns the mesh, the rig and every key into another frame (View > Up Axis, Flip
-  /// Faces); weights are recomputed. Not undoable, like Import Mesh: clears the history
-  /// and marks the document modified. Emits meshChanged().
+  /// Faces); weights are recomputed. One undo step. Emits meshChanged().
   void setMeshFrame(const MeshFrame& frame);
+  /// The up axis the mesh file's structure gives (detectCharacterAxes on the file's own
+  /// frame): what View > Up Axis > Auto chooses.
+  UpAxis detectedUpAxis() const;
+  /// The mesh file's X, Y and Z axes in the working frame (columns): what the X, Y and Z
+  /// keys constrain a move to, so that after an up-axis override Z still means the file's Z.
+  Eigen::Matrix3f fileAxes() const;
+  /// The direction the character faces in the working frame, level (+Z when its shape
+  /// tells none): the Front and Side views look at it from there. Read with the scene, or
+  /// on first use.
+  Eigen::Vector3f characterForward() const;
   /// Writes the project to filePath(). Throws ProjectError if it has no file yet or the
   /// write fails (the previous file survives), or if the mesh was made in code.
   void save();
@@ -268,6 +277,10 @@ class Document : public QObject {
   /// from it (grid, report, weights, undo history) and marks the document modified.
   /// `display` holds rest_'s buffers when made already (by the reader), else made here.
   void restMeshReplaced(DisplayBuffers display);
+  /// Drops what was derived from the rest mesh (grid, report, weights) and shows it anew.
+  void restMeshChanged(DisplayBuffers display);
+  /// Puts `frame` in place (setMeshFrame and its undo step).
+  void applyMeshFrame(const MeshFrame& frame);
   /// The clip the pose is shown from: the preview while there is one, else the active clip.
   const Clip& shownClip() const;
   /// The active clip's FK pose at the current frame (sampleClip: its one call in ui/).
@@ -302,6 +315,7 @@ class Document : public QObject {
   DisplayState* display_;
   mutable std::unique_ptr<TriangleGrid> grid_;
   mutable std::optional<MeshReport> report_;
+  mutable std::optional<Eigen::Vector3f> forward_;
 };
 
 }  // namespace posemls::ui

@@ -10,6 +10,7 @@
 #include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/project/mesh_frame.h"
 #include "posemls/shape/character_axes.h"
+#include "posemls/shape/shape_analysis.h"
 
 namespace posemls::ui {
 
@@ -24,6 +25,21 @@ DisplayBuffers prepareDisplay(const Mesh& mesh, bool withProxySource) {
   return display;
 }
 
+namespace {
+
+/// `forward` with its +Y part removed, unit; +Z when nothing is left.
+Eigen::Vector3f levelForward(Eigen::Vector3f forward) {
+  forward.y() = 0.0f;
+  return forward.norm() > 1e-3f ? Eigen::Vector3f(forward.normalized()) : Eigen::Vector3f::UnitZ();
+}
+
+}  // namespace
+
+Eigen::Vector3f characterForward(const Mesh& mesh) {
+  const ShapeAnalysis shape = analyseShape(mesh);
+  return shape.problem.empty() ? levelForward(shape.frame.forward) : Eigen::Vector3f::UnitZ();
+}
+
 LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress) {
   LoadedScene scene;
   reportProgress(progress, 0.0);
@@ -31,8 +47,10 @@ LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress)
   reportProgress(progress, 0.6);
   // Shown +Y up from the start; a flip is the window's question (meshFileOpened).
   scene.project = emptyProject();
-  scene.project->mesh.upAxis = detectCharacterAxes(scene.mesh).up;
+  const ShapeAnalysis shape = analyseShape(scene.mesh);
+  scene.project->mesh.upAxis = characterAxes(scene.mesh, shape).up;
   toWorkingFrame(scene.mesh, scene.project->mesh);
+  scene.forward = levelForward(workingFrameRotation(scene.project->mesh) * shape.frame.forward);
   reportProgress(progress, 0.7);
   scene.report = reportMesh(scene.mesh);  // the status bar and the flip question read it at once
   scene.display = prepareDisplay(scene.mesh);
@@ -56,6 +74,7 @@ LoadedScene readProjectScene(Project project, const QString& path, bool acceptCh
     scene.deformer =
         std::make_shared<Deformer>(scene.mesh, p.rig.deformationHandles(), p.deformation, progressStage(progress, 0.3, 0.9));
   scene.report = reportMesh(scene.mesh);
+  scene.forward = characterForward(scene.mesh);  // Front and Side views face the character
   scene.display = prepareDisplay(scene.mesh);
   reportProgress(progress, 1.0);
   if (!p.mesh.builtinFigure) {

@@ -43,9 +43,15 @@ struct LoadedScene {
   QString filePath;                    ///< the project file, empty for a mesh
   QString meshPath;                    ///< the mesh file, empty for the figure
   QString displayName;
+  /// The character's forward in the working frame (shape analysis), when read already.
+  std::optional<Eigen::Vector3f> forward;
   bool meshFile = false;  ///< a mesh file, not a project: the window may offer to flip it
   bool modified = false;  ///< differs from its file (a relinked mesh, say)
 };
+
+/// The direction `mesh` (in the working frame, +Y up) faces, level: its structure's
+/// forward (shape/shape_analysis.h) with the up part removed; +Z when it has none.
+Eigen::Vector3f characterForward(const Mesh& mesh);
 
 /// A new project with an empty rig and one empty clip.
 std::unique_ptr<Project> emptyProject();

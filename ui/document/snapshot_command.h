@@ -12,6 +12,7 @@
 
 #include "document/command_ids.h"
 #include "posemls/animation/animation.h"
+#include "posemls/project/project.h"
 
 namespace posemls::ui::commands {
 
@@ -77,5 +78,6 @@ class SnapshotCommand : public QUndoCommand {
 
 /// A clip edit (Document::replaceClip: the timeline's and graph editor's edits too).
 using ClipCommand = SnapshotCommand<Clip, kClipCommand>;
+using MeshFrameCommand = SnapshotCommand<MeshFrame, kMeshFrameCommand>;
 
 }  // namespace posemls::ui::commands

@@ -61,7 +61,8 @@ void PoseTool::begin(GizmoKind kind, const Eigen::Vector2f& pixel, GizmoPart par
                                                   frame->pivot, frame->axes, viewport_.camera(), viewport_.viewSize(), pixel);
     if (part != GizmoPart::None) session_->setConstraintFromPart(part);
     const int active = document_.activeHandle();
-    keyAxes_[0] = transformAxes(rig, document_.globals(), active, TransformSpace::Parent);
+    // X, Y and Z name the file's axes (after View > Up Axis +Z, Z is up), in the parent's frame.
+    keyAxes_[0] = transformAxes(rig, document_.globals(), active, TransformSpace::Parent) * document_.fileAxes();
     keyAxes_[1] = transformAxes(rig, document_.globals(), active, TransformSpace::Local);
     before_ = document_.poseState();
     if (!std::exchange(interacting_, true)) document_.display().beginInteraction();  // the view may draw the proxy

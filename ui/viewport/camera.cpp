@@ -117,11 +117,13 @@ void OrbitCamera::frame(const BoundingBox& box, float aspect) {
   distance_ = needed;
 }
 
-void OrbitCamera::setView(ViewPreset preset) {
+void OrbitCamera::setView(ViewPreset preset, const Eigen::Vector3f& forward) {
+  // Yaw 0 puts the eye on +Z; the character's face is toward `forward`.
+  const float facing = std::hypot(forward.x(), forward.z()) > 1e-6f ? std::atan2(forward.x(), forward.z()) : 0.0f;
   switch (preset) {
-    case ViewPreset::Front: setAngles(0.0f, 0.0f); break;
-    case ViewPreset::Side: setAngles(degrees(90.0f), 0.0f); break;
-    case ViewPreset::ThreeQuarter: setAngles(degrees(35.0f), degrees(14.0f)); break;
+    case ViewPreset::Front: setAngles(facing, 0.0f); break;
+    case ViewPreset::Side: setAngles(facing + degrees(90.0f), 0.0f); break;
+    case ViewPreset::ThreeQuarter: setAngles(facing + degrees(35.0f), degrees(14.0f)); break;
   }
 }
 

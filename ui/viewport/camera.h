@@ -69,8 +69,10 @@ class OrbitCamera {
   /// the view for `aspect`, with a margin; angles are kept. Remembers the box's radius
   /// for the clip planes. An empty box (min > max) leaves the camera unchanged.
   void frame(const BoundingBox& box, float aspect);
-  /// Sets the angles of `preset` (the distance and target are kept; call frame after).
-  void setView(ViewPreset preset);
+  /// Sets the angles of `preset` for a character facing `forward` (level, in the working
+  /// frame): Front looks at its face, Side at its left (the distance and target are kept;
+  /// call frame after).
+  void setView(ViewPreset preset, const Eigen::Vector3f& forward = Eigen::Vector3f::UnitZ());
 
   /// The radius of the scene the clip planes are sized for (set by frame()).
   float sceneRadius() const { return sceneRadius_; }

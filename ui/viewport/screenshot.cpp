@@ -33,7 +33,7 @@ QImage renderScreenshot(const Document& document, const ScreenshotOptions& optio
                 std::to_string(kMaxScreenshotSide) + "x" + std::to_string(kMaxScreenshotSide));
   }
   OrbitCamera camera;
-  camera.setView(options.view);
+  camera.setView(options.view, document.characterForward());
   camera.frame(boundingBox(document.display().positions()), float(size.width()) / float(size.height()));
   OverlayScene overlay;
   if (options.handles) {

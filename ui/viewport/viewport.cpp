@@ -22,6 +22,7 @@
 #include "document/weights_service.h"
 #include "posemls/base/errors.h"
 #include "tools/pose_tool.h"
+#include "tools/marker_tool.h"
 #include "tools/rig_tool.h"
 #include "viewport/handle_geometry.h"
 #include "viewport/offscreen_renderer.h"
@@ -46,7 +47,8 @@ Viewport::Viewport(Document& document, QWidget* parent)
     : QWidget(parent),
       document_(document),
       poseTool_(std::make_unique<PoseTool>(*this, document)),
-      rigTool_(std::make_unique<RigTool>(*this, document)) {
+      rigTool_(std::make_unique<RigTool>(*this, document)),
+      markerTool_(std::make_unique<MarkerTool>(*this, document)) {
   setFocusPolicy(Qt::StrongFocus);
   setMouseTracking(true);  // hover highlights
   setMinimumSize(160, 120);
@@ -71,6 +73,7 @@ Viewport::Viewport(Document& document, QWidget* parent)
     poseTool_->cancel();
     rigTool_->cancel();
   });
+  connect(&document_, &Document::meshChanged, this, [this] { markerTool_->cancel(); });
   connectOnionSkin();
   // An undo or redo in the middle of a drag (Ctrl+Z while dragging) ends the drag where the
   // undo left the document. The tools' own commits happen after their drags ended.
@@ -98,6 +101,7 @@ void Viewport::refresh() {
 }
 
 ViewportTool& Viewport::tool() {
+  if (markerTool_->active()) return *markerTool_;
   if (document_.editingRig()) return *rigTool_;
   return *poseTool_;
 }
@@ -194,7 +198,7 @@ void Viewport::markInfluenceStale() {
 }
 
 void Viewport::showView(ViewPreset preset) {
-  camera_.setView(preset);
+  camera_.setView(preset, document_.characterForward());
   frameAll();
 }
 
@@ -381,6 +385,18 @@ void Viewport::mouseReleaseEvent(QMouseEvent* event) {
     return;
   }
   QWidget::mouseReleaseEvent(event);
+}
+
+bool Viewport::event(QEvent* event) {
+  if (event->type() == QEvent::ShortcutOverride && markerTool_->active()) {
+    const int key = static_cast<QKeyEvent*>(event)->key();
+    if (key == Qt::Key_Space || key == Qt::Key_Return || key == Qt::Key_Enter || key == Qt::Key_Backspace ||
+        key == Qt::Key_Escape) {
+      event->accept();  // delivered as a key press to keyPressEvent
+      return true;
+    }
+  }
+  return QWidget::event(event);
 }
 
 void Viewport::keyPressEvent(QKeyEvent* event) {

@@ -32,6 +32,7 @@ class Document;
 class OffscreenRenderer;
 class PoseTool;
 class RigTool;
+class MarkerTool;
 class ViewportTool;
 
 class Viewport : public QWidget {
@@ -59,6 +60,8 @@ class Viewport : public QWidget {
 
   PoseTool& poseTool() { return *poseTool_; }
   RigTool& rigTool() { return *rigTool_; }
+  /// Placing fit markers: while it runs it has every click and key (tools/marker_tool.h).
+  MarkerTool& markerTool() { return *markerTool_; }
 
   /// The view's size in widget pixels, and the ray under a widget pixel.
   Eigen::Vector2f viewSize() const { return {float(std::max(width(), 1)), float(std::max(height(), 1))}; }
@@ -137,6 +140,9 @@ class Viewport : public QWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
+  /// While markers are placed, Space, Enter, Backspace and Esc are the marker tool's, not
+  /// the window's shortcuts (Space plays).
+  bool event(QEvent* event) override;
 
  private:
   class Canvas;  // the QOpenGLWidget, defined in viewport.cpp
@@ -167,6 +173,7 @@ class Viewport : public QWidget {
   std::unique_ptr<OffscreenRenderer> offscreen_;  // or the fallback path
   std::unique_ptr<PoseTool> poseTool_;
   std::unique_ptr<RigTool> rigTool_;
+  std::unique_ptr<MarkerTool> markerTool_;
 
   static constexpr int kNothingUploaded = -2;
   // What each of the renderer's meshes holds ([0] MeshSlot::Full, [1] MeshSlot::Proxy).

@@ -65,7 +65,7 @@ MainWindow::MainWindow(QWidget* parent)
   projectActions_ = new ProjectActions(*document_, *viewport_, this, forwardingReporter(), this);
   meshFrameActions_ = new MeshFrameActions(*document_, this, forwardingReporter(), this);
   poseActions_ = new PoseActions(*document_, viewport_->poseTool(), forwardingReporter(), this);
-  rigActions_ = new RigActions(*document_, viewport_->rigTool(), this, forwardingReporter(), this);
+  rigActions_ = new RigActions(*document_, viewport_->rigTool(), viewport_->markerTool(), this, forwardingReporter(), this);
   diskChange_ = new DiskChangePrompt(
       *document_, *projectActions_, this, [this] { return openFromDisk(document_->sourcePath()); }, this);
   connect(projectActions_, &ProjectActions::saved, this, [this](const QString& path) {
