@@ -6,9 +6,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <numeric>
 #include <numbers>
 #include <unordered_map>
 
@@ -319,18 +316,6 @@ void orientShape(ShapeAnalysis& shape, const Mesh& mesh) {
     if (i >= 6 && (bestOffAxis == 6 || stances[i].score > stances[bestOffAxis].score)) bestOffAxis = i;
   }
   if (bestOffAxis < directions.size() && stances[bestOffAxis].score > stances[best].score + 1.5f) best = bestOffAxis;
-  if (std::getenv("POSEMLS_SHAPE_DEBUG")) {
-    std::vector<std::size_t> idx(directions.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return stances[a].score > stances[b].score; });
-    for (std::size_t i = 0; i < 6; ++i) idx.insert(idx.begin() + std::ptrdiff_t(i), i);
-    for (int k = 0; k < 9; ++k) {
-      const auto i = idx[std::size_t(k)];
-      std::fprintf(stderr, "up %6.2f %6.2f %6.2f score %.2f ground %d stable %d tall %.2f mass %.2f soles %.2f\n",
-                   directions[i].x(), directions[i].y(), directions[i].z(), stances[i].score, stances[i].groundTips,
-                   int(stances[i].stable), stances[i].tallness, stances[i].massHeight, stances[i].soles);
-    }
-  }
   Vec3 up = directions[best];
   float rival = 0.0f;
   for (std::size_t i = 0; i < directions.size(); ++i)
