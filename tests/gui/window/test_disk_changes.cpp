@@ -84,7 +84,9 @@ TEST_F(DiskChanges, AChangeOnDiskAsksAndReloadShowsIt) {
   ASSERT_TRUE(waitForQuestion()) << "the window noticed the other program's save";
   EXPECT_TRUE(questions_[0].contains("bar.posemls")) << questions_[0].toStdString();
   EXPECT_TRUE(questions_[0].contains("changed by another program")) << questions_[0].toStdString();
-  EXPECT_EQ(keysOf(document().project()->clip()), 1u) << "reloaded: the other program's key is there";
+  // The reload reads on a worker: under load it may land a moment after the answer.
+  EXPECT_TRUE(QTest::qWaitFor([&] { return keysOf(document().project()->clip()) == 1u; }, 5000))
+      << "reloaded: the other program's key is there";
   EXPECT_TRUE(document().undoStack()->isClean());
   // Our own save is not someone else's change.
   questions_.clear();
