@@ -13,23 +13,13 @@
 #include <exception>
 
 #include "common/eigen_qt.h"
+#include "common/menu_lookup.h"
 #include "dialogs/export_dialog.h"
 #include "document/display_state.h"
 #include "document/document.h"
 #include "posemls/mesh/mesh_io.h"
 
 namespace posemls::ui {
-
-namespace {
-
-/// The menu of the window's menu bar titled `title` (ignoring '&'), or nullptr.
-QMenu* menuTitled(QMainWindow& window, const QString& title) {
-  for (QAction* action : window.menuBar()->actions())
-    if (action->menu() && action->text().remove(QLatin1Char('&')) == title) return action->menu();
-  return nullptr;
-}
-
-}  // namespace
 
 ExportActions::ExportActions(QMainWindow& window, Document& document, ErrorReporter reportError,
                              std::function<void()> beforeExport)

@@ -7,6 +7,7 @@
 #include <QMenuBar>
 #include <QStatusBar>
 
+#include "common/menu_lookup.h"
 #include "dialogs/shortcuts_dialog.h"
 #include "document/display_state.h"
 #include "document/document.h"
@@ -19,13 +20,6 @@
 namespace posemls::ui {
 
 namespace {
-
-/// The menu of the window's menu bar titled `title` (ignoring '&'), or nullptr.
-QMenu* menuTitled(QMainWindow& window, const QString& title) {
-  for (QAction* action : window.menuBar()->actions())
-    if (action->menu() && action->text().remove(QLatin1Char('&')) == title) return action->menu();
-  return nullptr;
-}
 
 /// The keys the viewport handles itself, listed in the shortcuts window.
 QList<QAction*> viewportKeyList(QObject* owner) {
