@@ -51,7 +51,9 @@ FitMarkers loadMarkers(const std::filesystem::path& path) {
   if (!doc.contains("markers") || !doc["markers"].is_object())
     throw RigError(where + ": field 'markers': expected an object of marker names and [x, y, z] positions");
   FitMarkers markers;
-  for (const auto& [name, value] : doc["markers"].items()) {
+  for (const auto& item : doc["markers"].items()) {
+    const std::string& name = item.key();
+    const json& value = item.value();
     const bool known =
         std::any_of(kMarkers.begin(), kMarkers.end(), [&](const MarkerMeaning& m) { return m.marker == name; });
     if (!known) {

@@ -359,9 +359,10 @@ int outsidePoints(const TriangleGrid& grid, const Vec3& a, const Vec3& b) {
 /// place or up to 30% of the curve either way (the end only back toward the root), the
 /// combination whose bones leave the mesh least, then nearest the template's places. A
 /// straight bone across a bent limb (a hock, an elbow, a tail hanging from the rump) cuts
-/// its corner; another place along the curve does not. Joint 0 and marked joints stay.
+/// its corner; another place along the curve does not. Marked joints stay, and joint 0
+/// unless `slideStart` (a tail's root may move out along it, off the rump's corner).
 std::vector<Vec3> keepBonesInside(const TriangleGrid& grid, const Polyline& curve, std::vector<Vec3> joints,
-                                  const std::vector<std::pair<std::size_t, Vec3>>& fixed) {
+                                  const std::vector<std::pair<std::size_t, Vec3>>& fixed, bool slideStart = false) {
   struct Candidate {
     Vec3 p;
     float arc, shift;
@@ -372,13 +373,14 @@ std::vector<Vec3> keepBonesInside(const TriangleGrid& grid, const Polyline& curv
   std::vector<std::vector<Candidate>> candidates(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float s0 = curve.project(joints[i]);
-    const bool pinned = i == 0 || std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == i; });
+    const bool pinned = (i == 0 && !slideStart) ||
+                        std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == i; });
     if (pinned) {
       candidates[i].push_back({joints[i], s0, 0.0f});
       continue;
     }
     const bool end = i + 1 == n;
-    for (int k = end ? 0 : -6; k <= 6; ++k) {
+    for (int k = end || i == 0 ? 0 : -6; k <= 6; ++k) {  // the end only back, a sliding start only out
       const float shift = end ? -0.025f * float(k) : 0.05f * float(k);
       const float s = std::clamp(s0 + shift * length, 0.0f, length);
       candidates[i].push_back({k == 0 ? joints[i] : curve.at(s), s, std::abs(shift)});
@@ -487,7 +489,8 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
     const Polyline curve = limbCurve(e, start, tip);
     if (curve.length() <= 0.0f) continue;
     const auto fixed = jointMarkers(templateRig, chain.handles, options.markers);
-    const std::vector<Vec3> joints = keepBonesInside(grid, curve, layAlong(curve, fractions, fixed), fixed);
+    const std::vector<Vec3> joints =
+        keepBonesInside(grid, curve, layAlong(curve, fractions, fixed), fixed, chain.role == ChainRole::Tail);
     for (std::size_t k = 0; k < chain.handles.size(); ++k) {
       RigHandle& h = rig.handles[std::size_t(chain.handles[k])];
       setHandle(h, joints[k], joints[k + 1]);

@@ -392,8 +392,8 @@ void orientShape(ShapeAnalysis& shape, const Mesh& mesh) {
     if (tail >= 0) shape.extremities[std::size_t(tail)].role = ExtremityRole::Tail;
   } else {
     // A biped: the highest tip on the plane, in the upper part, is the head (none where the
-    // head is not set off from the body, or stands between ears); the most lateral tip on
-    // each side a hand.
+    // head is not set off from the body, or stands between ears); the strongest lateral
+    // tip on each side a hand (not a spur at the elbow, which may stand out further).
     for (int a : axial)
       if (up.dot(shape.extremities[std::size_t(a)].position) - low > 0.6f * h &&
           (head < 0 || up.dot(shape.extremities[std::size_t(a)].position) > up.dot(shape.extremities[std::size_t(head)].position)))
@@ -404,9 +404,7 @@ void orientShape(ShapeAnalysis& shape, const Mesh& mesh) {
       for (int l : lateral) {
         const Extremity& tip = shape.extremities[std::size_t(l)];
         if (tip.side != sideSign || tip.role != ExtremityRole::Other) continue;
-        if (hand < 0 || std::abs(frame.left.dot(tip.position - point)) >
-                            std::abs(frame.left.dot(shape.extremities[std::size_t(hand)].position - point)))
-          hand = l;
+        if (hand < 0 || tip.strength > shape.extremities[std::size_t(hand)].strength) hand = l;
       }
       if (hand >= 0) shape.extremities[std::size_t(hand)].role = ExtremityRole::Hand;
     }

@@ -9,7 +9,7 @@
 // cannot must be reported failed, with its reason. The variants a user's file commonly
 // comes as (turned, mirrored, scaled, moved, quads) must fit with no chain failed. The
 // variants the fit does not get right yet are listed, each with why, in the file's
-// knownMisses: printed, not checked.
+// knownMisses: printed, and checked still to miss (one that fits must leave the list).
 
 #include <gtest/gtest.h>
 
@@ -145,10 +145,6 @@ void checkCorpus(const std::string& meshName) {
   for (const Variant& variant : variantsOf(meshName, base, templ)) {
     SCOPED_TRACE(variant.name);
     const FitResult fit = fitRig(templ, variant.mesh);
-    if (const std::string why = knownMiss(variant.name); !why.empty()) {
-      std::printf("[ corpus   ] %-26s known miss: %s\n", variant.name.c_str(), why.c_str());
-      continue;
-    }
     if (const char* dump = std::getenv("POSEMLS_CORPUS_DIR")) {  // to look at a variant and its rig in the window
       std::string file = variant.name;
       std::replace(file.begin(), file.end(), ' ', '_');
@@ -158,10 +154,11 @@ void checkCorpus(const std::string& meshName) {
     const float diagonal = boundingBox(variant.mesh.positions).diagonal();
     float worst = 0.0f;
     int checked = 0;
+    std::vector<std::string> misses;
     for (const ChainReport& chain : fit.chains) {
       if (chain.status == ChainStatus::Failed) {
         EXPECT_FALSE(chain.problems.empty()) << chain.name << " failed without a reason";
-        if (variant.mustFit) ADD_FAILURE() << chain.name << " failed: " << chain.problems.front();
+        if (variant.mustFit) misses.push_back(chain.name + " failed: " + chain.problems.front());
         continue;
       }
       const std::string kind = landmarkKind(chain, quadruped);
@@ -172,10 +169,18 @@ void checkCorpus(const std::string& meshName) {
       for (const Vec3& mark : found->second) nearest = std::min(nearest, (variant.map(mark) - end).norm() / diagonal);
       worst = std::max(worst, nearest);
       ++checked;
-      EXPECT_LT(nearest, marks.tolerance) << chain.name << " (" << chainRoleName(chain.role) << ") ends " << nearest
-                                          << " of the diagonal from the nearest " << kind << " mark, reported "
-                                          << chainStatusName(chain.status);
+      if (nearest >= marks.tolerance)
+        misses.push_back(chain.name + " (" + chainRoleName(chain.role) + ") ends " + std::to_string(nearest) +
+                         " of the diagonal from the nearest " + kind + " mark, reported " +
+                         chainStatusName(chain.status));
     }
+    // A known miss is still fitted and checked: one that now fits must leave the list.
+    if (const std::string why = knownMiss(variant.name); !why.empty()) {
+      std::printf("[ corpus   ] %-26s known miss: %s\n", variant.name.c_str(), why.c_str());
+      EXPECT_FALSE(misses.empty()) << variant.name << " now fits: remove it from knownMisses";
+      continue;
+    }
+    for (const std::string& miss : misses) ADD_FAILURE() << miss;
     std::printf("[ corpus   ] %-26s %d placed, %d warn, %d failed; %d limb ends checked, worst %.3f of the diagonal\n",
                 variant.name.c_str(), int(fit.chains.size()) - fit.failedChains() - fit.warningChains(), fit.warningChains(),
                 fit.failedChains(), checked, double(worst));
