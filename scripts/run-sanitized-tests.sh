@@ -39,12 +39,12 @@ for s in "${steps[@]}"; do
       step "run the core and CLI tests under ASan + UBSan"
       # The asan test preset: halt_on_error, so any report fails its test; leaks too.
       # Left to the release suite: fitting templates into whole real meshes and their hard
-      # variants, the rigidity report's bends, the skin fits of the 25,958-vertex
+      # variants (the character corpus' 69 fits among them), the rigidity report's bends, the skin fits of the 25,958-vertex
       # figure_wave and the skinned exports that repeat a fit in other settings (minutes
       # of the same loops under ASan; their loaders, fits and exports are exercised here
       # by the smaller tests: SkinnedExport's small figure, with and without correctives).
       ctest --preset asan \
-        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)' \
+        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|CharacterCorpus|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)' \
         -j "$jobs"
       ;;
     tsan)

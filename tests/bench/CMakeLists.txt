@@ -32,7 +32,8 @@ target_link_libraries(posemls_bench_cloud PRIVATE posemls::core posemls_warnings
 add_test(NAME bench.cloud_quick_smoke COMMAND posemls_bench_cloud --quick)
 set_tests_properties(bench.cloud_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
 # Deformation quality: the rigidity report of the standard poses per setting (issue 16).
-add_executable(posemls_bench_quality quality_main.cpp standard_poses.cpp flip_analysis.cpp timing.cpp)
+add_executable(posemls_bench_quality quality_main.cpp standard_poses.cpp flip_analysis.cpp timing.cpp blender_anchor.cpp
+                                     blender_comparison.cpp)
 target_include_directories(posemls_bench_quality PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(posemls_bench_quality PRIVATE posemls::core posemls_test_paths posemls_warnings posemls_optimise)
 add_test(NAME bench.quality_quick_smoke COMMAND posemls_bench_quality --quick --flips "default: surface a4 b1 fw4")

@@ -1,22 +1,30 @@
 // posemls_bench_quality: the rigidity report (posemls-cli rigidity) of the standard poses
-// on the bundled rigs and meshes (figure, armadillo, human) for every mode and each
-// candidate setting, with the goal of issue 16 checked row by row (docs/DEFORMATION.md).
+// on the bundled rigs and meshes (figure, armadillo, human) and the shared horse and camel
+// (the quadruped template fitted) for every mode and each candidate setting, with the goal
+// of issue 16 checked row by row, then the compared settings side by side with Blender's
+// automatic weights (issue 33; skipped where Blender is missing or with --no-blender; in
+// --quick only with --blender) (docs/DEFORMATION.md). --compared-only runs only the
+// settings compared with Blender (and the two the ratios need).
 //
-//   posemls_bench_quality [--quick] [--details LABEL]... [--flips LABEL]...
+//   posemls_bench_quality [--quick] [--blender | --no-blender] [--compared-only] [--details LABEL]... [--flips LABEL]...
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "blender_anchor.h"
+#include "blender_comparison.h"
 #include "flip_analysis.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/mls/rigidity_report.h"
+#include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
 #include "standard_poses.h"
 #include "test_paths.h"
@@ -119,7 +127,17 @@ std::vector<Character> characters(bool quick) {
     list.push_back({label, loadMesh(path), loadRig(test::sourceDir() / "rigs" / rig), {}});
   };
   shared("human_man.obj", "human.json", "human");
-  if (!quick) shared("armadillo.obj", "armadillo.json", "armadillo");
+  if (!quick) {
+    // Animals nobody rigged by hand: the quadruped template fitted by structure (issue 32).
+    for (const auto& [mesh, label] : {std::pair{"horse_sumner.obj", "horse"}, std::pair{"camel_sumner.obj", "camel"}}) {
+      const auto path = test::sharedMesh(mesh);
+      if (!std::filesystem::exists(path)) continue;
+      Mesh m = loadMesh(path);
+      Rig rig = fitRig(loadRig(test::sourceDir() / "rigs" / "quadruped.json"), m).rig;
+      list.push_back({label, std::move(m), std::move(rig), {}});
+    }
+    shared("armadillo.obj", "armadillo.json", "armadillo");  // last: the per-frame cost is timed on it
+  }
   for (Character& c : list) c.poses = standardPoses(c.rig);
   return list;
 }
@@ -207,16 +225,34 @@ bool named(const std::vector<std::string>& labels, const std::string& label) {
   return std::find(labels.begin(), labels.end(), label) != labels.end();
 }
 
-int run(bool quick, const std::vector<std::string>& details, const std::vector<std::string>& flips) {
+// The settings put side by side with Blender.
+bool comparedWithBlender(const std::string& label) { return label.rfind("default:", 0) == 0 || label.rfind("heat", 0) == 0; }
+
+int run(bool quick, bool blender, bool comparedOnly, const std::vector<std::string>& details,
+        const std::vector<std::string>& flips) {
   const std::vector<Character> chars = characters(quick);
   std::map<std::string, const Rig*> rigs;
   for (const Character& c : chars) rigs[c.label] = &c.rig;
-  const std::vector<Setting> list = settings(quick);
+  std::vector<Setting> list = settings(quick);
+  if (comparedOnly)  // the paper and the old default stay: the ratios are against them
+    list.erase(std::remove_if(list.begin() + 2, list.end(), [](const Setting& s) { return !comparedWithBlender(s.label); }),
+               list.end());
+  // One owner of each vertex for every method compared with Blender: the default's weights.
+  std::vector<std::unique_ptr<Deformer>> owners;
+  for (const Character& c : chars) owners.push_back(std::make_unique<Deformer>(c.mesh, c.rig.deformationHandles()));
+  std::vector<ComparedPose> compared;
+  std::vector<std::string> comparedSettings;
+  for (const Character& c : chars)
+    for (const NamedPose& p : c.poses) compared.push_back({c.label, p.name, {}});
   std::vector<std::vector<Run>> runs(list.size());
   std::vector<double> ms(list.size(), 0.0);
   for (std::size_t s = 0; s < list.size(); ++s) {
     std::fprintf(stderr, "quality: %s\n", list[s].label.c_str());
-    for (const Character& c : chars) {
+    const bool compare = comparedWithBlender(list[s].label);
+    if (compare) comparedSettings.push_back(list[s].label);
+    std::size_t comparedPose = 0;
+    for (std::size_t ci = 0; ci < chars.size(); ++ci) {
+      const Character& c = chars[ci];
       Deformer deformer(c.mesh, c.rig.deformationHandles(), list[s].options);
       std::vector<Eigen::Vector3f> out(c.mesh.positions.size());
       for (const NamedPose& p : c.poses) {
@@ -226,6 +262,9 @@ int run(bool quick, const std::vector<std::string>& details, const std::vector<s
                            p.name,
                            rigidityReport(c.mesh, out, deformer.handles(), globalTransforms(c.rig, p.pose), deformer.weights()),
                            {}});
+        if (compare)
+          compared[comparedPose].rows.push_back({list[s].label, scorePose(c.mesh, c.rig, p.pose, out, *owners[ci])});
+        ++comparedPose;
         if (named(flips, list[s].label)) runs[s].back().flips = analyseFlips(c.mesh, out, c.rig, p.pose, deformer.weights());
         for (const PartRigidity& part : runs[s].back().report.parts)
           if (!std::isfinite(part.follow) || !std::isfinite(part.midEdgeChangeP95)) {
@@ -259,6 +298,27 @@ int run(bool quick, const std::vector<std::string>& details, const std::vector<s
                 100 * m.jointPartEdgeP95, m.jointPart.c_str(), m.edgeMean, m.p95Ratio, m.p99Ratio, m.flips, m.msRatio,
                 m.meetsGoal() ? "met" : "missed");
   }
+  if (blender && !blenderAvailable()) {
+    std::printf("\nBlender's automatic weights: skipped (no `blender` here; scripts/check-blender.sh installs Debian's)\n");
+  } else if (blender) {
+    std::size_t comparedPose = 0;
+    for (std::size_t ci = 0; ci < chars.size(); ++ci) {
+      const Character& c = chars[ci];
+      std::fprintf(stderr, "quality: Blender's automatic weights on %s\n", c.label.c_str());
+      const auto anchor = blenderAutoWeights(c.mesh, c.rig, c.poses, c.label, "posemls_bench_quality.blender");
+      if (!anchor) return 1;
+      std::printf("Blender %s on %s: bone heat in %.1f s, mesh scaled by %g and %zu faces turned outward for it; %zu vertices "
+                  "without weight, %zu empty groups\n",
+                  anchor->version.c_str(), c.label.c_str(), anchor->weighSeconds, double(anchor->scale), anchor->flippedFaces,
+                  anchor->unweightedVertices, anchor->emptyGroups);
+      for (std::size_t k = 0; k < c.poses.size(); ++k, ++comparedPose) {
+        const BlenderPose& b = anchor->poses[k];
+        compared[comparedPose].rows.push_back({"Blender LBS", scorePose(c.mesh, c.rig, c.poses[k].pose, b.lbs, *owners[ci])});
+        compared[comparedPose].rows.push_back({"Blender DQS", scorePose(c.mesh, c.rig, c.poses[k].pose, b.dqs, *owners[ci])});
+      }
+    }
+    printBlenderComparison(compared, comparedSettings);
+  }
   for (std::size_t s = 0; s < list.size(); ++s) {
     if (named(details, list[s].label)) printDetails(list[s].label, runs[s]);
     if (named(flips, list[s].label)) printFlips(list[s].label, runs[s]);
@@ -271,21 +331,28 @@ int run(bool quick, const std::vector<std::string>& details, const std::vector<s
 
 int main(int argc, char** argv) {
   bool quick = false;
+  int blender = -1;  // unset: on unless --quick
+  bool comparedOnly = false;
   std::vector<std::string> details, flips;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
+    else if (a == "--compared-only")
+      comparedOnly = true;
+    else if (a == "--blender" || a == "--no-blender")
+      blender = a == "--blender";
     else if (a == "--details" && i + 1 < argc)
       details.push_back(argv[++i]);
     else if (a == "--flips" && i + 1 < argc)
       flips.push_back(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: posemls_bench_quality [--quick] [--details LABEL]... [--flips LABEL]...\n");
+      std::fprintf(stderr,
+                   "usage: posemls_bench_quality [--quick] [--blender | --no-blender] [--compared-only] [--details LABEL]... [--flips LABEL]...\n");
       return 2;
     }
   }
   try {
-    return posemls::bench::run(quick, details, flips);
+    return posemls::bench::run(quick, blender < 0 ? !quick : blender == 1, comparedOnly, details, flips);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "posemls_bench_quality: %s\n", e.what());
     return 1;

@@ -29,6 +29,20 @@ std::vector<Eigen::Quaternionf> localRotations(const std::vector<Eigen::Vector3f
                                                const std::vector<Eigen::Vector3f>& deformed,
                                                const std::vector<Triangle>& triangles);
 
+/// Triangles a deformation ruins, measured without weights (so any tool's result can be
+/// scored the same way, Blender's included).
+struct TriangleDamage {
+  /// Folded: the deformed normal more than 90 degrees from the rest normal turned by the
+  /// best-fit rotation of the triangle's three vertices' one-rings.
+  std::size_t folded = 0;
+  std::size_t collapsed = 0;  ///< deformed area under 20% of the rest area
+};
+
+/// TriangleDamage of `deformed` against `rest` (same vertex order); triangles of zero rest
+/// area are skipped.
+TriangleDamage triangleDamage(const std::vector<Eigen::Vector3f>& rest, const std::vector<Eigen::Vector3f>& deformed,
+                              const std::vector<Triangle>& triangles);
+
 /// Mean angle in degrees between two per-vertex rotation fields of the same size.
 double meanRotationDifferenceDegrees(const std::vector<Eigen::Quaternionf>& a, const std::vector<Eigen::Quaternionf>& b);
 
