@@ -45,6 +45,9 @@ add_library(posemls_core STATIC
   src/mls/handle.cpp
   src/mls/rigidity_report.cpp
   src/mls/weights.cpp
+  src/mls/heat_weights.cpp
+  src/mls/cotan_laplacian.cpp
+  src/mls/arap_refiner.cpp
   src/project/project.cpp
   src/project/mesh_frame.cpp
   src/project/project_mesh.cpp

@@ -35,7 +35,8 @@ nlohmann::ordered_json reportJson(const RigidityReport& r, const DeformOptions& 
             {"alpha", o.weights.alpha},
             {"band", o.weights.band},
             {"frameWeight", o.frameWeight},
-            {"reach", o.weights.reach}}},
+            {"reach", o.weights.reach},
+            {"cutoff", o.weights.cutoff}}},
           {"parts", parts},
           {"meanFollow", r.meanFollow()},
           {"worstFollow", r.worstFollow()},
@@ -50,9 +51,9 @@ nlohmann::ordered_json reportJson(const RigidityReport& r, const DeformOptions& 
 }
 
 void printText(const RigidityReport& r, const DeformOptions& o) {
-  std::printf("rigidity (%s, %s, %s falloff, alpha %g, band %g, frame weight %g, reach %g)\n", modeName(o.mode),
+  std::printf("rigidity (%s, %s, %s falloff, alpha %g, band %g, frame weight %g, reach %g, cutoff %g)\n", modeName(o.mode),
               distanceName(o.weights.distance), falloffName(o.weights.falloff), o.weights.alpha, o.weights.band, o.frameWeight,
-              o.weights.reach);
+              o.weights.reach, o.weights.cutoff);
   std::printf("%-16s %9s %8s %10s %10s %10s %11s %10s %10s\n", "part", "vertices", "follow", "bone deg", "fitted deg",
               "error deg", "edge mean", "edge p95", "mid p95");
   for (const PartRigidity& p : r.parts)

@@ -17,6 +17,7 @@ DeformOptionArgs DeformOptionArgs::read(Args& args) {
   if (auto value = args.option("--band")) o.band = float(toNumber(*value, "--band"));
   if (auto value = args.option("--frame-weight")) o.frameWeight = float(toNumber(*value, "--frame-weight"));
   if (auto value = args.option("--reach")) o.reach = float(toNumber(*value, "--reach"));
+  if (auto value = args.option("--cutoff")) o.cutoff = float(toNumber(*value, "--cutoff"));
   return o;
 }
 
@@ -30,6 +31,7 @@ DeformOptions DeformOptionArgs::resolve(const Rig& rig) const {
   if (band) options.weights.band = *band;
   if (frameWeight) options.frameWeight = *frameWeight;
   if (reach) options.weights.reach = *reach;
+  if (cutoff) options.weights.cutoff = *cutoff;
   return options;
 }
 

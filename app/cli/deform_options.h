@@ -1,6 +1,6 @@
 #pragma once
 // What every posing command reads: --rig, --pose and the deformer options --mode,
-// --distance, --alpha, --falloff, --band, --frame-weight, --reach. The rig's own "settings" sit
+// --distance, --alpha, --falloff, --band, --frame-weight, --reach, --cutoff. The rig's own "settings" sit
 // between the defaults and these options.
 
 #include <optional>
@@ -27,7 +27,7 @@ struct DeformOptionArgs {
   std::optional<TransformMode> mode;
   std::optional<DistanceType> distance;
   std::optional<Falloff> falloff;
-  std::optional<float> alpha, band, frameWeight, reach;
+  std::optional<float> alpha, band, frameWeight, reach, cutoff;
 
   /// Reads --rig, --pose (both required) and the options (before args.finish()).
   static DeformOptionArgs read(Args& args);

@@ -23,7 +23,7 @@ commands:
                                  write the bundled example figure
   deform MESH --rig RIG.json --pose POSE.json -o OUT.(obj|ply)
          [--mode rigid|rigid-fast|similarity|affine] [--distance euclidean|topological] [--alpha A]
-         [--falloff surface|focal] [--band B] [--frame-weight W] [--reach R]
+         [--falloff surface|focal|heat] [--band B] [--frame-weight W] [--reach R] [--cutoff C]
                                  deform a mesh by a pose (same vertex order and count)
   rigidity MESH --rig RIG.json --pose POSE.json [--json] [the deform options]
                                  how far each posed part follows its bone, the part's own

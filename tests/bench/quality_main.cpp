@@ -14,7 +14,9 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "blender_anchor.h"
@@ -22,6 +24,7 @@
 #include "flip_analysis.h"
 #include "posemls/figure/figure.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/mls/arap_refiner.h"
 #include "posemls/mls/deformer.h"
 #include "posemls/mls/rigidity_report.h"
 #include "posemls/rig/rig_fit.h"
@@ -43,6 +46,9 @@ struct Character {
 struct Setting {
   std::string label;
   DeformOptions options;
+  int arapIterations = 0;  ///< an ArapRefiner's post-pass after MLS, with this pull
+  float arapPull = 1.0f;
+  bool arapHeldPull = false;  ///< the pull scaled up where one handle holds a vertex (1 + 1000 w_max^8)
 };
 
 DeformOptions make(TransformMode mode, DistanceType distance, Falloff falloff, float alpha, float band, float frameWeight,
@@ -67,6 +73,44 @@ std::vector<Setting> settings(bool quick) {
       {"old default: focal a2 fw1", make(Rigid, E, F, 2, 1, 1)},
       {"default: surface a4 b1 fw4", DeformOptions{}},
   };
+  // Bone heat's weights (Falloff::Heat; alpha is the power they are raised to).
+  for (float power : {1.0f, 2.0f})
+    for (float fw : {1.0f, 4.0f})
+      list.push_back({"heat a" + std::to_string(int(power)) + " fw" + std::to_string(int(fw)),
+                      make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, power, 1, fw)});
+  // Blender's cut of small weights, on the default's and on bone heat's.
+  for (const auto& [power, fw, cutoff] : std::vector<std::tuple<float, float, float>>{
+           {1, 4, 0.025f}, {1.5f, 4, 0.025f}, {2, 4, 0.025f}, {2, 8, 0.025f}, {2, 4, 0.05f}, {3, 4, 0.025f}}) {
+    DeformOptions o = make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, power, 1, fw);
+    o.weights.cutoff = cutoff;
+    char label[64];
+    std::snprintf(label, sizeof label, "heat a%g fw%g cut %g", double(power), double(fw), double(cutoff));
+    list.push_back({label, o});
+  }
+  for (float cutoff : {0.01f, 0.025f, 0.05f}) {
+    DeformOptions o;
+    o.weights.cutoff = cutoff;
+    char label[64];
+    std::snprintf(label, sizeof label, "default + cut %g", double(cutoff));
+    list.push_back({label, o});
+  }
+  // The ARAP post-pass over the default and over bone heat's weights.
+  for (int iterations : {2})
+    for (float pull : {0.01f, 0.03f, 0.1f}) {
+      char tail[64];
+      std::snprintf(tail, sizeof tail, " + arap %d pull %g", iterations, double(pull));
+      list.push_back({std::string("default") + tail, DeformOptions{}, iterations, pull});
+      list.push_back({std::string("heat a2 fw4") + tail,
+                      make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, 2, 1, 4), iterations, pull});
+    }
+  for (float pull : {0.003f, 0.01f}) {
+    char tail[64];
+    std::snprintf(tail, sizeof tail, " + arap 2 held pull %g", double(pull));
+    list.push_back({std::string("default") + tail, DeformOptions{}, 2, pull, true});
+    DeformOptions o = make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, 2, 1, 4);
+    o.weights.cutoff = 0.025f;
+    list.push_back({std::string("heat a2 fw4 cut 0.025") + tail, o, 2, pull, true});
+  }
   if (quick) return list;
   const std::vector<Setting> more = {
       {"focal a3 fw1", make(Rigid, E, F, 3, 1, 1)},
@@ -225,8 +269,19 @@ bool named(const std::vector<std::string>& labels, const std::string& label) {
   return std::find(labels.begin(), labels.end(), label) != labels.end();
 }
 
+// Per vertex 1 + 1000 w_max^8: the ARAP pull strong where one handle holds a vertex.
+std::vector<float> heldPull(const HandleWeights& w) {
+  std::vector<float> scale(w.vertexCount, 0.0f);
+  for (std::size_t h = 0; h < w.handleCount; ++h)
+    for (std::size_t v = 0; v < w.vertexCount; ++v) scale[v] = std::max(scale[v], w.weightsOf(h)[v]);
+  for (float& s : scale) s = 1.0f + 1000.0f * std::pow(s, 8.0f);
+  return scale;
+}
+
 // The settings put side by side with Blender.
-bool comparedWithBlender(const std::string& label) { return label.rfind("default:", 0) == 0 || label.rfind("heat", 0) == 0; }
+bool comparedWithBlender(const std::string& label) {
+  return label.rfind("default:", 0) == 0 || label.rfind("default +", 0) == 0 || label.rfind("heat", 0) == 0;
+}
 
 int run(bool quick, bool blender, bool comparedOnly, const std::vector<std::string>& details,
         const std::vector<std::string>& flips) {
@@ -254,10 +309,19 @@ int run(bool quick, bool blender, bool comparedOnly, const std::vector<std::stri
     for (std::size_t ci = 0; ci < chars.size(); ++ci) {
       const Character& c = chars[ci];
       Deformer deformer(c.mesh, c.rig.deformationHandles(), list[s].options);
+      const std::optional<ArapRefiner> refiner =
+          list[s].arapIterations > 0
+              ? std::optional<ArapRefiner>(std::in_place, c.mesh, list[s].arapPull,
+                                           list[s].arapHeldPull ? heldPull(deformer.weights()) : std::vector<float>{})
+              : std::nullopt;
+      const auto frame = [&](const std::vector<PosedHandle>& posed, std::vector<Eigen::Vector3f>& out) {
+        deformer.deform(posed, out);
+        if (refiner) refiner->refine(out, list[s].arapIterations);
+      };
       std::vector<Eigen::Vector3f> out(c.mesh.positions.size());
       for (const NamedPose& p : c.poses) {
         const auto posed = poseRig(c.rig, p.pose);
-        deformer.deform(posed, out);
+        frame(posed, out);
         runs[s].push_back({c.label,
                            p.name,
                            rigidityReport(c.mesh, out, deformer.handles(), globalTransforms(c.rig, p.pose), deformer.weights()),
@@ -278,7 +342,7 @@ int run(bool quick, bool blender, bool comparedOnly, const std::vector<std::stri
         // One thread: with both, a 43k-vertex frame is short enough for the fork and join
         // to blur the ratio.
         deformer.setThreads(1);
-        ms[s] = medianMs(quick ? 3 : 31, [&] { deformer.deform(posed, out); });
+        ms[s] = medianMs(quick ? 3 : 31, [&] { frame(posed, out); });
       }
     }
   }

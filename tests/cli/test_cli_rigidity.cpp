@@ -88,7 +88,7 @@ TEST(CliRigidity, TextReportNamesThePartsAndTheMesh) {
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("rigidity (similarity, topological, surface falloff"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("band 0.5"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("reach 1.5)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reach 1.5, cutoff 0)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\nright "), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("\nleft "), std::string::npos) << r.output;  // not moved: not a part
   EXPECT_NE(r.output.find("flipped triangles: "), std::string::npos) << r.output;
@@ -117,17 +117,43 @@ TEST(CliRigidity, HumanElbowOnASharedMesh) {
   EXPECT_LT(report["flippedTriangles"].get<int>(), report["triangles"].get<int>() / 100);
 }
 
+TEST(CliRigidity, BoneHeatWithACutoffMovesAHandExactlyWithItsBone) {
+  // Blender's automatic weights as MLS weights (issue 33): with the cutoff, the vertices the
+  // forearm holds alone follow it exactly, and the hand keeps its shape.
+  const auto mesh = test::sharedMesh("human_man.obj");
+  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "needs " << mesh;
+  const auto dir = test::scratchDir("cli_rigidity_heat");
+  write(dir / "elbow.json", R"({"format": "posemls-pose", "version": 1, "handles": {
+    "forearm.L": {"rotation": [0, -0.5, 0, 0.8660254]}}})");
+  const std::string base = "rigidity '" + mesh.string() + "' --rig '" + (test::sourceDir() / "rigs" / "human.json").string() +
+                           "' --pose '" + (dir / "elbow.json").string() + "' --json --falloff heat --alpha 2";
+  const auto soft = test::runCli(base), cut = test::runCli(base + " --cutoff 0.025");
+  ASSERT_EQ(soft.exitCode, 0) << soft.output;
+  ASSERT_EQ(cut.exitCode, 0) << cut.output;
+  const auto a = nlohmann::json::parse(soft.output), b = nlohmann::json::parse(cut.output);
+  EXPECT_EQ(b["settings"]["falloff"], "heat");
+  EXPECT_FLOAT_EQ(b["settings"]["cutoff"].get<float>(), 0.025f);
+  EXPECT_GT(partNamed(b, "hand.L")["follow"].get<double>(), 0.99);
+  EXPECT_GE(partNamed(b, "forearm.L")["follow"].get<double>(), partNamed(a, "forearm.L")["follow"].get<double>());
+  // Away from the elbow nothing moves at all: most edges keep their length exactly.
+  EXPECT_LT(b["edges"]["p95"].get<double>(), a["edges"]["p95"].get<double>());
+  EXPECT_LT(b["edges"]["p95"].get<double>(), 1e-3);
+}
+
 TEST(CliRigidity, ErrorsNameTheProblem) {
   const Files f = barFiles("cli_rigidity_errors");
   auto r = test::runCli(f.command(false) + " --falloff wobbly");
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.output.find("unknown falloff 'wobbly' (expected focal or surface)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("unknown falloff 'wobbly' (expected focal, surface or heat)"), std::string::npos) << r.output;
   r = test::runCli(f.command(false) + " --band 0");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("weights: band must be a finite number > 0"), std::string::npos) << r.output;
   r = test::runCli(f.command(false) + " --reach -1");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("weights: reach must be a finite number >= 0"), std::string::npos) << r.output;
+  r = test::runCli(f.command(false) + " --cutoff 0.5");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find("weights: cutoff must be a number in [0, 0.5), got 0.5"), std::string::npos) << r.output;
   r = test::runCli(f.command(false) + " --band x");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.output.find("--band: 'x' is not a finite number"), std::string::npos) << r.output;

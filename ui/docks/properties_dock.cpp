@@ -133,9 +133,10 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   // (band: the blend's width at joints) and the weight of a bone's own rotation.
   falloff_ = new QComboBox;
   falloff_->setObjectName("falloffCombo");
-  falloff_->addItems({tr("From the surface"), tr("Focal (paper)")});
+  falloff_->addItems({tr("From the surface"), tr("Focal (paper)"), tr("Bone heat")});
   falloff_->setToolTip(
-      tr("Where a bone's influence falls off from: its drawn capsule's surface, or its focal segment (the paper's)"));
+      tr("Where a bone's influence falls off from: its drawn capsule's surface, its focal segment (the paper's), or "
+         "heat diffused over the surface from the nearest visible bone (Blender's automatic weights; alpha sharpens it)"));
   band_ = spin(0.01, 4.0, 0.05, 2, "bandSpin");
   band_->setToolTip(tr("Width of the blend between bones at a joint, in the rig's median bone size (surface falloff)"));
   frameWeight_ = spin(0.0, 64.0, 1.0, 1, "frameWeightSpin");
@@ -146,8 +147,13 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   reach_->setToolTip(
       tr("How far out from a bone's axis, in its radius, the point that carries the mesh sits: "
          "0 on the axis (the paper's), larger toward the skin, so the skin turns with its bone"));
+  cutoff_ = spin(0.0, 0.45, 0.005, 3, "cutoffSpin");
+  cutoff_->setToolTip(
+      tr("Weights under this are dropped (under twice it faded), as Blender's bone heat does: a vertex one bone holds alone "
+         "moves exactly with it"));
   form->addRow(tr("Frame weight"), frameWeight_);
   form->addRow(tr("Reach"), reach_);
+  form->addRow(tr("Cutoff"), cutoff_);
   connect(mode_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(0); });
   connect(distance_, &QComboBox::currentIndexChanged, this, [this] { applyOptions(1); });
   connect(alpha_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(2); });
@@ -155,6 +161,7 @@ QWidget* PropertiesDock::buildOptionsGroup() {
   connect(band_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(4); });
   connect(frameWeight_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(5); });
   connect(reach_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(6); });
+  connect(cutoff_, &QDoubleSpinBox::valueChanged, this, [this] { applyOptions(7); });
   return group;
 }
 
@@ -208,15 +215,16 @@ RotationOrder PropertiesDock::currentOrder() const { return kOrders[std::clamp(o
 
 void PropertiesDock::showOptions() {
   const DeformOptions& o = document_.options();
-  const QSignalBlocker a(mode_), b(distance_), c(alpha_), d(falloff_), e(band_), f(frameWeight_), g(reach_);
+  const QSignalBlocker a(mode_), b(distance_), c(alpha_), d(falloff_), e(band_), f(frameWeight_), g(reach_), h(cutoff_);
   mode_->setCurrentIndex(int(std::find(std::begin(kModes), std::end(kModes), o.mode) - std::begin(kModes)));
   distance_->setCurrentIndex(o.weights.distance == DistanceType::Euclidean ? 0 : 1);
   alpha_->setValue(o.weights.alpha);
-  falloff_->setCurrentIndex(o.weights.falloff == Falloff::Surface ? 0 : 1);
+  falloff_->setCurrentIndex(o.weights.falloff == Falloff::Surface ? 0 : o.weights.falloff == Falloff::Focal ? 1 : 2);
   band_->setValue(o.weights.band);
   band_->setEnabled(o.weights.falloff == Falloff::Surface);
   frameWeight_->setValue(o.frameWeight);
   reach_->setValue(o.weights.reach);
+  cutoff_->setValue(o.weights.cutoff);
 }
 
 void PropertiesDock::applyTransform(int field) {
@@ -276,10 +284,12 @@ void PropertiesDock::applyOptions(int field) {
     options.mode = kModes[std::clamp(mode_->currentIndex(), 0, 3)];
     options.weights.distance = distance_->currentIndex() == 1 ? DistanceType::Topological : DistanceType::Euclidean;
     options.weights.alpha = float(alpha_->value());
-    options.weights.falloff = falloff_->currentIndex() == 1 ? Falloff::Focal : Falloff::Surface;
+    constexpr Falloff kFalloffs[] = {Falloff::Surface, Falloff::Focal, Falloff::Heat};
+    options.weights.falloff = kFalloffs[std::clamp(falloff_->currentIndex(), 0, 2)];
     options.weights.band = float(band_->value());
     options.frameWeight = float(frameWeight_->value());
     options.weights.reach = float(reach_->value());
+    options.weights.cutoff = float(cutoff_->value());
     document_.setOptions(options, tr("Change Deformation"), kOptionsMergeBase + field);
   });
 }

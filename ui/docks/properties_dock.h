@@ -42,6 +42,7 @@ class PropertiesDock : public QDockWidget {
   QDoubleSpinBox* bandSpin() const { return band_; }
   QDoubleSpinBox* frameWeightSpin() const { return frameWeight_; }
   QDoubleSpinBox* reachSpin() const { return reach_; }
+  QDoubleSpinBox* cutoffSpin() const { return cutoff_; }
 
  private slots:
   void showHandle();
@@ -79,6 +80,7 @@ class PropertiesDock : public QDockWidget {
   QDoubleSpinBox* band_ = nullptr;
   QDoubleSpinBox* frameWeight_ = nullptr;
   QDoubleSpinBox* reach_ = nullptr;
+  QDoubleSpinBox* cutoff_ = nullptr;
 };
 
 }  // namespace posemls::ui

@@ -110,7 +110,7 @@ const char* distanceName(DistanceType distance) { return enumName(kDistanceNames
 DistanceType distanceFromName(const std::string& name) { return requireEnumName<SolveError>(kDistanceNames, name, "distance"); }
 
 bool sameWeightOptions(const WeightOptions& a, const WeightOptions& b) {
-  return a.alpha == b.alpha && a.distance == b.distance && a.falloff == b.falloff && a.band == b.band && a.reach == b.reach &&
+  return a.alpha == b.alpha && a.distance == b.distance && a.falloff == b.falloff && a.band == b.band && a.reach == b.reach && a.cutoff == b.cutoff &&
          a.knnNeighbours == b.knnNeighbours;
 }
 

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "base/huge_pages.h"
+#include "heat_weights.h"
 #include "mesh/spatial_order.h"
 #include "posemls/base/errors.h"
 #include "posemls/mls/edge_graph.h"
@@ -21,7 +22,8 @@ const DeformationDefaults kDeformationDefaults{4.0f, DistanceType::Euclidean, Fa
 const DeformationDefaults kDeformationDefaultsBeforeSurface{2.0f, DistanceType::Euclidean, Falloff::Focal, 1.0f, 1.0f, 0.0f};
 
 namespace {
-constexpr EnumName<Falloff> kFalloffNames[] = {{Falloff::Focal, "focal"}, {Falloff::Surface, "surface"}};
+constexpr EnumName<Falloff> kFalloffNames[] = {
+    {Falloff::Focal, "focal"}, {Falloff::Surface, "surface"}, {Falloff::Heat, "heat"}};
 }  // namespace
 
 const char* falloffName(Falloff falloff) { return enumName(kFalloffNames, falloff); }
@@ -239,6 +241,8 @@ void checkInputs(const Mesh& rest, std::span<const Handle> handles, const Weight
     throw SolveError("weights: alpha must be a finite number >= 0, got " + std::to_string(options.alpha));
   if (!std::isfinite(options.band) || options.band <= 0.0f)
     throw SolveError("weights: band must be a finite number > 0, got " + std::to_string(options.band));
+  if (!std::isfinite(options.cutoff) || options.cutoff < 0.0f || options.cutoff >= 0.5f)
+    throw SolveError("weights: cutoff must be a number in [0, 0.5), got " + std::to_string(options.cutoff));
   if (!std::isfinite(options.reach) || options.reach < 0.0f)
     throw SolveError("weights: reach must be a finite number >= 0, got " + std::to_string(options.reach));
 }
@@ -320,6 +324,26 @@ void surfaceFloors(const float* distances, std::size_t handles, std::size_t n, f
   }
 }
 
+// WeightOptions::cutoff over vertices [begin, end): Blender's heat_limit_weight (below c
+// nothing, from c to 2c faded from 0 up to 2c), then normalised again.
+void applyCutoff(std::span<const Handle> handles, float cutoff, float* weights, std::size_t n, std::size_t begin,
+                 std::size_t end) {
+  const std::size_t k = handles.size();
+  std::vector<float> limited(k);
+  for (std::size_t v = begin; v < end; ++v) {
+    float sum = 0.0f;
+    bool ellipsoidLeft = false;
+    for (std::size_t h = 0; h < k; ++h) {
+      const float w = weights[h * n + v];
+      limited[h] = w < cutoff ? 0.0f : w < 2.0f * cutoff ? (w - cutoff) / cutoff * 2.0f * cutoff : w;
+      sum += limited[h];
+      ellipsoidLeft = ellipsoidLeft || (limited[h] > 0.0f && !isPoint(handles[h]));
+    }
+    if (!ellipsoidLeft || !(sum > 0.0f)) continue;
+    for (std::size_t h = 0; h < k; ++h) weights[h * n + v] = limited[h] / sum;
+  }
+}
+
 }  // namespace
 
 std::vector<float> handleDistances(const Mesh& rest, std::span<const Handle> handles, const WeightOptions& options,
@@ -349,7 +373,9 @@ HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, 
   detail::resizeOnHugePages(result.lambdas, std::size_t(slots) * n);
   if (options.reach > 0.0f) detail::resizeOnHugePages(result.keeps, std::size_t(slots) * n);
 
-  const bool topological = options.distance == DistanceType::Topological;
+  // Heat diffuses over the surface itself: its distance type does not apply.
+  const bool heat = options.falloff == Falloff::Heat;
+  const bool topological = options.distance == DistanceType::Topological && !heat;
   if (topological) result.weights = handleDistances(rest, handles, options, progress);
   else
     detail::resizeOnHugePages(result.weights, n * handles.size());
@@ -375,8 +401,13 @@ HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, 
     if (surface && topological) topologicalToSurface(handles, scale, options.band, result.weights.data(), n, begin, end);
     float floors[kChunk];
     if (surface) surfaceFloors(result.weights.data(), handles.size(), n, options.band, begin, end, floors);
-    chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? floors : nullptr);
+    if (!heat) chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? floors : nullptr);
   });
+  if (heat) result.weights = detail::heatWeights(rest, handles, options.alpha, progressStage(progress, 0.1, 1.0));
+  if (options.cutoff > 0.0f)
+    forChunks(n, [&](std::size_t begin, std::size_t end) {
+      applyCutoff(handles, options.cutoff, result.weights.data(), n, begin, end);
+    });
   reportProgress(progress, 1.0);
   return result;
 }

@@ -91,7 +91,7 @@ MeshSource meshFromJson(const json& j, const std::string& where) {
 json deformationToJson(const DeformOptions& d) {
   return {{"mode", modeName(d.mode)},     {"distance", distanceName(d.weights.distance)}, {"alpha", d.weights.alpha},
           {"frameWeight", d.frameWeight}, {"falloff", falloffName(d.weights.falloff)},    {"band", d.weights.band},
-          {"reach", d.weights.reach}};
+          {"reach", d.weights.reach},     {"cutoff", d.weights.cutoff}};
 }
 
 /// The `deformation` block over `d` (the fields it leaves out keep their values).
@@ -116,6 +116,9 @@ DeformOptions deformationFromJson(const json& j, DeformOptions d, const std::str
   if (!(d.weights.band > 0)) throw ProjectError(where + ": field 'deformation.band': must be > 0");
   if (j.contains("reach")) d.weights.reach = json_fields::number<ProjectError>(j["reach"], "deformation.reach", where);
   if (!(d.weights.reach >= 0)) throw ProjectError(where + ": field 'deformation.reach': must be >= 0");
+  if (j.contains("cutoff")) d.weights.cutoff = json_fields::number<ProjectError>(j["cutoff"], "deformation.cutoff", where);
+  if (!(d.weights.cutoff >= 0 && d.weights.cutoff < 0.5f))
+    throw ProjectError(where + ": field 'deformation.cutoff': must be >= 0 and < 0.5");
   return d;
 }
 

@@ -151,6 +151,37 @@ TEST(Project, AProjectSavedBeforeTheSurfaceFalloffOpensUnchanged) {
   EXPECT_NE(kDeformationDefaults.falloff, Falloff::Focal);  // so the test tells them apart
 }
 
+TEST(Project, BoneHeatAndTheCutoffRoundTripAndAProjectWithoutACutoffKeepsEveryWeight) {
+  Fixture f = barProject("project_heat_cutoff");
+  EXPECT_FLOAT_EQ(f.p.deformation.weights.cutoff, 0.0f);  // a new project: no cutoff
+  f.p.deformation.weights.falloff = Falloff::Heat;
+  f.p.deformation.weights.cutoff = 0.025f;
+  saveProject(f.p, f.project);
+  nlohmann::json doc = nlohmann::json::parse(readAll(f.project));
+  EXPECT_EQ(doc["deformation"]["falloff"].get<std::string>(), "heat");
+  EXPECT_FLOAT_EQ(doc["deformation"]["cutoff"].get<float>(), 0.025f);
+  const Project back = loadProject(f.project);
+  EXPECT_EQ(back.deformation.weights.falloff, Falloff::Heat);
+  EXPECT_FLOAT_EQ(back.deformation.weights.cutoff, 0.025f);
+
+  // Saved before the cutoff: opens with none.
+  doc["deformation"].erase("cutoff");
+  writeFileAtomically(f.project, doc.dump());
+  EXPECT_FLOAT_EQ(loadProject(f.project).deformation.weights.cutoff, 0.0f);
+
+  for (const double bad : {-0.1, 0.5, 2.0}) {
+    doc["deformation"]["cutoff"] = bad;
+    writeFileAtomically(f.project, doc.dump());
+    try {
+      loadProject(f.project);
+      ADD_FAILURE() << "a cutoff of " << bad << " loaded";
+    } catch (const ProjectError& e) {
+      EXPECT_NE(std::string(e.what()).find("field 'deformation.cutoff': must be >= 0 and < 0.5"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Project, TheReachRoundTripsAndAProjectWithoutOneOpensWithThePapersPointPairs) {
   Fixture f = barProject("project_old_reach");
   EXPECT_FLOAT_EQ(f.p.deformation.weights.reach, kDeformationDefaults.reach);  // a new project: the default

@@ -22,11 +22,12 @@ enum class Falloff {
   Focal,    ///< the paper's metric as is: d = 1 on the drawn ellipsoid, falling off from its focal segment
   Surface,  ///< from the drawn capsule (focal segment widened by the radius) in mesh units: a vertex on a limb's skin is "at" its
             ///< bone
+  Heat,     ///< bone heat (Baran & Popovic 2007): diffused over the surface from each vertex's nearest visible handle, raised to alpha
 };
 
 /// The settings of a new deformer, project and CLI run, in one place (weights.cpp; the
 /// quality benchmark tests/bench/quality_main.cpp measured them, docs/DEFORMATION.md says why).
-/// "focal" or "surface".
+/// "focal", "surface" or "heat".
 const char* falloffName(Falloff falloff);
 /// Inverse of falloffName; throws SolveError listing the valid names.
 Falloff falloffFromName(const std::string& name);
@@ -59,6 +60,11 @@ struct WeightOptions {
   /// paper's point e(v) on the segment; r moves it up to r radii toward v (all the way for
   /// a vertex that near), and its posed point moves with the bone, so a twist turns it.
   float reach = kDeformationDefaults.reach;
+  /// Weights under this (after normalising) are dropped, those under twice it faded, then
+  /// each vertex normalised again, as Blender's bone heat limits its groups (0: none). A
+  /// vertex one bone then holds alone moves exactly with it. Kept where no ellipsoid
+  /// handle would remain (point handles alone leave the rigid fit underdetermined).
+  float cutoff = 0.0f;
   int knnNeighbours = 8;  ///< graph degree for a mesh without faces
 };
 
