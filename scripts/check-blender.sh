@@ -4,7 +4,8 @@
 # targets, and plays them: tools/blender-check.py writes what Blender made of each file
 # and its evaluated mesh at five frames, tools/blender-compare.py checks it against
 # posemls-cli sample (within the export's bound; the rig's bones, a vertex group per
-# joint, the shape keys). Installs blender and python3-numpy when missing. Needs the
+# joint, the shape keys). Then Blender's automatic weights beside PoseMLS's deformation
+# (posemls_bench_quality --quick --blender). Installs blender and python3-numpy when missing. Needs the
 # release build (scripts/run-tests.sh builds it first).
 #
 #   bash scripts/check-blender.sh
@@ -57,5 +58,18 @@ check_file() {
 }
 bones_arg=$bones check_file skin --skin --correctives compressed
 bones_arg="" check_file morph --targets compressed
+
+# Blender's automatic weights as the deformation's anchor (issue 33): the quality bench
+# builds Blender's armature from the rig, parents with automatic weights, poses it as
+# PoseMLS does and prints both side by side (the figure and the human; the full table
+# is `posemls_bench_quality` without --quick).
+step "automatic weights: posemls_bench_quality --quick --blender --compared-only"
+(cd "$work" && "$here/build/release/tests/bench/posemls_bench_quality" --quick --blender --compared-only) \
+  >"$work/quality.txt" 2>"$work/quality.log" || { tail -20 "$work/quality.log" >&2; status=1; }
+if ! grep -q "^| human | elbow 60 | Blender DQS |" "$work/quality.txt"; then
+  step "automatic weights: no Blender rows in $work/quality.txt"
+  status=1
+fi
+sed -n '/^| setting | poses at least/,$p' "$work/quality.txt"
 if ((status)); then step "FAILED (files and logs in $work)"; else step "passed"; fi
 exit $status

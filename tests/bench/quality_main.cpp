@@ -64,6 +64,38 @@ DeformOptions make(TransformMode mode, DistanceType distance, Falloff falloff, f
   return o;
 }
 
+// Issue 33's leads, each compared with Blender's automatic weights: bone heat's weights
+// (Falloff::Heat; alpha the power they are raised to), Blender's cut of small weights, and
+// the ARAP post-pass (its pull even, or "held": strong where one handle holds a vertex).
+void appendBlenderLeads(std::vector<Setting>& list) {
+  const auto heat = [](float power, float fw, float cutoff) {
+    DeformOptions o = make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, power, 1, fw);
+    o.weights.cutoff = cutoff;
+    return o;
+  };
+  const auto label = [](const char* format, auto... values) {
+    char text[96];
+    std::snprintf(text, sizeof text, format, double(values)...);
+    return std::string(text);
+  };
+  for (const auto& [power, fw, cutoff] : std::vector<std::tuple<float, float, float>>{
+           {1, 4, 0}, {2, 4, 0}, {1, 4, 0.025f}, {1.5f, 4, 0.025f}, {2, 4, 0.025f}, {2, 8, 0.025f}, {2, 4, 0.05f}, {3, 4, 0.025f}})
+    list.push_back({cutoff > 0 ? label("heat a%g fw%g cut %g", power, fw, cutoff) : label("heat a%g fw%g", power, fw),
+                    heat(power, fw, cutoff)});
+  DeformOptions cut;
+  cut.weights.cutoff = 0.025f;
+  list.push_back({"default + cut 0.025", cut});
+  for (float pull : {0.01f, 0.1f}) {
+    list.push_back({label("default + arap 2 pull %g", pull), DeformOptions{}, 2, pull});
+    list.push_back({label("heat a2 fw4 + arap 2 pull %g", pull), heat(2, 4, 0), 2, pull});
+  }
+  for (int iterations : {2, 6}) {
+    list.push_back({label("default + arap %g held pull 0.003", iterations), DeformOptions{}, iterations, 0.003f, true});
+    list.push_back({label("heat a2 fw4 cut 0.025 + arap %g held pull 0.003", iterations), heat(2, 4, 0.025f), iterations,
+                    0.003f, true});
+  }
+}
+
 std::vector<Setting> settings(bool quick) {
   using enum TransformMode;
   const auto E = DistanceType::Euclidean, T = DistanceType::Topological;
@@ -73,44 +105,7 @@ std::vector<Setting> settings(bool quick) {
       {"old default: focal a2 fw1", make(Rigid, E, F, 2, 1, 1)},
       {"default: surface a4 b1 fw4", DeformOptions{}},
   };
-  // Bone heat's weights (Falloff::Heat; alpha is the power they are raised to).
-  for (float power : {1.0f, 2.0f})
-    for (float fw : {1.0f, 4.0f})
-      list.push_back({"heat a" + std::to_string(int(power)) + " fw" + std::to_string(int(fw)),
-                      make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, power, 1, fw)});
-  // Blender's cut of small weights, on the default's and on bone heat's.
-  for (const auto& [power, fw, cutoff] : std::vector<std::tuple<float, float, float>>{
-           {1, 4, 0.025f}, {1.5f, 4, 0.025f}, {2, 4, 0.025f}, {2, 8, 0.025f}, {2, 4, 0.05f}, {3, 4, 0.025f}}) {
-    DeformOptions o = make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, power, 1, fw);
-    o.weights.cutoff = cutoff;
-    char label[64];
-    std::snprintf(label, sizeof label, "heat a%g fw%g cut %g", double(power), double(fw), double(cutoff));
-    list.push_back({label, o});
-  }
-  for (float cutoff : {0.01f, 0.025f, 0.05f}) {
-    DeformOptions o;
-    o.weights.cutoff = cutoff;
-    char label[64];
-    std::snprintf(label, sizeof label, "default + cut %g", double(cutoff));
-    list.push_back({label, o});
-  }
-  // The ARAP post-pass over the default and over bone heat's weights.
-  for (int iterations : {2})
-    for (float pull : {0.01f, 0.03f, 0.1f}) {
-      char tail[64];
-      std::snprintf(tail, sizeof tail, " + arap %d pull %g", iterations, double(pull));
-      list.push_back({std::string("default") + tail, DeformOptions{}, iterations, pull});
-      list.push_back({std::string("heat a2 fw4") + tail,
-                      make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, 2, 1, 4), iterations, pull});
-    }
-  for (float pull : {0.003f, 0.01f}) {
-    char tail[64];
-    std::snprintf(tail, sizeof tail, " + arap 2 held pull %g", double(pull));
-    list.push_back({std::string("default") + tail, DeformOptions{}, 2, pull, true});
-    DeformOptions o = make(TransformMode::Rigid, DistanceType::Euclidean, Falloff::Heat, 2, 1, 4);
-    o.weights.cutoff = 0.025f;
-    list.push_back({std::string("heat a2 fw4 cut 0.025") + tail, o, 2, pull, true});
-  }
+  appendBlenderLeads(list);
   if (quick) return list;
   const std::vector<Setting> more = {
       {"focal a3 fw1", make(Rigid, E, F, 3, 1, 1)},

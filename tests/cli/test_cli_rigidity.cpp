@@ -95,15 +95,22 @@ TEST(CliRigidity, TextReportNamesThePartsAndTheMesh) {
   EXPECT_NE(r.output.find("edges ("), std::string::npos) << r.output;
 }
 
-TEST(CliRigidity, HumanElbowOnASharedMesh) {
+// `rigidity --json` of the shared human with its left elbow bent 60 degrees about -y (the
+// forearm swings forward), or "" without the shared meshes.
+std::string humanElbowCommand(const std::string& scratch) {
   const auto mesh = test::sharedMesh("human_man.obj");
-  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "needs " << mesh;
-  const auto dir = test::scratchDir("cli_rigidity_human");
-  // 60 degrees about -y at the elbow: the forearm swings forward.
+  if (!std::filesystem::exists(mesh)) return "";
+  const auto dir = test::scratchDir(scratch);
   write(dir / "elbow.json", R"({"format": "posemls-pose", "version": 1, "handles": {
     "forearm.L": {"rotation": [0, -0.5, 0, 0.8660254]}}})");
-  const auto r = test::runCli("rigidity '" + mesh.string() + "' --rig '" + (test::sourceDir() / "rigs" / "human.json").string() +
-                              "' --pose '" + (dir / "elbow.json").string() + "' --json");  // the defaults
+  return "rigidity '" + mesh.string() + "' --rig '" + (test::sourceDir() / "rigs" / "human.json").string() + "' --pose '" +
+         (dir / "elbow.json").string() + "' --json";
+}
+
+TEST(CliRigidity, HumanElbowOnASharedMesh) {
+  const std::string command = humanElbowCommand("cli_rigidity_human");
+  if (command.empty()) GTEST_SKIP() << "needs the shared human_man.obj";
+  const auto r = test::runCli(command);  // the defaults
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto report = nlohmann::json::parse(r.output);
   const auto forearm = partNamed(report, "forearm.L"), hand = partNamed(report, "hand.L");
@@ -120,13 +127,9 @@ TEST(CliRigidity, HumanElbowOnASharedMesh) {
 TEST(CliRigidity, BoneHeatWithACutoffMovesAHandExactlyWithItsBone) {
   // Blender's automatic weights as MLS weights (issue 33): with the cutoff, the vertices the
   // forearm holds alone follow it exactly, and the hand keeps its shape.
-  const auto mesh = test::sharedMesh("human_man.obj");
-  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "needs " << mesh;
-  const auto dir = test::scratchDir("cli_rigidity_heat");
-  write(dir / "elbow.json", R"({"format": "posemls-pose", "version": 1, "handles": {
-    "forearm.L": {"rotation": [0, -0.5, 0, 0.8660254]}}})");
-  const std::string base = "rigidity '" + mesh.string() + "' --rig '" + (test::sourceDir() / "rigs" / "human.json").string() +
-                           "' --pose '" + (dir / "elbow.json").string() + "' --json --falloff heat --alpha 2";
+  const std::string command = humanElbowCommand("cli_rigidity_heat");
+  if (command.empty()) GTEST_SKIP() << "needs the shared human_man.obj";
+  const std::string base = command + " --falloff heat --alpha 2";
   const auto soft = test::runCli(base), cut = test::runCli(base + " --cutoff 0.025");
   ASSERT_EQ(soft.exitCode, 0) << soft.output;
   ASSERT_EQ(cut.exitCode, 0) << cut.output;
