@@ -69,6 +69,22 @@ class WindowFixture : public testing::Test {
     QTest::mouseRelease(&viewport(), Qt::LeftButton, Qt::NoModifier, to);
   }
   void key(Qt::Key k, Qt::KeyboardModifiers modifiers = Qt::NoModifier) { QTest::keyClick(&viewport(), k, modifiers); }
+  /// Sends a key press and release to whatever has the keyboard focus now, as a person's
+  /// keyboard would (shortcuts first, then the focused widget).
+  void keyToFocused(Qt::Key k, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+    QWidget* focused = QApplication::focusWidget();
+    ASSERT_NE(focused, nullptr);
+    QTest::keyClick(focused, k, modifiers);
+  }
+  /// Uses the Outliner dock as a person would, then gives the view the focus back by a click.
+  void useADockThenTheView() {
+    QWidget* outliner = window_.findChild<QWidget*>("outlinerDock");
+    ASSERT_NE(outliner, nullptr);
+    QTest::mouseClick(outliner, Qt::LeftButton, Qt::NoModifier, QPoint(20, 40));
+    QTest::mouseClick(&viewport(), Qt::MiddleButton, Qt::NoModifier, QPoint(5, 5));
+    viewport().setFocus();
+    QApplication::processEvents();
+  }
   /// A point on `part` of the active handle's gizmo where the hit test finds that part.
   QPoint gizmoPoint(ui::GizmoPart part) {
     const auto frame = viewport().poseTool().gizmoFrame();

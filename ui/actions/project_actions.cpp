@@ -34,7 +34,10 @@ ProjectActions::ProjectActions(Document& document, Viewport& viewport, QWidget* 
   connect(save_, &QAction::triggered, this, &ProjectActions::save);
   saveAs_ = new QAction(tr("Save &As..."), this);
   saveAs_->setObjectName("saveAsAction");
-  saveAs_->setShortcut(QKeySequence::SaveAs);
+  // The platform's Save As keys, and Ctrl+Shift+S where the platform has none (the generic
+  // and offscreen themes: Windows' scheme, which has no Save As key).
+  const QList<QKeySequence> saveAsKeys = QKeySequence::keyBindings(QKeySequence::SaveAs);
+  saveAs_->setShortcuts(saveAsKeys.isEmpty() ? QList<QKeySequence>{QKeySequence(tr("Ctrl+Shift+S"))} : saveAsKeys);
   connect(saveAs_, &QAction::triggered, this, &ProjectActions::saveAs);
   import_ = new QAction(tr("&Import Mesh..."), this);
   import_->setObjectName("importMeshAction");
@@ -58,7 +61,12 @@ bool ProjectActions::save() {
 bool ProjectActions::saveAs() {
   QString suggestion = document_.filePath();
   if (suggestion.isEmpty()) {
-    const QString folder = QSettings().value(kLastFolderKey, QDir::homePath()).toString();
+    // A new project goes beside its mesh (where a user looks for it), unless that folder
+    // cannot be written; then where the last project went, then home.
+    const QFileInfo meshFolder(QFileInfo(document_.meshPath()).absolutePath());
+    const QString folder = !document_.meshPath().isEmpty() && meshFolder.isDir() && meshFolder.isWritable()
+                               ? meshFolder.absoluteFilePath()
+                               : QSettings().value(kLastFolderKey, QDir::homePath()).toString();
     suggestion = QDir(folder).filePath(QFileInfo(document_.displayName()).completeBaseName() + ".posemls");
   }
   QString path = chooser_ ? chooser_(suggestion) : QString();

@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QPointer>
 #include <QMainWindow>
 #include <QMenu>
 #include <QStatusBar>
@@ -54,7 +55,11 @@ RigActions::RigActions(Document& document, RigTool& tool, MarkerTool& markers, Q
     return action;
   };
   addBone_ = mode(tr("Add &Bone"), tr("Shift+B"), "addBoneAction", RigTool::Mode::AddBone);
-  addBone_->setStatusTip(tr("Click along a limb: each click puts a joint in the middle of the limb; Esc ends the chain"));
+  addBone_->setStatusTip(
+      tr("Click along a limb: each click puts a joint in the middle of the limb; Esc ends the chain and the tool"));
+  tool_.setModeListener([self = QPointer<RigActions>(this)] {
+    if (self) self->updateActions();  // the tool may outlive these actions
+  });
   addPoint_ = mode(tr("Add &Point Handle"), tr("Shift+P"), "addPointAction", RigTool::Mode::AddPoint);
   addPoint_->setStatusTip(tr("Click on the surface to add a point handle there"));
 

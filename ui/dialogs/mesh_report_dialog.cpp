@@ -1,6 +1,7 @@
 #include "dialogs/mesh_report_dialog.h"
 
 #include <QDialogButtonBox>
+#include <algorithm>
 #include <QPlainTextEdit>
 #include <QVBoxLayout>
 
@@ -11,10 +12,17 @@
 namespace posemls::ui {
 
 QString meshReportSummary(const MeshReport& report, const QString& name) {
-  const std::vector<std::string> warnings = reportWarnings(report);
+  std::vector<std::string> warnings = reportWarnings(report);
   if (warnings.empty()) return QString();
-  QString line = name + QStringLiteral(": ") + QString::fromStdString(warnings.front());
-  if (warnings.size() > 1) line += QObject::tr(" (+%1 more, View > Mesh Report)").arg(warnings.size() - 1);
+  // How many pieces a character is made of says most about how it will rig and pose (an
+  // ogre's 44 pieces hid behind "+2 more"): that first, then the first other finding.
+  const auto pieces = std::find_if(warnings.begin(), warnings.end(),
+                                   [](const std::string& w) { return w.find("separate piece") != std::string::npos; });
+  if (pieces != warnings.end()) std::rotate(warnings.begin(), pieces, pieces + 1);
+  const std::size_t shown = std::min<std::size_t>(warnings.size(), 2);
+  QString line = name + QStringLiteral(": ");
+  for (std::size_t i = 0; i < shown; ++i) line += (i ? QStringLiteral("; ") : QString()) + QString::fromStdString(warnings[i]);
+  if (warnings.size() > shown) line += QObject::tr(" (+%1 more, View > Mesh Report)").arg(warnings.size() - shown);
   else
     line += QObject::tr(" (View > Mesh Report)");
   return line;

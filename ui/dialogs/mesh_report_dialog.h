@@ -16,8 +16,9 @@ namespace posemls::ui {
 
 class Document;
 
-/// The one status-bar line for a freshly opened mesh ("bunny.obj: 223 boundary edges: ...
-/// (+1 more, View > Mesh Report)"); empty when the checks found nothing.
+/// The one status-bar line for a freshly opened mesh: its pieces first when there are
+/// several, then up to one more finding ("ogre.obj: 44 separate pieces; 1,894 boundary
+/// edges: ... (+1 more, View > Mesh Report)"); empty when the checks found nothing.
 QString meshReportSummary(const MeshReport& report, const QString& name);
 
 class MeshReportDialog : public QDialog {

@@ -60,7 +60,9 @@ AnimationController::AnimationController(QMainWindow& window, Document& document
   connect(&document_, &QObject::destroyed, dock_, [dock = dock_] { dock->setClip(nullptr); });
   graphDock_ = new GraphEditorDock(&window);
   graphDock_->graph()->setClipEditor(clipEditor_.get());
-  window.addDockWidget(Qt::BottomDockWidgetArea, graphDock_);
+  // Below the timeline, not beside it: side by side their controls summed to more than a
+  // 1,600-px screen.
+  window.addDockWidget(Qt::BottomDockWidgetArea, graphDock_, Qt::Vertical);
   graphDock_->hide();  // View > Graph Editor
   connect(&document_, &QObject::destroyed, graphDock_, [dock = graphDock_] { dock->graph()->setClip(nullptr); });
   connect(graphDock_->graph(), &GraphEditorWidget::editFailed, this,

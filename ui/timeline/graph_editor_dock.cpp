@@ -18,6 +18,9 @@ QComboBox* comboBox(QWidget* parent, const char* name, const QStringList& items,
   box->setObjectName(QLatin1String(name));
   box->addItems(items);
   box->setToolTip(tip);
+  // Shrinks with the dock rather than holding the window wider than its screen.
+  box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  box->setMinimumContentsLength(5);
   return box;
 }
 

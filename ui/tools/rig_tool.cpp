@@ -35,11 +35,13 @@ void RigTool::setMode(Mode mode) {
   switch (mode) {
     case Mode::Edit: viewport_.showStatus(QObject::tr("Edit rig: drag joints, Ctrl+wheel over a handle for its radius")); break;
     case Mode::AddBone:
-      viewport_.showStatus(QObject::tr("Add bone: click along a limb (Ctrl+click starts a root chain); Esc ends the chain"));
+      viewport_.showStatus(
+          QObject::tr("Add bone: click along a limb (Ctrl+click starts a root chain); Esc ends the chain and the tool"));
       break;
-    case Mode::AddPoint: viewport_.showStatus(QObject::tr("Add point: click on the surface")); break;
+    case Mode::AddPoint: viewport_.showStatus(QObject::tr("Add point: click on the surface; Esc ends the tool")); break;
   }
   viewport_.refresh();
+  if (modeListener_) modeListener_();
 }
 
 void RigTool::endChain() {
@@ -238,12 +240,9 @@ bool RigTool::keyPress(QKeyEvent* event) {
       finishDrag();
     return true;
   }
-  if (key == Qt::Key_Escape) {
-    if (chainJoint_) endChain();
-    else if (mode_ != Mode::Edit)
-      setMode(Mode::Edit);
-    else
-      return false;
+  if (key == Qt::Key_Escape) {  // a tool stops when told: the chain ends and so does the tool
+    if (mode_ == Mode::Edit) return false;
+    setMode(Mode::Edit);
     return true;
   }
   if (key == Qt::Key_G && event->modifiers() == Qt::NoModifier && mode_ == Mode::Edit) {

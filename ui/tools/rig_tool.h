@@ -13,6 +13,7 @@
 // Every change is one undo step (a drag or a run of wheel steps merges into one).
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -31,8 +32,10 @@ class RigTool : public ViewportTool {
   RigTool(Viewport& viewport, Document& document);
 
   Mode mode() const { return mode_; }
-  /// Switches mode (ending a chain or a drag).
+  /// Switches mode (ending a chain or a drag) and tells the listener.
   void setMode(Mode mode);
+  /// Called after every mode change, Esc's included (the actions' checked state follows it).
+  void setModeListener(std::function<void()> listener) { modeListener_ = std::move(listener); }
   /// Ends the bone chain being placed (the joints placed stay).
   void endChain();
   /// The joint the next bone starts from while placing a chain.
@@ -76,6 +79,7 @@ class RigTool : public ViewportTool {
   std::optional<JointRef> hoveredJoint_;
   Eigen::Vector2f lastPixel_ = Eigen::Vector2f::Zero();
   int wheelSerial_ = 0;  ///< merge key of the current run of wheel steps
+  std::function<void()> modeListener_;
 };
 
 }  // namespace posemls::ui

@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDir>
+#include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
@@ -14,9 +15,11 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QStyle>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QUrl>
@@ -51,6 +54,9 @@ namespace {
 
 const QString kGeometryKey = QStringLiteral("mainWindow/geometry");
 const QString kStateKey = QStringLiteral("mainWindow/state");
+// Layouts saved before the Graph Editor sat below the timeline (version 0) are not restored:
+// they put it beside the timeline, wider than the screen.
+constexpr int kDockLayoutVersion = 1;
 const QString kWireframeKey = QStringLiteral("view/wireframe");
 const QString kLastFolderKey = QStringLiteral("lastFolder");
 
@@ -106,9 +112,33 @@ MainWindow::MainWindow(QWidget* parent)
   connect(viewport_, &Viewport::renderingFailed, this,
           [this](const QString& message) { reportError(tr("Cannot draw the view"), message); });
 
+  // A dock shown from the View menu, or a saved geometry from a larger screen, must not push
+  // the window past the screen (the Graph Editor once widened it to 1,675 px on 1,600).
+  // The size before the dock's layout request is handled is what the window may keep.
+  for (QDockWidget* dock : findChildren<QDockWidget*>())
+    connect(dock->toggleViewAction(), &QAction::toggled, this, [this] {
+      const QSize before = size();
+      QTimer::singleShot(0, this, [this, before] { keepOnScreen(before); });
+    });
+
   readSettings();
   updateTitle();
   updateMeshStatus();
+}
+
+void MainWindow::keepOnScreen(QSize allowed) {
+  const QScreen* screen = this->screen();
+  if (!screen || isMaximized() || isFullScreen()) return;
+  const QRect available = screen->availableGeometry();
+  const QSize frame = frameGeometry().size() - size();  // the title bar and borders
+  const QSize fits = size().boundedTo((available.size() - frame).expandedTo(allowed));
+  if (fits != size()) resize(fits.expandedTo(minimumSizeHint().boundedTo(fits)));
+  QRect outer = frameGeometry();
+  if (outer.right() > available.right()) outer.moveRight(available.right());
+  if (outer.bottom() > available.bottom()) outer.moveBottom(available.bottom());
+  if (outer.left() < available.left()) outer.moveLeft(available.left());
+  if (outer.top() < available.top()) outer.moveTop(available.top());
+  if (outer.topLeft() != frameGeometry().topLeft()) move(outer.topLeft());
 }
 
 MainWindow::~MainWindow() = default;
@@ -334,14 +364,15 @@ void MainWindow::createStatusBar() {
 void MainWindow::readSettings() {
   QSettings settings;
   if (!restoreGeometry(settings.value(kGeometryKey).toByteArray())) resize(1280, 860);
-  restoreState(settings.value(kStateKey).toByteArray());
+  restoreState(settings.value(kStateKey).toByteArray(), kDockLayoutVersion);
+  keepOnScreen();
   wireframeAction_->setChecked(settings.value(kWireframeKey, false).toBool());
 }
 
 void MainWindow::writeSettings() const {
   QSettings settings;
   settings.setValue(kGeometryKey, saveGeometry());
-  settings.setValue(kStateKey, saveState());
+  settings.setValue(kStateKey, saveState(kDockLayoutVersion));
   settings.setValue(kWireframeKey, wireframeAction_->isChecked());
 }
 

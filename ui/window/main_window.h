@@ -122,6 +122,9 @@ class MainWindow : public QMainWindow {
   void createDocks();
   void readSettings();
   void writeSettings() const;
+  /// Shrinks the window back to its screen's available area, or to `allowed` where that
+  /// is larger (a window the user made larger than the screen stays so), and moves it inside.
+  void keepOnScreen(QSize allowed = {});
   void addRecentFile(const QString& path);
   /// Opens `path` as openFile does, without asking about unsaved changes (a reload).
   bool openFromDisk(const QString& path);

@@ -69,9 +69,10 @@ TEST_F(RigBuilding, ClicksPlaceAChainOfBonesInsideTheMesh) {
   EXPECT_EQ(document().undoStack()->count(), 2) << "a step per bone";
   key(Qt::Key_Escape);
   EXPECT_FALSE(viewport().rigTool().chainJoint()) << "Esc ends the chain";
+  EXPECT_EQ(viewport().rigTool().mode(), RigTool::Mode::Edit) << "and the tool";
+  window_.findChild<QAction*>("addBoneAction")->trigger();
   click(pixelOf({-0.2f, 0.6f, 0}));
   EXPECT_EQ(document().rig().handles.size(), 2u) << "a new chain starts with a joint again";
-  key(Qt::Key_Escape);
   key(Qt::Key_Escape);
   EXPECT_EQ(viewport().rigTool().mode(), RigTool::Mode::Edit);
   document().undoStack()->undo();
@@ -79,6 +80,38 @@ TEST_F(RigBuilding, ClicksPlaceAChainOfBonesInsideTheMesh) {
   document().undoStack()->redo();
   EXPECT_EQ(document().rig().handles.size(), 2u);
   EXPECT_TRUE(waitForWeights()) << "weights for the new rig";
+}
+
+TEST_F(RigBuilding, EscStopsAddBoneAndTheNextShiftBStartsItAgain) {
+  // Issue 34: after Esc a drag on a joint started a new bone, and the next Shift+B turned
+  // the tool off (its action stayed checked). As a person: a dock first, then the view,
+  // keys to whatever has the focus.
+  useADockThenTheView();
+  QAction* addBone = window_.findChild<QAction*>("addBoneAction");
+  keyToFocused(Qt::Key_B, Qt::ShiftModifier);
+  ASSERT_EQ(viewport().rigTool().mode(), RigTool::Mode::AddBone);
+  EXPECT_TRUE(addBone->isChecked());
+  for (float y : {0.25f, 0.6f, 0.95f}) click(pixelOf({0, y, 0}));
+  ASSERT_EQ(document().rig().handles.size(), 2u);
+  keyToFocused(Qt::Key_Escape);
+  EXPECT_EQ(viewport().rigTool().mode(), RigTool::Mode::Edit) << "Esc ends the tool";
+  EXPECT_FALSE(addBone->isChecked()) << "and its action shows it";
+
+  // A drag on a joint now moves the joint: no new bone.
+  const Eigen::Vector3f knee = document().rig().handles[0].tail;
+  drag(pixelOf(knee), pixelOf(knee + Eigen::Vector3f(0.15f, 0, 0)));
+  EXPECT_EQ(document().rig().handles.size(), 2u);
+  EXPECT_NEAR(document().rig().handles[0].tail.x() - knee.x(), 0.15f, 0.01f);
+
+  // The next Shift+B starts the tool again, and its clicks add bones.
+  keyToFocused(Qt::Key_B, Qt::ShiftModifier);
+  EXPECT_EQ(viewport().rigTool().mode(), RigTool::Mode::AddBone);
+  EXPECT_TRUE(addBone->isChecked());
+  click(pixelOf({0.25f, 0.5f, 0}), Qt::ControlModifier);
+  click(pixelOf({0.4f, 0.5f, 0}));
+  EXPECT_EQ(document().rig().handles.size(), 3u);
+  keyToFocused(Qt::Key_Escape);
+  EXPECT_FALSE(addBone->isChecked());
 }
 
 TEST_F(RigBuilding, TabTogglesRigEditingShowingTheRestPose) {
@@ -108,7 +141,6 @@ TEST_F(RigBuilding, PointHandlesLandOnTheSurface) {
 TEST_F(RigBuilding, JointsDragWithWhatIsGluedToThemAndCtrlWheelSetsTheRadius) {
   window_.findChild<QAction*>("addBoneAction")->trigger();
   for (float y : {0.25f, 0.6f, 0.95f}) click(pixelOf({0, y, 0}));
-  key(Qt::Key_Escape);
   key(Qt::Key_Escape);
   ASSERT_EQ(document().rig().handles.size(), 2u);
   const Eigen::Vector3f knee = document().rig().handles[0].tail;

@@ -43,20 +43,6 @@ class CharacterFrame : public test::WindowFixture {
     const BoundingBox box = boundingBox(mesh.positions);
     return box.max.y() - box.min.y();
   }
-  /// Uses the Outliner dock as a person would, then gives the view the focus back by a click.
-  void useADockThenTheView() {
-    QWidget* outliner = window_.findChild<QWidget*>("outlinerDock");
-    ASSERT_NE(outliner, nullptr);
-    QTest::mouseClick(outliner, Qt::LeftButton, Qt::NoModifier, QPoint(20, 40));
-    QTest::mouseClick(&viewport(), Qt::MiddleButton, Qt::NoModifier, QPoint(5, 5));
-    viewport().setFocus();
-    QApplication::processEvents();
-  }
-  void keyToFocused(Qt::Key k, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-    QWidget* focused = QApplication::focusWidget();
-    ASSERT_NE(focused, nullptr);
-    QTest::keyClick(focused, k, modifiers);
-  }
 };
 
 TEST_F(CharacterFrame, UpAxisAutoReadsTheStructureAndEveryChangeUndoes) {

@@ -135,11 +135,11 @@ TEST(MainWindow, OpenedFilesBecomeRecentAndPersist) {
 TEST(MainWindow, GeometryPersistsAcrossSessions) {
   {
     TestWindow t;
-    t.window.resize(900, 640);
+    t.window.resize(760, 600);  // inside the offscreen platform's 800 x 800 screen
     t.window.close();  // writes the settings
   }
   TestWindow again;
-  EXPECT_EQ(again.window.size(), QSize(900, 640));
+  EXPECT_EQ(again.window.size(), QSize(760, 600));
 }
 
 TEST(MainWindow, DroppingAMeshFileOpensIt) {

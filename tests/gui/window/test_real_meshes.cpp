@@ -117,7 +117,10 @@ TEST_F(RealMeshes, ShiftBPlacesJointsInsideAnInsideOutMeshAndHangsNewChainsFromA
   EXPECT_LT((document().rig().handles[1].tail - shin).norm(), 0.1f * extent(document().restMesh(), 1));
 
   // Nothing selected: the next chain hangs from the nearest bone; with one selected, from it.
+  // Esc ended the tool: Shift+B starts it again.
   document().setSelection({});
+  key(Qt::Key_B, Qt::ShiftModifier);
+  ASSERT_EQ(viewport().rigTool().mode(), RigTool::Mode::AddBone);
   const Eigen::Vector3f otherHip = fitted.handles[std::size_t(fitted.find("thigh.R"))].head;
   click(pixelOf(otherHip));
   click(pixelOf(boneMiddle(fitted, "thigh.R")));
@@ -125,12 +128,14 @@ TEST_F(RealMeshes, ShiftBPlacesJointsInsideAnInsideOutMeshAndHangsNewChainsFromA
   ASSERT_EQ(document().rig().handles.size(), 3u);
   EXPECT_GE(document().rig().handles[2].parent, 0) << "not a loose root";
   document().setSelection({0});
+  key(Qt::Key_B, Qt::ShiftModifier);
   click(pixelOf(boneMiddle(fitted, "spine")));
   click(pixelOf(boneMiddle(fitted, "chest")));
   key(Qt::Key_Escape);
   ASSERT_EQ(document().rig().handles.size(), 4u);
   EXPECT_EQ(document().rig().handles[3].parent, 0) << "hangs from the selected bone";
   document().setSelection({});
+  key(Qt::Key_B, Qt::ShiftModifier);
   click(pixelOf(boneMiddle(fitted, "upper_arm.L")), Qt::ControlModifier);
   click(pixelOf(boneMiddle(fitted, "forearm.L")));
   key(Qt::Key_Escape);

@@ -38,13 +38,6 @@ class RoughEdges : public test::WindowFixture {
     WindowFixture::SetUp();
     openExample();
   }
-  /// Sends a key press and release to whatever has the keyboard focus now, as a person's
-  /// keyboard would (shortcuts first, then the focused widget).
-  void typeKey(Qt::Key k, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-    QWidget* focused = QApplication::focusWidget();
-    ASSERT_NE(focused, nullptr);
-    QTest::keyClick(focused, k, modifiers);
-  }
   /// Clicks handle `index`'s row in the Outliner, as a person picking it there.
   void pickInOutliner(int index) {
     QTreeWidget* tree = window_.outliner().tree();
@@ -110,7 +103,7 @@ TEST_F(RoughEdges, AltRResetsTheSelectedHandleFromTheKeyboard) {
   document().setSelection({head});
   viewport().setFocus();
   QApplication::processEvents();
-  typeKey(Qt::Key_R, Qt::AltModifier);
+  keyToFocused(Qt::Key_R, Qt::AltModifier);
   EXPECT_TRUE(document().pose().locals[std::size_t(head)].rotation.isApprox(Eigen::Quaternionf::Identity(), 1e-6f))
       << "Alt+R did not reset the head";
 }
@@ -119,30 +112,30 @@ TEST_F(RoughEdges, AfterPickingInTheOutlinerTheViewportsKeysWork) {
   const int head = handle("head");
   pickInOutliner(head);
   const Eigen::Quaternionf before = document().pose().locals[std::size_t(head)].rotation;
-  typeKey(Qt::Key_R);
+  keyToFocused(Qt::Key_R);
   EXPECT_TRUE(viewport().poseTool().busy()) << "R did not start a rotation";
-  typeKey(Qt::Key_Z);
-  typeKey(Qt::Key_3);
-  typeKey(Qt::Key_0);
-  typeKey(Qt::Key_Return);
+  keyToFocused(Qt::Key_Z);
+  keyToFocused(Qt::Key_3);
+  keyToFocused(Qt::Key_0);
+  keyToFocused(Qt::Key_Return);
   const Eigen::Quaternionf turn = document().pose().locals[std::size_t(head)].rotation * before.inverse();
   EXPECT_NEAR(Eigen::AngleAxisf(turn).angle(), 30.0f * kRadians, 1e-3f);
   EXPECT_FALSE(viewport().poseTool().busy());
 
   // G and S too, and Tab enters Edit Rig mode.
   pickInOutliner(head);
-  typeKey(Qt::Key_G);
+  keyToFocused(Qt::Key_G);
   EXPECT_TRUE(viewport().poseTool().busy()) << "G did not start a move";
-  typeKey(Qt::Key_Escape);
+  keyToFocused(Qt::Key_Escape);
   pickInOutliner(head);
-  typeKey(Qt::Key_S);
+  keyToFocused(Qt::Key_S);
   EXPECT_TRUE(viewport().poseTool().busy()) << "S did not start a scale";
-  typeKey(Qt::Key_Escape);
+  keyToFocused(Qt::Key_Escape);
   EXPECT_FALSE(viewport().poseTool().busy());
   pickInOutliner(head);
-  typeKey(Qt::Key_Tab);
+  keyToFocused(Qt::Key_Tab);
   EXPECT_TRUE(document().editingRig()) << "Tab did not enter Edit Rig mode";
-  typeKey(Qt::Key_Tab);
+  keyToFocused(Qt::Key_Tab);
   EXPECT_FALSE(document().editingRig());
 }
 
@@ -154,9 +147,9 @@ TEST_F(RoughEdges, WithThePointerOverTheViewportItsKeysWorkButTextFieldsKeepThei
   QApplication::processEvents();
   const int parentIndex = parent->currentIndex();
   QTest::mouseMove(&viewport(), viewport().rect().center());
-  typeKey(Qt::Key_G);
+  keyToFocused(Qt::Key_G);
   EXPECT_TRUE(viewport().poseTool().busy()) << "G over the viewport did not start a move";
-  typeKey(Qt::Key_Escape);
+  keyToFocused(Qt::Key_Escape);
   EXPECT_FALSE(viewport().poseTool().busy());
   EXPECT_EQ(parent->currentIndex(), parentIndex);
 
@@ -167,8 +160,8 @@ TEST_F(RoughEdges, WithThePointerOverTheViewportItsKeysWorkButTextFieldsKeepThei
   name->selectAll();
   QApplication::processEvents();
   QTest::mouseMove(&viewport(), viewport().rect().center());
-  typeKey(Qt::Key_G);
-  typeKey(Qt::Key_R);
+  keyToFocused(Qt::Key_G);
+  keyToFocused(Qt::Key_R);
   EXPECT_FALSE(viewport().poseTool().busy());
   EXPECT_EQ(name->text(), "gr");
   name->setText("head");
@@ -190,7 +183,7 @@ TEST_F(RoughEdges, InLocalSpaceYRunsAlongTheBoneSoRYYTwists) {
   QTest::mouseMove(&viewport(), viewport().rect().center());
   viewport().setFocus();
   QApplication::processEvents();
-  for (Qt::Key k : {Qt::Key_R, Qt::Key_Y, Qt::Key_Y, Qt::Key_3, Qt::Key_0, Qt::Key_Return}) typeKey(k);
+  for (Qt::Key k : {Qt::Key_R, Qt::Key_Y, Qt::Key_Y, Qt::Key_3, Qt::Key_0, Qt::Key_Return}) keyToFocused(k);
   const Eigen::AngleAxisf turn(document().pose().locals[std::size_t(head)].rotation);
   EXPECT_NEAR(turn.angle(), 30.0f * kRadians, 1e-3f);
   EXPECT_GT(std::abs(turn.axis().dot(boneAxis(head))), 0.9999f) << "R Y Y turns about the bone";
