@@ -193,9 +193,19 @@ void RigActions::mirrorChain() {
     const int active = document_.activeHandle();
     if (active < 0) return;
     Rig rig = document_.rig();
+    // A rig that never set its plane mirrors across the character's own (not the file's
+    // x = 0, which a scan may be off by centimetres), and a chain drawn without sides in
+    // its names is named by the side it lies on.
+    if (rig.symmetry == SymmetryPlane{})
+      if (const auto plane = characterSymmetry(document_.restMesh())) rig.symmetry = *plane;
+    const float diagonal = boundingBox(document_.restMesh().positions).diagonal();
+    nameSidesByPosition(rig, active, 0.01f * diagonal);
     const std::vector<int> created = mirrorHandles(rig, active, true);
+    if (created.empty())
+      throw RigError("'" + rig.handles[std::size_t(active)].name +
+                     "' and the handles under it lie on the symmetry plane: there is no other side to copy them to");
     document_.setRig(rig, tr("Mirror Chain"));
-    if (!created.empty()) document_.setSelection(created);
+    document_.setSelection(created);
   });
 }
 

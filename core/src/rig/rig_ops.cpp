@@ -7,6 +7,7 @@
 
 #include "posemls/base/errors.h"
 #include "posemls/rig/ik.h"
+#include "posemls/shape/shape_analysis.h"
 
 namespace posemls {
 
@@ -167,6 +168,33 @@ std::vector<int> mirrorHandles(Rig& rig, int index, bool withDescendants) {
   validateRig(out, rigLabel(rig));
   rig = std::move(out);
   return targets;
+}
+
+int nameSidesByPosition(Rig& rig, int index, float margin) {
+  checkIndex(rig, index);
+  int renamed = 0;
+  for (int i : handleSubtree(rig, index)) {
+    RigHandle& h = rig.handles[std::size_t(i)];
+    if (sideOfName(h.name) != HandleSide::Centre || mirrorOf(rig, i) >= 0) continue;
+    const float d = rig.symmetry.signedDistance(0.5f * (h.head + h.tail));
+    if (std::abs(d) <= margin) continue;
+    const std::string suffix = d > 0.0f ? ".L" : ".R";
+    std::string name = h.name + suffix;
+    for (int n = 1; rig.find(name) >= 0 || rig.find(mirroredName(name)) >= 0; ++n) {
+      char number[16];
+      std::snprintf(number, sizeof number, ".%03d", n);
+      name = h.name + number + suffix;
+    }
+    h.name = name;
+    ++renamed;
+  }
+  return renamed;
+}
+
+std::optional<SymmetryPlane> characterSymmetry(const Mesh& mesh) {
+  const ShapeAnalysis shape = analyseShape(mesh);
+  if (!shape.problem.empty()) return std::nullopt;
+  return SymmetryPlane{shape.frame.left, shape.frame.left.dot(shape.frame.planePoint)};
 }
 
 WeightOptions weightOptionsFor(const Rig& rig, WeightOptions defaults) {

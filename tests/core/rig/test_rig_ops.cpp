@@ -182,6 +182,25 @@ TEST(RigOps, MirrorAcrossAnotherPlaneAndFromTheCentre) {
   EXPECT_EQ(ears.handles[5].color, Eigen::Vector3f(0, 1, 0));
 }
 
+TEST(RigOps, AChainDrawnWithoutSidesIsNamedByTheSideItLiesOn) {
+  Rig rig;
+  rig.handles.push_back(bone("spine", {0, 1, 0}, {0, 1.5f, 0}, -1, 0.1f));
+  rig.handles.push_back(bone("arm", {0.2f, 1.4f, 0}, {0.5f, 1.4f, 0}, 0, 0.05f));
+  rig.handles.push_back(bone("hand", {0.5f, 1.4f, 0}, {0.6f, 1.4f, 0}, 1, 0.04f));
+  rig.handles.push_back(bone("arm.R", {-0.2f, 1.4f, 0}, {-0.5f, 1.4f, 0}, 0, 0.05f));
+  EXPECT_EQ(nameSidesByPosition(rig, 0, 0.01f), 2);
+  EXPECT_EQ(rig.handles[0].name, "spine") << "on the plane: stays";
+  EXPECT_EQ(rig.handles[1].name, "arm.001.L") << "arm.L would pair with the existing arm.R";
+  EXPECT_EQ(rig.handles[2].name, "hand.L");
+  EXPECT_EQ(rig.handles[3].name, "arm.R") << "a side already named stays";
+  EXPECT_EQ(nameSidesByPosition(rig, 0, 0.01f), 0) << "named once";
+  EXPECT_THROW(nameSidesByPosition(rig, 9, 0.01f), RigError);
+  // Then mirroring copies them across.
+  const std::vector<int> made = mirrorHandles(rig, 1, true);
+  EXPECT_EQ(made.size(), 2u);
+  EXPECT_GE(rig.find("hand.R"), 0);
+}
+
 TEST(RigOps, SidesNamesAndColours) {
   EXPECT_EQ(mirroredName("hand.L"), "hand.R");
   EXPECT_EQ(mirroredName("arm_l.002"), "arm_r.002");

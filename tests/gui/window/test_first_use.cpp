@@ -1,5 +1,6 @@
 // The window as a new user finds it (issue 34), each as a person does it: a dock used
-// first, then keys to whatever has the focus. Save As proposes the mesh's folder; the
+// first, then keys to whatever has the focus. Mirror Chain names a hand-drawn chain's
+// side and mirrors across the character's plane; Save As proposes the mesh's folder; the
 // status line names a mesh's pieces before anything else; the Graph Editor and Undo
 // History open without pushing the window past its screen, and a saved layout from before
 // does not bring that back. (Shift+B's Esc: tools/test_rig_building.cpp.)
@@ -15,6 +16,8 @@
 #include "actions/project_actions.h"
 #include "gui_test_support.h"
 #include "posemls/mesh/mesh_io.h"
+#include "posemls/rig/rig_fit.h"
+#include "posemls/rig/rig_io.h"
 #include "posing_fixture.h"
 #include "test_paths.h"
 
@@ -38,6 +41,58 @@ class FirstUse : public test::WindowFixture {
     return toQString(path);
   }
 };
+
+TEST_F(FirstUse, MirrorChainNamesAHandDrawnChainsSideAndMirrorsAcrossTheCharacter) {
+  // The shared human moved 5 cm along x: its symmetry plane is x = 0.05, not the file's 0.
+  const auto source = test::sharedMesh("human_man.obj");
+  if (!std::filesystem::exists(source)) GTEST_SKIP() << "needs " << source;
+  Mesh human = loadMesh(source);
+  for (Eigen::Vector3f& p : human.positions) p.x() += 0.05f;
+  const auto path = test::scratchDir("gui_first_use_mirror") / "human_off_centre.obj";
+  saveMesh(human, path);
+  ASSERT_TRUE(window_.openFile(toQString(path)));
+  const Rig fitted = fitRig(loadRig(test::sourceDir() / "rigs" / "biped.json"), document().restMesh()).rig;
+  // A chain as a user draws it: the left arm's two bones, named without a side, in a rig
+  // that never set its plane.
+  Rig drawn;
+  for (const char* name : {"upper_arm.L", "forearm.L"}) {
+    RigHandle h = fitted.handles[std::size_t(fitted.find(name))];
+    h.name = std::string(name).substr(0, std::string(name).size() - 2);
+    h.parent = drawn.handles.empty() ? -1 : 0;
+    drawn.handles.push_back(h);
+  }
+  document().setRig(drawn, "draw an arm");
+  document().setSelection({0});
+  const int steps = document().undoStack()->count();
+  useADockThenTheView();
+  window_.findChild<QAction*>("mirrorChainAction")->trigger();
+  EXPECT_TRUE(errors_.isEmpty()) << errors_.join("\n").toStdString();
+  const Rig& rig = document().rig();
+  ASSERT_EQ(rig.handles.size(), 4u);
+  EXPECT_GE(rig.find("upper_arm.L"), 0) << "named by the side it lies on";
+  const int mirrored = rig.find("upper_arm.R");
+  ASSERT_GE(mirrored, 0);
+  const RigHandle& right = fitted.handles[std::size_t(fitted.find("upper_arm.R"))];
+  EXPECT_NEAR(rig.handles[std::size_t(mirrored)].head.x(), right.head.x(), 0.01f) << "across x = 0.05, on the right arm";
+  EXPECT_GT(rig.handles[std::size_t(mirrored)].head.x(), 0.05f - 0.5f * (right.head - fitted.handles[0].head).norm());
+  EXPECT_EQ(document().undoStack()->count(), steps + 1);
+  keyToFocused(Qt::Key_Z, Qt::ControlModifier);  // one step back: the drawn chain as it was
+  EXPECT_EQ(document().rig().handles.size(), 2u);
+  EXPECT_EQ(document().rig().handles[0].name, "upper_arm");
+
+  // A chain on the plane has no other side: said, and no undo step.
+  Rig spine;
+  spine.handles.push_back(fitted.handles[std::size_t(fitted.find("spine"))]);
+  spine.handles[0].parent = -1;
+  document().setRig(spine, "a spine");
+  document().setSelection({0});
+  const int before = document().undoStack()->count();
+  window_.findChild<QAction*>("mirrorChainAction")->trigger();
+  ASSERT_EQ(errors_.size(), 1);
+  EXPECT_TRUE(errors_.front().contains("lie on the symmetry plane")) << errors_.front().toStdString();
+  errors_.clear();
+  EXPECT_EQ(document().undoStack()->count(), before);
+}
 
 TEST_F(FirstUse, SaveAsProposesTheMeshsFolder) {
   const auto dir = test::scratchDir("gui_first_use_save");

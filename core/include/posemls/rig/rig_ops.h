@@ -6,6 +6,7 @@
 // handle and changes nothing: "rig 'human': cannot parent 'spine' to 'hand.L': 'hand.L'
 // is a descendant of 'spine'".
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,18 @@ std::string counterpartName(const Rig& rig, int index);
 /// for a centre `index`). New handles are appended. Returns the counterparts' indices,
 /// parents first. Throws RigError if `index` is out of range.
 std::vector<int> mirrorHandles(Rig& rig, int index, bool withDescendants);
+
+/// Gives each handle of `index`'s subtree whose name says no side (and that pairs with no
+/// handle), lying more than `margin` off the symmetry plane, its side's suffix: "arm" on
+/// the left becomes "arm.L" (a name taken gets a number, "arm.001.L"). So Mirror Chain
+/// works on a chain drawn by hand. Returns how many were renamed; throws RigError if
+/// `index` is out of range.
+int nameSidesByPosition(Rig& rig, int index, float margin);
+
+/// The character's symmetry plane read from the mesh's structure (shape/: the plane
+/// through its body with normal toward its left), or nullopt when the mesh shows no
+/// structure (a ball, a sheet).
+std::optional<SymmetryPlane> characterSymmetry(const Mesh& mesh);
 
 /// `defaults` with the rig's own settings (RigSettings: alpha, distance) applied where set.
 WeightOptions weightOptionsFor(const Rig& rig, WeightOptions defaults = {});
