@@ -99,6 +99,11 @@ void GhostRenderer::draw(const OrbitCamera& camera, QSize pixelSize) {
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_FALSE);
+  // Pushed a little behind the mesh: where a ghost lies on the body (a part that barely
+  // moves between frames) the body wins every pixel, instead of the two fighting in
+  // blotches; a ghost shows only where it stands out of the body.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(2.0f, 8.0f);
   glEnable(GL_BLEND);
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   const float aspect = float(pixelSize.width()) / float(std::max(pixelSize.height(), 1));
@@ -120,6 +125,7 @@ void GhostRenderer::draw(const OrbitCamera& camera, QSize pixelSize) {
   vao_.release();
   program_->release();
   glDisable(GL_BLEND);
+  glDisable(GL_POLYGON_OFFSET_FILL);
   glDepthMask(GL_TRUE);
 }
 

@@ -8,6 +8,7 @@
 #include <QAction>
 #include <QTest>
 #include <algorithm>
+#include <cstdio>
 
 #include "document/display_proxy.h"
 #include "document/display_state.h"
@@ -121,6 +122,36 @@ TEST_F(OnionSkin, GhostsAreTintedTranslucentAndCachedUntilAnEdit) {
   const QImage off = viewport().grabFramebuffer().convertToFormat(QImage::Format_RGB32);
   const Tinted none = tintedPixels(plain, off);
   EXPECT_LT(none.blue + none.green, 20);
+}
+
+TEST_F(OnionSkin, ABodyThatBarelyMovesShowsNoGhostOverIt) {
+  // Issue 34: a horse at a frame where it barely moves was blue and green blotches all
+  // over (ghost and body fighting for each pixel). Only the waving arm moves here: the
+  // ghosts show around it, not over the still body.
+  POSEMLS_REQUIRE_OPENGL();
+  Clip clip = document().clip();
+  ASSERT_GT(clip.tracks.size(), 1u);
+  std::string moving;
+  for (const auto& [name, track] : clip.tracks)
+    if (name.find("forearm") != std::string::npos && !track.rotation.empty()) moving = name;
+  ASSERT_FALSE(moving.empty());
+  for (auto it = clip.tracks.begin(); it != clip.tracks.end();)
+    it = it->first == moving ? std::next(it) : clip.tracks.erase(it);
+  document().replaceClip(clip, "only the forearm moves");
+  const QImage plain = viewport().grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  const QRgb background = plain.pixel(2, 2);
+  int body = 0;
+  for (int y = 0; y < plain.height(); ++y)
+    for (int x = 0; x < plain.width(); ++x) body += test::colorDistance(plain.pixel(x, y), background) > 12;
+  ASSERT_GT(body, 2000);
+  useADockThenTheView();
+  action("onionStep1Action")->trigger();
+  action("onionSkinAction")->trigger();
+  const Tinted tinted = tintedPixels(plain, viewport().grabFramebuffer().convertToFormat(QImage::Format_RGB32));
+  std::printf("[ ghosts   ] %d blue, %d green of %d body pixels\n", tinted.blue, tinted.green, body);
+  EXPECT_GT(tinted.blue + tinted.green, 200) << "the forearm's ghosts show";
+  EXPECT_LT(tinted.blue + tinted.green, body / 50) << "no ghost over the still body: " << tinted.blue << " blue, "
+                                                   << tinted.green << " green of " << body << " body pixels";
 }
 
 TEST_F(OnionSkin, GhostsComeFromTheDisplayProxyWhereOneIsBuiltAndLieOnTheFullResult) {
