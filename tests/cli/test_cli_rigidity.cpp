@@ -112,7 +112,7 @@ TEST(CliRigidity, HumanElbowOnASharedMesh) {
   if (command.empty()) GTEST_SKIP() << "needs the shared human_man.obj";
   const auto r = test::runCli(command);  // the defaults
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  const auto report = nlohmann::json::parse(r.output);
+  const auto report = nlohmann::json::parse(test::jsonPart(r.output));
   const auto forearm = partNamed(report, "forearm.L"), hand = partNamed(report, "hand.L");
   ASSERT_FALSE(forearm.is_null()) << r.output;
   ASSERT_FALSE(hand.is_null()) << r.output;  // moved by its parent
@@ -133,7 +133,7 @@ TEST(CliRigidity, BoneHeatWithACutoffMovesAHandExactlyWithItsBone) {
   const auto soft = test::runCli(base), cut = test::runCli(base + " --cutoff 0.025");
   ASSERT_EQ(soft.exitCode, 0) << soft.output;
   ASSERT_EQ(cut.exitCode, 0) << cut.output;
-  const auto a = nlohmann::json::parse(soft.output), b = nlohmann::json::parse(cut.output);
+  const auto a = nlohmann::json::parse(test::jsonPart(soft.output)), b = nlohmann::json::parse(test::jsonPart(cut.output));
   EXPECT_EQ(b["settings"]["falloff"], "heat");
   EXPECT_FLOAT_EQ(b["settings"]["cutoff"].get<float>(), 0.025f);
   EXPECT_GT(partNamed(b, "hand.L")["follow"].get<double>(), 0.99);

@@ -28,4 +28,11 @@ inline CliResult runCli(const std::string& args) {
   return result;
 }
 
+/// The JSON document of a `--json` run's output: from its first line that opens an object
+/// (progress lines on stderr come first when the work took over a second, as under ASan).
+inline std::string jsonPart(const std::string& output) {
+  const std::size_t at = output.rfind('{', 0) == 0 ? 0 : output.find("\n{");
+  return at == std::string::npos ? output : output.substr(at == 0 ? 0 : at + 1);
+}
+
 }  // namespace posemls::test
