@@ -43,8 +43,11 @@ for s in "${steps[@]}"; do
       # figure_wave and the skinned exports that repeat a fit in other settings (minutes
       # of the same loops under ASan; their loaders, fits and exports are exercised here
       # by the smaller tests: SkinnedExport's small figure, with and without correctives).
+      # Also left to it (the CI budget): the up axis and the template fits on every turned
+      # shared mesh, the quadruped fit end to end, and the per-frame twins of the examples'
+      # export (the compressed ones run here through the same bake and writer).
       ctest --preset asan \
-        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|CharacterCorpus|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)' \
+        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|CharacterCorpus|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)|^UpAxis\.DetectedOnMeshesTurnedEveryWay|^CliUpAxis\.|^Shipped/RigTemplate\.|^CliFitRig\.TheQuadruped|CliExportExamples.*per_frame' \
         -j "$jobs"
       ;;
     tsan)
