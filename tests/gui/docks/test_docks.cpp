@@ -110,6 +110,26 @@ TEST_F(Docks, TheDeformationPanelSwitchesTheFalloffByKeyboard) {
   EXPECT_FLOAT_EQ(document().options().frameWeight, 1.0f);
   EXPECT_FLOAT_EQ(document().options().weights.reach, 0.0f);
   EXPECT_FLOAT_EQ(props.reachSpin()->value(), 0.0);
+
+  // Bone heat (issue 33): Down twice from "Focal" past the surface, then a cutoff typed in;
+  // the weights are recomputed with both, and one undo takes each back.
+  props.falloffCombo()->setFocus();
+  QTest::keyClick(props.falloffCombo(), Qt::Key_Down);
+  EXPECT_EQ(document().options().weights.falloff, Falloff::Heat);
+  EXPECT_FALSE(props.bandSpin()->isEnabled()) << "the band is the surface falloff's";
+  props.cutoffSpin()->setFocus();
+  props.cutoffSpin()->selectAll();
+  QTest::keyClicks(props.cutoffSpin(), "0.025");
+  QTest::keyClick(props.cutoffSpin(), Qt::Key_Enter);
+  EXPECT_FLOAT_EQ(document().options().weights.cutoff, 0.025f);
+  EXPECT_TRUE(waitForWeights());
+  ASSERT_NE(document().deformer(), nullptr);
+  EXPECT_EQ(document().deformer()->options().weights.falloff, Falloff::Heat);
+  EXPECT_FLOAT_EQ(document().deformer()->options().weights.cutoff, 0.025f);
+  document().undoStack()->undo();
+  document().undoStack()->undo();
+  EXPECT_EQ(document().options().weights.falloff, Falloff::Focal);
+  EXPECT_FLOAT_EQ(props.cutoffSpin()->value(), 0.0);
   expectTheViewportTakesKeys();
 }
 
