@@ -132,7 +132,7 @@ void MainWindow::keepOnScreen(QSize allowed) {
   const QRect available = screen->availableGeometry();
   const QSize frame = frameGeometry().size() - size();  // the title bar and borders
   const QSize fits = size().boundedTo((available.size() - frame).expandedTo(allowed));
-  if (fits != size()) resize(fits.expandedTo(minimumSizeHint().boundedTo(fits)));
+  if (fits != size()) resize(fits);  // never below the layout's minimum: Qt keeps that
   QRect outer = frameGeometry();
   if (outer.right() > available.right()) outer.moveRight(available.right());
   if (outer.bottom() > available.bottom()) outer.moveBottom(available.bottom());
