@@ -32,8 +32,8 @@ Eigen::Vector3f nearestOnHandle(const Handle& h, const Eigen::Vector3f& x) {
 }
 
 struct Source {
-  std::vector<int> handle;    ///< each vertex's nearest visible handle (or nearest at all)
-  std::vector<double> heat;   ///< H: 1 / d^2 to it, weaker where unseen
+  std::vector<int> handle;   ///< each vertex's nearest visible handle (or nearest at all)
+  std::vector<double> heat;  ///< H: 1 / d^2 to it, weaker where unseen
 };
 
 // Per vertex, the nearest handle whose segment it sees (the straight line from the vertex
@@ -43,40 +43,44 @@ Source heatSources(const Mesh& rest, std::span<const Handle> handles, const Prog
   const TriangleGrid grid(rest);
   const float nudge = 1e-5f * std::max(grid.bounds().diagonal(), std::numeric_limits<float>::min());
   Source s{std::vector<int>(n, 0), std::vector<double>(n, 0.0)};
-  const auto count = static_cast<std::ptrdiff_t>(n);
+  // In blocks, with progress (and a chance to cancel) between them: the rays are most of
+  // the time on a big mesh.
+  constexpr std::size_t kBlock = 16384;
+  for (std::size_t begin = 0; begin < n; begin += kBlock) {
+    const auto end = static_cast<std::ptrdiff_t>(std::min(n, begin + kBlock));
 #pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t v = 0; v < count; ++v) {
-    const Eigen::Vector3f& x = rest.positions[std::size_t(v)];
-    std::vector<std::pair<float, int>> order;
-    for (std::size_t h = 0; h < handles.size(); ++h) order.emplace_back((nearestOnHandle(handles[h], x) - x).norm(), int(h));
-    std::sort(order.begin(), order.end());
-    int chosen = -1;
-    for (const auto& [distance, h] : order) {
-      if (distance <= 2.0f * nudge) {
-        chosen = h;
-        break;
+    for (std::ptrdiff_t v = std::ptrdiff_t(begin); v < end; ++v) {
+      const Eigen::Vector3f& x = rest.positions[std::size_t(v)];
+      std::vector<std::pair<float, int>> order;
+      for (std::size_t h = 0; h < handles.size(); ++h) order.emplace_back((nearestOnHandle(handles[h], x) - x).norm(), int(h));
+      std::sort(order.begin(), order.end());
+      int chosen = -1;
+      for (const auto& [distance, h] : order) {
+        if (distance <= 2.0f * nudge) {
+          chosen = h;
+          break;
+        }
+        const Eigen::Vector3f dir = (nearestOnHandle(handles[std::size_t(h)], x) - x) / distance;
+        const auto hit = grid.firstHit(x + nudge * dir, dir, distance - 2.0f * nudge);
+        if (!hit) {
+          chosen = h;
+          break;
+        }
       }
-      const Eigen::Vector3f dir = (nearestOnHandle(handles[std::size_t(h)], x) - x) / distance;
-      const auto hit = grid.firstHit(x + nudge * dir, dir, distance - 2.0f * nudge);
-      if (!hit) {
-        chosen = h;
-        break;
-      }
+      const bool seen = chosen >= 0;
+      if (!seen) chosen = order.front().second;
+      const double d = std::max(double((nearestOnHandle(handles[std::size_t(chosen)], x) - x).norm()), double(nudge));
+      s.handle[std::size_t(v)] = chosen;
+      s.heat[std::size_t(v)] = (seen ? 1.0 : kUnseenHeat) / (d * d);
     }
-    const bool seen = chosen >= 0;
-    if (!seen) chosen = order.front().second;
-    const double d = std::max(double((nearestOnHandle(handles[std::size_t(chosen)], x) - x).norm()), double(nudge));
-    s.handle[std::size_t(v)] = chosen;
-    s.heat[std::size_t(v)] = (seen ? 1.0 : kUnseenHeat) / (d * d);
+    reportProgress(progress, double(end) / double(n));
   }
-  reportProgress(progress, 0.3);
   return s;
 }
 
 }  // namespace
 
-std::vector<float> heatWeights(const Mesh& rest, std::span<const Handle> handles, float power,
-                               const ProgressCallback& progress) {
+std::vector<float> heatWeights(const Mesh& rest, std::span<const Handle> handles, float power, const ProgressCallback& progress) {
   const std::size_t n = rest.positions.size(), k = handles.size();
   const Source source = heatSources(rest, handles, progressStage(progress, 0.0, 0.3));
   const CotanLaplacian laplacian = cotanLaplacian(rest);
@@ -104,7 +108,8 @@ std::vector<float> heatWeights(const Mesh& rest, std::span<const Handle> handles
     for (std::size_t v = 0; v < n; ++v) rhs[Eigen::Index(v)] = source.handle[v] == int(h) ? mass[v] : 0.0;
     const Eigen::VectorXd w = solver.solve(rhs);
     float* out = weights.data() + h * n;
-    for (std::size_t v = 0; v < n; ++v) out[v] = std::isfinite(w[Eigen::Index(v)]) ? float(std::max(w[Eigen::Index(v)], 0.0)) : 0.0f;
+    for (std::size_t v = 0; v < n; ++v)
+      out[v] = std::isfinite(w[Eigen::Index(v)]) ? float(std::max(w[Eigen::Index(v)], 0.0)) : 0.0f;
     reportProgress(progress, 0.6 + 0.4 * double(h + 1) / double(k));
   }
   // Sharpen, floor, normalise; a vertex left with nothing takes its source alone.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 #include "figure_scene.h"
 #include "posemls/mls/arap_refiner.h"
@@ -91,6 +92,21 @@ TEST(HeatWeights, PiecesAndUnusedVerticesStayFinite) {
   EXPECT_GT(w.weightsOf(0)[0], 0.99f);
   EXPECT_GT(w.weightsOf(1)[first], 0.99f);
   EXPECT_NEAR(w.weightsOf(0)[mesh.positions.size() - 1] + w.weightsOf(1)[mesh.positions.size() - 1], 1.0f, 1e-5f);
+}
+
+TEST(HeatWeights, ReportProgressAndStopWhenCancelled) {
+  const test::FigureScene& scene = test::smallFigureScene();
+  std::vector<double> fractions;
+  const HandleWeights w = computeWeights(scene.mesh, scene.rig.deformationHandles(), heat(), [&](double f) {
+    fractions.push_back(f);
+    return true;
+  });
+  ASSERT_GE(fractions.size(), 4u);
+  EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+  EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
+  int calls = 0;
+  EXPECT_THROW(computeWeights(scene.mesh, scene.rig.deformationHandles(), heat(), [&](double) { return ++calls < 2; }),
+               Cancelled);
 }
 
 TEST(HeatWeights, ARigidMotionOfTheRigMovesTheFigureRigidly) {
