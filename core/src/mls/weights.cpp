@@ -22,8 +22,7 @@ const DeformationDefaults kDeformationDefaults{4.0f, DistanceType::Euclidean, Fa
 const DeformationDefaults kDeformationDefaultsBeforeSurface{2.0f, DistanceType::Euclidean, Falloff::Focal, 1.0f, 1.0f, 0.0f};
 
 namespace {
-constexpr EnumName<Falloff> kFalloffNames[] = {
-    {Falloff::Focal, "focal"}, {Falloff::Surface, "surface"}, {Falloff::Heat, "heat"}};
+constexpr EnumName<Falloff> kFalloffNames[] = {{Falloff::Focal, "focal"}, {Falloff::Surface, "surface"}, {Falloff::Heat, "heat"}};
 }  // namespace
 
 const char* falloffName(Falloff falloff) { return enumName(kFalloffNames, falloff); }
@@ -388,7 +387,7 @@ HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, 
     for (std::size_t i = 0; i < handles.size(); ++i) {
       float* out = result.weights.data() + i * n;
       if (!topological && surface) surfaceDistances(rest, handles[i], scale, options.band, begin, end, out);
-      else if (!topological)
+      else if (!topological && !heat)  // heat's weights replace these below
         euclideanDistances(rest, handles[i], begin, end, out);
       if (result.lambdaSlot[i] >= 0) {
         float* lambdas = result.lambdas.data() + std::size_t(result.lambdaSlot[i]) * n;
@@ -401,7 +400,8 @@ HandleWeights computeWeights(const Mesh& rest, std::span<const Handle> handles, 
     if (surface && topological) topologicalToSurface(handles, scale, options.band, result.weights.data(), n, begin, end);
     float floors[kChunk];
     if (surface) surfaceFloors(result.weights.data(), handles.size(), n, options.band, begin, end, floors);
-    if (!heat) chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? floors : nullptr);
+    if (!heat)
+      chunkToWeights(exponents, result.weights.data(), n, begin, end - begin, reference, sum, surface ? floors : nullptr);
   });
   if (heat) result.weights = detail::heatWeights(rest, handles, options.alpha, progressStage(progress, 0.1, 1.0));
   if (options.cutoff > 0.0f)

@@ -112,7 +112,8 @@ std::vector<int> assignExtremities(const Rig& templ, const std::vector<ChainRepo
   const auto nearest = [&](const Vec3& p) {
     int best = -1;
     for (std::size_t i = 0; i < shape.extremities.size(); ++i)
-      if (!taken[i] && (best < 0 || (shape.extremities[i].position - p).norm() < (shape.extremities[std::size_t(best)].position - p).norm()))
+      if (!taken[i] &&
+          (best < 0 || (shape.extremities[i].position - p).norm() < (shape.extremities[std::size_t(best)].position - p).norm()))
         best = int(i);
     return best >= 0 && (shape.extremities[std::size_t(best)].position - p).norm() < 0.15f * shape.height ? best : -1;
   };
@@ -212,8 +213,8 @@ Junctions meshJunctions(const std::vector<ChainReport>& chains, const std::vecto
     if (e.branch.empty()) continue;
     // A hip lies inside the body above where the leg leaves it (a penguin's stubs start
     // at its belly's underside).
-    const Vec3 root = ontoPlane(chains[c].role == ChainRole::Leg ? insideRoot(e) : e.branch.back().centre, frame.left,
-                                frame.planePoint);
+    const Vec3 root =
+        ontoPlane(chains[c].role == ChainRole::Leg ? insideRoot(e) : e.branch.back().centre, frame.left, frame.planePoint);
     if (chains[c].role == ChainRole::Leg) hind += root, ++legs;
     if (chains[c].role == ChainRole::Arm || chains[c].role == ChainRole::Head) front += root, ++fronts;
   }
@@ -263,14 +264,16 @@ BodyMap bodyMap(const Rig& templ, const Junctions& t, const Junctions& m, const 
     }
   }
   if (t.hasHind && m.hasHind) anchorTemplate = t.hind, anchorMesh = m.hind;
-  else if (t.hasFront && m.hasFront) anchorTemplate = t.front, anchorMesh = m.front;
+  else if (t.hasFront && m.hasFront)
+    anchorTemplate = t.front, anchorMesh = m.front;
   map.translation = anchorMesh - map.scale * (map.rotation * anchorTemplate);
   return map;
 }
 
 /// The joint markers that fix joints of `chain`: joint index (0 the chain's start) ->
 /// position.
-std::vector<std::pair<std::size_t, Vec3>> jointMarkers(const Rig& templ, const std::vector<int>& chain, const FitMarkers& markers) {
+std::vector<std::pair<std::size_t, Vec3>> jointMarkers(const Rig& templ, const std::vector<int>& chain,
+                                                       const FitMarkers& markers) {
   std::vector<std::pair<std::size_t, Vec3>> out;
   for (const MarkerMeaning& m : kMarkers) {
     if (m.tip) continue;
@@ -373,8 +376,8 @@ std::vector<Vec3> keepBonesInside(const TriangleGrid& grid, const Polyline& curv
   std::vector<std::vector<Candidate>> candidates(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float s0 = curve.project(joints[i]);
-    const bool pinned = (i == 0 && !slideStart) ||
-                        std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == i; });
+    const bool pinned =
+        (i == 0 && !slideStart) || std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == i; });
     if (pinned) {
       candidates[i].push_back({joints[i], s0, 0.0f});
       continue;
@@ -411,7 +414,6 @@ std::vector<Vec3> keepBonesInside(const TriangleGrid& grid, const Polyline& curv
   return joints;
 }
 
-
 /// The ring radius of `e`'s branch nearest `p`.
 float ringRadiusNear(const Extremity& e, const Vec3& p) {
   float best = 0.0f, nearest = std::numeric_limits<float>::infinity();
@@ -426,6 +428,8 @@ void setHandle(RigHandle& h, const Vec3& head, const Vec3& tail) {
 }
 
 }  // namespace
+
+SymmetryPlane symmetryPlaneOf(const CharacterFrame& frame) { return {frame.left, frame.left.dot(frame.planePoint)}; }
 
 FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& options) {
   validateRig(templateRig, "template '" + templateRig.name + "'");
@@ -450,8 +454,7 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
   Rig& rig = result.rig = templateRig;
   for (RigHandle& h : rig.handles) setHandle(h, map(h.head), map(h.tail));
   for (RigHandle& h : rig.handles) h.radius = std::max(templateRig.handles.size() ? h.radius * map.scale : h.radius, 1e-6f);
-  rig.symmetry.normal = frame.left;
-  rig.symmetry.offset = frame.left.dot(frame.planePoint);
+  rig.symmetry = symmetryPlaneOf(frame);
 
   // A head the mesh does not set off from its body: straight up to the top.
   const bool headless = shape.problem.empty() && !hasRole(shape, ExtremityRole::Head);
@@ -506,8 +509,8 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
     const RigHandle& now = rig.handles[std::size_t(parent)];
     if (map(was.head).isApprox(now.head) && map(was.tail).isApprox(now.tail)) continue;  // the parent kept the body map
     const Vec3 shift = now.tail - map(was.tail);
-    for (int h : chain.handles) setHandle(rig.handles[std::size_t(h)], rig.handles[std::size_t(h)].head + shift,
-                                          rig.handles[std::size_t(h)].tail + shift);
+    for (int h : chain.handles)
+      setHandle(rig.handles[std::size_t(h)], rig.handles[std::size_t(h)].head + shift, rig.handles[std::size_t(h)].tail + shift);
   }
   // The body's joints: centred in their cross-sections, inside the mesh, radii from them.
   const Vec3 centre = grid.contains(shape.centre) ? shape.centre : boundingBox(mesh.positions).center();
@@ -542,9 +545,9 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
     } else if (isLimb(chains[c].role) && shape.problem.empty() && !(headless && chains[c].role == ChainRole::Head)) {
       ChainReport& report = result.chains[c];
       report.status = ChainStatus::Failed;
-      report.problems.insert(report.problems.begin(), std::string("no limb found for it: the mesh has no free ") +
-                                                          chainRoleName(chains[c].role) + " extremity" +
-                                                          (chains[c].side ? (chains[c].side > 0 ? " on the left" : " on the right") : ""));
+      report.problems.insert(report.problems.begin(),
+                             std::string("no limb found for it: the mesh has no free ") + chainRoleName(chains[c].role) +
+                                 " extremity" + (chains[c].side ? (chains[c].side > 0 ? " on the left" : " on the right") : ""));
       result.unmatched.push_back("chain '" + chains[c].name + "' (" + chainRoleName(chains[c].role) + ") found no limb");
     }
   }
@@ -553,7 +556,8 @@ FitResult fitRig(const Rig& templateRig, const Mesh& mesh, const FitOptions& opt
       const Vec3& p = shape.extremities[i].position;
       char where[96];
       std::snprintf(where, sizeof where, " at (%.3g, %.3g, %.3g)", double(p.x()), double(p.y()), double(p.z()));
-      result.unmatched.push_back("the mesh's " + fit_detail::describe(shape.extremities[i]) + where + " has no chain in the template");
+      result.unmatched.push_back("the mesh's " + fit_detail::describe(shape.extremities[i]) + where +
+                                 " has no chain in the template");
     }
   return result;
 }

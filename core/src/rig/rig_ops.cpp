@@ -194,7 +194,7 @@ int nameSidesByPosition(Rig& rig, int index, float margin) {
 std::optional<SymmetryPlane> characterSymmetry(const Mesh& mesh) {
   const ShapeAnalysis shape = analyseShape(mesh);
   if (!shape.problem.empty()) return std::nullopt;
-  return SymmetryPlane{shape.frame.left, shape.frame.left.dot(shape.frame.planePoint)};
+  return symmetryPlaneOf(shape.frame);
 }
 
 WeightOptions weightOptionsFor(const Rig& rig, WeightOptions defaults) {

@@ -33,6 +33,13 @@ class Docks : public test::WindowFixture {
   }
   /// A click on the viewport's background, then Right pressed as a keyboard does (to the
   /// focused widget): the next frame, as a person steps on after using a dock.
+  /// Types `text` into `spin` as a person does: focus it, select what is there, type, Enter.
+  static void typeInto(QAbstractSpinBox* spin, const char* text) {
+    spin->setFocus();
+    spin->selectAll();
+    QTest::keyClicks(spin, text);
+    QTest::keyClick(spin, Qt::Key_Enter);
+  }
   void expectTheViewportTakesKeys() {
     const double frame = document().currentFrame();
     QTest::mouseClick(&viewport(), Qt::LeftButton, Qt::NoModifier, QPoint(6, 6));
@@ -84,19 +91,13 @@ TEST_F(Docks, TheDeformationPanelSwitchesTheFalloffByKeyboard) {
   QTest::keyClick(props.falloffCombo(), Qt::Key_Up);  // "From the surface"
   EXPECT_EQ(document().options().weights.falloff, Falloff::Surface);
   EXPECT_TRUE(props.bandSpin()->isEnabled());
-  props.bandSpin()->setFocus();
-  props.bandSpin()->selectAll();
-  QTest::keyClicks(props.bandSpin(), "0.5");
-  QTest::keyClick(props.bandSpin(), Qt::Key_Enter);
+  typeInto(props.bandSpin(), "0.5");
   EXPECT_FLOAT_EQ(document().options().weights.band, 0.5f);
   props.frameWeightSpin()->setValue(4.0);
   EXPECT_FLOAT_EQ(document().options().frameWeight, 4.0f);
   // The example predates the point pairs' reach: 0, the paper's pairs; typed in, it counts.
   EXPECT_FLOAT_EQ(props.reachSpin()->value(), 0.0);
-  props.reachSpin()->setFocus();
-  props.reachSpin()->selectAll();
-  QTest::keyClicks(props.reachSpin(), "2");
-  QTest::keyClick(props.reachSpin(), Qt::Key_Enter);
+  typeInto(props.reachSpin(), "2");
   EXPECT_FLOAT_EQ(document().options().weights.reach, 2.0f);
   EXPECT_TRUE(waitForWeights());
   ASSERT_NE(document().deformer(), nullptr);
@@ -117,10 +118,7 @@ TEST_F(Docks, TheDeformationPanelSwitchesTheFalloffByKeyboard) {
   QTest::keyClick(props.falloffCombo(), Qt::Key_Down);
   EXPECT_EQ(document().options().weights.falloff, Falloff::Heat);
   EXPECT_FALSE(props.bandSpin()->isEnabled()) << "the band is the surface falloff's";
-  props.cutoffSpin()->setFocus();
-  props.cutoffSpin()->selectAll();
-  QTest::keyClicks(props.cutoffSpin(), "0.025");
-  QTest::keyClick(props.cutoffSpin(), Qt::Key_Enter);
+  typeInto(props.cutoffSpin(), "0.025");
   EXPECT_FLOAT_EQ(document().options().weights.cutoff, 0.025f);
   EXPECT_TRUE(waitForWeights());
   ASSERT_NE(document().deformer(), nullptr);

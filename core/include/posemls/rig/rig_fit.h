@@ -96,6 +96,10 @@ struct FitResult {
   bool wantsMarkers() const;
 };
 
+/// The rig's symmetry plane of a character frame: through its plane point, normal toward
+/// its left (what the fit gives a rig, and Mirror Chain a rig that never set one).
+SymmetryPlane symmetryPlaneOf(const CharacterFrame& frame);
+
 /// Fits `templateRig` (authored Y-up, facing +Z, its left side +X) to `mesh` (any pieces,
 /// open or closed, either winding) by structure (see the header comment). Throws RigError
 /// if the template is invalid or has no handles, MeshIoError-free: a mesh without
