@@ -1,14 +1,16 @@
 // posemls_bench_export: bake and glTF export of an animation on the reference character
 // (the armadillo, 15 handles, 240 frames), per encoding, measured side by side in one run.
 //
-//   posemls_bench_export [--quick] [--frames N] [--out DIR]
+//   posemls_bench_export [--quick] [--frames N] [--out DIR] [--big-only]
 //
 // Prints: encoding, frames, targets K, the largest vertex error (fraction of the
 // bounding-box diagonal), bytes, and the seconds of bake + encode + write (the weights
 // are precomputed once before, and timed on their own line). Then the skinned exports
 // (4 and 8 influences, without and with correctives): RMS and largest error, bytes, fit
 // seconds and the size against the compressed morph file; and (not --quick) the same
-// on the bundled example figure_wave, the anchor.
+// on the bundled example figure_wave, the anchor; and the armadillo subdivided
+// twice (692k vertices) with the armadillo_pose example's clip, skinned (goal: within 15 s
+// with 4 influences). --big-only runs that last row alone.
 
 #include <chrono>
 #include <cstdio>
@@ -20,6 +22,7 @@
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/project/project.h"
 #include "posemls/rig/rig_io.h"
+#include "hard_meshes.h"
 #include "test_clips.h"
 #include "test_paths.h"
 #include "timing.h"
@@ -54,20 +57,36 @@ int skinnedRows(const Mesh& mesh, const Deformer& deformer, const Rig& rig, cons
   return failures;
 }
 
+/// The skinned export of the armadillo subdivided twice (692k vertices) and the
+/// armadillo_pose example's clip: what File > Export with a skin does at scale.
+int bigSkinnedRows(const std::filesystem::path& out) {
+  const auto path = test::sourceDir() / "examples" / "02_armadillo_pose" / "armadillo_pose.posemls";
+  const Project project = loadProject(path);
+  const Mesh mesh = test::subdivided(test::subdivided(loadProjectMesh(project, path)));
+  std::unique_ptr<Deformer> deformer;
+  const double weightSeconds =
+      secondsOf([&] { deformer = std::make_unique<Deformer>(mesh, project.rig.deformationHandles(), project.deformation); });
+  std::printf("\narmadillo subdivided twice: %zu vertices, %zu handles, clip of frames %.0f-%.0f; weights %.3f s (goal: the skin within 15 s)\n",
+              mesh.vertexCount(), project.rig.handles.size(), project.clip().startFrame, project.clip().endFrame, weightSeconds);
+  return skinnedRows(mesh, *deformer, project.rig, {&project.clip()}, out / "armadillo_692k", 0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, bigOnly = false;
   int frames = 240;
   std::filesystem::path out = std::filesystem::temp_directory_path() / "posemls_bench_export";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--big-only"))
+      bigOnly = true;
     else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
       frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--out") && i + 1 < argc)
       out = argv[++i];
     else {
-      std::fprintf(stderr, "usage: posemls_bench_export [--quick] [--frames N] [--out DIR]\n");
+      std::fprintf(stderr, "usage: posemls_bench_export [--quick] [--frames N] [--out DIR] [--big-only]\n");
       return 2;
     }
   }
@@ -78,6 +97,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::filesystem::create_directories(out);
+  if (bigOnly) return bigSkinnedRows(out) == 0 ? 0 : 1;
   const Mesh mesh = loadMesh(meshPath);
   const Rig rig = loadRig(test::sourceDir() / "rigs" / "armadillo.json");
   const Clip clip = test::swingClip(rig, frames, 7);
@@ -122,6 +142,7 @@ int main(int argc, char** argv) {
                 waveMesh.vertexCount(), project.rig.handles.size(), morph.frames, morph.bytes, morph.targets,
                 morph.maxError / morph.diagonal);
     failures += skinnedRows(waveMesh, waveDeformer, project.rig, {&project.clip()}, out / "figure_wave", morph.bytes);
+    failures += bigSkinnedRows(out);
   }
   return failures == 0 ? 0 : 1;
 }

@@ -25,18 +25,28 @@ namespace {
 constexpr std::size_t kBlock = 2048;
 
 /// min 1/2 w^T H w - g^T w subject to w >= 0, sum w = 1 (H positive definite), by a
-/// primal active-set method; starts from the best single corner. Nothing on the heap.
-detail::CandidateVector solveSimplexQp(const detail::CandidateMatrix& h, const detail::CandidateVector& g) {
+/// primal active-set method. Starts from `start` when it is a feasible point (the weights
+/// of a fit before, whose support is usually already the answer's: one solve and the
+/// optimality check), else from the best single corner. Nothing on the heap.
+detail::CandidateVector solveSimplexQp(const detail::CandidateMatrix& h, const detail::CandidateVector& g,
+                                       const detail::CandidateVector& start) {
   using detail::CandidateMatrix;
   using detail::CandidateVector;
   const Eigen::Index n = g.size();
   CandidateVector w = CandidateVector::Zero(n);
-  Eigen::Index best = 0;
-  for (Eigen::Index i = 1; i < n; ++i)
-    if (0.5 * h(i, i) - g[i] < 0.5 * h(best, best) - g[best]) best = i;
-  w[best] = 1.0;
-  std::array<Eigen::Index, detail::kMaxCandidates> active{best};  // the free (positive) weights
-  Eigen::Index m = 1;
+  std::array<Eigen::Index, detail::kMaxCandidates> active{};  // the free (positive) weights
+  Eigen::Index m = 0;
+  if (start.size() == n && start.minCoeff() >= 0.0 && std::abs(start.sum() - 1.0) < 1e-9) {
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (start[i] > 0.0) w[i] = start[i], active[std::size_t(m++)] = i;
+  } else {
+    Eigen::Index best = 0;
+    for (Eigen::Index i = 1; i < n; ++i)
+      if (0.5 * h(i, i) - g[i] < 0.5 * h(best, best) - g[best]) best = i;
+    w[best] = 1.0;
+    active[0] = best;
+    m = 1;
+  }
   const auto isActive = [&](Eigen::Index j) { return std::find(active.begin(), active.begin() + m, j) != active.begin() + m; };
   const double tolerance = 1e-12 * (h.diagonal().cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff() + 1e-300);
   for (int iteration = 0; iteration < 4 * int(n) + 8; ++iteration) {
@@ -81,11 +91,29 @@ detail::CandidateVector solveSimplexQp(const detail::CandidateMatrix& h, const d
   return w / w.sum();
 }
 
+/// Vertex v's weights in `previous` over `candidates`, renormalised: where the QP starts
+/// (empty when they share no joint, or there is no fit before).
+detail::CandidateVector previousWeights(const SkinWeights* previous, std::size_t v, const std::vector<std::uint16_t>& candidates) {
+  detail::CandidateVector start;
+  if (!previous) return start;
+  start = detail::CandidateVector::Zero(Eigen::Index(candidates.size()));
+  const auto k = std::size_t(previous->influences);
+  for (std::size_t s = 0; s < k; ++s) {
+    const float w = previous->weights[v * k + s];
+    if (w <= 0.0f) continue;
+    const auto at = std::find(candidates.begin(), candidates.end(), previous->joints[v * k + s]);
+    if (at != candidates.end()) start[at - candidates.begin()] += double(w);
+  }
+  if (!(start.sum() > 0.0)) return {};
+  return start / start.sum();
+}
+
 /// The weights of one vertex: the QP over `candidates`, then again over its `influences`
 /// largest weights; written into the vertex's slots, largest first, summing to 1 in float.
-/// The QP's system is H + beta I and g + beta prior (skin_terms.h: H, g).
+/// The QP's system is H + beta I and g + beta prior (skin_terms.h: H, g); it starts from
+/// the vertex's weights in `previous` when given (the same optimum, fewer steps).
 void fitVertex(const detail::SkinTerms& terms, std::size_t v, const Eigen::Vector3f& p, std::vector<std::uint16_t> candidates,
-               const detail::CandidateVector& prior, double beta, SkinWeights& skin) {
+               const detail::CandidateVector& prior, double beta, const SkinWeights* previous, SkinWeights& skin) {
   struct {
     detail::CandidateMatrix h;
     detail::CandidateVector g;
@@ -93,7 +121,7 @@ void fitVertex(const detail::SkinTerms& terms, std::size_t v, const Eigen::Vecto
   terms.system(v, p, candidates, system.h, system.g);
   system.h.diagonal().array() += beta;
   system.g += beta * prior;
-  detail::CandidateVector w = solveSimplexQp(system.h, system.g);
+  detail::CandidateVector w = solveSimplexQp(system.h, system.g, previousWeights(previous, v, candidates));
   const auto k = std::size_t(skin.influences);
   if (candidates.size() > k) {
     std::vector<Eigen::Index> order(candidates.size());
@@ -104,13 +132,15 @@ void fitVertex(const detail::SkinTerms& terms, std::size_t v, const Eigen::Vecto
     const auto kk = Eigen::Index(k);
     detail::CandidateMatrix h(kk, kk);
     detail::CandidateVector g(kk);
+    detail::CandidateVector top(kk);  // the first solution's k largest: a feasible start once renormalised
     std::vector<std::uint16_t> kept(k);
     for (std::size_t a = 0; a < k; ++a) {
       kept[a] = candidates[std::size_t(order[a])];
       g[Eigen::Index(a)] = system.g[order[a]];
+      top[Eigen::Index(a)] = w[order[a]];
       for (std::size_t b = 0; b < k; ++b) h(Eigen::Index(a), Eigen::Index(b)) = system.h(order[a], order[b]);
     }
-    w = solveSimplexQp(h, g);
+    w = solveSimplexQp(h, g, top / top.sum());
     candidates = std::move(kept);
   }
   // In steps of 1/kSkinWeightSteps (what an UNSIGNED_SHORT normalized WEIGHTS_n holds),
@@ -179,35 +209,44 @@ Eigen::Affine3f nearestRigid(const Eigen::Affine3f& m, const Eigen::Vector3f& an
   return r;
 }
 
+/// The most vertices the joint transforms are fitted to: a few dozen rigid transforms per
+/// frame are fixed long before that, and beyond it the sweep would cost as much as the
+/// weights (a 692k-vertex mesh samples every 7th vertex).
+constexpr std::size_t kRefinementSamples = 100000;
+
 /// One Gauss-Seidel sweep over the joints of every frame: each joint's transform the
 /// rigid one that best fits the baked positions given the weights and the other joints.
 void refineTransforms(const BakedAnimation& baked, const Mesh& rest, const SkinWeights& skin,
                       std::vector<Eigen::Affine3f>& transforms) {
   const std::size_t vertexCount = rest.vertexCount(), jointCount = skin.jointCount;
   const auto k = std::size_t(skin.influences);
-  // The vertices (and slots) each joint influences noticeably.
+  const std::size_t stride = (vertexCount + kRefinementSamples - 1) / kRefinementSamples;
+  std::vector<std::uint32_t> samples;  // every stride-th vertex
+  for (std::size_t v = 0; v < vertexCount; v += stride) samples.push_back(std::uint32_t(v));
+  // The samples (by their index in `samples`) and slots each joint influences noticeably.
   std::vector<std::vector<std::pair<std::uint32_t, float>>> influenced(jointCount);
-  for (std::size_t v = 0; v < vertexCount; ++v)
+  for (std::size_t i = 0; i < samples.size(); ++i)
     for (std::size_t s = 0; s < k; ++s)
-      if (skin.weights[v * k + s] > 1e-3f)
-        influenced[skin.joints[v * k + s]].emplace_back(std::uint32_t(v), skin.weights[v * k + s]);
+      if (skin.weights[samples[i] * k + s] > 1e-3f)
+        influenced[skin.joints[samples[i] * k + s]].emplace_back(std::uint32_t(i), skin.weights[samples[i] * k + s]);
   const auto frames = std::int64_t(baked.frameCount());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t f = 0; f < frames; ++f) {
     Eigen::Affine3f* frame = transforms.data() + std::size_t(f) * jointCount;
     const auto positions = baked.positionsAt(std::size_t(f));
-    std::vector<Eigen::Vector3f> predicted(vertexCount);
-    for (std::size_t v = 0; v < vertexCount; ++v)
-      predicted[v] = skinPoint(skin, transforms, std::size_t(f), v, rest.positions[v]);
+    std::vector<Eigen::Vector3f> predicted(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      predicted[i] = skinPoint(skin, transforms, std::size_t(f), samples[i], rest.positions[samples[i]]);
     for (std::size_t j = 0; j < jointCount; ++j) {
       if (influenced[j].size() < 4) continue;  // too few vertices to fix a rotation: the handle's stays
       // Target of joint j at v: what the others leave, divided by w (weight w^2).
       double weight = 0.0;
       Eigen::Vector3d sumP = Eigen::Vector3d::Zero(), sumT = Eigen::Vector3d::Zero();
       Eigen::Matrix3d sumPT = Eigen::Matrix3d::Zero();
-      for (const auto& [v, w] : influenced[j]) {
+      for (const auto& [i, w] : influenced[j]) {
+        const std::uint32_t v = samples[i];
         const Eigen::Vector3d p = rest.positions[v].cast<double>();
-        const Eigen::Vector3d r = (positions[v] - predicted[v] + w * (frame[j] * rest.positions[v])).cast<double>();
+        const Eigen::Vector3d r = (positions[v] - predicted[i] + w * (frame[j] * rest.positions[v])).cast<double>();
         const double a = double(w) * double(w);
         const Eigen::Vector3d t = r / double(w);
         weight += a;
@@ -216,7 +255,8 @@ void refineTransforms(const BakedAnimation& baked, const Mesh& rest, const SkinW
         sumPT += a * p * t.transpose();
       }
       const Eigen::Affine3f updated = procrustes(weight, sumP, sumT, sumPT);
-      for (const auto& [v, w] : influenced[j]) predicted[v] += w * (updated * rest.positions[v] - frame[j] * rest.positions[v]);
+      for (const auto& [i, w] : influenced[j])
+        predicted[i] += w * (updated * rest.positions[samples[i]] - frame[j] * rest.positions[samples[i]]);
       frame[j] = updated;
     }
   }
@@ -258,7 +298,7 @@ FitSetup checkedSetup(const BakedAnimation& baked, const Mesh& rest, const std::
 /// The first pass: each vertex's weights pulled (weakly) towards the MLS weights.
 SkinWeights firstPass(const BakedAnimation& baked, const Mesh& rest, const std::vector<Eigen::Affine3f>& transforms,
                       const HandleWeights& prior, const SkinFitOptions& options, const FitSetup& setup,
-                      const ProgressCallback& progress) {
+                      const ProgressCallback& progress, const SkinWeights* previous = nullptr) {
   const std::size_t vertexCount = setup.vertexCount, jointCount = setup.jointCount, k = setup.k;
   const std::size_t candidateCount = setup.candidateCount;
   const double unit = setup.unit;
@@ -282,7 +322,7 @@ SkinWeights firstPass(const BakedAnimation& baked, const Mesh& rest, const std::
       if (std::find(candidates.begin(), candidates.end(), j) == candidates.end()) candidates.push_back(j);
     detail::CandidateVector target(Eigen::Index(candidates.size()));
     for (std::size_t c = 0; c < candidates.size(); ++c) target[Eigen::Index(c)] = mls[candidates[c]];
-    fitVertex(terms, v, p, std::move(candidates), target, options.priorWeight * unit, skin);
+    fitVertex(terms, v, p, std::move(candidates), target, options.priorWeight * unit, previous, skin);
   });
   return skin;
 }
@@ -328,7 +368,7 @@ void smoothWeights(SkinWeights& skin, const BakedAnimation& baked, const Mesh& r
           candidates.push_back(first.joints[v * k + s]);
       detail::CandidateVector target = detail::CandidateVector::Zero(Eigen::Index(candidates.size()));
       for (std::size_t c = 0; c < mean.size(); ++c) target[Eigen::Index(c)] = mean[c].second;
-      fitVertex(terms, v, rest.positions[v], std::move(candidates), target, options.smoothing * unit, skin);
+      fitVertex(terms, v, rest.positions[v], std::move(candidates), target, options.smoothing * unit, &first, skin);
     });
   }
 }
@@ -366,7 +406,7 @@ SkinFit fitSkin(const BakedAnimation& baked, const Mesh& rest, const std::vector
     for (int round = 0; round < rounds; ++round) {
       refineTransforms(baked, rest, refined.weights, refined.transforms);
       refined.weights = firstPass(baked, rest, refined.transforms, prior, options, setup,
-                                  progressStage(progress, step * (round + 1), step * (round + 2)));
+                                  progressStage(progress, step * (round + 1), step * (round + 2)), &refined.weights);
     }
     const double before = skinError(baked, rest.positions, posed.weights, posed.transforms).rms;
     const double after = skinError(baked, rest.positions, refined.weights, refined.transforms).rms;
