@@ -18,7 +18,7 @@ packages=(
   qt6-base-dev libqt6opengl6-dev libgl-dev libgl1-mesa-dri libglx-mesa0
   libeigen3-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth
+  xvfb xauth libxtst-dev
 )
 # clang-14 compiles, libclang-rt-14-dev holds libFuzzer and the sanitizer runtimes
 # (libclang_rt.fuzzer-x86_64.a, .asan, .tsan), libomp-14-dev is the OpenMP clang links

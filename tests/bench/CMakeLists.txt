@@ -50,4 +50,17 @@ if(TARGET posemls_ui)
     set_tests_properties(bench.pipeline_quick_smoke PROPERTIES LABELS bench TIMEOUT 600
       ENVIRONMENT "QT_QPA_PLATFORM=offscreen" RESOURCE_LOCK xvfb)
   endif()
+  # Latency from real X input (XTEST) to the frame on screen, in the real window.
+  find_package(X11 COMPONENTS Xtst)
+  if(X11_FOUND AND X11_Xtst_FOUND)
+    add_executable(posemls_bench_window window_bench.cpp latency_probe.cpp xtest_input.cpp pipeline_scene.cpp)
+    target_link_libraries(posemls_bench_window PRIVATE posemls::ui posemls_test_paths posemls_warnings posemls_optimise
+                                                       X11::X11 X11::Xtst)
+    if(POSEMLS_XVFB_RUN)
+      add_test(NAME bench.window_quick_smoke
+        COMMAND ${POSEMLS_XVFB_RUN} -a -s "-screen 0 1600x1200x24" $<TARGET_FILE:posemls_bench_window> --quick)
+      set_tests_properties(bench.window_quick_smoke PROPERTIES LABELS bench TIMEOUT 600
+        ENVIRONMENT "QT_QPA_PLATFORM=xcb" RESOURCE_LOCK xvfb)
+    endif()
+  endif()
 endif()
