@@ -50,7 +50,7 @@ void DisplayProxy::rebuild(std::shared_ptr<const Mesh> mesh) {
       [this, result](const QString& error, bool) {
         if (!error.isEmpty() || !*result) return;  // no proxy: the view draws the full mesh
         proxy_ = *result;
-        normalIndex_ = VertexNormals(proxy_->mesh.triangles, proxy_->mesh.positions);
+        normalIndex_ = VertexNormals(proxy_->mesh.triangles, proxy_->mesh.positions, /*weldSeams=*/true);
         positions_ = proxy_->mesh.positions;
         normalIndex_.compute(positions_, normals_);
         ++generation_;

@@ -18,7 +18,7 @@ std::unique_ptr<Project> emptyProject() { return std::make_unique<Project>(newPr
 
 DisplayBuffers prepareDisplay(const Mesh& mesh, bool withProxySource) {
   DisplayBuffers display;
-  display.normalIndex = VertexNormals(mesh.triangles, mesh.positions);
+  display.normalIndex = VertexNormals(mesh.triangles, mesh.positions, /*weldSeams=*/true);  // pieces shade as one surface
   display.positions = mesh.positions;
   display.normalIndex.compute(display.positions, display.normals);
   if (withProxySource) display.proxySource = std::make_shared<const Mesh>(mesh);

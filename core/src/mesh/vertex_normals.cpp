@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <limits>
 #include <string>
 
@@ -10,10 +12,42 @@
 
 namespace posemls {
 
-VertexNormals::VertexNormals(const std::vector<Triangle>& triangles, std::span<const Eigen::Vector3f> restPositions)
+namespace {
+
+/// Vertices at exactly the same position (the same bits: a NaN is its own), as groups:
+/// group[v]'s members are members[starts[group[v]] .. starts[group[v] + 1]).
+struct CoincidentGroups {
+  std::vector<std::uint32_t> group, starts, members;
+};
+
+CoincidentGroups coincidentGroups(std::span<const Eigen::Vector3f> positions) {
+  using Bits = std::array<std::uint32_t, 3>;
+  const auto bits = [&](std::uint32_t v) {
+    return Bits{std::bit_cast<std::uint32_t>(positions[v].x()), std::bit_cast<std::uint32_t>(positions[v].y()),
+                std::bit_cast<std::uint32_t>(positions[v].z())};
+  };
+  CoincidentGroups groups;
+  groups.members.resize(positions.size());
+  for (std::size_t v = 0; v < positions.size(); ++v) groups.members[v] = std::uint32_t(v);
+  std::sort(groups.members.begin(), groups.members.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const Bits p = bits(a), q = bits(b);
+    return p != q ? p < q : a < b;
+  });
+  groups.group.resize(positions.size());
+  for (std::size_t k = 0; k < groups.members.size(); ++k) {
+    if (k == 0 || bits(groups.members[k]) != bits(groups.members[k - 1])) groups.starts.push_back(std::uint32_t(k));
+    groups.group[groups.members[k]] = std::uint32_t(groups.starts.size() - 1);
+  }
+  groups.starts.push_back(std::uint32_t(groups.members.size()));
+  return groups;
+}
+
+}  // namespace
+
+VertexNormals::VertexNormals(const std::vector<Triangle>& triangles, std::span<const Eigen::Vector3f> restPositions,
+                             bool weldSeams)
     : order_(mesh_detail::spatialOrder(restPositions)),
       offsets_(restPositions.size() + 1, 0),
-      faces_(3 * triangles.size()),
       triangles_(triangles.size()) {
   const std::size_t vertexCount = restPositions.size();
   // Each vertex's triangles in original (increasing) order, by original vertex.
@@ -34,22 +68,32 @@ VertexNormals::VertexNormals(const std::vector<Triangle>& triangles, std::span<c
     for (std::size_t f = 0; f < triangles.size(); ++f)
       for (std::uint32_t v : triangles[f]) byVertex[fill[v]++] = std::uint32_t(f);
   }
+  // Welded: a vertex gathers the triangles of every vertex at its position (one member
+  // alone when there is no seam there).
+  CoincidentGroups groups;
+  if (weldSeams) groups = coincidentGroups(restPositions);
+  faces_.reserve(3 * triangles.size());
   // Visit in spatial order; a triangle takes the next number when first met.
   constexpr std::uint32_t kUnnumbered = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> renumbered(triangles.size(), kUnnumbered);
   std::uint32_t next = 0;
-  std::size_t written = 0;
-  for (std::size_t k = 0; k < vertexCount; ++k) {
-    const std::uint32_t v = order_[k];
+  const auto gather = [&](std::uint32_t v) {
     for (std::uint32_t i = firstFace[v]; i < firstFace[v + 1]; ++i) {
       std::uint32_t& id = renumbered[byVertex[i]];
       if (id == kUnnumbered) {
         triangles_[next] = triangles[byVertex[i]];
         id = next++;
       }
-      faces_[written++] = id;
+      faces_.push_back(id);
     }
-    offsets_[k + 1] = std::uint32_t(written);
+  };
+  for (std::size_t k = 0; k < vertexCount; ++k) {
+    const std::uint32_t v = order_[k];
+    if (!weldSeams) gather(v);
+    else
+      for (std::uint32_t m = groups.starts[groups.group[v]]; m < groups.starts[groups.group[v] + 1]; ++m)
+        gather(groups.members[m]);
+    offsets_[k + 1] = std::uint32_t(faces_.size());
   }
 }
 

@@ -94,6 +94,50 @@ TEST(VertexNormals, AnUnusedVertexGetsUnitZAndBadInputIsAnError) {
   EXPECT_EQ(again, normals);
 }
 
+// A mesh in pieces (split along a plane, the seam's vertices copied, as a multi-piece
+// character or a glTF's UV seams come): welded, both sides of the seam get the normal of
+// the whole surface, so the seam shades as no line; without, they differ (the dark line).
+TEST(VertexNormals, WeldedSeamsShadeAsTheWholeSurface) {
+  const Mesh whole = armadillo();
+  const Mesh pieces = test::splitByPlane(whole, Eigen::Vector3f::UnitX(), 0.02f);
+  ASSERT_GT(pieces.vertexCount(), whole.vertexCount() + 50);  // a seam of copied vertices
+  std::vector<Eigen::Vector3f> moved = pieces.positions;
+  for (Eigen::Vector3f& p : moved) p += 0.02f * Eigen::Vector3f(0, std::sin(3.0f * p.y()), 0);  // a pose: both sides alike
+  std::vector<Eigen::Vector3f> wholeMoved(moved.begin(), moved.begin() + std::ptrdiff_t(whole.vertexCount()));
+  std::vector<Eigen::Vector3f> reference, welded, apart;
+  VertexNormals(whole.triangles, whole.positions).compute(wholeMoved, reference);
+  VertexNormals(pieces.triangles, pieces.positions, true).compute(moved, welded);
+  VertexNormals(pieces.triangles, pieces.positions).compute(moved, apart);
+  // Each copy at vertex index >= whole's count: where is its original?
+  std::map<std::array<float, 3>, std::uint32_t> original;
+  for (std::uint32_t v = 0; v < whole.vertexCount(); ++v)
+    original[{whole.positions[v].x(), whole.positions[v].y(), whole.positions[v].z()}] = v;
+  std::vector<bool> used(pieces.vertexCount(), false);
+  for (const Triangle& t : pieces.triangles)
+    for (std::uint32_t v : t) used[v] = true;
+  float worstWelded = 0.0f, worstApart = 0.0f;
+  std::size_t seam = 0;
+  for (std::size_t v = whole.vertexCount(); v < pieces.vertexCount(); ++v) {
+    const Eigen::Vector3f& p = pieces.positions[v];
+    const std::uint32_t o = original.at({p.x(), p.y(), p.z()});
+    if (!used[o]) continue;  // wholly on the far side: only its copy is used
+    ++seam;
+    for (std::size_t side : {std::size_t(o), v}) {
+      worstWelded = std::max(worstWelded, (welded[side] - reference[o]).norm());
+      worstApart = std::max(worstApart, (apart[side] - reference[o]).norm());
+    }
+  }
+  EXPECT_GT(seam, 50u);
+  EXPECT_LT(worstWelded, 1e-4f);
+  EXPECT_GT(worstApart, 0.2f);  // the two sides' own normals: what showed as a line
+  // Away from the seam, welding changes nothing.
+  for (std::size_t v = 0; v < whole.vertexCount(); ++v) {
+    if (used[v] && std::abs(whole.positions[v].x() - 0.02f) > 0.05f) {
+      ASSERT_LT((welded[v] - reference[v]).norm(), 1e-5f) << v;
+    }
+  }
+}
+
 /// `proxy` is a closed genus-0 simplification of the closed genus-0 `mesh` near `target`
 /// vertices: a subset of its rest vertices, every edge between two triangles, its box kept.
 void expectClosedProxyOf(const Mesh& mesh, const DecimatedMesh& proxy, std::size_t target) {

@@ -8,6 +8,7 @@
 #include <QTest>
 #include <algorithm>
 #include <fstream>
+#include <map>
 
 #include "common/eigen_qt.h"
 #include "document/display_state.h"
@@ -336,6 +337,47 @@ TEST_F(DocumentEdit, AMeshMadeInCodeCannotBeSaved) {
   } catch (const ProjectError& e) {
     EXPECT_NE(std::string(e.what()).find("no file"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace posemls::ui
+
+namespace posemls::ui {
+namespace {
+
+// A mesh in pieces (the ball split in two, its seam's vertices copied): the view gives
+// both copies of a seam vertex one normal, posed too, so the seam shows no dark line
+// (issue 34, item 7), while the positions stay the file's own.
+TEST_F(DocumentEdit, PiecesShadeAsOneSurfaceAcrossTheirSeam) {
+  const Mesh ball = test::uvSphere(16, 24, 0.8f);
+  Mesh pieces = ball;
+  std::map<std::uint32_t, std::uint32_t> copies;
+  for (Triangle& t : pieces.triangles) {
+    if ((ball.positions[t[0]] + ball.positions[t[1]] + ball.positions[t[2]]).x() <= 0.0f) continue;
+    for (std::uint32_t& v : t) {
+      const auto [it, added] = copies.try_emplace(v, std::uint32_t(pieces.positions.size()));
+      if (added) pieces.positions.push_back(pieces.positions[v]);
+      v = it->second;
+    }
+  }
+  document.setMesh(pieces, {}, "pieces");
+  document.setRig(twoBones(), "rig");
+  ASSERT_TRUE(QTest::qWaitFor([&] { return document.deformer() != nullptr; }, 30000));
+  document.setPose(bent(), "bend");
+  const auto& positions = document.display().positions();
+  const auto& normals = document.display().normals();
+  ASSERT_EQ(normals.size(), pieces.vertexCount());
+  std::size_t seam = 0;
+  float worst = 0.0f;
+  for (const auto& [original, copy] : copies) {
+    bool originalUsed = false;
+    for (const Triangle& t : pieces.triangles) originalUsed |= t[0] == original || t[1] == original || t[2] == original;
+    if (!originalUsed || (positions[original] - positions[copy]).norm() > 1e-6f) continue;
+    ++seam;
+    worst = std::max(worst, (normals[original] - normals[copy]).norm());
+  }
+  EXPECT_GT(seam, 10u);
+  EXPECT_LT(worst, 1e-5f);
 }
 
 }  // namespace

@@ -22,9 +22,13 @@ class VertexNormals {
  public:
   VertexNormals() = default;
   /// Indexes `triangles` over the vertices of `restPositions` (O(#F + #V log #V), once per
-  /// topology; the positions only choose the visiting order). Throws posemls::Error if a
-  /// triangle names a vertex past the end.
-  VertexNormals(const std::vector<Triangle>& triangles, std::span<const Eigen::Vector3f> restPositions);
+  /// topology; the positions only choose the visiting order). With `weldSeams`, vertices
+  /// at the same rest position (a mesh split into pieces or along UV seams) each gather the
+  /// triangles of all of them, so they get one normal and the seam shades smoothly, not as
+  /// a dark line; without, the result equals computeVertexNormals()'s. Throws
+  /// posemls::Error if a triangle names a vertex past the end.
+  VertexNormals(const std::vector<Triangle>& triangles, std::span<const Eigen::Vector3f> restPositions,
+                bool weldSeams = false);
 
   std::size_t vertexCount() const { return order_.size(); }
   /// Area-weighted unit normals of `positions` (#V, as computeVertexNormals) over the
