@@ -124,6 +124,29 @@ Result summarise(const std::string& action, const LatencyProbe& probe, std::size
   return r;
 }
 
+/// A drag by the left button: to pixelAt(0), press, then pixelAt(1 .. moves) (screen
+/// pixels; a pixel met before is skipped so that each move is known by its pixel) at the
+/// mouse's rate, release. Times each move.
+Result drag(XTestInput& input, LatencyProbe& probe, const std::string& action, int moves,
+            const std::function<QPoint(int)>& pixelAt) {
+  std::vector<Step> steps;
+  std::vector<QPoint> pixels;
+  long long at = 0;
+  steps.push_back({at, Step::Move, pixelAt(0)});
+  steps.push_back({at += 100'000'000, Step::Press});
+  at += 100'000'000;
+  for (int i = 1; i <= moves; ++i) {
+    const QPoint pixel = pixelAt(i);
+    if (pixel == pixelAt(0) || std::find(pixels.begin(), pixels.end(), pixel) != pixels.end()) continue;
+    steps.push_back({at += kMouseIntervalNs, Step::Move, pixel, {}, long(pixels.size())});
+    pixels.push_back(pixel);
+  }
+  steps.push_back({at + 50'000'000, Step::Release});
+  probe.expectMotion(pixels);
+  run(input, probe, steps, pixels.size());
+  return summarise(action, probe, pixels.size());
+}
+
 /// A drag round the rotate gizmo's view ring of `handle`: press, `moves` moves 2 degrees
 /// apart at the mouse's rate, release.
 Result dragRing(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, int handle, const std::string& action,
@@ -152,26 +175,11 @@ Result dragRing(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, 
   const double radius = std::hypot(on.x() - centre.x(), on.y() - centre.y());
   const double start = std::atan2(on.y() - centre.y(), on.x() - centre.x());
   const QPoint origin = viewport.mapToGlobal(QPoint(0, 0));
-  std::vector<Step> steps;
-  std::vector<QPoint> pixels;
   const auto pixelAt = [&](double angle) {
     return origin + QPoint(int(std::lround(centre.x() + radius * std::cos(angle))),
                            int(std::lround(centre.y() + radius * std::sin(angle))));
   };
-  long long at = 0;
-  steps.push_back({at, Step::Move, pixelAt(start)});
-  steps.push_back({at += 100'000'000, Step::Press});
-  at += 100'000'000;
-  for (int i = 1; i <= moves; ++i) {
-    const QPoint pixel = pixelAt(start - 0.035 * i);
-    if (std::find(pixels.begin(), pixels.end(), pixel) != pixels.end()) continue;
-    steps.push_back({at += kMouseIntervalNs, Step::Move, pixel, {}, long(pixels.size())});
-    pixels.push_back(pixel);
-  }
-  steps.push_back({at + 50'000'000, Step::Release});
-  probe.expectMotion(pixels);
-  run(input, probe, steps, pixels.size());
-  return summarise(action, probe, pixels.size());
+  return drag(input, probe, action, moves, [&](int i) { return pixelAt(start - 0.035 * i); });
 }
 
 /// Types R 3 0 Enter over the view, `times` times, at a person's pace.
@@ -200,22 +208,7 @@ Result scrub(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, int
   const int y = 12;  // on the frame ruler (TimelineLayout::kRulerHeight)
   const QPoint from = timeline->mapToGlobal(QPoint(timeline->width() / 8, y));
   const QPoint to = timeline->mapToGlobal(QPoint(timeline->width() * 7 / 8, y));
-  std::vector<Step> steps;
-  std::vector<QPoint> pixels;
-  long long at = 0;
-  steps.push_back({at, Step::Move, from});
-  steps.push_back({at += 100'000'000, Step::Press});
-  at += 50'000'000;
-  for (int i = 1; i <= moves; ++i) {
-    const QPoint pixel = from + (to - from) * i / moves;
-    if (std::find(pixels.begin(), pixels.end(), pixel) != pixels.end()) continue;
-    steps.push_back({at += kMouseIntervalNs, Step::Move, pixel, {}, long(pixels.size())});
-    pixels.push_back(pixel);
-  }
-  steps.push_back({at + 50'000'000, Step::Release});
-  probe.expectMotion(pixels);
-  run(input, probe, steps, pixels.size());
-  return summarise("scrub the timeline", probe, pixels.size());
+  return drag(input, probe, "scrub the timeline", moves, [&](int i) { return from + (to - from) * i / moves; });
 }
 
 /// Space over the view, `seconds` of playback, Space again: frames per second on screen.
@@ -239,10 +232,12 @@ Result play(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, doub
   return r;
 }
 
-void printRow(const std::string& mesh, std::size_t vertices, const Result& r) {
+/// Prints the row; false when no input of it was shown (the input or the probe is broken).
+bool printRow(const std::string& mesh, std::size_t vertices, const Result& r) {
   std::printf("| %s | %zu | %s | %zu/%zu | %.1f | %.1f | %.1f | %.1f | %.1f |\n", mesh.c_str(), vertices, r.action.c_str(),
               r.shown, r.inputs, r.p50, r.p95, r.max, r.fps, r.frameMs);
   std::fflush(stdout);
+  return r.shown > 0;
 }
 
 struct SceneSpec {
@@ -292,19 +287,19 @@ bool runScene(ui::MainWindow& window, XTestInput& input, const SceneSpec& spec, 
   LatencyProbe probe(*canvas);
   const int handle = std::max(0, document.rig().find("forearm.L"));
   const bool proxy = document.display().displayProxy().ready();
-  printRow(spec.label, vertices,
-           dragRing(window, input, probe, handle, proxy ? "drag the ring, proxy" : "drag the ring (no proxy)", 120));
+  bool shown = printRow(spec.label, vertices,
+                        dragRing(window, input, probe, handle, proxy ? "drag the ring, proxy" : "drag the ring (no proxy)", 120));
   if (spec.fullDrag && proxy) {
     document.display().setProxySetting(0);
-    printRow(spec.label, vertices, dragRing(window, input, probe, handle, "drag the ring, full mesh", 120));
+    shown &= printRow(spec.label, vertices, dragRing(window, input, probe, handle, "drag the ring, full mesh", 120));
     document.display().setProxySetting(-1);
   }
   if (spec.typing) {
-    printRow(spec.label, vertices, typeRotations(window, input, probe, handle, 3));
-    printRow(spec.label, vertices, scrub(window, input, probe, 120));
-    printRow(spec.label, vertices, play(window, input, probe, 3.0));
+    shown &= printRow(spec.label, vertices, typeRotations(window, input, probe, handle, 3));
+    shown &= printRow(spec.label, vertices, scrub(window, input, probe, 120));
+    shown &= printRow(spec.label, vertices, play(window, input, probe, 3.0));
   }
-  return true;
+  return shown;
 }
 
 }  // namespace
