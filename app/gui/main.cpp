@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "document/display_proxy.h"
 #include "document/document.h"
 #include "viewport/gl_capabilities.h"
 #include "viewport/mesh_renderer.h"
@@ -130,6 +131,8 @@ int main(int argc, char** argv) {
   }
 
   posemls::ui::applyAntialiasingAtStart();  // before the window: a view's samples are fixed when it is made
+  // A software renderer draws a drag's display proxy smaller (DisplayProxy::autoTargetVertices).
+  posemls::ui::DisplayProxy::setSoftwareRenderer(posemls::ui::isSoftwareRenderer(posemls::ui::probeGlRenderer()));
   posemls::ui::MainWindow window;
   window.show();
   window.openStartupFile(file);

@@ -1,5 +1,7 @@
 #include "document/display_proxy.h"
 
+#include <atomic>
+
 #include <sys/resource.h>
 #include <QElapsedTimer>
 #include <algorithm>
@@ -13,9 +15,17 @@ DisplayProxy::DisplayProxy(QObject* parent) : QObject(parent), task_(new Backgro
 
 DisplayProxy::~DisplayProxy() = default;
 
+namespace {
+std::atomic<bool> softwareRenderer{false};
+}
+
+void DisplayProxy::setSoftwareRenderer(bool software) { softwareRenderer = software; }
+
+int DisplayProxy::autoTargetVertices() { return softwareRenderer ? kAutoTargetSoftwareVertices : kAutoTargetVertices; }
+
 std::size_t DisplayProxy::targetFor(int setting, std::size_t vertexCount) {
   if (setting == 0) return 0;
-  if (setting < 0) return vertexCount > std::size_t(kAutoAboveVertices) ? std::size_t(kAutoTargetVertices) : 0;
+  if (setting < 0) return vertexCount > std::size_t(kAutoAboveVertices) ? std::size_t(autoTargetVertices()) : 0;
   const std::size_t target = std::max<std::size_t>(std::size_t(setting), 4);
   return vertexCount > 2 * target ? target : 0;  // hardly smaller: not worth a different picture
 }

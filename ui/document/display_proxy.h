@@ -26,13 +26,21 @@ class DisplayProxy : public QObject {
  public:
   /// Meshes above this many vertices get a proxy when the size is automatic.
   static constexpr int kAutoAboveVertices = 200000;
-  /// The automatic proxy size, in vertices.
+  /// The automatic proxy size, in vertices: on a GPU, and on a software renderer (Mesa's
+  /// llvmpipe), where drawing is most of a drag's frame (posemls_bench_window, 692k
+  /// vertices: p95 latency 81 ms with 30,000, 51-62 ms with 8,000-15,000).
   static constexpr int kAutoTargetVertices = 30000;
+  static constexpr int kAutoTargetSoftwareVertices = 10000;
+  /// Whether the views draw on a software renderer (set once at start, before any proxy
+  /// is built: app/gui/main.cpp); chooses the automatic size above.
+  static void setSoftwareRenderer(bool software);
+  /// The automatic size for the renderer set.
+  static int autoTargetVertices();
 
   explicit DisplayProxy(QObject* parent = nullptr);
   ~DisplayProxy() override;
 
-  /// The proxy size in vertices: -1 automatic (kAutoTargetVertices above
+  /// The proxy size in vertices: -1 automatic (autoTargetVertices() above
   /// kAutoAboveVertices, else none), 0 never, otherwise that many (meshes up to twice it
   /// get none). Takes effect at the next rebuild().
   int targetSetting() const { return setting_; }

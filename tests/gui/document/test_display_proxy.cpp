@@ -135,6 +135,9 @@ TEST_F(DisplayProxyTest, PlaybackShowsTheProxyUntilItStopsAndTheSettingTurnsItOf
 
   EXPECT_EQ(DisplayProxy::targetFor(-1, 100000), 0u) << "automatic: none below the threshold";
   EXPECT_EQ(DisplayProxy::targetFor(-1, 700000), std::size_t(DisplayProxy::kAutoTargetVertices));
+  DisplayProxy::setSoftwareRenderer(true);  // a software renderer draws a smaller one
+  EXPECT_EQ(DisplayProxy::targetFor(-1, 700000), std::size_t(DisplayProxy::kAutoTargetSoftwareVertices));
+  DisplayProxy::setSoftwareRenderer(false);
   EXPECT_EQ(DisplayProxy::targetFor(50000, 80000), 0u) << "not worth it for a mesh hardly larger";
   EXPECT_EQ(DisplayProxy::targetFor(50000, 300000), 50000u);
 }
