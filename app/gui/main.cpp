@@ -16,7 +16,6 @@
 #include <optional>
 #include <vector>
 
-#include "document/display_proxy.h"
 #include "document/document.h"
 #include "viewport/gl_capabilities.h"
 #include "viewport/mesh_renderer.h"
@@ -130,9 +129,7 @@ int main(int argc, char** argv) {
     if (parser.isSet(option)) return fail(2, QString("--%1 applies to --screenshot only").arg(option));
   }
 
-  posemls::ui::applyAntialiasingAtStart();  // before the window: a view's samples are fixed when it is made
-  // A software renderer draws a drag's display proxy smaller (DisplayProxy::autoTargetVertices).
-  posemls::ui::DisplayProxy::setSoftwareRenderer(posemls::ui::isSoftwareRenderer(posemls::ui::probeGlRenderer()));
+  posemls::ui::applyRendererChoicesAtStart();  // before the window: a view's samples are fixed when it is made
   posemls::ui::MainWindow window;
   window.show();
   window.openStartupFile(file);

@@ -322,8 +322,7 @@ int main(int argc, char** argv) {
   // automatic antialiasing chooses for this renderer.
   QSurfaceFormat::setDefaultFormat(posemls::ui::MeshRenderer::surfaceFormat());
   QApplication app(argc, argv);
-  const int samples = posemls::ui::applyAntialiasingAtStart();
-  posemls::ui::DisplayProxy::setSoftwareRenderer(posemls::ui::isSoftwareRenderer(posemls::ui::probeGlRenderer()));
+  const int samples = posemls::ui::applyRendererChoicesAtStart();
   if (QGuiApplication::platformName() != QLatin1String("xcb")) {
     std::fprintf(stderr, "posemls_bench_window: needs X (QT_QPA_PLATFORM=xcb under xvfb-run), not '%s'\n",
                  qPrintable(QGuiApplication::platformName()));

@@ -6,6 +6,7 @@
 #include <QSettings>
 #include <QSurfaceFormat>
 
+#include "document/display_proxy.h"
 #include "viewport/mesh_renderer.h"
 
 namespace posemls::ui {
@@ -56,11 +57,12 @@ void rememberAntialiasing(Antialiasing setting) {
   QSettings().setValue(kSettingKey, QString::fromLatin1(value));
 }
 
-int applyAntialiasingAtStart() {
-  const Antialiasing setting = rememberedAntialiasing();
-  const int samples = antialiasingSamples(setting, setting == Antialiasing::Automatic ? probeGlRenderer() : QString());
+int applyRendererChoicesAtStart() {
+  const QString renderer = probeGlRenderer();
+  const int samples = antialiasingSamples(rememberedAntialiasing(), renderer);
   MeshRenderer::setSamples(samples);
   QSurfaceFormat::setDefaultFormat(MeshRenderer::surfaceFormat());
+  DisplayProxy::setSoftwareRenderer(isSoftwareRenderer(renderer));  // drawing dominates a drag there: a smaller proxy
   return samples;
 }
 

@@ -22,8 +22,10 @@ int antialiasingSamples(Antialiasing setting, const QString& renderer);
 Antialiasing rememberedAntialiasing();
 void rememberAntialiasing(Antialiasing setting);
 
-/// At start, before any window: probes the renderer and applies the remembered setting
-/// to MeshRenderer and the default surface format. Returns the samples chosen.
-int applyAntialiasingAtStart();
+/// At start, before any window: probes the renderer once and applies what depends on it:
+/// the remembered antialiasing setting to MeshRenderer and the default surface format, and
+/// the automatic display proxy's size (DisplayProxy::setSoftwareRenderer). Returns the
+/// samples chosen.
+int applyRendererChoicesAtStart();
 
 }  // namespace posemls::ui

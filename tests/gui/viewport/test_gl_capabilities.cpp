@@ -27,12 +27,12 @@ TEST(GlCapabilities, TheSettingIsRememberedAndAppliedAtStart) {
   const QVariant before = QSettings().value("view/antialiasing");
   rememberAntialiasing(Antialiasing::Off);
   EXPECT_EQ(rememberedAntialiasing(), Antialiasing::Off);
-  EXPECT_EQ(applyAntialiasingAtStart(), 0);
+  EXPECT_EQ(applyRendererChoicesAtStart(), 0);
   EXPECT_EQ(MeshRenderer::surfaceFormat().samples(), 0);
   rememberAntialiasing(Antialiasing::Automatic);
   const QString renderer = probeGlRenderer();
   ASSERT_FALSE(renderer.isEmpty()) << "no OpenGL context could be made";
-  EXPECT_EQ(applyAntialiasingAtStart(), isSoftwareRenderer(renderer) ? 0 : 4) << renderer.toStdString();
+  EXPECT_EQ(applyRendererChoicesAtStart(), isSoftwareRenderer(renderer) ? 0 : 4) << renderer.toStdString();
   MeshRenderer::setSamples(4);  // the other tests' pictures are made with the default
   QSurfaceFormat::setDefaultFormat(MeshRenderer::surfaceFormat());
   if (before.isValid()) QSettings().setValue("view/antialiasing", before);
