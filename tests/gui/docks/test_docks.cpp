@@ -112,7 +112,7 @@ TEST_F(Docks, TheDeformationPanelSwitchesTheFalloffByKeyboard) {
   EXPECT_FLOAT_EQ(document().options().weights.reach, 0.0f);
   EXPECT_FLOAT_EQ(props.reachSpin()->value(), 0.0);
 
-  // Bone heat (issue 33): Down twice from "Focal" past the surface, then a cutoff typed in;
+  // Bone heat (issue 33): Down once from "Focal" (the list: surface, focal, heat), then a cutoff typed in;
   // the weights are recomputed with both, and one undo takes each back.
   props.falloffCombo()->setFocus();
   QTest::keyClick(props.falloffCombo(), Qt::Key_Down);
