@@ -212,7 +212,7 @@ Result scrub(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, int
 }
 
 /// Space over the view, `seconds` of playback, Space again: frames per second on screen.
-Result play(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, double seconds) {
+Result play(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, double seconds, const std::string& action) {
   window.viewport().setFocus();
   serveFor(0.2);
   ui::PlaybackController* playback = window.animation().timelineDock()->playback();
@@ -221,7 +221,7 @@ Result play(ui::MainWindow& window, XTestInput& input, LatencyProbe& probe, doub
   const bool playing = playback->isPlaying();
   const std::size_t before = probe.swaps().size();
   serveFor(seconds);
-  Result r = summarise("playback", probe, 1);
+  Result r = summarise(action, probe, 1);
   const auto& swaps = probe.swaps();
   r.fps = swaps.size() > before + 1 ? double(swaps.size() - before - 1) / (double(swaps.back() - swaps[before]) * 1e-9) : 0.0;
   input.tap("space");
@@ -244,7 +244,7 @@ struct SceneSpec {
   std::string label;
   const char* mesh;
   int subdivisions;
-  bool fullDrag;  // also drag with the proxy off
+  bool fullDrag;  // also drag and play with the proxy off
   bool typing;    // type, scrub and play at full resolution
 };
 
@@ -297,7 +297,12 @@ bool runScene(ui::MainWindow& window, XTestInput& input, const SceneSpec& spec, 
   if (spec.typing) {
     shown &= printRow(spec.label, vertices, typeRotations(window, input, probe, handle, 3));
     shown &= printRow(spec.label, vertices, scrub(window, input, probe, 120));
-    shown &= printRow(spec.label, vertices, play(window, input, probe, 3.0));
+    shown &= printRow(spec.label, vertices, play(window, input, probe, 3.0, proxy ? "playback, proxy" : "playback (no proxy)"));
+    if (spec.fullDrag && proxy) {
+      document.display().setProxySetting(0);
+      shown &= printRow(spec.label, vertices, play(window, input, probe, 3.0, "playback, full mesh"));
+      document.display().setProxySetting(-1);
+    }
   }
   return shown;
 }
@@ -353,8 +358,8 @@ int main(int argc, char** argv) {
     const std::vector<SceneSpec> scenes =
         quick ? std::vector<SceneSpec>{{"armadillo 14k", "armadillo_14k.obj", 0, false, true}}
               : std::vector<SceneSpec>{{"armadillo 14k", "armadillo_14k.obj", 0, false, true},
-                                       {"armadillo 43k", "armadillo.obj", 0, false, true},
-                                       {"armadillo 14k x1", "armadillo_14k.obj", 1, false, true},
+                                       {"armadillo 43k", "armadillo.obj", 0, true, true},
+                                       {"armadillo 14k x1", "armadillo_14k.obj", 1, true, true},
                                        {"armadillo x2", "armadillo.obj", 2, true, false},
                                        {"armadillo x3", "armadillo.obj", 3, false, false}};
     int failures = 0;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -62,6 +63,36 @@ inline Mesh splitByPlane(Mesh mesh, const Eigen::Vector3f& n, float d) {
       if (added) mesh.positions.push_back(mesh.positions[v]);
       v = it->second;
     }
+  }
+  return mesh;
+}
+
+/// A flap, as clothing lies on a body: a copy of `body`'s triangles within `radius` of
+/// `centre`, lifted off the skin along its normals by `lift` (mesh units), added as a
+/// separate piece. `pairs` gets each copied vertex's (body vertex, flap vertex).
+inline Mesh withFlap(const Mesh& body, const Eigen::Vector3f& centre, float radius, float lift,
+                     std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+  std::vector<Eigen::Vector3f> normals;
+  computeVertexNormals(body.positions, body.triangles, normals);
+  Mesh mesh = body;
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> copyOf(body.positions.size(), kNone);
+  pairs.clear();
+  for (const Triangle& t : body.triangles) {
+    bool inside = true;
+    for (std::uint32_t v : t) inside = inside && (body.positions[v] - centre).norm() <= radius;
+    if (!inside) continue;
+    Triangle copy;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::uint32_t v = t[k];
+      if (copyOf[v] == kNone) {
+        copyOf[v] = std::uint32_t(mesh.positions.size());
+        mesh.positions.push_back(body.positions[v] + lift * normals[v]);
+        pairs.emplace_back(v, copyOf[v]);
+      }
+      copy[k] = copyOf[v];
+    }
+    mesh.triangles.push_back(copy);
   }
   return mesh;
 }

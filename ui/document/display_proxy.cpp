@@ -23,9 +23,11 @@ void DisplayProxy::setSoftwareRenderer(bool software) { softwareRenderer = softw
 
 int DisplayProxy::autoTargetVertices() { return softwareRenderer ? kAutoTargetSoftwareVertices : kAutoTargetVertices; }
 
+int DisplayProxy::autoAboveVertices() { return softwareRenderer ? kAutoAboveSoftwareVertices : kAutoAboveVertices; }
+
 std::size_t DisplayProxy::targetFor(int setting, std::size_t vertexCount) {
   if (setting == 0) return 0;
-  if (setting < 0) return vertexCount > std::size_t(kAutoAboveVertices) ? std::size_t(autoTargetVertices()) : 0;
+  if (setting < 0) return vertexCount > std::size_t(autoAboveVertices()) ? std::size_t(autoTargetVertices()) : 0;
   const std::size_t target = std::max<std::size_t>(std::size_t(setting), 4);
   return vertexCount > 2 * target ? target : 0;  // hardly smaller: not worth a different picture
 }

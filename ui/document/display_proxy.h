@@ -24,8 +24,11 @@ class DisplayProxy : public QObject {
   Q_OBJECT
 
  public:
-  /// Meshes above this many vertices get a proxy when the size is automatic.
+  /// Meshes above this many vertices get a proxy when the size is automatic: on a GPU,
+  /// and on a software renderer, which draws a 43k-58k mesh in about 40 ms
+  /// (posemls_bench_window: playback 23 fps on a 30 fps clip with the full mesh).
   static constexpr int kAutoAboveVertices = 200000;
+  static constexpr int kAutoAboveSoftwareVertices = 30000;
   /// The automatic proxy size, in vertices: on a GPU, and on a software renderer (Mesa's
   /// llvmpipe), where drawing is most of a drag's frame (posemls_bench_window, 692k
   /// vertices: p95 latency 81 ms with 30,000, 51-62 ms with 8,000-15,000).
@@ -34,14 +37,15 @@ class DisplayProxy : public QObject {
   /// Whether the views draw on a software renderer (set once at start, before any proxy
   /// is built: app/gui/main.cpp); chooses the automatic size above.
   static void setSoftwareRenderer(bool software);
-  /// The automatic size for the renderer set.
+  /// The automatic size and threshold for the renderer set.
   static int autoTargetVertices();
+  static int autoAboveVertices();
 
   explicit DisplayProxy(QObject* parent = nullptr);
   ~DisplayProxy() override;
 
   /// The proxy size in vertices: -1 automatic (autoTargetVertices() above
-  /// kAutoAboveVertices, else none), 0 never, otherwise that many (meshes up to twice it
+  /// autoAboveVertices(), else none), 0 never, otherwise that many (meshes up to twice it
   /// get none). Takes effect at the next rebuild().
   int targetSetting() const { return setting_; }
   void setTargetSetting(int vertices);

@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QActionGroup>
+#include <QLocale>
 #include <QMenu>
 #include <QSettings>
 
@@ -20,17 +21,21 @@ void addDisplayProxyMenu(QMenu* view, Document& document) {
   menu->setObjectName("displayProxyMenu");
   auto* group = new QActionGroup(menu);
   const int remembered = QSettings().value(kSettingKey, -1).toInt();
+  const QLocale locale(QLocale::English);
+  const QString automatic = QObject::tr("&Automatic (%1 vertices for meshes above %2)")
+                                .arg(locale.toString(DisplayProxy::autoTargetVertices()), locale.toString(DisplayProxy::autoAboveVertices()));
   const struct {
-    const char* text;
+    QString text;
     int vertices;
-  } choices[] = {{"&Automatic (above 200,000 vertices)", -1},
-                 {"&Off: always the full mesh", 0},
-                 {"30,000 vertices", 30000},
-                 {"60,000 vertices", 60000},
-                 {"120,000 vertices", 120000},
-                 {"250,000 vertices", 250000}};
+  } choices[] = {{automatic, -1},
+                 {QObject::tr("&Off: always the full mesh"), 0},
+                 {QObject::tr("10,000 vertices"), 10000},
+                 {QObject::tr("30,000 vertices"), 30000},
+                 {QObject::tr("60,000 vertices"), 60000},
+                 {QObject::tr("120,000 vertices"), 120000},
+                 {QObject::tr("250,000 vertices"), 250000}};
   for (const auto& choice : choices) {
-    QAction* action = menu->addAction(QObject::tr(choice.text));
+    QAction* action = menu->addAction(choice.text);
     action->setCheckable(true);
     action->setChecked(choice.vertices == remembered);
     action->setData(choice.vertices);

@@ -1,7 +1,7 @@
 #pragma once
 // View > Display Proxy: how many vertices the view deforms and draws while a gizmo drags,
-// a modal transform runs or playback plays (Automatic: a proxy for meshes above 200,000
-// vertices; Off: always the full mesh). Remembered in the settings.
+// a modal transform runs or playback plays (Automatic: DisplayProxy's size and threshold for
+// the renderer; Off: always the full mesh). Remembered in the settings.
 
 class QMenu;
 

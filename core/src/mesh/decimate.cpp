@@ -3,6 +3,7 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/McDecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <OpenMesh/Tools/Decimater/Observer.hh>
 #include <algorithm>
@@ -44,6 +45,8 @@ class ProgressObserver : public OpenMesh::Decimater::Observer {
   bool cancelled_ = false;
 };
 
+constexpr double kMaxNormalTurnDegrees = 30.0;
+
 // Runs one OpenMesh decimater with quadric errors for `collapses` collapses; returns how
 // many it made. Throws Cancelled if the progress callback asked to stop.
 template <class Decimater>
@@ -53,6 +56,12 @@ std::size_t runDecimater(ProxyMesh& mesh, std::size_t collapses, CollapseCount& 
   typename OpenMesh::Decimater::ModQuadricT<ProxyMesh>::Handle quadric;
   decimater.add(quadric);
   decimater.module(quadric).unset_max_err();
+  // Quadrics alone fold thin parts over (12% of the triangles of the 692k armadillo's
+  // 10k proxy faced away from the surface, its vertices' normals then reversed: dark
+  // specks): no collapse may turn a face by more than this.
+  typename OpenMesh::Decimater::ModNormalFlippingT<ProxyMesh>::Handle flipping;
+  decimater.add(flipping);
+  decimater.module(flipping).set_max_normal_deviation(kMaxNormalTurnDegrees);
   decimater.initialize();
   if constexpr (std::is_same_v<Decimater, OpenMesh::Decimater::McDecimaterT<ProxyMesh>>) decimater.set_samples(8);
   decimater.set_observer(&observer);
@@ -75,6 +84,7 @@ std::vector<Triangle> simplify(const Mesh& rest, std::span<const Triangle> trian
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_face_status();
+  mesh.request_face_normals();  // for ModNormalFlippingT, which would compute them and say so on stderr
   OpenMesh::VPropHandleT<std::uint32_t> source;
   mesh.add_property(source);
   constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max();
@@ -99,6 +109,7 @@ std::vector<Triangle> simplify(const Mesh& rest, std::span<const Triangle> trian
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
     mesh.add_face(handles[local[t[0]]], handles[local[t[1]]], handles[local[t[2]]]);
   }
+  mesh.update_face_normals();
   std::vector<std::uint32_t>().swap(local);
   std::vector<OpenMesh::VertexHandle>().swap(handles);
   // The seam's vertices stay, and so do their neighbours: were one removed, its

@@ -9,6 +9,7 @@
 #include <nanoflann.hpp>
 #include <numeric>
 
+#include "mesh/disjoint_sets.h"
 #include "mls/radix_heap.h"
 
 namespace posemls {
@@ -145,10 +146,62 @@ void fillAdjacency(const Mesh& mesh, Buckets b, EdgeGraph& g) {
 
 }  // namespace
 
+std::vector<PieceBridge> pieceBridges(const Mesh& mesh, float maxDistance) {
+  const std::size_t n = mesh.positions.size();
+  if (mesh.triangles.empty() || n < 2 || !(maxDistance > 0.0f)) return {};
+  mesh_detail::DisjointSets sets(n);
+  for (const Triangle& t : mesh.triangles) sets.unite(t[0], t[1]), sets.unite(t[1], t[2]);
+  std::vector<std::uint32_t> piece(n), size(n, 0);
+  for (std::uint32_t v = 0; v < n; ++v) ++size[piece[v] = sets.find(v)];
+  const std::uint32_t largest = std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
+  if (size[largest] == n) return {};
+  const Cloud cloud{mesh.positions};
+  const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  const float reach2 = maxDistance * maxDistance;
+  std::vector<std::uint32_t> partner(n, std::numeric_limits<std::uint32_t>::max());
+  // The nearest vertex of another piece is usually among the first few dozen (a piece
+  // lies on the surface it touches); more are asked for while the k-th is still in reach.
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> index;
+    std::vector<float> distance;
+#pragma omp for schedule(dynamic, 1024)
+    for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
+      const auto v = std::uint32_t(i);
+      if (piece[v] == largest) continue;
+      for (std::size_t k = 32;; k *= 4) {
+        index.resize(std::min(k, n));
+        distance.resize(index.size());
+        const std::size_t found = tree.knnSearch(mesh.positions[v].data(), index.size(), index.data(), distance.data());
+        std::size_t j = 0;
+        while (j < found && distance[j] <= reach2 && piece[index[j]] == piece[v]) ++j;
+        if (j < found && distance[j] <= reach2) {
+          partner[v] = index[j];
+          break;
+        }
+        if (found < index.size() || distance[found - 1] > reach2 || k >= n) break;  // nothing of another piece in reach
+      }
+    }
+  }
+  std::vector<PieceBridge> bridges;
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (partner[v] != std::numeric_limits<std::uint32_t>::max()) bridges.push_back({v, partner[v]});
+  return bridges;
+}
+
 EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& progress) {
   const std::size_t n = mesh.positions.size();
   EdgeGraph g;
-  fillAdjacency(mesh, mesh.triangles.empty() ? nearestNeighbourEdges(mesh, knn, progress) : bucketsOf(n, triangleEdges(mesh)), g);
+  if (mesh.triangles.empty()) {
+    fillAdjacency(mesh, nearestNeighbourEdges(mesh, knn, progress), g);
+  } else {
+    std::vector<Edge> edges = triangleEdges(mesh);
+    for (const PieceBridge& b : pieceBridges(mesh, kPieceJoinFraction * boundingBox(mesh.positions).diagonal())) {
+      edges.emplace_back(b.a, b.b);
+      edges.emplace_back(b.b, b.a);
+    }
+    fillAdjacency(mesh, bucketsOf(n, edges), g);
+  }
   reportProgress(progress, 0.95);
 
   // Components by breadth-first search.

@@ -9,6 +9,7 @@
 #include "cotan_laplacian.h"
 #include "posemls/base/errors.h"
 #include "posemls/mesh/mesh_queries.h"
+#include "posemls/mls/edge_graph.h"
 
 namespace posemls::detail {
 
@@ -23,6 +24,10 @@ constexpr double kUnseenHeat = 0.01;
 // are (weights.cpp kSurfaceMinWeight): a vertex that one point handle holds alone would
 // leave the rigid fit with a single point pair.
 constexpr float kMinRelativeWeight = 1e-4f;
+// A bridge between touching pieces (pieceBridges) diffuses heat as an edge of two
+// equilateral triangles does: the piece then takes its weights from the surface it lies
+// on, not from the handles it alone sees.
+constexpr double kBridgeWeight = 0.57735026918962576;  // (cot 60 + cot 60) / 2
 
 Eigen::Vector3f nearestOnHandle(const Handle& h, const Eigen::Vector3f& x) {
   const Eigen::Vector3f ab = h.tail - h.head;
@@ -78,6 +83,20 @@ Source heatSources(const Mesh& rest, std::span<const Handle> handles, const Prog
   return s;
 }
 
+// The bridges' terms, as one matrix (adding entries one by one to a compressed matrix
+// would move its arrays for each).
+Sparse bridgeStiffness(const Mesh& rest) {
+  std::vector<Eigen::Triplet<double>> terms;
+  for (const PieceBridge& b : pieceBridges(rest, kPieceJoinFraction * boundingBox(rest.positions).diagonal())) {
+    const int a = int(b.a), c = int(b.b);  // the matrix's own index type
+    terms.insert(terms.end(), {{a, a, kBridgeWeight}, {c, c, kBridgeWeight}, {a, c, -kBridgeWeight}, {c, a, -kBridgeWeight}});
+  }
+  const auto n = Eigen::Index(rest.positions.size());
+  Sparse m(n, n);
+  m.setFromTriplets(terms.begin(), terms.end());
+  return m;
+}
+
 }  // namespace
 
 std::vector<float> heatWeights(const Mesh& rest, std::span<const Handle> handles, float power, const ProgressCallback& progress) {
@@ -85,6 +104,7 @@ std::vector<float> heatWeights(const Mesh& rest, std::span<const Handle> handles
   const Source source = heatSources(rest, handles, progressStage(progress, 0.0, 0.3));
   const CotanLaplacian laplacian = cotanLaplacian(rest);
   Sparse system = laplacian.stiffness();
+  system += bridgeStiffness(rest);
   const std::vector<double>& areas = laplacian.areas;
   double meanArea = 0.0;
   std::size_t used = 0;

@@ -11,6 +11,7 @@
 #include <map>
 #include <span>
 #include <thread>
+#include <tuple>
 
 #include "hard_meshes.h"
 #include "posemls/mesh/decimate.h"
@@ -247,6 +248,45 @@ TEST(Decimate, InPiecesAnOpenSplitMeshKeepsItsBordersAndNoMore) {
   const double kept = boundaryLength(pieced.mesh);
   EXPECT_GT(kept, 0.8 * borders) << "a border was closed or lost";
   EXPECT_LT(kept, 1.1 * borders) << "a crack opened where pieces meet";
+}
+
+/// How many of the proxy's triangles face away from the surface they stand for (their
+/// normal against the full mesh's normals at their three vertices), and how many of its
+/// vertex normals point the other way from the full mesh's: each is a dark speck in the view.
+struct ProxyFlips {
+  std::size_t facesAway = 0, normalsReversed = 0;
+};
+
+ProxyFlips flipsOf(const Mesh& mesh, const DecimatedMesh& proxy) {
+  std::vector<Eigen::Vector3f> full, own;
+  VertexNormals(mesh.triangles, mesh.positions).compute(mesh.positions, full);
+  VertexNormals(proxy.mesh.triangles, proxy.mesh.positions).compute(proxy.mesh.positions, own);
+  ProxyFlips flips;
+  for (const Triangle& t : proxy.mesh.triangles) {
+    const auto& p = proxy.mesh.positions;
+    const Eigen::Vector3f face = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+    const Eigen::Vector3f surface = full[proxy.sourceVertex[t[0]]] + full[proxy.sourceVertex[t[1]]] + full[proxy.sourceVertex[t[2]]];
+    if (face.dot(surface) < 0.0f) ++flips.facesAway;
+  }
+  for (std::size_t i = 0; i < own.size(); ++i)
+    if (own[i].dot(full[proxy.sourceVertex[i]]) < 0.0f) ++flips.normalsReversed;
+  return flips;
+}
+
+// Issue 34 item 6: quadrics alone folded thin parts over (the 43k armadillo's 10k proxy:
+// 1,525 of 19,996 triangles faced away, 112 vertex normals reversed; at 692k, 2,535 and
+// 256), drawn as dark specks while dragging. Collapses that turn a face too far are refused.
+TEST(Decimate, TheProxyFacesTheWayTheSurfaceDoes) {
+  const Mesh turned = armadillo();
+  const Mesh full = loadMesh(test::sharedMesh("armadillo.obj"));
+  for (const auto& [mesh, target, pieces] : {std::tuple{&turned, 2000, 1}, std::tuple{&full, 10000, 1}, std::tuple{&full, 4000, 3}}) {
+    const DecimatedMesh proxy = decimateMesh(*mesh, std::size_t(target), {}, mesh->vertexCount() / std::size_t(pieces) + 1);
+    ASSERT_GE(proxy.mesh.vertexCount(), std::size_t(target) * 9 / 10) << "the refused collapses still reach the target";
+    const ProxyFlips flips = flipsOf(*mesh, proxy);
+    SCOPED_TRACE(std::to_string(mesh->vertexCount()) + " vertices to " + std::to_string(target) + " in " + std::to_string(pieces));
+    EXPECT_LT(flips.facesAway, proxy.mesh.triangles.size() / 500) << "of " << proxy.mesh.triangles.size() << " triangles";
+    EXPECT_LE(flips.normalsReversed, proxy.mesh.vertexCount() / 2000) << "of " << proxy.mesh.vertexCount() << " vertices";
+  }
 }
 
 TEST(Decimate, BadInputAndCancelling) {

@@ -135,8 +135,11 @@ TEST_F(DisplayProxyTest, PlaybackShowsTheProxyUntilItStopsAndTheSettingTurnsItOf
 
   EXPECT_EQ(DisplayProxy::targetFor(-1, 100000), 0u) << "automatic: none below the threshold";
   EXPECT_EQ(DisplayProxy::targetFor(-1, 700000), std::size_t(DisplayProxy::kAutoTargetVertices));
-  DisplayProxy::setSoftwareRenderer(true);  // a software renderer draws a smaller one
+  EXPECT_EQ(DisplayProxy::targetFor(-1, 58000), 0u) << "a GPU draws 58k at the clip's rate";
+  DisplayProxy::setSoftwareRenderer(true);  // a software renderer draws a smaller one, from a smaller mesh on
   EXPECT_EQ(DisplayProxy::targetFor(-1, 700000), std::size_t(DisplayProxy::kAutoTargetSoftwareVertices));
+  EXPECT_EQ(DisplayProxy::targetFor(-1, 43000), std::size_t(DisplayProxy::kAutoTargetSoftwareVertices));
+  EXPECT_EQ(DisplayProxy::targetFor(-1, 20000), 0u);
   DisplayProxy::setSoftwareRenderer(false);
   EXPECT_EQ(DisplayProxy::targetFor(50000, 80000), 0u) << "not worth it for a mesh hardly larger";
   EXPECT_EQ(DisplayProxy::targetFor(50000, 300000), 50000u);

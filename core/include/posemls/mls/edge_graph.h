@@ -22,9 +22,26 @@ struct EdgeGraph {
   std::size_t vertexCount() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };
 
-/// The edge graph of `mesh`'s triangles; if the mesh has no triangles, a symmetric graph
+/// Pieces (connected components of the triangles) closer than this fraction of the
+/// bounding box's diagonal are joined for topology (docs/DEFORMATION.md "Pieces"): a
+/// mesh split along seams, or clothing, eyes and armour modelled apart from the body,
+/// weigh as the surface they touch instead of as an island of their own.
+inline constexpr float kPieceJoinFraction = 0.015f;
+
+/// A joint between two pieces: vertices a and b, in different pieces.
+struct PieceBridge {
+  std::uint32_t a, b;
+};
+
+/// Each vertex outside the mesh's largest piece joined to its nearest vertex of another
+/// piece, where that lies within `maxDistance`; none for a mesh of one piece or without
+/// triangles. O(n log n) in the vertices outside the largest piece.
+std::vector<PieceBridge> pieceBridges(const Mesh& mesh, float maxDistance);
+
+/// The edge graph of `mesh`'s triangles and its pieces' bridges (pieceBridges within
+/// kPieceJoinFraction of the diagonal); if the mesh has no triangles, a symmetric graph
 /// joining each vertex to its `knn` nearest neighbours (a k-d tree). Vertices no triangle
-/// uses stay isolated. `progress` gets [0, 1]; Cancelled is thrown when it returns false.
+/// uses stay isolated unless within reach of a piece. `progress` gets [0, 1]; Cancelled is thrown when it returns false.
 EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn = 8, const ProgressCallback& progress = {});
 
 /// A start vertex for shortest paths and the distance it starts at.
