@@ -2,7 +2,7 @@
 // it: a dock used first, then the mouse and keys in the view. The display proxy of a drag
 // faces the way the surface does (quadric decimation alone folded thin parts over: dark
 // specks); pieces lying on the body (clothing, a mesh split along a seam) move with it
-// under topological weights too, and the seam stays closed.
+// under topological weights too, and the seam stays closed and shades as one surface.
 
 #include <gtest/gtest.h>
 
@@ -136,13 +136,20 @@ TEST_F(PosedSurfaces, PiecesOnTheBodyMoveWithItUnderTopologicalWeights) {
 
   const std::vector<Eigen::Vector3f>& posed = document().display().positions();
   ASSERT_EQ(posed.size(), mesh.vertexCount());
-  float widestCut = 0.0f;
+  const std::vector<Eigen::Vector3f>& normals = document().display().normals();
+  float widestCut = 0.0f, seamShading = 0.0f;
+  std::size_t onTheCut = 0;
   for (std::size_t v = whole.vertexCount(); v < split.vertexCount(); ++v) {
     const auto twin = std::size_t(std::find(whole.positions.begin(), whole.positions.end(), split.positions[v]) - whole.positions.begin());
     ASSERT_LT(twin, whole.vertexCount());
     widestCut = std::max(widestCut, (posed[v] - posed[twin]).norm());
+    const bool twinUsed = std::any_of(split.triangles.begin(), split.triangles.end(),
+                                      [&](const Triangle& t) { return t[0] == twin || t[1] == twin || t[2] == twin; });
+    if (twinUsed && onTheCut++ < 200) seamShading = std::max(seamShading, (normals[v] - normals[twin]).norm());
   }
   EXPECT_LT(widestCut, 1e-4f * diagonal) << "the cut opened";
+  ASSERT_GT(onTheCut, 20u);
+  EXPECT_LT(seamShading, 1e-3f) << "the two sides of the cut shade apart: a dark line";
   std::vector<float> gaps;
   for (const auto& [body, copy] : flap) gaps.push_back((posed[copy] - posed[body]).norm() / lift);
   std::sort(gaps.begin(), gaps.end());
