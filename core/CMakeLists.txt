@@ -37,6 +37,7 @@ add_library(posemls_core STATIC
   src/mesh/ply_header.cpp
   src/mesh/stl_check.cpp
   src/mesh/vertex_normals.cpp
+  src/mesh/weld.cpp
   src/mesh/decimate.cpp
   src/mesh/spatial_order.cpp
   src/mls/deformation_metrics.cpp

@@ -87,3 +87,29 @@ TEST(CliInfo, UsageErrors) {
   EXPECT_EQ(runCli("info " + quotedPath(cube()) + " extra").exitCode, 2);
   EXPECT_EQ(runCli("info " + quotedPath(cube()) + " --jsno").exitCode, 2);
 }
+
+// A triangle soup (as three.js's exporter writes one): every triangle its own vertices.
+// `info` counts the surface after welding, and says how many vertices were welded.
+TEST(CliInfo, ATriangleSoupIsReportedAsItsWeldedSurface) {
+  const fs::path path = posemls::test::scratchDir("cli_info_soup") / "soup.obj";
+  {
+    std::ofstream out(path);
+    // The cube of cube_quads.obj as 12 triangles with 36 vertices of their own.
+    const int corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const int faces[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                              {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+    for (const auto& f : faces)
+      for (int c : f) out << "v " << corners[c][0] << ' ' << corners[c][1] << ' ' << corners[c][2] << '\n';
+    for (int f = 0; f < 12; ++f) out << "f " << 3 * f + 1 << ' ' << 3 * f + 2 << ' ' << 3 * f + 3 << '\n';
+  }
+  const auto text = runCli("info " + quotedPath(path));
+  ASSERT_EQ(text.exitCode, 0) << text.output;
+  for (const char* line : {"vertices: 36\n", "components: 1\n", "boundary edges: 0\n", "welded vertices: 28\n", "closed: yes\n",
+                           "orientation: outward\n"})
+    EXPECT_NE(text.output.find(line), std::string::npos) << line << " not in:\n" << text.output;
+  EXPECT_EQ(text.output.find("separate pieces"), std::string::npos) << text.output;
+  const auto json = nlohmann::json::parse(runCli("info --json " + quotedPath(path)).output);
+  EXPECT_EQ(json["vertices"], 36);
+  EXPECT_EQ(json["weldedVertices"], 28);
+  EXPECT_EQ(json["components"], 1);
+}

@@ -2,7 +2,8 @@
 // The hard-mesh corpus: variants of meshes the tests did not make (the shared meshes, the
 // figure) as real users' files come: turned to Z-up or X-up, mirrored (so wound
 // inside-out), rescaled, moved far from the origin, subdivided, with holes cut, split
-// into pieces, remeshed into quads and read back from an OBJ file.
+// into pieces, remeshed into quads and read back from an OBJ file, exploded into a
+// triangle soup.
 
 #include <unistd.h>
 
@@ -65,6 +66,19 @@ inline Mesh splitByPlane(Mesh mesh, const Eigen::Vector3f& n, float d) {
     }
   }
   return mesh;
+}
+
+/// A triangle soup, as three.js's exporter writes one: every triangle its own three
+/// vertices, in triangle order (unused vertices dropped).
+inline Mesh triangleSoup(const Mesh& mesh) {
+  Mesh soup;
+  soup.positions.reserve(3 * mesh.triangles.size());
+  for (const Triangle& t : mesh.triangles) {
+    const auto first = std::uint32_t(soup.positions.size());
+    for (std::uint32_t v : t) soup.positions.push_back(mesh.positions[v]);
+    soup.triangles.push_back({first, first + 1, first + 2});
+  }
+  return soup;
 }
 
 /// A flap, as clothing lies on a body: a copy of `body`'s triangles within `radius` of
@@ -193,6 +207,7 @@ inline std::vector<HardMesh> hardMeshes(const std::string& name, const Mesh& bas
                     y, false, false});
   corpus.push_back({name + " split", splitByPlane(base, y, centre.y()), y, false, false});
   corpus.push_back({name + " quads", quadMeshThroughObj(base, name), y, false, true});
+  corpus.push_back({name + " soup mirrored", triangleSoup(mirroredX(base)), y, true, true});
   return corpus;
 }
 

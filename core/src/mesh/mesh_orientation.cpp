@@ -3,12 +3,14 @@
 
 #include "posemls/mesh/mesh_orientation.h"
 #include "posemls/base/enum_names.h"
+#include "posemls/mesh/weld.h"
 
 #include <omp.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <unordered_set>
 #include <numeric>
 #include <queue>
 
@@ -299,6 +301,11 @@ constexpr EnumName<SurfaceOrientation> kOrientationNames[] = {{SurfaceOrientatio
 const char* orientationName(SurfaceOrientation orientation) { return enumName(kOrientationNames, orientation); }
 
 OrientationReport analyzeOrientation(const Mesh& mesh) {
+  Mesh storage;
+  return analyzeWeldedOrientation(weldedTopology(mesh, findCoincidentVertices(mesh), storage));
+}
+
+OrientationReport analyzeWeldedOrientation(const Mesh& mesh) {
   OrientationReport report;
   const EdgeBuckets buckets = bucketEdges(mesh);
   // Unite across each two-face edge as it is found (no list of them); keep only the few
@@ -342,7 +349,47 @@ void flipWinding(Mesh& mesh) {
   for (Triangle& t : mesh.triangles) std::swap(t[1], t[2]);
 }
 
-std::size_t orientOutward(Mesh& mesh) {
+namespace {
+
+// A face welding collapsed has no area and no welded edge: it is wound as its neighbours
+// over the file's own edges are (a shared edge runs the other way in each, after their
+// turns), or left as it is without one.
+void windCollapsedFaces(const Mesh& mesh, std::vector<char>& turn, char undecided) {
+  const auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
+  std::vector<char> near(mesh.positions.size(), 0);
+  for (std::size_t f = 0; f < turn.size(); ++f)
+    if (turn[f] == undecided)
+      for (std::uint32_t v : mesh.triangles[f]) near[v] = 1;
+  std::unordered_set<std::uint64_t> directed;  // the decided faces' edges near them, as they will run
+  for (std::size_t f = 0; f < turn.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    if (turn[f] == undecided || !(near[t[0]] || near[t[1]] || near[t[2]])) continue;
+    const Triangle w = turn[f] ? Triangle{t[0], t[2], t[1]} : t;
+    for (std::size_t k = 0; k < 3; ++k) directed.insert(key(w[k], w[(k + 1) % 3]));
+  }
+  for (std::size_t f = 0; f < turn.size(); ++f) {
+    if (turn[f] != undecided) continue;
+    const Triangle& t = mesh.triangles[f];
+    turn[f] = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a == b) continue;
+      if (directed.count(key(a, b))) {  // runs as its neighbour's: the wrong way
+        turn[f] = 1;
+        break;
+      }
+      if (directed.count(key(b, a))) break;
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t orientOutward(Mesh& fileMesh) {
+  Mesh storage;
+  std::vector<std::uint32_t> fileFaces;
+  const Weld weld = findCoincidentVertices(fileMesh);
+  const Mesh& mesh = weldedTopology(fileMesh, weld, storage, &fileFaces);
   const EdgeBuckets buckets = bucketEdges(mesh);
   mesh_detail::ConcurrentDisjointSets sets(mesh.triangles.size());
   std::vector<OwnLine<std::vector<Adjacency>>> adjacencies(static_cast<std::size_t>(omp_get_max_threads()));
@@ -385,10 +432,16 @@ std::size_t orientOutward(Mesh& mesh) {
   const std::vector<VolumeSums> sums = volumes(mesh, pieces, &flipped);
   std::vector<char> inward(pieces.count());
   for (std::size_t i = 0; i < pieces.count(); ++i) inward[i] = sums[i].determined() && sums[i].volume() < 0.0;
+  // Per file face: turn it or not (2: not decided, a face welding collapsed).
+  constexpr char kUndecided = 2;
+  std::vector<char> turn(fileMesh.triangles.size(), fileFaces.empty() ? 0 : kUndecided);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    turn[fileFaces.empty() ? f : fileFaces[f]] = char((flipped[f] != 0) != (inward[pieces.ofFace[f]] != 0));
+  if (!fileFaces.empty()) windCollapsedFaces(fileMesh, turn, kUndecided);
   std::size_t count = 0;
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    if ((flipped[f] != 0) != (inward[pieces.ofFace[f]] != 0)) {
-      std::swap(mesh.triangles[f][1], mesh.triangles[f][2]);
+  for (std::size_t f = 0; f < turn.size(); ++f) {
+    if (turn[f]) {
+      std::swap(fileMesh.triangles[f][1], fileMesh.triangles[f][2]);
       ++count;
     }
   }

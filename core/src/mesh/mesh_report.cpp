@@ -15,6 +15,7 @@
 
 #include "mesh/disjoint_sets.h"
 #include "posemls/base/errors.h"
+#include "posemls/mesh/weld.h"
 
 namespace posemls {
 namespace {
@@ -84,26 +85,34 @@ MeshReport reportMesh(const Mesh& mesh) {
         throw Error("mesh report: triangle " + std::to_string(f) + " uses vertex " + std::to_string(v) + ", the mesh has " +
                     std::to_string(mesh.positions.size()));
 
-  // Used vertices, components (faces joined through shared vertices), degenerate faces.
+  // Unused vertices in the file; components (faces joined through shared vertices) and
+  // edges in the welded topology, where a seam's two copies of a vertex are one.
+  const Weld weld = findCoincidentVertices(mesh);
+  report.weldedVertices = weld.welded;
+  Mesh storage;
+  const Mesh& topology = weldedTopology(mesh, weld, storage);
   std::vector<char> used(mesh.positions.size(), 0);
-  DisjointSets sets(mesh.positions.size());
   for (const Triangle& t : mesh.triangles) {
     used[t[0]] = used[t[1]] = used[t[2]] = 1;
-    sets.unite(t[0], t[1]);
-    sets.unite(t[0], t[2]);
     if (isDegenerate(mesh, t)) ++report.degenerateFaces;
   }
-  for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) {
+  for (std::uint32_t v = 0; v < mesh.positions.size(); ++v)
     if (!used[v]) ++report.unusedVertices;
-    else if (sets.find(v) == v)
-      ++report.components;
+  std::vector<char> usedWelded(mesh.positions.size(), 0);
+  DisjointSets sets(mesh.positions.size());
+  for (const Triangle& t : topology.triangles) {
+    usedWelded[t[0]] = usedWelded[t[1]] = usedWelded[t[2]] = 1;
+    sets.unite(t[0], t[1]);
+    sets.unite(t[0], t[2]);
   }
+  for (std::uint32_t v = 0; v < mesh.positions.size(); ++v)
+    if (usedWelded[v] && sets.find(v) == v) ++report.components;
 
   // Undirected edges as sorted 64-bit keys; a run of equal keys is one edge and its length
   // the number of incident faces. A face's edge from a vertex to itself is not an edge.
   std::vector<std::uint64_t> edges;
   edges.reserve(3 * mesh.triangles.size());
-  for (const Triangle& t : mesh.triangles) {
+  for (const Triangle& t : topology.triangles) {
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = t[static_cast<std::size_t>(k)];
       const std::uint32_t b = t[static_cast<std::size_t>((k + 1) % 3)];
@@ -121,7 +130,7 @@ MeshReport reportMesh(const Mesh& mesh) {
       ++report.nonManifoldEdges;
     i = j;
   }
-  report.orientation = analyzeOrientation(mesh);
+  report.orientation = analyzeWeldedOrientation(topology);
   return report;
 }
 
@@ -162,6 +171,7 @@ std::string formatReport(const MeshReport& report) {
   line("non-manifold edges", report.nonManifoldEdges);
   line("degenerate faces", report.degenerateFaces);
   line("unused vertices", report.unusedVertices);
+  line("welded vertices", report.weldedVertices);
   const BoundingBox& box = report.bounds;
   if (box.min.x() <= box.max.x()) {
     text += "bounding box: " + vectorText(box.min) + " .. " + vectorText(box.max) + "\n";
@@ -185,6 +195,7 @@ std::string reportToJson(const MeshReport& report) {
   json["nonManifoldEdges"] = report.nonManifoldEdges;
   json["degenerateFaces"] = report.degenerateFaces;
   json["unusedVertices"] = report.unusedVertices;
+  json["weldedVertices"] = report.weldedVertices;
   const BoundingBox& box = report.bounds;
   if (box.min.x() <= box.max.x()) {
     const auto array = [](const Eigen::Vector3f& v) {

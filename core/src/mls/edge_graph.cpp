@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "mesh/disjoint_sets.h"
+#include "posemls/mesh/weld.h"
 #include "mls/radix_heap.h"
 
 namespace posemls {
@@ -151,10 +152,13 @@ std::vector<PieceBridge> pieceBridges(const Mesh& mesh, float maxDistance) {
   if (mesh.triangles.empty() || n < 2 || !(maxDistance > 0.0f)) return {};
   mesh_detail::DisjointSets sets(n);
   for (const Triangle& t : mesh.triangles) sets.unite(t[0], t[1]), sets.unite(t[1], t[2]);
+  std::vector<char> used(n, 0);
+  for (const Triangle& t : mesh.triangles) used[t[0]] = used[t[1]] = used[t[2]] = 1;
   std::vector<std::uint32_t> piece(n), size(n, 0);
-  for (std::uint32_t v = 0; v < n; ++v) ++size[piece[v] = sets.find(v)];
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (used[v]) ++size[piece[v] = sets.find(v)];
   const std::uint32_t largest = std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
-  if (size[largest] == n) return {};
+  if (size[largest] == std::size_t(std::count(used.begin(), used.end(), 1))) return {};
   const Cloud cloud{mesh.positions};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   const float reach2 = maxDistance * maxDistance;
@@ -168,13 +172,13 @@ std::vector<PieceBridge> pieceBridges(const Mesh& mesh, float maxDistance) {
 #pragma omp for schedule(dynamic, 1024)
     for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
       const auto v = std::uint32_t(i);
-      if (piece[v] == largest) continue;
+      if (!used[v] || piece[v] == largest) continue;
       for (std::size_t k = 32;; k *= 4) {
         index.resize(std::min(k, n));
         distance.resize(index.size());
         const std::size_t found = tree.knnSearch(mesh.positions[v].data(), index.size(), index.data(), distance.data());
         std::size_t j = 0;
-        while (j < found && distance[j] <= reach2 && piece[index[j]] == piece[v]) ++j;
+        while (j < found && distance[j] <= reach2 && (!used[index[j]] || piece[index[j]] == piece[v])) ++j;
         if (j < found && distance[j] <= reach2) {
           partner[v] = index[j];
           break;
@@ -195,8 +199,14 @@ EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& prog
   if (mesh.triangles.empty()) {
     fillAdjacency(mesh, nearestNeighbourEdges(mesh, knn, progress), g);
   } else {
-    std::vector<Edge> edges = triangleEdges(mesh);
-    for (const PieceBridge& b : pieceBridges(mesh, kPieceJoinFraction * boundingBox(mesh.positions).diagonal())) {
+    const Weld weld = findCoincidentVertices(mesh);
+    Mesh storage;
+    const Mesh& topology = weldedTopology(mesh, weld, storage);
+    std::vector<Edge> edges = triangleEdges(topology);
+    // A vertex welded away keeps its distances: joined to the one it shares a place with.
+    for (std::uint32_t v = 0; v < n; ++v)
+      if (const std::uint32_t r = weld.representative[v]; r != v) edges.emplace_back(v, r), edges.emplace_back(r, v);
+    for (const PieceBridge& b : pieceBridges(topology, kPieceJoinFraction * boundingBox(mesh.positions).diagonal())) {
       edges.emplace_back(b.a, b.b);
       edges.emplace_back(b.b, b.a);
     }

@@ -9,6 +9,7 @@
 #include "cotan_laplacian.h"
 #include "posemls/base/errors.h"
 #include "posemls/mesh/mesh_queries.h"
+#include "posemls/mesh/weld.h"
 #include "posemls/mls/edge_graph.h"
 
 namespace posemls::detail {
@@ -99,7 +100,12 @@ Sparse bridgeStiffness(const Mesh& rest) {
 
 }  // namespace
 
-std::vector<float> heatWeights(const Mesh& rest, std::span<const Handle> handles, float power, const ProgressCallback& progress) {
+std::vector<float> heatWeights(const Mesh& fileMesh, std::span<const Handle> handles, float power, const ProgressCallback& progress) {
+  // Diffused over the welded topology (a file split along seams is one surface); each
+  // welded-away vertex takes its representative's weights at the end.
+  const Weld weld = findCoincidentVertices(fileMesh);
+  Mesh storage;
+  const Mesh& rest = weldedTopology(fileMesh, weld, storage);
   const std::size_t n = rest.positions.size(), k = handles.size();
   const Source source = heatSources(rest, handles, progressStage(progress, 0.0, 0.3));
   const CotanLaplacian laplacian = cotanLaplacian(rest);
@@ -151,6 +157,9 @@ std::vector<float> heatWeights(const Mesh& rest, std::span<const Handle> handles
     }
     for (std::size_t h = 0; h < k; ++h) weights[h * n + v] /= sum;
   }
+  for (std::size_t v = 0; v < n; ++v)  // a representative is the smallest index: done first
+    if (const std::uint32_t r = weld.representative[v]; r != v)
+      for (std::size_t h = 0; h < k; ++h) weights[h * n + v] = weights[h * n + r];
   return weights;
 }
 

@@ -43,14 +43,18 @@ struct OrientationReport {
 /// lower vertex (no global sort), pieces by union-find. A piece is undetermined when
 /// |volume| is below 1e-3 of area^1.5 (a sphere's is 0.094 area^1.5). Throws
 /// posemls::Error if a triangle indexes past the positions.
+/// Reads the welded topology (weld.h): a mesh split along seams is one piece.
 OrientationReport analyzeOrientation(const Mesh& mesh);
+/// The same over a topology already welded (weldedTopology's result).
+OrientationReport analyzeWeldedOrientation(const Mesh& topology);
 
 /// Reverses the winding of every face.
 void flipWinding(Mesh& mesh);
 
 /// Makes every piece's faces agree along its shared edges (a walk from its largest
 /// agreeing patch) and every piece that encloses negative volume outward. Returns the
-/// number of faces flipped. Flat pieces are only made consistent.
+/// number of faces flipped. Flat pieces are only made consistent. Pieces are those of the
+/// welded topology; the faces keep their own vertices.
 std::size_t orientOutward(Mesh& mesh);
 
 /// One line: "outward", "inside-out (every face wound the wrong way)",

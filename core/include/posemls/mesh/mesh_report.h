@@ -12,6 +12,7 @@ namespace posemls {
 struct MeshReport {
   std::size_t vertices = 0;
   std::size_t faces = 0;
+  std::size_t weldedVertices = 0;    ///< vertices at another's position (weld.h): one vertex for the counts below
   std::size_t components = 0;        ///< connected components over faces (unused vertices not counted)
   std::size_t boundaryEdges = 0;     ///< edges with exactly one incident face
   std::size_t nonManifoldEdges = 0;  ///< edges with three or more incident faces
@@ -23,7 +24,8 @@ struct MeshReport {
   OrientationReport orientation;
 };
 
-/// Computes the report in O(V + F log F): faces are connected when they share a vertex
+/// Computes the report in O(V log V + F log F), over the welded topology (weld.h: a file
+/// split along seams is one surface): faces are connected when they share a vertex
 /// (union-find); edges are counted by sorting 64-bit vertex-pair keys, and a face's edge
 /// from a vertex to itself (a repeated index) is not an edge.
 /// Throws posemls::Error if a triangle index is out of range.

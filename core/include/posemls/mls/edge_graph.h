@@ -35,13 +35,16 @@ struct PieceBridge {
 
 /// Each vertex outside the mesh's largest piece joined to its nearest vertex of another
 /// piece, where that lies within `maxDistance`; none for a mesh of one piece or without
-/// triangles. O(n log n) in the vertices outside the largest piece.
+/// triangles. Vertices no triangle uses take no part. O(n log n) in the vertices outside
+/// the largest piece. Pieces are those of `mesh`'s own triangles: pass a welded topology
+/// (weld.h) for a file split along seams.
 std::vector<PieceBridge> pieceBridges(const Mesh& mesh, float maxDistance);
 
-/// The edge graph of `mesh`'s triangles and its pieces' bridges (pieceBridges within
+/// The edge graph of `mesh`'s welded triangles (weld.h; each welded-away vertex joined to
+/// its representative by a zero-length edge) and its pieces' bridges (pieceBridges within
 /// kPieceJoinFraction of the diagonal); if the mesh has no triangles, a symmetric graph
 /// joining each vertex to its `knn` nearest neighbours (a k-d tree). Vertices no triangle
-/// uses stay isolated unless within reach of a piece. `progress` gets [0, 1]; Cancelled is thrown when it returns false.
+/// uses stay isolated. `progress` gets [0, 1]; Cancelled is thrown when it returns false.
 EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn = 8, const ProgressCallback& progress = {});
 
 /// A start vertex for shortest paths and the distance it starts at.
