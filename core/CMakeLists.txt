@@ -23,6 +23,7 @@ add_library(posemls_core STATIC
   src/mesh/geometry.cpp
   src/mesh/mesh.cpp
   src/mesh/mesh_io.cpp
+  src/mesh/gltf_model.cpp
   src/mesh/mesh_io_gltf.cpp
   src/mesh/mesh_queries.cpp
   src/mesh/mesh_report.cpp

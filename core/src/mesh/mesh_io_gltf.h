@@ -18,7 +18,8 @@ namespace posemls::detail {
 /// and lines are skipped. Skins and morph targets are ignored (the rest pose is read).
 /// Throws MeshIoError naming the file: tinygltf's parse errors, an accessor that is not
 /// float VEC3 (positions) or an unsigned integer SCALAR (indices), an accessor reaching
-/// past its buffer, an index out of range, a node cycle, no triangle primitive, no vertex.
+/// past its buffer, an index out of range, nodes that do not form a tree (walkScene), a
+/// GLB of another version than 2, a bad byteStride, no triangle primitive, no vertex.
 /// Does not check coordinates for NaN or Inf: loadMesh does that for every format.
 Mesh loadGltf(const std::filesystem::path& path, const std::string& bytes, bool binary);
 

@@ -123,3 +123,37 @@ TEST(MeshIoErrors, GltfBrokenFiles) {
   const std::string glb = readBytes(folder / "whole.glb");
   expectLoadError("glb_cut", "cut.glb", glb.substr(0, glb.size() - 10), {"not a valid GLB"});
 }
+
+// Issue 36: node graphs that are not trees. A chain 100,000 deep overflowed the stack
+// (SIGSEGV); 40 nodes each listing the next twice (2^40 paths) ran forever. The walk has
+// no recursion, visits each node once, and names the node at fault.
+TEST(MeshIoErrors, GltfNodeGraphsThatAreNotTreesAreRefusedQuickly) {
+  const auto chain = [](std::size_t depth) {
+    std::string nodes = R"({"mesh":0,"children":[1]})";
+    for (std::size_t n = 1; n < depth; ++n) nodes += ",{\"children\":[" + (n + 1 < depth ? std::to_string(n + 1) : "") + "]}";
+    return nodes;
+  };
+  expectLoadError("gltf_deep", "deep.gltf", minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36, chain(100000)),
+                  {"more than 1000 levels deep in the scene"});
+  // Each node lists the next twice: a DAG of 2^40 paths.
+  std::string dag = R"({"mesh":0,"children":[1,1]})";
+  for (int n = 1; n < 40; ++n) dag += ",{\"children\":[" + (n + 1 < 40 ? std::to_string(n + 1) + "," + std::to_string(n + 1) : "") + "]}";
+  expectLoadError("gltf_dag", "dag.gltf", minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36, dag),
+                  {"node 0 lists child 1 twice: glTF nodes form a tree"});
+  // The root listed again as a child further down: a cycle through the root.
+  expectLoadError("gltf_root_cycle", "root_cycle.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36,
+                              R"({"mesh":0,"children":[1]},{"children":[2]},{"children":[0]})"),
+                  {"the scene lists node 0 as a root, but it is a child of 2"});
+  // A cycle away from the scene's tree does not matter (those nodes are not drawn), but
+  // a node reached from two parents does.
+  expectLoadError("gltf_two_parents", "two_parents.gltf",
+                  minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36,
+                              R"({"mesh":0,"children":[1,2]},{"children":[2]},{})"),
+                  {"node 2 is a child of both 0 and 1"});
+  // 1,000 deep is accepted (the limit, documented in docs/ERRORS.md and mesh/gltf_model.h).
+  const fs::path folder = posemls::test::scratchDir("mesh_io_gltf_depth");
+  std::ofstream(folder / "thousand.gltf")
+      << minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36, chain(1000));
+  EXPECT_EQ(posemls::loadMesh(folder / "thousand.gltf").vertexCount(), 3u);
+}
