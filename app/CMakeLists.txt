@@ -11,6 +11,7 @@ add_executable(posemls-cli
   cli/cmd_fit_rig.cpp
   cli/cmd_project.cpp
   cli/cmd_export.cpp
+  cli/cmd_import_motion.cpp
 )
 target_include_directories(posemls-cli PRIVATE cli)
 target_link_libraries(posemls-cli PRIVATE posemls::core nlohmann_json::nlohmann_json posemls_warnings posemls_optimise posemls_sanitize)

@@ -18,6 +18,10 @@ add_library(posemls_core STATIC
   src/export/skin_terms.cpp
   src/export/skinned_gltf.cpp
   src/figure/figure.cpp
+  src/import/bvh.cpp
+  src/import/gltf_animation.cpp
+  src/import/gltf_skin.cpp
+  src/import/motion_retarget.cpp
   src/figure/marching_cubes.cpp
   src/mesh/first_bytes_check.cpp
   src/mesh/geometry.cpp
@@ -51,6 +55,7 @@ add_library(posemls_core STATIC
   src/mls/cotan_laplacian.cpp
   src/mls/arap_refiner.cpp
   src/project/project.cpp
+  src/project/project_from_skin.cpp
   src/project/mesh_frame.cpp
   src/project/project_mesh.cpp
   src/rig/fit_markers.cpp

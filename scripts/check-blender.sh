@@ -59,6 +59,25 @@ check_file() {
 bones_arg=$bones check_file skin --skin --correctives compressed
 bones_arg="" check_file morph --targets compressed
 
+# A rigged glTF brought in (issue 35): the shared CesiumMan's skin as the rig and its walk
+# as a clip, posed by PoseMLS, beside Blender's own import playing the same file with its
+# weights (tools/blender-compare-pose.py: per frame, distances over the height).
+cesium=../shared/anim/CesiumMan.gltf
+if [ -f "$cesium" ]; then
+  step "rigged glTF: CesiumMan's skin and walk, against Blender's playback of the file"
+  "$cli" new-project "$cesium" --rig skin -o "$work/cesium.posemls" >"$work/cesium.txt"
+  poses=()
+  for frame in 0 15 30 45; do
+    "$cli" sample "$work/cesium.posemls" --frame "$frame" -o "$work/cesium$frame.obj" >/dev/null
+    poses+=("$work/cesium$frame.obj")
+  done
+  blender -b --factory-startup --python tools/blender-check.py -- "$cesium" "$work/cesium.json" 0 15 30 45 \
+    >"$work/cesium.blender.log" 2>&1 || { tail -20 "$work/cesium.blender.log" >&2; status=1; }
+  python3 tools/blender-compare-pose.py "$work/cesium.json" --mean 0.03 --p95 0.06 "${poses[@]}" || status=1
+else
+  step "rigged glTF: $cesium missing, skipped"
+fi
+
 # Blender's automatic weights as the deformation's anchor (issue 33): the quality bench
 # builds Blender's armature from the rig, parents with automatic weights, poses it as
 # PoseMLS does and prints both side by side (the figure and the human; the full table

@@ -1,13 +1,13 @@
 // Project commands for scripts: new-project, key, clip and sample.
 //
-//   posemls-cli new-project MESH --rig RIG.json -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
+//   posemls-cli new-project MESH --rig RIG.json|skin -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
 //                                                               (MESH may be "figure")
 //   posemls-cli key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
 //                   [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
 //                   NAME may be an IK chain (its target), CHAIN.pole or CHAIN.blend; for those also
 //                   [--at X Y Z] (a position instead of an offset) and [--blend W] (CHAIN)
 //   posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F] [--bake-ik]
-//   posemls-cli sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
+//   posemls-cli sample PROJECT (--time SECONDS | --frame N) [--clip NAME] -o OUT.(obj|ply)
 
 #include <iostream>
 
@@ -65,6 +65,16 @@ IkControlName ikControlNamed(const Rig& rig, const std::string& name) {
   return {};
 }
 
+/// The project's clip called `name`; a UsageError listing the clips otherwise.
+const Clip& namedClip(const Project& project, const std::string& name) {
+  std::string names;
+  for (const Clip& clip : project.clips) {
+    if (clip.name == name) return clip;
+    names += (names.empty() ? "'" : ", '") + clip.name + "'";
+  }
+  throw UsageError("option --clip: no clip '" + name + "' in the project (its clips: " + names + ")");
+}
+
 }  // namespace
 
 int runNewProject(Args& args) {
@@ -85,6 +95,20 @@ int runNewProject(Args& args) {
     if (*flipText != "yes" && *flipText != "no")
       throw UsageError("option --flip: expected auto, yes or no, got '" + *flipText + "'");
     flip = *flipText == "yes";
+  }
+  if (rigPath == "skin") {
+    if (meshPath == "figure") throw UsageError("--rig skin reads a rigged .gltf or .glb file, not the bundled figure");
+    std::vector<std::string> notes;
+    const Project project = newProjectFromSkin(meshPath, outPath, up, flip, &notes);
+    saveProject(project, outPath);
+    std::cout << "wrote " << outPath << ": mesh " << project.mesh.path << ", rig '" << project.rig.name << "' from its skin: "
+              << project.rig.handles.size() << " bones\n";
+    for (const Clip& clip : project.clips)
+      std::cout << "  clip '" << clip.name << "': frames " << clip.startFrame << " to " << clip.endFrame << " at " << clip.fps << " fps, "
+                << clip.tracks.size() << " tracks\n";
+    for (const std::string& note : notes) std::cout << "  note: " << note << "\n";
+    std::cout << "  mesh up axis " << upAxisName(project.mesh.upAxis) << (up ? " (given)" : " (detected)") << "\n";
+    return 0;
   }
   const Rig rig = loadRig(rigPath);
   Project project = meshPath == "figure" ? newProject(rig) : newProject(meshPath, rig, outPath, up, flip);
@@ -222,13 +246,14 @@ int runClip(Args& args) {
 int runSample(Args& args) {
   const auto time = args.option("--time");
   const auto frameText = args.option("--frame");
+  const auto clipName = args.option("--clip");
   const std::string outPath = args.required("-o");
   const std::string projectPath = args.positional("PROJECT");
   args.finish();
   if (bool(time) == bool(frameText)) throw UsageError("give exactly one of --time SECONDS and --frame N");
 
   const Project project = loadProject(projectPath);
-  const Clip& clip = project.clip();
+  const Clip& clip = clipName ? namedClip(project, *clipName) : project.clip();
   const double frame = time ? clip.startFrame + toNumber(*time, "--time") * clip.fps : frameNumber(*frameText, "--frame");
   refuseProjectInput(outPath, project, projectPath);
   Mesh mesh = loadProjectMesh(project, projectPath);

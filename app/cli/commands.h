@@ -14,6 +14,7 @@ int runNewProject(Args& args);  ///< posemls-cli new-project MESH --rig RIG -o P
 int runKey(Args& args);         ///< posemls-cli key PROJECT --handle NAME --frame F ...
 int runClip(Args& args);        ///< posemls-cli clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F]
 int runSample(Args& args);      ///< posemls-cli sample PROJECT (--time S | --frame N) -o OUT
+int runImportMotion(Args& args);  ///< posemls-cli import-motion PROJECT MOTION.bvh [--map MAP.json] [--name CLIP]
 int runExport(Args& args);      ///< posemls-cli export PROJECT -o OUT.(glb|gltf) [--targets ...] ...
 
 }  // namespace posemls::cli

@@ -30,7 +30,7 @@ commands:
                                  edge change, the mesh's edge change and flipped triangles
   fit-rig MESH --template RIG.json -o OUT.json [--up auto|+y|+z|...] [--markers MARKERS.json] [--name NAME]
                                  fit a template rig (rigs/biped.json, ...) into a mesh
-  new-project MESH|figure --rig RIG.json -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
+  new-project MESH|figure --rig RIG.json|skin -o PROJECT [--up auto|+y|+z|...] [--flip auto|yes|no]
                                  a project over a mesh file (or the bundled figure)
   key PROJECT --handle NAME --frame F [--rotate-deg X Y Z] [--translate X Y Z]
       [--scale S | --scale-along-across A B] [--interpolation constant|linear|bezier] [--delete]
@@ -39,7 +39,9 @@ commands:
   clip PROJECT [--fps F] [--start F] [--end F] [--loop on|off] [--current-frame F] [--bake-ik]
                                  the active clip's playback range (and the frame a project opens on);
                                  --bake-ik bakes the IK chains into FK keys (blend 0)
-  sample PROJECT (--time SECONDS | --frame N) -o OUT.(obj|ply)
+  sample PROJECT (--time SECONDS | --frame N) [--clip NAME] -o OUT.(obj|ply)
+  import-motion PROJECT MOTION.bvh [--map MAP.json] [--name CLIP]
+                                 a motion capture onto the project's rig, as a new clip
                                  the deformed mesh at that time
   export PROJECT -o OUT.(glb|gltf) [--targets per-frame|compressed] [--max-error E]
          [--frame-step N] [--no-normals] [--handles] [--max-targets N]
@@ -58,7 +60,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, std::function<int(Args&)>> commands = {
       {"info", runInfo},      {"figure", runFigure},          {"deform", runDeform}, {"rigidity", runRigidity},
       {"fit-rig", runFitRig}, {"new-project", runNewProject}, {"key", runKey},       {"clip", runClip},
-      {"sample", runSample},  {"export", runExport},
+      {"sample", runSample},  {"export", runExport},          {"import-motion", runImportMotion},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);

@@ -6,9 +6,11 @@
 #include <utility>
 
 #include "common/eigen_qt.h"
+#include "posemls/import/gltf_skin.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mesh/mesh_up_axis.h"
 #include "posemls/project/mesh_frame.h"
+#include "posemls/rig/rig_ops.h"
 #include "posemls/shape/character_axes.h"
 #include "posemls/shape/shape_analysis.h"
 
@@ -58,6 +60,19 @@ LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress)
   scene.meshPath = QFileInfo(path).absoluteFilePath();
   scene.displayName = QFileInfo(path).fileName();
   scene.meshFile = true;
+  return scene;
+}
+
+LoadedScene readSkinScene(const QString& path, std::vector<std::string>& notes, const ProgressCallback& progress) {
+  LoadedScene scene = readMeshScene(path, progressStage(progress, 0.0, 0.3));
+  SkinImport imported = importGltfSkin(toPath(path), workingFrameRotation(scene.project->mesh));
+  Project& p = *scene.project;
+  p.rig = std::move(imported.rig);
+  p.deformation.weights = weightOptionsFor(p.rig, p.deformation.weights);
+  if (!imported.clips.empty()) p.clips = std::move(imported.clips);
+  p.activeClip = 0;
+  notes = std::move(imported.notes);
+  scene.deformer = std::make_shared<Deformer>(scene.mesh, p.rig.deformationHandles(), p.deformation, progressStage(progress, 0.4, 1.0));
   return scene;
 }
 

@@ -59,6 +59,10 @@ std::unique_ptr<Project> emptyProject();
 /// Reads the mesh file `path` into a new project, turned +Y up. Throws MeshIoError naming
 /// the file; Cancelled when `progress` returns false.
 LoadedScene readMeshScene(const QString& path, const ProgressCallback& progress = {});
+/// Reads a rigged glTF / GLB file as readMeshScene does, with its skin as the rig and its
+/// animations as the clips (core's importGltfSkin, in the working frame), and builds the
+/// deformer. `notes` gets what the import left out. Throws MeshIoError naming the file.
+LoadedScene readSkinScene(const QString& path, std::vector<std::string>& notes, const ProgressCallback& progress = {});
 /// Reads the mesh of `project` (read from `path`) and builds its deformer. Throws as
 /// loadProjectMesh and Deformer do.
 LoadedScene readProjectScene(Project project, const QString& path, bool acceptChangedMesh, bool modified,

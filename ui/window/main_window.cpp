@@ -41,6 +41,7 @@
 #include "document/display_state.h"
 #include "document/document.h"
 #include "document/scene_loading.h"
+#include "posemls/import/gltf_skin.h"
 #include "viewport/screenshot.h"
 #include "viewport/viewport.h"
 #include "window/antialiasing_menu.h"
@@ -423,6 +424,14 @@ bool MainWindow::openFromDisk(const QString& path) {
     const QString label = tr("Opening %1...").arg(QFileInfo(path).fileName());
     switch (Document::fileKind(path)) {
       case Document::FileKind::Mesh:
+        if (offersSkin(path)) {
+          std::vector<std::string> notes;
+          runWithProgress(this, label, [&](const ProgressCallback& progress) { scene = readSkinScene(path, notes, progress); });
+          QStringList lines;
+          for (const std::string& note : notes) lines << QString::fromStdString(note);
+          if (!lines.isEmpty()) statusBar()->showMessage(tr("Skin imported; left out: %1").arg(lines.join("; ")), 10000);
+          break;
+        }
         runWithProgress(this, label, [&](const ProgressCallback& progress) { scene = readMeshScene(path, progress); });
         break;
       case Document::FileKind::Project: {
@@ -445,6 +454,17 @@ bool MainWindow::openFromDisk(const QString& path) {
   if (!document_->filePath().isEmpty()) viewport_->applyViewSettings(document_->project()->view);
   diskChange_->trackDocument();
   return true;
+}
+
+bool MainWindow::offersSkin(const QString& path) {
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if ((suffix != "gltf" && suffix != "glb") || !gltfHasSkin(toPath(path))) return false;
+  const QString text = tr("%1 is rigged: it has a skeleton (a glTF skin).\n\nUse its skeleton as the rig and its animations as "
+                          "clips? The character is then posed by PoseMLS, not by the file's weights.")
+                           .arg(QFileInfo(path).fileName());
+  if (skinQuestion_) return skinQuestion_(text);
+  return QMessageBox::question(this, tr("Rigged character"), text, QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes) ==
+         QMessageBox::Yes;
 }
 
 void MainWindow::openFigure() {

@@ -81,6 +81,10 @@ class MainWindow : public QMainWindow {
   /// Replaces the question asked when another program changes the project or its mesh on
   /// disk (default: Reload from Disk / Keep My Version).
   void setDiskChangeQuestion(DiskChangeQuestion question);
+  /// Replaces the question a rigged glTF asks on open: use its skin and animations as the
+  /// rig and clips? (default: Yes/No message box; the text names the file).
+  using SkinQuestion = std::function<bool(const QString& text)>;
+  void setSkinQuestion(SkinQuestion question) { skinQuestion_ = std::move(question); }
   /// Replaces the question an inside-out mesh asks on open (default: Yes/No message box).
   void setFlipQuestion(MeshFrameActions::FlipQuestion question);
 
@@ -128,6 +132,8 @@ class MainWindow : public QMainWindow {
   void addRecentFile(const QString& path);
   /// Opens `path` as openFile does, without asking about unsaved changes (a reload).
   bool openFromDisk(const QString& path);
+  /// Whether to open the rigged glTF `path` with its skin as the rig (it has one and the user says so).
+  bool offersSkin(const QString& path);
   void removeRecentFile(const QString& path);
   /// Runs `action`, turning any exception into a report titled `title`. True if it threw nothing.
   bool guarded(const QString& title, const std::function<void()>& action);
@@ -143,6 +149,7 @@ class MainWindow : public QMainWindow {
   SessionRecovery* recovery_ = nullptr;
   SessionRecovery::RecoveryQuestion recoveryQuestion_;
   MeshProblemQuestion meshProblemQuestion_;
+  SkinQuestion skinQuestion_;
   ErrorReporter reportError_;
   ProjectActions* projectActions_ = nullptr;
   MeshFrameActions* meshFrameActions_ = nullptr;

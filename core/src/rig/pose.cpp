@@ -2,6 +2,8 @@
 
 #include "posemls/base/errors.h"
 
+#include <cmath>
+
 namespace posemls {
 
 bool LocalTransform::isIdentity() const {
@@ -17,6 +19,22 @@ Eigen::Matrix3f localScaleMatrix(const Handle& handle, const Eigen::Vector2f& sc
   // S = across * I + (along - across) * u u^T: along the bone by `along`, across by `across`.
   const Eigen::Vector3f u = axis / length;
   return scale.y() * Eigen::Matrix3f::Identity() + (scale.x() - scale.y()) * (u * u.transpose());
+}
+
+LocalTransform localTransformOf(const Handle& h, const Eigen::Affine3f& local) {
+  LocalTransform out;
+  const Eigen::Matrix3f a = local.linear();
+  const Eigen::Matrix3f r = nearestRotation(a);
+  out.rotation = Eigen::Quaternionf(r).normalized();
+  out.translation = local * h.pivot() - h.pivot();
+  const Eigen::Matrix3f scale = r.transpose() * a;
+  const Eigen::Vector3f along = h.tail - h.head;
+  const Eigen::Vector3f axis = along.norm() > 0.0f ? Eigen::Vector3f(along.normalized()) : Eigen::Vector3f::UnitX();
+  const Eigen::Vector3f across = axis.unitOrthogonal(), other = axis.cross(across);
+  const float a1 = axis.dot(scale * axis), a2 = 0.5f * (across.dot(scale * across) + other.dot(scale * other));
+  const auto unitish = [](float v) { return std::abs(v - 1.0f) < 1e-4f ? 1.0f : v; };
+  out.scale = h.type == HandleType::Point ? Eigen::Vector2f(unitish((a1 + 2.0f * a2) / 3.0f), 1.0f) : Eigen::Vector2f(unitish(a1), unitish(a2));
+  return out;
 }
 
 std::vector<Eigen::Affine3f> globalTransforms(const Rig& rig, const Pose& pose) {

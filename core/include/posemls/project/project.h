@@ -76,6 +76,15 @@ Project newProject(const Rig& rig);
 Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const std::filesystem::path& projectPath,
                    std::optional<UpAxis> up = std::nullopt, std::optional<bool> flip = std::nullopt);
 
+/// A new project over a rigged glTF / GLB file: its first skin as the rig and its
+/// animations as the clips (importGltfSkin, in the working frame; the active clip the
+/// first; one empty "action" clip when the file has none), the up axis and the flip as
+/// newProject's. `notes` gets what the import left out. Throws MeshIoError for a file
+/// without a skin or a broken one (import/gltf_skin.h).
+Project newProjectFromSkin(const std::filesystem::path& meshPath, const std::filesystem::path& projectPath,
+                           std::optional<UpAxis> up = std::nullopt, std::optional<bool> flip = std::nullopt,
+                           std::vector<std::string>* notes = nullptr);
+
 /// Reads a project file (not its mesh). Throws ProjectError naming the file and the field:
 /// broken or truncated JSON, a missing or mistyped field, a newer version, a bad rig or clip.
 Project loadProject(const std::filesystem::path& path);

@@ -35,6 +35,12 @@ struct Pose {
 /// an ellipsoid (uniform across for a zero-length one), scale.x() * I for a point.
 Eigen::Matrix3f localScaleMatrix(const Handle& handle, const Eigen::Vector2f& scale);
 
+/// The local transform whose matrix is `local` (the inverse of L's composition above):
+/// the rotation nearest its linear part, the translation that carries the pivot where
+/// `local` does, the scale along and across the bone of what is left (1 within 1e-4:
+/// files' float noise). Exact for a rigid `local`; a shear is dropped.
+LocalTransform localTransformOf(const Handle& handle, const Eigen::Affine3f& local);
+
 /// Global transforms X_i = X_parent * L_i of every handle (#handles, rig order).
 /// Throws SolveError if the pose's size does not match the rig.
 std::vector<Eigen::Affine3f> globalTransforms(const Rig& rig, const Pose& pose);
