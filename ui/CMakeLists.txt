@@ -5,14 +5,17 @@ add_library(posemls_ui STATIC
   actions/onion_skin_actions.cpp
   actions/pose_actions.cpp
   actions/mesh_frame_actions.cpp
+  actions/motion_actions.cpp
   actions/project_actions.cpp
   actions/recent_files.cpp
   actions/rig_actions.cpp
+  common/arrow_keys.cpp
   common/background_task.cpp
   common/progress_wait.cpp
   dialogs/export_dialog.cpp
   dialogs/mesh_relink.cpp
   dialogs/mesh_report_dialog.cpp
+  dialogs/motion_mapping_dialog.cpp
   dialogs/recovery.cpp
   dialogs/shortcuts_dialog.cpp
   docks/fit_report_dock.cpp

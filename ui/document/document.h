@@ -47,12 +47,13 @@ struct PoseState {
   Clip clip;
 };
 
-/// What a rig command restores: the rig, the pose (sized to it) and every clip (renaming
-/// a handle renames its tracks).
+/// What a rig command restores: the rig, the pose (sized to it), every clip (renaming
+/// a handle renames its tracks) and which one is active (adding or choosing a clip).
 struct RigState {
   Rig rig;
   Pose pose;
   std::vector<Clip> clips;
+  int activeClip = 0;
 };
 
 class Document : public QObject {
@@ -195,7 +196,7 @@ class Document : public QObject {
   void commitRig(const RigState& before, const QString& text, int mergeKey = -1);
   /// previewRig + commitRig in one.
   void setRig(const Rig& rig, const QString& text, int mergeKey = -1);
-  RigState rigState() const { return {project_->rig, pose_, project_->clips}; }
+  RigState rigState() const { return {project_->rig, pose_, project_->clips, project_->activeClip}; }
   /// Puts back the rig a preview replaced (a cancelled joint drag), no undo step.
   void cancelRigPreview(const RigState& before) { restoreRigState(before); }
   /// Renames handle `index` (its tracks in every clip follow). Throws RigError.
@@ -204,6 +205,13 @@ class Document : public QObject {
   /// Sets the deformation options as one undo step (mergeable); a change of the weight
   /// options recomputes the weights, a change of mode only re-deforms.
   void setOptions(const DeformOptions& options, const QString& text, int mergeKey = -1);
+
+  /// Adds `clip` (an imported motion) after the others and makes it the active one, one
+  /// undo step. Throws ProjectError (validateClip) for an invalid clip or a name taken.
+  void addClip(Clip clip, const QString& text);
+  /// Makes clip `index` the active one (the timeline, the pose, export's first), one undo
+  /// step; nothing for the active one or an index out of range.
+  void setActiveClip(int index);
 
   /// Replaces the active clip as one undo step (none when it is the same) and re-samples
   /// the pose at the current frame; a clip preview ends. Steps with the same `mergeKey`
@@ -297,6 +305,8 @@ class Document : public QObject {
   // What the undo commands put back.
   void restorePoseState(const PoseState& state);
   void restoreRigState(const RigState& state);
+  /// Shows clip `index` (no undo step: addClip and setActiveClip push one).
+  void switchToClip(int index);
   void restoreOptions(const DeformOptions& options);
   void restoreClip(const Clip& clip);
 

@@ -150,10 +150,37 @@ void Document::renameHandle(int index, const QString& name) {
   commitRig(before, tr("Rename '%1'").arg(name));
 }
 
+void Document::addClip(Clip clip, const QString& text) {
+  validateClip(clip, "clip '" + clip.name + "'");
+  for (const Clip& c : project_->clips)
+    if (c.name == clip.name) throw ProjectError("the project has a clip '" + clip.name + "' already");
+  const RigState before = rigState();
+  project_->clips.push_back(std::move(clip));
+  switchToClip(int(project_->clips.size()) - 1);
+  commitRig(before, text);
+}
+
+void Document::setActiveClip(int index) {
+  if (index < 0 || index >= int(project_->clips.size()) || index == project_->activeClip) return;
+  const RigState before = rigState();
+  switchToClip(index);
+  commitRig(before, tr("Show Clip '%1'").arg(QString::fromStdString(project_->clips[std::size_t(index)].name)));
+}
+
+void Document::switchToClip(int index) {
+  project_->activeClip = index;
+  clipPreview_.reset();
+  resamplePose();
+  showScene();
+  emit clipChanged();
+  emit poseChanged();
+}
+
 void Document::restoreRigState(const RigState& state) {
   const Rig old = std::exchange(project_->rig, state.rig);
   pose_ = state.pose;
   project_->clips = state.clips;
+  project_->activeClip = std::clamp(state.activeClip, 0, int(project_->clips.size()) - 1);
   clipPreview_.reset();
   requestWeights();
   showScene();

@@ -56,6 +56,7 @@ AnimationController::AnimationController(QMainWindow& window, Document& document
       dock_(new TimelineDock(&window)) {
   setObjectName(QStringLiteral("animationController"));
   dock_->setClipEditor(clipEditor_.get());
+  connect(dock_, &TimelineDock::clipChosen, &document_, &Document::setActiveClip);
   window.addDockWidget(Qt::BottomDockWidgetArea, dock_);
   connect(&document_, &QObject::destroyed, dock_, [dock = dock_] { dock->setClip(nullptr); });
   graphDock_ = new GraphEditorDock(&window);
@@ -156,6 +157,11 @@ void AnimationController::connectDocument() {
 
 void AnimationController::updateClip() {
   dock_->setClip(document_.project() ? &document_.clip() : nullptr);
+  if (document_.project()) {
+    QStringList names;
+    for (const Clip& clip : document_.project()->clips) names << QString::fromStdString(clip.name);
+    dock_->setClipNames(names, document_.project()->activeClip);
+  }
   dock_->refresh();
   graphDock_->graph()->setClip(document_.project() ? &document_.clip() : nullptr);
   if (document_.project()) {

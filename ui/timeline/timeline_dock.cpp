@@ -1,6 +1,9 @@
 #include "timeline/timeline_dock.h"
 
 #include <QAction>
+#include <QComboBox>
+
+#include "common/arrow_keys.h"
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -54,6 +57,14 @@ TimelineDock::TimelineDock(QWidget* parent) : QDockWidget(tr("Timeline"), parent
     bar->addWidget(makeButton(action, content));
 
   bar->addSpacing(8);
+  clipBox_ = new QComboBox(content);
+  clipBox_->setObjectName("clipBox");
+  clipBox_->setToolTip(tr("The clip shown, played and edited (an imported file's animations, motion captures)"));
+  clipBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  clipBox_->setMinimumContentsLength(8);
+  bar->addWidget(clipBox_);
+  keepArrowKeys(clipBox_);
+  connect(clipBox_, &QComboBox::activated, this, &TimelineDock::clipChosen);
   bar->addWidget(new QLabel(tr("Frame"), content));
   frameBox_ = makeSpinBox("currentFrame", -1e6, 1e6, 2, content);
   bar->addWidget(frameBox_);
@@ -135,6 +146,17 @@ void TimelineDock::setClip(const Clip* clip) {
   timeline_->setClip(clip);
   playback_->setClip(clip);
   refresh();
+}
+
+void TimelineDock::setClipNames(const QStringList& names, int active) {
+  const QSignalBlocker block(clipBox_);
+  QStringList shown;
+  for (int i = 0; i < clipBox_->count(); ++i) shown << clipBox_->itemText(i);
+  if (shown != names) {
+    clipBox_->clear();
+    clipBox_->addItems(names);
+  }
+  clipBox_->setCurrentIndex(active);
 }
 
 void TimelineDock::setClipEditor(ClipEditor* editor) {

@@ -10,6 +10,7 @@
 #include "posemls/animation/animation.h"
 
 class QAction;
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QToolButton;
@@ -46,6 +47,11 @@ class TimelineDock : public QDockWidget {
   /// (their shortcuts work once the window holds them).
   QList<QAction*> shortcutActions() const;
 
+  /// The project's clips by name, `active` the one shown (the clip list: an imported
+  /// file's animations, motion captures added).
+  void setClipNames(const QStringList& names, int active);
+  QComboBox* clipBox() const { return clipBox_; }
+
   /// The range controls, for tests.
   QDoubleSpinBox* startFrameBox() const { return startBox_; }
   QDoubleSpinBox* endFrameBox() const { return endBox_; }
@@ -60,6 +66,8 @@ class TimelineDock : public QDockWidget {
  signals:
   /// A timeline edit or a frame failed; `message` says why (the clip is unchanged).
   void editFailed(const QString& message);
+  /// The user chose clip `index` in the clip list.
+  void clipChosen(int index);
 
  private:
   void editClip(const QString& undoText, bool mergeable, const std::function<void(Clip&)>& change);
@@ -68,6 +76,7 @@ class TimelineDock : public QDockWidget {
   ClipEditor* editor_ = nullptr;
   TimelineWidget* timeline_ = nullptr;
   PlaybackController* playback_ = nullptr;
+  QComboBox* clipBox_ = nullptr;
   QDoubleSpinBox* frameBox_ = nullptr;
   QDoubleSpinBox* startBox_ = nullptr;
   QDoubleSpinBox* endBox_ = nullptr;

@@ -40,6 +40,7 @@
 #include "docks/undo_history_dock.h"
 #include "document/display_state.h"
 #include "document/document.h"
+#include "actions/motion_actions.h"
 #include "document/scene_loading.h"
 #include "posemls/import/gltf_skin.h"
 #include "viewport/screenshot.h"
@@ -70,6 +71,7 @@ MainWindow::MainWindow(QWidget* parent)
   setAcceptDrops(true);
   reportError_ = [this](const QString& title, const QString& message) { QMessageBox::critical(this, title, message); };
   projectActions_ = new ProjectActions(*document_, *viewport_, this, forwardingReporter(), this);
+  motionActions_ = new MotionActions(*document_, this, forwardingReporter(), this);
   meshFrameActions_ = new MeshFrameActions(*document_, this, forwardingReporter(), this);
   poseActions_ = new PoseActions(*document_, viewport_->poseTool(), forwardingReporter(), this);
   rigActions_ = new RigActions(*document_, viewport_->rigTool(), viewport_->markerTool(), this, forwardingReporter(), this);
@@ -265,6 +267,7 @@ void MainWindow::createMenus() {
   connect(recent_, &RecentFiles::openRequested, this, &MainWindow::openFile);
   file->addAction(openFigureAction_);
   file->addAction(projectActions_->importAction());
+  file->addAction(motionActions_->importMotionAction());
   file->addSeparator();
   file->addAction(projectActions_->saveAction());
   file->addAction(projectActions_->saveAsAction());

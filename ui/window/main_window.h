@@ -27,6 +27,7 @@ namespace posemls::ui {
 
 class Document;
 class OutlinerDock;
+class MotionActions;
 class PoseActions;
 class PropertiesDock;
 class UndoHistoryDock;
@@ -70,6 +71,8 @@ class MainWindow : public QMainWindow {
   AnimationController& animation() { return *animation_; }
   /// File > Export glTF and Export Pose as Mesh.
   ExportActions& exports() { return *exports_; }
+  /// File > Import Motion.
+  MotionActions& motions() { return *motionActions_; }
   /// Autosave and recovery after a crash.
   SessionRecovery& recovery() { return *recovery_; }
   /// Replaces the question start-up asks about a crashed session's recovery file (default:
@@ -150,6 +153,7 @@ class MainWindow : public QMainWindow {
   SessionRecovery::RecoveryQuestion recoveryQuestion_;
   MeshProblemQuestion meshProblemQuestion_;
   SkinQuestion skinQuestion_;
+  MotionActions* motionActions_ = nullptr;
   ErrorReporter reportError_;
   ProjectActions* projectActions_ = nullptr;
   MeshFrameActions* meshFrameActions_ = nullptr;

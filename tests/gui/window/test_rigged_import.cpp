@@ -5,7 +5,22 @@
 
 #include <gtest/gtest.h>
 
+#include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QPushButton>
+#include <QUndoStack>
+
+#include "actions/motion_actions.h"
+#include "dialogs/motion_mapping_dialog.h"
 #include "document/display_state.h"
+#include "posemls/mesh/mesh_io.h"
+#include "posemls/project/project.h"
+#include "posemls/project/project_save.h"
+#include "posemls/rig/rig_fit.h"
+#include "posemls/rig/rig_io.h"
+#include "timeline/timeline_dock.h"
+#include "timeline/animation_controller.h"
 #include "posing_fixture.h"
 #include "test_paths.h"
 
@@ -49,6 +64,66 @@ TEST_F(RiggedImport, DecliningTheSkeletonOpensTheBareMesh) {
   EXPECT_EQ(document().restMesh().vertexCount(), 3273u);
   ASSERT_EQ(document().project()->clips.size(), 1u);
   EXPECT_TRUE(document().project()->clip().tracks.empty()) << "an empty clip, as for any mesh";
+}
+
+// File > Import Motion on a project of the shared human with the human template: the
+// mapping dialog proposes CMU's joints, the person changes one bone's by the keyboard and
+// presses OK; the clip is added and shown, listed in the timeline's clip box, one undo step.
+TEST_F(RiggedImport, ImportingAMotionCaptureAddsAClipThroughTheMappingDialog) {
+  const auto walk = test::sharedMesh("../anim/cmu_12_01_walk.bvh"), man = test::sharedMesh("human_man.obj");
+  if (!std::filesystem::exists(walk) || !std::filesystem::exists(man)) GTEST_SKIP() << "needs the shared human and CMU walk";
+  const auto dir = test::scratchDir("gui_import_motion");
+  const Rig rig = fitRig(loadRig(test::sourceDir() / "rigs" / "human.json"), loadMesh(man)).rig;
+  saveProject(newProject(man, rig, dir / "man.posemls"), dir / "man.posemls");
+  ASSERT_TRUE(window_.openFile(toQString(dir / "man.posemls")));
+  ASSERT_TRUE(waitForWeights());
+  useADockThenTheView();
+  const int steps = document().undoStack()->index();
+
+  window_.motions().setPathChooser([&] { return toQString(walk); });
+  bool shown = false;
+  window_.motions().setDialogRunner([&](QDialog& dialog) {
+    shown = true;
+    auto& mapping = dynamic_cast<MotionMappingDialog&>(dialog);
+    QComboBox* spine = mapping.jointBox("spine");
+    EXPECT_EQ(spine->currentText().toStdString(), "Spine") << "proposed from the CMU names";
+    EXPECT_EQ(mapping.jointBox("thigh.L")->currentText().toStdString(), "LeftUpLeg");
+    dialog.show();
+    spine->setFocus();
+    QTest::keyClick(spine, Qt::Key_Up);  // the joint before Spine in the file: LowerBack
+    EXPECT_EQ(spine->currentText().toStdString(), "LowerBack");
+    QPushButton* ok = dialog.findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok);
+    QTest::mouseClick(ok, Qt::LeftButton);
+    return dialog.result();
+  });
+  window_.motions().importMotionAction()->trigger();
+  ASSERT_TRUE(shown);
+  ASSERT_EQ(document().project()->clips.size(), 2u);
+  EXPECT_EQ(document().project()->activeClip, 1);
+  EXPECT_EQ(document().clip().name, "cmu_12_01_walk");
+  EXPECT_NEAR(document().clip().fps, 120.0, 0.01);
+  EXPECT_TRUE(document().clip().tracks.count("spine"));
+  QComboBox* clips = window_.animation().timelineDock()->clipBox();
+  ASSERT_EQ(clips->count(), 2);
+  EXPECT_EQ(clips->currentText().toStdString(), "cmu_12_01_walk");
+  // The dialog had the window's activation: back to the window, as a person's click does.
+  window_.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window_));
+
+  // The timeline's clip box by the keyboard: back to the first clip, then forward again.
+  clips->setFocus();
+  ASSERT_TRUE(clips->hasFocus());
+  QTest::keyClick(clips, Qt::Key_Up);
+  EXPECT_EQ(document().project()->activeClip, 0);
+  QTest::keyClick(clips, Qt::Key_Down);
+  EXPECT_EQ(document().project()->activeClip, 1);
+  // Undo, as a person does in the view: the clip choices, then the import.
+  useADockThenTheView();
+  for (int i = 0; i < 3; ++i) keyToFocused(Qt::Key_Z, Qt::ControlModifier);
+  EXPECT_EQ(document().undoStack()->index(), steps);
+  EXPECT_EQ(document().project()->clips.size(), 1u);
+  EXPECT_EQ(document().project()->activeClip, 0);
+  EXPECT_EQ(clips->count(), 1);
 }
 
 }  // namespace
