@@ -5,6 +5,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
+#include <set>
+#include <system_error>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -39,6 +42,52 @@ bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
   return true;
 }
 
+/// What tinygltf may open beside a .gltf: regular files inside its folder (or below), no
+/// image at all (PoseMLS uses none). The first refusal is kept for the error message.
+struct ExternalFiles {
+  std::filesystem::path folder;          ///< canonical
+  std::set<std::string> images;          ///< the images' paths as tinygltf joins them
+  std::string refused;
+};
+
+std::string urlDecoded(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(static_cast<unsigned char>(uri[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
+      out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+std::string joinedAsTinygltf(const std::string& folder, const std::string& uri) {
+  if (folder.empty()) return uri;
+  return std::filesystem::path(folder.back() == '/' ? folder + uri : folder + "/" + uri).lexically_normal().string();
+}
+
+bool externalFileExists(const std::string& path, void* data) {
+  auto& files = *static_cast<ExternalFiles*>(data);
+  if (files.images.count(std::filesystem::path(path).lexically_normal().string())) return false;  // never opened
+  std::error_code error;
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+  const auto [end, inside] = std::mismatch(files.folder.begin(), files.folder.end(), resolved.begin(), resolved.end());
+  std::string problem;
+  if (error || end != files.folder.end()) problem = "'" + path + "' is outside the glTF's folder (" + files.folder.string() + ")";
+  else if (!std::filesystem::exists(resolved, error))
+    return false;  // tinygltf says "File not found"
+  else if (!std::filesystem::is_regular_file(resolved, error))
+    problem = "'" + path + "' is not a regular file";
+  if (problem.empty()) return true;
+  if (files.refused.empty()) files.refused = problem;
+  return false;
+}
+
+std::string expandNothing(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
+
 /// tinygltf's reader for external buffers, through the input gate (a .bin that is a FIFO
 /// or /dev/zero is refused instead of hanging or filling memory).
 bool readBufferThroughGate(std::vector<unsigned char>* out, std::string* error, const std::string& path, void*) {
@@ -57,9 +106,14 @@ std::string nodeName(int index) { return "node " + std::to_string(index); }
 
 // What tinygltf reads past without a word: a negative byteStride becomes 0 (tightly
 // packed). The spec makes it an error, so the JSON is read for it first.
-void checkRawFields(std::string_view json, const std::string& context) {
+void checkRawFields(std::string_view json, const std::string& context, ExternalFiles& files, const std::string& folder) {
   const nlohmann::json root = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
-  if (!root.is_object() || !root.contains("bufferViews") || !root["bufferViews"].is_array()) return;  // tinygltf says what is wrong
+  if (!root.is_object()) return;  // tinygltf says what is wrong
+  if (root.contains("images") && root["images"].is_array())
+    for (const auto& image : root["images"])
+      if (image.is_object() && image.contains("uri") && image["uri"].is_string())
+        files.images.insert(joinedAsTinygltf(folder, urlDecoded(image["uri"].get<std::string>())));
+  if (!root.contains("bufferViews") || !root["bufferViews"].is_array()) return;
   const auto& views = root["bufferViews"];
   for (std::size_t i = 0; i < views.size(); ++i) {
     if (!views[i].is_object() || !views[i].contains("byteStride")) continue;
@@ -93,19 +147,22 @@ tinygltf::Model parseGltfModel(const std::filesystem::path& path, const std::str
     std::memcpy(&version, bytes.data() + 4, 4);
     if (version != 2) fail(context, "GLB version " + std::to_string(version) + " (only version 2, glTF 2.0, is read)");
   }
-  checkRawFields(binary ? glbJsonChunk(bytes) : std::string_view(bytes), context);
+  const std::string folder = path.parent_path().string();  // where external buffers are found
+  ExternalFiles files;
+  std::error_code canonicalError;
+  files.folder = std::filesystem::canonical(folder.empty() ? "." : folder, canonicalError);
+  checkRawFields(binary ? glbJsonChunk(bytes) : std::string_view(bytes), context, files, folder);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skipImage, nullptr);
-  loader.SetFsCallbacks(
-      {&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readBufferThroughGate, &tinygltf::WriteWholeFile, nullptr});
+  loader.SetFsCallbacks({&externalFileExists, &expandNothing, &readBufferThroughGate, &tinygltf::WriteWholeFile, &files});
   tinygltf::Model model;
   std::string error;
   std::string warning;
-  const std::string folder = path.parent_path().string();  // where external buffers are found
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   const auto size = static_cast<unsigned int>(std::min<std::size_t>(bytes.size(), 0xFFFFFFFFu));
   const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, size, folder)
                          : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(), size, folder);
+  if (!files.refused.empty() && !ok) fail(context, "a buffer's URI " + files.refused + ": external files must lie in its folder or below");
   if (!ok) {
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
     fail(context, std::string("not a valid ") + (binary ? "GLB" : "glTF") + " file" + (error.empty() ? std::string() : ": " + error));

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -156,4 +158,49 @@ TEST(MeshIoErrors, GltfNodeGraphsThatAreNotTreesAreRefusedQuickly) {
   std::ofstream(folder / "thousand.gltf")
       << minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, kTriangleBase64, 36, chain(1000));
   EXPECT_EQ(posemls::loadMesh(folder / "thousand.gltf").vertexCount(), 3u);
+}
+
+// Issue 36: external URIs resolve only to regular files in the glTF's folder or below; a
+// buffer URI of `../outside.bin` was read (its bytes would have become positions); a
+// FIFO hung. Images are never opened (PoseMLS uses none): an image URI naming a FIFO loads.
+TEST(MeshIoErrors, GltfExternalFilesStayInTheFilesFolderAndImagesAreNotOpened) {
+  const fs::path root = posemls::test::scratchDir("mesh_io_gltf_uris");
+  const fs::path folder = root / "model";
+  fs::create_directories(folder / "buffers");
+  // The triangle's 36 bytes as a file, outside and inside the folder.
+  std::string triangle(36, '\0');
+  const float corners[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::memcpy(triangle.data(), corners, 36);
+  for (const fs::path& p : {root / "outside.bin", folder / "buffers" / "inside.bin"}) std::ofstream(p, std::ios::binary) << triangle;
+  const auto withUri = [&](const std::string& uri, const std::string& extra = "") {
+    std::string text = minimalGltf(R"({"attributes":{"POSITION":0}})", kTriangleAccessor, "", 36);
+    const std::string data = "data:application/octet-stream;base64,";
+    text.replace(text.find(data), data.size(), uri);
+    if (!extra.empty()) text.insert(text.size() - 1, "," + extra);
+    return text;
+  };
+  std::ofstream(folder / "inside.gltf") << withUri("buffers/inside.bin");
+  EXPECT_EQ(posemls::loadMesh(folder / "inside.gltf").vertexCount(), 3u) << "a buffer below the folder is read";
+  expectLoadError("gltf_uri_parent", "parent.gltf", withUri("../../mesh_io_gltf_uris/outside.bin"), {"is outside the glTF's folder"});
+  fs::remove(folder / "link.bin");
+  fs::create_symlink(root / "outside.bin", folder / "link.bin");
+  std::ofstream(folder / "link.gltf") << withUri("link.bin");
+  try {
+    posemls::loadMesh(folder / "link.gltf");
+    ADD_FAILURE() << "a symlink out of the folder was followed";
+  } catch (const posemls::MeshIoError& e) {
+    EXPECT_NE(std::string(e.what()).find("is outside the glTF's folder"), std::string::npos) << e.what();
+  }
+  fs::remove(folder / "fifo.bin");
+  ASSERT_EQ(mkfifo((folder / "fifo.bin").c_str(), 0600), 0);
+  std::ofstream(folder / "fifo.gltf") << withUri("fifo.bin");
+  try {
+    posemls::loadMesh(folder / "fifo.gltf");
+    ADD_FAILURE() << "a FIFO was accepted";
+  } catch (const posemls::MeshIoError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  // An image whose URI is a FIFO: never opened, so no hang and no error.
+  std::ofstream(folder / "image.gltf") << withUri("buffers/inside.bin", R"("images":[{"uri":"fifo.bin"}])");
+  EXPECT_EQ(posemls::loadMesh(folder / "image.gltf").vertexCount(), 3u);
 }
