@@ -85,7 +85,7 @@ Mesh loadMesh(const std::filesystem::path& path) {
     else
       expected = detail::checkStl(path, bytes);
     if (expected.vertices == std::size_t{0}) fail(path, "no vertices (empty mesh)");
-    mesh = detail::readWithOpenMesh(path, expected);
+    mesh = detail::readWithOpenMesh(path, expected, bytes);
   }
 
   // Checks every format shares (after node transforms, for glTF).

@@ -6,8 +6,11 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -151,7 +154,26 @@ class QuietOpenMesh {
 
 }  // namespace
 
-Mesh readWithOpenMesh(const std::filesystem::path& path, const Expected& expected) {
+namespace {
+
+/// The OBJ text with every `mtllib` statement turned into a comment (lines kept, so the
+/// reader's counts and any line numbers stay).
+std::string withoutMaterialLibraries(const std::string& text) {
+  std::string out = text;
+  for (std::size_t line = 0; line < out.size();) {
+    std::size_t at = line;
+    while (at < out.size() && (out[at] == ' ' || out[at] == '\t')) ++at;
+    if (out.compare(at, 6, "mtllib") == 0 && (at + 6 == out.size() || std::isspace(static_cast<unsigned char>(out[at + 6]))))
+      out[at] = '#';
+    const std::size_t next = out.find('\n', at);
+    line = next == std::string::npos ? out.size() : next + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+Mesh readWithOpenMesh(const std::filesystem::path& path, const Expected& expected, const std::string& bytes) {
   Mesh mesh;
   ArrayImporter importer(mesh);
   bool ok = false;
@@ -161,7 +183,14 @@ Mesh readWithOpenMesh(const std::filesystem::path& path, const Expected& expecte
     std::lock_guard<std::mutex> lock(openMeshMutex);
     QuietOpenMesh quiet;
     OpenMesh::IO::Options options;  // positions and faces only
-    ok = OpenMesh::IO::IOManager().read(path.string(), importer, options);
+    std::string extension = path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (extension == ".obj") {
+      std::istringstream text(withoutMaterialLibraries(bytes));
+      ok = OpenMesh::IO::IOManager().read(text, "obj", importer, options);
+    } else {
+      ok = OpenMesh::IO::IOManager().read(path.string(), importer, options);
+    }
   }
   if (!importer.error().empty()) fail(path, importer.error());
   // The ascii PLY reader reports an end of file before an empty face element; the

@@ -2,6 +2,7 @@
 // tokens, and the errors bad indices, non-finite or malformed lines give.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <vector>
 
@@ -77,4 +78,21 @@ TEST(MeshIoErrors, ObjMalformedLines) {
   expectLoadError("obj_face", "face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", {"line 4", "malformed face vertex 'x'"});
   expectLoadError("obj_two", "two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", {"line 3", "at least three vertices"});
   expectLoadError("obj_vt", "vt.obj", "v 0 0 0\nvt 0.5\n", {"line 2", "texture coordinate"});
+}
+
+// Issue 36: `mtllib` and other side files are never opened (PoseMLS uses no materials):
+// a material library that is a FIFO hung `info`; a missing one is no error either.
+TEST(MeshIoObj, MaterialLibrariesAreNeverOpened) {
+  const fs::path folder = posemls::test::scratchDir("mesh_io_obj_mtllib");
+  fs::remove(folder / "fifo.mtl");
+  ASSERT_EQ(mkfifo((folder / "fifo.mtl").c_str(), 0600), 0);
+  const std::string body = "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl skin\nf 1 2 3\n";
+  std::ofstream(folder / "fifo.obj") << "mtllib fifo.mtl\n" << body;
+  std::ofstream(folder / "missing.obj") << "  mtllib missing.mtl other.mtl\n" << body;
+  for (const char* name : {"fifo.obj", "missing.obj"}) {
+    SCOPED_TRACE(name);
+    const posemls::Mesh mesh = posemls::loadMesh(folder / name);
+    EXPECT_EQ(mesh.vertexCount(), 3u);
+    EXPECT_EQ(mesh.triangles.size(), 1u);
+  }
 }
