@@ -86,7 +86,9 @@ TEST_F(ResponsiveWork, FittingATemplateServicesEvents) {
   document().setMesh(loadMesh(test::sharedMesh("human_man.obj")), {}, "human");
   WaitProbe probe;
   ASSERT_TRUE(window_.rigActions().loadTemplate(QStringLiteral(POSEMLS_RIGS_DIR) + "/biped.json"));
-  EXPECT_GE(probe.serviced(), 3) << "the window serviced no events while fitting";
+  // Any event serviced during the wait shows the loop runs (a blocking fit services none);
+  // how many depends on how long the fit takes on the machine of the day (2 under load).
+  EXPECT_GE(probe.serviced(), 1) << "the window serviced no events while fitting";
   EXPECT_GT(document().rig().handles.size(), 10u);
 }
 
