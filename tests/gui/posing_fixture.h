@@ -104,9 +104,10 @@ class WindowFixture : public testing::Test {
     ADD_FAILURE() << "no visible point on the gizmo part";
     return {};
   }
-  /// Drags the rotate gizmo's view ring of the active handle round by `radians` (screen
-  /// clockwise for positive), in ten mouse moves: one drag.
-  void dragViewRing(float radians) {
+  /// Presses on the rotate gizmo's view ring of the active handle and turns it round by
+  /// `radians` (screen clockwise for positive) in `moves` mouse moves, the button still
+  /// down (the drag running); returns where the pointer is.
+  QPoint beginViewRingDrag(float radians, int moves = 10) {
     const QPoint from = gizmoPoint(ui::GizmoPart::RingView);
     const QPoint centre = viewport().pixelOf(viewport().poseTool().gizmoFrame()->pivot).toPoint();
     const QPoint offset = from - centre;
@@ -114,12 +115,16 @@ class WindowFixture : public testing::Test {
     QTest::mouseMove(&viewport(), from);
     QTest::mousePress(&viewport(), Qt::LeftButton, Qt::NoModifier, from);
     QPoint to = from;
-    for (int i = 1; i <= 10; ++i) {
-      const float a = a0 - radians * float(i) / 10.0f;
+    for (int i = 1; i <= moves; ++i) {
+      const float a = a0 - radians * float(i) / float(moves);
       to = centre + QPoint(int(std::lround(r * std::cos(a))), int(std::lround(r * std::sin(a))));
       QTest::mouseMove(&viewport(), to);
     }
-    QTest::mouseRelease(&viewport(), Qt::LeftButton, Qt::NoModifier, to);
+    return to;
+  }
+  /// Drags the view ring round by `radians` in ten mouse moves: one drag.
+  void dragViewRing(float radians) {
+    QTest::mouseRelease(&viewport(), Qt::LeftButton, Qt::NoModifier, beginViewRingDrag(radians));
   }
   /// Waits for the background weights to be ready.
   bool waitForWeights(int ms = 60000) {

@@ -2,25 +2,17 @@
 
 #include <algorithm>
 #include <limits>
-#include <nanoflann.hpp>
 #include <numeric>
 
 #include "mesh/concurrent_disjoint_sets.h"
+#include "mesh/point_tree.h"
 
 namespace posemls {
 
 namespace {
 
-struct Cloud {
-  const std::vector<Eigen::Vector3f>& points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  float kdtree_get_pt(std::size_t index, std::size_t dim) const { return points[index][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3, std::uint32_t>;
+using Cloud = mesh_detail::PointCloud;
+using KdTree = mesh_detail::PointTree;
 
 }  // namespace
 

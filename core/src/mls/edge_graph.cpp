@@ -6,10 +6,10 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
 #include <numeric>
 
 #include "mesh/disjoint_sets.h"
+#include "mesh/point_tree.h"
 #include "posemls/mesh/weld.h"
 #include "mls/radix_heap.h"
 
@@ -33,17 +33,8 @@ std::vector<Edge> triangleEdges(const Mesh& mesh) {
   return edges;
 }
 
-// The point cloud as nanoflann reads it.
-struct Cloud {
-  const std::vector<Eigen::Vector3f>& points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  float kdtree_get_pt(std::size_t index, std::size_t dim) const { return points[index][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3, std::uint32_t>;
+using Cloud = mesh_detail::PointCloud;
+using KdTree = mesh_detail::PointTree;
 
 // k nearest neighbours through a k-d tree (nanoflann), queried on every core: O(n log n),
 // 10M points in seconds where a grid with a sorted cell list took minutes. Each vertex is

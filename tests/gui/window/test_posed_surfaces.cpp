@@ -25,26 +25,7 @@ std::filesystem::path armadilloExample() {
   return test::sourceDir() / "examples" / "02_armadillo_pose" / "armadillo_pose.posemls";
 }
 
-class PosedSurfaces : public test::WindowFixture {
- protected:
-  /// Presses on the active handle's view ring and turns it by `radians` in `moves` moves,
-  /// leaving the button down (the drag still running).
-  QPoint beginRingDrag(float radians, int moves) {
-    const QPoint from = gizmoPoint(GizmoPart::RingView);
-    const QPoint centre = viewport().pixelOf(viewport().poseTool().gizmoFrame()->pivot).toPoint();
-    const QPoint offset = from - centre;
-    const float r = std::hypot(float(offset.x()), float(offset.y())), a0 = std::atan2(float(offset.y()), float(offset.x()));
-    QTest::mouseMove(&viewport(), from);
-    QTest::mousePress(&viewport(), Qt::LeftButton, Qt::NoModifier, from);
-    QPoint to = from;
-    for (int i = 1; i <= moves; ++i) {
-      const float a = a0 - radians * float(i) / float(moves);
-      to = centre + QPoint(int(std::lround(r * std::cos(a))), int(std::lround(r * std::sin(a))));
-      QTest::mouseMove(&viewport(), to);
-    }
-    return to;
-  }
-};
+class PosedSurfaces : public test::WindowFixture {};
 
 // Item 6: the 43k armadillo with a 10,000-vertex proxy (View > Display Proxy), its thigh
 // dragged by the rotate gizmo's ring. Before, 112 of the proxy's vertex normals pointed
@@ -67,7 +48,7 @@ TEST_F(PosedSurfaces, TheProxyOfADragFacesTheWayTheSurfaceDoes) {
   click(handlePixel(thigh));
   ASSERT_EQ(document().activeHandle(), thigh) << "the click picks the thigh";
   window_.findChild<QAction*>("rotateGizmoAction")->trigger();
-  const QPoint end = beginRingDrag(0.6f, 6);
+  const QPoint end = beginViewRingDrag(0.6f, 6);
   ASSERT_TRUE(document().display().showingProxy()) << "the drag shows the proxy";
 
   const DisplayProxy& proxy = document().display().displayProxy();
