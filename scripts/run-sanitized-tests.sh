@@ -45,9 +45,12 @@ for s in "${steps[@]}"; do
       # by the smaller tests: SkinnedExport's small figure, with and without correctives).
       # Also left to it (the CI budget): the up axis and the template fits on every turned
       # shared mesh, the quadruped fit end to end, and the per-frame twins of the examples'
-      # export (the compressed ones run here through the same bake and writer).
+      # export (the compressed ones run here through the same bake and writer). And the
+      # 43k-vertex weight comparisons of the touching pieces and the welded soup, the
+      # proxy's orientation at 43k and the BVH import's template fit (their code runs here
+      # in the small cases: PieceBridges.Touching..., Weld.ASoup..., Bvh.*, MotionRetarget).
       ctest --preset asan \
-        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|CharacterCorpus|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)|^UpAxis\.DetectedOnMeshesTurnedEveryWay|^CliUpAxis\.|^Shipped/RigTemplate\.|^CliFitRig\.TheQuadruped|CliExportExamples.*per_frame' \
+        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|CharacterCorpus|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)|^UpAxis\.DetectedOnMeshesTurnedEveryWay|^CliUpAxis\.|^Shipped/RigTemplate\.|^CliFitRig\.TheQuadruped|CliExportExamples.*per_frame|^PieceBridges\.(AFlap|ASplit)|^Weld\.TopologicalAndHeat|^Decimate\.TheProxyFaces|^CliImportMotion\.' \
         -j "$jobs"
       ;;
     tsan)
