@@ -41,6 +41,6 @@ gtest_discover_tests(posemls_gui_tests TEST_PREFIX gui. DISCOVERY_TIMEOUT 120
 # a time (xcb_focus): windows on one display take each other's focus.
 if(POSEMLS_XVFB)
   gtest_discover_tests(posemls_gui_tests TEST_PREFIX gui.xcb. DISCOVERY_TIMEOUT 120
-    TEST_FILTER "MainWindow.*:ViewportTest.*:Posing.*:IkPosing.*:RigBuilding.*:RealMeshes.*:CharacterFrame.*:Animate.*:ResponsiveWork.*:RoughEdges.*:FirstUse.*:OnionSkin.*:PosedSurfaces.*:RiggedImport.*"
+    TEST_FILTER "MainWindow.*:ViewportTest.*:Posing.*:IkPosing.*:RigBuilding.*:RealMeshes.*:CharacterFrame.*:Animate.*:ResponsiveWork.*:RoughEdges.*:FirstUse.*:OnionSkin.*:PosedSurfaces.*:RiggedImport.*:HostileFiles.*"
     PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=xcb LABELS gui RESOURCE_LOCK xcb_focus ${gui_fixture})
 endif()
