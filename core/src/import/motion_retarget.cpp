@@ -173,6 +173,9 @@ Clip retargetMotion(const Rig& rig, const BvhMotion& motion, const MotionMapping
   std::vector<Eigen::Matrix3f> world(joints);
   std::vector<Eigen::Affine3f> globals(rig.handles.size());
   Pose pose = Pose::rest(rig.handles.size());
+  std::vector<std::string> keyed;  // the mapped bones and the root: the rest follow their parents unkeyed
+  for (std::size_t b = 0; b < rig.handles.size(); ++b)
+    if (jointOfBone[b] >= 0 || rig.handles[b].parent < 0) keyed.push_back(rig.handles[b].name);
   for (std::size_t f = 0; f < motion.frames; ++f) {
     for (std::size_t j = 0; j < joints; ++j)
       world[j] = (motion.joints[j].parent >= 0 ? world[std::size_t(motion.joints[j].parent)] : Eigen::Matrix3f::Identity()) *
@@ -195,9 +198,6 @@ Clip retargetMotion(const Rig& rig, const BvhMotion& motion, const MotionMapping
       const Eigen::Affine3f local = h.parent >= 0 ? globals[std::size_t(h.parent)].inverse() * globals[b] : globals[b];
       pose.locals[b] = localTransformOf(h, local);
     }
-    std::vector<std::string> keyed;
-    for (std::size_t b = 0; b < rig.handles.size(); ++b)
-      if (jointOfBone[b] >= 0 || rig.handles[b].parent < 0) keyed.push_back(rig.handles[b].name);
     insertPoseKeys(clip, rig, pose, double(f), keyed, ChannelSet{true, true, false}, Interpolation::Linear);
   }
   return clip;
