@@ -7,6 +7,7 @@ add_library(posemls_core STATIC
   src/animation/animation_json.cpp
   src/animation/animation_sampling.cpp
   src/animation/bake.cpp
+  src/animation/foot_plant.cpp
   src/animation/pose_evaluation.cpp
   src/base/atomic_file.cpp
   src/base/input_file.cpp
@@ -20,6 +21,8 @@ add_library(posemls_core STATIC
   src/figure/figure.cpp
   src/import/bvh.cpp
   src/import/gltf_animation.cpp
+  src/import/gltf_motion.cpp
+  src/import/motion_capture.cpp
   src/import/gltf_skin.cpp
   src/import/motion_retarget.cpp
   src/figure/marching_cubes.cpp

@@ -20,17 +20,17 @@ if ! [[ "$seconds" =~ ^[0-9]+$ ]] || ((seconds < 1)); then
   echo "usage: run-fuzz.sh [SECONDS] [TARGET...]" >&2
   exit 2
 fi
-all_targets=(obj ply ply_binary off stl gltf glb rig pose project)
+all_targets=(obj ply ply_binary off stl gltf glb gltf_scene rig pose project)
 targets=("$@")
 ((${#targets[@]})) || targets=("${all_targets[@]}")
 
 # The longest input each target tries (bytes): enough for every seed and for structure,
 # small enough that each execution stays fast.
 declare -A max_len=([obj]=8192 [ply]=8192 [ply_binary]=2048 [off]=8192 [stl]=8192
-                    [gltf]=16384 [glb]=8192 [rig]=8192 [pose]=4096 [project]=16384)
+                    [gltf]=16384 [glb]=8192 [gltf_scene]=512 [rig]=8192 [pose]=4096 [project]=16384)
 # The format's keywords (tests/fuzz/dict/), which the mutations splice in.
 declare -A dictionary=([obj]=obj [ply]=ply [ply_binary]=ply [off]=off [stl]=stl
-                       [gltf]=gltf [glb]=gltf [rig]=json [pose]=json [project]=json)
+                       [gltf]=gltf [glb]=gltf [gltf_scene]=gltf_scene [rig]=json [pose]=json [project]=json)
 
 step() { echo "== run-fuzz: $*"; }
 

@@ -40,9 +40,10 @@ commands:
                                  the active clip's playback range (and the frame a project opens on);
                                  --bake-ik bakes the IK chains into FK keys (blend 0)
   sample PROJECT (--time SECONDS | --frame N) [--clip NAME] -o OUT.(obj|ply)
-  import-motion PROJECT MOTION.bvh [--map MAP.json] [--name CLIP]
-                                 a motion capture onto the project's rig, as a new clip
                                  the deformed mesh at that time
+  import-motion PROJECT MOTION.(bvh|glb|gltf) [--clip NAME] [--map MAP.json] [--name CLIP] [--plant-feet]
+                                 a motion capture (or a glTF skin's animation --clip) onto the
+                                 project's rig, as a new clip; --plant-feet holds planted feet with IK
   export PROJECT -o OUT.(glb|gltf) [--targets per-frame|compressed] [--max-error E]
          [--frame-step N] [--no-normals] [--handles] [--max-targets N]
                                  bake every clip as a glTF 2.0 morph-target animation;

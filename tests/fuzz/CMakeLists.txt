@@ -2,7 +2,7 @@
 # scripts/run-fuzz.sh builds and runs them; tests/core/robustness/test_fuzz_regressions.cpp replays
 # corpus/ and tests/data/fuzz_regressions/ through the same code (fuzz_loaders.h) in
 # every build.
-set(POSEMLS_FUZZ_TARGETS obj ply ply_binary off stl gltf glb rig pose project)
+set(POSEMLS_FUZZ_TARGETS obj ply ply_binary off stl gltf glb gltf_scene rig pose project)
 
 # tinygltf's parser, instrumented (see the file).
 add_library(posemls_fuzz_tinygltf OBJECT tinygltf_instrumented.cpp)

@@ -8,9 +8,11 @@
 // a bug: another exception type (std::out_of_range, nlohmann's type_error, bad_alloc...)
 // or a broken promise, thrown here as InvariantViolation.
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <exception>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -19,7 +21,11 @@
 #include <string_view>
 #include <vector>
 
+#include "fuzz/gltf_scene_builder.h"
+#include "posemls/animation/animation.h"
 #include "posemls/base/errors.h"
+#include "posemls/import/gltf_skin.h"
+#include "posemls/import/motion_capture.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/mesh/mesh_report.h"
 #include "posemls/project/project.h"
@@ -36,8 +42,8 @@ class InvariantViolation : public std::logic_error {
 /// The fuzz targets, one per loader and format (PLY twice: whole files, and binary data
 /// behind a valid header).
 inline const std::vector<std::string>& targetNames() {
-  static const std::vector<std::string> names = {"obj",  "ply", "ply_binary", "off",  "stl",
-                                                 "gltf", "glb", "rig",        "pose", "project"};
+  static const std::vector<std::string> names = {"obj", "ply",  "ply_binary", "off",     "stl",
+                                                 "gltf", "glb", "gltf_scene", "rig", "pose", "project"};
   return names;
 }
 
@@ -161,12 +167,62 @@ inline void fuzzProject(const InputFolder& files, std::string_view bytes) {
           "a loaded project does not survive saveProject");
 }
 
+/// The gltf_scene target (gltf_scene_builder.h): the glTF its choices build, written
+/// beside the side files it may name, read as a mesh, as a skin with its clips and as a
+/// motion. Each reader must succeed with what it promises or refuse with posemls::Error;
+/// the first refusal is rethrown once all three have run.
+inline void fuzzGltfScene(const InputFolder& files, std::string_view bytes) {
+  const std::filesystem::path dir = files.folder() / "scene";
+  if (!std::filesystem::exists(dir / "pipe.bin")) {
+    std::filesystem::create_directories(dir / "sub");
+    const SceneBlob blob;
+    std::ofstream(dir / "input.bin", std::ios::binary).write(reinterpret_cast<const char*>(blob.bytes.data()), std::streamsize(blob.bytes.size()));
+    std::ofstream(files.folder() / "outside.bin", std::ios::binary).write(reinterpret_cast<const char*>(blob.bytes.data()), std::streamsize(blob.bytes.size()));
+    std::error_code ignored;
+    std::filesystem::create_symlink("../outside.bin", dir / "link.bin", ignored);
+    ::mkfifo((dir / "pipe.bin").c_str(), 0600);
+  }
+  const std::filesystem::path path = dir / "input.gltf";
+  {
+    const std::string text = buildGltfScene(bytes);
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << text;
+  }
+  std::exception_ptr refused;
+  const auto attempt = [&](const auto& read) {
+    try {
+      read();
+    } catch (const Error&) {
+      if (!refused) refused = std::current_exception();
+    }
+  };
+  attempt([&] { checkMesh(loadMesh(path)); });
+  attempt([&] {
+    if (!gltfHasSkin(path)) return;
+    const SkinImport skin = importGltfSkin(path);
+    validateRig(skin.rig, "fuzz: an imported skin");
+    for (const Clip& clip : skin.clips) validateClip(clip, "fuzz: an imported clip");
+  });
+  attempt([&] {
+    if (gltfAnimationNames(path).empty()) return;
+    const MotionCapture motion = loadMotion(path);
+    require(motion.frames > 0 && motion.turns.size() == motion.frames * motion.joints.size() &&
+                motion.rootPositions.size() == motion.frames,
+            "a loaded glTF motion's frames do not match its joints");
+    for (const auto& q : motion.turns) require(q.coeffs().allFinite(), "a loaded glTF motion has a non-finite turn");
+    for (const auto& p : motion.rootPositions) require(p.allFinite(), "a loaded glTF motion has a non-finite root position");
+  });
+  if (refused) std::rethrow_exception(refused);
+}
+
 /// Runs target `name` on `bytes`. Throws posemls::Error when the input is rejected.
 inline void runTarget(const InputFolder& files, const std::string& name, std::string_view bytes) {
   if (name == "obj" || name == "ply" || name == "off" || name == "stl" || name == "gltf" || name == "glb")
     fuzzMesh(files, bytes, "." + name);
   else if (name == "ply_binary")
     fuzzMesh(files, plyBinaryFile(bytes), ".ply");
+  else if (name == "gltf_scene")
+    fuzzGltfScene(files, bytes);
   else if (name == "rig")
     fuzzRig(bytes);
   else if (name == "pose")

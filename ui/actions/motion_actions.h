@@ -1,6 +1,7 @@
 #pragma once
-// File > Import Motion...: a BVH capture onto the project's rig as a new clip (core's
-// loadBvh, mapMotion, retargetMotion): the file chosen, the mapping shown for the user to
+// File > Import Motion...: a BVH capture or a glTF skin's animation onto the project's rig
+// as a new clip (core's loadMotion, mapMotion, retargetMotion, plantFeet): the file chosen,
+// for a glTF of several animations the one to use, the mapping shown for the user to
 // change (MotionMappingDialog), the clip added as one undo step and made the active one.
 
 #include <QObject>
@@ -26,7 +27,8 @@ class MotionActions : public QObject {
   /// Replaces the file dialog (tests): returns the chosen path, empty to cancel.
   using PathChooser = std::function<QString()>;
   void setPathChooser(PathChooser chooser) { chooser_ = std::move(chooser); }
-  /// Replaces how the mapping dialog runs (default: exec()); returns its result.
+  /// Replaces how the animation choice and the mapping dialog run (default: exec());
+  /// returns its result.
   using DialogRunner = std::function<int(QDialog& dialog)>;
   void setDialogRunner(DialogRunner runner) { runner_ = std::move(runner); }
 

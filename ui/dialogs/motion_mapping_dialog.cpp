@@ -1,5 +1,6 @@
 #include "dialogs/motion_mapping_dialog.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QFormLayout>
@@ -13,7 +14,7 @@
 
 namespace posemls::ui {
 
-MotionMappingDialog::MotionMappingDialog(const Rig& rig, const BvhMotion& motion, const MotionMapping& proposed,
+MotionMappingDialog::MotionMappingDialog(const Rig& rig, const MotionCapture& motion, const MotionMapping& proposed,
                                          const QString& clipName, QWidget* parent)
     : QDialog(parent), rig_(rig), motion_(motion) {
   setObjectName("motionMappingDialog");
@@ -22,7 +23,7 @@ MotionMappingDialog::MotionMappingDialog(const Rig& rig, const BvhMotion& motion
   layout->addWidget(new QLabel(tr("%1 frames at %2 fps. Each bone takes the motion of the joint chosen; a bone without one "
                                   "follows its parent.")
                                    .arg(motion.frames)
-                                   .arg(1.0 / motion.frameTime, 0, 'f', 1),
+                                   .arg(motion.fps, 0, 'f', 1),
                                this));
   name_ = new QLineEdit(clipName, this);
   name_->setObjectName("clipName");
@@ -33,7 +34,7 @@ MotionMappingDialog::MotionMappingDialog(const Rig& rig, const BvhMotion& motion
   auto* table = new QWidget(area);
   auto* form = new QFormLayout(table);
   QStringList joints{tr("(none)")};
-  for (const BvhJoint& j : motion.joints)
+  for (const CaptureJoint& j : motion.joints)
     if (!j.endSite) joints << QString::fromStdString(j.name);
   for (const RigHandle& h : rig.handles) {
     auto* box = new QComboBox(table);
@@ -48,6 +49,9 @@ MotionMappingDialog::MotionMappingDialog(const Rig& rig, const BvhMotion& motion
   area->setWidget(table);
   area->setWidgetResizable(true);
   layout->addWidget(area, 1);
+  plantFeet_ = new QCheckBox(tr("&Keep planted feet still (IK chains on the feet, made where there are none)"), this);
+  plantFeet_->setObjectName("plantFeet");
+  layout->addWidget(plantFeet_);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
   connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
@@ -67,12 +71,14 @@ MotionMapping MotionMappingDialog::mapping() const {
     m.pairs.emplace_back(rig_.handles[i].name, joint);
     taken.insert(joint);
   }
-  for (const BvhJoint& j : motion_.joints)
+  for (const CaptureJoint& j : motion_.joints)
     if (!j.endSite && !taken.count(j.name)) m.droppedJoints.push_back(j.name);
   return m;
 }
 
 QString MotionMappingDialog::clipName() const { return name_->text().trimmed(); }
+
+bool MotionMappingDialog::plantFeet() const { return plantFeet_->isChecked(); }
 
 QComboBox* MotionMappingDialog::jointBox(const QString& bone) const {
   const int index = rig_.find(bone.toStdString());

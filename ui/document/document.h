@@ -207,8 +207,10 @@ class Document : public QObject {
   void setOptions(const DeformOptions& options, const QString& text, int mergeKey = -1);
 
   /// Adds `clip` (an imported motion) after the others and makes it the active one, one
-  /// undo step. Throws ProjectError (validateClip) for an invalid clip or a name taken.
-  void addClip(Clip clip, const QString& text);
+  /// undo step; with `rig` (the rig with the IK chains the clip's planted feet added) it
+  /// replaces the rig in the same step. Throws ProjectError (validateClip) for an invalid
+  /// clip or a name taken, RigError for a rig that does not validate.
+  void addClip(Clip clip, const QString& text, const Rig* rig = nullptr);
   /// Makes clip `index` the active one (the timeline, the pose, export's first), one undo
   /// step; nothing for the active one or an index out of range.
   void setActiveClip(int index);

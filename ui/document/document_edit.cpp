@@ -150,11 +150,12 @@ void Document::renameHandle(int index, const QString& name) {
   commitRig(before, tr("Rename '%1'").arg(name));
 }
 
-void Document::addClip(Clip clip, const QString& text) {
+void Document::addClip(Clip clip, const QString& text, const Rig* rig) {
   validateClip(clip, "clip '" + clip.name + "'");
   for (const Clip& c : project_->clips)
     if (c.name == clip.name) throw ProjectError("the project has a clip '" + clip.name + "' already");
   const RigState before = rigState();
+  if (rig) previewRig(*rig);
   project_->clips.push_back(std::move(clip));
   switchToClip(int(project_->clips.size()) - 1);
   commitRig(before, text);

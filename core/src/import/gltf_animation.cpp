@@ -132,76 +132,87 @@ std::string uniqueClipName(const std::string& base, std::set<std::string>& taken
 
 }  // namespace
 
-std::vector<Clip> sampleAnimations(const SkinnedScene& scene, const Rig& rig, double fps, std::vector<std::string>& notes) {
+bool forEachAnimationFrame(const SkinnedScene& scene, std::size_t a, double fps, std::vector<std::string>& notes,
+                           const FrameVisitor& atFrame) {
   const tinygltf::Model& model = *scene.model;
   std::vector<Trs> rest(model.nodes.size());
   for (const auto& n : scene.order)
     rest[std::size_t(n.node)] = restTrs(model.nodes[std::size_t(n.node)], detail::nodeLocalTransform(model, n.node, scene.context));
+  const tinygltf::Animation& animation = model.animations.at(a);
+  const std::string label = "animation " + std::to_string(a);
+  std::vector<Channel> channels;
+  std::size_t weights = 0;
+  for (std::size_t c = 0; c < animation.channels.size(); ++c) {
+    const tinygltf::AnimationChannel& channel = animation.channels[c];
+    const std::string what = label + " channel " + std::to_string(c);
+    if (channel.target_node < 0 || channel.target_node >= int(model.nodes.size()))
+      fail(scene, what + " aims at node " + std::to_string(channel.target_node) + ", which does not exist");
+    if (channel.sampler < 0 || channel.sampler >= int(animation.samplers.size()))
+      fail(scene, what + " uses sampler " + std::to_string(channel.sampler) + ", which does not exist");
+    Path path;
+    if (channel.target_path == "translation") path = Path::Translation;
+    else if (channel.target_path == "rotation")
+      path = Path::Rotation;
+    else if (channel.target_path == "scale")
+      path = Path::Scale;
+    else {
+      ++weights;  // "weights": morph targets, which the rig does not have
+      continue;
+    }
+    if (!scene.inScene[std::size_t(channel.target_node)]) continue;  // moves nothing that is drawn
+    channels.push_back({channel.target_node, path,
+                        readSampler(scene, animation.samplers[std::size_t(channel.sampler)], path == Path::Rotation ? 4 : 3, what)});
+  }
+  if (weights > 0) notes.push_back(label + ": " + std::to_string(weights) + " morph-weight channels left out");
+  if (channels.empty()) {
+    notes.push_back(label + ": no channel moves the scene; no clip");
+    return false;
+  }
+  double end = 0.0;
+  for (const Channel& c : channels) end = std::max(end, double(c.sampler.times.back()));
+  const double frames = std::ceil(end * fps - 1e-6);
+  if (frames > kMaxImportedFrames)
+    fail(scene, label + " lasts " + std::to_string(end) + " s: more than " + std::to_string(std::size_t(kMaxImportedFrames)) +
+                    " frames at " + std::to_string(fps) + " fps");
+  const double endFrame = std::max(frames, 1.0);
+  std::vector<Eigen::Matrix4d> world(model.nodes.size(), Eigen::Matrix4d::Identity());
+  for (double frame = 0.0; frame <= endFrame; frame += 1.0) {
+    std::vector<Trs> now = rest;
+    const double t = frame / fps;
+    for (const Channel& c : channels) {
+      const Eigen::Vector4d v = c.sampler.sample(t);
+      Trs& trs = now[std::size_t(c.node)];
+      if (trs.matrix) continue;  // the spec forbids animating a matrix node
+      if (c.path == Path::Translation) trs.t = v.head<3>();
+      else if (c.path == Path::Scale)
+        trs.s = v.head<3>();
+      else
+        trs.r = Eigen::Quaterniond(v[3], v[0], v[1], v[2]).normalized();
+    }
+    for (const auto& n : scene.order)
+      world[std::size_t(n.node)] = (n.parent >= 0 ? world[std::size_t(n.parent)] : Eigen::Matrix4d::Identity()) * now[std::size_t(n.node)].compose();
+    atFrame(frame, endFrame, world);
+  }
+  return true;
+}
+
+std::vector<Clip> sampleAnimations(const SkinnedScene& scene, const Rig& rig, double fps, std::vector<std::string>& notes) {
+  const tinygltf::Model& model = *scene.model;
   // Skinning maps in the working frame: S_j = F W_j IBM_j M^-1 F^-1.
   const Eigen::Matrix4d toMesh = scene.meshWorld.inverse() * scene.frame.inverse();
   std::vector<Clip> clips;
   std::set<std::string> names;
   for (std::size_t a = 0; a < model.animations.size(); ++a) {
     const tinygltf::Animation& animation = model.animations[a];
-    const std::string label = "animation " + std::to_string(a);
-    std::vector<Channel> channels;
-    std::size_t weights = 0;
-    for (std::size_t c = 0; c < animation.channels.size(); ++c) {
-      const tinygltf::AnimationChannel& channel = animation.channels[c];
-      const std::string what = label + " channel " + std::to_string(c);
-      if (channel.target_node < 0 || channel.target_node >= int(model.nodes.size()))
-        fail(scene, what + " aims at node " + std::to_string(channel.target_node) + ", which does not exist");
-      if (channel.sampler < 0 || channel.sampler >= int(animation.samplers.size()))
-        fail(scene, what + " uses sampler " + std::to_string(channel.sampler) + ", which does not exist");
-      Path path;
-      if (channel.target_path == "translation") path = Path::Translation;
-      else if (channel.target_path == "rotation")
-        path = Path::Rotation;
-      else if (channel.target_path == "scale")
-        path = Path::Scale;
-      else {
-        ++weights;  // "weights": morph targets, which the rig does not have
-        continue;
-      }
-      if (!scene.inScene[std::size_t(channel.target_node)]) continue;  // moves nothing that is drawn
-      channels.push_back({channel.target_node, path,
-                          readSampler(scene, animation.samplers[std::size_t(channel.sampler)], path == Path::Rotation ? 4 : 3, what)});
-    }
-    if (weights > 0) notes.push_back(label + ": " + std::to_string(weights) + " morph-weight channels left out");
-    if (channels.empty()) {
-      notes.push_back(label + ": no channel moves the scene; no clip");
-      continue;
-    }
-    double end = 0.0;
-    for (const Channel& c : channels) end = std::max(end, double(c.sampler.times.back()));
-    const double frames = std::ceil(end * fps - 1e-6);
-    if (frames > kMaxImportedFrames)
-      fail(scene, label + " lasts " + std::to_string(end) + " s: more than " + std::to_string(std::size_t(kMaxImportedFrames)) +
-                      " frames at " + std::to_string(fps) + " fps");
     Clip clip;
-    clip.name = uniqueClipName(animation.name.empty() ? "animation_" + std::to_string(a) : animation.name, names);
+    clip.name = animation.name.empty() ? "animation_" + std::to_string(a) : animation.name;
     clip.fps = fps;
     clip.startFrame = 0.0;
-    clip.endFrame = std::max(frames, 1.0);
     clip.loop = true;
-    std::vector<Eigen::Matrix4d> world(model.nodes.size(), Eigen::Matrix4d::Identity());
     std::vector<Eigen::Affine3f> globals(rig.handles.size());
     Pose pose = Pose::rest(rig.handles.size());
-    for (double frame = 0.0; frame <= clip.endFrame; frame += 1.0) {
-      std::vector<Trs> now = rest;
-      const double t = frame / fps;
-      for (const Channel& c : channels) {
-        const Eigen::Vector4d v = c.sampler.sample(t);
-        Trs& trs = now[std::size_t(c.node)];
-        if (trs.matrix) continue;  // the spec forbids animating a matrix node
-        if (c.path == Path::Translation) trs.t = v.head<3>();
-        else if (c.path == Path::Scale)
-          trs.s = v.head<3>();
-        else
-          trs.r = Eigen::Quaterniond(v[3], v[0], v[1], v[2]).normalized();
-      }
-      for (const auto& n : scene.order)
-        world[std::size_t(n.node)] = (n.parent >= 0 ? world[std::size_t(n.parent)] : Eigen::Matrix4d::Identity()) * now[std::size_t(n.node)].compose();
+    const bool sampled = forEachAnimationFrame(scene, a, fps, notes, [&](double frame, double endFrame, const std::vector<Eigen::Matrix4d>& world) {
+      clip.endFrame = endFrame;
       for (std::size_t j = 0; j < rig.handles.size(); ++j)
         globals[j] = Eigen::Affine3f((scene.frame * world[std::size_t(scene.joints[j])] * scene.inverseBind[j] * toMesh).cast<float>());
       for (std::size_t j = 0; j < rig.handles.size(); ++j) {
@@ -210,7 +221,9 @@ std::vector<Clip> sampleAnimations(const SkinnedScene& scene, const Rig& rig, do
         pose.locals[j] = localTransformOf(rig.handles[j], local);
       }
       insertPoseKeys(clip, rig, pose, frame, {}, ChannelSet{}, Interpolation::Linear);
-    }
+    });
+    if (!sampled) continue;
+    clip.name = uniqueClipName(clip.name, names);
     clips.push_back(std::move(clip));
   }
   return clips;

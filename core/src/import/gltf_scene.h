@@ -2,6 +2,8 @@
 // Private to core/import: a glTF file's skinned scene as the rig and clip import read it.
 
 #include <Eigen/Core>
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,23 @@ struct SkinnedScene {
   Eigen::Matrix4d meshWorld = Eigen::Matrix4d::Identity();  ///< the skinned mesh node's world transform
   Eigen::Matrix4d frame = Eigen::Matrix4d::Identity();      ///< into the working frame
 };
+
+/// The glTF / GLB file at `path` parsed (gltf_skin.cpp); `context` starts its messages.
+tinygltf::Model parseSkinnedFile(const std::filesystem::path& path, const std::string& context);
+
+/// The scene, the first skin's joints and bind matrices, and the mesh node that uses it
+/// (gltf_skin.cpp). Throws MeshIoError starting with `context`.
+SkinnedScene skinnedScene(const tinygltf::Model& model, const std::string& context, const Eigen::Matrix3f& frame,
+                          std::vector<std::string>& notes);
+
+/// Called per frame of an animation with the frame, the last frame and every node's world transform.
+using FrameVisitor = std::function<void(double frame, double endFrame, const std::vector<Eigen::Matrix4d>& world)>;
+
+/// Samples animation `a` at `fps` from frame 0 to its end (kMaxImportedFrames at most),
+/// calling `atFrame` for each. Returns false, with a line in `notes`, when no channel of
+/// it moves the scene.
+bool forEachAnimationFrame(const SkinnedScene& scene, std::size_t a, double fps, std::vector<std::string>& notes,
+                           const FrameVisitor& atFrame);
 
 /// The clips of every animation of the scene, sampled at `fps` into keys per frame of
 /// `rig`'s handles (gltf_animation.cpp). `notes` gets what was skipped.

@@ -21,16 +21,19 @@ using import_detail::SkinnedScene;
 
 [[noreturn]] void fail(const SkinnedScene& scene, const std::string& problem) { throw MeshIoError(scene.context + ": " + problem); }
 
-tinygltf::Model parseFile(const std::filesystem::path& path) {
+}  // namespace
+
+namespace import_detail {
+
+tinygltf::Model parseSkinnedFile(const std::filesystem::path& path, const std::string& context) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   if (ext != ".gltf" && ext != ".glb")
-    throw MeshIoError("mesh '" + path.string() + "': a skin is read from a .gltf or .glb file, not '" + ext + "'");
-  const InputFile file(path, "mesh '" + path.string() + "'", std::numeric_limits<std::uintmax_t>::max());
+    throw MeshIoError(context + ": a skin is read from a .gltf or .glb file, not '" + ext + "'");
+  const InputFile file(path, context, std::numeric_limits<std::uintmax_t>::max());
   return detail::parseGltfModel(path, file.readAll(), ext == ".glb");
 }
 
-/// The scene, the first skin's joints and bind matrices, and the mesh node that uses it.
 SkinnedScene skinnedScene(const tinygltf::Model& model, const std::string& context, const Eigen::Matrix3f& frame,
                           std::vector<std::string>& notes) {
   SkinnedScene scene;
@@ -75,6 +78,10 @@ SkinnedScene skinnedScene(const tinygltf::Model& model, const std::string& conte
   }
   return scene;
 }
+
+}  // namespace import_detail
+
+namespace {
 
 std::string uniqueName(std::string name, std::set<std::string>& taken) {
   std::string unique = name;
@@ -158,7 +165,7 @@ Rig rigOf(const SkinnedScene& scene, const Mesh& mesh, const std::string& name) 
 
 bool gltfHasSkin(const std::filesystem::path& path) {
   try {
-    return !parseFile(path).skins.empty();
+    return !import_detail::parseSkinnedFile(path, "mesh '" + path.string() + "'").skins.empty();
   } catch (const std::exception&) {
     return false;
   }
@@ -166,9 +173,9 @@ bool gltfHasSkin(const std::filesystem::path& path) {
 
 SkinImport importGltfSkin(const std::filesystem::path& path, const Eigen::Matrix3f& frame, double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps)) throw MeshIoError("mesh '" + path.string() + "': the clips' fps must be > 0");
-  const tinygltf::Model model = parseFile(path);
+  const tinygltf::Model model = import_detail::parseSkinnedFile(path, "mesh '" + path.string() + "'");
   SkinImport result;
-  const SkinnedScene scene = skinnedScene(model, "mesh '" + path.string() + "'", frame, result.notes);
+  const SkinnedScene scene = import_detail::skinnedScene(model, "mesh '" + path.string() + "'", frame, result.notes);
   Mesh mesh = loadMesh(path);
   for (Eigen::Vector3f& p : mesh.positions) p = frame * p;
   const std::string skinName = model.skins[0].name;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -80,14 +81,14 @@ Eigen::Quaternionf shortestArc(const Eigen::Vector3f& from, const Eigen::Vector3
 
 }  // namespace
 
-MotionMapping mapMotion(const Rig& rig, const BvhMotion& motion, const std::map<std::string, std::string>& given) {
+MotionMapping mapMotion(const Rig& rig, const MotionCapture& motion, const std::map<std::string, std::string>& given) {
   std::map<std::string, std::size_t> byPlain;  // the first joint of each plain name
   for (std::size_t j = 0; j < motion.joints.size(); ++j)
     if (!motion.joints[j].endSite) byPlain.emplace(plain(motion.joints[j].name), j);
   for (const auto& entry : given) {
     if (rig.find(entry.first) < 0) fail("the mapping names bone '" + entry.first + "', which the rig does not have");
     const std::string& joint = entry.second;
-    if (std::none_of(motion.joints.begin(), motion.joints.end(), [&](const BvhJoint& j) { return j.name == joint && !j.endSite; }))
+    if (std::none_of(motion.joints.begin(), motion.joints.end(), [&](const CaptureJoint& j) { return j.name == joint && !j.endSite; }))
       fail("the mapping names joint '" + joint + "', which the motion does not have");
   }
   MotionMapping mapping;
@@ -109,28 +110,48 @@ MotionMapping mapMotion(const Rig& rig, const BvhMotion& motion, const std::map<
       mapping.pairs.emplace_back(h.name, joint);
     }
   }
-  for (const BvhJoint& j : motion.joints)
+  for (const CaptureJoint& j : motion.joints)
     if (!j.endSite && !taken.count(j.name)) mapping.droppedJoints.push_back(j.name);
   return mapping;
 }
 
-Clip retargetMotion(const Rig& rig, const BvhMotion& motion, const MotionMapping& mapping, const std::string& name) {
+Clip retargetMotion(const Rig& rig, const MotionCapture& motion, const MotionMapping& mapping, const std::string& name) {
   if (mapping.pairs.empty()) fail("no bone of the rig is mapped to a joint of the motion");
+  if (motion.frames == 0 || motion.rootPositions.size() != motion.frames || motion.turns.size() != motion.frames * motion.joints.size())
+    fail("the motion has no frames");
   const std::size_t joints = motion.joints.size();
   std::vector<int> jointOfBone(rig.handles.size(), -1);
   for (const auto& [bone, joint] : mapping.pairs)
     for (std::size_t j = 0; j < joints; ++j)
       if (motion.joints[j].name == joint) jointOfBone[std::size_t(rig.find(bone))] = int(j);
-  // The capture's rest pose: every rotation zero, joints at their offsets.
-  std::vector<Eigen::Vector3f> restAt(joints);
-  for (std::size_t j = 0; j < joints; ++j)
-    restAt[j] = (motion.joints[j].parent >= 0 ? restAt[std::size_t(motion.joints[j].parent)] : Eigen::Vector3f::Zero()) + motion.joints[j].offset;
-  // A joint's bone direction: to its child (the child a mapped bone takes, else the farthest).
+  const auto restAt = [&](std::size_t j) { return motion.joints[j].rest; };
+  // A joint's bone direction in the rest pose: to its farthest child.
   const auto directionOf = [&](std::size_t j) -> Eigen::Vector3f {
     Eigen::Vector3f best = Eigen::Vector3f::Zero();
-    for (std::size_t c = 0; c < joints; ++c)
-      if (motion.joints[c].parent == int(j) && motion.joints[c].offset.norm() > best.norm()) best = motion.joints[c].offset;
+    for (std::size_t c = 0; c < joints; ++c) {
+      const Eigen::Vector3f offset = motion.joints[c].rest - motion.joints[j].rest;
+      if (motion.joints[c].parent == int(j) && offset.norm() > best.norm()) best = offset;
+    }
     return best;
+  };
+  const auto descends = [&](int c, int j) {
+    for (int k = c; k >= 0; k = motion.joints[std::size_t(k)].parent)
+      if (k == j) return true;
+    return false;
+  };
+  // A bone's direction in the capture: to the joint of the rig child that goes on from its
+  // tail (a chest to the neck, not to a shoulder nearer in the capture), else as directionOf.
+  const auto boneDirectionOf = [&](std::size_t b) -> Eigen::Vector3f {
+    const int j = jointOfBone[b];
+    int onward = -1;
+    float nearest = std::numeric_limits<float>::infinity();
+    for (std::size_t c = 0; c < rig.handles.size(); ++c) {
+      if (rig.handles[c].parent != int(b) || jointOfBone[c] < 0 || jointOfBone[c] == j || !descends(jointOfBone[c], j)) continue;
+      const float gap = (rig.handles[c].head - rig.handles[b].tail).norm();
+      if (gap < nearest) nearest = gap, onward = jointOfBone[c];
+    }
+    if (onward >= 0) return motion.joints[std::size_t(onward)].rest - motion.joints[std::size_t(j)].rest;
+    return directionOf(std::size_t(j));
   };
   const auto bone = [&](const char* n) { return rig.find(n); };
   const auto jointOf = [&](const char* n) { return bone(n) >= 0 ? jointOfBone[std::size_t(bone(n))] : -1; };
@@ -138,7 +159,7 @@ Clip retargetMotion(const Rig& rig, const BvhMotion& motion, const MotionMapping
   Eigen::Matrix3f heading = Eigen::Matrix3f::Identity();
   if (jointOf("thigh.L") >= 0 && jointOf("thigh.R") >= 0) {
     Eigen::Vector3f ours = rig.handles[std::size_t(bone("thigh.L"))].head - rig.handles[std::size_t(bone("thigh.R"))].head;
-    Eigen::Vector3f theirs = restAt[std::size_t(jointOf("thigh.L"))] - restAt[std::size_t(jointOf("thigh.R"))];
+    Eigen::Vector3f theirs = restAt(std::size_t(jointOf("thigh.L"))) - restAt(std::size_t(jointOf("thigh.R")));
     ours.y() = theirs.y() = 0.0f;
     if (ours.norm() > 0.0f && theirs.norm() > 0.0f)
       heading = shortestArc(theirs.normalized(), ours.normalized()).toRotationMatrix();
@@ -154,33 +175,31 @@ Clip retargetMotion(const Rig& rig, const BvhMotion& motion, const MotionMapping
     if (theirs > 0.0f) scale = ours / theirs;
     break;
   }
-  // Per mapped bone, the rest alignment: the rig's rest direction onto the capture's.
+  // Per mapped bone, the rest alignment: the rig's rest direction onto the capture's; a
+  // joint the capture gives no direction (a glTF skin's last joint) turns as its parent.
+  const std::vector<int> order = parentFirstOrder(rig);
   std::vector<Eigen::Matrix3f> align(rig.handles.size(), Eigen::Matrix3f::Identity());
-  for (std::size_t b = 0; b < rig.handles.size(); ++b) {
-    const int j = jointOfBone[b];
+  for (const int i : order) {
+    const std::size_t b = std::size_t(i);
     const RigHandle& h = rig.handles[b];
-    if (j < 0 || (h.tail - h.head).norm() <= 0.0f) continue;
-    const Eigen::Vector3f theirs = heading * directionOf(std::size_t(j));
+    if (h.parent >= 0) align[b] = align[std::size_t(h.parent)];
+    if (jointOfBone[b] < 0 || (h.tail - h.head).norm() <= 0.0f) continue;
+    const Eigen::Vector3f theirs = heading * boneDirectionOf(b);
     if (theirs.norm() > 0.0f) align[b] = shortestArc((h.tail - h.head).normalized(), theirs.normalized()).toRotationMatrix();
   }
-  const std::vector<int> order = parentFirstOrder(rig);
   Clip clip;
   clip.name = name;
-  clip.fps = std::round(1.0 / motion.frameTime * 1000.0) / 1000.0;
+  clip.fps = std::round(motion.fps * 1000.0) / 1000.0;
   clip.startFrame = 0.0;
   clip.endFrame = double(motion.frames - 1);
-  const Eigen::Vector3f rootStart = bvhPosition(motion, 0, 0);
-  std::vector<Eigen::Matrix3f> world(joints);
   std::vector<Eigen::Affine3f> globals(rig.handles.size());
   Pose pose = Pose::rest(rig.handles.size());
   std::vector<std::string> keyed;  // the mapped bones and the root: the rest follow their parents unkeyed
   for (std::size_t b = 0; b < rig.handles.size(); ++b)
     if (jointOfBone[b] >= 0 || rig.handles[b].parent < 0) keyed.push_back(rig.handles[b].name);
   for (std::size_t f = 0; f < motion.frames; ++f) {
-    for (std::size_t j = 0; j < joints; ++j)
-      world[j] = (motion.joints[j].parent >= 0 ? world[std::size_t(motion.joints[j].parent)] : Eigen::Matrix3f::Identity()) *
-                 bvhRotation(motion, j, f);
-    const Eigen::Vector3f rootMove = scale * (heading * (bvhPosition(motion, 0, f) - rootStart));
+    const Eigen::Quaternionf* world = motion.turnsAt(f);
+    const Eigen::Vector3f rootMove = scale * (heading * (motion.rootPositions[f] - motion.rootOrigin));
     for (const int i : order) {
       const std::size_t b = std::size_t(i);
       const RigHandle& h = rig.handles[b];
@@ -189,7 +208,7 @@ Clip retargetMotion(const Rig& rig, const BvhMotion& motion, const MotionMapping
         globals[b] = parent;  // follows its parent
         continue;
       }
-      const Eigen::Matrix3f rotation = heading * world[std::size_t(jointOfBone[b])] * heading.transpose() * align[b];
+      const Eigen::Matrix3f rotation = heading * world[std::size_t(jointOfBone[b])].toRotationMatrix() * heading.transpose() * align[b];
       const Eigen::Vector3f at = parent * h.head;
       globals[b] = Eigen::Translation3f(at) * Eigen::Affine3f(rotation) * Eigen::Translation3f(-h.head);
     }
@@ -206,7 +225,7 @@ Clip retargetMotion(const Rig& rig, const BvhMotion& motion, const MotionMapping
 std::map<std::string, std::string> loadMotionMap(const std::filesystem::path& path) {
   const std::string where = "motion map '" + path.filename().string() + "'";
   const nlohmann::json doc = json_fields::parseFile<ProjectError>(path, where);
-  if (!doc.is_object()) throw ProjectError(where + ": expected an object {\"rig bone\": \"BVH joint\", ...}");
+  if (!doc.is_object()) throw ProjectError(where + ": expected an object {\"rig bone\": \"capture joint\", ...}");
   std::map<std::string, std::string> map;
   for (const auto& [bone, joint] : doc.items()) {
     if (!joint.is_string()) throw ProjectError(where + ": field '" + bone + "': expected a joint's name (a string)");

@@ -12,6 +12,7 @@
 #include "posemls/animation/pose_evaluation.h"
 #include "posemls/base/errors.h"
 #include "posemls/import/bvh.h"
+#include "posemls/import/motion_capture.h"
 #include "posemls/import/motion_retarget.h"
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/rig/rig_fit.h"
@@ -92,7 +93,7 @@ TEST(MotionRetarget, TheCmuWalkDrivesTheHumanTemplate) {
   if (!std::filesystem::exists(cmuWalk()) || !std::filesystem::exists(test::sharedMesh("human_man.obj"))) GTEST_SKIP();
   const Mesh man = loadMesh(test::sharedMesh("human_man.obj"));
   const Rig rig = fitRig(loadRig(test::sourceDir() / "rigs" / "human.json"), man).rig;
-  const BvhMotion motion = loadBvh(cmuWalk());
+  const MotionCapture motion = loadMotion(cmuWalk());
   const MotionMapping mapping = mapMotion(rig, motion);
   EXPECT_EQ(mapping.pairs.size(), rig.handles.size()) << "every bone of the template has a CMU joint";
   EXPECT_TRUE(mapping.unmappedBones.empty());
