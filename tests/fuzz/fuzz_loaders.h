@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fuzz/gltf_scene_builder.h"
+#include "gltf_scene_builder.h"
 #include "posemls/animation/animation.h"
 #include "posemls/base/errors.h"
 #include "posemls/import/gltf_skin.h"

@@ -1,7 +1,8 @@
 #pragma once
 // The gltf_scene fuzz target's input (issue 36): not the file's bytes but the choices that
 // build a glTF from valid parts, so that the fuzzer explores structure, which byte
-// mutations of JSON almost never reach: node graphs (children lists with repeats, cycles,
+// mutations of JSON almost never reach (byte 0 picks the graph's shape, byte 1 the buffer's
+// URI; a 0 is the valid choice everywhere, so all zeros is a one-node mesh): node graphs (children lists with repeats, cycles,
 // chains thousands deep, roots listed twice), scenes, skins (joints, inverse bind
 // matrices), animations (channels aimed anywhere, samplers, interpolations), buffer and
 // image URIs (data:, beside the file, missing, `..` out of the folder, absolute, a FIFO, a
@@ -85,16 +86,17 @@ inline std::string buildGltfScene(std::string_view input) {
     return std::isfinite(v) ? json(v) : json(v > 0 ? "inf" : "nan");  // JSON has no NaN: a string where a number goes
   };
 
+  const unsigned shape = c.byte();
+  static const std::array<const char*, 9> uris = {"data", "data", "input.bin", "missing.bin", "../outside.bin", "/etc/hostname",
+                                                  "pipe.bin", "link.bin", "sub/../input.bin"};
+  const std::string uri = c.pick(uris);
   // The binary data, with up to three floats patched to special values.
   SceneBlob blob;
   for (unsigned k = c.below(4); k > 0; --k) blob.put(4 * std::size_t(c.below(SceneBlob::kSize / 4)), c.pick(values));
 
-  json doc = {{"asset", {{"version", c.below(16) == 0 ? "1.0" : "2.0"}}}};
+  json doc = {{"asset", {{"version", c.below(16) == 15 ? "1.0" : "2.0"}}}};
   // Buffers: where the data lives, and the length declared.
-  static const std::array<const char*, 9> uris = {"data", "data", "input.bin", "missing.bin", "../outside.bin", "/etc/hostname",
-                                                  "pipe.bin", "link.bin", "sub/../input.bin"};
-  const std::string uri = c.pick(uris);
-  static const std::array<double, 5> lengths = {double(SceneBlob::kSize), double(SceneBlob::kSize), double(SceneBlob::kSize - 1), 1e12, 0};
+  static const std::array<long long, 5> lengths = {SceneBlob::kSize, SceneBlob::kSize, SceneBlob::kSize - 1, 1000000000000LL, 0};
   doc["buffers"] = json::array({{{"uri", uri == "data" ? "data:application/octet-stream;base64," + blob.base64() : uri},
                                  {"byteLength", c.pick(lengths)}}});
   // Buffer views and accessors: valid ones, one of each perhaps bent.
@@ -110,8 +112,8 @@ inline std::string buildGltfScene(std::string_view input) {
     static const std::array<int, 7> strides = {0, 4, 12, -4, 3, 256, 16};
     switch (c.below(4)) {
       case 0: bent["byteStride"] = c.pick(strides); break;
-      case 1: bent["byteOffset"] = c.pick(std::array<double, 4>{1, 4, 1e9, -8}); break;
-      case 2: bent["byteLength"] = c.pick(std::array<double, 4>{0, 7, 1e9, -1}); break;
+      case 1: bent["byteOffset"] = c.pick(std::array<long long, 4>{1, 4, 1000000000, -8}); break;
+      case 2: bent["byteLength"] = c.pick(std::array<long long, 4>{0, 7, 1000000000, -1}); break;
       default: bent["buffer"] = c.pick(std::array<int, 3>{1, -1, 7}); break;
     }
   }
@@ -128,27 +130,26 @@ inline std::string buildGltfScene(std::string_view input) {
   for (unsigned k = c.below(3); k > 0; --k) {
     json& bent = accessors[c.below(6)];
     switch (c.below(5)) {
-      case 0: bent["count"] = c.pick(std::array<double, 6>{0, 1, 3, 1e9, -1, 5}); break;
+      case 0: bent["count"] = c.pick(std::array<long long, 6>{0, 1, 3, 1000000000, -1, 5}); break;
       case 1: bent["componentType"] = c.pick(std::array<int, 6>{5126, 5123, 5125, 5121, 5120, 0}); break;
       case 2: bent["type"] = c.pick(std::array<const char*, 5>{"SCALAR", "VEC2", "VEC4", "MAT4", "BOGUS"}); break;
       case 3: bent["bufferView"] = c.pick(std::array<int, 3>{-1, 6, 99}); break;
-      default: bent["byteOffset"] = c.pick(std::array<double, 4>{2, 4, 1e6, -4}); break;
+      default: bent["byteOffset"] = c.pick(std::array<long long, 4>{2, 4, 1000000, -4}); break;
     }
   }
   doc["accessors"] = accessors;
   // The mesh.
-  json primitive = {{"attributes", {{"POSITION", c.below(8) == 0 ? c.index(6) : 0}}}};
-  if (c.below(4) != 0) primitive["indices"] = c.below(8) == 0 ? c.index(6) : 1;
-  if (c.below(8) == 0) primitive["mode"] = c.pick(std::array<int, 5>{0, 1, 5, 6, 9});
+  json primitive = {{"attributes", {{"POSITION", c.below(8) == 7 ? c.index(6) : 0}}}};
+  if (c.below(4) != 3) primitive["indices"] = c.below(8) == 7 ? c.index(6) : 1;
+  if (c.below(8) == 7) primitive["mode"] = c.pick(std::array<int, 5>{0, 1, 5, 6, 9});
   doc["meshes"] = json::array({{{"primitives", json::array({primitive})}}});
-  if (c.below(4) == 0) doc["images"] = json::array({{{"uri", c.pick(uris) == std::string("data") ? "missing.png" : c.pick(uris)}}});
+  if (c.below(4) == 3) doc["images"] = json::array({{{"uri", c.pick(uris) == std::string("data") ? "missing.png" : c.pick(uris)}}});
 
   // The node graph: usually a small random one; now and then a long chain, a DAG of
   // repeated children, a cycle or a root listed twice.
   json nodes = json::array();
   int count = 0;
   json roots = json::array({0});
-  const unsigned shape = c.byte();
   if (shape >= 248) {
     count = shape == 248 ? 100000 : shape == 249 ? 40 : int(500 + 20 * c.below(256));
     for (int i = 0; i < count; ++i) {
@@ -175,26 +176,26 @@ inline std::string buildGltfScene(std::string_view input) {
         for (int k = 0; k < 16; ++k) m.push_back(c.coin() ? json(k % 5 == 0 ? 1.0 : 0.0) : number());
         node["matrix"] = m;
       }
-      if (c.coin()) node["mesh"] = c.below(8) == 0 ? c.index(1) : 0;
-      if (c.coin()) node["skin"] = c.below(8) == 0 ? c.index(2) : 0;
+      if (!c.coin()) node["mesh"] = c.below(8) == 7 ? c.index(1) : 0;
+      if (c.coin()) node["skin"] = c.below(8) == 7 ? c.index(2) : 0;
       nodes.push_back(node);
     }
     roots = json::array();
-    for (unsigned k = 1 + c.below(3); k > 0; --k) roots.push_back(c.index(count));
+    for (unsigned k = 1 + c.below(3); k > 0; --k) roots.push_back(c.below(8) == 7 ? c.index(count) : int(c.below(unsigned(count))));
   }
   doc["nodes"] = nodes;
   json scenes = json::array({{{"nodes", roots}}});
   for (unsigned k = c.below(3); k > 0; --k) scenes.push_back({{"nodes", json::array({c.index(count)})}});
   doc["scenes"] = scenes;
-  if (c.below(4) != 0) doc["scene"] = c.below(8) == 0 ? c.index(int(scenes.size())) : 0;
+  if (c.below(4) != 3) doc["scene"] = c.below(8) == 7 ? c.index(int(scenes.size())) : 0;
 
   // Skins and animations.
   json skins = json::array();
   for (unsigned s = c.below(3); s > 0; --s) {
     json joints = json::array();
-    for (unsigned k = 1 + c.below(8); k > 0; --k) joints.push_back(c.below(4) == 0 ? c.index(count) : int(c.below(unsigned(count))));
+    for (unsigned k = 1 + c.below(8); k > 0; --k) joints.push_back(c.below(4) == 3 ? c.index(count) : int(c.below(unsigned(count))));
     json skin = {{"joints", joints}};
-    if (c.below(4) != 0) skin["inverseBindMatrices"] = c.below(4) == 0 ? c.index(6) : 2;
+    if (c.below(4) != 3) skin["inverseBindMatrices"] = c.below(4) == 3 ? c.index(6) : 2;
     skins.push_back(skin);
   }
   if (!skins.empty()) doc["skins"] = skins;
@@ -204,15 +205,15 @@ inline std::string buildGltfScene(std::string_view input) {
   for (unsigned a = c.below(3); a > 0; --a) {
     json samplers = json::array(), channels = json::array();
     for (unsigned k = 1 + c.below(3); k > 0; --k) {
-      const bool rotation = c.coin();
-      json sampler = {{"input", c.below(8) == 0 ? c.index(6) : 3}, {"output", c.below(8) == 0 ? c.index(6) : (rotation ? 4 : 5)}};
+      const bool rotation = !c.coin();
+      json sampler = {{"input", c.below(8) == 7 ? c.index(6) : 3}, {"output", c.below(8) == 7 ? c.index(6) : (rotation ? 4 : 5)}};
       const std::string interpolation = cubic && c.coin() ? "CUBICSPLINE" : c.pick(interpolations);
       if (!interpolation.empty()) sampler["interpolation"] = interpolation;
       samplers.push_back(sampler);
     }
     for (unsigned k = 1 + c.below(4); k > 0; --k)
-      channels.push_back({{"sampler", c.below(8) == 0 ? c.index(int(samplers.size())) : int(c.below(unsigned(samplers.size())))},
-                          {"target", {{"node", c.below(8) == 0 ? c.index(count) : int(c.below(unsigned(count)))}, {"path", c.pick(paths)}}}});
+      channels.push_back({{"sampler", c.below(8) == 7 ? c.index(int(samplers.size())) : int(c.below(unsigned(samplers.size())))},
+                          {"target", {{"node", c.below(8) == 7 ? c.index(count) : int(c.below(unsigned(count)))}, {"path", c.pick(paths)}}}});
     json animation = {{"samplers", samplers}, {"channels", channels}};
     if (c.coin()) animation["name"] = c.coin() ? "walk" : "";
     animations.push_back(animation);

@@ -72,6 +72,7 @@ std::string joinedAsTinygltf(const std::string& folder, const std::string& uri) 
 bool externalFileExists(const std::string& path, void* data) {
   auto& files = *static_cast<ExternalFiles*>(data);
   if (files.images.count(std::filesystem::path(path).lexically_normal().string())) return false;  // never opened
+  if (std::filesystem::path(path).is_relative()) return false;  // tinygltf's try in the working folder: not found
   std::error_code error;
   const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
   const auto [end, inside] = std::mismatch(files.folder.begin(), files.folder.end(), resolved.begin(), resolved.end());
@@ -109,6 +110,19 @@ std::string nodeName(int index) { return "node " + std::to_string(index); }
 void checkRawFields(std::string_view json, const std::string& context, ExternalFiles& files, const std::string& folder) {
   const nlohmann::json root = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
   if (!root.is_object()) return;  // tinygltf says what is wrong
+  if (root.contains("asset") && root["asset"].is_object() && root["asset"].contains("version") && root["asset"]["version"].is_string()) {
+    const std::string version = root["asset"]["version"].get<std::string>();
+    if (version.rfind("2.", 0) != 0) fail(context, "asset.version '" + version + "': only glTF 2.0 is read");
+  }
+  // A buffer's absolute URI would be found nowhere else: refused by name, not "not found".
+  if (root.contains("buffers") && root["buffers"].is_array())
+    for (std::size_t i = 0; i < root["buffers"].size(); ++i) {
+      const auto& buffer = root["buffers"][i];
+      if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) continue;
+      const std::string uri = urlDecoded(buffer["uri"].get<std::string>());
+      if (uri.rfind("data:", 0) != 0 && (std::filesystem::path(uri).is_absolute() || uri.find("://") != std::string::npos))
+        fail(context, "buffer " + std::to_string(i) + "'s URI '" + uri + "' is absolute: external files must lie in the glTF's folder or below");
+    }
   if (root.contains("images") && root["images"].is_array())
     for (const auto& image : root["images"])
       if (image.is_object() && image.contains("uri") && image["uri"].is_string())
@@ -147,7 +161,9 @@ tinygltf::Model parseGltfModel(const std::filesystem::path& path, const std::str
     std::memcpy(&version, bytes.data() + 4, 4);
     if (version != 2) fail(context, "GLB version " + std::to_string(version) + " (only version 2, glTF 2.0, is read)");
   }
-  const std::string folder = path.parent_path().string();  // where external buffers are found
+  // Where external buffers are found, absolute: every path tinygltf then asks about that is
+  // relative is its fallback to the working folder, which is never the glTF's.
+  const std::string folder = std::filesystem::absolute(path).parent_path().lexically_normal().string();
   ExternalFiles files;
   std::error_code canonicalError;
   files.folder = std::filesystem::canonical(folder.empty() ? "." : folder, canonicalError);
@@ -165,6 +181,7 @@ tinygltf::Model parseGltfModel(const std::filesystem::path& path, const std::str
   if (!files.refused.empty() && !ok) fail(context, "a buffer's URI " + files.refused + ": external files must lie in its folder or below");
   if (!ok) {
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
+    if (error.size() > 300) error = error.substr(0, 300) + "...";  // tinygltf quotes whole data: URIs
     fail(context, std::string("not a valid ") + (binary ? "GLB" : "glTF") + " file" + (error.empty() ? std::string() : ": " + error));
   }
   return model;
