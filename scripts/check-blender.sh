@@ -78,6 +78,30 @@ else
   step "rigged glTF: $cesium missing, skipped"
 fi
 
+# Motion capture out (issue 35): the shared CMU walk with planted feet on the biped template
+# fitted to the shared human, exported as a skin at 30 fps; Blender imports and plays it
+# (its frame f at the scene's 30 fps is the clip's frame 4f at 120) within the export's bound.
+walk=../shared/anim/cmu_12_01_walk.bvh
+man=../shared/meshes/human_man.obj
+if [ -f "$walk" ] && [ -f "$man" ]; then
+  step "motion capture: the CMU walk planted on the biped, exported as a skin, played in Blender"
+  "$cli" fit-rig "$man" --template rigs/biped.json -o "$work/walk_rig.json" >/dev/null
+  "$cli" new-project "$man" --rig "$work/walk_rig.json" -o "$work/walk.posemls" >/dev/null
+  "$cli" import-motion "$work/walk.posemls" "$walk" --name walk --plant-feet >"$work/walk_import.txt"
+  "$cli" export "$work/walk.posemls" -o "$work/walk.glb" --skin --correctives compressed --frame-step 4 | tee "$work/walk_export.txt"
+  bound=$(sed -n 's/.*bound \([0-9.e+-]*\)).*/\1/p' "$work/walk_export.txt" | head -1)
+  walk_objs=()
+  for frame in 0 30 60 90 120; do
+    "$cli" sample "$work/walk.posemls" --clip walk --frame $((frame * 4)) -o "$work/walk$frame.obj" >/dev/null
+    walk_objs+=("$work/walk$frame.obj")
+  done
+  blender -b --factory-startup --python tools/blender-check.py -- "$work/walk.glb" "$work/walk.json" 0 30 60 90 120 \
+    >"$work/walk.blender.log" 2>&1 || { tail -20 "$work/walk.blender.log" >&2; status=1; }
+  python3 tools/blender-compare.py "$work/walk.json" --bound "$(python3 -c "print($bound * 1.01)")" "${walk_objs[@]}" || status=1
+else
+  step "motion capture: $walk or $man missing, skipped"
+fi
+
 # Blender's automatic weights as the deformation's anchor (issue 33): the quality bench
 # builds Blender's armature from the rig, parents with automatic weights, poses it as
 # PoseMLS does and prints both side by side (the figure and the human; the full table
