@@ -10,6 +10,15 @@ import fs from 'node:fs';
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
+// three's FileLoader (a .gltf's data: URIs, through fetch) reports progress with the
+// browser's ProgressEvent, which Node lacks.
+globalThis.ProgressEvent ??= class ProgressEvent extends Event {
+  constructor(type, init = {}) {
+    super(type);
+    Object.assign(this, init);
+  }
+};
+
 const [file, out, ...timeArgs] = process.argv.slice(2);
 if (!file || !out || timeArgs.length === 0) {
   console.error('usage: three-sample.mjs FILE.glb OUT.bin TIME...');
@@ -17,8 +26,18 @@ if (!file || !out || timeArgs.length === 0) {
 }
 const times = timeArgs.map(Number);
 
+// Node has no image decoder (GLTFLoader's textures need a DOM): a .gltf's images,
+// textures and materials are dropped first; vertex positions do not depend on them.
+function withoutImages(bytes) {
+  const json = JSON.parse(bytes.toString('utf8'));
+  for (const key of ['images', 'textures', 'samplers', 'materials']) delete json[key];
+  for (const mesh of json.meshes || []) for (const primitive of mesh.primitives || []) delete primitive.material;
+  return Buffer.from(JSON.stringify(json));
+}
+
 function load(path) {
-  const bytes = fs.readFileSync(path);
+  let bytes = fs.readFileSync(path);
+  if (path.toLowerCase().endsWith('.gltf')) bytes = withoutImages(bytes);
   const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
   return new Promise((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
 }
