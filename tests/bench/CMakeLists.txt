@@ -64,3 +64,10 @@ if(TARGET posemls_ui)
     endif()
   endif()
 endif()
+# Motion import (BVH, a glTF skin) beside Blender's importers (issue 35).
+add_executable(posemls_bench_import import_bench.cpp timing.cpp)
+target_include_directories(posemls_bench_import PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(posemls_bench_import PRIVATE posemls::core posemls_test_paths nlohmann_json::nlohmann_json
+  posemls_warnings posemls_optimise)
+add_test(NAME bench.import_quick_smoke COMMAND posemls_bench_import --quick)
+set_tests_properties(bench.import_quick_smoke PROPERTIES LABELS bench TIMEOUT 600)
