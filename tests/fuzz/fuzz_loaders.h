@@ -167,11 +167,10 @@ inline void fuzzProject(const InputFolder& files, std::string_view bytes) {
           "a loaded project does not survive saveProject");
 }
 
-/// The gltf_scene target (gltf_scene_builder.h): the glTF its choices build, written
-/// beside the side files it may name, read as a mesh, as a skin with its clips and as a
-/// motion. Each reader must succeed with what it promises or refuse with posemls::Error;
-/// the first refusal is rethrown once all three have run.
-inline void fuzzGltfScene(const InputFolder& files, std::string_view bytes) {
+/// The glTF the choices in `bytes` build (gltf_scene_builder.h), written as
+/// <folder>/scene/input.gltf beside the side files it may name (input.bin, pipe.bin a FIFO,
+/// link.bin a symlink out of the folder, ../outside.bin). Returns its path.
+inline std::filesystem::path writeGltfScene(const InputFolder& files, std::string_view bytes) {
   const std::filesystem::path dir = files.folder() / "scene";
   if (!std::filesystem::exists(dir / "pipe.bin")) {
     std::filesystem::create_directories(dir / "sub");
@@ -183,11 +182,16 @@ inline void fuzzGltfScene(const InputFolder& files, std::string_view bytes) {
     ::mkfifo((dir / "pipe.bin").c_str(), 0600);
   }
   const std::filesystem::path path = dir / "input.gltf";
-  {
-    const std::string text = buildGltfScene(bytes);
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out << text;
-  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << buildGltfScene(bytes);
+  return path;
+}
+
+/// The gltf_scene target: the glTF writeGltfScene makes read as a mesh, as a skin with its
+/// clips and as a motion. Each reader must succeed with what it promises or refuse with
+/// posemls::Error; the first refusal is rethrown once all three have run.
+inline void fuzzGltfScene(const InputFolder& files, std::string_view bytes) {
+  const std::filesystem::path path = writeGltfScene(files, bytes);
   std::exception_ptr refused;
   const auto attempt = [&](const auto& read) {
     try {

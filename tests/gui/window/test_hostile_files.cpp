@@ -1,6 +1,8 @@
 // Hostile scene files in the window (issue 36): opening a glTF whose nodes are a chain
 // 100,000 deep, or whose buffer URI leaves its folder, and importing a BVH 100,000 joints
-// deep each show the error, and the document open before stays open and unchanged.
+// deep each show the error, and the document open before stays open and unchanged; so do
+// the structure-aware fuzzer's kept glTF cases (tests/data/fuzz_regressions/gltf_scene),
+// opened and imported as a motion.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +12,7 @@
 #include <functional>
 
 #include "actions/motion_actions.h"
+#include "fuzz/fuzz_loaders.h"
 #include "posing_fixture.h"
 #include "test_paths.h"
 
@@ -65,6 +68,39 @@ TEST_F(HostileFiles, AHostileFileShowsItsErrorAndKeepsTheDocumentOpen) {
     EXPECT_EQ(document().project()->clips.size(), clips);
     EXPECT_EQ(document().undoStack()->index(), steps) << "no undo step";
   }
+  errors_.clear();
+}
+
+TEST_F(HostileFiles, TheFuzzersKeptGltfScenesShowTheirErrorsAndKeepTheDocument) {
+  openExample();
+  const QString before = document().filePath();
+  const std::size_t handles = document().rig().handles.size(), clips = document().project()->clips.size();
+  const int steps = document().undoStack()->index();
+  const fuzz::InputFolder folder(test::scratchDir("gui_hostile_scenes"));
+  std::size_t cases = 0;
+  for (const auto& entry : fs::directory_iterator(test::sourceDir() / "tests" / "data" / "fuzz_regressions" / "gltf_scene")) {
+    if (entry.path().extension() != ".bin") continue;
+    fs::path expectFile = entry.path();
+    expectFile += ".expect";
+    std::string expected;
+    std::getline(std::ifstream(expectFile), expected);
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    const fs::path file = fuzz::writeGltfScene(folder, bytes);
+    SCOPED_TRACE(entry.path().filename().string() + ": " + expected);
+    ++cases;
+    for (const bool asMotion : {false, true}) {
+      errors_.clear();
+      EXPECT_FALSE(asMotion ? window_.motions().importMotion(toQString(file)) : window_.openFile(toQString(file)));
+      ASSERT_EQ(errors_.size(), 1) << errors_.join("\n").toStdString();
+      EXPECT_TRUE(errors_.front().contains(QString::fromStdString(expected))) << errors_.front().toStdString();
+      EXPECT_EQ(document().filePath(), before);
+      EXPECT_EQ(document().rig().handles.size(), handles);
+      EXPECT_EQ(document().project()->clips.size(), clips);
+      EXPECT_EQ(document().undoStack()->index(), steps);
+    }
+  }
+  EXPECT_GE(cases, 10u);
   errors_.clear();
 }
 
