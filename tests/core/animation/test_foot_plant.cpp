@@ -16,6 +16,7 @@
 #include "posemls/mesh/mesh_io.h"
 #include "posemls/rig/rig_fit.h"
 #include "posemls/rig/rig_io.h"
+#include "test_handles.h"
 #include "test_paths.h"
 
 namespace posemls {
@@ -101,13 +102,7 @@ TEST(FootPlant, TheCmuWalksPlantedFeetHoldStill) {
 TEST(FootPlant, ARigWithoutLegsIsRefused) {
   Rig rig;
   rig.name = "stick";
-  RigHandle h;
-  h.name = "only";
-  h.type = HandleType::Ellipsoid;
-  h.head = {0, 0, 0};
-  h.tail = {0, 1, 0};
-  h.radius = 0.1f;
-  rig.handles.push_back(h);
+  rig.handles.push_back(test::bone("only", {0, 0, 0}, {0, 1, 0}, -1));
   Clip clip;
   clip.name = "c";
   clip.endFrame = 10.0;

@@ -17,6 +17,7 @@
 #include "posemls/import/motion_retarget.h"
 #include "posemls/mesh/geometry.h"
 #include "posemls/mesh/mesh_io.h"
+#include "test_handles.h"
 #include "test_paths.h"
 
 namespace posemls {
@@ -24,14 +25,7 @@ namespace {
 
 std::filesystem::path cesiumMan() { return test::sharedMesh("../anim/CesiumMan.gltf"); }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ProjectError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string errorOf(const std::function<void()>& f) { return test::errorOf<ProjectError>(f); }
 
 TEST(GltfMotion, CesiumMansWalkOnItsOwnSkinIsTheFilesClip) {
   if (!std::filesystem::exists(cesiumMan())) GTEST_SKIP() << "needs " << cesiumMan();
