@@ -1,6 +1,7 @@
 #include "cli_args.h"
 
 #include <charconv>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 
@@ -76,11 +77,21 @@ double toNumber(const std::string& text, const std::string& option) {
   }
 }
 
-long toInteger(const std::string& text, const std::string& option) {
-  long value = 0;
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || value < 0)
-    throw UsageError("option " + option + ": '" + text + "' is not a non-negative integer");
+float toFloat(const std::string& text, const std::string& option) {
+  const double value = toNumber(text, option);
+  if (std::abs(value) > double(std::numeric_limits<float>::max()))
+    throw UsageError("option " + option + ": " + text + " is beyond the range of a float (about 3.4e38)");
+  return float(value);
+}
+
+long long toInteger(const std::string& text, const std::string& option, long long min, long long max) {
+  long long value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  const std::string range = std::to_string(min) + " to " + std::to_string(max);
+  if (end != text.data() + text.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
+    throw UsageError("option " + option + ": '" + text + "' is not an integer (expected " + range + ")");
+  if (ec == std::errc::result_out_of_range || value < min || value > max)
+    throw UsageError("option " + option + ": " + text + " is out of range (expected " + range + ")");
   return value;
 }
 

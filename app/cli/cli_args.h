@@ -39,7 +39,10 @@ class Args {
 
 /// Parses a double or throws UsageError naming the option.
 double toNumber(const std::string& text, const std::string& option);
-/// Parses a non-negative integer or throws UsageError naming the option.
-long toInteger(const std::string& text, const std::string& option);
+/// Parses a number a float holds (finite, within +-FLT_MAX) or throws UsageError naming the option.
+float toFloat(const std::string& text, const std::string& option);
+/// Parses an integer in [min, max] or throws UsageError naming the option and the range
+/// (digits beyond the range are refused, never wrapped).
+long long toInteger(const std::string& text, const std::string& option, long long min, long long max);
 
 }  // namespace posemls::cli

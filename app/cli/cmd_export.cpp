@@ -20,6 +20,9 @@ namespace posemls::cli {
 
 namespace {
 
+constexpr long long kMaxFrameStep = 20000000;      // a clip's range is within +-1e7 frames
+constexpr long long kMaxTargetsOption = 1000000;   // more morph targets than any viewer loads
+
 void readSkinOptions(Args& args, SkinExportOptions& skin) {
   skin.enabled = args.flag("--skin");
   const auto influences = args.option("--influences");
@@ -27,7 +30,7 @@ void readSkinOptions(Args& args, SkinExportOptions& skin) {
   if (!skin.enabled && (influences || correctives))
     throw UsageError(std::string("option ") + (influences ? "--influences" : "--correctives") + ": only with --skin");
   if (influences) {
-    skin.influences = int(toInteger(*influences, "--influences"));
+    skin.influences = int(toInteger(*influences, "--influences", 4, 8));
     if (skin.influences != 4 && skin.influences != 8) throw UsageError("option --influences: expected 4 or 8");
   }
   if (correctives) {
@@ -41,7 +44,8 @@ void readSkinOptions(Args& args, SkinExportOptions& skin) {
 
 GltfExportOptions readExportOptions(Args& args) {
   GltfExportOptions options;
-  if (const auto targets = args.option("--targets")) {
+  const auto targets = args.option("--targets");
+  if (targets) {
     try {
       options.targets = targetEncodingFromName(*targets);
     } catch (const ExportError& e) {
@@ -53,13 +57,18 @@ GltfExportOptions readExportOptions(Args& args) {
     if (!(options.maxError > 0.0)) throw UsageError("option --max-error: expected a positive fraction of the diagonal");
   }
   if (const auto step = args.option("--frame-step")) {
-    options.frameStep = int(toInteger(*step, "--frame-step"));
-    if (options.frameStep < 1) throw UsageError("option --frame-step: expected an integer >= 1");
+    options.frameStep = int(toInteger(*step, "--frame-step", 1, kMaxFrameStep));
   }
-  if (const auto limit = args.option("--max-targets")) options.maxTargets = std::size_t(toInteger(*limit, "--max-targets"));
+  if (const auto limit = args.option("--max-targets"))
+    options.maxTargets = std::size_t(toInteger(*limit, "--max-targets", 0, kMaxTargetsOption));
   options.normals = !args.flag("--no-normals");
   options.handles = args.flag("--handles");
   readSkinOptions(args, options.skin);
+  // What a skin does not use is an error, not ignored.
+  if (options.skin.enabled && targets)
+    throw UsageError("option --targets: not with --skin (a skin's correctives are compressed targets: --correctives)");
+  if (options.skin.enabled && options.handles)
+    throw UsageError("option --handles: not with --skin (a skin's joints are the handles' animated nodes)");
   return options;
 }
 

@@ -23,9 +23,7 @@ int runFigure(Args& args) {
   const std::filesystem::path out = args.required("-o");
   FigureOptions options;
   if (auto resolution = args.option("--resolution")) {
-    const long value = toInteger(*resolution, "--resolution");
-    if (value < 64 || value > 400) throw UsageError("option --resolution: " + std::to_string(value) + " is outside [64, 400]");
-    options.resolution = static_cast<int>(value);
+    options.resolution = static_cast<int>(toInteger(*resolution, "--resolution", 64, 400));
   }
   args.finish();
 

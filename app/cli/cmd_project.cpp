@@ -10,6 +10,7 @@
 //   posemls-cli sample PROJECT (--time SECONDS | --frame N) [--clip NAME] -o OUT.(obj|ply)
 
 #include <iostream>
+#include <sstream>
 
 #include "cli_checks.h"
 #include "commands.h"
@@ -28,7 +29,7 @@ namespace posemls::cli {
 namespace {
 
 Eigen::Vector3f vector3(const std::vector<std::string>& values, const std::string& option) {
-  return {float(toNumber(values[0], option)), float(toNumber(values[1], option)), float(toNumber(values[2], option))};
+  return {toFloat(values[0], option), toFloat(values[1], option), toFloat(values[2], option)};
 }
 
 // Rotation from Euler angles in degrees: about x, then y, then z, in the rig's rest axes.
@@ -162,6 +163,7 @@ int runKey(Args& args) {
                      (control.part == IkControlName::Target ? "--translate, --at or --rotate-deg" : "--translate or --at") +
                      (control.part == IkControlName::Target ? " (and its chain's blend with --blend)" : ""));
   Clip& clip = project.clip();
+  std::ostringstream done;
   if (control.chain && !remove) {
     const IkChain& chain = *control.chain;
     if (blend && control.part == IkControlName::Pole)
@@ -184,27 +186,28 @@ int runKey(Args& args) {
       if (!(w >= 0.0 && w <= 1.0)) throw UsageError("option --blend: expected a number in [0, 1], got '" + *blend + "'");
       insertKey(clip, ikBlendTrack(chain), TranslationKey{frame, {float(w), 0.0f, 0.0f}, interpolation});
     }
-    std::cout << "keyed IK '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
+    done << "keyed IK '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
   } else if (remove) {
     std::vector<KeyId> keys;
     for (Channel c : {Channel::Translation, Channel::Rotation, Channel::Scale}) keys.push_back({handle, c, frame});
-    std::cout << "deleted " << deleteKeys(clip, keys) << " keys of '" << handle << "' at frame " << frame << "\n";
+    done << "deleted " << deleteKeys(clip, keys) << " keys of '" << handle << "' at frame " << frame << "\n";
   } else {
     if (!rotate && !translate && !scale && !scale2)
       throw UsageError("give --rotate-deg, --translate, --scale or --scale-along-across (or --delete)");
     if (rotate) insertKey(clip, handle, RotationKey{frame, eulerDegrees(vector3(*rotate, "--rotate-deg")), interpolation});
     if (translate) insertKey(clip, handle, TranslationKey{frame, vector3(*translate, "--translate"), interpolation});
     if (scale)
-      insertKey(clip, handle, ScaleKey{frame, Eigen::Vector2f::Constant(float(toNumber(*scale, "--scale"))), interpolation});
+      insertKey(clip, handle, ScaleKey{frame, Eigen::Vector2f::Constant(toFloat(*scale, "--scale")), interpolation});
     if (scale2)
       insertKey(
           clip, handle,
           ScaleKey{frame,
-                   {float(toNumber((*scale2)[0], "--scale-along-across")), float(toNumber((*scale2)[1], "--scale-along-across"))},
+                   {toFloat((*scale2)[0], "--scale-along-across"), toFloat((*scale2)[1], "--scale-along-across")},
                    interpolation});
-    std::cout << "keyed '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
+    done << "keyed '" << handle << "' at frame " << frame << " (" << interpolationName(interpolation) << ")\n";
   }
   saveProjectUnlessChanged(project, projectPath, readHash);
+  std::cout << done.str();  // said once it is saved: a refused save prints no "keyed"
   return 0;
 }
 
@@ -217,12 +220,13 @@ int runClip(Args& args) {
   const bool bakeIk = args.flag("--bake-ik");
   const std::string projectPath = args.positional("PROJECT");
   args.finish();
+  std::optional<std::size_t> baked;
   const std::string readHash = currentContentHash(projectPath);
   Project project = loadProject(projectPath);
   Clip& clip = project.clip();
   if (bakeIk) {
     if (project.rig.ikChains.empty()) throw ProjectError("project '" + projectPath + "': the rig has no IK chains to bake");
-    std::cout << "baked IK into " << bakeIkToFk(clip, project.rig) << " keys\n";
+    baked = bakeIkToFk(clip, project.rig);
   }
   if (fps) {
     // Retiming keeps each key's time; a rate so low that keys fall on one frame would merge them.
@@ -238,6 +242,7 @@ int runClip(Args& args) {
   if (current) project.currentFrame = frameNumber(*current, "--current-frame");
   validateClip(clip, "project '" + projectPath + "': clip '" + clip.name + "'");
   saveProjectUnlessChanged(project, projectPath, readHash);
+  if (baked) std::cout << "baked IK into " << *baked << " keys\n";
   std::cout << "clip '" << clip.name << "': frames " << clip.startFrame << " to " << clip.endFrame << " at " << clip.fps
             << " fps (" << clip.duration() << " s)" << (clip.loop ? ", looping" : "") << "\n";
   return 0;

@@ -13,11 +13,11 @@ DeformOptionArgs DeformOptionArgs::read(Args& args) {
   if (auto name = args.option("--mode")) o.mode = modeFromName(*name);
   if (auto name = args.option("--distance")) o.distance = distanceFromName(*name);
   if (auto name = args.option("--falloff")) o.falloff = falloffFromName(*name);
-  if (auto value = args.option("--alpha")) o.alpha = float(toNumber(*value, "--alpha"));
-  if (auto value = args.option("--band")) o.band = float(toNumber(*value, "--band"));
-  if (auto value = args.option("--frame-weight")) o.frameWeight = float(toNumber(*value, "--frame-weight"));
-  if (auto value = args.option("--reach")) o.reach = float(toNumber(*value, "--reach"));
-  if (auto value = args.option("--cutoff")) o.cutoff = float(toNumber(*value, "--cutoff"));
+  if (auto value = args.option("--alpha")) o.alpha = toFloat(*value, "--alpha");
+  if (auto value = args.option("--band")) o.band = toFloat(*value, "--band");
+  if (auto value = args.option("--frame-weight")) o.frameWeight = toFloat(*value, "--frame-weight");
+  if (auto value = args.option("--reach")) o.reach = toFloat(*value, "--reach");
+  if (auto value = args.option("--cutoff")) o.cutoff = toFloat(*value, "--cutoff");
   return o;
 }
 

@@ -145,8 +145,29 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
   writeFileAtomically(path, bytes, std::nullopt);
 }
 
-void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes, const std::optional<std::string>& readHash) {
-  if (path.empty() || !path.has_filename()) fail(path, "not a file name");
+namespace {
+
+/// The file a symlink (or a chain of them) names; `path` itself when it is no link. A
+/// rename over the link would replace the link by a file and leave its target stale.
+std::filesystem::path followLinks(const std::filesystem::path& path) {
+  std::filesystem::path at = path;
+  std::error_code error;
+  for (int hops = 0; std::filesystem::is_symlink(at, error); ++hops) {
+    if (hops >= 40) fail(path, "too many levels of symbolic links");
+    const std::filesystem::path next = std::filesystem::read_symlink(at, error);
+    if (error) fail(path, error.message());
+    at = next.is_absolute() ? next : at.parent_path() / next;
+  }
+  return at;
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::filesystem::path& given, std::string_view bytes, const std::optional<std::string>& readHash) {
+  if (given.empty() || !given.has_filename()) fail(given, "not a file name");
+  // Through a symlink: its target is written (beside it, atomically), the link kept.
+  const std::filesystem::path path = followLinks(given);
+  if (!path.has_filename()) fail(given, "not a file name");
   removeStaleTemporaries(path);
 
   // Create the temporary file; retry on the (unlikely) clash of names.

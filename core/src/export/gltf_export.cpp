@@ -1,6 +1,7 @@
 #include "posemls/export/gltf_export.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 
@@ -64,11 +65,25 @@ void dropNegligibleDeltas(MorphTargets& targets, TargetEncoding encoding, double
 /// weightsIntoUnitRange may need (0: no cap).
 std::size_t compressedCap(std::size_t maxTargets) { return maxTargets > 1 ? maxTargets - 1 : maxTargets; }
 
-/// Why a skinned export is above its bound, and what to do.
+/// Why an export is above its bound, and what to do: the limit that held is --max-targets
+/// when the targets reached it, else the baked frames (a basis has at most one target
+/// per frame).
+std::string boundWarning(const char* what, const char* kind, bool capped, std::size_t maxTargets, const ExportReport& report) {
+  const std::string limit = capped ? "the limit of " + std::to_string(maxTargets) + " " + kind + " (--max-targets) reaches"
+                                   : std::to_string(report.targets) + " " + kind + ", as many as the " +
+                                         std::to_string(report.frames) + " baked frames allow, reach";
+  const auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return std::string(text);
+  };
+  return std::string(what) + ": " + limit + " an error of " + number(report.maxError) + " (" + number(report.maxError / report.diagonal) +
+         " of the diagonal), above the bound " + number(report.errorBound) +
+         (capped ? "; raise --max-targets or --max-error" : "; raise --max-error or bake more frames (a smaller --frame-step)");
+}
+
 std::string skinWarning(std::size_t maxTargets, const ExportReport& report) {
-  return "skin: the limit of " + std::to_string(maxTargets) + " corrective targets reaches an error of " +
-         std::to_string(report.maxError) + " (" + std::to_string(report.maxError / report.diagonal) +
-         " of the diagonal), above the bound " + std::to_string(report.errorBound) + "; raise --max-targets or --max-error";
+  return boundWarning("skin", "corrective targets", maxTargets != 0 && report.targets >= maxTargets, maxTargets, report);
 }
 
 // ---- plan: every check and choice before any work --------------------------------------
@@ -185,9 +200,8 @@ MorphTargets encodeMorphTargets(const ExportPlan& plan, const BakedAnimation& ba
   report.maxError = plan.animated() ? reconstructionError(baked, rest.positions, targets) : 0.0;
   checkFiniteError(report.maxError);
   if (options.targets == TargetEncoding::Compressed && report.maxError > report.errorBound) {
-    report.warnings.push_back("compressed: the limit of " + std::to_string(options.maxTargets) + " targets reaches an error of " +
-                              std::to_string(report.maxError) + ", above the bound " + std::to_string(report.errorBound) +
-                              "; raise --max-targets or --max-error");
+    report.warnings.push_back(boundWarning("compressed", "targets", options.maxTargets != 0 && report.targets + 1 >= options.maxTargets,
+                                           options.maxTargets, report));
   }
   return targets;
 }

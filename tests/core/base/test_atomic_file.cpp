@@ -59,6 +59,29 @@ TEST(AtomicFile, WritesANewFile) {
   EXPECT_EQ(fs::file_size(folder / "empty.txt"), 0u);
 }
 
+// Issue 37: a rename over a link would replace it by a file and leave its target stale.
+TEST(AtomicFile, ThroughASymlinkItWritesTheTargetAndKeepsTheLink) {
+  const fs::path folder = posemls::test::scratchDir("atomic_symlink");
+  fs::create_directories(folder / "real");
+  posemls::writeFileAtomically(folder / "real" / "p.txt", "old\n");
+  fs::create_symlink("real/p.txt", folder / "link.txt");
+  fs::create_symlink("link.txt", folder / "chain.txt");
+  posemls::writeFileAtomically(folder / "chain.txt", "new\n", posemls::currentContentHash(folder / "chain.txt"));
+  EXPECT_TRUE(fs::is_symlink(folder / "chain.txt"));
+  EXPECT_TRUE(fs::is_symlink(folder / "link.txt"));
+  EXPECT_EQ(readText(folder / "real" / "p.txt"), "new\n");
+  EXPECT_EQ(filesIn(folder / "real"), 2u) << "the file and its lock, no temporary";
+  // A dangling link: its target is created, the link kept.
+  fs::create_symlink("real/q.txt", folder / "dangling.txt");
+  posemls::writeFileAtomically(folder / "dangling.txt", "q\n");
+  EXPECT_TRUE(fs::is_symlink(folder / "dangling.txt"));
+  EXPECT_EQ(readText(folder / "real" / "q.txt"), "q\n");
+  // A loop is an error naming the file, nothing written.
+  fs::create_symlink("loop_b.txt", folder / "loop_a.txt");
+  fs::create_symlink("loop_a.txt", folder / "loop_b.txt");
+  EXPECT_THROW(posemls::writeFileAtomically(folder / "loop_a.txt", "x"), posemls::Error);
+}
+
 TEST(AtomicFile, ReplacesAnExistingFileAndKeepsItsPermissions) {
   const fs::path folder = posemls::test::scratchDir("atomic_replace");
   const fs::path path = folder / "a.txt";

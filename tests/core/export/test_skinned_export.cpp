@@ -148,7 +148,7 @@ TEST(SkinnedExport, AnUnmeetableBoundWritesWhatItReachedWithAWarning) {
   EXPECT_EQ(report.targets, 2u);
   EXPECT_GT(report.maxError, report.errorBound);
   ASSERT_EQ(report.warnings.size(), 1u);
-  EXPECT_NE(report.warnings[0].find("corrective targets reaches an error of"), std::string::npos) << report.warnings[0];
+  EXPECT_NE(report.warnings[0].find("the limit of 2 corrective targets (--max-targets) reaches an error of"), std::string::npos) << report.warnings[0];
   EXPECT_VALID_GLTF(file);
 }
 

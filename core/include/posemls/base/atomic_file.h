@@ -14,6 +14,7 @@ namespace posemls {
 /// flushed and fsync'ed, then renamed over `path`. On any failure the temporary file
 /// is removed, `path` is left as it was, and posemls::Error is thrown with a message
 /// "cannot write '<path>': <reason>".
+/// Through a symlink (or a chain) the file it names is written so, and the link stays.
 /// Temporary files of this naming (".<name>.tmp-<pid>-...") that a killed writer left
 /// beside `path` are removed first, when their pid no longer runs.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);

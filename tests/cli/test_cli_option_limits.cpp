@@ -1,0 +1,94 @@
+// Option values and what is said (issue 37): integers beyond their range are refused, not
+// wrapped (4294967300 is not 4); options a mode does not use are errors; a warning names
+// the limit that held; a key whose save is refused prints no "keyed"; a save through a
+// symlinked project writes its target and keeps the link.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli_runner.h"
+#include "posemls/project/project.h"
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+
+namespace posemls {
+namespace {
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+const fs::path& waveProject() {
+  static const auto path = test::sourceDir() / "examples" / "01_figure_wave" / "figure_wave.posemls";
+  return path;
+}
+
+TEST(CliOptionLimits, IntegersOutOfRangeAreRefusedNotWrapped) {
+  const auto out = test::scratchDir("cli_option_limits") / "x.glb";
+  const struct {
+    const char* args;
+    const char* expected;
+  } cases[] = {
+      {"--skin --influences 4294967300", "option --influences: 4294967300 is out of range (expected 4 to 8)"},
+      {"--frame-step 4294967297", "option --frame-step: 4294967297 is out of range (expected 1 to 20000000)"},
+      {"--frame-step 99999999999999999999999", "option --frame-step: 99999999999999999999999 is out of range"},
+      {"--max-targets -1", "option --max-targets: -1 is out of range (expected 0 to 1000000)"},
+      {"--frame-step 2.5", "option --frame-step: '2.5' is not an integer"},
+      {"--skin --targets per-frame", "option --targets: not with --skin"},
+      {"--skin --handles", "option --handles: not with --skin"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::runCli("export " + quoted(waveProject()) + " -o " + quoted(out) + " " + c.args);
+    EXPECT_EQ(r.exitCode, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  const auto figure = test::runCli("figure -o " + quoted(out.parent_path() / "f.obj") + " --resolution 4294967360");
+  EXPECT_EQ(figure.exitCode, 2);
+  EXPECT_NE(figure.output.find("4294967360 is out of range (expected 64 to 400)"), std::string::npos) << figure.output;
+  const auto scale = test::runCli("key " + quoted(waveProject()) + " --handle upper_arm.L --frame 3 --scale 1e39");
+  EXPECT_EQ(scale.exitCode, 2);
+  EXPECT_NE(scale.output.find("beyond the range of a float"), std::string::npos) << scale.output;
+}
+
+TEST(CliOptionLimits, ABoundWarningNamesTheLimitThatHeld) {
+  const auto dir = test::scratchDir("cli_option_warning");
+  // Every baked frame a corrective, and still above a 1e-30 bound: the frames are the limit.
+  const auto frames = test::runCli("export " + quoted(waveProject()) + " -o " + quoted(dir / "a.glb") +
+                                   " --skin --correctives compressed --max-error 1e-30 --frame-step 4");
+  ASSERT_EQ(frames.exitCode, 0) << frames.output;
+  EXPECT_NE(frames.output.find("as many as the"), std::string::npos) << frames.output;
+  EXPECT_EQ(frames.output.find("the limit of 256"), std::string::npos) << "256 is not what held\n" << frames.output;
+  // A small --max-targets is the limit that holds, and the warning says so.
+  const auto capped = test::runCli("export " + quoted(waveProject()) + " -o " + quoted(dir / "b.glb") +
+                                   " --skin --correctives compressed --max-error 1e-30 --max-targets 3");
+  ASSERT_EQ(capped.exitCode, 0) << capped.output;
+  EXPECT_NE(capped.output.find("the limit of 3 corrective targets (--max-targets)"), std::string::npos) << capped.output;
+}
+
+TEST(CliOptionLimits, SavingThroughASymlinkWritesItsTargetAndKeepsTheLink) {
+  const auto dir = test::scratchDir("cli_symlink_save");
+  fs::copy_file(waveProject(), dir / "real.posemls", fs::copy_options::overwrite_existing);
+  fs::remove(dir / "link.posemls");
+  fs::create_symlink("real.posemls", dir / "link.posemls");
+  const auto r = test::runCli("key " + quoted(dir / "link.posemls") + " --handle upper_arm.L --frame 7 --rotate-deg 0 0 30");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(fs::is_symlink(dir / "link.posemls")) << "the link stays a link";
+  const Project real = loadProject(dir / "real.posemls");
+  EXPECT_TRUE(real.clip().tracks.count("upper_arm.L")) << "the target has the key";
+  EXPECT_NE(findKey(real.clip().tracks.at("upper_arm.L").rotation, 7.0), -1);
+
+  // A save that is refused prints no "keyed": a folder where the save's lock file goes
+  // makes it fail (for root too), after the key was made in memory.
+  fs::copy_file(dir / "real.posemls", dir / "p.posemls", fs::copy_options::overwrite_existing);
+  fs::create_directories(dir / ".p.posemls.lock");
+  const auto refused = test::runCli("key " + quoted(dir / "p.posemls") + " --handle upper_arm.L --frame 9 --rotate-deg 0 0 30");
+  EXPECT_NE(refused.exitCode, 0);
+  EXPECT_NE(refused.output.find("cannot create the lock file"), std::string::npos) << refused.output;
+  EXPECT_EQ(refused.output.find("keyed"), std::string::npos) << "nothing said done before it is\n" << refused.output;
+  fs::remove_all(dir / ".p.posemls.lock");
+}
+
+}  // namespace
+}  // namespace posemls
