@@ -13,8 +13,7 @@ namespace posemls::cli {
 
 /// Frames the commands accept: |frame| <= 1e7 (46 hours at 60 fps).
 inline constexpr double kMaxFrame = 1e7;
-/// Frame rates the commands accept (glTF keeps times in float seconds).
-inline constexpr double kMinFps = 0.1, kMaxFps = 1000.0;
+// Frame rates: core's kMinFps and kMaxFps (animation.h), which every clip keeps.
 
 /// `text` as a frame for `option`; UsageError "option --frame: expected a frame from
 /// -1e+07 to 1e+07, got 1e+300" beyond kMaxFrame.

@@ -90,5 +90,23 @@ TEST(CliOptionLimits, SavingThroughASymlinkWritesItsTargetAndKeepsTheLink) {
   fs::remove_all(dir / ".p.posemls.lock");
 }
 
+TEST(CliOptionLimits, AFrameRateBeyondFloatTimesIsRefusedNamingTheFile) {
+  const auto dir = test::scratchDir("cli_fps_extremes");
+  std::ifstream in(waveProject());
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  for (const char* fps : {"1e300", "1e-300"}) {
+    std::string changed = text;
+    const auto at = changed.find("\"fps\": ");
+    ASSERT_NE(at, std::string::npos);
+    changed.replace(at, changed.find_first_of(",}", at) - at, std::string("\"fps\": ") + fps);
+    std::ofstream(dir / "p.posemls") << changed;
+    const auto r = test::runCli("export " + quoted(dir / "p.posemls") + " -o " + quoted(dir / "p.glb"));
+    EXPECT_EQ(r.exitCode, 1) << fps << "\n" << r.output;
+    EXPECT_NE(r.output.find("p.posemls"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("must be from 0.1 to 1000"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "p.glb"));
+  }
+}
+
 }  // namespace
 }  // namespace posemls

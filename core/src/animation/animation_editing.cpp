@@ -241,8 +241,9 @@ void retimeClip(Clip& clip, double factor) {
 }
 
 void setClipFps(Clip& clip, double fps, bool keepTimes) {
-  if (!(std::isfinite(fps) && fps > 0.0))
-    throw ProjectError(clipLabel(clip) + ": fps must be positive, got " + formatNumber(fps));
+  if (!(fps >= kMinFps && fps <= kMaxFps))
+    throw ProjectError(clipLabel(clip) + ": fps must be from " + formatNumber(kMinFps) + " to " + formatNumber(kMaxFps) + ", got " +
+                       formatNumber(fps));
   if (keepTimes) retimeClip(clip, fps / clip.fps);
   clip.fps = fps;
 }
@@ -406,8 +407,9 @@ bool clipsEqual(const Clip& a, const Clip& b) {
 
 void validateClip(const Clip& clip, const std::string& where) {
   const std::string label = (where.empty() ? "" : where + ": ") + clipLabel(clip);
-  if (!(std::isfinite(clip.fps) && clip.fps > 0.0))
-    throw ProjectError(label + ": fps must be positive, got " + formatNumber(clip.fps));
+  if (!(clip.fps >= kMinFps && clip.fps <= kMaxFps))
+    throw ProjectError(label + ": fps must be from " + formatNumber(kMinFps) + " to " + formatNumber(kMaxFps) + ", got " +
+                       formatNumber(clip.fps));
   if (!std::isfinite(clip.startFrame) || !std::isfinite(clip.endFrame))
     throw ProjectError(label + ": start and end frames must be finite");
   if (clip.endFrame < clip.startFrame)

@@ -221,7 +221,9 @@ Clip clipFromJson(const json& doc, const std::string& where) {
   clip.name = doc["name"].get<std::string>();
   const std::string label = where + ": clip '" + clip.name + "'";
   clip.fps = optionalDouble(doc, "fps", clip.fps, label);
-  if (!(clip.fps > 0.0)) throw ProjectError(label + ": field 'fps': must be positive, got " + formatNumber(clip.fps));
+  if (!(clip.fps >= kMinFps && clip.fps <= kMaxFps))
+    throw ProjectError(label + ": field 'fps': must be from " + formatNumber(kMinFps) + " to " + formatNumber(kMaxFps) + ", got " +
+                       formatNumber(clip.fps));
   clip.startFrame = optionalDouble(doc, "start", clip.startFrame, label);
   clip.endFrame = optionalDouble(doc, "end", clip.endFrame, label);
   if (clip.endFrame < clip.startFrame)

@@ -152,6 +152,18 @@ ExportPlan planExport(const Mesh& rest, const Deformer& deformer, const Rig& rig
           " frame instead. Use --targets compressed, a larger --frame-step, or --max-targets N to lift the limit");
     }
   }
+  // glTF keeps key times in float seconds: they must still increase (validateClip's fps
+  // range keeps real clips far from it; this is the file's own rule, checked before work).
+  for (const Clip* clip : plan.clips) {
+    float previous = -1.0f;
+    for (const double frame : bakeFrames(*clip, plan.frameStep)) {
+      const float time = float((frame - clip->startFrame) / clip->fps);
+      if (!std::isfinite(time) || !(time > previous))
+        throw ExportError(plan.context + ": clip '" + clip->name + "': at frame " + std::to_string(frame) + " and " +
+                          std::to_string(clip->fps) + " fps its time does not increase in a glTF's float seconds");
+      previous = time;
+    }
+  }
   report.frameStep = plan.frameStep;
   return plan;
 }

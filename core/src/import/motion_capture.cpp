@@ -7,6 +7,7 @@
 #include <cctype>
 
 #include "import/gltf_motion.h"
+#include "posemls/animation/animation.h"
 #include "posemls/base/errors.h"
 
 namespace posemls {
@@ -19,6 +20,9 @@ MotionCapture captureOfBvh(const BvhMotion& motion, const std::string& label) {
   MotionCapture capture;
   capture.frames = motion.frames;
   capture.fps = 1.0 / motion.frameTime;
+  if (!(capture.fps >= kMinFps && capture.fps <= kMaxFps))
+    throw ProjectError(label + ": Frame Time " + std::to_string(motion.frameTime) + " s is " + std::to_string(capture.fps) +
+                       " fps, outside the " + std::to_string(kMinFps) + " to " + std::to_string(kMaxFps) + " a clip may have");
   for (const BvhJoint& j : motion.joints) {
     CaptureJoint c{j.name, j.parent, j.offset, j.endSite};
     if (j.parent >= 0) c.rest += capture.joints[std::size_t(j.parent)].rest;

@@ -188,7 +188,7 @@ TEST(ClipJson, ErrorsNameTheClipTrackKeyAndField) {
                 "\"linear\" or \"bezier\", got \"cubic\"");
   EXPECT_EQ(waveError(R"([0, 0, 0, 2])", R"([0, 0, 0, 0])"),
             p + "clip 'wave': track 'forearm.L': rotation key 3: field 'value': quaternion has zero length");
-  EXPECT_EQ(waveError(R"("fps": 24)", R"("fps": 0)"), p + "clip 'wave': field 'fps': must be positive, got 0");
+  EXPECT_EQ(waveError(R"("fps": 24)", R"("fps": 0)"), p + "clip 'wave': field 'fps': must be from 0.1 to 1000, got 0");
   EXPECT_EQ(waveError(R"("end": 49)", R"("end": 0)"), p + "clip 'wave': field 'end': 0 is before the start frame 1");
 
   // The rest by substring.
@@ -197,7 +197,7 @@ TEST(ClipJson, ErrorsNameTheClipTrackKeyAndField) {
   };
   EXPECT_TRUE(has(waveError(R"("name": "wave")", R"("name": 3)"), p + "clip: field 'name': expected a string"));
   EXPECT_TRUE(has(waveError(R"("fps": 24)", R"("fps": "fast")"), "clip 'wave': field 'fps': expected a number"));
-  EXPECT_TRUE(has(waveError(R"("fps": 24)", R"("fps": -24)"), "field 'fps': must be positive, got -24"));
+  EXPECT_TRUE(has(waveError(R"("fps": 24)", R"("fps": -24)"), "field 'fps': must be from 0.1 to 1000, got -24"));
   EXPECT_TRUE(has(waveError(R"("start": 1)", R"("start": [1])"), "clip 'wave': field 'start': expected a number"));
   EXPECT_TRUE(has(waveError(R"("loop": true)", R"("loop": 1)"), "clip 'wave': field 'loop': expected true or false"));
   EXPECT_TRUE(has(waveError(R"("tracks": {)", R"("tracks": [], "x": {)"),

@@ -132,7 +132,7 @@ TEST(Clip, SetFpsKeepsTimesOrFrames) {
   setClipFps(frames, 15, false);
   EXPECT_EQ(framesOf(frames.tracks.at("upper").translation), framesOf(original.tracks.at("upper").translation));
   EXPECT_DOUBLE_EQ(frames.duration(), 4.0);
-  EXPECT_EQ(errorOf([&] { setClipFps(clip, -1); }), "clip 'test': fps must be positive, got -1");
+  EXPECT_EQ(errorOf([&] { setClipFps(clip, -1); }), "clip 'test': fps must be from 0.1 to 1000, got -1");
 }
 
 TEST(Clip, SetInterpolationOfSelectedKeys) {

@@ -56,7 +56,12 @@ TEST(Clip, ValidateClipNamesTheProblem) {
   Clip bad = clip;
   bad.fps = 0;
   EXPECT_EQ(errorOf([&] { validateClip(bad, "project 'p.posemls'"); }),
-            "project 'p.posemls': clip 'test': fps must be positive, got 0");
+            "project 'p.posemls': clip 'test': fps must be from 0.1 to 1000, got 0");
+  bad.fps = 1e300;  // every frame at time 0 in a glTF's float seconds
+  EXPECT_EQ(errorOf([&] { validateClip(bad, "project 'p.posemls'"); }),
+            "project 'p.posemls': clip 'test': fps must be from 0.1 to 1000, got 1e+300");
+  bad.fps = 1e-300;
+  EXPECT_NE(errorOf([&] { validateClip(bad, ""); }).find("fps must be from 0.1 to 1000"), std::string::npos);
   bad = clip;
   bad.endFrame = -1;
   EXPECT_EQ(errorOf([&] { validateClip(bad, "project 'p.posemls'"); }),

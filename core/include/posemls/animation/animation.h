@@ -93,6 +93,10 @@ struct ChannelSet {
 /// Keys whose frames differ by at most this are the same key.
 inline constexpr double kFrameEpsilon = 1e-6;
 
+/// The frame rates a clip may have (validateClip): glTF keeps times in float seconds, so a
+/// rate of 1e300 puts every frame at time 0 and one of 1e-300 at infinity.
+inline constexpr double kMinFps = 0.1, kMaxFps = 1000.0;
+
 /// Whether two frames are the same key's (within kFrameEpsilon).
 inline bool sameFrame(double a, double b) { return std::abs(a - b) <= kFrameEpsilon; }
 
