@@ -108,5 +108,20 @@ TEST(CliOptionLimits, AFrameRateBeyondFloatTimesIsRefusedNamingTheFile) {
   }
 }
 
+TEST(CliOptionLimits, ResultsBeyondWhatAFloatMeasuresAreRefused) {
+  const auto dir = test::scratchDir("cli_beyond_float");
+  fs::copy_file(waveProject(), dir / "p.posemls", fs::copy_options::overwrite_existing);
+  // 3e38 is a float, but the posed arm's coordinates then overflow every length.
+  const auto keyed = test::runCli("key " + quoted(dir / "p.posemls") + " --handle upper_arm.L --frame 0 --scale 3e38");
+  ASSERT_EQ(keyed.exitCode, 0) << keyed.output;
+  const auto sampled = test::runCli("sample " + quoted(dir / "p.posemls") + " --frame 0 -o " + quoted(dir / "out.obj"));
+  EXPECT_EQ(sampled.exitCode, 1) << sampled.output;
+  EXPECT_NE(sampled.output.find("deform: "), std::string::npos) << sampled.output;
+  EXPECT_FALSE(fs::exists(dir / "out.obj"));
+  const auto exported = test::runCli("export " + quoted(dir / "p.posemls") + " -o " + quoted(dir / "out.glb"));
+  EXPECT_EQ(exported.exitCode, 1) << exported.output;
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+}
+
 }  // namespace
 }  // namespace posemls

@@ -77,7 +77,7 @@ void reportNonFinite(std::size_t bad, const std::vector<Handle>& handles, const 
   std::size_t strongest = 0;
   for (std::size_t i = 1; i < handles.size(); ++i)
     if (weights.weightsOf(i)[bad] > weights.weightsOf(strongest)[bad]) strongest = i;
-  throw SolveError("deform: vertex " + std::to_string(bad) + " came out non-finite (NaN or Inf) in mode " + modeName(mode) +
+  throw SolveError("deform: vertex " + std::to_string(bad) + " came out non-finite (NaN, Inf or beyond 1e18) in mode " + modeName(mode) +
                    "; handle '" + handles[strongest].name +
                    "' weighs most there: check its position and radius, the pose's scales, and alpha");
 }

@@ -294,15 +294,20 @@ inline void writePositions(const Block& b, float* out, int count) {
   }
 }
 
-/// The first of `count` written xyz triples with a NaN or infinite coordinate, or
-/// `count`. Checked while the block is in cache: a separate pass over a 3M-vertex
-/// result cost 5-7 % of the frame. (x - x is 0 exactly when x is finite.)
+/// The largest coordinate a result may have: beyond it a mesh's lengths (its diagonal, an
+/// edge) overflow a float, so the file written would read back with an infinite size.
+inline constexpr float kMaxResultCoordinate = 1e18f;
+
+/// The first of `count` written xyz triples with a coordinate that is NaN, infinite or
+/// beyond kMaxResultCoordinate, or `count`. Checked while the block is in cache: a separate
+/// pass over a 3M-vertex result cost 5-7 % of the frame. (|x| <= limit is false for NaN.)
 inline int firstNonFinite(const float* xyz, int count) {
-  int finite = 1;
-  for (int k = 0; k < 3 * count; ++k) finite &= xyz[k] - xyz[k] == 0.0f;
-  if (finite) return count;
+  int usable = 1;
+  for (int k = 0; k < 3 * count; ++k) usable &= std::fabs(xyz[k]) <= kMaxResultCoordinate;
+  if (usable) return count;
+  const auto bad = [](float x) { return !(std::fabs(x) <= kMaxResultCoordinate); };
   for (int k = 0; k < count; ++k)
-    if (!std::isfinite(xyz[3 * k]) || !std::isfinite(xyz[3 * k + 1]) || !std::isfinite(xyz[3 * k + 2])) return k;
+    if (bad(xyz[3 * k]) || bad(xyz[3 * k + 1]) || bad(xyz[3 * k + 2])) return k;
   return count;
 }
 

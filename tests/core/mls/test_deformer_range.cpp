@@ -83,16 +83,16 @@ TEST(DeformerRange, HugeRadiusOrPoseScaleThrowsInsteadOfNaN) {
 }
 
 // The deformer checks each block's output as it writes it: the first bad vertex of a
-// block is found whatever the coordinate and kind (NaN, +Inf, -Inf), and a finite block
-// (huge values included) passes.
+// block is found whatever the coordinate and kind (NaN, +Inf, -Inf, beyond 1e18, where a
+// float's lengths overflow: issue 37's pose scale of 3e38), and a block within it passes.
 TEST(DeformerRange, BlockCheckFindsTheFirstNonFiniteVertex) {
   constexpr int kCount = 64;
   std::vector<float> xyz(3 * kCount);
-  for (int k = 0; k < 3 * kCount; ++k) xyz[std::size_t(k)] = float(k) * 1e36f - 1e38f;  // large, finite
+  for (int k = 0; k < 3 * kCount; ++k) xyz[std::size_t(k)] = float(k) * 1e16f - 1e18f;  // large, within the limit
   EXPECT_EQ(kernels::firstNonFinite(xyz.data(), kCount), kCount);
   EXPECT_EQ(kernels::firstNonFinite(xyz.data(), 0), 0);
   const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                       -std::numeric_limits<float>::infinity()};
+                       -std::numeric_limits<float>::infinity(), 3e38f, -1.5e18f};
   for (const float value : bad) {
     for (const int coordinate : {0, 1, 2}) {
       std::vector<float> block = xyz;
