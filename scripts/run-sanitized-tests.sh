@@ -50,7 +50,7 @@ for s in "${steps[@]}"; do
       # proxy's orientation at 43k and the BVH import's template fit (their code runs here
       # in the small cases: PieceBridges.Touching..., Weld.ASoup..., Bvh.*, MotionRetarget).
       ctest --preset asan \
-        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|CharacterCorpus|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)|^UpAxis\.DetectedOnMeshesTurnedEveryWay|^CliUpAxis\.|^Shipped/RigTemplate\.|^CliFitRig\.TheQuadruped|CliExportExamples.*per_frame|^PieceBridges\.(AFlap|ASplit)|^Weld\.TopologicalAndHeat|^Decimate\.TheProxyFaces|^CliImportMotion\.|^MotionExportInThree\.|^GltfSkinInThree\.|^FootPlant\.TheCmu' \
+        -E '^(FitTemplate|HardMeshCorpus|RigidityReport)\.|CharacterCorpus|FigureWave|^SkinnedExport\.(EightInfluences|EveryClip|AnUnmeetableBound|AFigureInMillimetres)|^UpAxis\.DetectedOnMeshesTurnedEveryWay|^CliUpAxis\.|^Shipped/RigTemplate\.|^CliFitRig\.TheQuadruped|CliExportExamples.*per_frame|^PieceBridges\.(AFlap|ASplit)|^Weld\.TopologicalAndHeat|^Decimate\.TheProxyFaces|^CliImportMotion\.|^MotionExportInThree\.|^GltfSkinInThree\.|^FootPlant\.TheCmu|^PoseEvaluation\.BakingALongClip' \
         -j "$jobs"
       ;;
     tsan)

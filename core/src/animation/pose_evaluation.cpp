@@ -1,5 +1,6 @@
 #include "posemls/animation/pose_evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "posemls/base/errors.h"
@@ -56,6 +57,30 @@ std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const 
   return out;
 }
 
+namespace {
+
+/// The frames (indices into `rotations`) a linear rotation track needs so that slerping
+/// between them stays within `tolerance` radians of every frame: a key where the next
+/// frame would break the run, at most `longest` frames apart (which bounds the check's cost).
+std::vector<std::size_t> sparseRotationKeys(const std::vector<double>& frames, const std::vector<Eigen::Quaternionf>& rotations,
+                                            float tolerance, std::size_t longest) {
+  const std::size_t n = frames.size();
+  std::vector<std::size_t> kept{0};
+  std::size_t from = 0;
+  for (std::size_t to = 2; to < n; ++to) {
+    bool fits = to - from <= longest;
+    for (std::size_t m = from + 1; m < to && fits; ++m) {
+      const float t = float((frames[m] - frames[from]) / (frames[to] - frames[from]));
+      fits = rotations[from].slerp(t, rotations[to]).angularDistance(rotations[m]) <= tolerance;
+    }
+    if (!fits) kept.push_back(from = to - 1);
+  }
+  if (n > 1) kept.push_back(n - 1);
+  return kept;
+}
+
+}  // namespace
+
 std::size_t bakeIkToFk(Clip& clip, const Rig& rig, int frameStep) {
   const std::string where = "clip '" + clip.name + "'";
   if (frameStep < 1) throw ProjectError(where + ": frame step must be at least 1, got " + std::to_string(frameStep));
@@ -65,16 +90,32 @@ std::size_t bakeIkToFk(Clip& clip, const Rig& rig, int frameStep) {
   std::vector<double> frames;
   for (double f = clip.startFrame; f <= clip.endFrame + kFrameEpsilon; f += frameStep) frames.push_back(f);
   if (clip.endFrame - frames.back() > kFrameEpsilon) frames.push_back(clip.endFrame);
-  // Evaluate every frame first: the keys written must not feed back into later frames.
-  std::vector<Pose> poses;
-  for (double f : frames) poses.push_back(evaluatePose(clip, rig, f));
+  // Every frame evaluated first (the keys written must not feed back into later frames),
+  // keeping only the chains' bones' rotations: a long clip's poses would not fit.
+  std::vector<int> bones;
+  for (const IkChain& chain : rig.ikChains)
+    for (const std::string& bone : {chain.upper, chain.lower, chain.end}) bones.push_back(rig.find(bone));
+  std::vector<std::vector<Eigen::Quaternionf>> rotations(bones.size(), std::vector<Eigen::Quaternionf>(frames.size()));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Pose pose = evaluatePose(clip, rig, frames[i]);
+    for (std::size_t k = 0; k < bones.size(); ++k) rotations[k][i] = pose.locals[std::size_t(bones[k])].rotation.normalized();
+  }
   std::size_t written = 0;
-  for (const IkChain& chain : rig.ikChains) {
-    for (const std::string& bone : {chain.upper, chain.lower, chain.end}) {
-      const int index = rig.find(bone);
-      for (std::size_t i = 0; i < frames.size(); ++i, ++written)
-        insertKey(clip, bone, RotationKey{frames[i], poses[i].locals[index].rotation, Interpolation::Linear});
+  for (std::size_t k = 0; k < bones.size(); ++k) {
+    const std::string& bone = rig.handles[std::size_t(bones[k])].name;
+    // The baked range is the bake's alone: keys left between the new ones would bend it.
+    auto& keys = clip.tracks[bone].rotation;
+    keys.erase(std::remove_if(keys.begin(), keys.end(),
+                              [&](const RotationKey& key) {
+                                return key.frame >= clip.startFrame - kFrameEpsilon && key.frame <= clip.endFrame + kFrameEpsilon;
+                              }),
+               keys.end());
+    for (const std::size_t i : sparseRotationKeys(frames, rotations[k], kBakeIkTolerance, kBakeIkLongestGap)) {
+      insertKey(clip, bone, RotationKey{frames[i], rotations[k][i], Interpolation::Linear});
+      ++written;
     }
+  }
+  for (const IkChain& chain : rig.ikChains) {
     HandleTrack& blend = clip.tracks[ikBlendTrack(chain)];
     blend.translation.clear();
     insertKey(clip, ikBlendTrack(chain), TranslationKey{clip.startFrame, Eigen::Vector3f::Zero(), Interpolation::Constant});

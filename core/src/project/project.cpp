@@ -193,9 +193,10 @@ Project newProject(const std::filesystem::path& meshPath, const Rig& rig, const 
   return p;
 }
 
-Project loadProject(const std::filesystem::path& path) {
-  const std::string where = projectLabel(path);
-  const json doc = json_fields::parseFile<ProjectError>(path, where);
+namespace {
+
+/// A project from its parsed document; `where` starts every message.
+Project projectFromJson(const json& doc, const std::string& where) {
   json_fields::checkFormat<ProjectError>(doc, "posemls-project", kProjectVersion, where);
   Project p;
   if (!doc.contains("mesh")) throw ProjectError(where + ": missing field 'mesh'");
@@ -231,6 +232,13 @@ Project loadProject(const std::filesystem::path& path) {
   return p;
 }
 
+}  // namespace
+
+Project loadProject(const std::filesystem::path& path) {
+  const std::string where = projectLabel(path);
+  return projectFromJson(json_fields::parseFile<ProjectError>(path, where), where);
+}
+
 namespace {
 
 void writeProject(const Project& project, const std::filesystem::path& path, const std::optional<std::string>& readHash) {
@@ -245,8 +253,20 @@ void writeProject(const Project& project, const std::filesystem::path& path, con
                     {"activeClip", project.activeClip},
                     {"currentFrame", project.currentFrame},
                     {"view", viewToJson(project.view)}};
+  const std::string text = doc.dump(1) + "\n";
+  // What is written must open again (issue 37): within the size loading allows, and read
+  // back by the same reader; else the old file stays.
+  const std::string refused = "cannot write '" + path.string() + "': ";
+  if (text.size() > kMaxJsonFileBytes)
+    throw ProjectError(refused + "the project would be " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                       std::to_string(kMaxJsonFileBytes) + " bytes a project may have to open again; nothing was written");
   try {
-    writeFileAtomically(path, doc.dump(1) + "\n", readHash);
+    (void)projectFromJson(json::parse(text), projectLabel(path));
+  } catch (const std::exception& e) {
+    throw ProjectError(refused + "it would not open again (" + e.what() + "); nothing was written");
+  }
+  try {
+    writeFileAtomically(path, text, readHash);
   } catch (const Error& e) {
     throw ProjectError(e.what());
   }

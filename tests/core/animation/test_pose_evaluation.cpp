@@ -56,8 +56,8 @@ TEST(PoseEvaluation, BakingIkToFkKeysReproducesThePoses) {
   std::vector<Pose> before;
   for (int f = 0; f <= 12; ++f) before.push_back(evaluatePose(clip, rig, f));
   const std::size_t written = bakeIkToFk(clip, rig, 1);
-  EXPECT_EQ(written, 3u * 13u + 1u);
-  EXPECT_EQ(clip.tracks.at("thigh.L").rotation.size(), 13u);
+  EXPECT_LE(written, 3u * 13u + 1u) << "at most a key per bone and frame";
+  EXPECT_GE(clip.tracks.at("thigh.L").rotation.size(), 2u);
   EXPECT_NEAR(sampleIkControls(clip, rig, 7)[0].blend, 0.0f, 0.0f);
   Rig fkOnly = rig;
   fkOnly.ikChains.clear();
@@ -65,9 +65,32 @@ TEST(PoseEvaluation, BakingIkToFkKeysReproducesThePoses) {
     const Pose after = evaluatePose(clip, rig, f);
     EXPECT_LT((footPivot(rig, after) - footPivot(rig, before[f])).norm(), 1e-5f) << "frame " << f;
     // With the chain gone the baked keys alone give the same pose.
-    EXPECT_LT((footPivot(fkOnly, sampleClip(clip, fkOnly, f)) - footPivot(rig, before[f])).norm(), 1e-5f) << "frame " << f;
+    EXPECT_LT((footPivot(fkOnly, sampleClip(clip, fkOnly, f)) - footPivot(rig, before[f])).norm(), 1e-4f) << "frame " << f;
   }
   EXPECT_THROW(bakeIkToFk(clip, rig, 0), ProjectError);
+}
+
+// Issue 37: `clip --bake-ik` on a 300,001-frame clip wrote a 334 MB project no command could
+// open. Keys go only where the IK turns a bone: a target that holds still between two keys
+// far apart costs a key every kBakeIkLongestGap frames, and the pose stays the IK's.
+TEST(PoseEvaluation, BakingALongClipKeysSparsely) {
+  const Rig rig = figureWithLegChain();
+  const IkChain& chain = rig.ikChains[0];
+  Clip clip;
+  clip.endFrame = 300000;
+  insertKey(clip, chain.name, TranslationKey{0, {0, 0.1f, 0.1f}, Interpolation::Linear});
+  insertKey(clip, chain.name, TranslationKey{300000, {0, 0.1f, 0.1f}, Interpolation::Linear});
+  insertKey(clip, "spine", TranslationKey{1000, {0, 0, 0}, Interpolation::Linear});
+  insertKey(clip, "spine", TranslationKey{1100, {0.04f, -0.1f, 0.05f}, Interpolation::Linear});
+  std::vector<Eigen::Vector3f> before;
+  for (double f : {0.0, 1050.0, 1100.0, 150000.0, 300000.0}) before.push_back(footPivot(rig, evaluatePose(clip, rig, f)));
+  const std::size_t written = bakeIkToFk(clip, rig, 1);
+  EXPECT_LT(written, 3u * (300000u / kBakeIkLongestGap + 300u)) << "not a key per frame";
+  Rig fkOnly = rig;
+  fkOnly.ikChains.clear();
+  std::size_t i = 0;
+  for (double f : {0.0, 1050.0, 1100.0, 150000.0, 300000.0})
+    EXPECT_LT((footPivot(fkOnly, sampleClip(clip, fkOnly, f)) - before[i++]).norm(), 1e-4f) << "frame " << f;
 }
 
 TEST(PoseEvaluation, ChainsRoundTripThroughRigAndProjectFiles) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <fstream>
 
 #include "posemls/project/project.h"
@@ -46,7 +48,19 @@ TEST(RigLimits, HundredThousandDeepRigFileAndProjectAreRefused) {
   // Within the handle limit but too deep, inside a project.
   Project project = newProject(chain(5000));
   project.mesh.builtinFigure = true;
-  saveProject(project, dir / "deep.posemls");
+  // Saving it is refused (what is written must open again: issue 37), the old file kept...
+  std::ofstream(dir / "deep.posemls") << "old";
+  EXPECT_NE(test::errorOf<ProjectError>([&] { saveProject(project, dir / "deep.posemls"); }).find("it would not open again"),
+            std::string::npos);
+  std::ifstream kept(dir / "deep.posemls");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(kept), {}), "old");
+  // ...and such a file made elsewhere is refused on opening.
+  Project small = newProject(chain(3));
+  small.mesh.builtinFigure = true;
+  saveProject(small, dir / "deep.posemls");
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(dir / "deep.posemls"));
+  doc["rig"] = nlohmann::json::parse(rigToJsonText(chain(5000)));
+  std::ofstream(dir / "deep.posemls") << doc.dump();
   EXPECT_EQ(test::errorOf<ProjectError>([&] { loadProject(dir / "deep.posemls"); }),
             "project 'deep.posemls': rig: " + depthMessage(kMaxRigDepth + 1));
 }

@@ -49,11 +49,19 @@ void evaluateFrame(const Deformer& deformer, const Rig& rig, const Clip& clip, d
 /// One-shot: deform `rest` by a solved `pose` of `rig` (builds a Deformer; for tests and scripts).
 std::vector<Eigen::Vector3f> deformMesh(const Mesh& rest, const Rig& rig, const Pose& pose, const DeformOptions& options = {});
 
-/// Bakes the IK of every chain into FK rotation keys of its three bones at every
-/// `frameStep`th whole frame from the clip's start (and its end), linear, and sets each
-/// chain's blend to 0 over the clip (one constant key), so the clip plays the same without
-/// IK. Returns the number of keys written. Throws ProjectError unless frameStep >= 1 and
-/// the clip's range is finite.
+/// How far (radians) a baked bone may turn from the IK pose between its keys, and the most
+/// frames between two of them.
+inline constexpr float kBakeIkTolerance = 1e-4f;
+inline constexpr std::size_t kBakeIkLongestGap = 240;
+
+/// Bakes the IK of every chain into FK rotation keys of its three bones, evaluated at every
+/// `frameStep`th whole frame from the clip's start (and its end) and keyed sparsely: linear
+/// keys only where the rotation would otherwise stray more than kBakeIkTolerance from the
+/// IK's (a chain whose target holds still gets a key every kBakeIkLongestGap frames, so a
+/// long clip stays small); the bones' rotation keys in the clip's range are replaced. Sets
+/// each chain's blend to 0 over the clip (one constant key), so the clip plays the same
+/// without IK. Returns the number of keys written. Throws ProjectError unless frameStep >= 1
+/// and the clip's range is finite.
 std::size_t bakeIkToFk(Clip& clip, const Rig& rig, int frameStep = 1);
 
 }  // namespace posemls
