@@ -1,6 +1,8 @@
 // posemls_bench_cloud: topological weights on point clouds (no faces): the k-d tree
 // neighbour graph, then one shortest-path pass per handle. Rows for 100k (the baseline
-// each ratio is against, measured in the same run), 300k and 1M points; 10M with --huge.
+// each ratio is against, measured in the same run), 300k and 1M points; 10M with --huge;
+// then clouds of copies (issue 37): 1M points at one place, and 800k on the shell with
+// 200k at the origin (a depth scan's invalid pixels), with how long a Cancel takes to stop.
 //
 //   posemls_bench_cloud [--quick] [--huge]
 //
@@ -18,6 +20,8 @@
 #include <vector>
 
 #include "mesh/spatial_order.h"
+#include "posemls/base/errors.h"
+#include "posemls/base/progress.h"
 #include "posemls/mls/edge_graph.h"
 #include "posemls/mls/weights.h"
 #include "posemls/rig/rig.h"
@@ -74,10 +78,11 @@ int main(int argc, char** argv) {
   const Rig rig = fiveHandles();
   WeightOptions options;
   options.distance = DistanceType::Topological;
-  std::printf("%10s %8s %10s %12s %12s %14s\n", "points", "handles", "graph s", "curve graph s", "weights s", "s/point ratio");
+  std::printf("%-22s %10s %8s %10s %12s %12s %14s %9s\n", "cloud", "points", "handles", "graph s", "curve graph s", "weights s",
+              "s/point ratio", "cancel s");
   double baseline = 0;
-  for (const std::size_t n : sizes) {
-    const Mesh cloud = shell(n);
+  const auto measure = [&](const char* label, const Mesh& cloud) {
+    const std::size_t n = cloud.positions.size();
     const double graph = secondsOf([&] { (void)buildEdgeGraph(cloud, options.knnNeighbours); });
     const double curveGraph = secondsOf([&] {
       Mesh renumbered;
@@ -87,9 +92,30 @@ int main(int argc, char** argv) {
     const double weights = secondsOf([&] { (void)computeWeights(cloud, rig.deformationHandles(), options); });
     const double perPoint = weights / double(n);
     if (baseline == 0) baseline = perPoint;
-    std::printf("%10zu %8zu %10.2f %13.2f %12.2f %14.2f\n", n, rig.handles.size(), graph, curveGraph, weights,
-                perPoint / baseline);
+    // Cancel asked for a third of the way in: the seconds until the work stops.
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    Clock::time_point asked{};
+    const ProgressCallback cancelling = [&](double) {
+      if (asked == Clock::time_point{} && Clock::now() - start > std::chrono::duration<double>(weights / 3.0)) asked = Clock::now();
+      return asked == Clock::time_point{};
+    };
+    try {
+      (void)computeWeights(cloud, rig.deformationHandles(), options, cancelling);
+    } catch (const Cancelled&) {
+    }
+    const double cancel = asked == Clock::time_point{} ? 0.0 : std::chrono::duration<double>(Clock::now() - asked).count();
+    std::printf("%-22s %10zu %8zu %10.2f %13.2f %12.2f %14.2f %9.3f\n", label, n, rig.handles.size(), graph, curveGraph, weights,
+                perPoint / baseline, cancel);
     std::fflush(stdout);
-  }
+  };
+  for (const std::size_t n : sizes) measure("shell", shell(n));
+  const std::size_t copies = quick ? 20000 : 1000000;
+  Mesh same;
+  same.positions.assign(copies, Eigen::Vector3f(0.3f, 0.2f, 0.1f));
+  measure("all at one place", same);
+  Mesh scan = shell(copies - copies / 5);
+  scan.positions.resize(copies, Eigen::Vector3f::Zero());
+  measure("shell + 20% at origin", scan);
   return 0;
 }

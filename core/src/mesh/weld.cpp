@@ -14,6 +14,20 @@ namespace {
 using Cloud = mesh_detail::PointCloud;
 using KdTree = mesh_detail::PointTree;
 
+/// nanoflann's result set for the points closer than a radius, stopping the search once it
+/// holds `cap` of them: a crowd at one place costs `cap`, not the crowd.
+struct CappedRadiusResult {
+  float radius2;
+  std::size_t cap;
+  std::vector<std::uint32_t>& found;
+  bool full() const { return true; }
+  float worstDist() const { return radius2; }
+  bool addPoint(float distance, std::uint32_t index) {
+    if (distance < radius2) found.push_back(index);
+    return found.size() < cap;
+  }
+};
+
 }  // namespace
 
 Weld findCoincidentVertices(const Mesh& mesh, float fraction) {
@@ -30,19 +44,21 @@ Weld findCoincidentVertices(const Mesh& mesh, float fraction) {
   const float radius2 = std::max(tolerance * tolerance, std::numeric_limits<float>::min());
   const Cloud cloud{mesh.positions};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  // Every pair within reach joined (on all cores): a set's root is its smallest vertex.
+  // Every vertex joined to the first few within reach (on all cores; a set's root is its
+  // smallest vertex): a crowd at one place (a scan's invalid pixels, 200k at the origin)
+  // joins through them at the cost of a few each, not of the crowd.
   mesh_detail::ConcurrentDisjointSets sets(n);
   bool any = false;
 #pragma omp parallel reduction(|| : any)
   {
-    std::vector<std::pair<std::uint32_t, float>> found;
-    nanoflann::SearchParams params;
-    params.sorted = false;
+    std::vector<std::uint32_t> found;
 #pragma omp for schedule(dynamic, 4096)
     for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
       const auto v = std::uint32_t(i);
-      tree.radiusSearch(mesh.positions[v].data(), radius2, found, params);
-      for (const auto& [u, d] : found)
+      found.clear();
+      CappedRadiusResult result{radius2, kWeldNeighbours + 1, found};
+      tree.findNeighbors(result, mesh.positions[v].data(), nanoflann::SearchParams());
+      for (const std::uint32_t u : found)
         if (u != v) sets.unite(u, v), any = true;
     }
   }

@@ -45,8 +45,7 @@ struct Buckets {
   std::vector<std::uint32_t> start, slots;
 };
 
-Buckets nearestNeighbourEdges(const Mesh& mesh, int knn, const ProgressCallback& progress) {
-  const auto& p = mesh.positions;
+Buckets nearestNeighbourEdges(const std::vector<Eigen::Vector3f>& p, int knn, const ProgressCallback& progress) {
   const std::size_t n = p.size();
   if (n < 2 || knn <= 0) return {std::vector<std::uint32_t>(n + 1, 0), {}};
   const Cloud cloud{p};
@@ -188,7 +187,27 @@ EdgeGraph buildEdgeGraph(const Mesh& mesh, int knn, const ProgressCallback& prog
   const std::size_t n = mesh.positions.size();
   EdgeGraph g;
   if (mesh.triangles.empty()) {
-    fillAdjacency(mesh, nearestNeighbourEdges(mesh, knn, progress), g);
+    // Copies of one point (a depth scan's invalid pixels, all at the origin) would crowd
+    // each other's neighbour lists and cost the k-d tree O(n) a query: the neighbours are
+    // found among the distinct points, and each copy joined to its own at distance 0.
+    const Weld weld = findCoincidentVertices(mesh);
+    if (weld.welded == 0) {
+      fillAdjacency(mesh, nearestNeighbourEdges(mesh.positions, knn, progress), g);
+    } else {
+      std::vector<std::uint32_t> distinct;
+      for (std::uint32_t v = 0; v < n; ++v)
+        if (weld.representative[v] == v) distinct.push_back(v);
+      std::vector<Eigen::Vector3f> points(distinct.size());
+      for (std::size_t i = 0; i < distinct.size(); ++i) points[i] = mesh.positions[distinct[i]];
+      const Buckets near = nearestNeighbourEdges(points, knn, progress);
+      std::vector<Edge> edges;
+      edges.reserve(near.slots.size() + 2 * weld.welded);
+      for (std::size_t i = 0; i < distinct.size(); ++i)
+        for (std::uint32_t s = near.start[i]; s < near.start[i + 1]; ++s) edges.emplace_back(distinct[i], distinct[near.slots[s]]);
+      for (std::uint32_t v = 0; v < n; ++v)
+        if (const std::uint32_t r = weld.representative[v]; r != v) edges.emplace_back(v, r), edges.emplace_back(r, v);
+      fillAdjacency(mesh, bucketsOf(n, edges), g);
+    }
   } else {
     const Weld weld = findCoincidentVertices(mesh);
     Mesh storage;

@@ -23,8 +23,12 @@ struct Weld {
   std::size_t welded = 0;
 };
 
+/// How many distinct positions within reach each one is joined to at most (a crowd of
+/// near-coincident ones still joins through chains of them).
+inline constexpr std::size_t kWeldNeighbours = 64;
+
 /// The coincident vertices of `mesh` (within `fraction` of its diagonal; transitively),
-/// by a k-d tree in O(n log n) on all cores.
+/// by a k-d tree in O(n log n) on all cores, however many share one place.
 Weld findCoincidentVertices(const Mesh& mesh, float fraction = kWeldFraction);
 
 /// The topology to read: `mesh` itself when no vertex is welded (or a triangle indexes
