@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <unordered_set>
+#include <vector>
 
 #include "base/json_depth.h"
 #include "posemls/base/input_file.h"
@@ -27,14 +29,29 @@ json parseText(const std::string& text, const std::string& where) {
   if (detail::jsonNestedDeeperThan(text, kMaxDepth))
     throw E(where + ": JSON nested more than " + std::to_string(kMaxDepth) + " levels deep");
   json doc;
+  // A key twice in one object: nlohmann keeps the last silently, so a hand-edited file
+  // would lose its first value on the next save. Refused, naming the key.
+  std::vector<std::unordered_set<std::string>> keys;  // per open object, its keys so far
+  std::string duplicate;
+  const json::parser_callback_t track = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    else if (event == json::parse_event_t::object_end && !keys.empty())
+      keys.pop_back();
+    else if (event == json::parse_event_t::key && !keys.empty() && duplicate.empty()) {
+      const std::string& key = parsed.get_ref<const std::string&>();
+      if (!keys.back().insert(key).second) duplicate = key;
+    }
+    return true;
+  };
   try {
-    doc = json::parse(text);
+    doc = json::parse(text, track);
   } catch (const json::exception& e) {
     std::string message = e.what();  // drop nlohmann's "[json.exception.parse_error.101] " tag
     if (const auto tag = message.find("] "); message.rfind("[json.exception", 0) == 0 && tag != std::string::npos)
       message.erase(0, tag + 2);
     throw E(where + ": not valid JSON: " + message);
   }
+  if (!duplicate.empty()) throw E(where + ": key '" + duplicate + "' appears twice in one object (one value would be lost)");
   return doc;
 }
 
