@@ -92,7 +92,12 @@ inline std::string buildGltfScene(std::string_view input) {
   const std::string uri = c.pick(uris);
   // The binary data, with up to three floats patched to special values.
   SceneBlob blob;
-  for (unsigned k = c.below(4); k > 0; --k) blob.put(4 * std::size_t(c.below(SceneBlob::kSize / 4)), c.pick(values));
+  for (unsigned k = c.below(4); k > 0; --k) {
+    // One choice after the other: a function's arguments are evaluated in an order
+    // compilers differ on (GCC and clang built different files from one input).
+    const std::size_t at = 4 * std::size_t(c.below(SceneBlob::kSize / 4));
+    blob.put(at, c.pick(values));
+  }
 
   json doc = {{"asset", {{"version", c.below(16) == 15 ? "1.0" : "2.0"}}}};
   // Buffers: where the data lives, and the length declared.
